@@ -1,0 +1,145 @@
+"""Validated, change-notifying node properties.
+
+A ``Field`` is a descriptor: assigning to it checks the value (raising ``ValueError`` that names
+the node, the field and the value), stores an immutable copy, and tells the node what changed
+so that its version is bumped and its scene hears about it.  If the node has a
+``_check_consistency`` hook that rejects the new combination of values, the old value is put
+back first: an edit never half-applies.  ``fields_of(cls)`` lists a class's fields in
+declaration order, for the serializer and the inspector panels.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+__all__ = ["Field", "fields_of", "rgba", "vec", "number", "integer", "boolean", "choice", "text",
+           "optional"]
+
+
+class Field:
+    def __init__(self, default, check: Callable, doc: str = ""):
+        self.check = check
+        self.default = check(default, "default") if default is not None else None
+        self.__doc__ = doc
+
+    def __set_name__(self, owner, name):
+        self.name = name
+        self.attr = "_f_" + name
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        return getattr(obj, self.attr, self.default)
+
+    def __set__(self, obj, value):
+        label = f"{type(obj).__name__} '{getattr(obj, 'name', '?')}' {self.name}"
+        new = self.check(value, label)
+        old = self.__get__(obj)
+        if _same(old, new):
+            return
+        setattr(obj, self.attr, new)
+        hook = getattr(obj, "_check_consistency", None)
+        if hook is not None:
+            try:
+                hook()
+            except ValueError:
+                setattr(obj, self.attr, old)
+                raise
+        obj._changed(self.name)
+
+
+def _same(a, b) -> bool:
+    try:
+        return type(a) is type(b) and a == b
+    except Exception:
+        return False
+
+
+def fields_of(cls) -> dict[str, Field]:
+    out: dict[str, Field] = {}
+    for klass in reversed(cls.__mro__):
+        for k, v in vars(klass).items():
+            if isinstance(v, Field):
+                out[k] = v
+    return out
+
+
+# validators: each takes (value, label) and returns the immutable stored value ----------------
+def _floats(value, label, n):
+    try:
+        a = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValueError(f"{label}: expected {n} numbers, got {value!r}") from None
+    if a.size != n:
+        raise ValueError(f"{label}: expected {n} numbers, got {a.size}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{label}: {a.tolist()} contains NaN or infinity")
+    return tuple(float(x) for x in a)
+
+
+def rgba(value, label):
+    v = _floats(value, label, 4) if np.size(value) != 3 else _floats(value, label, 3) + (1.0,)
+    return v
+
+
+def vec(n: int):
+    def check(value, label):
+        return _floats(value, label, n)
+    return check
+
+
+def number(lo=-math.inf, hi=math.inf, lo_open=False):
+    def check(value, label):
+        if isinstance(value, bool):
+            raise ValueError(f"{label}: expected a number, got {value!r}")
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"{label}: expected a number, got {value!r}") from None
+        if not math.isfinite(v):
+            raise ValueError(f"{label}: {v!r} is not a finite number")
+        if v < lo or v > hi or (lo_open and v == lo):
+            rng = f"({lo:g}, {hi:g}]" if lo_open else f"[{lo:g}, {hi:g}]"
+            raise ValueError(f"{label}: {v:g} is outside {rng}")
+        return v
+    return check
+
+
+def integer(lo=-(2**31), hi=2**31 - 1):
+    def check(value, label):
+        if isinstance(value, bool) or not isinstance(value, int | float | np.integer) or int(value) != value:
+            raise ValueError(f"{label}: expected a whole number, got {value!r}")
+        v = int(value)
+        if not lo <= v <= hi:
+            raise ValueError(f"{label}: {v} is outside [{lo}, {hi}]")
+        return v
+    return check
+
+
+def boolean(value, label):
+    if not isinstance(value, bool | np.bool_):
+        raise ValueError(f"{label}: expected true or false, got {value!r}")
+    return bool(value)
+
+
+def choice(*options):
+    def check(value, label):
+        if value not in options:
+            raise ValueError(f"{label}: {value!r} is not one of {', '.join(map(str, options))}")
+        return value
+    return check
+
+
+def text(value, label):
+    if not isinstance(value, str) or not value.strip():
+        raise ValueError(f"{label}: expected a non-empty name, got {value!r}")
+    return value
+
+
+def optional(check):
+    def opt(value, label):
+        return None if value is None else check(value, label)
+    return opt

@@ -1,0 +1,106 @@
+"""``Geometry``: a leaf that draws a mesh, either a named primitive or an imported mesh.
+
+A primitive is kept as its name and parameters (so the inspector can edit "radius" or "step"
+and saved files stay small); its ``MeshData`` is built on first use and rebuilt when a
+parameter changes.  An imported mesh keeps the file it came from (``source``) for saving.
+``color`` is the current colour (``glColor``) used where the mesh has no vertex colours;
+``material`` is the geometry's own material (the course's ``Primitive::getMaterial()``),
+or ``None`` to use the one in scope.
+"""
+
+from __future__ import annotations
+
+from ..geometry import MeshData, build, validate_params
+from .fields import Field, rgba
+from .node import Node
+from .state import Material
+
+__all__ = ["Geometry"]
+
+
+class Geometry(Node):
+    kind = "geometry"
+    color = Field((1.0, 1.0, 1.0, 1.0), rgba, "the current colour where there are no vertex colours")
+
+    def __init__(self, primitive: str | None = None, name: str | None = None, *, params=None,
+                 mesh: MeshData | None = None, source: str | None = None,
+                 material: Material | None = None, **kw):
+        if (primitive is None) == (mesh is None):
+            raise ValueError("Geometry needs exactly one of a primitive name or a mesh")
+        self._primitive = None
+        self._params: dict = {}
+        self._mesh: MeshData | None = None
+        self._source = source
+        self._material: Material | None = None
+        super().__init__(name or (primitive or getattr(mesh, "name", None) or "Mesh"), **kw)
+        if primitive is not None:
+            self._params = validate_params(primitive, dict(params or {}))
+            self._primitive = primitive
+        else:
+            if not isinstance(mesh, MeshData):
+                mesh = MeshData.from_trimesh(mesh, name=self.name)
+            self._mesh = mesh
+        if material is not None:
+            self.material = material
+
+    # source ---------------------------------------------------------------------------------
+    @property
+    def primitive(self) -> str | None:
+        return self._primitive
+
+    @property
+    def params(self) -> dict:
+        return dict(self._params)
+
+    @property
+    def source(self) -> str | None:
+        return self._source
+
+    def set_params(self, **params) -> None:
+        """Change primitive parameters (validated together; nothing changes on error)."""
+        if self._primitive is None:
+            raise ValueError(f"Geometry '{self.name}' is an imported mesh; it has no parameters")
+        new = validate_params(self._primitive, {**self._params, **params})
+        if new != self._params:
+            self._params = new
+            self._mesh = None
+            self._changed("params")
+
+    def set_primitive(self, primitive: str, params: dict | None = None) -> None:
+        new = validate_params(primitive, dict(params or {}))
+        self._primitive, self._params, self._mesh, self._source = primitive, new, None, None
+        self._changed("params")
+
+    def set_mesh(self, mesh: MeshData, source: str | None = None) -> None:
+        if not isinstance(mesh, MeshData):
+            mesh = MeshData.from_trimesh(mesh, name=self.name)
+        self._primitive, self._params, self._mesh, self._source = None, {}, mesh, source
+        self._changed("mesh")
+
+    @property
+    def mesh(self) -> MeshData:
+        if self._mesh is None:
+            self._mesh = build(self._primitive, **self._params)
+        return self._mesh
+
+    # material -------------------------------------------------------------------------------
+    @property
+    def material(self) -> Material | None:
+        return self._material
+
+    @material.setter
+    def material(self, m: Material | None) -> None:
+        if m is not None and not isinstance(m, Material):
+            raise ValueError(f"Geometry '{self.name}' material must be a Material, not {m!r}")
+        if self._material is not None:
+            self._material._owner = None
+        self._material = m
+        if m is not None:
+            m._owner = self
+        self._changed("material")
+
+    def get_material(self) -> Material:
+        """The course's ``getMaterial()``: the own material, created on first use."""
+        if self._material is None:
+            self.material = Material(f"{self.name} material")
+        return self._material

@@ -1,0 +1,71 @@
+"""A growable array of 4x4 local matrices, one slot per Transform or Camera.
+
+Nodes keep a slot index, not a matrix, so that world matrices can be recomputed for many nodes
+in one vectorised numpy pass (``WorldCache``) and a batch of new matrices can be written in one
+fancy-indexed assignment.  Slot 0 is the identity and is never written; nodes that carry no
+transform (groups, geometry, lights, ...) use it.
+
+Every write stamps the slot with a new value of a global counter, so a cache can tell what
+changed since it last looked by comparing stamps, without any flag to clear (several scenes
+may share the pool).
+"""
+
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+
+__all__ = ["MatrixPool", "POOL"]
+
+
+class MatrixPool:
+    def __init__(self, capacity: int = 1024):
+        self.data = np.zeros((capacity, 4, 4))
+        self.data[:] = np.eye(4)
+        self.stamps = np.zeros(capacity, dtype=np.int64)
+        self.counter = 0  # the newest stamp handed out
+        self._free: list[int] = []
+        self._next = 1  # slot 0 is the shared identity
+
+    def allocate(self, owner, matrix=None) -> int:
+        if self._free:
+            slot = self._free.pop()
+        else:
+            slot = self._next
+            self._next += 1
+            if slot >= len(self.data):
+                self._grow()
+        self.write(slot, np.eye(4) if matrix is None else matrix)
+        weakref.finalize(owner, self._release, slot)
+        return slot
+
+    def _grow(self) -> None:
+        n = len(self.data)
+        data = np.empty((2 * n, 4, 4))
+        data[:n] = self.data
+        data[n:] = np.eye(4)
+        stamps = np.zeros(2 * n, dtype=np.int64)
+        stamps[:n] = self.stamps
+        self.data, self.stamps = data, stamps
+
+    def _release(self, slot: int) -> None:
+        self._free.append(slot)
+
+    def write(self, slot: int, matrix) -> None:
+        self.data[slot] = matrix
+        self.counter += 1
+        self.stamps[slot] = self.counter
+
+    def write_many(self, slots: np.ndarray, matrices: np.ndarray) -> None:
+        self.data[slots] = matrices
+        self.counter += 1
+        self.stamps[slots] = self.counter
+
+    def read(self, slot: int) -> np.ndarray:
+        m = self.data[slot].copy()
+        m.flags.writeable = False
+        return m
+
+
+POOL = MatrixPool()

@@ -1,0 +1,191 @@
+"""``Transform`` and ``Camera``: the nodes that carry a local matrix.
+
+A Transform is either a raw 4x4 matrix (``mode == "matrix"``) or components composed in an
+explicit ``order``: a string of the letters T (translate), R (rotate, Euler angles in
+``rotation_order``), H (shear) and S (scale), multiplied left to right, so the right-most is
+applied first.  The default ``"TRHS"`` scales, then shears, then rotates, then translates,
+which is also what ``math.decompose`` factors a matrix into.
+
+Cameras are placed by ``look_at`` (eye, center, up) or by a pose matrix; their local matrix is
+the camera-to-parent pose, so a node under a camera (a head-light) moves with it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import math as fm
+from .fields import Field, choice, number, optional, vec
+from .node import Node
+from .pool import POOL
+
+__all__ = ["Transform", "Camera"]
+
+_COMPONENTS = ("translation", "rotation", "rotation_order", "scale", "shear", "order")
+
+
+def _order(value, label):
+    if not isinstance(value, str) or not value or any(c not in "TRHS" for c in value) \
+            or len(set(value)) != len(value):
+        raise ValueError(f"{label}: {value!r} must use each of the letters T, R, H, S at most once")
+    return value
+
+
+class _Posed(Node):
+    """A node that owns a slot of the matrix pool."""
+
+    def __init__(self, *args, **kw):
+        self._slot = POOL.allocate(self)
+        super().__init__(*args, **kw)
+
+    @property
+    def local_matrix(self) -> np.ndarray:
+        """This node's matrix relative to its parent (read-only copy)."""
+        return POOL.read(self._slot)
+
+    def _write(self, m) -> None:
+        POOL.write(self._slot, m)
+
+
+class Transform(_Posed):
+    """Multiplies its children by a local matrix (glPushMatrix; glMultMatrix; ...; glPopMatrix)."""
+
+    kind = "transform"
+    mode = Field("components", choice("components", "matrix"), "raw matrix or components")
+    translation = Field((0.0, 0.0, 0.0), vec(3))
+    rotation = Field((0.0, 0.0, 0.0), vec(3), "Euler angles in degrees (x, y, z)")
+    rotation_order = Field("XYZ", choice(*fm.ORDERS), "the order the Euler rotations apply in")
+    scale = Field((1.0, 1.0, 1.0), vec(3))
+    shear = Field((0.0, 0.0, 0.0), vec(3), "(xy, xz, yz) shear factors")
+    order = Field("TRHS", _order, "composition order, left to right; the right-most applies first")
+
+    def __init__(self, matrix=None, name: str | None = None, **kw):
+        super().__init__(name, **kw)
+        if matrix is not None:
+            self.matrix = matrix
+        else:
+            self._recompose()
+
+    @property
+    def matrix(self) -> np.ndarray:
+        return self.local_matrix
+
+    @matrix.setter
+    def matrix(self, m) -> None:
+        a = fm.as_matrix(m, f"Transform '{self.name}' matrix")
+        self._f_mode = "matrix"
+        self._write(a)
+        self._changed("matrix")
+
+    def compose(self) -> np.ndarray:
+        """The matrix the components give (whatever the mode)."""
+        parts = {
+            "T": lambda: fm.translate(self.translation),
+            "R": lambda: fm.euler_matrix(self.rotation, self.rotation_order),
+            "H": lambda: fm.shear(xy=self.shear[0], xz=self.shear[1], yz=self.shear[2]),
+            "S": lambda: fm.scale(self.scale),
+        }
+        m = np.eye(4)
+        for letter in self.order:
+            m = m @ parts[letter]()
+        return m
+
+    def _recompose(self) -> None:
+        if self.mode == "components":
+            self._write(self.compose())
+
+    def _changed(self, what: str) -> None:
+        if what in _COMPONENTS or what == "mode":
+            if what == "mode" and self.mode == "components":
+                self._adopt(self.local_matrix)
+            self._recompose()
+        super()._changed(what)
+
+    def _adopt(self, m) -> None:
+        """Set the components (order TRHS) from matrix ``m`` without notifying."""
+        d = fm.decompose(m)
+        self._f_translation = tuple(d.translation.tolist())
+        self._f_rotation = tuple(d.euler(self.rotation_order).tolist())
+        self._f_scale = tuple(d.scale.tolist())
+        self._f_shear = tuple(d.shear.tolist())
+        self._f_order = "TRHS"
+
+    def set_components(self, **values) -> None:
+        """Set several components at once; all are validated before any is applied."""
+        fields = type(self).__dict__
+        staged = {}
+        for k, v in values.items():
+            if k not in _COMPONENTS:
+                raise ValueError(f"Transform: {k!r} is not a component ({', '.join(_COMPONENTS)})")
+            staged[k] = fields[k].check(v, f"Transform '{self.name}' {k}")
+        for k, v in staged.items():
+            setattr(self, "_f_" + k, v)
+        self._f_mode = "components"
+        self._recompose()
+        super()._changed("components")
+
+
+def _positive(value, label):
+    return number(0.0, np.inf, lo_open=True)(value, label)
+
+
+class Camera(_Posed):
+    """A viewpoint with a projection; ``placement`` is ``look_at`` or ``matrix`` (a pose)."""
+
+    kind = "camera"
+    projection = Field("perspective", choice("perspective", "orthographic", "frustum"))
+    fovy = Field(60.0, number(1e-3, 179.999), "vertical field of view in degrees")
+    aspect = Field(None, optional(_positive), "width / height; None follows the viewport")
+    near = Field(1.0, number(), "near clipping distance")
+    far = Field(20.0, number(), "far clipping distance")
+    left = Field(-1.0, number())
+    right = Field(1.0, number())
+    bottom = Field(-1.0, number())
+    top = Field(1.0, number())
+    placement = Field("look_at", choice("look_at", "matrix"))
+    eye = Field((0.0, 0.0, 3.0), vec(3))
+    center = Field((0.0, 0.0, 0.0), vec(3))
+    up = Field((0.0, 1.0, 0.0), vec(3))
+
+    def __init__(self, name: str | None = None, pose=None, **kw):
+        super().__init__(name, **kw)
+        if pose is not None:
+            self.pose = pose
+        else:
+            self._place()
+
+    def _check_consistency(self) -> None:
+        self.projection_matrix(1.0)
+        if self.placement == "look_at":
+            fm.look_at(self.eye, self.center, self.up)
+
+    def _place(self) -> None:
+        if self.placement == "look_at":
+            self._write(fm.invert(fm.look_at(self.eye, self.center, self.up)))
+
+    def _changed(self, what: str) -> None:
+        if what in ("eye", "center", "up", "placement"):
+            self._place()
+        super()._changed(what)
+
+    @property
+    def pose(self) -> np.ndarray:
+        """Camera-to-parent matrix (the inverse of the view matrix for an unparented camera)."""
+        return self.local_matrix
+
+    @pose.setter
+    def pose(self, m) -> None:
+        a = fm.as_matrix(m, f"Camera '{self.name}' pose")
+        fm.invert(a)  # refuse a singular pose
+        self._f_placement = "matrix"
+        self._write(a)
+        self._changed("pose")
+
+    def projection_matrix(self, aspect: float | None = None) -> np.ndarray:
+        """The projection for a viewport of ``aspect`` (used when ``self.aspect`` is None)."""
+        a = self.aspect or aspect or 1.0
+        if self.projection == "perspective":
+            return fm.perspective(self.fovy, a, self.near, self.far)
+        if self.projection == "orthographic":
+            return fm.ortho(self.left, self.right, self.bottom, self.top, self.near, self.far)
+        return fm.frustum(self.left, self.right, self.bottom, self.top, self.near, self.far)
