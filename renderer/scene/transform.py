@@ -95,9 +95,15 @@ class Transform(_Posed):
             self._write(self.compose())
 
     def _changed(self, what: str) -> None:
+        if what == "mode" and self.mode == "components":
+            self._adopt(self.local_matrix)
+        elif what in _COMPONENTS and self.mode == "matrix":
+            # editing one component of a raw matrix: take the others from the matrix
+            new = getattr(self, "_f_" + what)
+            self._adopt(self.local_matrix)
+            setattr(self, "_f_" + what, new)
+            self._f_mode = "components"
         if what in _COMPONENTS or what == "mode":
-            if what == "mode" and self.mode == "components":
-                self._adopt(self.local_matrix)
             self._recompose()
         super()._changed(what)
 
