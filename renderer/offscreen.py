@@ -25,20 +25,14 @@ os.environ.setdefault("EGL_PLATFORM", "surfaceless")
 
 import numpy as np  # noqa: E402
 
+from .errors import CONTEXT_HELP, ContextError  # noqa: E402
+
 __all__ = ["OffscreenContext", "ContextError", "save_png"]
 
 _EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
 
 
-class ContextError(RuntimeError):
-    """No usable OpenGL context could be made; the message says what was found and what to do."""
-
-
-_HELP = (
-    "Frustum needs OpenGL 3.3 or newer. On a machine without a GPU use Mesa's software "
-    "renderer: install libegl-mesa0 and libgl1-mesa-dri (Debian/Ubuntu) and, if a driver is "
-    "picked that cannot do 3.3, set LIBGL_ALWAYS_SOFTWARE=1."
-)
+_HELP = CONTEXT_HELP
 
 
 class OffscreenContext:
@@ -74,6 +68,12 @@ class OffscreenContext:
     # context --------------------------------------------------------------------------------
     def _make_context(self) -> None:
         try:
+            # PyOpenGL's EGL wrappers expect an error checker that PyOpenGL only defines when
+            # ERROR_CHECKING was on at its import (renderer.gl turns it off for speed).
+            from OpenGL.raw.EGL import _errors
+
+            if not hasattr(_errors, "_error_checker"):
+                _errors._error_checker = None
             from OpenGL import EGL
         except Exception as exc:  # pragma: no cover - depends on the machine
             raise ContextError(f"cannot load EGL through PyOpenGL ({exc}). {_HELP}") from exc

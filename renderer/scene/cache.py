@@ -47,6 +47,10 @@ class WorldCache:
         self.depth = np.array(depth, dtype=np.int64)
         self.slot = np.array([getattr(n, "_slot", 0) for n in nodes], dtype=np.int64)
         self.levels = [np.flatnonzero(self.depth == d) for d in range(int(self.depth.max()) + 1)]
+        size = np.ones(len(nodes), dtype=np.int64)
+        for idx in reversed(self.levels[1:]):
+            np.add.at(size, self.parent[idx], size[idx])
+        self.end = np.arange(len(nodes)) + size  # preorder: i's subtree is [i, end[i])
         self.by_node: dict[str, list[int]] = {}
         for i, n in enumerate(nodes):
             self.by_node.setdefault(n.id, []).append(i)

@@ -1,0 +1,231 @@
+"""``Renderer``: draws a scene into whatever framebuffer is bound, with OpenGL 3.3 core.
+
+One frame: refresh world matrices (dirty subtrees only) -> rebuild the render list if the
+scene's topology or state changed -> upload instance data that changed -> put the lights into
+eye space -> draw each group instanced, with state changes only where they differ.
+
+The viewport (Qt binds its FBO) and the offscreen tests/CLI (``renderer.offscreen`` binds its
+own) call the same ``render``.  Errors: no current context or one older than 3.3 is a
+``ContextError`` at construction; ``FrameStats.gl_errors`` lists anything glGetError reported.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from OpenGL import GL
+
+from ..errors import CONTEXT_HELP, ContextError
+from .program import ProgramCache
+from .renderlist import RenderList, build_render_list
+from .resources import GpuCache
+
+__all__ = ["Renderer", "FrameStats", "check_context"]
+
+
+@dataclass
+class FrameStats:
+    draw_calls: int = 0
+    triangles: int = 0
+    instances: int = 0
+    groups: int = 0
+    nodes_visited: int = 0
+    rebuilt: bool = False
+    uploaded_instances: int = 0
+    programs: int = 0
+    cpu_ms: float = 0.0
+    gl_errors: list[int] = field(default_factory=list)
+
+
+def check_context() -> str:
+    """Return the GL version string, or raise ``ContextError`` if it cannot run the renderer."""
+    try:
+        raw = GL.glGetString(GL.GL_VERSION)
+    except Exception as exc:
+        raise ContextError(f"no current OpenGL context ({exc}). {CONTEXT_HELP}") from None
+    if not raw:
+        raise ContextError(f"no current OpenGL context. {CONTEXT_HELP}")
+    version = raw.decode(errors="replace")
+    renderer = (GL.glGetString(GL.GL_RENDERER) or b"?").decode(errors="replace")
+    try:
+        major = int(GL.glGetIntegerv(GL.GL_MAJOR_VERSION))
+        minor = int(GL.glGetIntegerv(GL.GL_MINOR_VERSION))
+    except Exception:
+        major, minor = 2, 0
+    while GL.glGetError() != GL.GL_NO_ERROR:
+        pass
+    if (major, minor) < (3, 3):
+        raise ContextError(f"found OpenGL {version} ({renderer}). {CONTEXT_HELP}")
+    return version
+
+
+_CULL = {"back": GL.GL_BACK, "front": GL.GL_FRONT, "front_and_back": GL.GL_FRONT_AND_BACK}
+_POLY = {"fill": GL.GL_FILL, "line": GL.GL_LINE, "point": GL.GL_POINT}
+
+
+class _StateTracker:
+    """Fixed-function state with redundant calls filtered out."""
+
+    def __init__(self):
+        self.cur: dict = {}
+
+    def set(self, st: dict) -> None:
+        c = self.cur
+        if c.get("cull") != st["cull"]:
+            if st["cull"] == "none":
+                GL.glDisable(GL.GL_CULL_FACE)
+            else:
+                GL.glEnable(GL.GL_CULL_FACE)
+                GL.glCullFace(_CULL[st["cull"]])
+        if c.get("depth_test") != st["depth_test"]:
+            (GL.glEnable if st["depth_test"] else GL.glDisable)(GL.GL_DEPTH_TEST)
+        if c.get("polygon_mode") != st["polygon_mode"]:
+            GL.glPolygonMode(GL.GL_FRONT_AND_BACK, _POLY[st["polygon_mode"]])
+        if c.get("point_size") != st["point_size"]:
+            GL.glPointSize(st["point_size"])
+        if c.get("line_width") != st["line_width"]:
+            GL.glLineWidth(st["line_width"])
+        self.cur = st
+
+    def reset(self) -> None:
+        GL.glDisable(GL.GL_CULL_FACE)
+        GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+        GL.glPointSize(1.0)
+        GL.glLineWidth(1.0)
+        self.cur = {}
+
+
+def _cofactor3(m: np.ndarray) -> np.ndarray:
+    a = m[:3, :3]
+    c = np.stack([np.cross(a[:, 1], a[:, 2]), np.cross(a[:, 2], a[:, 0]), np.cross(a[:, 0], a[:, 1])], 1)
+    return c * (1.0 if np.linalg.det(a) >= 0 else -1.0)
+
+
+class Renderer:
+    """Draws scenes; create it (and call it) with the target GL context current."""
+
+    def __init__(self):
+        self.gl_version = check_context()
+        self.programs = ProgramCache()
+        self.gpu = GpuCache()
+        self._list: RenderList | None = None
+        self._list_key = None
+        self._frame = 0
+        self._state = _StateTracker()
+        self.stats = FrameStats()
+
+    # the frame -------------------------------------------------------------------------------
+    def render(self, scene, view: np.ndarray, projection: np.ndarray, clear: bool = True) -> FrameStats:
+        t0 = time.perf_counter()
+        self._frame += 1
+        stats = FrameStats()
+        cache = scene.cache
+        cache.update()
+        recomputed = cache.recomputed
+        key = (id(scene), scene.topology_version, scene.state_version, cache.rebuilds)
+        if key != self._list_key:
+            self._list = build_render_list(scene)
+            self._list_key = key
+            self.gpu.collect(self._list.groups)
+            stats.rebuilt = True
+            stats.nodes_visited = self._list.nodes_visited
+        self.gpu.flush()
+        rl = self._list
+        if stats.rebuilt or recomputed:
+            for g in rl.groups:
+                self.gpu.group(g).upload(g.instance_data(cache.world))
+                stats.uploaded_instances += len(g.instances)
+        settings = {**dict(scene.settings.overrides())}
+        if clear:
+            cc = settings.get("clear_color", (0.0, 0.0, 0.0, 1.0))
+            GL.glClearColor(*cc)
+            GL.glDepthMask(GL.GL_TRUE)
+            GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
+        GL.glDepthFunc(GL.GL_LEQUAL)
+        view = np.asarray(view, dtype=np.float64)
+        view32 = view.astype(np.float32)
+        view_n = _cofactor3(view).astype(np.float32)
+        proj32 = np.asarray(projection, dtype=np.float32)
+        eye_lights = self._eye_lights(cache, view, rl.lights)
+        current = None
+        for g in rl.groups:
+            prog = self.programs.get(g.program)
+            if prog is not current:
+                GL.glUseProgram(prog.id)
+                current = prog
+                if prog.frame_set != self._frame:
+                    GL.glUniformMatrix4fv(prog.loc("u_view"), 1, GL.GL_TRUE, view32)
+                    GL.glUniformMatrix3fv(prog.loc("u_view_normal"), 1, GL.GL_TRUE, view_n)
+                    GL.glUniformMatrix4fv(prog.loc("u_projection"), 1, GL.GL_TRUE, proj32)
+                    prog.frame_set = self._frame
+            st = g.settings
+            self._set_group_uniforms(prog, g, st, eye_lights)
+            self._state.set(st)
+            gb = self.gpu.group(g)
+            mb = gb.mesh
+            GL.glBindVertexArray(gb.vao)
+            if st["polygon_mode"] == "line" and mb.edge_ebo:
+                GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.edge_ebo)
+                GL.glDrawElementsInstanced(GL.GL_LINES, mb.edge_count, GL.GL_UNSIGNED_INT, None, gb.count)
+            else:
+                GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.ebo)
+                GL.glDrawElementsInstanced(mb.prim, mb.count, GL.GL_UNSIGNED_INT, None, gb.count)
+            stats.draw_calls += 1
+            stats.instances += gb.count
+            stats.triangles += g.mesh.triangle_count * gb.count
+        GL.glBindVertexArray(0)
+        GL.glUseProgram(0)
+        self._state.reset()
+        stats.groups = len(rl.groups)
+        stats.programs = len(self.programs)
+        err = GL.glGetError()
+        while err != GL.GL_NO_ERROR:
+            stats.gl_errors.append(int(err))
+            err = GL.glGetError()
+        stats.cpu_ms = 1e3 * (time.perf_counter() - t0)
+        self.stats = stats
+        return stats
+
+    # uniforms ----------------------------------------------------------------------------------
+    @staticmethod
+    def _eye_lights(cache, view, light_instances) -> dict[int, np.ndarray]:
+        out = {}
+        for li in light_instances:
+            node = cache.nodes[li]
+            mv = view @ cache.world[li]
+            pos = mv @ np.asarray(node.position)
+            d = mv[:3, :3] @ np.asarray(node.spot_direction)
+            n = np.linalg.norm(d)
+            d = d / n if n > 0 else np.array([0.0, 0.0, -1.0])
+            cut = -2.0 if node.spot_cutoff == 180.0 else math.cos(math.radians(node.spot_cutoff))
+            out[li] = np.array([
+                pos, node.ambient, node.diffuse, node.specular, (*d, cut),
+                (node.constant_attenuation, node.linear_attenuation, node.quadratic_attenuation,
+                 node.spot_exponent),
+            ], dtype=np.float32)
+        return out
+
+    @staticmethod
+    def _set_group_uniforms(prog, g, st, eye_lights) -> None:
+        if g.program.lighting:
+            a, d, s, e, sh = g.material
+            GL.glUniform4fv(prog.loc("u_material"), 5,
+                            np.array([a, d, s, e, (sh, 0, 0, 0)], dtype=np.float32))
+            GL.glUniform4f(prog.loc("u_global_ambient"), *st["global_ambient"])
+            if g.lights:
+                block = np.concatenate([eye_lights[li] for li in g.lights])
+                GL.glUniform4fv(prog.loc("u_lights"), len(block), block)
+        if g.program.fog != "off":
+            GL.glUniform4f(prog.loc("u_fog_color"), *st["fog_color"])
+            GL.glUniform3f(prog.loc("u_fog"), st["fog_start"], st["fog_end"], st["fog_density"])
+
+    # lifetime ----------------------------------------------------------------------------------
+    def release(self) -> None:
+        """Free every GL object this renderer made (context current)."""
+        self.gpu.release_all()
+        self.programs.delete_all()
+        self._list = None
+        self._list_key = None

@@ -1,0 +1,183 @@
+"""From a scene to draw groups: visibility, inherited state, lights in scope, instancing.
+
+This module makes no GL call.  It walks the flattened instances of ``WorldCache`` in preorder
+(skipping hidden subtrees and the inactive children of a Switch), resolves the state each
+geometry inherits (nearest ``RenderState`` values, nearest ``Material`` or the geometry's own,
+the lights whose scope covers it), and groups draws that share mesh, material, state and
+lights into one ``DrawGroup`` drawn instanced with per-instance matrices and colours.
+
+Groups are sorted by program, then material, then mesh, so that state changes are few.  The
+list is rebuilt only when the scene's topology or state changes; a change of matrices only
+refreshes each group's instance data (``instance_data``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..scene.state import STATE_DEFAULTS, Material
+
+__all__ = ["DrawGroup", "RenderList", "build_render_list", "MAX_LIGHTS", "ProgramKey"]
+
+MAX_LIGHTS = 8
+_GL_DEFAULT_MATERIAL = Material.opengl_default().values()
+
+
+@dataclass(frozen=True)
+class ProgramKey:
+    """The features a shader program is compiled for; programs are cached by this key."""
+
+    shading: str = "gouraud"  # flat | gouraud | phong
+    lighting: bool = True
+    lights: int = 0
+    specular_model: str = "blinn"
+    local_viewer: bool = False
+    two_sided: bool = False
+    color_material: bool = False
+    vertex_colors: bool = False
+    fog: str = "off"
+
+    def defines(self) -> dict[str, int]:
+        return {
+            "SHADING": {"flat": 0, "gouraud": 1, "phong": 2}[self.shading],
+            "LIGHTING": int(self.lighting),
+            "NUM_LIGHTS": self.lights if self.lighting else 0,
+            "SPECULAR_PHONG": int(self.specular_model == "phong"),
+            "LOCAL_VIEWER": int(self.local_viewer),
+            "TWO_SIDED": int(self.two_sided),
+            "COLOR_MATERIAL": int(self.color_material),
+            "VERTEX_COLORS": int(self.vertex_colors),
+            "FOG": {"off": 0, "linear": 1, "exp": 2, "exp2": 3}[self.fog],
+        }
+
+
+@dataclass
+class DrawGroup:
+    mesh: object  # MeshData
+    material: tuple  # (ambient, diffuse, specular, emission, shininess)
+    state: tuple  # sorted (name, value) pairs of the resolved RenderState
+    lights: tuple[int, ...]  # instance indices of the lights in scope
+    program: ProgramKey
+    instances: list[int] = field(default_factory=list)  # instance indices into WorldCache
+    colors: list[tuple] = field(default_factory=list)  # the Geometry colour per instance
+    node_ids: list[str] = field(default_factory=list)
+
+    @property
+    def settings(self) -> dict:
+        return dict(self.state)
+
+    def instance_data(self, world: np.ndarray) -> np.ndarray:
+        """``(k, 29)`` float32: model matrix (column-major), normal matrix (column-major), colour."""
+        w = world[np.asarray(self.instances, dtype=np.int64)]
+        k = len(w)
+        out = np.empty((k, 29), dtype=np.float32)
+        out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
+        a = w[:, :3, :3]
+        c0, c1, c2 = a[:, :, 0], a[:, :, 1], a[:, :, 2]
+        # cofactor matrix: proportional to the inverse transpose, defined even when singular;
+        # its columns are the cross products of the matrix's columns
+        cof = np.stack([np.cross(c1, c2), np.cross(c2, c0), np.cross(c0, c1)], axis=2)
+        det = np.einsum("ki,ki->k", c0, cof[:, :, 0])
+        cof *= np.where(det < 0, -1.0, 1.0)[:, None, None]
+        out[:, 16:25] = cof.transpose(0, 2, 1).reshape(k, 9)
+        out[:, 25:29] = np.asarray(self.colors, dtype=np.float32).reshape(k, 4)
+        return out
+
+
+@dataclass
+class RenderList:
+    groups: list[DrawGroup]
+    lights: list[int]  # every enabled light instance in the scene
+    nodes_visited: int
+    lights_dropped: int = 0  # lights beyond MAX_LIGHTS for some geometry
+
+
+def _light_scopes(cache, visible: np.ndarray):
+    """For each enabled, visible light instance: the instance range it lights."""
+    out = []
+    for i, node in enumerate(cache.nodes):
+        if node.kind != "light" or not node.enabled or not visible[i]:
+            continue
+        p = int(cache.parent[i])
+        if p < 0:
+            out.append((i, 0, len(cache.nodes)))
+        elif cache.nodes[p].kind == "camera":  # a head-light lights the whole scene
+            out.append((i, 0, len(cache.nodes)))
+        else:
+            out.append((i, p, int(cache.end[p])))
+    return out
+
+
+def _visibility(cache) -> np.ndarray:
+    n = len(cache.nodes)
+    visible = np.ones(n, dtype=bool)
+    i = 0
+    nodes, parent, end = cache.nodes, cache.parent, cache.end
+    while i < n:
+        node = nodes[i]
+        p = int(parent[i])
+        hidden = not node.visible or (p >= 0 and nodes[p].kind == "switch"
+                                      and node not in nodes[p].children_to_draw())
+        if hidden or (p >= 0 and not visible[p]):
+            visible[i:end[i]] = False
+            i = int(end[i])
+            continue
+        i += 1
+    return visible
+
+
+def build_render_list(scene) -> RenderList:
+    cache = scene.cache
+    cache.update()
+    nodes, end = cache.nodes, cache.end
+    n = len(nodes)
+    visible = _visibility(cache)
+    scopes = _light_scopes(cache, visible)
+    base_state = dict(STATE_DEFAULTS)
+    base_state.update(scene.settings.overrides())
+    # scope stack entries: (end, state dict, state as a sorted tuple, material values)
+    stack: list[tuple[int, dict, tuple, tuple | None]] = [
+        (n, base_state, tuple(sorted(base_state.items())), None)]
+    groups: dict[tuple, DrawGroup] = {}
+    visited = dropped = 0
+    for i in range(n):
+        if not visible[i]:
+            continue
+        visited += 1
+        while stack[-1][0] <= i:
+            stack.pop()
+        _, state, st, material = stack[-1]
+        node = nodes[i]
+        kind = node.kind
+        if kind == "render_state":
+            ov = node.overrides()
+            if ov:
+                new = {**state, **ov}
+                stack.append((int(end[i]), new, tuple(sorted(new.items())), material))
+        elif kind == "material":
+            stack.append((int(end[i]), state, st, node.values()))
+        elif kind == "geometry":
+            mesh = node.mesh
+            mat = node.material.values() if node.material is not None else (material or _GL_DEFAULT_MATERIAL)
+            lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)
+            if len(lights) > MAX_LIGHTS:
+                dropped += len(lights) - MAX_LIGHTS
+                lights = lights[:MAX_LIGHTS]
+            lit = bool(state["lighting"]) and mesh.normals is not None
+            key_prog = ProgramKey(
+                shading=state["shading"], lighting=lit, lights=len(lights) if lit else 0,
+                specular_model=state["specular_model"], local_viewer=state["local_viewer"],
+                two_sided=state["two_sided"], color_material=state["color_material"],
+                vertex_colors=mesh.colors is not None, fog=state["fog_mode"],
+            )
+            key = (mesh.id, mat, st, lights if lit else (), key_prog)
+            g = groups.get(key)
+            if g is None:
+                g = groups[key] = DrawGroup(mesh, mat, st, lights if lit else (), key_prog)
+            g.instances.append(i)
+            g.colors.append(node.color)
+            g.node_ids.append(node.id)
+    ordered = sorted(groups.values(), key=lambda g: (repr(g.program), g.material, g.mesh.id))
+    return RenderList(ordered, [li for li, _, _ in scopes], visited, dropped)

@@ -1,0 +1,56 @@
+// Frustum's scene vertex shader. Feature switches (#define) come from ProgramKey.
+// Lighting follows the OpenGL 2.1 fixed-function equations (section 2.14.1), in eye space.
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec4 a_color;
+layout(location = 4) in mat4 i_model;     // per instance (locations 4-7)
+layout(location = 8) in mat3 i_normal;    // per instance (locations 8-10): cofactor of model
+layout(location = 11) in vec4 i_color;    // per instance: the current colour (glColor)
+
+uniform mat4 u_view;
+uniform mat3 u_view_normal;
+uniform mat4 u_projection;
+
+out vec3 v_eye;
+#if SHADING == 2
+out vec3 v_normal;
+out vec4 v_color;
+#elif SHADING == 0
+flat out vec4 v_front;
+flat out vec4 v_back;
+#else
+out vec4 v_front;
+out vec4 v_back;
+#endif
+
+#include "lighting.glsl"
+
+void main() {
+    vec4 world = i_model * vec4(a_position, 1.0);
+    vec4 eye = u_view * world;
+    v_eye = eye.xyz / eye.w;
+    gl_Position = u_projection * eye;
+#if VERTEX_COLORS
+    vec4 color = a_color;
+#else
+    vec4 color = i_color;
+#endif
+#if SHADING == 2
+    v_normal = u_view_normal * (i_normal * a_normal);
+    v_color = color;
+#else
+  #if LIGHTING
+    vec3 n = normalize(u_view_normal * (i_normal * a_normal));
+    v_front = light_model(v_eye, n, color);
+    #if TWO_SIDED
+    v_back = light_model(v_eye, -n, color);
+    #else
+    v_back = v_front;
+    #endif
+  #else
+    v_front = color;
+    v_back = color;
+  #endif
+#endif
+}

@@ -1,0 +1,48 @@
+"""Choosing view and projection matrices for a scene: its active camera, or one that frames it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import math as fm
+
+__all__ = ["scene_camera_matrices", "framing_view", "fitted_near_far"]
+
+
+def framing_view(center, radius: float, fovy: float = 45.0, direction=(0.0, 0.0, 1.0),
+                 up=(0.0, 1.0, 0.0), margin: float = 1.1) -> tuple[np.ndarray, float]:
+    """A look-at view from ``direction`` that fits a sphere in a ``fovy`` frustum; also the distance."""
+    radius = max(float(radius), 1e-6)
+    dist = margin * radius / math.sin(math.radians(fovy) / 2.0)
+    d = fm.normalize(direction, "view direction")
+    eye = np.asarray(center, dtype=np.float64) + d * dist
+    u = np.asarray(up, dtype=np.float64)
+    if abs(float(np.dot(fm.normalize(u), d))) > 0.999:
+        u = np.array([0.0, 0.0, -1.0]) if d[1] > 0 else np.array([0.0, 0.0, 1.0])
+    return fm.look_at(eye, center, u), dist
+
+
+def fitted_near_far(view: np.ndarray, bounds) -> tuple[float, float]:
+    """Near and far planes that enclose ``bounds`` as seen by ``view`` (near never below 1e-3 x far)."""
+    if bounds is None:
+        return 0.1, 100.0
+    lo, hi = np.asarray(bounds)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+    z = -(fm.transform_points(view, corners)[:, 2])
+    far = max(float(z.max()) * 1.05, 1e-3)
+    near = max(float(z.min()) * 0.95, far * 1e-3)
+    return near, far
+
+
+def scene_camera_matrices(scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(view, projection)``: the scene's active camera, else a 45-degree camera framing it."""
+    cam = scene.active_camera
+    if cam is not None:
+        return fm.invert(scene.world_matrix(cam)), cam.projection_matrix(aspect)
+    sphere = scene.bounding_sphere()
+    center, radius = sphere if sphere is not None else (np.zeros(3), 1.0)
+    view, _ = framing_view(center, radius, 45.0)
+    near, far = fitted_near_far(view, scene.bounds())
+    return view, fm.perspective(45.0, aspect, near, far)
