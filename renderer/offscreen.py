@@ -242,8 +242,14 @@ class OffscreenContext:
         self.release()
 
 
-def save_png(image: np.ndarray, path) -> None:
-    """Write an ``(h, w, 3|4)`` uint8 array to ``path`` as PNG (Pillow)."""
+def save_png(image: np.ndarray, path, alpha: bool = False) -> None:
+    """Write an ``(h, w, 3|4)`` uint8 array to ``path`` as PNG (Pillow).
+
+    By default the alpha channel is dropped: a window shows the colour buffer opaque whatever
+    its alpha (the course clears with alpha 0.5), and the PNG should look the same."""
     from PIL import Image
 
-    Image.fromarray(np.asarray(image, dtype=np.uint8)).save(str(path), format="PNG")
+    a = np.asarray(image, dtype=np.uint8)
+    if a.ndim == 3 and a.shape[2] == 4 and not alpha:
+        a = a[:, :, :3]
+    Image.fromarray(np.ascontiguousarray(a)).save(str(path), format="PNG")

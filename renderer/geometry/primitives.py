@@ -13,6 +13,7 @@ validates the parameters and returns the mesh.
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -309,7 +310,18 @@ def validate_params(name: str, params: dict) -> dict:
     return out
 
 
+_shared: weakref.WeakValueDictionary = weakref.WeakValueDictionary()
+
+
 def build(name: str, **params) -> MeshData:
-    """Build primitive ``name`` with validated ``params``."""
+    """Primitive ``name`` with validated ``params``.
+
+    Meshes are immutable, so equal requests share one ``MeshData`` (while anything holds it):
+    a thousand separately created unit cubes are one mesh, uploaded once and drawn instanced."""
     p = validate_params(name, params)
-    return PRIMITIVES[name][0](**p)
+    key = (name, tuple(sorted(p.items())))
+    mesh = _shared.get(key)
+    if mesh is None:
+        mesh = PRIMITIVES[name][0](**p)
+        _shared[key] = mesh
+    return mesh

@@ -113,6 +113,7 @@ class Renderer:
         self.gpu = GpuCache()
         self._list: RenderList | None = None
         self._list_key = None
+        self._world_version = -1
         self._frame = 0
         self._state = _StateTracker()
         self.stats = FrameStats()
@@ -124,8 +125,7 @@ class Renderer:
         stats = FrameStats()
         cache = scene.cache
         cache.update()
-        recomputed = cache.recomputed
-        key = (id(scene), scene.topology_version, scene.state_version, cache.rebuilds)
+        key = (scene.serial, scene.topology_version, scene.state_version, cache.rebuilds)
         if key != self._list_key:
             self._list = build_render_list(scene)
             self._list_key = key
@@ -134,7 +134,8 @@ class Renderer:
             stats.nodes_visited = self._list.nodes_visited
         self.gpu.flush()
         rl = self._list
-        if stats.rebuilt or recomputed:
+        if stats.rebuilt or self._world_version != cache.world_version:
+            self._world_version = cache.world_version
             for g in rl.groups:
                 self.gpu.group(g).upload(g.instance_data(cache.world))
                 stats.uploaded_instances += len(g.instances)

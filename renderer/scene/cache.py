@@ -28,6 +28,7 @@ class WorldCache:
         self._seen_counter = -1
         self._bounds_key = None
         self.recomputed = 0  # world matrices the last update() computed
+        self.world_version = 0  # bumped whenever any world matrix changed; consumers compare it
         self.rebuilds = 0  # how often the graph was flattened
 
     # flattening -----------------------------------------------------------------------------
@@ -99,6 +100,8 @@ class WorldCache:
         self.stamps = pool_stamps
         self._seen_counter = POOL.counter
         self.recomputed = int(dirty.sum())
+        if self.recomputed:
+            self.world_version += 1
         return self.recomputed
 
     def instances(self, node) -> list[int]:

@@ -37,11 +37,8 @@ class Node:
         self._scene = None
         self._version = 0
         self.name = name or type(self).__name__
-        known = fields_of(type(self))
-        for k, v in fields.items():
-            if k not in known:
-                raise ValueError(f"{type(self).__name__}: unknown field {k!r}")
-            setattr(self, k, v)
+        if fields:
+            self.set_fields(**fields)
         for c in children:
             self.add_child(c)
 
@@ -60,6 +57,30 @@ class Node:
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.name!r} {self._id}>"
+
+    def set_fields(self, **values) -> None:
+        """Set several fields as one edit: all are validated and checked together, and on any
+        error every field keeps its old value."""
+        known = fields_of(type(self))
+        staged = {}
+        for k, v in values.items():
+            if k not in known:
+                raise ValueError(f"{type(self).__name__}: unknown field {k!r}")
+            staged[k] = known[k].check(v, f"{type(self).__name__} '{self.name}' {k}")
+        old = {k: getattr(self, k) for k in staged}
+        for k, v in staged.items():
+            setattr(self, known[k].attr, v)
+        hook = getattr(self, "_check_consistency", None)
+        if hook is not None:
+            try:
+                hook()
+            except ValueError:
+                for k, v in old.items():
+                    setattr(self, known[k].attr, v)
+                raise
+        for k in staged:
+            if old[k] != staged[k]:
+                self._changed(k)
 
     def _changed(self, what: str) -> None:
         self._version += 1

@@ -13,6 +13,7 @@ matrix pool's stamps (transforms; see ``WorldCache``).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterable
 from typing import NamedTuple
 
@@ -26,6 +27,7 @@ from .transform import Camera, Transform
 
 __all__ = ["Scene", "SceneEvent", "TransformBatch"]
 
+_serials = itertools.count(1)
 _MATRIX_FIELDS = {"matrix", "translation", "rotation", "rotation_order", "scale", "shear", "order",
                   "mode", "components", "eye", "center", "up", "pose", "placement"}
 
@@ -42,6 +44,7 @@ class Scene:
     """A scene graph with a root ``Group``, scene-wide ``settings`` and an active camera."""
 
     def __init__(self, root: Node | None = None, settings: RenderState | None = None):
+        self.serial = next(_serials)  # unique per scene, unlike id(), for caches keyed by scene
         self._listeners: list[Callable[[SceneEvent], None]] = []
         self._nodes: dict[str, Node] = {}
         self.topology_version = 0

@@ -1,0 +1,267 @@
+"""The course's example programs, rebuilt as Frustum scenes with the course's parameters.
+
+Each builder returns a ``Scene`` whose active camera reproduces the example's projection and
+``gluLookAt``; where the course animates an angle ``theta`` the example fixes it (``THETA``).
+``EXAMPLES`` maps a short key to ``(title, builder)``; ``build_example("6")`` makes one.
+"""
+
+from __future__ import annotations
+
+import math
+
+from . import math as fm
+from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
+
+__all__ = ["EXAMPLES", "build_example", "THETA"]
+
+THETA = 30.0  # the frozen value of the course's animated rotation angle
+GREEN, BLUE, RED = (0.0, 1.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0), (1.0, 0.0, 0.0, 1.0)
+
+
+def _scene(root, clear=(0.0, 0.0, 0.0, 1.0), **settings) -> Scene:
+    s = Scene(root)
+    s.settings.clear_color = clear
+    for k, v in settings.items():
+        setattr(s.settings, k, v)
+    return s
+
+
+def _camera(root, scene, **kw) -> Camera:
+    cam = root.add_child(Camera("Camera", **kw), 0)
+    scene.active_camera = cam
+    return cam
+
+
+def _identity_camera(root, scene) -> Camera:
+    """OpenGL's default view: no projection set, looking down -z from the origin (ortho 2x2x2)."""
+    return _camera(root, scene, projection="orthographic", near=-1.0, far=1.0, eye=(0, 0, 0),
+                   center=(0, 0, -1), aspect=1.0)
+
+
+def example_1a() -> Scene:
+    """Example 1a: the RGB triangle, rotated theta about (1, 1, 0), smooth colours."""
+    root = Group("Root")
+    s = _scene(root, clear=(0.0, 0.0, 0.0, 0.5), lighting=False)
+    _identity_camera(root, s)
+    t = root.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)"))
+    t.add_child(Geometry("rgb_triangle", "RGB triangle"))
+    return s
+
+
+def _wire_sphere_scene(camera_kw, extra=None, name="Sphere") -> Scene:
+    root = Group("Root")
+    s = _scene(root, lighting=False, polygon_mode="line")
+    _camera(root, s, **camera_kw)
+    parent = root
+    if extra is not None:
+        parent = root.add_child(extra)
+    parent.add_child(Geometry("course_sphere", name, params={"radius": 0.75, "step": 10.0},
+                              color=(1.0, 0.0, 0.0, 1.0)))
+    return s
+
+
+def example_1c() -> Scene:
+    """Example 1c: drawGLSphere(0.75, 10) by quad strips and fans, in wireframe."""
+    root = Group("Root")
+    s = _scene(root, lighting=False, polygon_mode="line")
+    _identity_camera(root, s)
+    t = root.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)"))
+    t.add_child(Geometry("course_sphere", "drawGLSphere(0.75, 10)",
+                         params={"radius": 0.75, "step": 10.0}, color=(1.0, 0.0, 0.0, 1.0)))
+    return s
+
+
+def example_1d_ortho() -> Scene:
+    """Example 1d (figure 1.16a): glOrtho(-1, 2, -1.5, 1.5, -1, 1)."""
+    return _wire_sphere_scene(dict(projection="orthographic", left=-1, right=2, bottom=-1.5, top=1.5,
+                                   near=-1, far=1, eye=(0, 0, 0), center=(0, 0, -1)))
+
+
+def example_1d_translate() -> Scene:
+    """Example 1d (figure 1.16b): the ortho view followed by glTranslatef(0.5, 0.5, 0) on the
+    projection matrix; the same image as translating the modelview, which is how it is built."""
+    return _wire_sphere_scene(dict(projection="orthographic", left=-1, right=2, bottom=-1.5, top=1.5,
+                                   near=-1, far=1, eye=(0, 0, 0), center=(0, 0, -1)),
+                              Transform(translation=(0.5, 0.5, 0.0), name="glTranslatef(0.5, 0.5, 0)"))
+
+
+def example_1d_perspective() -> Scene:
+    """Example 1d: gluPerspective(60, 1, 2, 10) with gluLookAt(0, 0, 5, 0, 0, 0, 0, 1, 0)."""
+    return _wire_sphere_scene(dict(fovy=60, aspect=1.0, near=2, far=10, eye=(0, 0, 5)))
+
+
+def example_1d_narrow() -> Scene:
+    """Example 1d (figure 1.16c): gluPerspective(50, 1, 3, 7) instead."""
+    return _wire_sphere_scene(dict(fovy=50, aspect=1.0, near=3, far=7, eye=(0, 0, 5)))
+
+
+def _three_spheres(lit: bool) -> Scene:
+    root = Group("Root")
+    s = _scene(root, lighting=lit, polygon_mode="fill" if lit else "line",
+               global_ambient=(0.1, 0.1, 0.1, 1.0))
+    _camera(root, s, fovy=60, aspect=1.0, near=1, far=20, eye=(0, 0, 3))
+    if lit:
+        root.add_child(Light("GL_LIGHT0", position=(-1.0, 1.0, 2.0, 1.0), ambient=(0, 0, 0, 1)))
+    spin = root.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)"))
+    for label, x, col in (("green (middle)", 0.0, GREEN), ("blue (right)", 1.0, BLUE),
+                          ("red (left)", -1.0, RED)):
+        t = spin.add_child(Transform(translation=(x, 0, 0), name=f"glTranslatef({x:g}, 0, 0)"))
+        g = t.add_child(Geometry("course_sphere", f"Sphere {label}",
+                                 params={"radius": 0.4, "step": 10.0}, color=col))
+        if lit:
+            m = g.get_material()
+            m.ambient, m.diffuse = (0.2 * col[0], 0.2 * col[1], 0.2 * col[2], 1), col
+            m.specular, m.shininess = (1, 1, 1, 1), 50.0
+    return s
+
+
+def example_1e() -> Scene:
+    """Examples 1e/1f: one display-listed sphere drawn three times (green, blue, red), with the
+    matrix stack resetting the position (1f); perspective, so equal spheres look unequal."""
+    return _three_spheres(lit=False)
+
+
+def example_1j() -> Scene:
+    """Example 1j: the three spheres lit by a point light at (-1, 1, 2) and ambient light 0.1."""
+    return _three_spheres(lit=True)
+
+
+def example_1k() -> Scene:
+    """Example 1k: the Red Book icosahedron with one normal per face, lit."""
+    root = Group("Root")
+    s = _scene(root, shading="flat")
+    _camera(root, s, fovy=60, aspect=1.0, near=1, far=20, eye=(0, 0, 3))
+    root.add_child(Light("GL_LIGHT0", position=(-1.0, 1.0, 2.0, 1.0)))
+    t = root.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)"))
+    ico = t.add_child(Geometry("icosahedron", "Icosahedron"))
+    ico.get_material().diffuse = (0.8, 0.6, 0.2, 1.0)
+    ico.material.specular, ico.material.shininess = (0.5, 0.5, 0.5, 1.0), 20.0
+    return s
+
+
+def example_color_cube() -> Scene:
+    """The colour-cube exercise: a rotating RGB colour solid, colours blended across faces."""
+    root = Group("Root")
+    s = _scene(root, lighting=False, cull="back")
+    _camera(root, s, fovy=45, aspect=1.0, near=1, far=20, eye=(0, 0, 4))
+    t = root.add_child(Transform(rotation=(THETA, THETA * 1.5, 0), name="spin"))
+    t.add_child(Geometry("color_cube", "Colour cube", params={"size": 1.4}))
+    return s
+
+
+P = (1.5, 2.5, 3.5)
+
+
+def example_3b() -> Scene:
+    """Example 3b: rotate 45 degrees about y at the fixed point P = (1.5, 2.5, 3.5), C = T(P) R T(-P).
+
+    OpenGL's matrix has translation (-2.0355, 0, 2.0858); the course's print-out differs because
+    its listing calls glRotatef(0, 45, 0, 1), with angle and axis swapped."""
+    root = Group("Root")
+    s = _scene(root, lighting=False, cull="back")
+    _camera(root, s, fovy=45, aspect=1.0, near=1, far=50, eye=(1.5, 6.0, 12.0), center=P)
+    ghost = root.add_child(Transform(translation=P, name="unrotated, at P"))
+    ghost.add_child(RenderState("wireframe", polygon_mode="line")).add_child(
+        Geometry("cube", "unrotated cube", params={"size": 2.0}, color=(0.6, 0.6, 0.6, 1.0)))
+    c = fm.translate(*P) @ fm.rotate(45, 0, 1, 0) @ fm.translate(-P[0], -P[1], -P[2])
+    t = root.add_child(Transform(c, name="C = T(P) R(45, y) T(-P)"))
+    t.add_child(Transform(translation=P, name="cube at P")).add_child(
+        Geometry("color_cube", "rotated cube", params={"size": 2.0}))
+    return s
+
+
+def example_3c() -> Scene:
+    """Example 3c: the same rotation by the call sequence (three nested transforms) and by the
+    explicit matrix C = T^-1 R T of isRawMatrixMode; the two cubes coincide."""
+    root = Group("Root")
+    s = _scene(root, lighting=False)
+    _camera(root, s, fovy=45, aspect=1.0, near=1, far=50, eye=(1.5, 6.0, 12.0), center=P)
+    calls = root.add_child(Group("glTranslatef / glRotatef / glTranslatef"))
+    t1 = calls.add_child(Transform(translation=P, name="glTranslatef(1.5, 2.5, 3.5)"))
+    t2 = t1.add_child(Transform(rotation=(0, 45, 0), name="glRotatef(45, 0, 1, 0)"))
+    t3 = t2.add_child(Transform(translation=(-P[0], -P[1], -P[2]), name="glTranslatef(-1.5, -2.5, -3.5)"))
+    cube = Geometry("color_cube", "cube at P", params={"size": 2.0})
+    t3.add_child(Transform(translation=P, name="at P")).add_child(cube)
+    raw = root.add_child(Group("isRawMatrixMode"))
+    th = math.radians(45.0)
+    c = fm.translate(*P) @ fm.rotate_y(math.degrees(th)) @ fm.translate(-P[0], -P[1], -P[2])
+    rt = raw.add_child(Transform(c, name="glMultMatrixf(C)"))
+    rt.add_child(RenderState("outline", polygon_mode="line")).add_child(
+        Transform(translation=P, name="at P")).add_child(
+        Geometry("cube", "outline", params={"size": 2.02}, color=(1, 1, 1, 1)))
+    return s
+
+
+def _example_5_6(version: str) -> Scene:
+    """``Primitive(SPHERE, size, divisions)``: size is the diameter (like glutSolidCube's edge), so
+    the small sphere nested at (0, 1.25, 0) sits on top of the left sphere, as the course shows."""
+    root = Group("Root")
+    lit = version != "5"
+    s = _scene(root, clear=(1.0, 1.0, 1.0, 1.0), lighting=lit, polygon_mode="line" if not lit else "fill")
+    _camera(root, s, fovy=60, aspect=1.0, near=0.1, far=100, eye=(0, 0, 10))
+    root.add_child(Group("Dummy A"))
+    root.add_child(Group("Dummy B"))
+    if lit:
+        root.add_child(Light("Light"), 1)
+    p = root.add_child(Geometry("sphere", "Primitive(SPHERE, 1.0, 36)",
+                                params={"radius": 0.5, "slices": 36, "stacks": 36}, color=GREEN))
+    t1 = root.add_child(Transform(translation=(2, 0, 0), name="makeTranslate(2, 0, 0)"))
+    p1 = t1.add_child(Geometry("sphere", "Primitive(SPHERE, 2.5, 20)",
+                               params={"radius": 1.25, "slices": 20, "stacks": 20}, color=GREEN))
+    # Example 5 has no push/pop: the second transform is applied on top of the first, so the
+    # third sphere lands back at the origin, as the course's figure 2.3 shows.
+    t2 = (t1 if version == "5" else root).add_child(Transform(translation=(-2, 0, 0),
+                                                              name="makeTranslate(-2, 0, 0)"))
+    p2 = t2.add_child(Geometry("sphere", "Primitive(SPHERE, 2.5, 10)",
+                               params={"radius": 1.25, "slices": 10, "stacks": 10}, color=GREEN))
+    if lit:
+        p.get_material().diffuse = (0.18, 0.81, 0.31, 1.0)  # green
+        p1.get_material()  # blue by default (the course's Material())
+        p2.get_material().diffuse = (0.89, 0.25, 0.14, 1.0)  # red
+    if version == "6b":
+        t3 = p2.add_child(Transform(translation=(0, 1.25, 0), name="makeTranslate(0, 1.25, 0)"))
+        p3 = t3.add_child(Geometry("sphere", "Primitive(SPHERE, 0.5, 10)",
+                                   params={"radius": 0.25, "slices": 10, "stacks": 10}))
+        p3.get_material().diffuse = (0.89, 0.25, 0.14, 1.0)
+    return s
+
+
+def example_5() -> Scene:
+    """Example 5: Primitive and Transform nodes without push/pop (transforms accumulate)."""
+    return _example_5_6("5")
+
+
+def example_6() -> Scene:
+    """Example 6: transforms relative to the parent (push/pop), a light and materials."""
+    return _example_5_6("6")
+
+
+def example_6b() -> Scene:
+    """Example 6, altered: a small red sphere nested under the left sphere at (0, 1.25, 0)."""
+    return _example_5_6("6b")
+
+
+EXAMPLES = {
+    "1a": ("The RGB triangle", example_1a),
+    "1c": ("The hand-built sphere, wireframe, step 10", example_1c),
+    "1d-ortho": ("glOrtho(-1, 2, -1.5, 1.5, -1, 1)", example_1d_ortho),
+    "1d-translate": ("glOrtho then glTranslatef(0.5, 0.5, 0)", example_1d_translate),
+    "1d-perspective": ("gluPerspective(60, 1, 2, 10) and gluLookAt", example_1d_perspective),
+    "1d-narrow": ("gluPerspective(50, 1, 3, 7)", example_1d_narrow),
+    "1e": ("Three spheres from one display list (1e/1f)", example_1e),
+    "1j": ("Point light plus ambient light", example_1j),
+    "1k": ("The icosahedron with face normals", example_1k),
+    "colorcube": ("The colour cube exercise", example_color_cube),
+    "3b": ("Rotation about the fixed point (1.5, 2.5, 3.5)", example_3b),
+    "3c": ("Call sequence and raw matrix agree (isRawMatrixMode)", example_3c),
+    "5": ("Scene graph without push/pop", example_5),
+    "6": ("Scene graph with push/pop, light and materials", example_6),
+    "6b": ("Example 6 with the small sphere nested at (0, 1.25, 0)", example_6b),
+}
+
+
+def build_example(key: str) -> Scene:
+    try:
+        return EXAMPLES[key][1]()
+    except KeyError:
+        raise ValueError(f"unknown example {key!r}; try one of: {', '.join(EXAMPLES)}") from None
