@@ -106,7 +106,8 @@ def _cmd_render(argv) -> int:
 def _cmd_examples(argv) -> int:
     from renderer.examples import EXAMPLES
 
-    argparse.ArgumentParser(prog="frustum examples", description="List the built-in examples.").parse_args(argv)
+    p = argparse.ArgumentParser(prog="frustum examples", description="List the built-in examples.")
+    p.parse_args(argv)
     width = max(map(len, EXAMPLES))
     for key, (title, _fn) in EXAMPLES.items():
         print(f"example:{key:<{width}}  {title}")

@@ -41,7 +41,8 @@ def _apply_state(st: dict) -> None:
         GL.glDisable(GL.GL_FOG)
     else:
         GL.glEnable(GL.GL_FOG)
-        GL.glFogi(GL.GL_FOG_MODE, {"linear": GL.GL_LINEAR, "exp": GL.GL_EXP, "exp2": GL.GL_EXP2}[st["fog_mode"]])
+        modes = {"linear": GL.GL_LINEAR, "exp": GL.GL_EXP, "exp2": GL.GL_EXP2}
+        GL.glFogi(GL.GL_FOG_MODE, modes[st["fog_mode"]])
         GL.glFogfv(GL.GL_FOG_COLOR, st["fog_color"])
         GL.glFogf(GL.GL_FOG_DENSITY, st["fog_density"])
         GL.glFogf(GL.GL_FOG_START, st["fog_start"])
