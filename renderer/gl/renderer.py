@@ -149,7 +149,7 @@ class Renderer:
         view = np.asarray(view, dtype=np.float64)
         view32 = view.astype(np.float32)
         view_n = _cofactor3(view).astype(np.float32)
-        proj32 = np.asarray(projection, dtype=np.float32)
+        viewproj32 = (np.asarray(projection, dtype=np.float64) @ view).astype(np.float32)
         eye_lights = self._eye_lights(cache, view, rl.lights)
         current = None
         for g in rl.groups:
@@ -160,7 +160,7 @@ class Renderer:
                 if prog.frame_set != self._frame:
                     GL.glUniformMatrix4fv(prog.loc("u_view"), 1, GL.GL_TRUE, view32)
                     GL.glUniformMatrix3fv(prog.loc("u_view_normal"), 1, GL.GL_TRUE, view_n)
-                    GL.glUniformMatrix4fv(prog.loc("u_projection"), 1, GL.GL_TRUE, proj32)
+                    GL.glUniformMatrix4fv(prog.loc("u_viewproj"), 1, GL.GL_TRUE, viewproj32)
                     prog.frame_set = self._frame
             st = g.settings
             self._set_group_uniforms(prog, g, st, eye_lights)
@@ -198,6 +198,13 @@ class Renderer:
             node = cache.nodes[li]
             mv = view @ cache.world[li]
             pos = mv @ np.asarray(node.position)
+            half = np.zeros(4)
+            if pos[3] == 0.0:  # a direction: unit length, and its infinite-viewer half vector
+                n = np.linalg.norm(pos[:3])
+                pos[:3] = pos[:3] / n if n > 0 else (0.0, 0.0, 1.0)
+                h = pos[:3] + (0.0, 0.0, 1.0)
+                hn = np.linalg.norm(h)
+                half[:3] = h / hn if hn > 0 else (0.0, 0.0, 1.0)
             d = mv[:3, :3] @ np.asarray(node.spot_direction)
             n = np.linalg.norm(d)
             d = d / n if n > 0 else np.array([0.0, 0.0, -1.0])
@@ -205,7 +212,7 @@ class Renderer:
             out[li] = np.array([
                 pos, node.ambient, node.diffuse, node.specular, (*d, cut),
                 (node.constant_attenuation, node.linear_attenuation, node.quadratic_attenuation,
-                 node.spot_exponent),
+                 node.spot_exponent), half,
             ], dtype=np.float32)
         return out
 

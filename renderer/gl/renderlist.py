@@ -38,6 +38,12 @@ class ProgramKey:
     color_material: bool = False
     vertex_colors: bool = False
     fog: str = "off"
+    positional: bool = False  # some light has w != 0 (attenuation, a direction per vertex)
+    spots: bool = False  # some light is a spot
+
+    @property
+    def needs_eye_position(self) -> bool:
+        return self.lighting and (self.positional or self.local_viewer) or self.fog != "off"
 
     def defines(self) -> dict[str, int]:
         return {
@@ -50,6 +56,9 @@ class ProgramKey:
             "COLOR_MATERIAL": int(self.color_material),
             "VERTEX_COLORS": int(self.vertex_colors),
             "FOG": {"off": 0, "linear": 1, "exp": 2, "exp2": 3}[self.fog],
+            "POSITIONAL": int(self.positional),
+            "SPOTS": int(self.spots),
+            "NEEDS_EYE": int(self.needs_eye_position),
         }
 
 
@@ -171,6 +180,8 @@ def build_render_list(scene) -> RenderList:
                 specular_model=state["specular_model"], local_viewer=state["local_viewer"],
                 two_sided=state["two_sided"], color_material=state["color_material"],
                 vertex_colors=mesh.colors is not None, fog=state["fog_mode"],
+                positional=lit and any(nodes[li].position[3] != 0.0 for li in lights),
+                spots=lit and any(nodes[li].spot_cutoff != 180.0 for li in lights),
             )
             key = (mesh.id, mat, st, lights if lit else (), key_prog)
             g = groups.get(key)

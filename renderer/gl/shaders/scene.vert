@@ -10,7 +10,7 @@ layout(location = 11) in vec4 i_color;    // per instance: the current colour (g
 
 uniform mat4 u_view;
 uniform mat3 u_view_normal;
-uniform mat4 u_projection;
+uniform mat4 u_viewproj;  // projection * view
 
 out vec3 v_eye;
 #if SHADING == 2
@@ -28,9 +28,13 @@ out vec4 v_back;
 
 void main() {
     vec4 world = i_model * vec4(a_position, 1.0);
+    gl_Position = u_viewproj * world;
+#if NEEDS_EYE
     vec4 eye = u_view * world;
     v_eye = eye.xyz / eye.w;
-    gl_Position = u_projection * eye;
+#else
+    v_eye = vec3(0.0);  // nothing reads it: no positional light, local viewer or fog
+#endif
 #if VERTEX_COLORS
     vec4 color = a_color;
 #else

@@ -1,0 +1,6 @@
+"""``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
+
+from . import render, transforms
+
+transforms.main([])
+render.main([])
