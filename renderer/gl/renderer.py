@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,7 +21,7 @@ from OpenGL import GL
 
 from ..errors import CONTEXT_HELP, ContextError
 from .program import ProgramCache
-from .renderlist import RenderList, build_render_list
+from .renderlist import build_render_list
 from .resources import GpuCache
 
 __all__ = ["Renderer", "FrameStats", "check_context"]
@@ -111,31 +112,37 @@ class Renderer:
         self.gl_version = check_context()
         self.programs = ProgramCache()
         self.gpu = GpuCache()
-        self._list: RenderList | None = None
-        self._list_key = None
-        self._world_version = -1
+        # per scene: (weak ref, list key, RenderList, world_version uploaded)
+        self._lists: dict[int, list] = {}
         self._frame = 0
         self._state = _StateTracker()
         self.stats = FrameStats()
 
     # the frame -------------------------------------------------------------------------------
-    def render(self, scene, view: np.ndarray, projection: np.ndarray, clear: bool = True) -> FrameStats:
+    def render(self, scene, view: np.ndarray, projection: np.ndarray, clear: bool = True,
+               overrides: dict | None = None) -> FrameStats:
+        """Draw ``scene`` seen through ``view`` and ``projection`` into the bound framebuffer.
+
+        ``overrides`` are display settings (polygon_mode, shading, cull, depth_test, ...) that
+        beat the scene's own for this drawing only."""
         t0 = time.perf_counter()
         self._frame += 1
         stats = FrameStats()
         cache = scene.cache
         cache.update()
-        key = (scene.serial, scene.topology_version, scene.state_version, cache.rebuilds)
-        if key != self._list_key:
-            self._list = build_render_list(scene)
-            self._list_key = key
-            self.gpu.collect(self._list.groups)
+        ov = tuple(sorted((overrides or {}).items()))
+        key = (scene.topology_version, scene.state_version, cache.rebuilds, ov)
+        entry = self._lists.get(scene.serial)
+        if entry is None or entry[1] != key:
+            rl = build_render_list(scene, dict(ov))
+            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1]
+            self._collect()
             stats.rebuilt = True
-            stats.nodes_visited = self._list.nodes_visited
+            stats.nodes_visited = rl.nodes_visited
         self.gpu.flush()
-        rl = self._list
-        if stats.rebuilt or self._world_version != cache.world_version:
-            self._world_version = cache.world_version
+        rl = entry[2]
+        if stats.rebuilt or entry[3] != cache.world_version:
+            entry[3] = cache.world_version
             for g in rl.groups:
                 self.gpu.group(g).upload(g.instance_data(cache.world))
                 stats.uploaded_instances += len(g.instances)
@@ -190,6 +197,18 @@ class Renderer:
         self.stats = stats
         return stats
 
+    def _collect(self) -> None:
+        """Free GL objects that no live scene's render list uses."""
+        for serial in [k for k, e in self._lists.items() if e[0]() is None]:
+            del self._lists[serial]
+        self.gpu.collect([g for e in self._lists.values() for g in e[2].groups])
+
+    def forget(self, scene) -> None:
+        """Drop ``scene``'s render list and free what only it used (context current)."""
+        self._lists.pop(scene.serial, None)
+        self._collect()
+        self.gpu.flush()
+
     # uniforms ----------------------------------------------------------------------------------
     @staticmethod
     def _eye_lights(cache, view, light_instances) -> dict[int, np.ndarray]:
@@ -235,5 +254,4 @@ class Renderer:
         """Free every GL object this renderer made (context current)."""
         self.gpu.release_all()
         self.programs.delete_all()
-        self._list = None
-        self._list_key = None
+        self._lists.clear()

@@ -137,8 +137,11 @@ def _visibility(cache) -> np.ndarray:
     return visible
 
 
-def build_render_list(scene) -> RenderList:
+def build_render_list(scene, overrides: dict | None = None) -> RenderList:
+    """Draw groups for ``scene``; ``overrides`` (a viewport's display toggles such as
+    ``polygon_mode``) beat every RenderState in the scene, without changing the scene."""
     cache = scene.cache
+    overrides = dict(overrides or {})
     cache.update()
     nodes, end = cache.nodes, cache.end
     n = len(nodes)
@@ -146,6 +149,7 @@ def build_render_list(scene) -> RenderList:
     scopes = _light_scopes(cache, visible)
     base_state = dict(STATE_DEFAULTS)
     base_state.update(scene.settings.overrides())
+    base_state.update(overrides)
     # scope stack entries: (end, state dict, state as a sorted tuple, material values)
     stack: list[tuple[int, dict, tuple, tuple | None]] = [
         (n, base_state, tuple(sorted(base_state.items())), None)]
@@ -161,7 +165,7 @@ def build_render_list(scene) -> RenderList:
         node = nodes[i]
         kind = node.kind
         if kind == "render_state":
-            ov = node.overrides()
+            ov = {k: v for k, v in node.overrides().items() if k not in overrides}
             if ov:
                 new = {**state, **ov}
                 stack.append((int(end[i]), new, tuple(sorted(new.items())), material))

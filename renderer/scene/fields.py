@@ -80,15 +80,25 @@ def _floats(value, label, n):
     return tuple(float(x) for x in a)
 
 
+def _meta(check, kind, **info):
+    """Tag a validator with what kind of control edits it (read by the inspector panels)."""
+    check.kind = kind
+    check.info = info
+    return check
+
+
 def rgba(value, label):
     v = _floats(value, label, 4) if np.size(value) != 3 else _floats(value, label, 3) + (1.0,)
     return v
 
 
+rgba.kind, rgba.info = "rgba", {}
+
+
 def vec(n: int):
     def check(value, label):
         return _floats(value, label, n)
-    return check
+    return _meta(check, "vec", n=n)
 
 
 def number(lo=-math.inf, hi=math.inf, lo_open=False):
@@ -105,7 +115,7 @@ def number(lo=-math.inf, hi=math.inf, lo_open=False):
             rng = f"({lo:g}, {hi:g}]" if lo_open else f"[{lo:g}, {hi:g}]"
             raise ValueError(f"{label}: {v:g} is outside {rng}")
         return v
-    return check
+    return _meta(check, "number", lo=lo, hi=hi)
 
 
 def integer(lo=-(2**31), hi=2**31 - 1):
@@ -116,7 +126,7 @@ def integer(lo=-(2**31), hi=2**31 - 1):
         if not lo <= v <= hi:
             raise ValueError(f"{label}: {v} is outside [{lo}, {hi}]")
         return v
-    return check
+    return _meta(check, "integer", lo=lo, hi=hi)
 
 
 def boolean(value, label):
@@ -125,12 +135,15 @@ def boolean(value, label):
     return bool(value)
 
 
+boolean.kind, boolean.info = "bool", {}
+
+
 def choice(*options):
     def check(value, label):
         if value not in options:
             raise ValueError(f"{label}: {value!r} is not one of {', '.join(map(str, options))}")
         return value
-    return check
+    return _meta(check, "choice", options=options)
 
 
 def text(value, label):
@@ -139,7 +152,10 @@ def text(value, label):
     return value
 
 
+text.kind, text.info = "text", {}
+
+
 def optional(check):
     def opt(value, label):
         return None if value is None else check(value, label)
-    return opt
+    return _meta(opt, getattr(check, "kind", "?"), optional=True, **getattr(check, "info", {}))
