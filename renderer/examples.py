@@ -35,7 +35,7 @@ def _camera(root, scene, **kw) -> Camera:
 def _identity_camera(root, scene) -> Camera:
     """OpenGL's default view: no projection set, looking down -z from the origin (ortho 2x2x2)."""
     return _camera(root, scene, projection="orthographic", near=-1.0, far=1.0, eye=(0, 0, 0),
-                   center=(0, 0, -1), aspect=1.0)
+                   center=(0, 0, -1))
 
 
 def example_1a() -> Scene:
@@ -87,19 +87,19 @@ def example_1d_translate() -> Scene:
 
 def example_1d_perspective() -> Scene:
     """Example 1d: gluPerspective(60, 1, 2, 10) with gluLookAt(0, 0, 5, 0, 0, 0, 0, 1, 0)."""
-    return _wire_sphere_scene(dict(fovy=60, aspect=1.0, near=2, far=10, eye=(0, 0, 5)))
+    return _wire_sphere_scene(dict(fovy=60, near=2, far=10, eye=(0, 0, 5)))
 
 
 def example_1d_narrow() -> Scene:
     """Example 1d (figure 1.16c): gluPerspective(50, 1, 3, 7) instead."""
-    return _wire_sphere_scene(dict(fovy=50, aspect=1.0, near=3, far=7, eye=(0, 0, 5)))
+    return _wire_sphere_scene(dict(fovy=50, near=3, far=7, eye=(0, 0, 5)))
 
 
 def _three_spheres(lit: bool) -> Scene:
     root = Group("Root")
     s = _scene(root, lighting=lit, polygon_mode="fill" if lit else "line",
                global_ambient=(0.1, 0.1, 0.1, 1.0))
-    _camera(root, s, fovy=60, aspect=1.0, near=1, far=20, eye=(0, 0, 3))
+    _camera(root, s, fovy=60, near=1, far=20, eye=(0, 0, 3))
     if lit:
         root.add_child(Light("GL_LIGHT0", position=(-1.0, 1.0, 2.0, 1.0), ambient=(0, 0, 0, 1)))
     spin = root.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)"))
@@ -130,7 +130,7 @@ def example_1k() -> Scene:
     """Example 1k: the Red Book icosahedron with one normal per face, lit."""
     root = Group("Root")
     s = _scene(root, shading="flat")
-    _camera(root, s, fovy=60, aspect=1.0, near=1, far=20, eye=(0, 0, 3))
+    _camera(root, s, fovy=60, near=1, far=20, eye=(0, 0, 3))
     root.add_child(Light("GL_LIGHT0", position=(-1.0, 1.0, 2.0, 1.0)))
     t = root.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)"))
     ico = t.add_child(Geometry("icosahedron", "Icosahedron"))
@@ -143,7 +143,7 @@ def example_color_cube() -> Scene:
     """The colour-cube exercise: a rotating RGB colour solid, colours blended across faces."""
     root = Group("Root")
     s = _scene(root, lighting=False, cull="back")
-    _camera(root, s, fovy=45, aspect=1.0, near=1, far=20, eye=(0, 0, 4))
+    _camera(root, s, fovy=45, near=1, far=20, eye=(0, 0, 4))
     t = root.add_child(Transform(rotation=(THETA, THETA * 1.5, 0), name="spin"))
     t.add_child(Geometry("color_cube", "Colour cube", params={"size": 1.4}))
     return s
@@ -159,7 +159,7 @@ def example_3b() -> Scene:
     its listing calls glRotatef(0, 45, 0, 1), with angle and axis swapped."""
     root = Group("Root")
     s = _scene(root, lighting=False, cull="back")
-    _camera(root, s, fovy=45, aspect=1.0, near=1, far=50, eye=(1.5, 6.0, 12.0), center=P)
+    _camera(root, s, fovy=45, near=1, far=50, eye=(1.5, 6.0, 12.0), center=P)
     ghost = root.add_child(Transform(translation=P, name="unrotated, at P"))
     ghost.add_child(RenderState("wireframe", polygon_mode="line")).add_child(
         Geometry("cube", "unrotated cube", params={"size": 2.0}, color=(0.6, 0.6, 0.6, 1.0)))
@@ -175,7 +175,7 @@ def example_3c() -> Scene:
     explicit matrix C = T^-1 R T of isRawMatrixMode; the two cubes coincide."""
     root = Group("Root")
     s = _scene(root, lighting=False)
-    _camera(root, s, fovy=45, aspect=1.0, near=1, far=50, eye=(1.5, 6.0, 12.0), center=P)
+    _camera(root, s, fovy=45, near=1, far=50, eye=(1.5, 6.0, 12.0), center=P)
     calls = root.add_child(Group("glTranslatef / glRotatef / glTranslatef"))
     t1 = calls.add_child(Transform(translation=P, name="glTranslatef(1.5, 2.5, 3.5)"))
     t2 = t1.add_child(Transform(rotation=(0, 45, 0), name="glRotatef(45, 0, 1, 0)"))
@@ -198,7 +198,7 @@ def _example_5_6(version: str) -> Scene:
     root = Group("Root")
     lit = version != "5"
     s = _scene(root, clear=(1.0, 1.0, 1.0, 1.0), lighting=lit, polygon_mode="line" if not lit else "fill")
-    _camera(root, s, fovy=60, aspect=1.0, near=0.1, far=100, eye=(0, 0, 10))
+    _camera(root, s, fovy=60, near=0.1, far=100, eye=(0, 0, 10))
     root.add_child(Group("Dummy A"))
     root.add_child(Group("Dummy B"))
     if lit:

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from app.document import Document, default_scene
 from app.commands import new_merge_key
+from app.document import Document, default_scene
 from renderer import math as fm
 from renderer.scene import Geometry, Group, Transform, dumps
 

@@ -1,0 +1,165 @@
+"""The main window's actions and menus (each action's shortcut is listed in Help > Keyboard)."""
+
+from __future__ import annotations
+
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+
+from renderer.examples import EXAMPLES
+from renderer.geometry import PRIMITIVES
+from renderer.scene import Camera, Group, Light, Material, RenderState, Switch, Transform
+
+__all__ = ["build_menus", "NODE_FACTORIES"]
+
+NODE_FACTORIES = {
+    "Group": lambda: Group("Group"),
+    "Transform": lambda: Transform(name="Transform"),
+    "Material": lambda: Material("Material"),
+    "Point light": lambda: Light("Point light", position=(2, 3, 4, 1)),
+    "Spot light": lambda: Light(
+        "Spot light", position=(0, 3, 3, 1), spot_direction=(0, -1, -1), spot_cutoff=30, spot_exponent=8
+    ),
+    "Directional light": lambda: Light("Directional light", position=(1, 1, 1, 0)),
+    "Ambient light": lambda: _ambient(),
+    "Camera": lambda: Camera("Camera", eye=(0, 0, 5)),
+    "Switch": lambda: Switch("Switch"),
+    "Render state": lambda: RenderState("Render state"),
+}
+
+
+def _ambient():
+    light = Light("Ambient light")
+    light.set_kind("ambient")
+    return light
+
+
+def _act(win, menu, text, slot, shortcut=None, checkable=False, checked=False, tip=None):
+    a = QAction(text, win)
+    if shortcut:
+        a.setShortcut(QKeySequence(shortcut))
+    if checkable:
+        a.setCheckable(True)
+        a.setChecked(checked)
+        a.toggled.connect(slot)
+    else:
+        a.triggered.connect(lambda _=False: slot())
+    if tip:
+        a.setStatusTip(tip)
+    menu.addAction(a)
+    win.shortcut_list.append((text.replace("&", ""), a.shortcut().toString() if shortcut else ""))
+    return a
+
+
+def build_menus(win) -> dict:
+    mb = win.menuBar()
+    a = {}
+    # File ------------------------------------------------------------------------------------
+    m = mb.addMenu("&File")
+    a["new"] = _act(win, m, "&New", win.new_document, QKeySequence.New)
+    a["open"] = _act(win, m, "&Open...", win.open_dialog, QKeySequence.Open)
+    ex = m.addMenu("Open &example")
+    for key, (title, _fn) in EXAMPLES.items():
+        ex.addAction(f"{key}: {title}", lambda k=key: win.open_example(k))
+    win.recent_menu = m.addMenu("Open &recent")
+    a["save"] = _act(win, m, "&Save", win.save, QKeySequence.Save)
+    a["save_as"] = _act(win, m, "Save &as...", win.save_as, QKeySequence.SaveAs)
+    m.addSeparator()
+    a["import"] = _act(win, m, "&Import mesh...", win.import_dialog, "Ctrl+I")
+    a["screenshot"] = _act(win, m, "Save screens&hot...", win.screenshot_dialog, "Ctrl+Shift+P")
+    m.addSeparator()
+    a["quit"] = _act(win, m, "&Quit", win.close, QKeySequence.Quit)
+    # Edit ------------------------------------------------------------------------------------
+    m = mb.addMenu("&Edit")
+    undo = win.doc.undo_stack.createUndoAction(win, "&Undo")
+    undo.setShortcut(QKeySequence.Undo)
+    redo = win.doc.undo_stack.createRedoAction(win, "&Redo")
+    redo.setShortcut(QKeySequence.Redo)
+    m.addAction(undo)
+    m.addAction(redo)
+    win.shortcut_list += [("Undo", undo.shortcut().toString()), ("Redo", redo.shortcut().toString())]
+    a["undo"], a["redo"] = undo, redo
+    m.addSeparator()
+    add = m.addMenu("&Add")
+    for name, make in NODE_FACTORIES.items():
+        add.addAction(name, lambda make=make: win.add_node(make()))
+    prim = add.addMenu("&Geometry")
+    for name in PRIMITIVES:
+        prim.addAction(name.replace("_", " "), lambda n=name: win.add_primitive(n))
+    win.add_menu = add
+    a["delete"] = _act(win, m, "&Delete", win.delete_selected, QKeySequence.Delete)
+    a["duplicate"] = _act(win, m, "D&uplicate", win.duplicate_selected, "Ctrl+D")
+    a["instance"] = _act(
+        win,
+        m,
+        "&Instance under the last selected",
+        win.instance_selected,
+        "Ctrl+L",
+        tip="share the first selected node under the last selected one (a DAG)",
+    )
+    a["unique"] = _act(win, m, "Make uni&que", win.make_unique_selected, "Ctrl+U")
+    a["rename"] = _act(win, m, "Re&name", win.tree.edit_current, "F2")
+    # View ------------------------------------------------------------------------------------
+    m = mb.addMenu("&View")
+    vp = win.viewport
+    a["frame_sel"] = _act(win, m, "Frame &selected", vp.frame_selection, "F")
+    a["frame_all"] = _act(win, m, "Frame &all", vp.frame_all, "Home")
+    a["reset_view"] = _act(win, m, "&Reset view", vp.reset_view, "Ctrl+R")
+    pre = m.addMenu("&Preset")
+    for name, key in (
+        ("front", "1"),
+        ("back", "Ctrl+1"),
+        ("right", "3"),
+        ("left", "Ctrl+3"),
+        ("top", "7"),
+        ("bottom", "Ctrl+7"),
+    ):
+        pre.addAction(f"{name.capitalize()}\t{key}", lambda n=name: vp.set_preset(n))
+        win.shortcut_list.append((f"View {name}", key))
+    proj = m.addMenu("Pro&jection")
+    g = QActionGroup(win)
+    for kind in ("perspective", "orthographic", "frustum"):
+        act = proj.addAction(kind.capitalize(), lambda k=kind: vp.set_projection(k))
+        act.setCheckable(True)
+        act.setChecked(kind == "perspective")
+        g.addAction(act)
+    win.projection_group = g
+    a["view_camera"] = _act(win, m, "View &camera settings...", win.show_view_camera, "Ctrl+K")
+    a["fly"] = _act(win, m, "&Fly mode", lambda: vp.set_fly(not vp.fly), "Shift+F")
+    m.addSeparator()
+    a["grid"] = _act(win, m, "&Grid", win.set_grid, "G", checkable=True, checked=True)
+    a["axes"] = _act(win, m, "A&xes", win.set_axes, "Shift+X", checkable=True, checked=True)
+    for title, key, options in (
+        ("Polygon &mode", "polygon_mode", ("fill", "line", "point")),
+        ("S&hading", "shading", ("flat", "gouraud", "phong")),
+        ("&Culling", "cull", ("none", "back", "front")),
+    ):
+        sub = m.addMenu(title)
+        grp = QActionGroup(win)
+        for opt in (None,) + options:
+            act = sub.addAction(
+                "as the scene says" if opt is None else opt, lambda k=key, o=opt: win.set_override(k, o)
+            )
+            act.setCheckable(True)
+            act.setChecked(opt is None)
+            grp.addAction(act)
+    a["depth"] = _act(
+        win,
+        m,
+        "&Depth test",
+        lambda on: win.set_override("depth_test", None if on else False),
+        checkable=True,
+        checked=True,
+    )
+    m.addSeparator()
+    a["ctm"] = _act(win, m, "CTM &inspector", win.toggle_ctm, "F1")
+    m.addSeparator()
+    docks = m.addMenu("&Panels")
+    for d in win.docks:
+        docks.addAction(d.toggleViewAction())
+    a["reset_layout"] = _act(win, m, "Reset &layout", win.reset_layout)
+    # Help ------------------------------------------------------------------------------------
+    m = mb.addMenu("&Help")
+    a["shortcuts"] = _act(win, m, "&Keyboard and mouse", win.show_shortcuts, "Ctrl+F1")
+    a["about"] = _act(win, m, "&About Frustum", win.show_about)
+    ctx = [win.add_menu, None, a["rename"], a["duplicate"], a["instance"], a["unique"], None, a["delete"]]
+    win.tree.context_actions = ctx
+    return a

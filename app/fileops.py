@@ -1,0 +1,209 @@
+"""File operations of the main window: new, open, save, recent files, import, screenshot, drop.
+
+Every failure is shown as a one-line message (a dialog plus the status bar) and leaves the open
+document as it was.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import QFileDialog, QInputDialog, QMessageBox, QProgressDialog
+
+from renderer.geometry.load import MESH_SUFFIXES
+from renderer.scene import Geometry, Scene
+
+from .importer import MeshImport
+
+__all__ = ["FileOpsMixin", "MAX_RECENT"]
+
+MAX_RECENT = 8
+SCENE_FILTER = "Frustum scenes (*.json)"
+MESH_FILTER = "Meshes (" + " ".join(f"*{s}" for s in MESH_SUFFIXES) + ")"
+
+
+class FileOpsMixin:
+    # questions (tests replace these) -----------------------------------------------------
+    def ask_save_changes(self) -> str:
+        """'save', 'discard' or 'cancel' for unsaved changes."""
+        box = QMessageBox(
+            QMessageBox.Warning,
+            "Unsaved changes",
+            f"{self.doc.title} has unsaved changes. Save them first?",
+            QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel,
+            self,
+        )
+        r = box.exec()
+        return {QMessageBox.Save: "save", QMessageBox.Discard: "discard"}.get(r, "cancel")
+
+    def maybe_save(self) -> bool:
+        """True when it is fine to drop the current document."""
+        if not self.doc.modified:
+            return True
+        answer = self.ask_save_changes()
+        if answer == "save":
+            return self.save()
+        return answer == "discard"
+
+    # new / open / save -----------------------------------------------------------------------
+    def new_document(self) -> None:
+        if self.maybe_save():
+            self.doc.set_scene(Scene())
+
+    def open_dialog(self) -> None:
+        if not self.maybe_save():
+            return
+        path, _ = QFileDialog.getOpenFileName(self, "Open scene", self._last_dir(), SCENE_FILTER)
+        if path:
+            self.open_file(path, ask=False)
+
+    def open_file(self, path, ask: bool = True) -> bool:
+        if ask and not self.maybe_save():
+            return False
+        try:
+            self.doc.open(path)
+        except ValueError as exc:
+            self.show_error("Cannot open scene", str(exc))
+            return False
+        self.add_recent(path)
+        self.status(f"Opened {path}")
+        return True
+
+    def open_example(self, key: str) -> None:
+        from renderer.examples import build_example
+
+        if self.maybe_save():
+            self.doc.set_scene(build_example(key))
+            self.status(f"Example {key}")
+
+    def save(self) -> bool:
+        if self.doc.path is None:
+            return self.save_as()
+        return self._save_to(self.doc.path)
+
+    def save_as(self) -> bool:
+        path, _ = QFileDialog.getSaveFileName(self, "Save scene as", self._last_dir(), SCENE_FILTER)
+        if not path:
+            return False
+        if not path.endswith(".json"):
+            path += ".json"
+        return self._save_to(path)
+
+    def _save_to(self, path) -> bool:
+        try:
+            self.doc.save(path)
+        except ValueError as exc:
+            self.show_error("Cannot save", str(exc))
+            return False
+        self.recovery.discard()
+        self.add_recent(path)
+        self.status(f"Saved {path}")
+        return True
+
+    def _last_dir(self) -> str:
+        recent = self.recent_files()
+        return str(Path(recent[0]).parent) if recent else str(Path.home())
+
+    # recent files ----------------------------------------------------------------------------
+    def recent_files(self) -> list[str]:
+        v = QSettings().value("recent", [])
+        return [str(p) for p in (v if isinstance(v, list) else [v]) if p]
+
+    def add_recent(self, path) -> None:
+        p = str(Path(path).resolve())
+        files = [p] + [f for f in self.recent_files() if f != p]
+        QSettings().setValue("recent", files[:MAX_RECENT])
+        self._rebuild_recent_menu()
+
+    def _rebuild_recent_menu(self) -> None:
+        menu = self.recent_menu
+        menu.clear()
+        files = self.recent_files()
+        for f in files:
+            menu.addAction(Path(f).name, lambda f=f: self.open_file(f)).setToolTip(f)
+        menu.setEnabled(bool(files))
+
+    # import ----------------------------------------------------------------------------------
+    def import_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Import mesh", self._last_dir(), MESH_FILTER)
+        if path:
+            self.import_mesh(path)
+
+    def import_mesh(self, path) -> MeshImport:
+        """Load ``path`` on a worker thread; a busy indicator can cancel it."""
+        job = MeshImport(str(path), self)
+        progress = QProgressDialog(f"Importing {Path(path).name}...", "Cancel", 0, 0, self)
+        progress.setWindowTitle("Import mesh")
+        progress.setMinimumDuration(300)
+        progress.canceled.connect(job.cancel)
+        job.done.connect(lambda mesh, p: self._imported(mesh, p))
+        job.failed.connect(lambda msg: self.show_error("Cannot import mesh", msg))
+        job.finished.connect(progress.reset)
+        self._jobs.append(job)
+        job.finished.connect(lambda: self._jobs.remove(job) if job in self._jobs else None)
+        job.start()
+        return job
+
+    def _imported(self, mesh, path) -> None:
+        target = self.current_group()
+        node = Geometry(mesh=mesh, name=Path(path).stem, source=str(Path(path).resolve()))
+        try:
+            self.doc.add_node(target, node)
+        except ValueError as exc:
+            self.show_error("Cannot import mesh", str(exc))
+            return
+        self.status(
+            f"Imported {Path(path).name}: {mesh.vertex_count:,} vertices, {mesh.triangle_count:,} triangles"
+        )
+
+    # screenshot ------------------------------------------------------------------------------
+    def screenshot_dialog(self) -> None:
+        size, ok = QInputDialog.getText(
+            self,
+            "Save screenshot",
+            "Size (width x height):",
+            text=f"{self.viewport.width()}x{self.viewport.height()}",
+        )
+        if not ok:
+            return
+        try:
+            w, h = (int(v) for v in size.lower().replace(" ", "").split("x"))
+        except ValueError:
+            self.show_error("Save screenshot", f"size {size!r} must look like 1920x1080")
+            return
+        path, _ = QFileDialog.getSaveFileName(self, "Save screenshot", self._last_dir(), "PNG images (*.png)")
+        if path:
+            self.save_screenshot(path, w, h)
+
+    def save_screenshot(self, path, width: int, height: int) -> bool:
+        try:
+            img = self.viewport.screenshot(width, height)
+        except ValueError as exc:
+            self.show_error("Save screenshot", str(exc))
+            return False
+        if not img.save(str(path), "PNG"):
+            self.show_error("Save screenshot", f"cannot write {path}")
+            return False
+        self.status(f"Saved a {width}x{height} screenshot to {path}")
+        return True
+
+    # drag and drop of files onto the window ------------------------------------------------
+    def dragEnterEvent(self, e) -> None:
+        if e.mimeData().hasUrls() and any(self._droppable(u.toLocalFile()) for u in e.mimeData().urls()):
+            e.acceptProposedAction()
+
+    def dropEvent(self, e) -> None:
+        for u in e.mimeData().urls():
+            self.open_dropped(u.toLocalFile())
+        e.acceptProposedAction()
+
+    @staticmethod
+    def _droppable(path: str) -> bool:
+        return Path(path).suffix.lower() in MESH_SUFFIXES + (".json",)
+
+    def open_dropped(self, path: str) -> None:
+        if Path(path).suffix.lower() == ".json":
+            self.open_file(path)
+        elif self._droppable(path):
+            self.import_mesh(path)

@@ -1,0 +1,70 @@
+"""Mesh import on a worker thread, so a large file never freezes the window.
+
+``MeshImport`` runs ``load_mesh`` in a ``QThread``; ``done(mesh, path)`` or ``failed(message)``
+arrive on the GUI thread.  Cancelling cannot interrupt trimesh mid-parse, but the result is
+then dropped and nothing changes in the document.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QObject, QThread, Signal
+
+from renderer.geometry.load import load_mesh
+
+__all__ = ["MeshImport"]
+
+
+class _Worker(QObject):
+    done = Signal(object, str)
+    failed = Signal(str)
+
+    def __init__(self, path: str):
+        super().__init__()
+        self.path = path
+
+    def run(self):
+        try:
+            mesh = load_mesh(self.path)
+        except ValueError as exc:
+            self.failed.emit(str(exc))
+        except Exception as exc:  # anything trimesh or a codec throws
+            self.failed.emit(f"cannot read mesh {self.path!r}: {exc}")
+        else:
+            self.done.emit(mesh, self.path)
+
+
+class MeshImport(QObject):
+    done = Signal(object, str)
+    failed = Signal(str)
+    finished = Signal()
+
+    def __init__(self, path: str, parent=None):
+        super().__init__(parent)
+        self.cancelled = False
+        self.thread = QThread()
+        self.worker = _Worker(path)
+        self.worker.moveToThread(self.thread)
+        self.thread.started.connect(self.worker.run)
+        self.worker.done.connect(self._done)
+        self.worker.failed.connect(self._failed)
+
+    def start(self):
+        self.thread.start()
+
+    def cancel(self):
+        self.cancelled = True
+
+    def _finish(self):
+        self.thread.quit()
+        self.thread.wait()
+        self.finished.emit()
+
+    def _done(self, mesh, path):
+        self._finish()
+        if not self.cancelled:
+            self.done.emit(mesh, path)
+
+    def _failed(self, msg):
+        self._finish()
+        if not self.cancelled:
+            self.failed.emit(msg)

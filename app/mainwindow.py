@@ -1,0 +1,239 @@
+"""The main window: viewport in the middle, scene tree / inspector / history / view camera as
+docks (layout and geometry kept between runs), status bar with frame time, triangles and draw
+calls, and the wiring between document, selection and widgets."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QByteArray, QSettings, Qt
+from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QMessageBox, QUndoView
+
+from renderer import __version__
+from renderer.scene import Geometry
+from widgets.ctm_dialog import CtmDialog
+from widgets.help_dialog import ShortcutsDialog
+from widgets.inspector import Inspector
+from widgets.scene_tree import SceneTree
+from widgets.selection import Selection
+from widgets.view_camera import ViewCameraPanel
+from widgets.viewport import BINDINGS, Viewport
+
+from .actions import build_menus
+from .document import Document, default_scene
+from .fileops import FileOpsMixin
+from .recovery import Recovery
+
+__all__ = ["MainWindow"]
+
+
+class MainWindow(FileOpsMixin, QMainWindow):
+    def __init__(self, document: Document | None = None):
+        super().__init__()
+        self.setObjectName("FrustumMainWindow")
+        self.setAcceptDrops(True)
+        self.doc = document or Document(default_scene())
+        self.selection = Selection(self)
+        self._jobs: list = []
+        self.last_error: str | None = None
+        self.shortcut_list: list[tuple[str, str]] = []
+
+        self.viewport = Viewport(self.selection)
+        self.viewport.message.connect(self.status)
+        self.setCentralWidget(self.viewport)
+        self.tree = SceneTree(self.doc, self.selection)
+        self.tree.message.connect(self.status)
+        self.inspector = Inspector(self.doc, self.status)
+        self.inspector.view_state = {"look_through": lambda cam: self.viewport.reset_view()}
+        self.history = QUndoView(self.doc.undo_stack)
+        self.history.setEmptyLabel("<opened>")
+        self.view_camera = ViewCameraPanel(self.viewport)
+        self.docks = [
+            self._dock("Scene", self.tree, Qt.LeftDockWidgetArea),
+            self._dock("Inspector", self.inspector, Qt.RightDockWidgetArea),
+            self._dock("History", self.history, Qt.LeftDockWidgetArea),
+            self._dock("View camera", self.view_camera, Qt.RightDockWidgetArea),
+        ]
+        self.docks[3].hide()
+        self.ctm = CtmDialog(self.viewport, self.selection, self)
+
+        self.fps_label, self.tri_label, self.draw_label = QLabel(), QLabel(), QLabel()
+        for lab in (self.fps_label, self.tri_label, self.draw_label):
+            self.statusBar().addPermanentWidget(lab)
+        self.viewport.frame_done.connect(self._stats)
+
+        self.actions = build_menus(self)
+        self._rebuild_recent_menu()
+        self.doc.scene_replaced.connect(self._scene_replaced)
+        self.doc.undo_stack.cleanChanged.connect(lambda _c: self._title())
+        self.doc.path_changed.connect(self._title)
+        self.selection.changed.connect(self._selection_changed)
+        settings = QSettings()
+        self.recovery = Recovery(self.doc, float(settings.value("autosave/interval", 30)), self)
+        self._default_state = None
+        self._scene_replaced()
+        self._restore_layout()
+
+    # layout -----------------------------------------------------------------------------------
+    def _dock(self, title, widget, area) -> QDockWidget:
+        d = QDockWidget(title, self)
+        d.setObjectName(f"dock-{title.lower().replace(' ', '-')}")
+        d.setWidget(widget)
+        self.addDockWidget(area, d)
+        return d
+
+    def _restore_layout(self) -> None:
+        self.resize(1280, 800)
+        self.resizeDocks(self.docks[:2], [280, 340], Qt.Horizontal)
+        self.resizeDocks([self.docks[0], self.docks[2]], [520, 200], Qt.Vertical)
+        self._default_state = self.saveState()
+        s = QSettings()
+        geo, state = s.value("window/geometry"), s.value("window/state")
+        if isinstance(geo, QByteArray | bytes):
+            self.restoreGeometry(geo)
+        if isinstance(state, QByteArray | bytes):
+            self.restoreState(state)
+
+    def reset_layout(self) -> None:
+        if self._default_state is not None:
+            self.restoreState(self._default_state)
+            for d in self.docks[:3]:
+                d.show()
+            self.resize(1280, 800)
+
+    def closeEvent(self, e) -> None:
+        if not self.maybe_save():
+            e.ignore()
+            return
+        s = QSettings()
+        s.setValue("window/geometry", self.saveGeometry())
+        s.setValue("window/state", self.saveState())
+        self.recovery.discard()
+        self.ctm.close()
+        e.accept()
+
+    # wiring -----------------------------------------------------------------------------------
+    def _scene_replaced(self) -> None:
+        scene = self.doc.scene
+        self.selection.clear()
+        self.tree.set_scene(scene)
+        self.inspector.set_scene(scene)
+        self.viewport.set_scene(scene)
+        self._unsub_prune = scene.subscribe(
+            lambda ev: self.selection.prune(scene) if ev.kind == "removed" else None
+        )
+        self._title()
+
+    def _selection_changed(self) -> None:
+        self.inspector.show_node(self.selection.current_node(self.doc.scene))
+
+    def _title(self) -> None:
+        self.setWindowTitle(f"{self.doc.title}[*] - Frustum")
+        self.setWindowModified(self.doc.modified)
+
+    def _stats(self, st) -> None:
+        self.fps_label.setText(f"{st.cpu_ms:.1f} ms/frame")
+        self.tri_label.setText(f"{st.triangles:,} triangles")
+        self.draw_label.setText(f"{st.draw_calls} draw calls")
+
+    def status(self, text: str) -> None:
+        self.statusBar().showMessage(text, 8000)
+
+    def show_error(self, title: str, message: str) -> None:
+        """One line in the status bar and a (non-blocking) dialog; nothing else changes."""
+        self.last_error = message
+        self.status(message)
+        box = QMessageBox(QMessageBox.Critical, title, message, QMessageBox.Ok, self)
+        box.setAttribute(Qt.WA_DeleteOnClose)
+        box.open()
+        self.error_box = box
+
+    # editing actions ---------------------------------------------------------------------------
+    def current_group(self):
+        """Where new nodes go: the current node, or the root."""
+        node = self.selection.current_node(self.doc.scene)
+        return node if node is not None else self.doc.scene.root
+
+    def _guard(self, fn) -> None:
+        try:
+            fn()
+        except ValueError as exc:
+            self.status(str(exc))
+
+    def add_node(self, node) -> None:
+        parent = self.current_group()
+        self._guard(lambda: self.doc.add_node(parent, node))
+        if node in self.doc.scene:
+            self.selection.set(
+                [
+                    self.selection.current + (node.id,)
+                    if self.selection.current
+                    else (self.doc.scene.root.id, node.id)
+                ]
+            )
+
+    def add_primitive(self, name: str) -> None:
+        self.add_node(Geometry(name, name.replace("_", " ").capitalize()))
+
+    def delete_selected(self) -> None:
+        paths = [p for p in self.selection.paths if len(p) > 1]
+        if paths:
+            self._guard(lambda: self.doc.remove_paths(paths))
+
+    def _current_pair(self):
+        p = self.selection.current
+        if not p or len(p) < 2:
+            raise ValueError("select a node below the root first")
+        return self.doc.scene.find(p[-2]), self.doc.scene.find(p[-1])
+
+    def duplicate_selected(self) -> None:
+        self._guard(lambda: self.doc.duplicate(*self._current_pair()))
+
+    def make_unique_selected(self) -> None:
+        self._guard(lambda: self.doc.make_unique(*self._current_pair()))
+
+    def instance_selected(self) -> None:
+        paths = self.selection.paths
+        if len(paths) < 2:
+            self.status("select the node to share, then Ctrl+click the parent to put it under")
+            return
+        node, target = self.doc.scene.find(paths[0][-1]), self.doc.scene.find(paths[-1][-1])
+        self._guard(lambda: self.doc.instance_node(node, target))
+
+    # view ---------------------------------------------------------------------------------------
+    def set_grid(self, on: bool) -> None:
+        self.viewport.show_grid = on
+        self.viewport.update()
+
+    def set_axes(self, on: bool) -> None:
+        self.viewport.show_axes = on
+        self.viewport.update()
+
+    def set_override(self, key: str, value) -> None:
+        if value is None:
+            self.viewport.overrides.pop(key, None)
+        else:
+            self.viewport.overrides[key] = value
+        self.viewport.update()
+
+    def toggle_ctm(self) -> None:
+        if self.ctm.isVisible():
+            self.ctm.hide()
+        else:
+            self.ctm.show()
+            self.ctm.raise_()
+
+    def show_view_camera(self) -> None:
+        self.docks[3].show()
+        self.docks[3].raise_()
+
+    def show_shortcuts(self) -> None:
+        ShortcutsDialog(BINDINGS, self.shortcut_list, self).exec()
+
+    def show_about(self) -> None:
+        QMessageBox.about(
+            self,
+            "About Frustum",
+            f"<h3>Frustum {__version__}</h3><p>Explore and edit 3-D scenes and see how "
+            "OpenGL draws them: the matrix stack, the CTM at every node, lighting, "
+            "projections.</p><p>OpenGL 3.3 core renderer; PySide6, PyOpenGL, numpy, "
+            "trimesh, pyqtgraph.</p>",
+        )

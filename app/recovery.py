@@ -1,0 +1,113 @@
+"""Autosave and crash recovery.
+
+While a document has unsaved changes, it is written every ``interval`` seconds (30 by default,
+the ``autosave/interval`` setting) to ``<data>/recovery/autosave-<pid>.json``.  The scene is
+serialised on the GUI thread (fast, and the scene is not thread-safe) and the file is written
+atomically on a worker thread.  A clean exit, or a save, removes the file; a file whose process
+is gone means the app crashed or was killed, and the next start offers to restore it.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+from PySide6.QtCore import QObject, QRunnable, QStandardPaths, QThreadPool, QTimer
+
+from renderer.scene import dumps
+
+__all__ = ["Recovery", "data_dir"]
+
+
+def data_dir() -> Path:
+    d = os.environ.get("FRUSTUM_DATA_DIR") or QStandardPaths.writableLocation(QStandardPaths.AppDataLocation)
+    p = Path(d or Path.home() / ".frustum")
+    p.mkdir(parents=True, exist_ok=True)
+    return p
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=".autosave.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+class _Writer(QRunnable):
+    def __init__(self, path: Path, text: str):
+        super().__init__()
+        self.path, self.text = path, text
+
+    def run(self):
+        try:
+            _atomic_write(self.path, self.text)
+        except OSError:
+            pass  # best effort: the next tick tries again
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class Recovery(QObject):
+    def __init__(self, document, interval_s: float = 30.0, parent=None):
+        super().__init__(parent)
+        self.doc = document
+        self.folder = data_dir() / "recovery"
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.path = self.folder / f"autosave-{os.getpid()}.json"
+        self.timer = QTimer(self)
+        self.timer.timeout.connect(self.autosave)
+        self.set_interval(interval_s)
+        self._saved_index = None
+        document.undo_stack.cleanChanged.connect(lambda clean: self.discard() if clean else None)
+
+    def set_interval(self, seconds: float) -> None:
+        if seconds <= 0:
+            self.timer.stop()
+        else:
+            self.timer.start(int(seconds * 1000))
+
+    def autosave(self, wait: bool = False) -> bool:
+        """Write the document if it has unsaved changes that were not autosaved yet."""
+        stack = self.doc.undo_stack
+        if not self.doc.modified or self._saved_index == (id(self.doc.scene), stack.index()):
+            return False
+        text = dumps(self.doc.scene)
+        self._saved_index = (id(self.doc.scene), stack.index())
+        if wait:
+            _atomic_write(self.path, text)
+        else:
+            QThreadPool.globalInstance().start(_Writer(self.path, text))
+        return True
+
+    def discard(self) -> None:
+        QThreadPool.globalInstance().waitForDone(2000)
+        self._saved_index = None
+        self.path.unlink(missing_ok=True)
+
+    def orphans(self) -> list[Path]:
+        """Autosaves left by processes that are gone (crashed or killed), newest first."""
+        out = []
+        for f in self.folder.glob("autosave-*.json"):
+            try:
+                pid = int(f.stem.split("-", 1)[1])
+            except ValueError:
+                continue
+            if pid != os.getpid() and not _alive(pid):
+                out.append(f)
+        return sorted(out, key=lambda f: f.stat().st_mtime, reverse=True)

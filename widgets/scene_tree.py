@@ -1,0 +1,127 @@
+"""The scene tree: a QTreeView over ``SceneModel`` with a search filter, multi-selection kept in
+step with the shared ``Selection`` (both ways), in-place rename, visibility check boxes, drag
+and drop to reparent (Ctrl+drag instances), and a context menu of the application's actions."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QItemSelection, QItemSelectionModel, QSortFilterProxyModel, Qt, Signal
+from PySide6.QtWidgets import QAbstractItemView, QLineEdit, QMenu, QTreeView, QVBoxLayout, QWidget
+
+from .scene_model import SceneModel
+
+__all__ = ["SceneTree"]
+
+
+class _Filter(QSortFilterProxyModel):
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setRecursiveFilteringEnabled(True)
+        self.setFilterCaseSensitivity(Qt.CaseInsensitive)
+        self.setFilterKeyColumn(-1)
+
+
+class SceneTree(QWidget):
+    message = Signal(str)
+
+    def __init__(self, editor, selection, parent=None):
+        super().__init__(parent)
+        self.selection = selection
+        self.model = SceneModel(editor, self)
+        self.model.refused.connect(self.message)
+        self.proxy = _Filter(self)
+        self.proxy.setSourceModel(self.model)
+        lay = QVBoxLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        self.search = QLineEdit()
+        self.search.setPlaceholderText("Filter by name or kind")
+        self.search.setClearButtonEnabled(True)
+        self.search.textChanged.connect(self._filter)
+        lay.addWidget(self.search)
+        self.view = QTreeView()
+        self.view.setModel(self.proxy)
+        self.view.setHeaderHidden(False)
+        self.view.setSelectionMode(QAbstractItemView.ExtendedSelection)
+        self.view.setDragDropMode(QAbstractItemView.DragDrop)
+        self.view.setDefaultDropAction(Qt.MoveAction)
+        self.view.setDragEnabled(True)
+        self.view.setAcceptDrops(True)
+        self.view.setDropIndicatorShown(True)
+        self.view.setEditTriggers(QAbstractItemView.DoubleClicked | QAbstractItemView.EditKeyPressed)
+        self.view.setContextMenuPolicy(Qt.CustomContextMenu)
+        self.view.customContextMenuRequested.connect(self._menu)
+        self.view.selectionModel().selectionChanged.connect(self._tree_selection)
+        lay.addWidget(self.view)
+        self.context_actions: list = []
+        self._syncing = False
+        selection.changed.connect(self._selection_changed)
+
+    def set_scene(self, scene) -> None:
+        self.model.set_scene(scene)
+        self.view.expandToDepth(1)
+        self.view.resizeColumnToContents(0)
+
+    def _filter(self, text):
+        self.proxy.setFilterFixedString(text)
+        if text:
+            self.view.expandAll()
+
+    # selection, both ways ------------------------------------------------------------------
+    def _tree_selection(self, *_):
+        if self._syncing:
+            return
+        paths = []
+        for idx in self.view.selectionModel().selectedRows(0):
+            p = self.model.path_at(self.proxy.mapToSource(idx))
+            if p:
+                paths.append(p)
+        self._syncing = True
+        try:
+            self.selection.set(paths)
+        finally:
+            self._syncing = False
+
+    def _selection_changed(self):
+        if self._syncing:
+            return
+        self._syncing = True
+        try:
+            sel = QItemSelection()
+            first = None
+            for p in self.selection.paths:
+                idx = self.proxy.mapFromSource(self.model.index_for_path(p))
+                if idx.isValid():
+                    sel.select(idx, idx.siblingAtColumn(1))
+                    first = first or idx
+                    parent = idx.parent()
+                    while parent.isValid():
+                        self.view.expand(parent)
+                        parent = parent.parent()
+            self.view.selectionModel().select(
+                sel, QItemSelectionModel.ClearAndSelect | QItemSelectionModel.Rows
+            )
+            if first is not None:
+                self.view.scrollTo(first)
+                self.view.selectionModel().setCurrentIndex(first, QItemSelectionModel.NoUpdate)
+        finally:
+            self._syncing = False
+
+    def index_of_path(self, path):
+        return self.proxy.mapFromSource(self.model.index_for_path(path))
+
+    def edit_current(self):
+        idx = self.view.currentIndex()
+        if idx.isValid():
+            self.view.edit(idx.siblingAtColumn(0))
+
+    def _menu(self, pos):
+        if not self.context_actions:
+            return
+        menu = QMenu(self)
+        for a in self.context_actions:
+            if a is None:
+                menu.addSeparator()
+            elif isinstance(a, QMenu):
+                menu.addMenu(a)
+            else:
+                menu.addAction(a)
+        menu.exec(self.view.viewport().mapToGlobal(pos))

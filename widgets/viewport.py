@@ -1,0 +1,372 @@
+"""``Viewport``: a QOpenGLWidget that draws the document with Frustum's renderer.
+
+Qt binds the widget's framebuffer before ``paintGL``; the renderer draws into whatever is bound,
+exactly as in the offscreen tests.  When the scene has an active camera the viewport looks
+through it (the course's own ``gluPerspective``/``gluLookAt``); the first orbit, pan or zoom
+switches to the free orbit camera, starting from the same pose.  ``BINDINGS`` lists every
+mouse and key binding (the Help dialog shows it).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from PySide6.QtCore import QPoint, Qt, QTimer, Signal
+from PySide6.QtGui import QPainter, QSurfaceFormat
+from PySide6.QtOpenGLWidgets import QOpenGLWidget
+
+from renderer import math as fm
+from renderer.errors import ContextError
+from renderer.spatial import pick, ray_from_pixel
+
+from .camera import OrbitCamera
+from .overlay import Overlay
+
+__all__ = ["Viewport", "BINDINGS", "surface_format"]
+
+BINDINGS = [
+    ("Left drag", "Orbit round the target"),
+    ("Middle drag, or Shift + left drag", "Pan"),
+    ("Wheel", "Zoom towards the point under the cursor"),
+    ("Left click", "Select what is under the cursor (Ctrl: add or remove)"),
+    ("Right click", "Reset the view (the scene's camera, or frame everything)"),
+    ("F", "Frame the selection"),
+    ("Home", "Frame everything"),
+    ("Numpad 1 / 3 / 7 (or 1 / 3 / 7)", "Front / right / top view; with Ctrl: back / left / bottom"),
+    ("Numpad 5 (or 5)", "Toggle perspective / orthographic"),
+    ("Arrow keys", "Move the view (the course's xOffset / yOffset)"),
+    ("A / S", "Narrow / widen the field of view by one degree (the course's keys)"),
+    ("Shift + F", "Fly mode: W/S forward/back, A/D left/right, Q/E down/up, drag to look"),
+    ("Esc", "Leave fly mode"),
+]
+
+
+def surface_format() -> QSurfaceFormat:
+    fmt = QSurfaceFormat()
+    fmt.setVersion(3, 3)
+    fmt.setProfile(QSurfaceFormat.CoreProfile)
+    fmt.setDepthBufferSize(24)
+    fmt.setStencilBufferSize(8)
+    return fmt
+
+
+class Viewport(QOpenGLWidget):
+    frame_done = Signal(object)  # FrameStats
+    view_changed = Signal()
+    message = Signal(str)
+
+    def __init__(self, selection, parent=None):
+        super().__init__(parent)
+        self.setFormat(surface_format())
+        self.setFocusPolicy(Qt.StrongFocus)
+        self.setMinimumSize(200, 150)
+        self.selection = selection
+        selection.changed.connect(self.update)
+        self.camera = OrbitCamera()
+        self.scene = None
+        self.renderer = None
+        self.error: str | None = None
+        self.look_through = None  # the scene Camera we look through, or None for the free camera
+        self.show_grid = True
+        self.show_axes = True
+        self.overrides: dict = {}
+        self.overlay = Overlay()
+        self.fly = False
+        self._press = None
+        self._last = QPoint()
+        self._moved = False
+        self._unsub = None
+        self._keys: set[int] = set()
+        self._fly_timer = QTimer(self)
+        self._fly_timer.setInterval(16)
+        self._fly_timer.timeout.connect(self._fly_step)
+        self.last_stats = None
+
+    # scene ------------------------------------------------------------------------------
+    def set_scene(self, scene) -> None:
+        if self._unsub:
+            self._unsub()
+        self.scene = scene
+        self._unsub = scene.subscribe(lambda ev: self._scene_event(ev)) if scene else None
+        self.reset_view()
+
+    def _scene_event(self, ev) -> None:
+        if ev.field == "active_camera":
+            self.look_through = self.scene.active_camera
+            self.view_changed.emit()
+        self.update()
+
+    def reset_view(self) -> None:
+        """The scene's active camera if it has one, else a view that frames everything."""
+        if self.scene is None:
+            return
+        self.look_through = self.scene.active_camera
+        if self.look_through is None:
+            self.camera = OrbitCamera(yaw=30.0, pitch=20.0)
+            self.camera.frame(self.scene.bounds())
+        else:
+            self._free_from(self.look_through)
+            self.look_through = self.scene.active_camera
+        self.view_changed.emit()
+        self.update()
+
+    def _free_from(self, cam) -> None:
+        """Put the orbit camera where scene camera ``cam`` is, then stop looking through it."""
+        pose = self.scene.world_matrix(cam)
+        eye = pose[:3, 3]
+        fwd = -pose[:3, 2] / max(np.linalg.norm(pose[:3, 2]), 1e-12)
+        dist = float(np.linalg.norm(np.subtract(cam.center, cam.eye))) if cam.placement == "look_at" else 5.0
+        c = OrbitCamera(
+            fovy=cam.fovy if cam.projection == "perspective" else 45.0,
+            projection="orthographic" if cam.projection == "orthographic" else "perspective",
+        )
+        c.look_from(eye, eye + fwd * max(dist, 1e-3))
+        self.camera = c
+        self.look_through = None
+
+    def view_projection(self):
+        w, h = max(self.width(), 1), max(self.height(), 1)
+        aspect = w / h
+        cam = self.look_through
+        if cam is not None and self.scene is not None and cam in self.scene:
+            return fm.invert(self.scene.world_matrix(cam)), cam.projection_matrix(cam.aspect or aspect)
+        return self.camera.view_matrix(), self.camera.projection_matrix(
+            aspect, self.scene.bounds() if self.scene else None
+        )
+
+    # GL -----------------------------------------------------------------------------------
+    def initializeGL(self) -> None:
+        from renderer.gl import Renderer
+
+        try:
+            self.renderer = Renderer()
+        except ContextError as exc:
+            self.error = str(exc)
+            self.message.emit(self.error)
+
+    def paintGL(self) -> None:
+        if self.renderer is None or self.scene is None:
+            if self.error:
+                p = QPainter(self)
+                p.fillRect(self.rect(), Qt.black)
+                p.setPen(Qt.white)
+                p.drawText(self.rect().adjusted(20, 20, -20, -20), Qt.TextWordWrap, self.error)
+                p.end()
+            return
+        t0 = time.perf_counter()
+        view, proj = self.view_projection()
+        stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides)
+        self.overlay.set_visible(self.show_grid, self.show_axes)
+        self.overlay.update_selection(self.scene, self.selection.paths)
+        self.renderer.render(self.overlay.scene, view, proj, clear=False)
+        from OpenGL import GL
+
+        GL.glFinish()
+        stats.cpu_ms = 1e3 * (time.perf_counter() - t0)
+        self.last_stats = stats
+        if stats.gl_errors:
+            self.message.emit(f"OpenGL reported errors {stats.gl_errors}")
+        self.frame_done.emit(stats)
+
+    def screenshot(self, width: int, height: int):
+        """Render the current view offscreen at ``width`` x ``height``; returns a QImage."""
+        from OpenGL import GL
+        from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectFormat
+
+        if not (1 <= width <= 16384 and 1 <= height <= 16384):
+            raise ValueError(f"screenshot size {width}x{height} must be between 1x1 and 16384x16384")
+        if self.renderer is None:
+            raise ValueError(self.error or "the viewport has no OpenGL context yet")
+        self.makeCurrent()
+        try:
+            fmt = QOpenGLFramebufferObjectFormat()
+            fmt.setAttachment(QOpenGLFramebufferObject.CombinedDepthStencil)
+            fbo = QOpenGLFramebufferObject(width, height, fmt)
+            if not fbo.isValid():
+                raise ValueError(f"cannot make a {width}x{height} framebuffer")
+            fbo.bind()
+            GL.glViewport(0, 0, width, height)
+            cam = self.look_through
+            if cam is not None and cam in self.scene:
+                view, proj = (
+                    fm.invert(self.scene.world_matrix(cam)),
+                    cam.projection_matrix(cam.aspect or width / height),
+                )
+            else:
+                view, proj = (
+                    self.camera.view_matrix(),
+                    self.camera.projection_matrix(width / height, self.scene.bounds()),
+                )
+            self.renderer.render(self.scene, view, proj, overrides=self.overrides)
+            img = fbo.toImage()
+            fbo.release()
+        finally:
+            self.doneCurrent()
+        self.update()
+        return img
+
+    # picking --------------------------------------------------------------------------------
+    def pick_at(self, x: float, y: float):
+        if self.scene is None:
+            return None
+        view, proj = self.view_projection()
+        o, d = ray_from_pixel(view, proj, x, y, max(self.width(), 1), max(self.height(), 1))
+        return pick(self.scene, o, d)
+
+    def _select_at(self, pos, toggle: bool) -> None:
+        hit = self.pick_at(pos.x(), pos.y())
+        path = tuple(n.id for n in hit.path) if hit else None
+        if toggle and path is not None:
+            paths = self.selection.paths
+            paths = [p for p in paths if p != path] if path in paths else paths + [path]
+            self.selection.set(paths)
+        else:
+            self.selection.set([path] if path else [])
+
+    # navigation -----------------------------------------------------------------------------
+    def _take_camera(self) -> None:
+        """Before the user moves the view: leave the scene camera for the free camera."""
+        if self.look_through is not None and self.scene is not None and self.look_through in self.scene:
+            self._free_from(self.look_through)
+
+    def _changed(self) -> None:
+        self.view_changed.emit()
+        self.update()
+
+    def frame_selection(self) -> None:
+        nodes = self.selection.nodes(self.scene) if self.scene else []
+        self._take_camera()
+        boxes = [self.scene.bounds(n) for n in nodes]
+        boxes = [b for b in boxes if b is not None]
+        if boxes:
+            lo = np.min([b[0] for b in boxes], axis=0)
+            hi = np.max([b[1] for b in boxes], axis=0)
+            self.camera.frame((lo, hi))
+        else:
+            self.camera.frame(self.scene.bounds())
+        self._changed()
+
+    def frame_all(self) -> None:
+        self._take_camera()
+        self.camera.frame(self.scene.bounds())
+        self._changed()
+
+    def set_preset(self, name: str) -> None:
+        self._take_camera()
+        self.camera.preset(name)
+        self._changed()
+
+    def set_projection(self, kind: str) -> None:
+        self._take_camera()
+        self.camera.set_projection(kind)
+        self._changed()
+
+    def set_fly(self, on: bool) -> None:
+        self._take_camera()
+        self.fly = on
+        if on:
+            self._fly_timer.start()
+            self.message.emit(
+                "Fly mode: W/S forward/back, A/D left/right, Q/E down/up, drag to look; Esc leaves"
+            )
+        else:
+            self._fly_timer.stop()
+            self._keys.clear()
+        self._changed()
+
+    def _fly_step(self) -> None:
+        k = self._keys
+        fwd = (Qt.Key_W in k) - (Qt.Key_S in k)
+        side = (Qt.Key_D in k) - (Qt.Key_A in k)
+        rise = (Qt.Key_E in k) - (Qt.Key_Q in k)
+        if fwd or side or rise:
+            self.camera.fly_move(fwd * 0.3, side * 0.3, rise * 0.3)
+            self._changed()
+
+    # events ---------------------------------------------------------------------------------
+    def mousePressEvent(self, e) -> None:
+        self._press = e.button()
+        self._last = e.position().toPoint()
+        self._moved = False
+        self.setFocus()
+
+    def mouseMoveEvent(self, e) -> None:
+        if self._press is None:
+            return
+        pos = e.position().toPoint()
+        d = pos - self._last
+        if not self._moved and (abs(d.x()) + abs(d.y())) < 3:
+            return
+        self._moved = True
+        self._last = pos
+        shift = bool(e.modifiers() & Qt.ShiftModifier)
+        if self.fly and self._press == Qt.LeftButton:
+            self.camera.fly_look(d.x(), d.y())
+        elif self._press == Qt.MiddleButton or (self._press == Qt.LeftButton and shift):
+            self._take_camera()
+            self.camera.pan(d.x(), d.y(), self.height())
+        elif self._press == Qt.LeftButton:
+            self._take_camera()
+            self.camera.orbit(d.x(), d.y())
+        else:
+            return
+        self._changed()
+
+    def mouseReleaseEvent(self, e) -> None:
+        button, self._press = self._press, None
+        if self._moved:
+            return
+        if button == Qt.LeftButton:
+            self._select_at(e.position().toPoint(), bool(e.modifiers() & Qt.ControlModifier))
+        elif button == Qt.RightButton:
+            self.reset_view()
+
+    def wheelEvent(self, e) -> None:
+        steps = e.angleDelta().y() / 120.0
+        if not steps:
+            return
+        self._take_camera()
+        p = e.position()
+        ndc = (2 * p.x() / max(self.width(), 1) - 1, 1 - 2 * p.y() / max(self.height(), 1))
+        self.camera.zoom(steps, ndc, self.width() / max(self.height(), 1))
+        self._changed()
+
+    def keyPressEvent(self, e) -> None:
+        key, mods = e.key(), e.modifiers()
+        if self.fly:
+            if key == Qt.Key_Escape:
+                self.set_fly(False)
+            elif key in (Qt.Key_W, Qt.Key_A, Qt.Key_S, Qt.Key_D, Qt.Key_Q, Qt.Key_E):
+                self._keys.add(key)
+                self._fly_step()
+            return
+        ctrl = bool(mods & Qt.ControlModifier)
+        presets = {Qt.Key_1: ("front", "back"), Qt.Key_3: ("right", "left"), Qt.Key_7: ("top", "bottom")}
+        if key in presets:
+            self.set_preset(presets[key][1 if ctrl else 0])
+        elif key == Qt.Key_5:
+            self.set_projection("orthographic" if self.camera.projection == "perspective" else "perspective")
+        elif key == Qt.Key_F and mods & Qt.ShiftModifier:
+            self.set_fly(True)
+        elif key == Qt.Key_F:
+            self.frame_selection()
+        elif key == Qt.Key_Home:
+            self.frame_all()
+        elif key in (Qt.Key_Left, Qt.Key_Right, Qt.Key_Up, Qt.Key_Down):
+            self._take_camera()
+            dx = {Qt.Key_Left: -1, Qt.Key_Right: 1}.get(key, 0)
+            dy = {Qt.Key_Down: -1, Qt.Key_Up: 1}.get(key, 0)
+            self.camera.nudge(dx, dy)
+            self._changed()
+        elif key in (Qt.Key_A, Qt.Key_S):
+            if self.look_through is not None and self.look_through.projection == "perspective":
+                self._take_camera()
+            self.camera.widen(-1.0 if key == Qt.Key_A else 1.0)
+            self._changed()
+        else:
+            super().keyPressEvent(e)
+
+    def keyReleaseEvent(self, e) -> None:
+        self._keys.discard(e.key())
+        super().keyReleaseEvent(e)
