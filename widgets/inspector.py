@@ -57,12 +57,18 @@ class Inspector(QScrollArea):
         super().__init__(parent)
         self.editor, self.report = editor, report
         self.setWidgetResizable(True)
+        self.setMinimumWidth(260)
         self.scene = None
         self.node = None
         self.panel = None
         self._unsub = None
         self.view_state = None  # set by the app: callbacks the Camera panel needs
         self._show_empty()
+
+    def sizeHint(self):
+        from PySide6.QtCore import QSize
+
+        return QSize(340, 600)  # panels scroll; they never push the viewport aside
 
     def set_scene(self, scene) -> None:
         if self._unsub:
