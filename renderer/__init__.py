@@ -5,3 +5,10 @@ offscreen tests both drive the same code.
 """
 
 __version__ = "0.1.0"
+
+import OpenGL as _OpenGL  # noqa: E402  (the package only; no GL library is loaded here)
+
+# PyOpenGL checks glGetError after every call unless told not to; that doubles the cost of a
+# frame.  The renderer checks once per frame instead (FrameStats.gl_errors).  This must be set
+# before anything imports OpenGL.GL, so it lives in the package everything imports first.
+_OpenGL.ERROR_CHECKING = False

@@ -48,6 +48,7 @@ def surface_format() -> QSurfaceFormat:
     fmt.setProfile(QSurfaceFormat.CoreProfile)
     fmt.setDepthBufferSize(24)
     fmt.setStencilBufferSize(8)
+    fmt.setOption(QSurfaceFormat.DeprecatedFunctions)  # not forward-compatible: wide lines work
     return fmt
 
 

@@ -1,9 +1,5 @@
-"""The OpenGL 3.3 core backend.  PyOpenGL's per-call error checking is turned off here (it
-costs a glGetError per call); the renderer checks ``glGetError`` once per frame instead."""
-
-import OpenGL
-
-OpenGL.ERROR_CHECKING = False  # must precede the first ``from OpenGL import GL``
+"""The OpenGL 3.3 core backend.  (PyOpenGL's per-call error checking is turned off in
+``renderer/__init__``; the renderer checks ``glGetError`` once per frame instead.)"""
 
 from ..errors import ContextError  # noqa: E402
 from .program import ShaderError  # noqa: E402

@@ -68,10 +68,19 @@ _POLY = {"fill": GL.GL_FILL, "line": GL.GL_LINE, "point": GL.GL_POINT}
 
 
 class _StateTracker:
-    """Fixed-function state with redundant calls filtered out."""
+    """Fixed-function state with redundant calls filtered out.
+
+    Line widths above 1 are clamped to what the context allows: a forward-compatible core
+    context (what Qt asks for by default) accepts only 1.0."""
 
     def __init__(self):
         self.cur: dict = {}
+        flags = int(GL.glGetIntegerv(GL.GL_CONTEXT_FLAGS))
+        if flags & GL.GL_CONTEXT_FLAG_FORWARD_COMPATIBLE_BIT:
+            self.max_line_width = 1.0
+        else:
+            rng = np.asarray(GL.glGetFloatv(GL.GL_ALIASED_LINE_WIDTH_RANGE)).ravel()
+            self.max_line_width = float(rng[-1])
 
     def set(self, st: dict) -> None:
         c = self.cur
@@ -88,7 +97,7 @@ class _StateTracker:
         if c.get("point_size") != st["point_size"]:
             GL.glPointSize(st["point_size"])
         if c.get("line_width") != st["line_width"]:
-            GL.glLineWidth(st["line_width"])
+            GL.glLineWidth(min(st["line_width"], self.max_line_width))
         self.cur = st
 
     def reset(self) -> None:

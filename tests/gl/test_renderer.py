@@ -253,3 +253,11 @@ def test_material_scope_and_defaults(draw):
     assert left[0] > 200 and left[1] == 0 and left[2] == 0
     # OpenGL's default diffuse 0.8 + global ambient 0.2 x ambient 0.2 = 0.84 grey
     assert np.allclose(right, round(0.84 * 255), atol=2)
+
+
+def test_wide_lines_are_clamped_to_what_the_context_allows(draw, renderer):
+    root = Group("Root")
+    rs = root.add_child(RenderState(polygon_mode="line", line_width=40.0, lighting=False))
+    rs.add_child(Geometry("cube"))
+    draw(Scene(root))  # draw() asserts that the frame raised no GL error
+    assert renderer._state.max_line_width >= 1.0

@@ -138,8 +138,11 @@ def test_stack_depths_match_opengl(legacy_gl):
         for _ in range(limit - 1):
             GL.glPushMatrix()
         assert GL.glGetError() == GL.GL_NO_ERROR
-        with pytest.raises(GLError) as info:  # where GL overflows, we raise
+        try:  # where GL overflows (and PyOpenGL may raise, if its error checking is on), we raise
             GL.glPushMatrix()
-        assert info.value.err == GL.GL_STACK_OVERFLOW
+            err = GL.glGetError()
+        except GLError as exc:
+            err = exc.err
+        assert err == GL.GL_STACK_OVERFLOW
         for _ in range(limit - 1):
             GL.glPopMatrix()

@@ -42,7 +42,9 @@ def test_selecting_in_the_tree_drives_the_inspector_and_highlight(qtbot, win, gr
     after = grab(win)
 
     def highlight(img):  # the overlay's exact colour (1, 0.55, 0)
-        return ((img[:, :, 0] > 245) & (np.abs(img[:, :, 1].astype(int) - 140) < 6) & (img[:, :, 2] < 10)).sum()
+        return (
+            (img[:, :, 0] > 245) & (np.abs(img[:, :, 1].astype(int) - 140) < 6) & (img[:, :, 2] < 10)
+        ).sum()
 
     assert highlight(before) == 0 and highlight(after) > 200
 
@@ -128,8 +130,16 @@ def test_camera_keys_and_drags_change_the_view_as_specified(qtbot, win):
     from PySide6.QtCore import QPointF
     from PySide6.QtGui import QWheelEvent
 
-    ev = QWheelEvent(QPointF(vp.width() / 2, vp.height() / 2), QPointF(), QPoint(), QPoint(0, 120),
-                     Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+    ev = QWheelEvent(
+        QPointF(vp.width() / 2, vp.height() / 2),
+        QPointF(),
+        QPoint(),
+        QPoint(0, 120),
+        Qt.NoButton,
+        Qt.NoModifier,
+        Qt.NoScrollPhase,
+        False,
+    )
     vp.wheelEvent(ev)
     assert vp.camera.distance < d0
     qtbot.keyClick(vp, Qt.Key_7)  # top view
@@ -202,8 +212,9 @@ def test_drag_and_drop_reparent_keeps_the_world_transform(qtbot, win):
     model.dropMimeData(model.mimeData([src]), Qt.MoveAction, -1, 0, dst)
     assert blue not in t1.children and np.allclose(win.doc.scene.world_matrix(blue), world)
     # a drop that would make a cycle is refused, with the reason in the status bar
-    model.dropMimeData(model.mimeData([model.indexes_of(t2)[0]]), Qt.MoveAction, -1, 0,
-                       model.indexes_of(blue)[0])
+    model.dropMimeData(
+        model.mimeData([model.indexes_of(t2)[0]]), Qt.MoveAction, -1, 0, model.indexes_of(blue)[0]
+    )
     assert "cycle" in win.statusBar().currentMessage()
 
 
@@ -222,8 +233,10 @@ def test_open_save_round_trip_and_recent_files(qtbot, win, tmp_path):
 
 def test_a_corrupt_file_shows_an_error_and_changes_nothing(qtbot, win, tmp_path):
     bad = tmp_path / "bad.json"
-    bad.write_text('{"format": "frustum-scene", "version": 1, "root": "r", "nodes": [{"id": "r", '
-                   '"kind": "material", "shininess": 900}]}')
+    bad.write_text(
+        '{"format": "frustum-scene", "version": 1, "root": "r", "nodes": [{"id": "r", '
+        '"kind": "material", "shininess": 900}]}'
+    )
     t = _node(win, "makeTranslate(2")
     win.doc.set_components(t, {"translation": (7, 0, 0)})
     before = dumps(win.doc.scene)
