@@ -85,12 +85,12 @@ class CtmDialog(QDialog):
             _m(r.projection),
             "<b>GL_MODELVIEW_MATRIX</b> (at this node)",
             _m(r.modelview),
-            "<b>Matrix stack from the root</b> (push, multiply; running product):",
+            "<p><b>Matrix stack from the root</b> (push, multiply; running product):</p>",
         ]
         for lv in r.levels:
             parts.append(
-                f"<i>{html.escape(lv.kind)} '{html.escape(lv.name)}'</i>: "
-                f"<code>{html.escape('; '.join(lv.calls))}</code>"
+                f"<p><i>{html.escape(lv.kind)} '{html.escape(lv.name)}'</i>: "
+                f"<code>{html.escape('; '.join(lv.calls))}</code></p>"
             )
             parts.append(_m(lv.running))
         ok = "agree" if r.agreement < 1e-9 else "DIFFER"
