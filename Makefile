@@ -1,7 +1,7 @@
 # The two commands the README gives: `make run` and `make test`. Both set the machine up first.
 XVFB := xvfb-run -a -s "-screen 0 1920x1080x24"
 
-.PHONY: setup run test lint bench
+.PHONY: setup run test lint bench package package-smoke
 
 setup:
 	@scripts/setup.sh
@@ -16,3 +16,9 @@ test: setup
 
 bench: setup
 	.venv/bin/python -m bench
+
+package: setup
+	packaging/build.sh
+
+package-smoke: package
+	packaging/smoke_test.sh

@@ -128,10 +128,12 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="frustum", description="Explore and edit 3-D scenes.",
                                 epilog="subcommands: render, examples (frustum render --help)")
     p.add_argument("scene", nargs="?", help="scene file, mesh file or example:KEY to open")
+    p.add_argument("--quit-after", type=float, metavar="SECONDS",
+                   help="close the window this long after its first frame (smoke tests); prints timings")
     args = p.parse_args(argv)
     from app.main import run_gui
 
-    return run_gui(args.scene)
+    return run_gui(args.scene, quit_after=args.quit_after)
 
 
 if __name__ == "__main__":

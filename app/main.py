@@ -24,6 +24,12 @@ def make_app(argv=None):
     app = QApplication.instance() or QApplication(argv or [sys.argv[0]])
     app.setApplicationName("Frustum")
     app.setOrganizationName("Frustum")
+    app.setDesktopFileName("frustum")
+    from PySide6.QtGui import QIcon
+
+    import resources
+
+    app.setWindowIcon(QIcon(str(resources.path("icons", "frustum.png"))))
     return app
 
 
@@ -78,7 +84,28 @@ def offer_recovery(win) -> None:
         f.unlink(missing_ok=True)
 
 
-def run_gui(scene_arg=None) -> int:
+def run_gui(scene_arg=None, quit_after: float | None = None) -> int:
+    import time
+
+    t0 = time.time()
     app = make_app()
-    win = open_window(scene_arg)  # noqa: F841 (kept alive while the app runs)
+    win = open_window(scene_arg)
+    if quit_after is not None:
+        _close_after_first_frame(app, win, t0, quit_after)
     return app.exec()
+
+
+def _close_after_first_frame(app, win, t0: float, seconds: float) -> None:
+    """For smoke tests: report when the first frame is drawn, then close the window normally."""
+    from PySide6.QtCore import QTimer
+
+    def first(stats):
+        win.viewport.frame_done.disconnect(first)
+        print(f"frustum: first frame at {time.time():.3f} ({time.time() - t0:.2f} s after main), "
+              f"{stats.draw_calls} draw calls, {stats.triangles} triangles, GL {win.viewport.renderer.gl_version}",
+              flush=True)
+        QTimer.singleShot(int(seconds * 1000), lambda: (win.doc.undo_stack.setClean(), win.close(), app.quit()))
+
+    import time
+
+    win.viewport.frame_done.connect(first)

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Smoke test of the built .deb: unpack it into a clean prefix, render an example headless, open
+# the GUI under Xvfb, and check both worked (colours in the PNG; first frame, then a clean exit).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DEB=${1:-$(ls -t dist/frustum_*.deb | head -1)}
+PREFIX=$(mktemp -d)
+trap 'rm -rf "$PREFIX"' EXIT
+dpkg -x "$DEB" "$PREFIX"
+BIN="$PREFIX/opt/frustum/frustum"
+test -L "$PREFIX/usr/bin/frustum" && test -f "$PREFIX/usr/share/applications/frustum.desktop" \
+  && test -f "$PREFIX/usr/share/icons/hicolor/256x256/apps/frustum.png"
+export FRUSTUM_DATA_DIR="$PREFIX/data"
+"$BIN" --version
+"$BIN" render example:1a -o "$PREFIX/tri.png" --size 200x200
+python3 - "$PREFIX/tri.png" <<'PY'
+import sys, zlib, struct
+# read the PNG with the standard library only (no project code): RGB, 8 bits
+data = open(sys.argv[1], "rb").read()
+assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+pos, idat, w = 8, b"", None
+while pos < len(data):
+    n, kind = struct.unpack(">I4s", data[pos:pos + 8]); body = data[pos + 8:pos + 8 + n]; pos += 12 + n
+    if kind == b"IHDR":
+        w, h, depth, ctype = struct.unpack(">IIBB", body[:10]); assert (depth, ctype) == (8, 2), (depth, ctype)
+    elif kind == b"IDAT":
+        idat += body
+raw = zlib.decompress(idat); stride = 3 * w + 1
+def unfilter(rows):
+    prev = bytearray(3 * w)
+    for r in range(h):
+        f, line = raw[r * stride], bytearray(raw[r * stride + 1:(r + 1) * stride])
+        for i in range(len(line)):
+            a = line[i - 3] if i >= 3 else 0; b = prev[i]; c = prev[i - 3] if i >= 3 else 0
+            p = {0: 0, 1: a, 2: b, 3: (a + b) // 2}.get(f)
+            if p is None:
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                p = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+            line[i] = (line[i] + p) & 255
+        rows.append(bytes(line)); prev = line
+    return rows
+rows = unfilter([])
+px = lambda x, y: tuple(rows[y][3 * x:3 * x + 3])
+lit = sum(1 for y in range(h) for x in range(w) if sum(px(x, y)) > 60)
+apex = [px(x, y) for y in range(5, 40) for x in range(80, 120)]
+assert lit > 0.1 * w * h, f"image is (almost) blank: {lit} lit pixels"
+assert any(r > 200 and g < 80 and b < 80 for r, g, b in apex), "no red apex"
+print(f"render ok: {lit} lit pixels of {w * h}, red apex present")
+PY
+T0=$(date +%s.%N)
+OUT=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$BIN" --quit-after 2 2>&1)
+RC=$?
+echo "$OUT"
+test $RC -eq 0 || { echo "GUI exited with $RC"; exit 1; }
+T1=$(echo "$OUT" | sed -n 's/^frustum: first frame at \([0-9.]*\).*/\1/p')
+test -n "$T1" || { echo "the window never drew a frame"; exit 1; }
+python3 -c "import sys; t=float(sys.argv[2])-float(sys.argv[1]); print(f'startup to first frame: {t:.2f} s'); sys.exit(0 if t < 3 else 1)" "$T0" "$T1"
+echo "smoke test passed: $DEB ($(du -sh "$DEB" | cut -f1); installed $(du -sh "$PREFIX/opt/frustum" | cut -f1))"

@@ -1,0 +1,32 @@
+"""`pip install .` keeps working: the wheel carries the shaders and icons, and the version
+comes from one place."""
+
+import re
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.timeout(300)
+def test_wheel_contains_package_data_and_the_single_version(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
+                          "-w", str(tmp_path), str(ROOT)], capture_output=True, text=True, timeout=300)
+    if out.returncode != 0 and "No module named" in out.stderr:
+        pytest.skip(f"cannot build a wheel here: {out.stderr.strip().splitlines()[-1]}")
+    assert out.returncode == 0, out.stderr
+    wheel = next(tmp_path.glob("frustum-*.whl"))
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for f in ("scene.vert", "scene.frag", "lighting.glsl"):
+        assert f"renderer/gl/shaders/{f}" in names
+    assert "resources/icons/frustum.png" in names
+    assert not any(n.startswith("tests/") for n in names)
+    import renderer
+
+    assert re.search(rf"frustum-{re.escape(renderer.__version__)}-", wheel.name)
+    text = (ROOT / "packaging" / "frustum.spec").read_text()
+    assert "__version__" in text and "0.1.0" not in text  # the spec reads it, never repeats it
