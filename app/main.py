@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 
 
 def _platform_env() -> None:
@@ -85,8 +86,6 @@ def offer_recovery(win) -> None:
 
 
 def run_gui(scene_arg=None, quit_after: float | None = None) -> int:
-    import time
-
     t0 = time.time()
     app = make_app()
     win = open_window(scene_arg)
@@ -101,11 +100,14 @@ def _close_after_first_frame(app, win, t0: float, seconds: float) -> None:
 
     def first(stats):
         win.viewport.frame_done.disconnect(first)
-        print(f"frustum: first frame at {time.time():.3f} ({time.time() - t0:.2f} s after main), "
-              f"{stats.draw_calls} draw calls, {stats.triangles} triangles, GL {win.viewport.renderer.gl_version}",
-              flush=True)
-        QTimer.singleShot(int(seconds * 1000), lambda: (win.doc.undo_stack.setClean(), win.close(), app.quit()))
-
-    import time
+        print(
+            f"frustum: first frame at {time.time():.3f} ({time.time() - t0:.2f} s after main), "
+            f"{stats.draw_calls} draw calls, {stats.triangles} triangles, "
+            f"GL {win.viewport.renderer.gl_version}",
+            flush=True,
+        )
+        QTimer.singleShot(
+            int(seconds * 1000), lambda: (win.doc.undo_stack.setClean(), win.close(), app.quit())
+        )
 
     win.viewport.frame_done.connect(first)

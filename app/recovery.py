@@ -10,12 +10,12 @@ is gone means the app crashed or was killed, and the next start offers to restor
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 from PySide6.QtCore import QObject, QRunnable, QStandardPaths, QThreadPool, QTimer
 
 from renderer.scene import dumps
+from renderer.scene.serialize import atomic_write_text
 
 __all__ = ["Recovery", "data_dir"]
 
@@ -27,20 +27,6 @@ def data_dir() -> Path:
     return p
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=".autosave.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 class _Writer(QRunnable):
     def __init__(self, path: Path, text: str):
         super().__init__()
@@ -48,7 +34,7 @@ class _Writer(QRunnable):
 
     def run(self):
         try:
-            _atomic_write(self.path, self.text)
+            atomic_write_text(self.path, self.text)
         except OSError:
             pass  # best effort: the next tick tries again
 
@@ -90,7 +76,7 @@ class Recovery(QObject):
         text = dumps(self.doc.scene)
         self._saved_index = (id(self.doc.scene), stack.index())
         if wait:
-            _atomic_write(self.path, text)
+            atomic_write_text(self.path, text)
         else:
             QThreadPool.globalInstance().start(_Writer(self.path, text))
         return True

@@ -164,7 +164,7 @@ def example_3b() -> Scene:
     ghost.add_child(RenderState("wireframe", polygon_mode="line")).add_child(
         Geometry("cube", "unrotated cube", params={"size": 2.0}, color=(0.6, 0.6, 0.6, 1.0)))
     c = fm.translate(*P) @ fm.rotate(45, 0, 1, 0) @ fm.translate(-P[0], -P[1], -P[2])
-    t = root.add_child(Transform(c, name="C = T(P) R(45, y) T(-P)"))
+    t = root.add_child(Transform(c, name="C = T(P) R(45, y) T(-P): translation (-2.0355, 0, 2.0858)"))
     t.add_child(Transform(translation=P, name="cube at P")).add_child(
         Geometry("color_cube", "rotated cube", params={"size": 2.0}))
     return s
@@ -252,7 +252,8 @@ EXAMPLES = {
     "1j": ("Point light plus ambient light", example_1j),
     "1k": ("The icosahedron with face normals", example_1k),
     "colorcube": ("The colour cube exercise", example_color_cube),
-    "3b": ("Rotation about the fixed point (1.5, 2.5, 3.5)", example_3b),
+    "3b": ("Rotation about the fixed point (1.5, 2.5, 3.5); the course's printed C is wrong (F1)",
+           example_3b),
     "3c": ("Call sequence and raw matrix agree (isRawMatrixMode)", example_3c),
     "5": ("Scene graph without push/pop", example_5),
     "6": ("Scene graph with push/pop, light and materials", example_6),

@@ -109,13 +109,19 @@ class OrbitCamera:
         self.fovy = float(fovy)
         self._touch()
 
-    def set_projection(self, kind: str) -> None:
+    def set_projection(self, kind: str, aspect: float = 1.0, bounds=None) -> None:
+        """Switch projection.  Going to ``frustum`` keeps the picture: near and far are fixed
+        where they are fitted now, and left/right/bottom/top (at the near plane, as glFrustum
+        takes them) come from the field of view and ``aspect``."""
         if kind not in ("perspective", "orthographic", "frustum"):
             raise ValueError(f"unknown projection {kind!r}")
         if kind == "frustum" and self.projection != "frustum":
-            near, _ = self.clip_planes(None) if not self.auto_clip else (self.near, self.far)
-            t = math.tan(math.radians(self.fovy) / 2)
-            self.frustum = (-t, t, -t, t)  # at near = 1 unit; scaled by near in glFrustum terms
+            if self.projection == "orthographic":
+                self.projection = "perspective"
+            near, far = self.clip_planes(bounds)
+            t = near * math.tan(math.radians(self.fovy) / 2)
+            self.frustum = (-t * aspect, t * aspect, -t, t)
+            self.near, self.far, self.auto_clip = near, far, False
         self.projection = kind
         self._touch()
 

@@ -260,7 +260,8 @@ class Viewport(QOpenGLWidget):
 
     def set_projection(self, kind: str) -> None:
         self._take_camera()
-        self.camera.set_projection(kind)
+        self.camera.set_projection(kind, self.width() / max(self.height(), 1),
+                                   self.scene.bounds() if self.scene else None)
         self._changed()
 
     def set_fly(self, on: bool) -> None:

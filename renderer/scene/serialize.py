@@ -43,7 +43,7 @@ from .state import STATE_FIELDS, Light, Material, RenderState
 from .transform import Camera, Transform
 
 __all__ = ["FORMAT", "VERSION", "SceneFormatError", "scene_to_dict", "scene_from_dict",
-           "save_scene", "load_scene", "dumps", "loads"]
+           "save_scene", "load_scene", "dumps", "loads", "atomic_write_text"]
 
 FORMAT = "frustum-scene"
 VERSION = 1
@@ -123,9 +123,15 @@ def dumps(scene: Scene, base_dir: Path | None = None) -> str:
 
 
 def save_scene(scene: Scene, path) -> None:
-    """Write atomically: a temporary file in the same folder, flushed, then renamed over ``path``."""
+    """Write atomically (see ``atomic_write_text``): an existing file is replaced only whole."""
     path = Path(path)
-    text = dumps(scene, path.parent.resolve())
+    atomic_write_text(path, dumps(scene, path.parent.resolve()))
+
+
+def atomic_write_text(path, text: str) -> None:
+    """Write ``text`` to a temporary file in ``path``'s folder, flush it to disk, then rename it
+    over ``path``: readers see the old file or the new one, never a half-written one."""
+    path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
