@@ -73,9 +73,14 @@ class Transform(_Posed):
     @matrix.setter
     def matrix(self, m) -> None:
         a = fm.as_matrix(m, f"Transform '{self.name}' matrix")
+        _refuse_singular(a, f"Transform '{self.name}' matrix")
         self._f_mode = "matrix"
         self._write(a)
         self._changed("matrix")
+
+    def _check_consistency(self) -> None:
+        if self.mode == "components":
+            _refuse_singular(self.compose(), f"Transform '{self.name}' (scale {self.scale})")
 
     def compose(self) -> np.ndarray:
         """The matrix the components give (whatever the mode)."""
@@ -124,11 +129,29 @@ class Transform(_Posed):
             if k not in _COMPONENTS:
                 raise ValueError(f"Transform: {k!r} is not a component ({', '.join(_COMPONENTS)})")
             staged[k] = fields[k].check(v, f"Transform '{self.name}' {k}")
+        old = {k: getattr(self, "_f_" + k, None) for k in staged}
+        old_mode = self.mode
         for k, v in staged.items():
             setattr(self, "_f_" + k, v)
         self._f_mode = "components"
+        try:
+            self._check_consistency()
+        except ValueError:
+            for k, v in old.items():
+                if v is None:
+                    delattr(self, "_f_" + k)
+                else:
+                    setattr(self, "_f_" + k, v)
+            self._f_mode = old_mode
+            raise
         self._recompose()
         super()._changed("components")
+
+
+def _refuse_singular(m, label) -> None:
+    if not fm.is_invertible(m):
+        raise ValueError(f"{label} is singular (determinant {np.linalg.det(m):.3g}): "
+                         "it would flatten everything below it")
 
 
 def _positive(value, label):

@@ -144,6 +144,14 @@ def test_transform_modes_order_and_components():
         t.translation = (np.nan, 0, 0)
     with pytest.raises(ValueError, match="4x4"):
         t.matrix = np.eye(3)
+    kept = t.matrix.copy()
+    with pytest.raises(ValueError, match="singular"):
+        t.matrix = np.diag([1.0, 1.0, 1.0, 0.0])
+    with pytest.raises(ValueError, match="singular"):
+        t.scale = (1, 0, 1)
+    with pytest.raises(ValueError, match="singular"):
+        t.set_components(scale=(0, 0, 0))
+    assert np.array_equal(t.matrix, kept)  # every refused edit left the matrix as it was
     with pytest.raises(ValueError, match="not a component"):
         t.set_components(translation=(0, 0, 0), colour=1)
     assert np.allclose(t.translation, (7, 0, 0))  # the bad batch changed nothing
