@@ -18,6 +18,7 @@ import sys
 import time
 from pathlib import Path
 
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")  # before anything imports OpenGL.GL
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 peers = os.environ.get("PEERBENCH_DIR") or str(HERE.parent.parent / "shared" / "bench-peers")

@@ -11,9 +11,7 @@ import argparse
 import statistics
 import time
 
-from OpenGL import GL
-
-import renderer.offscreen as off  # noqa: I001  (first: picks PyOpenGL's EGL platform)
+import renderer.offscreen as off  # renderer selects PyOpenGL's EGL platform on import
 from renderer.gl import Renderer
 
 from . import bare, frustum_scene
@@ -23,6 +21,8 @@ TARGETS = {"S1": 1.25, "S2": 1.1, "S3": 1.5}
 
 
 def _time(fn, frames, warmup):
+    from OpenGL import GL  # imported here, after renderer chose the EGL platform
+
     for i in range(warmup):
         fn(i)
     ts = []
@@ -35,6 +35,8 @@ def _time(fn, frames, warmup):
 
 
 def run_scene(key, ctx, frames=60, warmup=5, snapshot=None) -> dict:
+    from OpenGL import GL
+
     bs = BenchScene(key)
     view, proj, eye = bs.camera()
     t0 = time.perf_counter()

@@ -9,9 +9,9 @@ viewport (Qt binds its FBO) and the tests/CLI (this module binds its FBO).
 ``profile="compat"`` gives Mesa's compatibility profile with the fixed-function pipeline, which
 the tests use as the reference the course's programs ran on.
 
-PyOpenGL picks its platform when it is first imported, so this module sets
-``PYOPENGL_PLATFORM=egl`` (and ``EGL_PLATFORM=surfaceless``) unless they are set already;
-import it before anything imports ``OpenGL`` when you want a headless context.
+PyOpenGL picks its platform when ``OpenGL.GL`` is first imported; ``renderer`` asks for EGL on
+Linux before that can happen, and a context refuses to start (with a ContextError saying so)
+if PyOpenGL was loaded for another platform.
 """
 
 from __future__ import annotations
@@ -21,11 +21,30 @@ import os
 import sys
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
-os.environ.setdefault("EGL_PLATFORM", "surfaceless")
 
 import numpy as np  # noqa: E402
 
 from .errors import CONTEXT_HELP, ContextError  # noqa: E402
+
+
+def _load_egl():
+    """Import PyOpenGL's EGL bindings now, before anything imports OpenGL.GL: loaded later, the
+    surfaceless display can come back null.  PyOpenGL's EGL wrappers also expect an error
+    checker that exists only when ERROR_CHECKING was on at import (renderer turns it off)."""
+    try:
+        from OpenGL.raw.EGL import _errors
+
+        if not hasattr(_errors, "_error_checker"):
+            _errors._error_checker = None
+        from OpenGL import EGL
+        from OpenGL.EGL.EXT import platform_base
+
+        return EGL, platform_base, None
+    except Exception as exc:  # pragma: no cover - depends on the machine
+        return None, None, exc
+
+
+_EGL, _PLATFORM_BASE, _EGL_ERROR = _load_egl()
 
 __all__ = ["OffscreenContext", "ContextError", "save_png"]
 
@@ -49,11 +68,11 @@ class OffscreenContext:
     """
 
     def __init__(self, width: int = 640, height: int = 480, profile: str = "core", samples: int = 0):
-        if os.environ.get("PYOPENGL_PLATFORM") != "egl" and "OpenGL" in sys.modules:
+        plat = getattr(sys.modules.get("OpenGL.platform"), "PLATFORM", None)
+        if plat is not None and "EGL" not in type(plat).__name__:
             raise ContextError(
-                "PyOpenGL was imported before renderer.offscreen with PYOPENGL_PLATFORM="
-                f"{os.environ.get('PYOPENGL_PLATFORM')!r}; import renderer.offscreen first or "
-                "set PYOPENGL_PLATFORM=egl"
+                f"PyOpenGL was loaded for {type(plat).__name__} before the offscreen context was "
+                "asked for; set PYOPENGL_PLATFORM=egl (or import renderer before OpenGL.GL)"
             )
         if profile not in ("core", "compat"):
             raise ValueError(f"OffscreenContext: profile must be 'core' or 'compat', not {profile!r}")
@@ -67,26 +86,20 @@ class OffscreenContext:
 
     # context --------------------------------------------------------------------------------
     def _make_context(self) -> None:
-        try:
-            # PyOpenGL's EGL wrappers expect an error checker that PyOpenGL only defines when
-            # ERROR_CHECKING was on at its import (renderer.gl turns it off for speed).
-            from OpenGL.raw.EGL import _errors
-
-            if not hasattr(_errors, "_error_checker"):
-                _errors._error_checker = None
-            from OpenGL import EGL
-        except Exception as exc:  # pragma: no cover - depends on the machine
-            raise ContextError(f"cannot load EGL through PyOpenGL ({exc}). {_HELP}") from exc
+        if _EGL is None:
+            raise ContextError(f"cannot load EGL through PyOpenGL ({_EGL_ERROR}). {_HELP}")
+        EGL = _EGL
         self._egl = EGL
         get_display = EGL.eglGetDisplay
+        why = "it returned no display"
         try:
-            from OpenGL.EGL.EXT.platform_base import eglGetPlatformDisplayEXT
-
-            dpy = eglGetPlatformDisplayEXT(_EGL_PLATFORM_SURFACELESS_MESA, EGL.EGL_DEFAULT_DISPLAY, None)
-        except Exception:
+            dpy = _PLATFORM_BASE.eglGetPlatformDisplayEXT(_EGL_PLATFORM_SURFACELESS_MESA,
+                                                          EGL.EGL_DEFAULT_DISPLAY, None)
+        except Exception as exc:
+            why = f"{type(exc).__name__}: {exc}"
             dpy = get_display(EGL.EGL_DEFAULT_DISPLAY)
         if not dpy:
-            raise ContextError(f"EGL found no display (surfaceless platform unavailable). {_HELP}")
+            raise ContextError(f"EGL found no surfaceless display ({why}). {_HELP}")
         major, minor = EGL.EGLint(), EGL.EGLint()
         try:
             ok = EGL.eglInitialize(dpy, ctypes.pointer(major), ctypes.pointer(minor))

@@ -1,5 +1,5 @@
-"""Shared fixtures.  GL tests get a headless EGL context; renderer.offscreen must be imported
-before anything imports PyOpenGL, so it is imported here first."""
+"""Shared set-up: the project on sys.path and PyOpenGL on its EGL platform (renderer selects it
+on Linux; importing it here, first, makes that hold for every test module)."""
 
 import os
 import sys
