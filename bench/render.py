@@ -1,8 +1,9 @@
 """ms/frame for the three standard scenes at 1280x720, Frustum beside the bare reference.
 
 ``python -m bench.render [S1 S2 S3] [--frames N]``.  Each frame is update (S3) + draw +
-glFinish, timed after warm-up, median reported; both drawers run in the same process and
-context, one after the other, so their ratio is what to compare.
+glFinish, timed after warm-up.  Both drawers run in the same process and context, frame by
+frame in alternation, so that a slow moment of this shared machine hits both; the ratio
+printed is the median of the per-frame ratios.
 """
 
 from __future__ import annotations
@@ -20,18 +21,24 @@ from .scenes import HEIGHT, LIGHT_DIR, WIDTH, BenchScene
 TARGETS = {"S1": 1.25, "S2": 1.1, "S3": 1.5}
 
 
-def _time(fn, frames, warmup):
+def _interleaved(a, b, frames, warmup):
+    """Time ``a(i)`` and ``b(i)`` (each + glFinish) alternately, swapping which goes first each
+    frame, so that both see the same machine; returns the two lists of ms."""
     from OpenGL import GL  # imported here, after renderer chose the EGL platform
 
     for i in range(warmup):
-        fn(i)
-    ts = []
+        a(i)
+        b(i)
+    GL.glFinish()
+    ta, tb = [], []
     for i in range(frames):
-        t0 = time.perf_counter()
-        fn(warmup + i)
-        GL.glFinish()
-        ts.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(ts)
+        order = ((a, ta), (b, tb)) if i % 2 == 0 else ((b, tb), (a, ta))
+        for fn, out in order:
+            t0 = time.perf_counter()
+            fn(warmup + i)
+            GL.glFinish()
+            out.append(1e3 * (time.perf_counter() - t0))
+    return ta, tb
 
 
 def run_scene(key, ctx, frames=60, warmup=5, snapshot=None) -> dict:
@@ -44,23 +51,19 @@ def run_scene(key, ctx, frames=60, warmup=5, snapshot=None) -> dict:
     ref.draw(view, proj, eye)
     GL.glFinish()
     ref_setup = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    scene, transforms = frustum_scene.build(bs, LIGHT_DIR)
+    r = Renderer()
+    batch = scene.transform_batch(transforms) if bs.animated else None
+    r.render(scene, view, proj)
+    GL.glFinish()
+    setup = time.perf_counter() - t0
+    upd = []
 
     def ref_frame(i):
         if bs.animated:
             ref.update(i)
         ref.draw(view, proj, eye)
-
-    bare_ms = _time(ref_frame, frames, warmup)
-    if snapshot:
-        off.save_png(ctx.read(), f"{snapshot}/{key}_bare.png")
-    t0 = time.perf_counter()
-    scene, transforms = frustum_scene.build(bs, LIGHT_DIR)
-    r = Renderer()
-    batch = scene.transform_batch(transforms) if bs.animated else None
-    stats = r.render(scene, view, proj)
-    GL.glFinish()
-    setup = time.perf_counter() - t0
-    upd = []
 
     def frame(i):
         if batch is not None:
@@ -69,13 +72,18 @@ def run_scene(key, ctx, frames=60, warmup=5, snapshot=None) -> dict:
             upd.append(time.perf_counter() - t)
         r.render(scene, view, proj)
 
-    ms = _time(frame, frames, warmup)
-    stats = r.stats
+    bare_t, ours_t = _interleaved(ref_frame, frame, frames, warmup)
     if snapshot:
+        ref_frame(0)
+        off.save_png(ctx.read(), f"{snapshot}/{key}_bare.png")
+        frame(0)
         off.save_png(ctx.read(), f"{snapshot}/{key}_frustum.png")
+    stats = r.stats
     assert not stats.gl_errors, stats.gl_errors
     r.release()
-    return {"scene": key, "frustum_ms": ms, "bare_ms": bare_ms, "ratio": ms / bare_ms,
+    ms, bare_ms = statistics.median(ours_t), statistics.median(bare_t)
+    ratio = statistics.median(o / b for o, b in zip(ours_t, bare_t, strict=True))
+    return {"scene": key, "frustum_ms": ms, "bare_ms": bare_ms, "ratio": ratio,
             "target": TARGETS[key], "draw_calls": stats.draw_calls, "triangles": stats.triangles,
             "setup_s": setup, "bare_setup_s": ref_setup,
             "update_ms": 1e3 * statistics.median(upd) if upd else None}
@@ -96,7 +104,8 @@ def main(argv=None) -> list[dict]:
         ok = "ok" if res["ratio"] <= res["target"] else "OVER TARGET"
         upd = f", update {res['update_ms']:.2f} ms" if res["update_ms"] is not None else ""
         print(f"{key}: frustum {res['frustum_ms']:.1f} ms/frame, bare reference {res['bare_ms']:.1f} ms"
-              f" -> {res['ratio']:.2f}x (target {res['target']}x: {ok}); {res['draw_calls']} draw call(s), "
+              f" -> {res['ratio']:.2f}x (median of per-frame ratios; target {res['target']}x: {ok}); "
+              f"{res['draw_calls']} draw call(s), "
               f"{res['triangles']:,} triangles, setup {res['setup_s']:.2f} s{upd}")
     ctx.release()
     return out

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import time
 import weakref
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from OpenGL import GL
@@ -108,6 +108,28 @@ class _StateTracker:
         self.cur = {}
 
 
+def _is_rigid(m: np.ndarray) -> bool:
+    """A rotation plus a translation: lighting in world space then equals OpenGL's eye space."""
+    r = m[:3, :3]
+    return bool(
+        np.allclose(r @ r.T, np.eye(3), atol=1e-9)
+        and np.linalg.det(r) > 0
+        and np.allclose(m[3], (0.0, 0.0, 0.0, 1.0))
+    )
+
+
+def _effective_key(group, world_space: bool):
+    """The group's program key with the per-frame features (rigid view, rigid normals) set."""
+    rigid = bool(getattr(group, "rigid", False))
+    cached = getattr(group, "_eff", None)
+    if cached is None or cached[0] != (world_space, rigid):
+        group._eff = (
+            (world_space, rigid),
+            replace(group.program, world_space=world_space, rigid_normals=rigid),
+        )
+    return group._eff[1]
+
+
 def _cofactor3(m: np.ndarray) -> np.ndarray:
     a = m[:3, :3]
     c = np.stack([np.cross(a[:, 1], a[:, 2]), np.cross(a[:, 2], a[:, 0]), np.cross(a[:, 0], a[:, 1])], 1)
@@ -128,8 +150,14 @@ class Renderer:
         self.stats = FrameStats()
 
     # the frame -------------------------------------------------------------------------------
-    def render(self, scene, view: np.ndarray, projection: np.ndarray, clear: bool = True,
-               overrides: dict | None = None) -> FrameStats:
+    def render(
+        self,
+        scene,
+        view: np.ndarray,
+        projection: np.ndarray,
+        clear: bool = True,
+        overrides: dict | None = None,
+    ) -> FrameStats:
         """Draw ``scene`` seen through ``view`` and ``projection`` into the bound framebuffer.
 
         ``overrides`` are display settings (polygon_mode, shading, cull, depth_test, ...) that
@@ -154,6 +182,7 @@ class Renderer:
             entry[3] = cache.world_version
             for g in rl.groups:
                 self.gpu.group(g).upload(g.instance_data(cache.world))
+                g.rigid = g.program.lighting and g.rigid_normals(cache.world)
                 stats.uploaded_instances += len(g.instances)
         settings = {**dict(scene.settings.overrides())}
         if clear:
@@ -166,10 +195,18 @@ class Renderer:
         view32 = view.astype(np.float32)
         view_n = _cofactor3(view).astype(np.float32)
         viewproj32 = (np.asarray(projection, dtype=np.float64) @ view).astype(np.float32)
-        eye_lights = self._eye_lights(cache, view, rl.lights)
+        world_space = _is_rigid(view)
+        if world_space:  # light in world coordinates: the eye and its (0, 0, 1) axis in world
+            frame = np.eye(4)
+            eye_pos = -view[:3, :3].T @ view[:3, 3]
+            eye_dir = view[2, :3].copy()
+        else:  # OpenGL's eye coordinates
+            frame, eye_pos, eye_dir = view, np.zeros(3), np.array([0.0, 0.0, 1.0])
+        eye_lights = self._eye_lights(cache, frame, rl.lights, eye_dir)
+        view_z = view[2].astype(np.float32)
         current = None
         for g in rl.groups:
-            prog = self.programs.get(g.program)
+            prog = self.programs.get(_effective_key(g, world_space))
             if prog is not current:
                 GL.glUseProgram(prog.id)
                 current = prog
@@ -177,6 +214,9 @@ class Renderer:
                     GL.glUniformMatrix4fv(prog.loc("u_view"), 1, GL.GL_TRUE, view32)
                     GL.glUniformMatrix3fv(prog.loc("u_view_normal"), 1, GL.GL_TRUE, view_n)
                     GL.glUniformMatrix4fv(prog.loc("u_viewproj"), 1, GL.GL_TRUE, viewproj32)
+                    GL.glUniform3f(prog.loc("u_eye_pos"), *eye_pos)
+                    GL.glUniform3f(prog.loc("u_eye_dir"), *eye_dir)
+                    GL.glUniform4f(prog.loc("u_view_z"), *view_z)
                     prog.frame_set = self._frame
             st = g.settings
             self._set_group_uniforms(prog, g, st, eye_lights)
@@ -220,36 +260,51 @@ class Renderer:
 
     # uniforms ----------------------------------------------------------------------------------
     @staticmethod
-    def _eye_lights(cache, view, light_instances) -> dict[int, np.ndarray]:
+    def _eye_lights(cache, frame, light_instances, eye_dir) -> dict[int, np.ndarray]:
+        """Each light's parameters in the lighting frame (``frame`` @ world: eye space when
+        ``frame`` is the view, world space when it is the identity)."""
         out = {}
         for li in light_instances:
             node = cache.nodes[li]
-            mv = view @ cache.world[li]
+            mv = frame @ cache.world[li]
             pos = mv @ np.asarray(node.position)
             half = np.zeros(4)
             if pos[3] == 0.0:  # a direction: unit length, and its infinite-viewer half vector
                 n = np.linalg.norm(pos[:3])
                 pos[:3] = pos[:3] / n if n > 0 else (0.0, 0.0, 1.0)
-                h = pos[:3] + (0.0, 0.0, 1.0)
+                h = pos[:3] + eye_dir
                 hn = np.linalg.norm(h)
                 half[:3] = h / hn if hn > 0 else (0.0, 0.0, 1.0)
             d = mv[:3, :3] @ np.asarray(node.spot_direction)
             n = np.linalg.norm(d)
             d = d / n if n > 0 else np.array([0.0, 0.0, -1.0])
             cut = -2.0 if node.spot_cutoff == 180.0 else math.cos(math.radians(node.spot_cutoff))
-            out[li] = np.array([
-                pos, node.ambient, node.diffuse, node.specular, (*d, cut),
-                (node.constant_attenuation, node.linear_attenuation, node.quadratic_attenuation,
-                 node.spot_exponent), half,
-            ], dtype=np.float32)
+            out[li] = np.array(
+                [
+                    pos,
+                    node.ambient,
+                    node.diffuse,
+                    node.specular,
+                    (*d, cut),
+                    (
+                        node.constant_attenuation,
+                        node.linear_attenuation,
+                        node.quadratic_attenuation,
+                        node.spot_exponent,
+                    ),
+                    half,
+                ],
+                dtype=np.float32,
+            )
         return out
 
     @staticmethod
     def _set_group_uniforms(prog, g, st, eye_lights) -> None:
         if g.program.lighting:
             a, d, s, e, sh = g.material
-            GL.glUniform4fv(prog.loc("u_material"), 5,
-                            np.array([a, d, s, e, (sh, 0, 0, 0)], dtype=np.float32))
+            GL.glUniform4fv(
+                prog.loc("u_material"), 5, np.array([a, d, s, e, (sh, 0, 0, 0)], dtype=np.float32)
+            )
             GL.glUniform4f(prog.loc("u_global_ambient"), *st["global_ambient"])
             if g.lights:
                 block = np.concatenate([eye_lights[li] for li in g.lights])

@@ -40,6 +40,8 @@ class ProgramKey:
     fog: str = "off"
     positional: bool = False  # some light has w != 0 (attenuation, a direction per vertex)
     spots: bool = False  # some light is a spot
+    world_space: bool = False  # light in world coordinates (the view is rigid: same result)
+    rigid_normals: bool = False  # no instance has non-uniform scale or shear: mat3(model) will do
 
     @property
     def needs_eye_position(self) -> bool:
@@ -59,6 +61,8 @@ class ProgramKey:
             "POSITIONAL": int(self.positional),
             "SPOTS": int(self.spots),
             "NEEDS_EYE": int(self.needs_eye_position),
+            "WORLD_SPACE": int(self.world_space),
+            "RIGID_NORMALS": int(self.rigid_normals),
         }
 
 
@@ -77,9 +81,26 @@ class DrawGroup:
     def settings(self) -> dict:
         return dict(self.state)
 
+    def rigid_normals(self, world: np.ndarray) -> bool:
+        """True when every instance's 3x3 is a rotation times a uniform scale (no shear), so the
+        model matrix itself transforms normals correctly up to length."""
+        a = world[self._index()][:, :3, :3]
+        g = a @ a.transpose(0, 2, 1)
+        s = np.trace(g, axis1=1, axis2=2) / 3.0
+        return bool(
+            np.allclose(g, s[:, None, None] * np.eye(3), rtol=0, atol=1e-9 * max(1.0, float(s.max())))
+            and (np.linalg.det(a) > 0).all()
+        )
+
+    def _index(self) -> np.ndarray:
+        if getattr(self, "_idx", None) is None or len(self._idx) != len(self.instances):
+            self._idx = np.asarray(self.instances, dtype=np.int64)
+            self._colors = np.asarray(self.colors, dtype=np.float32).reshape(-1, 4)
+        return self._idx
+
     def instance_data(self, world: np.ndarray) -> np.ndarray:
         """``(k, 29)`` float32: model matrix (column-major), normal matrix (column-major), colour."""
-        w = world[np.asarray(self.instances, dtype=np.int64)]
+        w = world[self._index()]
         k = len(w)
         out = np.empty((k, 29), dtype=np.float32)
         out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
@@ -91,7 +112,7 @@ class DrawGroup:
         det = np.einsum("ki,ki->k", c0, cof[:, :, 0])
         cof *= np.where(det < 0, -1.0, 1.0)[:, None, None]
         out[:, 16:25] = cof.transpose(0, 2, 1).reshape(k, 9)
-        out[:, 25:29] = np.asarray(self.colors, dtype=np.float32).reshape(k, 4)
+        out[:, 25:29] = self._colors
         return out
 
 
@@ -127,10 +148,11 @@ def _visibility(cache) -> np.ndarray:
     while i < n:
         node = nodes[i]
         p = int(parent[i])
-        hidden = not node.visible or (p >= 0 and nodes[p].kind == "switch"
-                                      and node not in nodes[p].children_to_draw())
+        hidden = not node.visible or (
+            p >= 0 and nodes[p].kind == "switch" and node not in nodes[p].children_to_draw()
+        )
         if hidden or (p >= 0 and not visible[p]):
-            visible[i:end[i]] = False
+            visible[i : end[i]] = False
             i = int(end[i])
             continue
         i += 1
@@ -152,7 +174,8 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
     base_state.update(overrides)
     # scope stack entries: (end, state dict, state as a sorted tuple, material values)
     stack: list[tuple[int, dict, tuple, tuple | None]] = [
-        (n, base_state, tuple(sorted(base_state.items())), None)]
+        (n, base_state, tuple(sorted(base_state.items())), None)
+    ]
     groups: dict[tuple, DrawGroup] = {}
     visited = dropped = 0
     for i in range(n):
@@ -180,10 +203,15 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
                 lights = lights[:MAX_LIGHTS]
             lit = bool(state["lighting"]) and mesh.normals is not None
             key_prog = ProgramKey(
-                shading=state["shading"], lighting=lit, lights=len(lights) if lit else 0,
-                specular_model=state["specular_model"], local_viewer=state["local_viewer"],
-                two_sided=state["two_sided"], color_material=state["color_material"],
-                vertex_colors=mesh.colors is not None, fog=state["fog_mode"],
+                shading=state["shading"],
+                lighting=lit,
+                lights=len(lights) if lit else 0,
+                specular_model=state["specular_model"],
+                local_viewer=state["local_viewer"],
+                two_sided=state["two_sided"],
+                color_material=state["color_material"],
+                vertex_colors=mesh.colors is not None,
+                fog=state["fog_mode"],
                 positional=lit and any(nodes[li].position[3] != 0.0 for li in lights),
                 spots=lit and any(nodes[li].spot_cutoff != 180.0 for li in lights),
             )

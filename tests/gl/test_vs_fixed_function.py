@@ -85,3 +85,20 @@ def test_render_state_subtree_matches_push_attrib(draw, draw_legacy):
     rs.add_child(Transform(translation=(-1.2, 0.8, 0))).add_child(
         Geometry("torus", color=(1, 1, 0, 1), params={"inner": 0.15, "outer": 0.5}))
     _compare(draw(scene, view, proj), draw_legacy(scene, view, proj))
+
+
+@pytest.mark.parametrize("name", ["point", "spot", "local_viewer", "fog_exp", "directional", "two_sided"])
+@pytest.mark.parametrize("shading", ["gouraud", "flat"])
+def test_non_rigid_views_and_sheared_instances_match_fixed_function(draw, draw_legacy, name, shading):
+    """A view with scale in it keeps lighting in OpenGL's eye space, and instances with
+    non-uniform scale and shear use their inverse-transpose normals: both still match GL."""
+    scene, _light, view, proj = _lit_sphere(**dict(LIGHTS[name]))
+    scene.settings.shading = shading
+    t = next(n for n in scene.nodes if n.kind == "transform")
+    t.set_components(scale=(1.3, 0.7, 1.0), shear=(0.3, 0.0, 0.1))
+    squash = fm.scale(1.15, 0.9, 1.0) @ view
+    from renderer.gl.renderer import _is_rigid
+
+    assert _is_rigid(view) and not _is_rigid(squash)
+    _compare(draw(scene, squash, proj), draw_legacy(scene, squash, proj))
+    _compare(draw(scene, view, proj), draw_legacy(scene, view, proj))

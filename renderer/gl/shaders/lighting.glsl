@@ -8,6 +8,8 @@
 #if LIGHTING
 uniform vec4 u_material[5];  // ambient, diffuse, specular, emission, (shininess, 0, 0, 0)
 uniform vec4 u_global_ambient;
+uniform vec3 u_eye_pos;  // the eye in the lighting frame (the origin in eye space)
+uniform vec3 u_eye_dir;  // the infinite viewer's direction (0, 0, 1) in the lighting frame
   #if NUM_LIGHTS > 0
 uniform vec4 u_lights[7 * NUM_LIGHTS];
   #endif
@@ -25,9 +27,9 @@ vec4 light_model(vec3 P, vec3 n, vec4 color) {
     vec3 c = u_material[3].rgb + a_cm.rgb * u_global_ambient.rgb;
   #if NUM_LIGHTS > 0
   #if LOCAL_VIEWER
-    vec3 to_eye = normalize(-P);
+    vec3 to_eye = normalize(u_eye_pos - P);
   #else
-    vec3 to_eye = vec3(0.0, 0.0, 1.0);
+    vec3 to_eye = u_eye_dir;
   #endif
     for (int k = 0; k < NUM_LIGHTS; ++k) {
         vec4 lp = u_lights[7 * k];

@@ -14,6 +14,7 @@ in vec4 v_back;
 
 uniform vec4 u_fog_color;
 uniform vec3 u_fog;  // start, end, density
+uniform vec4 u_view_z;  // the view matrix's third row: eye z of a lighting-frame point
 
 out vec4 frag_color;
 
@@ -38,7 +39,11 @@ void main() {
   #endif
 #endif
 #if FOG
+  #if WORLD_SPACE
+    float z = abs(dot(u_view_z, vec4(v_eye, 1.0)));  // OpenGL's fog distance: |eye z|
+  #else
     float z = abs(v_eye.z);  // OpenGL's fog distance approximation: |eye z|
+  #endif
   #if FOG == 1
     float f = (u_fog.y - z) / (u_fog.y - u_fog.x);
   #elif FOG == 2

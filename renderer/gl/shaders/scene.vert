@@ -11,6 +11,8 @@ layout(location = 11) in vec4 i_color;    // per instance: the current colour (g
 uniform mat4 u_view;
 uniform mat3 u_view_normal;
 uniform mat4 u_viewproj;  // projection * view
+// WORLD_SPACE: the view is rigid, so lighting is done in world coordinates (the same numbers
+// as OpenGL's eye space, rotated): no per-vertex view transform of positions or normals.
 
 out vec3 v_eye;
 #if SHADING == 2
@@ -29,11 +31,23 @@ out vec4 v_back;
 void main() {
     vec4 world = i_model * vec4(a_position, 1.0);
     gl_Position = u_viewproj * world;
-#if NEEDS_EYE
+#if NEEDS_EYE && WORLD_SPACE
+    v_eye = world.xyz / world.w;  // "eye" here means the lighting frame: world coordinates
+#elif NEEDS_EYE
     vec4 eye = u_view * world;
     v_eye = eye.xyz / eye.w;
 #else
     v_eye = vec3(0.0);  // nothing reads it: no positional light, local viewer or fog
+#endif
+#if RIGID_NORMALS
+    vec3 obj_n = mat3(i_model) * a_normal;
+#else
+    vec3 obj_n = i_normal * a_normal;
+#endif
+#if WORLD_SPACE
+    vec3 lit_n = obj_n;
+#else
+    vec3 lit_n = u_view_normal * obj_n;
 #endif
 #if VERTEX_COLORS
     vec4 color = a_color;
@@ -41,11 +55,11 @@ void main() {
     vec4 color = i_color;
 #endif
 #if SHADING == 2
-    v_normal = u_view_normal * (i_normal * a_normal);
+    v_normal = lit_n;
     v_color = color;
 #else
   #if LIGHTING
-    vec3 n = normalize(u_view_normal * (i_normal * a_normal));
+    vec3 n = normalize(lit_n);
     v_front = light_model(v_eye, n, color);
     #if TWO_SIDED
     v_back = light_model(v_eye, -n, color);
