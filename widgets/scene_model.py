@@ -123,10 +123,11 @@ class SceneModel(QAbstractItemModel):
                 self.dataChanged.emit(idx, idx.siblingAtColumn(1))
 
     def _forget_below(self, parent, node) -> None:
-        ids = {p.id for p in [parent]}
-        for path in [p for p in self._items if len(p) >= 2 and p[-2] in ids and node.id in p]:
+        """Drop the cached items of the removed occurrence(s) of ``node`` under ``parent``."""
+        gone = [p for p in self._items if len(p) >= 2 and p[-2] == parent.id and p[-1] == node.id]
+        for path in gone:
             for q in [q for q in self._items if q[: len(path)] == path]:
-                self._items.pop(q, None)
+                del self._items[q]
 
     def _refresh_shared(self, node) -> None:
         # the "shared" mark of a node changes everywhere it appears

@@ -252,12 +252,6 @@ class Renderer:
             del self._lists[serial]
         self.gpu.collect([g for e in self._lists.values() for g in e[2].groups])
 
-    def forget(self, scene) -> None:
-        """Drop ``scene``'s render list and free what only it used (context current)."""
-        self._lists.pop(scene.serial, None)
-        self._collect()
-        self.gpu.flush()
-
     # uniforms ----------------------------------------------------------------------------------
     @staticmethod
     def _eye_lights(cache, frame, light_instances, eye_dir) -> dict[int, np.ndarray]:

@@ -127,9 +127,6 @@ class GpuCache:
             GL.glDeleteBuffers(len(self._doomed_buffers), self._doomed_buffers)
             self._doomed_buffers = []
 
-    def live_buffer_count(self) -> int:
-        return sum(len(m.buffers()) for m in self.meshes.values()) + len(self.groups)
-
     def release_all(self) -> None:
         self.collect([])
         self.flush()
