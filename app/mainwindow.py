@@ -56,7 +56,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.ctm = CtmDialog(self.viewport, self.selection, self)
 
         self.fps_label, self.tri_label, self.draw_label = QLabel(), QLabel(), QLabel()
-        for lab in (self.fps_label, self.tri_label, self.draw_label):
+        for lab, width in ((self.fps_label, 120), (self.tri_label, 140), (self.draw_label, 100)):
+            lab.setMinimumWidth(width)
             self.statusBar().addPermanentWidget(lab)
         self.viewport.frame_done.connect(self._stats)
 
@@ -82,15 +83,26 @@ class MainWindow(FileOpsMixin, QMainWindow):
 
     def _restore_layout(self) -> None:
         self.resize(1280, 800)
-        self.resizeDocks(self.docks[:2], [280, 340], Qt.Horizontal)
-        self.resizeDocks([self.docks[0], self.docks[2]], [520, 200], Qt.Vertical)
         self._default_state = self.saveState()
         s = QSettings()
         geo, state = s.value("window/geometry"), s.value("window/state")
+        self._fresh_layout = not isinstance(state, QByteArray | bytes)
         if isinstance(geo, QByteArray | bytes):
             self.restoreGeometry(geo)
-        if isinstance(state, QByteArray | bytes):
+        if not self._fresh_layout:
             self.restoreState(state)
+
+    def _default_dock_sizes(self) -> None:
+        self.resizeDocks(self.docks[:2], [280, 340], Qt.Horizontal)
+        self.resizeDocks([self.docks[0], self.docks[2]], [520, 200], Qt.Vertical)
+
+    def showEvent(self, e) -> None:
+        super().showEvent(e)
+        if getattr(self, "_fresh_layout", False):  # first run: sizes apply once laid out
+            self._fresh_layout = False
+            from PySide6.QtCore import QTimer
+
+            QTimer.singleShot(0, self._default_dock_sizes)
 
     def reset_layout(self) -> None:
         if self._default_state is not None:
@@ -98,6 +110,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
             for d in self.docks[:3]:
                 d.show()
             self.resize(1280, 800)
+            self._default_dock_sizes()
 
     def closeEvent(self, e) -> None:
         if not self.maybe_save():
