@@ -23,7 +23,7 @@ __all__ = ["PRIMITIVES", "build", "course_sphere", "sphere", "cube", "cone", "cy
            "icosahedron", "color_cube", "rgb_triangle", "plane"]
 
 
-def _quad_grid(pos, nrm, uv, rows: int, cols: int, name: str, extra=None):
+def _quad_grid(pos, nrm, uv, rows: int, cols: int):
     """Triangulate a (rows+1) x (cols+1) vertex grid laid out row-major; row r+1 is 'up'."""
     r, c = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
     a = (r * (cols + 1) + c).ravel()
@@ -47,7 +47,7 @@ def course_sphere(radius: float = 0.75, step: float = 10.0) -> MeshData:
     unit = np.stack([x, y, z], -1).reshape(-1, 3)
     uv = np.stack([(th / (2 * math.pi) + 0.5), (ph / math.pi + 0.5)], -1).reshape(-1, 2)
     rows, cols = len(phis) - 1, len(thetas) - 1
-    pos, nrm, uvs, tris, edges = _quad_grid(unit * radius, unit, uv, rows, cols, "course_sphere")
+    pos, nrm, uvs, tris, edges = _quad_grid(unit * radius, unit, uv, rows, cols)
     tris = tris[:, ::-1]  # theta runs clockwise seen from outside: flip to wind CCW
     # Close the ends with fans at -80 and +80 degrees, as the course does.
     ring = math.cos(80.0 * c)
@@ -84,7 +84,7 @@ def sphere(radius: float = 1.0, slices: int = 16, stacks: int = 16) -> MeshData:
     P, T = np.meshgrid(ph, th, indexing="ij")
     unit = np.stack([np.cos(T) * np.sin(P), np.sin(T) * np.sin(P), np.cos(P)], -1).reshape(-1, 3)
     uv = np.stack([T / (2 * math.pi), 1.0 - P / math.pi], -1).reshape(-1, 2)
-    pos, nrm, uvs, tris, edges = _quad_grid(unit * radius, unit, uv, stacks, slices, "sphere")
+    pos, nrm, uvs, tris, edges = _quad_grid(unit * radius, unit, uv, stacks, slices)
     # drop the degenerate triangles at the poles
     p = pos[tris]
     area = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
@@ -171,7 +171,7 @@ def _revolve(profile, nprof, slices, name):
     ln = np.linalg.norm(nrm, axis=1, keepdims=True)
     nrm = nrm / np.where(ln > 0, ln, 1)
     uv = np.stack(np.meshgrid(th / (2 * math.pi), np.linspace(0, 1, len(profile)))[::1], -1).reshape(-1, 2)
-    pos, nrm, uv, tris, edges = _quad_grid(pos, nrm, uv, len(profile) - 1, slices, name)
+    pos, nrm, uv, tris, edges = _quad_grid(pos, nrm, uv, len(profile) - 1, slices)
     p = pos[tris]
     area = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
     return pos, nrm, uv, tris[area > 1e-14], edges
@@ -233,7 +233,7 @@ def torus(inner: float = 0.25, outer: float = 1.0, sides: int = 16, rings: int =
     centre = np.stack([outer * np.cos(T), outer * np.sin(T), np.zeros_like(T)], -1)
     pos = (centre + inner * nrm).reshape(-1, 3)
     uv = np.stack([T / (2 * math.pi), P / (2 * math.pi)], -1).reshape(-1, 2)
-    pos, nrm, uv, tris, edges = _quad_grid(pos, nrm.reshape(-1, 3), uv, sides, rings, "torus")
+    pos, nrm, uv, tris, edges = _quad_grid(pos, nrm.reshape(-1, 3), uv, sides, rings)
     return MeshData(pos, tris, nrm, uv, edges=edges, name=f"torus({inner:g}, {outer:g})")
 
 
@@ -245,7 +245,7 @@ def plane(width: float = 10.0, depth: float = 10.0, divisions: int = 10) -> Mesh
     pos = np.stack([X, np.zeros_like(X), Z], -1).reshape(-1, 3)
     nrm = np.tile([0.0, 1.0, 0.0], (len(pos), 1))
     uv = np.stack([(X + width / 2) / width, (depth / 2 - Z) / depth], -1).reshape(-1, 2)
-    pos, nrm, uv, tris, edges = _quad_grid(pos, nrm, uv, divisions, divisions, "plane")
+    pos, nrm, uv, tris, edges = _quad_grid(pos, nrm, uv, divisions, divisions)
     return MeshData(pos, tris, nrm, uv, edges=edges, name=f"plane({width:g}x{depth:g})")
 
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from OpenGL import GL
 
+from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
 from .program import ProgramCache
 from .renderlist import build_render_list
@@ -130,12 +131,6 @@ def _effective_key(group, world_space: bool):
     return group._eff[1]
 
 
-def _cofactor3(m: np.ndarray) -> np.ndarray:
-    a = m[:3, :3]
-    c = np.stack([np.cross(a[:, 1], a[:, 2]), np.cross(a[:, 2], a[:, 0]), np.cross(a[:, 0], a[:, 1])], 1)
-    return c * (1.0 if np.linalg.det(a) >= 0 else -1.0)
-
-
 class Renderer:
     """Draws scenes; create it (and call it) with the target GL context current."""
 
@@ -193,7 +188,7 @@ class Renderer:
         GL.glDepthFunc(GL.GL_LEQUAL)
         view = np.asarray(view, dtype=np.float64)
         view32 = view.astype(np.float32)
-        view_n = _cofactor3(view).astype(np.float32)
+        view_n = fm.cofactor_normal_matrix(view).astype(np.float32)
         viewproj32 = (np.asarray(projection, dtype=np.float64) @ view).astype(np.float32)
         world_space = _is_rigid(view)
         if world_space:  # light in world coordinates: the eye and its (0, 0, 1) axis in world

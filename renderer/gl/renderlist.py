@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import math as fm
 from ..scene.state import STATE_DEFAULTS, Material
 
 __all__ = ["DrawGroup", "RenderList", "build_render_list", "MAX_LIGHTS", "ProgramKey"]
@@ -104,14 +105,7 @@ class DrawGroup:
         k = len(w)
         out = np.empty((k, 29), dtype=np.float32)
         out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
-        a = w[:, :3, :3]
-        c0, c1, c2 = a[:, :, 0], a[:, :, 1], a[:, :, 2]
-        # cofactor matrix: proportional to the inverse transpose, defined even when singular;
-        # its columns are the cross products of the matrix's columns
-        cof = np.stack([np.cross(c1, c2), np.cross(c2, c0), np.cross(c0, c1)], axis=2)
-        det = np.einsum("ki,ki->k", c0, cof[:, :, 0])
-        cof *= np.where(det < 0, -1.0, 1.0)[:, None, None]
-        out[:, 16:25] = cof.transpose(0, 2, 1).reshape(k, 9)
+        out[:, 16:25] = fm.cofactor_normal_matrix(w).transpose(0, 2, 1).reshape(k, 9)
         out[:, 25:29] = self._colors
         return out
 

@@ -10,6 +10,7 @@ OpenGL uses degrees.  See ``matrix`` for the constructors, ``quat`` for quaterni
 from .decompose import ORDERS, Decomposition, compose, decompose, euler_from_matrix, euler_matrix
 from .matrix import (
     as_matrix,
+    cofactor_normal_matrix,
     frustum,
     identity,
     invert,
@@ -40,7 +41,8 @@ from .stack import MODELVIEW, PROJECTION, TEXTURE, MatrixStack
 
 __all__ = [
     "ORDERS", "Decomposition", "compose", "decompose", "euler_from_matrix", "euler_matrix",
-    "as_matrix", "frustum", "identity", "invert", "is_invertible", "look_at", "normal_matrix",
+    "as_matrix", "cofactor_normal_matrix", "frustum", "identity", "invert", "is_invertible",
+    "look_at", "normal_matrix",
     "normalize", "ortho", "ortho2d", "perspective", "rotate", "rotate_axes", "rotate_from_to",
     "rotate_x", "rotate_y", "rotate_z", "scale", "shear", "transform_point", "transform_points",
     "transform_vector", "transform_vectors", "translate", "vec3", "Quat", "slerp",

@@ -45,6 +45,7 @@ __all__ = [
     "transform_vector",
     "transform_vectors",
     "normal_matrix",
+    "cofactor_normal_matrix",
     "as_matrix",
     "vec3",
     "normalize",
@@ -337,3 +338,17 @@ def normal_matrix(m) -> np.ndarray:
     if not math.isfinite(det) or abs(det) < 1e-300:
         raise ValueError("normal_matrix: the upper 3x3 is singular")
     return np.linalg.inv(a).T
+
+
+def cofactor_normal_matrix(m) -> np.ndarray:
+    """The cofactor of the upper 3x3 of ``m`` (one matrix or a stack ``(..., 4, 4)``), signed so
+    that it keeps a mirror's normals pointing outwards.
+
+    It is ``det * inverse-transpose``: the same directions as ``normal_matrix`` (normals are
+    renormalised after it), but defined for singular matrices and cheaper: its columns are the
+    cross products of the matrix's columns."""
+    a = np.asarray(m, dtype=np.float64)[..., :3, :3]
+    c0, c1, c2 = a[..., :, 0], a[..., :, 1], a[..., :, 2]
+    cof = np.stack([np.cross(c1, c2), np.cross(c2, c0), np.cross(c0, c1)], axis=-1)
+    det = np.einsum("...i,...i->...", c0, cof[..., :, 0])
+    return cof * np.where(det < 0, -1.0, 1.0)[..., None, None]

@@ -208,3 +208,18 @@ def test_matrix_stack_verbs_modes_and_errors():
         st.matrix_mode("colour")
     assert not st.top().flags.writeable
     assert "gluPerspective(60, 1, 2, 10)" in st.log
+
+
+def test_cofactor_normal_matrix_matches_the_inverse_transpose_in_direction():
+    rng = np.random.default_rng(5)
+    def one():
+        q = fm.Quat.from_axis_angle(rng.uniform(0, 360), rng.normal(size=3))
+        return fm.compose(rng.normal(size=3), q, rng.uniform(-3, 3, 3), rng.normal(scale=0.3, size=3))
+
+    ms = np.stack([one() for _ in range(10)])
+    cof = fm.cofactor_normal_matrix(ms)
+    for m, c in zip(ms, cof, strict=True):
+        n = fm.normal_matrix(m)
+        k = c[0, 0] / n[0, 0]
+        assert k > 0 and np.allclose(c, k * n)  # same directions, never flipped (mirrors too)
+    assert np.allclose(fm.cofactor_normal_matrix(fm.scale(0, 1, 1))[:, 0], (1, 0, 0))  # singular is fine
