@@ -12,11 +12,26 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from types import MappingProxyType
 
 import numpy as np
 
 __all__ = ["Field", "fields_of", "rgba", "vec", "number", "integer", "boolean", "choice", "text",
-           "optional"]
+           "optional", "quote"]
+
+QUOTE_LIMIT = 60  # characters of a rejected value that an error message repeats
+
+
+def quote(value, limit: int = QUOTE_LIMIT) -> str:
+    """``repr(value)`` cut to ``limit`` characters, so that a 1 MB value never fills a message."""
+    if isinstance(value, list | tuple | dict | str) and len(value) > 10 * limit:
+        unit = "characters" if isinstance(value, str) else "items"
+        return f"<{type(value).__name__} of {len(value):,} {unit}>"
+    try:
+        r = repr(value)
+    except Exception:  # a value whose repr fails is still named by its type
+        r = f"<{type(value).__name__}>"
+    return r if len(r) <= limit else r[: limit - 4] + " ..."
 
 
 class Field:
@@ -35,8 +50,7 @@ class Field:
         return getattr(obj, self.attr, self.default)
 
     def __set__(self, obj, value):
-        label = f"{type(obj).__name__} '{getattr(obj, 'name', '?')}' {self.name}"
-        new = self.check(value, label)
+        new = self.check(value, Label(obj, self.name))
         old = self.__get__(obj)
         if _same(old, new):
             return
@@ -51,6 +65,22 @@ class Field:
         obj._changed(self.name)
 
 
+class Label:
+    """``Transform 'Arm' rotation`` for error messages, formatted only when a message is made
+    (building the string for every accepted value would cost more than the check itself)."""
+
+    __slots__ = ("obj", "field")
+
+    def __init__(self, obj, field: str):
+        self.obj, self.field = obj, field
+
+    def __str__(self) -> str:
+        name = getattr(self.obj, "_f_name", None) or type(self.obj).__name__
+        return f"{type(self.obj).__name__} {quote(name, 40)} {self.field}"
+
+    __format__ = lambda self, spec: format(str(self), spec)  # noqa: E731
+
+
 def _same(a, b) -> bool:
     try:
         return type(a) is type(b) and a == b
@@ -59,6 +89,14 @@ def _same(a, b) -> bool:
 
 
 def fields_of(cls) -> dict[str, Field]:
+    """The class's fields in declaration order (a read-only view, computed once per class)."""
+    return _FIELDS.get(cls) or _FIELDS.setdefault(cls, MappingProxyType(_collect(cls)))
+
+
+_FIELDS: dict[type, MappingProxyType] = {}
+
+
+def _collect(cls) -> dict[str, Field]:
     out: dict[str, Field] = {}
     for klass in reversed(cls.__mro__):
         for k, v in vars(klass).items():
@@ -69,10 +107,14 @@ def fields_of(cls) -> dict[str, Field]:
 
 # validators: each takes (value, label) and returns the immutable stored value ----------------
 def _floats(value, label, n):
+    if type(value) in (tuple, list) and len(value) == n and \
+            all(type(x) is float or (type(x) is int and abs(x) < 2**53) for x in value):
+        if all(map(math.isfinite, value)):  # the common case, without numpy's overhead
+            return tuple(float(x) for x in value)
     try:
         a = np.asarray(value, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
-        raise ValueError(f"{label}: expected {n} numbers, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{label}: expected {n} numbers, got {quote(value)}") from None
     if a.size != n:
         raise ValueError(f"{label}: expected {n} numbers, got {a.size}")
     if not np.all(np.isfinite(a)):
@@ -104,11 +146,11 @@ def vec(n: int):
 def number(lo=-math.inf, hi=math.inf, lo_open=False):
     def check(value, label):
         if isinstance(value, bool):
-            raise ValueError(f"{label}: expected a number, got {value!r}")
+            raise ValueError(f"{label}: expected a number, got {quote(value)}")
         try:
             v = float(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"{label}: expected a number, got {value!r}") from None
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(f"{label}: expected a number, got {quote(value)}") from None
         if not math.isfinite(v):
             raise ValueError(f"{label}: {v!r} is not a finite number")
         if v < lo or v > hi or (lo_open and v == lo):
@@ -120,8 +162,11 @@ def number(lo=-math.inf, hi=math.inf, lo_open=False):
 
 def integer(lo=-(2**31), hi=2**31 - 1):
     def check(value, label):
-        if isinstance(value, bool) or not isinstance(value, int | float | np.integer) or int(value) != value:
-            raise ValueError(f"{label}: expected a whole number, got {value!r}")
+        bad = isinstance(value, bool) or not isinstance(value, int | float | np.integer)
+        if not bad and isinstance(value, float | np.floating) and not math.isfinite(value):
+            bad = True
+        if bad or int(value) != value:
+            raise ValueError(f"{label}: expected a whole number, got {quote(value)}")
         v = int(value)
         if not lo <= v <= hi:
             raise ValueError(f"{label}: {v} is outside [{lo}, {hi}]")
@@ -131,7 +176,7 @@ def integer(lo=-(2**31), hi=2**31 - 1):
 
 def boolean(value, label):
     if not isinstance(value, bool | np.bool_):
-        raise ValueError(f"{label}: expected true or false, got {value!r}")
+        raise ValueError(f"{label}: expected true or false, got {quote(value)}")
     return bool(value)
 
 
@@ -140,15 +185,15 @@ boolean.kind, boolean.info = "bool", {}
 
 def choice(*options):
     def check(value, label):
-        if value not in options:
-            raise ValueError(f"{label}: {value!r} is not one of {', '.join(map(str, options))}")
+        if not isinstance(value, str | int | float | type(None)) or value not in options:
+            raise ValueError(f"{label}: {quote(value)} is not one of {', '.join(map(str, options))}")
         return value
     return _meta(check, "choice", options=options)
 
 
 def text(value, label):
     if not isinstance(value, str) or not value.strip():
-        raise ValueError(f"{label}: expected a non-empty name, got {value!r}")
+        raise ValueError(f"{label}: expected a non-empty name, got {quote(value)}")
     return value
 
 

@@ -10,6 +10,8 @@ or ``None`` to use the one in scope.
 
 from __future__ import annotations
 
+import os
+
 from ..geometry import MeshData, build, validate_params
 from .fields import Field, rgba
 from .node import Node
@@ -30,7 +32,7 @@ class Geometry(Node):
         self._primitive = None
         self._params: dict = {}
         self._mesh: MeshData | None = None
-        self._source = source
+        self._source = _absolute(source)
         self._material: Material | None = None
         super().__init__(name or (primitive or getattr(mesh, "name", None) or "Mesh"), **kw)
         if primitive is not None:
@@ -54,6 +56,8 @@ class Geometry(Node):
 
     @property
     def source(self) -> str | None:
+        """The mesh file this mesh came from, as an absolute path (None for primitives and
+        inline meshes).  Saving writes it relative to the folder of the file written."""
         return self._source
 
     def set_params(self, **params) -> None:
@@ -74,7 +78,7 @@ class Geometry(Node):
     def set_mesh(self, mesh: MeshData, source: str | None = None) -> None:
         if not isinstance(mesh, MeshData):
             mesh = MeshData.from_trimesh(mesh, name=self.name)
-        self._primitive, self._params, self._mesh, self._source = None, {}, mesh, source
+        self._primitive, self._params, self._mesh, self._source = None, {}, mesh, _absolute(source)
         self._changed("mesh")
 
     @property
@@ -104,3 +108,11 @@ class Geometry(Node):
         if self._material is None:
             self.material = Material(f"{self.name} material")
         return self._material
+
+
+def _absolute(source) -> str | None:
+    """External references are kept absolute in memory, so that saving anywhere re-relativises
+    them correctly (a relative path would silently change meaning with the current folder)."""
+    if source is None:
+        return None
+    return os.path.abspath(os.fspath(source))

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import uuid
 
-from .fields import Field, boolean, fields_of, integer, text
+from .fields import Field, Label, boolean, fields_of, integer, text
 
 __all__ = ["Node", "Group", "Switch", "new_id"]
 
@@ -42,6 +42,35 @@ class Node:
         for c in children:
             self.add_child(c)
 
+    @classmethod
+    def from_values(cls, node_id: str, values: dict):
+        """A new node with ``values`` for its fields, validated together as one set (the
+        loader's fast path: no per-field events, since the node is in no scene yet)."""
+        node = cls.__new__(cls)
+        node._init_bare(node_id)
+        node._assign(values)
+        return node
+
+    def _init_bare(self, node_id: str) -> None:
+        if not isinstance(node_id, str) or not node_id:
+            raise ValueError(f"node id must be a non-empty string, got {node_id!r}")
+        self._id = node_id
+        self._children = []
+        self._parents = []
+        self._scene = None
+        self._version = 0
+
+    def _assign(self, values: dict) -> None:
+        known = fields_of(type(self))
+        for k, v in values.items():
+            f = known.get(k)
+            if f is None:
+                raise ValueError(f"{type(self).__name__}: unknown field {k!r}")
+            setattr(self, f.attr, f.check(v, Label(self, k)))
+        hook = getattr(self, "_check_consistency", None)
+        if hook is not None:
+            hook()
+
     # identity -------------------------------------------------------------------------------
     @property
     def id(self) -> str:
@@ -66,7 +95,7 @@ class Node:
         for k, v in values.items():
             if k not in known:
                 raise ValueError(f"{type(self).__name__}: unknown field {k!r}")
-            staged[k] = known[k].check(v, f"{type(self).__name__} '{self.name}' {k}")
+            staged[k] = known[k].check(v, Label(self, k))
         old = {k: getattr(self, k) for k in staged}
         for k, v in staged.items():
             setattr(self, known[k].attr, v)

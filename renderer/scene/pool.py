@@ -12,8 +12,6 @@ may share the pool).
 
 from __future__ import annotations
 
-import weakref
-
 import numpy as np
 
 __all__ = ["MatrixPool", "POOL"]
@@ -36,9 +34,8 @@ class MatrixPool:
             self._next += 1
             if slot >= len(self.data):
                 self._grow()
-        self.write(slot, np.eye(4) if matrix is None else matrix)
-        weakref.finalize(owner, self._release, slot)
-        return slot
+        self.write(slot, _EYE if matrix is None else matrix)
+        return slot  # the owner gives it back with release() when it is collected
 
     def _grow(self) -> None:
         n = len(self.data)
@@ -49,11 +46,19 @@ class MatrixPool:
         stamps[:n] = self.stamps
         self.data, self.stamps = data, stamps
 
-    def _release(self, slot: int) -> None:
+    def release(self, slot: int) -> None:
         self._free.append(slot)
 
     def write(self, slot: int, matrix) -> None:
         self.data[slot] = matrix
+        self.counter += 1
+        self.stamps[slot] = self.counter
+
+    def write_translation(self, slot: int, t) -> None:
+        """``write(slot, translate(t))`` without building the matrix first."""
+        m = self.data[slot]
+        m[:] = _EYE
+        m[:3, 3] = t
         self.counter += 1
         self.stamps[slot] = self.counter
 
@@ -68,4 +73,6 @@ class MatrixPool:
         return m
 
 
+_EYE = np.eye(4)
+_EYE.flags.writeable = False
 POOL = MatrixPool()

@@ -30,25 +30,25 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from .fields import fields_of
+from .fields import fields_of, quote
+from .fileio import FileWriteError, atomic_write_text, read_bytes_bounded
 from .geometry import Geometry
-from .node import Group, Node, Switch
+from .limits import MAX_NODES, MAX_PATHS, MAX_SCENE_FILE_BYTES
+from .node import Group, Node, Switch, new_id
 from .scene import Scene
 from .state import STATE_FIELDS, Light, Material, RenderState
 from .transform import Camera, Transform
 
 __all__ = ["FORMAT", "VERSION", "SceneFormatError", "scene_to_dict", "scene_from_dict",
-           "save_scene", "load_scene", "dumps", "loads", "atomic_write_text"]
+           "save_scene", "load_scene", "dumps", "loads", "atomic_write_text", "FileWriteError"]
 
 FORMAT = "frustum-scene"
 VERSION = 1
 KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light, Camera, RenderState)}
-_COMMON = ("id", "kind", "name", "visible", "children")
 
 
 class SceneFormatError(ValueError):
@@ -123,26 +123,13 @@ def dumps(scene: Scene, base_dir: Path | None = None) -> str:
 
 
 def save_scene(scene: Scene, path) -> None:
-    """Write atomically (see ``atomic_write_text``): an existing file is replaced only whole."""
+    """Write atomically (see ``fileio.atomic_write_text``): an existing file is replaced only
+    whole, keeps its permissions, and a symlink is written through.  Mesh files are referred to
+    relative to the folder of the file written.  Failures are a ``FileWriteError`` (a
+    ``ValueError``) with one line naming the file and the reason."""
     path = Path(path)
-    atomic_write_text(path, dumps(scene, path.parent.resolve()))
-
-
-def atomic_write_text(path, text: str) -> None:
-    """Write ``text`` to a temporary file in ``path``'s folder, flush it to disk, then rename it
-    over ``path``: readers see the old file or the new one, never a half-written one."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    folder = Path(os.path.abspath(os.path.realpath(path) if path.is_symlink() else path)).parent
+    atomic_write_text(path, dumps(scene, folder))
 
 
 # reading ---------------------------------------------------------------------------------------
@@ -150,48 +137,64 @@ def _reject_constant(name):
     raise SceneFormatError(f"{name} is not allowed in a scene file")
 
 
+def _parse_int(text: str) -> int | float:
+    """Whole numbers beyond int64 become floats (``inf`` past double precision) instead of
+    failing inside the JSON parser: every field's own check then refuses them, naming the node
+    and the field (and Python's 4300-digit limit on ``int()`` never comes into play)."""
+    if len(text) > 18:
+        return float(text)
+    return int(text)
+
+
 def loads(text: str, base_dir: Path | None = None, origin: str = "scene") -> Scene:
+    """A ``Scene`` from scene-file text; ``base_dir`` resolves relative mesh files."""
     try:
-        data = json.loads(text, parse_constant=_reject_constant)
+        data = json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except SceneFormatError as exc:
         raise SceneFormatError(f"{origin}: {exc}") from None
     except json.JSONDecodeError as exc:
         raise SceneFormatError(f"{origin}: not valid JSON ({exc.msg} at line {exc.lineno}, "
                                f"column {exc.colno})") from None
+    except RecursionError:
+        raise SceneFormatError(f"{origin}: the JSON is nested too deeply") from None
     return scene_from_dict(data, base_dir, origin)
 
 
 def load_scene(path) -> Scene:
+    """Load a scene file: strict, bounded (see ``limits``), never half-applied.  Mesh files are
+    resolved relative to the scene file and kept as absolute paths."""
     path = Path(path)
     try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise SceneFormatError(f"{path}: cannot read the file ({exc.strerror})") from None
+        raw = read_bytes_bounded(path, MAX_SCENE_FILE_BYTES, "scene file")
+    except ValueError as exc:
+        raise SceneFormatError(str(exc)) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise SceneFormatError(f"{path}: not a text file (not UTF-8)") from None
-    return loads(text, path.parent, str(path))
+    return loads(text, Path(os.path.abspath(path)).parent, str(path))
 
 
 def _matrix(value, where):
-    a = np.asarray(value, dtype=np.float64) if isinstance(value, list) else None
-    if a is None or a.size != 16:
+    if not isinstance(value, list) or len(value) != 16:
         raise SceneFormatError(f"{where}: expected 16 numbers (row-major 4x4)")
-    return a.reshape(4, 4)
+    try:
+        return np.asarray(value, dtype=np.float64).reshape(4, 4)
+    except (TypeError, ValueError, OverflowError):
+        raise SceneFormatError(f"{where}: expected 16 numbers (row-major 4x4)") from None
 
 
-def _set_fields(node: Node, d: dict, where: str, skip=()) -> None:
-    known = fields_of(type(node))
+def _file_fields(cls, d: dict, where: str, skip=()) -> dict:
+    """The fields of node class ``cls`` given in ``d`` (lists as tuples), unknown ones refused."""
+    known = fields_of(cls)
+    out = {"name": cls.kind.capitalize()}
     for k, v in d.items():
-        if k in _COMMON or k in skip:
+        if k in ("id", "kind", "children") or k in skip:
             continue
         if k not in known:
-            raise SceneFormatError(f"{where}: unknown field {k!r} for a {node.kind} node")
-        try:
-            setattr(node, k, v)
-        except ValueError as exc:
-            raise SceneFormatError(f"{where}: {exc}") from None
+            raise SceneFormatError(f"{where}: unknown field {quote(k)} for a {cls.kind} node")
+        out[k] = _tuple(v)
+    return out
 
 
 def _mesh_from(d, where: str, base_dir: Path | None):
@@ -202,98 +205,172 @@ def _mesh_from(d, where: str, base_dir: Path | None):
     if "file" in d:
         from ..geometry.load import load_mesh
 
-        f = Path(d["file"]) if isinstance(d["file"], str) else None
-        if f is None:
-            raise SceneFormatError(f"{where}: mesh 'file' must be a path")
+        if set(d) != {"file"}:
+            raise SceneFormatError(f"{where}: a mesh file reference has only the key 'file'")
+        if not isinstance(d["file"], str) or not d["file"] or "\0" in d["file"]:
+            raise SceneFormatError(f"{where}: mesh 'file' must be a path, got {quote(d['file'])}")
+        f = Path(d["file"])
         if not f.is_absolute() and base_dir is not None:
             f = base_dir / f
+        f = Path(os.path.abspath(f))
         try:
             return load_mesh(f), str(f)
         except ValueError as exc:
             raise SceneFormatError(f"{where}: {exc}") from None
+        except OSError as exc:
+            from .fileio import describe_os_error
+
+            raise SceneFormatError(f"{where}: cannot read mesh {quote(str(f))}: "
+                                   f"{describe_os_error(exc)}") from None
     try:
         args = {k: d[k] for k in ("positions", "indices")}
     except KeyError as exc:
         raise SceneFormatError(f"{where}: inline mesh needs {exc.args[0]!r}") from None
     extra = set(d) - {"positions", "indices", "normals", "uvs", "colors", "edges", "mode"}
     if extra:
-        raise SceneFormatError(f"{where}: unknown mesh key(s) {', '.join(sorted(extra))}")
+        raise SceneFormatError(f"{where}: unknown mesh key(s) {quote(', '.join(sorted(extra)))}")
     try:
         return MeshData(**args, **{k: d[k] for k in ("normals", "uvs", "colors", "edges", "mode")
                                    if k in d}), None
-    except (ValueError, TypeError) as exc:
-        raise SceneFormatError(f"{where}: {exc}") from None
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise SceneFormatError(f"{where}: mesh: {str(exc)[:200]}") from None
 
 
 def _make_node(d: dict, where: str, base_dir: Path | None) -> Node:
+    """One node from its file entry.  A node's fields are validated together, as one set (so
+    a camera's eye and centre, or a light's attenuation factors, may come in any order)."""
     kind = d.get("kind")
-    if kind not in KINDS:
-        raise SceneFormatError(f"{where}: unknown node kind {kind!r} (known: {', '.join(KINDS)})")
+    if not isinstance(kind, str) or kind not in KINDS:
+        raise SceneFormatError(f"{where}: unknown node kind {quote(kind)} (known: {', '.join(KINDS)})")
     nid = d.get("id")
     if not isinstance(nid, str) or not nid:
-        raise SceneFormatError(f"{where}: 'id' must be a non-empty string")
+        raise SceneFormatError(f"{where}: 'id' must be a non-empty string, got {quote(nid)}")
+    cls = KINDS[kind]
     name = d.get("name", kind.capitalize())
+    node_name = name if isinstance(name, str) and name.strip() else kind.capitalize()
     try:
         if kind == "geometry":
             mat = d.get("material")
             if "primitive" in d:
-                if not isinstance(d.get("params", {}), dict):
+                prim, params = d["primitive"], d.get("params", {})
+                if not isinstance(prim, str):
+                    raise SceneFormatError(f"{where}: 'primitive' must be a name, got {quote(prim)}")
+                if not isinstance(params, dict):
                     raise SceneFormatError(f"{where}: 'params' must be an object")
-                node = Geometry(d["primitive"], name, id=nid, params=d.get("params", {}))
+                node = Geometry(prim, node_name, id=nid, params=params)
             elif "mesh" in d:
                 mesh, src = _mesh_from(d["mesh"], where, base_dir)
-                node = Geometry(mesh=mesh, name=name, id=nid, source=src)
+                node = Geometry(mesh=mesh, name=node_name, id=nid, source=src)
             else:
                 raise SceneFormatError(f"{where}: a geometry node needs 'primitive' or 'mesh'")
             if mat is not None:
                 if not isinstance(mat, dict):
                     raise SceneFormatError(f"{where}: 'material' must be an object or null")
-                m = Material(f"{name} material")
-                _set_fields(m, mat, f"{where} material")
-                node.material = m
-            _set_fields(node, d, where, skip=("primitive", "params", "mesh", "material"))
+                values = _file_fields(Material, mat, f"{where} material")
+                if "name" not in mat:
+                    values["name"] = f"{node_name} material"
+                node.material = Material.from_values(new_id(), values)
+            node.set_fields(**_file_fields(cls, d, where, skip=("primitive", "params", "mesh", "material")))
         elif kind == "transform":
-            node = Transform(name=name, id=nid)
-            if d.get("mode") == "matrix":
-                node.matrix = _matrix(d.get("matrix"), f"{where} matrix")
-                _set_fields(node, d, where, skip=("mode", "matrix"))
+            mode = d.get("mode", "components")
+            if mode == "matrix":
+                matrix = _matrix(d.get("matrix"), f"{where} matrix")
+                node = Transform.from_values(nid, _file_fields(cls, d, where, skip=("mode", "matrix")))
+                node.matrix = matrix
+            elif mode == "components":
+                node = Transform.from_values(nid, _file_fields(cls, d, where))
             else:
-                _set_fields(node, d, where)
+                raise SceneFormatError(f"{where}: 'mode' must be 'components' or 'matrix', got {quote(mode)}")
         elif kind == "camera":
-            node = Camera(name, id=nid)
-            _set_fields(node, d, where, skip=("pose",))
-            if d.get("placement") == "matrix":
+            values = _file_fields(cls, d, where, skip=("pose",))
+            node = Camera.from_values(nid, values)
+            if values.get("placement") == "matrix":
                 node.pose = _matrix(d.get("pose"), f"{where} pose")
         else:
-            node = KINDS[kind](name, id=nid)
-            _set_fields(node, d, where)
-        if "visible" in d:
-            node.visible = d["visible"]
-        if "name" in d:
-            node.name = d["name"]
+            node = cls.from_values(nid, _file_fields(cls, d, where))
     except SceneFormatError:
         raise
-    except ValueError as exc:
-        raise SceneFormatError(f"{where}: {exc}") from None
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise SceneFormatError(f"{where}: {str(exc)[:300]}") from None
     return node
 
 
+def _is_id(v) -> bool:
+    return isinstance(v, str) and bool(v)
+
+
+def _link(by_id: dict, specs: list, root: Node, err) -> None:
+    """Attach every node's children (file order), refusing unknown ids, repeats, cycles and
+    graphs whose paths would explode; linear in the size of the graph."""
+    kid_lists: dict[str, list] = {}
+    for where, node, kids in specs:
+        if not isinstance(kids, list):
+            raise err(f"{where}: 'children' must be a list of ids")
+        if not all(type(k) is str and k in by_id for k in kids):
+            bad = next(k for k in kids if not (type(k) is str and k in by_id))
+            raise err(f"{where}: child id {quote(bad)} is not a node in this file")
+        if len(set(kids)) != len(kids):
+            raise err(f"{where}: a child is listed twice")
+        kid_lists[node.id] = kids
+    # in-degrees over what the root reaches; then Kahn's algorithm: a cycle leaves nodes over
+    indeg = dict.fromkeys([root.id], 0)
+    stack = [root.id]
+    while stack:
+        for k in kid_lists[stack.pop()]:
+            if k in indeg:
+                indeg[k] += 1
+            else:
+                indeg[k] = 1
+                stack.append(k)
+    if indeg[root.id]:
+        raise err(f"the root {root.name!r} is its own descendant (a cycle)")
+    paths = {root.id: 1}
+    ready, done, total = [root.id], 0, 0
+    while ready:
+        nid = ready.pop()
+        done += 1
+        p = paths[nid]
+        total += p
+        if p > MAX_PATHS or total > MAX_PATHS:
+            what = f"node {by_id[nid].name!r} is reached by {p:,} paths" if p > MAX_PATHS else \
+                f"the scene has more than {MAX_PATHS:,} instances (paths from the root)"
+            raise err(f"{what}: the limit is {MAX_PATHS:,} (a shared node under a shared node "
+                      "multiplies its instances)")
+        for k in kid_lists[nid]:
+            paths[k] = min(paths.get(k, 0) + p, MAX_PATHS + 1)
+            indeg[k] -= 1
+            if not indeg[k]:
+                ready.append(k)
+    if done < len(indeg):
+        stuck = by_id[next(k for k, v in indeg.items() if v > 0)]
+        raise err(f"node {stuck.name!r} ({stuck.id}) is part of a cycle: a node cannot be its own descendant")
+    for nid in indeg:  # acyclic and bounded: attach directly, without per-edge checks
+        node = by_id[nid]
+        kids = [by_id[k] for k in kid_lists[nid]]
+        node._children.extend(kids)
+        for c in kids:
+            c._parents.append(node)
+
+
 def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -> Scene:
+    """A ``Scene`` from the parsed file; every problem is one ``SceneFormatError``."""
     def err(msg):
         return SceneFormatError(f"{origin}: {msg}")
 
     if not isinstance(data, dict):
         raise err("the top level must be a JSON object")
     if data.get("format") != FORMAT:
-        raise err(f"not a Frustum scene ('format' is {data.get('format')!r}, expected {FORMAT!r})")
+        raise err(f"not a Frustum scene ('format' is {quote(data.get('format'))}, expected {FORMAT!r})")
     ver = data.get("version")
     if not isinstance(ver, int) or isinstance(ver, bool) or ver < 1:
-        raise err(f"'version' must be a positive whole number, got {ver!r}")
+        raise err(f"'version' must be a positive whole number, got {quote(ver)}")
     if ver > VERSION:
         raise err(f"made by a newer Frustum (format version {ver}; this one reads up to {VERSION})")
     nodes = data.get("nodes")
     if not isinstance(nodes, list) or not nodes:
         raise err("'nodes' must be a non-empty list")
+    if len(nodes) > MAX_NODES:
+        raise err(f"{len(nodes):,} nodes: the limit is {MAX_NODES:,}")
     by_id: dict[str, Node] = {}
     specs = []
     for i, d in enumerate(nodes):
@@ -301,50 +378,40 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
         if not isinstance(d, dict):
             raise err(f"{where}: each node must be an object")
         if isinstance(d.get("name"), str):
-            where += f" ({d['name']})"
+            where += f" ({d['name'][:40]}{'...' if len(d['name']) > 40 else ''})"
         try:
             node = _make_node(d, where, base_dir)
         except SceneFormatError as exc:
             raise err(str(exc)) from None
         if node.id in by_id:
-            raise err(f"{where}: duplicate id {node.id!r}")
+            raise err(f"{where}: duplicate id {quote(node.id)}")
         by_id[node.id] = node
         specs.append((where, node, d.get("children", [])))
-    for where, node, kids in specs:
-        if not isinstance(kids, list):
-            raise err(f"{where}: 'children' must be a list of ids")
-        for k in kids:
-            if k not in by_id:
-                raise err(f"{where}: child id {k!r} is not a node in this file")
-            try:
-                node.add_child(by_id[k])
-            except ValueError as exc:
-                raise err(f"{where}: {exc}") from None
-    root = by_id.get(data.get("root"))
+    rid = data.get("root")
+    root = by_id.get(rid) if _is_id(rid) else None
     if root is None:
-        raise err(f"'root' {data.get('root')!r} is not a node in this file")
+        raise err(f"'root' {quote(rid)} is not a node in this file")
+    _link(by_id, specs, root, err)
     settings = data.get("settings", {})
     if not isinstance(settings, dict):
         raise err("'settings' must be an object")
     st = RenderState.defaults()
-    for k, v in settings.items():
-        if k not in STATE_FIELDS:
-            raise err(f"settings: unknown setting {k!r}")
-        try:
-            setattr(st, k, _tuple(v))
-        except ValueError as exc:
-            raise err(f"settings: {exc}") from None
+    unknown = [k for k in settings if k not in STATE_FIELDS]
+    if unknown:
+        raise err(f"settings: unknown setting {quote(unknown[0])}")
+    try:
+        st.set_fields(**{k: _tuple(v) for k, v in settings.items()})
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise err(f"settings: {str(exc)[:300]}") from None
     scene = Scene(root, st)
     cam = data.get("active_camera")
     if cam is not None:
-        node = by_id.get(cam)
+        node = by_id.get(cam) if _is_id(cam) else None
         if not isinstance(node, Camera) or node not in scene:
-            raise err(f"'active_camera' {cam!r} is not a camera in the scene")
+            raise err(f"'active_camera' {quote(cam)} is not a camera in the scene")
         scene.active_camera = node
     return scene
 
 
 def _tuple(v):
     return tuple(v) if isinstance(v, list) else v
-
-

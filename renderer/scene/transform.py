@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import math as fm
-from .fields import Field, choice, number, optional, vec
+from .fields import Field, Label, choice, number, optional, vec
 from .node import Node
 from .pool import POOL
 
@@ -37,6 +37,25 @@ class _Posed(Node):
     def __init__(self, *args, **kw):
         self._slot = POOL.allocate(self)
         super().__init__(*args, **kw)
+
+    def __del__(self):
+        # a plain list append (no GL, no locks): cheaper than a weakref.finalize per node
+        try:
+            POOL.release(self.__dict__["_slot"])
+        except Exception:  # noqa: S110 - half-built node, or the interpreter is shutting down
+            pass
+
+    @classmethod
+    def from_values(cls, node_id: str, values: dict):
+        node = cls.__new__(cls)
+        node._slot = POOL.allocate(node)
+        node._init_bare(node_id)
+        node._assign(values)
+        node._place_from_fields()
+        return node
+
+    def _place_from_fields(self) -> None:  # pragma: no cover - overridden
+        pass
 
     @property
     def local_matrix(self) -> np.ndarray:
@@ -63,7 +82,7 @@ class Transform(_Posed):
         super().__init__(name, **kw)
         if matrix is not None:
             self.matrix = matrix
-        else:
+        elif any(k not in ("id", "children") for k in kw):  # the pool slot starts as the identity
             self._recompose()
 
     @property
@@ -79,25 +98,53 @@ class Transform(_Posed):
         self._changed("matrix")
 
     def _check_consistency(self) -> None:
-        if self.mode == "components":
+        # translations and rotations are always invertible: only a scale or a shear can flatten
+        d = self.__dict__  # (read directly: this runs for every edit and every loaded node)
+        if d.get("_f_mode", "components") == "components" and \
+                (d.get("_f_scale", _ONE) != _ONE or d.get("_f_shear", _ZERO) != _ZERO):
             _refuse_singular(self.compose(), f"Transform '{self.name}' (scale {self.scale})")
 
     def compose(self) -> np.ndarray:
-        """The matrix the components give (whatever the mode)."""
-        parts = {
-            "T": lambda: fm.translate(self.translation),
-            "R": lambda: fm.euler_matrix(self.rotation, self.rotation_order),
-            "H": lambda: fm.shear(xy=self.shear[0], xz=self.shear[1], yz=self.shear[2]),
-            "S": lambda: fm.scale(self.scale),
-        }
-        m = np.eye(4)
+        """The matrix the components give (whatever the mode); identity parts are skipped."""
+        m = None
         for letter in self.order:
-            m = m @ parts[letter]()
-        return m
+            if letter == "T":
+                t = self.translation
+                if t == (0.0, 0.0, 0.0):
+                    continue
+                part = _EYE.copy()
+                part[:3, 3] = t  # already validated: three finite floats
+            elif letter == "R":
+                if self.rotation == (0.0, 0.0, 0.0):
+                    continue
+                part = fm.euler_matrix(self.rotation, self.rotation_order)
+            elif letter == "H":
+                h = self.shear
+                if h == (0.0, 0.0, 0.0):
+                    continue
+                part = fm.shear(xy=h[0], xz=h[1], yz=h[2])
+            else:
+                if self.scale == (1.0, 1.0, 1.0):
+                    continue
+                part = fm.scale(self.scale)
+            m = part if m is None else m @ part
+        return _EYE.copy() if m is None else m
 
     def _recompose(self) -> None:
         if self.mode == "components":
             self._write(self.compose())
+
+    def _place_from_fields(self) -> None:
+        d = self.__dict__
+        if d.get("_f_mode", "components") != "components":
+            return
+        if d.get("_f_rotation", _ZERO) == _ZERO and d.get("_f_shear", _ZERO) == _ZERO and \
+                d.get("_f_scale", _ONE) == _ONE:
+            t = d.get("_f_translation", _ZERO)
+            if t != _ZERO:  # a plain translation: the common case of a loaded file
+                POOL.write_translation(self._slot, t)
+            return
+        self._recompose()
 
     def _changed(self, what: str) -> None:
         if what == "mode" and self.mode == "components":
@@ -128,7 +175,7 @@ class Transform(_Posed):
         for k, v in values.items():
             if k not in _COMPONENTS:
                 raise ValueError(f"Transform: {k!r} is not a component ({', '.join(_COMPONENTS)})")
-            staged[k] = fields[k].check(v, f"Transform '{self.name}' {k}")
+            staged[k] = fields[k].check(v, Label(self, k))
         old = {k: getattr(self, "_f_" + k, None) for k in staged}
         old_mode = self.mode
         for k, v in staged.items():
@@ -146,6 +193,11 @@ class Transform(_Posed):
             raise
         self._recompose()
         super()._changed("components")
+
+
+_EYE = np.eye(4)
+_ZERO = (0.0, 0.0, 0.0)
+_ONE = (1.0, 1.0, 1.0)
 
 
 def _refuse_singular(m, label) -> None:
@@ -187,6 +239,9 @@ class Camera(_Posed):
         self.projection_matrix(1.0)
         if self.placement == "look_at":
             fm.look_at(self.eye, self.center, self.up)
+
+    def _place_from_fields(self) -> None:
+        self._place()
 
     def _place(self) -> None:
         if self.placement == "look_at":

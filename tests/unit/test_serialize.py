@@ -126,7 +126,7 @@ def test_bad_files_are_rejected_with_a_message_naming_the_problem(text, message,
 
 
 def test_unreadable_and_binary_files(tmp_path):
-    with pytest.raises(SceneFormatError, match="cannot read"):
+    with pytest.raises(SceneFormatError, match="does not exist"):
         load_scene(tmp_path / "missing.json")
     (tmp_path / "bin.json").write_bytes(b"\xff\xfe\x00garbage")
     with pytest.raises(SceneFormatError, match="not a text file"):
@@ -145,7 +145,7 @@ def test_failed_save_leaves_the_old_file(tmp_path, monkeypatch):
 
     monkeypatch.setattr(ser.os, "replace", boom)
     scene.root.name = "changed"
-    with pytest.raises(OSError):
+    with pytest.raises(ser.FileWriteError, match="cannot save"):
         save_scene(scene, path)
     assert path.read_text() == before
     assert not list(tmp_path.glob(".s.json*"))
