@@ -1,32 +1,100 @@
-"""Mesh import through trimesh: any format it reads (OBJ, STL, PLY, OFF, GLB/glTF, 3MF, ...).
+"""Mesh import through trimesh: OBJ, STL (binary and ASCII), PLY, OFF, GLB/glTF, 3MF and DAE.
 
-``load_mesh`` returns ``MeshData`` or raises ``ValueError`` with a one-line reason (missing file,
-unknown format, corrupt data, no triangles); several meshes in one file are merged with their
-scene transforms applied.
+``load_mesh`` returns ``MeshData`` or raises ``ValueError`` with a one-line reason naming the file
+(missing file, unknown format, corrupt data, no triangles); several meshes in one file are merged
+with their scene transforms applied.  Every format in ``MESH_SUFFIXES`` (the import dialog's list)
+loads with the project's declared dependencies (3MF needs networkx and lxml, DAE pycollada,
+non-UTF-8 text formats charset-normalizer).
+
+What a mesh (and so a scene) may make Frustum read
+--------------------------------------------------
+A scene file is untrusted, so a mesh it names, and every file that mesh names, is checked before
+anything opens it (``renderer.geometry.files``, limits in ``renderer.geometry.limits``):
+
+* only **regular files** of a **known type** (mesh, image, ``.mtl`` material, ``.bin`` glTF
+  buffer): a FIFO, device, socket or folder, or a symlink to one, is refused with a message that
+  says which ("is a FIFO, not a regular file", "is a folder", "is a device, not a regular file",
+  "does not exist", "unknown mesh type '.xyz'");
+* no file larger than 512 MB ("is larger than the 512 MB limit"); a 3MF (a zip) whose members
+  declare more than 2 GB uncompressed is refused before extraction; DAE files declaring XML
+  entities are refused;
+* files a mesh references (OBJ ``mtllib`` and the ``map_*`` lines of its materials, glTF/GLB
+  ``buffers[].uri`` and ``images[].uri``, PLY ``TextureFile``) resolve relative to the mesh's
+  folder and must stay inside it; URLs are never fetched.  A missing texture or material is
+  skipped; a missing glTF buffer is an error;
+* nothing blocks: files are ``stat``-ed before they are opened and opened with ``O_NONBLOCK``;
+  the mesh is read by Frustum and handed to trimesh as bytes, with a resolver that applies the
+  same checks to every file trimesh asks for.
+
+The scene loader uses the same rule through ``renderer.geometry.files.check_readable``.
 """
 
 from __future__ import annotations
 
+import io
+import os
 from pathlib import Path
 
+from .files import (
+    MESH_SUFFIXES,
+    GuardedResolver,
+    check_archive,
+    check_readable,
+    check_references,
+    read_bytes,
+)
 from .mesh import MeshData
 
 __all__ = ["load_mesh", "MESH_SUFFIXES"]
 
-MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".3mf", ".dae", ".stl_ascii")
+_FILE_TYPE = {".stl_ascii": "stl"}
 
 
-def load_mesh(path) -> MeshData:
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def load_mesh(path, *, within=None) -> MeshData:
+    """The triangles of the mesh file ``path``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The mesh file (a suffix from ``MESH_SUFFIXES``).
+    within : str or os.PathLike, optional
+        A folder the mesh must lie inside (passed to ``check_readable``; relative paths are
+        relative to it).
+
+    Raises
+    ------
+    ValueError
+        One line naming the file: the reason it may not be read (see the module docstring),
+        or why trimesh could not make triangles of it.
+    """
+    real = check_readable(path, "mesh", within=within)
+    given = Path(os.fspath(path))
+    name = given.name
+    # the references resolve from the mesh's folder as the user names it (not a symlink's target)
+    here = Path(os.path.abspath(given if within is None else Path(within) / given))
+    suffix = given.suffix.lower()
+    data = read_bytes(real, label="mesh file")
+    if suffix == ".3mf":
+        check_archive(data, name)
+    if suffix == ".dae" and b"<!entity" in data[:1 << 20].lower():
+        raise ValueError(f"mesh file {name!r} declares XML entities, which Frustum does not read")
+    check_references(here, data)
+
     import trimesh
 
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"mesh file {str(path)!r} does not exist")
     try:
-        loaded = trimesh.load(str(path), force="mesh", process=True)
-    except Exception as exc:  # trimesh raises many types for bad files
-        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise ValueError(f"cannot read mesh {path.name!r}: {reason}") from None
+        loaded = trimesh.load(io.BytesIO(data), file_type=_FILE_TYPE.get(suffix, suffix[1:]),
+                              resolver=GuardedResolver(here), force="mesh", process=True)
+    except Exception as exc:  # trimesh and its parsers raise many types for bad files
+        raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-        raise ValueError(f"mesh file {path.name!r} contains no triangles")
-    return MeshData.from_trimesh(loaded, name=path.stem)
+        raise ValueError(f"mesh file {name!r} contains no triangles")
+    try:
+        return MeshData.from_trimesh(loaded, name=given.stem)
+    except ValueError as exc:
+        raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None

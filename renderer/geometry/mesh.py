@@ -18,14 +18,71 @@ __all__ = ["MeshData"]
 _ids = itertools.count(1)
 
 
+def _scan(a, name, kinds):
+    """Refuse strings, bools and other non-numbers hidden in (nested) lists before numpy coerces
+    them (``np.asarray(["1.9"], float)`` is 1.9, ``np.asarray([True, 2])`` is ``[1, 2]``)."""
+    if isinstance(a, np.ndarray):
+        if a.dtype.kind not in kinds:
+            what = "booleans" if a.dtype.kind == "b" else f"{a.dtype} values"
+            raise ValueError(f"mesh {name}: expected numbers, got {what}")
+        return a
+    try:
+        obj = np.asarray(a, dtype=object)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"mesh {name}: not an array of numbers ({exc})") from None
+    for x in obj.flat:
+        if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, float, np.integer, np.floating)):
+            why = " (rows of different lengths?)" if isinstance(x, (list, tuple)) else ""
+            raise ValueError(f"mesh {name}: {x!r} is not a number{why}")
+    try:
+        return np.asarray(obj.tolist() if obj.dtype == object else obj,
+                          dtype=np.float64 if "f" in kinds and "i" not in kinds else None)
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise ValueError(f"mesh {name}: not an array of numbers ({exc})") from None
+
+
 def _ro(a, dtype, cols, name):
     if a is None:
         return None
-    arr = np.ascontiguousarray(np.asarray(a, dtype=dtype))
+    a = _scan(a, name, "iuf")
+    try:
+        arr = np.ascontiguousarray(np.asarray(a, dtype=dtype))
+    except (ValueError, TypeError, OverflowError) as exc:
+        raise ValueError(f"mesh {name}: not an array of numbers ({exc})") from None
     if arr.ndim != 2 or arr.shape[1] != cols:
         raise ValueError(f"mesh {name}: expected shape (N, {cols}), got {arr.shape}")
     if arr.dtype.kind == "f" and not np.all(np.isfinite(arr)):
         raise ValueError(f"mesh {name}: contains NaN or infinity")
+    arr.flags.writeable = False
+    return arr
+
+
+def _show(v) -> str:
+    v = v.item() if hasattr(v, "item") else v
+    return str(int(v)) if isinstance(v, float) and v.is_integer() else repr(v)
+
+
+def _index(a, cols, n, name):
+    """Indices as read-only uint32 ``(M, cols)``: whole numbers (ints, or integral floats),
+    ``0 <= i < n``; strings, bools, fractions, NaN and anything that would wrap are refused."""
+    a = _scan(a, name, "iuf")
+    if a.dtype == object:  # python ints too big for int64
+        raise ValueError(f"mesh {name}: index out of range for {n} vertices")
+    if a.dtype.kind == "f":
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"mesh {name}: contains NaN or infinity")
+        frac = a != np.floor(a)
+        if frac.any():
+            raise ValueError(f"mesh {name}: index {_show(a[frac].flat[0])} is not a whole number")
+    if a.size % cols:
+        raise ValueError(f"mesh {name}: {a.size} values is not a whole number of {cols}-tuples")
+    if a.size:
+        lo, hi = a.min(), a.max()
+        if lo < 0:
+            raise ValueError(f"mesh {name}: index {_show(lo)} is negative")
+        if hi >= n:
+            raise ValueError(f"mesh {name}: index {_show(hi)} >= vertex count {n}")
+    arr = np.ascontiguousarray(a.reshape(-1, cols).astype(np.uint32))
     arr.flags.writeable = False
     return arr
 
@@ -42,13 +99,11 @@ class MeshData:
         self.positions = _ro(positions, np.float32, 3, "positions")
         n = len(self.positions)
         cols = {"triangles": 3, "lines": 2, "points": 1}[mode]
-        self.indices = _ro(np.asarray(indices).reshape(-1, cols), np.uint32, cols, "indices")
-        if self.indices.size and int(self.indices.max()) >= n:
-            raise ValueError(f"mesh indices: index {int(self.indices.max())} >= vertex count {n}")
+        self.indices = _index(indices, cols, n, "indices")
         self.normals = _ro(normals, np.float32, 3, "normals")
         self.uvs = _ro(uvs, np.float32, 2, "uvs")
         if colors is not None:
-            c = np.asarray(colors, dtype=np.float32)
+            c = np.asarray(_scan(colors, "colors", "iuf"), dtype=np.float32)
             if c.ndim == 2 and c.shape[1] == 3:
                 c = np.hstack([c, np.ones((len(c), 1), np.float32)])
             colors = c
@@ -57,7 +112,7 @@ class MeshData:
             arr = getattr(self, nm)
             if arr is not None and len(arr) != n:
                 raise ValueError(f"mesh {nm}: {len(arr)} rows for {n} vertices")
-        self.edges = _ro(edges, np.uint32, 2, "edges") if edges is not None else None
+        self.edges = _index(edges, 2, n, "edges") if edges is not None else None
         self.id = next(_ids)  # identity for GL caches; a new mesh gets a new id
         lo = self.positions.min(axis=0) if n else np.zeros(3, np.float32)
         hi = self.positions.max(axis=0) if n else np.zeros(3, np.float32)

@@ -7,7 +7,9 @@ GLUT shapes follow freeglut's geometry (z is the axis of spheres, cones, cylinde
 All triangles wind counter-clockwise seen from outside, OpenGL's front face.
 
 ``PRIMITIVES`` maps each name to its builder and parameter defaults; ``build(name, **params)``
-validates the parameters and returns the mesh.
+validates the parameters and returns the mesh.  ``validate_params`` also refuses, before anything
+is built, parameters that would make more than ``limits.MAX_PRIMITIVE_VERTICES`` (4 M) vertices:
+a 4096 x 4096 sphere would need about 9 GB while it is built.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import weakref
 
 import numpy as np
 
+from .limits import MAX_PRIMITIVE_VERTICES
 from .mesh import MeshData
 
 __all__ = ["PRIMITIVES", "build", "course_sphere", "sphere", "cube", "cone", "cylinder", "torus",
@@ -273,6 +276,9 @@ def _step(v):
     return v
 
 
+# the parameters that set how many vertices a primitive has
+_SIZE_PARAMS = ("step", "slices", "stacks", "sides", "rings", "divisions")
+
 # name -> (builder, {param: (default, validator)})
 PRIMITIVES = {
     "course_sphere": (course_sphere, {"radius": (0.75, _pos("radius")), "step": (10.0, _step)}),
@@ -293,6 +299,24 @@ PRIMITIVES = {
 }
 
 
+def _vertex_count(name: str, p: dict) -> int:
+    """Vertices the builder of ``name`` makes for the validated parameters ``p``."""
+    if name == "course_sphere":
+        thetas = len(np.arange(-180.0, 180.0 + 1e-9, p["step"]))
+        return (len(np.arange(-80.0, 80.0, p["step"])) + 1) * thetas + 2 * (thetas + 1)
+    if name == "sphere":
+        return (p["slices"] + 1) * (p["stacks"] + 1)
+    if name == "cone":
+        return (p["stacks"] + 1) * (p["slices"] + 1) + p["slices"] + 2
+    if name == "cylinder":
+        return (p["stacks"] + 1) * (p["slices"] + 1) + 2 * (p["slices"] + 2)
+    if name == "torus":
+        return (p["sides"] + 1) * (p["rings"] + 1)
+    if name == "plane":
+        return (p["divisions"] + 1) ** 2
+    return 0  # fixed-size shapes
+
+
 def validate_params(name: str, params: dict) -> dict:
     """Fill defaults and check every parameter; unknown names or bad values are a ValueError."""
     if name not in PRIMITIVES:
@@ -307,6 +331,11 @@ def validate_params(name: str, params: dict) -> dict:
             out[key] = check(params.get(key, default))
         except (TypeError, ValueError) as exc:
             raise ValueError(f"{name}: {exc}") from None
+    count = _vertex_count(name, out)
+    if count > MAX_PRIMITIVE_VERTICES:
+        knobs = " and ".join(f"{k}={out[k]:g}" for k in out if k in _SIZE_PARAMS)
+        raise ValueError(f"{name}: {knobs} make {count:,} vertices, more than the limit of "
+                         f"{MAX_PRIMITIVE_VERTICES:,} vertices per primitive")
     return out
 
 

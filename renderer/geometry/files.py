@@ -1,0 +1,358 @@
+"""Which files a scene may make Frustum read, and reading them without hanging or exploding.
+
+The rule (see also ``renderer.geometry.load``):
+
+* Only **regular files** are read: never a FIFO, a device, a socket or a folder, nor a symlink
+  to one.  The file is ``os.stat``-ed before it is opened, and opened with ``O_NONBLOCK`` and
+  ``fstat``-ed again, so a FIFO swapped in between cannot block either.
+* Only files of the **types Frustum knows**, by suffix: meshes (``MESH_SUFFIXES``), images
+  (``IMAGE_SUFFIXES``), OBJ materials (``.mtl``) and glTF buffers (``.bin``).
+* No file over ``MAX_MESH_FILE_BYTES``; archive-based meshes (3MF) are opened as zips first and
+  refused when their members declare more than ``MAX_DECOMPRESSED_BYTES`` in all.
+* Files **referenced by a mesh** (OBJ ``mtllib`` and ``map_*``, glTF/GLB ``buffers[].uri`` and
+  ``images[].uri``, PLY ``TextureFile``) resolve relative to the mesh's folder and must stay
+  inside it (after symlinks are resolved); URLs are refused.  A reference
+  that does not exist is skipped (the mesh loads without that texture or material), except a glTF
+  buffer, without which there is no mesh.
+
+``check_readable(path, kinds)`` applies the first three rules and returns the resolved absolute
+path, or raises ``ValueError`` with one line such as ``mesh file 'a.obj' is a FIFO, not a regular
+file``; the scene loader calls it for every file a scene names.  ``read_bytes`` reads a checked
+file; ``mesh_references`` lists what a mesh file refers to; ``GuardedResolver`` is the trimesh
+resolver that applies the same checks to every file trimesh itself asks for.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import re
+import stat
+import struct
+import urllib.parse
+import zipfile
+from pathlib import Path
+
+from .limits import MAX_ARCHIVE_MEMBERS, MAX_DECOMPRESSED_BYTES, MAX_MESH_FILE_BYTES, MAX_REFERENCES, MB
+
+__all__ = ["MESH_SUFFIXES", "IMAGE_SUFFIXES", "KINDS", "check_readable", "read_bytes",
+           "check_archive", "mesh_references", "check_references", "GuardedResolver"]
+
+MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".3mf", ".dae", ".stl_ascii")
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".gif", ".tif", ".tiff", ".webp")
+
+#: kind -> the suffixes a file of that kind may have
+KINDS = {
+    "mesh": MESH_SUFFIXES,
+    "image": IMAGE_SUFFIXES,
+    "material": (".mtl",),
+    "buffer": (".bin",),
+}
+REFERENCE_KINDS = ("image", "material", "buffer")
+
+
+def _kinds(kinds) -> tuple[str, ...]:
+    kinds = (kinds,) if isinstance(kinds, str) else tuple(kinds)
+    for k in kinds:
+        if k not in KINDS:
+            raise ValueError(f"unknown file kind {k!r} (known: {', '.join(KINDS)})")
+    return kinds
+
+
+def _label(kinds) -> str:
+    return f"{kinds[0]} file" if len(kinds) == 1 else "file"
+
+
+def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_MESH_FILE_BYTES) -> Path:
+    """Check that ``path`` is a file Frustum may read and return its resolved absolute path.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file, as the scene (or the user) names it.  Relative names are relative to ``within``
+        when it is given, else to the working folder.
+    kinds : str or sequence of str
+        Kinds of file acceptable here (keys of ``KINDS``); the suffix must be one of theirs.
+    within : str or os.PathLike, optional
+        A folder the resolved file must lie inside (a mesh's references: the mesh's folder).
+    max_bytes : int
+        Largest size accepted.
+
+    Raises
+    ------
+    ValueError
+        One line naming the file and why: ``does not exist``, ``is a folder``, ``is a FIFO, not a
+        regular file``, ``is a device, not a regular file``, ``is larger than the 512 MB limit``,
+        ``unknown mesh type '.xyz'``, ``is outside the folder ...``.
+    """
+    kinds = _kinds(kinds)
+    label = _label(kinds)
+    if isinstance(path, bytes) or not isinstance(path, (str, os.PathLike)):
+        raise ValueError(f"{label} name must be a string, got {path!r}")
+    text = os.fspath(path)
+    if not text.strip():
+        raise ValueError(f"{label} name is empty")
+    if "\0" in text:
+        raise ValueError(f"{label} name {text!r} contains a NUL character")
+    p = Path(text)
+    suffix = p.suffix.lower()
+    allowed = tuple(s for k in kinds for s in KINDS[k])
+    what = " or ".join(kinds)
+    unknown = ValueError(f"{label} {text!r}: unknown {what} type {suffix or '(no suffix)'} "
+                         f"(known: {', '.join(allowed)})") if suffix not in allowed else None
+    if within is not None:
+        root = Path(os.path.realpath(within))
+        if len(urllib.parse.urlparse(text).scheme) > 1:  # (one letter is a Windows drive)
+            raise ValueError(f"{label} {text!r} is a URL; only file names are read")
+        p = root / p
+        real = Path(os.path.realpath(p))
+        if not real.is_relative_to(root):
+            raise ValueError(f"{label} {text!r} is outside the folder {str(root)!r}")
+    try:
+        st = _stat(p, label, text)
+    except ValueError:
+        if unknown is not None:
+            raise unknown from None
+        raise
+    _check_mode(st, label, text)  # a folder or FIFO says so, whatever its name
+    if unknown is not None:
+        raise unknown
+    if st.st_size > max_bytes:
+        raise ValueError(f"{label} {text!r} is larger than the {max_bytes // MB} MB limit "
+                         f"({st.st_size / MB:,.0f} MB)")
+    return Path(os.path.realpath(p))
+
+
+def _stat(p, label: str, text: str):
+    try:
+        return os.stat(p)
+    except FileNotFoundError:
+        if os.path.lexists(p):
+            raise ValueError(f"{label} {text!r} is a broken symlink") from None
+        raise ValueError(f"{label} {text!r} does not exist") from None
+    except NotADirectoryError:
+        raise ValueError(f"{label} {text!r} does not exist") from None
+    except PermissionError:
+        raise ValueError(f"{label} {text!r} cannot be read (permission denied)") from None
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise ValueError(f"{label} {text!r} cannot be read ({reason})") from None
+
+
+def _check_mode(st, label: str, text: str) -> None:
+    m = st.st_mode
+    if stat.S_ISREG(m):
+        return
+    if stat.S_ISDIR(m):
+        raise ValueError(f"{label} {text!r} is a folder")
+    if stat.S_ISFIFO(m):
+        raise ValueError(f"{label} {text!r} is a FIFO, not a regular file")
+    if stat.S_ISCHR(m) or stat.S_ISBLK(m):
+        raise ValueError(f"{label} {text!r} is a device, not a regular file")
+    if stat.S_ISSOCK(m):
+        raise ValueError(f"{label} {text!r} is a socket, not a regular file")
+    raise ValueError(f"{label} {text!r} is not a regular file")
+
+
+def read_bytes(path, *, max_bytes: int = MAX_MESH_FILE_BYTES, label: str = "file") -> bytes:
+    """The contents of a regular file, opened without blocking and never more than ``max_bytes``.
+
+    Call ``check_readable`` first for its messages; this re-checks the opened file itself, so a
+    file replaced by a FIFO or a device after the check is refused instead of blocking."""
+    text = os.fspath(path)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(text, flags)
+    except OSError as exc:
+        raise ValueError(f"{label} {text!r} cannot be read ({exc.strerror or exc})") from None
+    try:
+        st = os.fstat(fd)
+        _check_mode(st, label, text)
+        if st.st_size > max_bytes:
+            raise ValueError(f"{label} {text!r} is larger than the {max_bytes // MB} MB limit")
+        chunks, total = [], 0
+        while True:
+            chunk = os.read(fd, min(1 << 24, max_bytes + 1 - total))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+            if total > max_bytes:
+                raise ValueError(f"{label} {text!r} is larger than the {max_bytes // MB} MB limit")
+    except OSError as exc:
+        raise ValueError(f"{label} {text!r} cannot be read ({exc.strerror or exc})") from None
+    finally:
+        os.close(fd)
+    return b"".join(chunks)
+
+
+def check_archive(data: bytes, name: str, *, max_total: int = MAX_DECOMPRESSED_BYTES) -> None:
+    """Refuse a zip-based mesh (3MF) that is not a zip or whose members declare too much.
+
+    Python's ``zipfile`` never inflates a member past its declared size, so checking the
+    declarations before trimesh extracts anything bounds the memory extraction can take."""
+    try:
+        with zipfile.ZipFile(io.BytesIO(data)) as z:
+            infos = z.infolist()
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError) as exc:
+        raise ValueError(f"mesh file {name!r} is not a valid zip archive ({exc})") from None
+    if len(infos) > MAX_ARCHIVE_MEMBERS:
+        raise ValueError(f"mesh file {name!r} has {len(infos):,} archive members, more than the "
+                         f"{MAX_ARCHIVE_MEMBERS:,} limit")
+    total = sum(max(0, i.file_size) for i in infos)
+    if total > max_total:
+        raise ValueError(f"mesh file {name!r} expands to {total / MB:,.0f} MB, more than the "
+                         f"{max_total // MB} MB decompressed limit")
+
+
+# references -----------------------------------------------------------------------------------
+
+_MAP_KEYS = ("map_", "bump", "disp", "decal", "norm", "refl")
+
+
+def _decode(data: bytes) -> str:
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
+
+
+def _obj_refs(data: bytes) -> list[tuple[str, str]]:
+    text = _decode(data).replace("\r\n", "\n").replace("\\\n", "")
+    refs = []
+    first = text.find("mtllib")  # what trimesh reads: the rest of the line after the first 'mtllib'
+    if first >= 0:
+        end = text.find("\n", first)
+        refs.append((text[first + 6: end if end >= 0 else None].strip(), "material"))
+    for line in text.split("\n"):
+        s = line.strip()
+        if s.startswith("mtllib"):
+            refs += [(n, "material") for n in s[6:].split()]
+    return refs
+
+
+def _mtl_refs(data: bytes) -> list[tuple[str, str]]:
+    refs = []
+    for line in _decode(data).replace("\r\n", "\n").split("\n"):
+        s = line.strip()
+        low = s.lower()
+        if low.startswith(_MAP_KEYS):
+            parts = s.split(None, 1)
+            if len(parts) == 2:
+                rest = parts[1].strip()
+                refs.append((rest, "image"))  # trimesh takes the whole rest of the line
+                last = rest.split()[-1]
+                if last != rest:
+                    refs.append((last, "image"))  # the usual reading: options, then the name
+    return refs
+
+
+def _gltf_json_refs(tree) -> list[tuple[str, str, bool]]:
+    refs = []
+    if not isinstance(tree, dict):
+        return refs
+    for key, kind, required in (("buffers", "buffer", True), ("images", "image", False)):
+        items = tree.get(key)
+        if not isinstance(items, list):
+            continue
+        for item in items:
+            uri = item.get("uri") if isinstance(item, dict) else None
+            if isinstance(uri, str) and not uri.startswith("data:"):
+                refs.append((urllib.parse.unquote(uri), kind, required))
+                if uri != urllib.parse.unquote(uri):
+                    refs.append((uri, kind, False))
+    return refs
+
+
+def _glb_json(data: bytes):
+    if len(data) < 20 or data[:4] != b"glTF":
+        return None
+    length, ctype = struct.unpack_from("<II", data, 12)
+    if ctype != 0x4E4F534A or length > len(data) - 20:
+        return None
+    try:
+        return json.loads(data[20:20 + length])
+    except (ValueError, RecursionError):
+        return None
+
+
+def mesh_references(name: str, data: bytes) -> list[tuple[str, str, bool]]:
+    """``(reference, kind, required)`` for every file the mesh ``name`` with contents ``data`` names.
+
+    Only what the file names directly: an OBJ's materials, a glTF's buffers and images, a PLY's
+    texture.  Materials name images in turn (``check_references`` follows them)."""
+    suffix = Path(name).suffix.lower()
+    if suffix == ".obj":
+        return [(r, k, False) for r, k in _obj_refs(data)]
+    if suffix == ".gltf":
+        try:
+            tree = json.loads(data)
+        except (ValueError, RecursionError):
+            return []  # trimesh will say what is wrong with it
+        return _gltf_json_refs(tree)
+    if suffix == ".glb":
+        return _gltf_json_refs(_glb_json(data))
+    if suffix == ".ply":
+        head = data[: data.find(b"end_header")] if b"end_header" in data else data[:65536]
+        return [(m.group(1).strip(), "image", False)
+                for m in re.finditer(r"texturefile([^\n]*)", _decode(head), re.IGNORECASE)]
+    return []
+
+
+def check_references(mesh_path: Path, data: bytes) -> list[Path]:
+    """Check every file the mesh at ``mesh_path`` (contents ``data``) references; their paths.
+
+    Raises ``ValueError`` naming the mesh and the reference for anything ``check_readable``
+    refuses, or for a missing required reference; missing optional references are skipped."""
+    root = Path(os.path.realpath(Path(os.path.abspath(mesh_path)).parent))
+    todo = mesh_references(mesh_path.name, data)
+    seen, found = set(), []
+    while todo:
+        ref, kind, required = todo.pop(0)
+        if not ref or (ref, kind) in seen:
+            continue
+        seen.add((ref, kind))
+        if len(seen) > MAX_REFERENCES:
+            raise ValueError(f"mesh file {mesh_path.name!r} references more than {MAX_REFERENCES} files")
+        if not required and not os.path.lexists(root / ref):
+            continue
+        try:
+            real = check_readable(ref, kind, within=root)
+        except ValueError as exc:
+            raise ValueError(f"mesh file {mesh_path.name!r}: {exc}") from None
+        found.append(real)
+        if kind == "material":
+            mtl = read_bytes(real, label="material file")
+            todo += [(r, k, False) for r, k in _mtl_refs(mtl)]
+    return found
+
+
+def GuardedResolver(mesh_path):
+    """A trimesh resolver rooted at the mesh's folder that reads only files ``check_readable``
+    allows (kinds image, material, buffer, inside that folder), never blocking, never writing."""
+    from trimesh.resolvers import FilePathResolver
+
+    class _Guarded(FilePathResolver):
+        def __init__(self, source):
+            super().__init__(source)
+            self.root = Path(os.path.realpath(self.parent))
+
+        def keys(self):
+            return iter(())  # never walk the folder
+
+        def namespaced(self, namespace):
+            raise ValueError(f"mesh references into {namespace!r} are not supported")
+
+        def get(self, name):
+            name = str(name)
+            for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
+                if candidate and os.path.lexists(self.root / candidate):
+                    real = check_readable(candidate, REFERENCE_KINDS, within=self.root)
+                    return read_bytes(real)
+            raise FileNotFoundError(name)
+
+        def write(self, name, data):
+            raise ValueError("mesh import never writes files")
+
+    return _Guarded(str(mesh_path))

@@ -1,0 +1,42 @@
+"""Resource limits for everything geometry builds or reads: one place, documented.
+
+A scene file is untrusted input: it can ask for a primitive, name a mesh file, or carry a mesh
+inline.  These numbers bound what any one such request may cost, so that a small file can never
+make Frustum allocate gigabytes, unpack an archive bomb or wait forever.  They are checked before
+any work is done (``validate_params`` before a primitive is built, ``check_readable`` before a file
+is opened), and a request over a limit is a ``ValueError`` naming the thing, its value and the limit.
+
+``MAX_PRIMITIVE_VERTICES``
+    Vertices one primitive may have (4 M).  A 2000 x 2000 sphere is fine; a 4096 x 4096 one
+    (16.8 M vertices, about 9 GB while building) is refused.
+``MAX_MESH_FILE_BYTES``
+    Size of a mesh file, and of each file it references (OBJ ``mtllib``/``map_*``, glTF
+    ``buffers[].uri``/``images[].uri``): 512 MB.
+``MAX_DECOMPRESSED_BYTES``
+    What the members of an archive-based mesh (3MF is a zip) may declare as their total
+    uncompressed size: 2 GB.  A 2 MB zip that would expand to 4.2 GB is refused before extraction
+    (Python's zipfile never inflates a member past its declared size, so the declaration binds).
+``MAX_ARCHIVE_MEMBERS``
+    Members in such an archive (10 000): a zip of a million empty files is refused too.
+``MAX_REFERENCES``
+    Files one mesh may reference (256).
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "MB",
+    "MAX_PRIMITIVE_VERTICES",
+    "MAX_MESH_FILE_BYTES",
+    "MAX_DECOMPRESSED_BYTES",
+    "MAX_ARCHIVE_MEMBERS",
+    "MAX_REFERENCES",
+]
+
+MB = 1024 * 1024
+
+MAX_PRIMITIVE_VERTICES = 4_000_000
+MAX_MESH_FILE_BYTES = 512 * MB
+MAX_DECOMPRESSED_BYTES = 2048 * MB
+MAX_ARCHIVE_MEMBERS = 10_000
+MAX_REFERENCES = 256
