@@ -2,11 +2,16 @@
 
     frustum [SCENE]                            open the app (optionally with a scene or mesh file)
     frustum render SCENE -o out.png [--size WxH] [--shading flat|gouraud|phong] [--wireframe]
+                   [--samples 0..16]
     frustum examples                           list the built-in course examples
 
 ``SCENE`` is a scene file (``.json``), a mesh file trimesh reads (``.obj``, ``.stl``, ...), or a
 built-in example as ``example:KEY`` (or just ``KEY``).  Rendering needs no display: it uses a
-headless EGL context.  Bad input prints one line naming the problem and exits with status 2.
+headless EGL context.  Bad input prints one line naming the problem and exits with status 2:
+an unreadable scene or mesh, an output that is empty, a folder, a device or in a missing or
+read-only folder (checked before rendering; the PNG is written to a temporary file and renamed),
+``--samples`` outside 0..16 (and above the GL's ``GL_MAX_SAMPLES`` it is lowered, with a note),
+an unknown command or file, or no display for the GUI.
 """
 
 from __future__ import annotations
@@ -16,6 +21,13 @@ import sys
 from pathlib import Path
 
 __all__ = ["main", "load_any"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (``frustum render: error: ...``) and status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
 
 
 def load_any(spec: str):
@@ -59,54 +71,152 @@ def _size(text: str) -> tuple[int, int]:
     return w, h
 
 
+MAX_SAMPLES = 16
+
+
+def _samples(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"samples {text!r} must be a whole number from 0 to "
+                                         f"{MAX_SAMPLES}") from None
+    if not 0 <= n <= MAX_SAMPLES:
+        raise argparse.ArgumentTypeError(f"samples {n} must be from 0 to {MAX_SAMPLES}")
+    return n
+
+
+def check_output(text: str) -> Path:
+    """The PNG target ``text`` as a Path, or a ValueError saying why it cannot be written:
+    empty, a folder, an existing non-regular file (``/dev/full``), a missing or read-only folder."""
+    import os
+    import stat
+
+    if not text.strip():
+        raise ValueError("output file name is empty")
+    if "\0" in text:
+        raise ValueError(f"output {text!r} contains a NUL character")
+    out = Path(text)
+    if text.endswith(("/", os.sep)) or out.is_dir():
+        raise ValueError(f"output {text!r} is a folder; give a file name such as out.png")
+    try:
+        st = os.stat(out)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise ValueError(f"output {text!r} cannot be written ({exc.strerror or exc})") from None
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"output {text!r} is not a regular file (a device, FIFO or socket)")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():
+        raise ValueError(f"output folder {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK) or (st is not None and not os.access(out, os.W_OK)):
+        raise ValueError(f"output {text!r} cannot be written (permission denied)")
+    return out
+
+
+def write_png(img, out: Path) -> None:
+    """Write ``img`` to ``out`` through a temporary file in the same folder, then rename it, so
+    a failed write never leaves half a PNG (or truncates the old one); OSError becomes ValueError."""
+    import os
+    import tempfile
+
+    import renderer.offscreen as off
+
+    parent = out.parent if str(out.parent) else Path(".")
+    try:
+        mode = os.stat(out).st_mode & 0o7777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=parent)
+    except OSError as exc:
+        raise ValueError(f"cannot write {str(out)!r}: cannot create a file in {str(parent)!r} "
+                         f"({exc.strerror or exc})") from None
+    try:
+        os.close(fd)
+        off.save_png(img, tmp)
+        os.chmod(tmp, mode)
+        os.replace(tmp, out)
+        tmp = None
+    except OSError as exc:
+        raise ValueError(f"cannot write {str(out)!r}: {exc.strerror or exc}") from None
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
 def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0):
+    """Render ``scene`` headless into the PNG ``out``.  ``samples`` above the context's
+    ``GL_MAX_SAMPLES`` is lowered to it, with a note on stderr."""
     import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
     from renderer.gl import Renderer
     from renderer.view import scene_camera_matrices
 
     w, h = size
-    with off.OffscreenContext(w, h, samples=samples) as ctx:
+    with off.OffscreenContext(w, h, samples=0) as ctx:
+        if samples:
+            from OpenGL import GL
+
+            mx = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
+            if samples > mx:
+                print(f"frustum: note: --samples {samples} lowered to {mx}, this OpenGL's maximum",
+                      file=sys.stderr)
+                samples = mx
+            if samples:
+                ctx.samples = samples
+                ctx.resize(w, h)
         r = Renderer()
         view, proj = scene_camera_matrices(scene, w / h)
         stats = r.render(scene, view, proj)
         img = ctx.read()
         r.release()
-    off.save_png(img, out)
+    write_png(img, out)
     return stats
 
 
 def _cmd_render(argv) -> int:
-    p = argparse.ArgumentParser(prog="frustum render", description="Render a scene to a PNG, headless.")
+    p = _Parser(prog="frustum render", description="Render a scene to a PNG, headless.")
     p.add_argument("scene", help="scene file, mesh file, or example:KEY")
-    p.add_argument("-o", "--output", required=True, type=Path, help="PNG file to write")
+    p.add_argument("-o", "--output", required=True, help="PNG file to write")
     p.add_argument("--size", type=_size, default=(800, 600), help="WIDTHxHEIGHT (default 800x600)")
     p.add_argument("--shading", choices=("flat", "gouraud", "phong"), help="override the shading model")
     p.add_argument("--wireframe", action="store_true", help="draw polygons as lines")
-    p.add_argument("--samples", type=int, default=0, help="multisample anti-aliasing (e.g. 4)")
+    p.add_argument("--samples", type=_samples, default=0,
+                   help=f"multisample anti-aliasing, 0 to {MAX_SAMPLES} (e.g. 4)")
     args = p.parse_args(argv)
     from renderer.errors import ContextError
 
     try:
+        out = check_output(args.output)  # before the (slow) scene load and render
         scene = load_any(args.scene)
         if args.shading:
             scene.settings.shading = args.shading
         if args.wireframe:
             scene.settings.polygon_mode = "line"
-        if not args.output.parent.exists():
-            raise ValueError(f"output folder {str(args.output.parent)!r} does not exist")
-        stats = render_to_file(scene, args.output, args.size, args.samples)
-    except (ValueError, ContextError) as exc:
-        print(f"frustum: {exc}", file=sys.stderr)
+        stats = render_to_file(scene, out, args.size, args.samples)
+    except (ValueError, ContextError, OSError) as exc:
+        print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2
-    print(f"wrote {args.output} ({args.size[0]}x{args.size[1]}, {stats.draw_calls} draw calls, "
+    print(f"wrote {out} ({args.size[0]}x{args.size[1]}, {stats.draw_calls} draw calls, "
           f"{stats.triangles:,} triangles)")
     return 0
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text or type(exc).__name__
 
 
 def _cmd_examples(argv) -> int:
     from renderer.examples import EXAMPLES
 
-    p = argparse.ArgumentParser(prog="frustum examples", description="List the built-in examples.")
+    p = _Parser(prog="frustum examples", description="List the built-in examples.")
     p.parse_args(argv)
     width = max(map(len, EXAMPLES))
     for key, (title, _fn) in EXAMPLES.items():
@@ -125,15 +235,39 @@ def main(argv=None) -> int:
 
         print(f"frustum {__version__}")
         return 0
-    p = argparse.ArgumentParser(prog="frustum", description="Explore and edit 3-D scenes.",
+    p = _Parser(prog="frustum", description="Explore and edit 3-D scenes.",
                                 epilog="subcommands: render, examples (frustum render --help)")
     p.add_argument("scene", nargs="?", help="scene file, mesh file or example:KEY to open")
     p.add_argument("--quit-after", type=float, metavar="SECONDS",
                    help="close the window this long after its first frame (smoke tests); prints timings")
     args = p.parse_args(argv)
+    problem = _gui_problem(args.scene)
+    if problem:
+        print(f"frustum: {problem}", file=sys.stderr)
+        return 2
     from app.main import run_gui
 
     return run_gui(args.scene, quit_after=args.quit_after)
+
+
+def _gui_problem(spec) -> str | None:
+    """Why the GUI cannot start for ``spec`` (an unknown command or file, no display), or None.
+
+    Checked before Qt loads: without a display Qt aborts the process (SIGABRT)."""
+    import os
+
+    if spec is not None:
+        from renderer.examples import EXAMPLES
+
+        key = spec[len("example:"):] if spec.startswith("example:") else spec
+        if not os.path.lexists(spec) and key not in EXAMPLES:
+            return (f"unknown command or file {spec!r} (commands: render, examples; or a scene "
+                    "file, mesh file or example:KEY)")
+    if sys.platform.startswith("linux") and not os.environ.get("QT_QPA_PLATFORM") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        return ("no display (DISPLAY and WAYLAND_DISPLAY are not set); "
+                "use 'frustum render SCENE -o out.png' to render without one")
+    return None
 
 
 if __name__ == "__main__":
