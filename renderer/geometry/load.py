@@ -96,5 +96,5 @@ def load_mesh(path, *, within=None) -> MeshData:
         raise ValueError(f"mesh file {name!r} contains no triangles")
     try:
         return MeshData.from_trimesh(loaded, name=given.stem)
-    except ValueError as exc:
+    except Exception as exc:  # corrupt normals, colours or uvs that trimesh let through
         raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
