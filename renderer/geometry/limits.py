@@ -18,6 +18,10 @@ is opened), and a request over a limit is a ``ValueError`` naming the thing, its
     (Python's zipfile never inflates a member past its declared size, so the declaration binds).
 ``MAX_ARCHIVE_MEMBERS``
     Members in such an archive (10 000): a zip of a million empty files is refused too.
+``MAX_MESH_TRIANGLES``
+    Triangles one mesh file may make once its scene graph is flattened (16 M; a 512 MB binary
+    STL has 10.7 M).  A small glTF or DAE whose nodes instance one mesh a million times is
+    refused before the copies are made.
 ``MAX_REFERENCES``
     Files one mesh may reference (256).
 """
@@ -30,6 +34,7 @@ __all__ = [
     "MAX_MESH_FILE_BYTES",
     "MAX_DECOMPRESSED_BYTES",
     "MAX_ARCHIVE_MEMBERS",
+    "MAX_MESH_TRIANGLES",
     "MAX_REFERENCES",
 ]
 
@@ -39,4 +44,5 @@ MAX_PRIMITIVE_VERTICES = 4_000_000
 MAX_MESH_FILE_BYTES = 512 * MB
 MAX_DECOMPRESSED_BYTES = 2048 * MB
 MAX_ARCHIVE_MEMBERS = 10_000
+MAX_MESH_TRIANGLES = 16_000_000
 MAX_REFERENCES = 256

@@ -17,7 +17,8 @@ anything opens it (``renderer.geometry.files``, limits in ``renderer.geometry.li
   "does not exist", "unknown mesh type '.xyz'");
 * no file larger than 512 MB ("is larger than the 512 MB limit"); a 3MF (a zip) whose members
   declare more than 2 GB uncompressed is refused before extraction; DAE files declaring XML
-  entities are refused;
+  entities are refused; a file whose scene graph would flatten to more than 16 M triangles
+  (one mesh instanced a million times) is refused before the copies are made;
 * files a mesh references (OBJ ``mtllib`` and the ``map_*`` lines of its materials, glTF/GLB
   ``buffers[].uri`` and ``images[].uri``, PLY ``TextureFile``) resolve relative to the mesh's
   folder and must stay inside it; URLs are never fetched.  A missing texture or material is
@@ -43,6 +44,7 @@ from .files import (
     check_references,
     read_bytes,
 )
+from .limits import MAX_MESH_TRIANGLES
 from .mesh import MeshData
 
 __all__ = ["load_mesh", "MESH_SUFFIXES"]
@@ -53,6 +55,15 @@ _FILE_TYPE = {".stl_ascii": "stl"}
 def _one_line(exc: BaseException) -> str:
     text = str(exc).strip()
     return text.splitlines()[0] if text else type(exc).__name__
+
+
+def _flattened_triangles(scene) -> int:
+    """Triangles ``scene.to_mesh()`` would make: every instance of every geometry counts."""
+    total = 0
+    for node in scene.graph.nodes_geometry:
+        faces = getattr(scene.geometry.get(scene.graph[node][1]), "faces", None)
+        total += 0 if faces is None else len(faces)
+    return total
 
 
 def load_mesh(path, *, within=None) -> MeshData:
@@ -88,9 +99,17 @@ def load_mesh(path, *, within=None) -> MeshData:
     import trimesh
 
     try:
-        loaded = trimesh.load(io.BytesIO(data), file_type=_FILE_TYPE.get(suffix, suffix[1:]),
-                              resolver=GuardedResolver(here), force="mesh", process=True)
+        scene = trimesh.load_scene(io.BytesIO(data), file_type=_FILE_TYPE.get(suffix, suffix[1:]),
+                                   resolver=GuardedResolver(here), process=True)
     except Exception as exc:  # trimesh and its parsers raise many types for bad files
+        raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
+    count = _flattened_triangles(scene)
+    if count > MAX_MESH_TRIANGLES:
+        raise ValueError(f"mesh file {name!r} makes {count:,} triangles, more than the limit of "
+                         f"{MAX_MESH_TRIANGLES:,}")
+    try:
+        loaded = scene.to_mesh()
+    except Exception as exc:
         raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise ValueError(f"mesh file {name!r} contains no triangles")

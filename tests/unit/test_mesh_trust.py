@@ -284,3 +284,13 @@ def test_resolver_refuses_what_trimesh_asks_for(tmp_path):
     with pytest.raises(ValueError):
         r.write("x.png", b"")
     assert list(r.keys()) == []
+
+
+def test_instancing_bomb_is_refused_before_flattening(tmp_path):
+    scene = trimesh.Scene()
+    scene.add_geometry(trimesh.creation.icosphere(5), geom_name="s", node_name="n0")  # 20480 faces
+    for i in range(1, 1000):
+        scene.graph.update(frame_to=f"n{i}", frame_from=scene.graph.base_frame, geometry="s")
+    (tmp_path / "inst.glb").write_bytes(scene.export(file_type="glb"))  # 0.4 MB, 20 M triangles
+    msg = refused(tmp_path / "inst.glb")
+    assert "20,480,000 triangles" in msg and f"{limits.MAX_MESH_TRIANGLES:,}" in msg
