@@ -17,6 +17,7 @@ an unknown command or file, or no display for the GUI.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -33,6 +34,7 @@ class _Parser(argparse.ArgumentParser):
 def load_any(spec: str):
     """A ``Scene`` from a scene file, a mesh file or an example key; ValueError when none fits."""
     from renderer.examples import EXAMPLES, build_example
+    from renderer.geometry.files import check_readable
     from renderer.geometry.load import MESH_SUFFIXES
     from renderer.scene import load_scene
 
@@ -44,8 +46,9 @@ def load_any(spec: str):
         return build_example(key)
     if path.suffix.lower() in MESH_SUFFIXES:
         return mesh_scene(path)
-    if not path.exists():
+    if not os.path.lexists(path):
         raise ValueError(f"{spec!r} is neither a file nor a built-in example (see 'frustum examples')")
+    check_readable(path, None)  # a FIFO or a device would block or never end
     return load_scene(path)
 
 
@@ -88,7 +91,6 @@ def _samples(text: str) -> int:
 def check_output(text: str) -> Path:
     """The PNG target ``text`` as a Path, or a ValueError saying why it cannot be written:
     empty, a folder, an existing non-regular file (``/dev/full``), a missing or read-only folder."""
-    import os
     import stat
 
     if not text.strip():
@@ -117,7 +119,6 @@ def check_output(text: str) -> Path:
 def write_png(img, out: Path) -> None:
     """Write ``img`` to ``out`` through a temporary file in the same folder, then rename it, so
     a failed write never leaves half a PNG (or truncates the old one); OSError becomes ValueError."""
-    import os
     import tempfile
 
     import renderer.offscreen as off
@@ -254,7 +255,6 @@ def _gui_problem(spec) -> str | None:
     """Why the GUI cannot start for ``spec`` (an unknown command or file, no display), or None.
 
     Checked before Qt loads: without a display Qt aborts the process (SIGABRT)."""
-    import os
 
     if spec is not None:
         from renderer.examples import EXAMPLES

@@ -28,7 +28,8 @@ class _Worker(QObject):
         except ValueError as exc:
             self.failed.emit(str(exc))
         except Exception as exc:  # anything trimesh or a codec throws
-            self.failed.emit(f"cannot read mesh {self.path!r}: {exc}")
+            reason = " ".join(str(exc).split()) or type(exc).__name__  # one line for the status bar
+            self.failed.emit(f"cannot read mesh {self.path!r}: {reason}")
         else:
             self.done.emit(mesh, self.path)
 

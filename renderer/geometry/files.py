@@ -48,11 +48,14 @@ KINDS = {
     "image": IMAGE_SUFFIXES,
     "material": (".mtl",),
     "buffer": (".bin",),
+    "scene": (".json",),
 }
 REFERENCE_KINDS = ("image", "material", "buffer")
 
 
 def _kinds(kinds) -> tuple[str, ...]:
+    if kinds is None:
+        return ()
     kinds = (kinds,) if isinstance(kinds, str) else tuple(kinds)
     for k in kinds:
         if k not in KINDS:
@@ -72,8 +75,9 @@ def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_M
     path : str or os.PathLike
         The file, as the scene (or the user) names it.  Relative names are relative to ``within``
         when it is given, else to the working folder.
-    kinds : str or sequence of str
-        Kinds of file acceptable here (keys of ``KINDS``); the suffix must be one of theirs.
+    kinds : str or sequence of str or None
+        Kinds of file acceptable here (keys of ``KINDS``: mesh, image, material, buffer, scene);
+        the suffix must be one of theirs.  ``None`` accepts any suffix.
     within : str or os.PathLike, optional
         A folder the resolved file must lie inside (a mesh's references: the mesh's folder).
     max_bytes : int
@@ -100,7 +104,7 @@ def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_M
     allowed = tuple(s for k in kinds for s in KINDS[k])
     what = " or ".join(kinds)
     unknown = ValueError(f"{label} {text!r}: unknown {what} type {suffix or '(no suffix)'} "
-                         f"(known: {', '.join(allowed)})") if suffix not in allowed else None
+                         f"(known: {', '.join(allowed)})") if kinds and suffix not in allowed else None
     if within is not None:
         root = Path(os.path.realpath(within))
         if len(urllib.parse.urlparse(text).scheme) > 1:  # (one letter is a Windows drive)

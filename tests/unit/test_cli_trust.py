@@ -95,3 +95,10 @@ def test_unreadable_meshes_are_one_line(tmp_path):
     (tmp_path / "d.stl").mkdir()
     one_line_status_2(frustum("render", str(tmp_path / "d.stl"), "-o", str(tmp_path / "o.png")),
                       "is a folder")
+
+
+def test_a_device_or_fifo_named_as_the_scene_is_refused(tmp_path):
+    one_line_status_2(frustum("render", "/dev/zero", "-o", str(tmp_path / "o.png")), "is a device")
+    os.mkfifo(tmp_path / "s.json")
+    one_line_status_2(frustum("render", str(tmp_path / "s.json"), "-o", str(tmp_path / "o.png")),
+                      "is a FIFO, not a regular file")
