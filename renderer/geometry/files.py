@@ -191,8 +191,11 @@ def read_bytes(path, *, max_bytes: int = MAX_MESH_FILE_BYTES, label: str = "file
     return b"".join(chunks)
 
 
-def check_archive(data: bytes, name: str, *, max_total: int = MAX_DECOMPRESSED_BYTES) -> None:
-    """Refuse a zip-based mesh (3MF) that is not a zip or whose members declare too much.
+def check_archive(data: bytes, name: str, *, max_total: int = MAX_DECOMPRESSED_BYTES,
+                  must_be_zip: bool = True) -> None:
+    """Refuse a zip-based mesh whose members declare too much, or (``must_be_zip``, for 3MF)
+    that is not a zip.  A DAE is checked with ``must_be_zip=False``: pycollada unpacks any DAE
+    that happens to be a zip (a ZAE), so a zip bomb named ``.dae`` is refused here too.
 
     Python's ``zipfile`` never inflates a member past its declared size, so checking the
     declarations before trimesh extracts anything bounds the memory extraction can take."""
@@ -200,6 +203,8 @@ def check_archive(data: bytes, name: str, *, max_total: int = MAX_DECOMPRESSED_B
         with zipfile.ZipFile(io.BytesIO(data)) as z:
             infos = z.infolist()
     except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError) as exc:
+        if not must_be_zip:
+            return
         raise ValueError(f"mesh file {name!r} is not a valid zip archive ({exc})") from None
     if len(infos) > MAX_ARCHIVE_MEMBERS:
         raise ValueError(f"mesh file {name!r} has {len(infos):,} archive members, more than the "
@@ -212,9 +217,6 @@ def check_archive(data: bytes, name: str, *, max_total: int = MAX_DECOMPRESSED_B
 
 # references -----------------------------------------------------------------------------------
 
-_MAP_KEYS = ("map_", "bump", "disp", "decal", "norm", "refl")
-
-
 def _decode(data: bytes) -> str:
     try:
         return data.decode("utf-8")
@@ -222,33 +224,35 @@ def _decode(data: bytes) -> str:
         return data.decode("latin-1")
 
 
+_MTLLIB = re.compile(rb"^[ \t]*mtllib[ \t]+([^\r\n]*)", re.MULTILINE)
+_MAP = re.compile(rb"^[ \t]*(?:map_\w+|bump|disp|decal|norm|refl)[ \t]+([^\r\n]*)",
+                  re.MULTILINE | re.IGNORECASE)
+
+
 def _obj_refs(data: bytes) -> list[tuple[str, str]]:
-    text = _decode(data).replace("\r\n", "\n").replace("\\\n", "")
+    """An OBJ's material libraries; scanned as bytes (a 512 MB OBJ is never split into lines)."""
     refs = []
-    first = text.find("mtllib")  # what trimesh reads: the rest of the line after the first 'mtllib'
+    first = data.find(b"mtllib")  # what trimesh reads: the rest of the line after the first 'mtllib'
     if first >= 0:
-        end = text.find("\n", first)
-        refs.append((text[first + 6: end if end >= 0 else None].strip(), "material"))
-    for line in text.split("\n"):
-        s = line.strip()
-        if s.startswith("mtllib"):
-            refs += [(n, "material") for n in s[6:].split()]
+        end = min((k for k in (data.find(b"\n", first), data.find(b"\r", first)) if k >= 0),
+                  default=len(data))
+        refs.append((_decode(data[first + 6:end]).strip(), "material"))
+    for m in _MTLLIB.finditer(data):
+        refs += [(n, "material") for n in _decode(m.group(1)).split()]
     return refs
 
 
 def _mtl_refs(data: bytes) -> list[tuple[str, str]]:
+    """A material library's texture maps: the whole rest of the line (trimesh's reading) and
+    its last word (the usual reading, after options such as ``-s 1 1 1``)."""
     refs = []
-    for line in _decode(data).replace("\r\n", "\n").split("\n"):
-        s = line.strip()
-        low = s.lower()
-        if low.startswith(_MAP_KEYS):
-            parts = s.split(None, 1)
-            if len(parts) == 2:
-                rest = parts[1].strip()
-                refs.append((rest, "image"))  # trimesh takes the whole rest of the line
-                last = rest.split()[-1]
-                if last != rest:
-                    refs.append((last, "image"))  # the usual reading: options, then the name
+    for m in _MAP.finditer(data):
+        rest = _decode(m.group(1)).strip()
+        if rest:
+            refs.append((rest, "image"))
+            last = rest.split()[-1]
+            if last != rest:
+                refs.append((last, "image"))
     return refs
 
 

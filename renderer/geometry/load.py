@@ -15,8 +15,9 @@ anything opens it (``renderer.geometry.files``, limits in ``renderer.geometry.li
   buffer): a FIFO, device, socket or folder, or a symlink to one, is refused with a message that
   says which ("is a FIFO, not a regular file", "is a folder", "is a device, not a regular file",
   "does not exist", "unknown mesh type '.xyz'");
-* no file larger than 512 MB ("is larger than the 512 MB limit"); a 3MF (a zip) whose members
-  declare more than 2 GB uncompressed is refused before extraction; DAE files declaring XML
+* no file larger than 512 MB ("is larger than the 512 MB limit"); a 3MF (a zip), or a DAE that
+  is a zip (pycollada unpacks those), whose members declare more than 2 GB uncompressed is
+  refused before extraction; DAE files declaring XML
   entities are refused; a file whose scene graph would flatten to more than 16 M triangles
   (one mesh instanced a million times) is refused before the copies are made;
 * files a mesh references (OBJ ``mtllib`` and the ``map_*`` lines of its materials, glTF/GLB
@@ -90,8 +91,8 @@ def load_mesh(path, *, within=None) -> MeshData:
     here = Path(os.path.abspath(given if within is None else Path(within) / given))
     suffix = given.suffix.lower()
     data = read_bytes(real, label="mesh file")
-    if suffix == ".3mf":
-        check_archive(data, name)
+    if suffix in (".3mf", ".dae"):
+        check_archive(data, name, must_be_zip=suffix == ".3mf")
     if suffix == ".dae" and b"<!entity" in data[:1 << 20].lower():
         raise ValueError(f"mesh file {name!r} declares XML entities, which Frustum does not read")
     check_references(here, data)

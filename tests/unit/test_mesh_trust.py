@@ -294,3 +294,16 @@ def test_instancing_bomb_is_refused_before_flattening(tmp_path):
     (tmp_path / "inst.glb").write_bytes(scene.export(file_type="glb"))  # 0.4 MB, 20 M triangles
     msg = refused(tmp_path / "inst.glb")
     assert "20,480,000 triangles" in msg and f"{limits.MAX_MESH_TRIANGLES:,}" in msg
+
+
+def test_a_zip_bomb_named_dae_is_refused(tmp_path):
+    """pycollada unpacks any .dae that is a zip: the declared sizes are checked first."""
+    dae = trimesh.creation.box().export(file_type="dae")
+    zpath = tmp_path / "z.dae"
+    with zipfile.ZipFile(zpath, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("box.dae", dae)
+    assert bounded(load_mesh, zpath).triangle_count == 12  # a ZAE named .dae still loads
+    data = bytearray(zpath.read_bytes())
+    struct.pack_into("<I", data, data.find(b"PK\x01\x02") + 24, 0xFA000000)  # declare 4.2 GB
+    zpath.write_bytes(bytes(data))
+    assert "2048 MB decompressed limit" in refused(zpath)
