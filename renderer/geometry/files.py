@@ -8,7 +8,8 @@ The rule (see also ``renderer.geometry.load``):
 * Only files of the **types Frustum knows**, by suffix: meshes (``MESH_SUFFIXES``), images
   (``IMAGE_SUFFIXES``), OBJ materials (``.mtl``) and glTF buffers (``.bin``).
 * No file over ``MAX_MESH_FILE_BYTES``; archive-based meshes (3MF) are opened as zips first and
-  refused when their members declare more than ``MAX_DECOMPRESSED_BYTES`` in all.
+  refused when their members declare more than ``MAX_DECOMPRESSED_BYTES`` in all; a mesh and the
+  files it references may not come to more than ``MAX_DECOMPRESSED_BYTES`` either.
 * Files **referenced by a mesh** (OBJ ``mtllib`` and ``map_*``, glTF/GLB ``buffers[].uri`` and
   ``images[].uri``, PLY ``TextureFile``) resolve relative to the mesh's folder and must stay
   inside it (after symlinks are resolved); URLs are refused.  A reference
@@ -315,7 +316,7 @@ def check_references(mesh_path: Path, data: bytes) -> list[Path]:
     refuses, or for a missing required reference; missing optional references are skipped."""
     root = Path(os.path.realpath(Path(os.path.abspath(mesh_path)).parent))
     todo = mesh_references(mesh_path.name, data)
-    seen, found = set(), []
+    seen, found, total = set(), [], len(data)
     while todo:
         ref, kind, required = todo.pop(0)
         if not ref or (ref, kind) in seen:
@@ -329,7 +330,12 @@ def check_references(mesh_path: Path, data: bytes) -> list[Path]:
             real = check_readable(ref, kind, within=root)
         except ValueError as exc:
             raise ValueError(f"mesh file {mesh_path.name!r}: {exc}") from None
-        found.append(real)
+        if real not in found:
+            found.append(real)
+            total += real.stat().st_size
+            if total > MAX_DECOMPRESSED_BYTES:
+                raise ValueError(f"mesh file {mesh_path.name!r} and the files it references come to "
+                                 f"more than the {MAX_DECOMPRESSED_BYTES // MB} MB limit")
         if kind == "material":
             mtl = read_bytes(real, label="material file")
             todo += [(r, k, False) for r, k in _mtl_refs(mtl)]
@@ -345,6 +351,7 @@ def GuardedResolver(mesh_path):
         def __init__(self, source):
             super().__init__(source)
             self.root = Path(os.path.realpath(self.parent))
+            self.total = 0  # bytes handed to trimesh: one buffer named 100 times counts 100 times
 
         def keys(self):
             return iter(())  # never walk the folder
@@ -357,7 +364,12 @@ def GuardedResolver(mesh_path):
             for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
                 if candidate and os.path.lexists(self.root / candidate):
                     real = check_readable(candidate, REFERENCE_KINDS, within=self.root)
-                    return read_bytes(real)
+                    data = read_bytes(real)
+                    self.total += len(data)
+                    if self.total > MAX_DECOMPRESSED_BYTES:
+                        raise ValueError(f"the files the mesh references come to more than the "
+                                         f"{MAX_DECOMPRESSED_BYTES // MB} MB limit")
+                    return data
             raise FileNotFoundError(name)
 
         def write(self, name, data):

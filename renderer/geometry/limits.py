@@ -16,6 +16,8 @@ is opened), and a request over a limit is a ``ValueError`` naming the thing, its
     What the members of an archive-based mesh (3MF is a zip) may declare as their total
     uncompressed size: 2 GB.  A 2 MB zip that would expand to 4.2 GB is refused before extraction
     (Python's zipfile never inflates a member past its declared size, so the declaration binds).
+    The same bound holds for a mesh plus every file it references (a glTF naming one 500 MB
+    buffer a hundred times).
 ``MAX_ARCHIVE_MEMBERS``
     Members in such an archive (10 000): a zip of a million empty files is refused too.
 ``MAX_MESH_TRIANGLES``

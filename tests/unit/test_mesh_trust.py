@@ -307,3 +307,19 @@ def test_a_zip_bomb_named_dae_is_refused(tmp_path):
     struct.pack_into("<I", data, data.find(b"PK\x01\x02") + 24, 0xFA000000)  # declare 4.2 GB
     zpath.write_bytes(bytes(data))
     assert "2048 MB decompressed limit" in refused(zpath)
+
+
+def test_references_are_bounded_in_total(tmp_path, monkeypatch):
+    monkeypatch.setattr(files, "MAX_DECOMPRESSED_BYTES", 20 * limits.MB)  # small, to stay cheap
+    g = _gltf(tmp_path)
+    tree = json.loads(g.read_text())
+    bin0 = tree["buffers"][0]["uri"]
+    with open(tmp_path / bin0, "r+b") as f:
+        f.truncate(6 * limits.MB)
+    r = files.GuardedResolver(g)
+    with pytest.raises(ValueError, match="more than the 20 MB limit"):
+        for _ in range(4):  # one file named again and again counts each time trimesh reads it
+            r.get(bin0)
+    with open(tmp_path / bin0, "r+b") as f:
+        f.truncate(21 * limits.MB)
+    assert "more than the 20 MB limit" in refused(g)
