@@ -107,7 +107,9 @@ def check_output(text: str) -> Path:
     except OSError as exc:
         raise ValueError(f"output {text!r} cannot be written ({exc.strerror or exc})") from None
     if st is not None and not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"output {text!r} is not a regular file (a device, FIFO or socket)")
+        kind = ("a device" if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode)
+                else "a FIFO" if stat.S_ISFIFO(st.st_mode) else "a socket or other special file")
+        raise ValueError(f"output {text!r} is {kind}, not a regular file")
     parent = out.parent if str(out.parent) else Path(".")
     if not parent.is_dir():
         raise ValueError(f"output folder {str(parent)!r} does not exist")

@@ -31,13 +31,19 @@ def one_line_status_2(out, *words):
     ("{tmp}", "is a folder"),
     ("{tmp}/", "is a folder"),
     ("", "output file name is empty"),
-    ("/dev/full", "is not a regular file"),
+    ("/dev/full", "is a device, not a regular file"),
     ("/proc/version", "cannot write '/proc/version'"),
     ("{tmp}/missing/o.png", "does not exist"),
 ])
 def test_bad_output_targets(tmp_path, target, words):
     out = frustum("render", "example:6", "-o", target.format(tmp=tmp_path), "--size", "32x32")
     one_line_status_2(out, "frustum: ", words)
+
+
+def test_fifo_output_is_refused_without_blocking(tmp_path):
+    os.mkfifo(tmp_path / "o.png")
+    one_line_status_2(frustum("render", "example:6", "-o", str(tmp_path / "o.png")),
+                      "is a FIFO, not a regular file")
 
 
 def test_png_is_written_through_a_temporary_file(tmp_path):
