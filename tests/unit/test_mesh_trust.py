@@ -323,3 +323,11 @@ def test_references_are_bounded_in_total(tmp_path, monkeypatch):
     with open(tmp_path / bin0, "r+b") as f:
         f.truncate(21 * limits.MB)
     assert "more than the 20 MB limit" in refused(g)
+
+
+def test_ply_texture_file_fifo(tmp_path):
+    ply = trimesh.creation.box().export(file_type="ply", encoding="ascii")
+    ply = ply.replace(b"ply\n", b"ply\ncomment TextureFile pipe.png\n", 1)
+    (tmp_path / "m.ply").write_bytes(ply)
+    os.mkfifo(tmp_path / "pipe.png")
+    assert "image file 'pipe.png' is a FIFO" in refused(tmp_path / "m.ply", fifos=[tmp_path / "pipe.png"])
