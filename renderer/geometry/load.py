@@ -58,6 +58,28 @@ def _one_line(exc: BaseException) -> str:
     return text.splitlines()[0] if text else type(exc).__name__
 
 
+def _utf8_ply_header(data: bytes) -> bytes:
+    """trimesh decodes a PLY header as strict UTF-8; re-encode one in another charset (a Latin-1
+    comment, say) so it loads.  The body after ``end_header`` is untouched."""
+    end = data.find(b"end_header")
+    if end < 0:
+        return data
+    head = data[:end]
+    try:
+        head.decode("utf-8")
+        return data
+    except UnicodeDecodeError:
+        pass
+    try:
+        from charset_normalizer import from_bytes
+
+        best = from_bytes(head).best()
+        text = str(best) if best is not None else head.decode("latin-1")
+    except Exception:  # a guess that fails is no worse than Latin-1
+        text = head.decode("latin-1")
+    return text.encode("utf-8") + data[end:]
+
+
 def _flattened_triangles(scene) -> int:
     """Triangles ``scene.to_mesh()`` would make: every instance of every geometry counts."""
     total = 0
@@ -96,12 +118,14 @@ def load_mesh(path, *, within=None) -> MeshData:
     if suffix == ".dae" and b"<!entity" in data[:1 << 20].lower():
         raise ValueError(f"mesh file {name!r} declares XML entities, which Frustum does not read")
     check_references(here, data)
+    if suffix == ".ply":
+        data = _utf8_ply_header(data)
 
     import trimesh
 
     try:
-        scene = trimesh.load_scene(io.BytesIO(data), file_type=_FILE_TYPE.get(suffix, suffix[1:]),
-                                   resolver=GuardedResolver(here), process=True)
+        scene = trimesh.load(io.BytesIO(data), file_type=_FILE_TYPE.get(suffix, suffix[1:]),
+                             resolver=GuardedResolver(here), force="scene", process=True)
     except Exception as exc:  # trimesh and its parsers raise many types for bad files
         raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
     count = _flattened_triangles(scene)
@@ -109,7 +133,7 @@ def load_mesh(path, *, within=None) -> MeshData:
         raise ValueError(f"mesh file {name!r} makes {count:,} triangles, more than the limit of "
                          f"{MAX_MESH_TRIANGLES:,}")
     try:
-        loaded = scene.to_mesh()
+        loaded = scene.to_mesh() if hasattr(scene, "to_mesh") else scene.dump(concatenate=True)
     except Exception as exc:
         raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:

@@ -45,7 +45,7 @@ def test_stl_ascii_file_named_stl_loads(tmp_path):
     assert load_mesh(path).triangle_count == 12
 
 
-def test_latin1_obj_and_off_load(tmp_path):
+def test_latin1_obj_off_and_ascii_ply_load(tmp_path):
     obj = tmp_path / "caf\u00e9.obj"
     obj.write_bytes("# mod\u00e8le \u00e9t\u00e9 \u00e0 Z\u00fcrich\no t\u00eate\n"
                     "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".encode("latin-1"))
@@ -53,6 +53,15 @@ def test_latin1_obj_and_off_load(tmp_path):
     off = tmp_path / "m.off"
     off.write_bytes("OFF\n# \u00e9t\u00e9\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n".encode("latin-1"))
     assert load_mesh(off).triangle_count == 1
+    ply = tmp_path / "m.ply"
+    ply.write_bytes("ply\nformat ascii 1.0\ncomment \u00e9t\u00e9 \u00e0 Z\u00fcrich\n"
+                    "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                    "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n".encode("latin-1"))
+    assert load_mesh(ply).triangle_count == 1
+    binary = trimesh.creation.box().export(file_type="ply")  # binary body, Latin-1 comment
+    ply.write_bytes(binary.replace(b"ply\n", "ply\ncomment \u00e9t\u00e9\n".encode("latin-1"), 1))
+    assert load_mesh(ply).triangle_count == 12
 
 
 def test_pyproject_declares_what_trimesh_needs_for_these_formats():
