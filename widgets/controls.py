@@ -2,37 +2,43 @@
 
 Each control shows one value and emits ``edited(value, merge_key)`` when the user changes it.
 ``set_value`` refreshes the display with the control's own signals blocked, so a refresh
-never turns into an edit.  A continuous gesture (a slider drag, spin-box auto-repeat, typing
-in quick succession) keeps one merge key, so it becomes one undo step.
+never turns into an edit, and remembers the value shown: an "edit" that would give the value
+already there (Return on an unchanged field, a focus change) emits nothing, so it never
+becomes an empty undo step.  A continuous gesture (a slider drag, spin-box auto-repeat,
+typing in quick succession) keeps one merge key, so it becomes one undo step.
+
+Vectors and matrices keep the exact value they were given and replace only the component the
+user edited, so editing one cell never rounds the others to the displayed decimals.  Inputs
+are compact and guarded (see ``widgets.inputs``): undo/redo keys reach the application, the
+wheel scrolls the inspector unless the input has focus.  Ranges and steps per field name come
+from ``widgets.ranges``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 import time
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
-from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (
     QCheckBox,
-    QColorDialog,
     QComboBox,
-    QDoubleSpinBox,
     QGridLayout,
     QHBoxLayout,
     QLabel,
     QLineEdit,
-    QPushButton,
     QSlider,
-    QSpinBox,
     QWidget,
 )
+
+from .inputs import IntSpin, Spin, guard
+from .ranges import FIELD_RANGES, MATRIX, UiRange, range_for
 
 __all__ = [
     "ValueControl",
     "VecEdit",
-    "ColorEdit",
     "NumberEdit",
     "IntEdit",
     "ChoiceEdit",
@@ -40,9 +46,30 @@ __all__ = [
     "TextEdit",
     "MatrixEdit",
     "control_for",
+    "same_value",
 ]
 
 _keys = itertools.count(1)
+_UNSET = object()
+
+
+def same_value(a, b) -> bool:
+    """Equal, with numbers compared to 1e-12 (so a rounding echo is not an edit)."""
+    if a is _UNSET or b is _UNSET:
+        return False
+    if isinstance(a, list | tuple) and isinstance(b, list | tuple):
+        return len(a) == len(b) and all(same_value(x, y) for x, y in zip(a, b, strict=True))
+    num = (int, float)
+    if isinstance(a, num) and isinstance(b, num) and not isinstance(a, bool) and not isinstance(b, bool):
+        return math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12)
+    return type(a) is type(b) and a == b
+
+
+def _hbox(widget) -> QHBoxLayout:
+    lay = QHBoxLayout(widget)
+    lay.setContentsMargins(0, 0, 0, 0)
+    lay.setSpacing(3)
+    return lay
 
 
 class ValueControl(QWidget):
@@ -54,143 +81,156 @@ class ValueControl(QWidget):
         super().__init__(parent)
         self._key = None
         self._last = 0.0
+        self._held = False  # a press-drag-release gesture (slider) is in progress
+        self._shown = _UNSET
 
     def _merge_key(self, new_gesture: bool = False):
         now = time.monotonic()
-        if new_gesture or self._key is None or now - self._last > self.GESTURE_S:
+        stale = not self._held and now - self._last > self.GESTURE_S
+        if new_gesture or self._key is None or stale:
             self._key = f"ctl-{id(self)}-{next(_keys)}"
         self._last = now
         return self._key
 
     def _emit(self, value, new_gesture=False):
+        if same_value(value, self._shown):
+            return  # nothing changed: no edit, no empty undo step
+        self._shown = value
         self.edited.emit(value, self._merge_key(new_gesture))
 
+    def begin_gesture(self):
+        self._held = True
+        self._merge_key(new_gesture=True)
+
     def end_gesture(self):
+        self._held = False
         self._key = None
 
-    def set_value(self, value) -> None:  # pragma: no cover - overridden
+    def value(self):
+        return None if self._shown is _UNSET else self._shown
+
+    def set_value(self, value) -> None:
+        self._shown = value
+        self._show(value)
+
+    def _show(self, value) -> None:  # pragma: no cover - overridden
         raise NotImplementedError
 
 
-def _spin(decimals=4, lo=-1e9, hi=1e9, step=0.1):
-    s = QDoubleSpinBox()
-    s.setDecimals(decimals)
-    s.setRange(lo, hi)
-    s.setSingleStep(step)
-    s.setKeyboardTracking(False)
-    s.setMinimumWidth(70)
-    return s
-
-
 class VecEdit(ValueControl):
-    def __init__(self, n=3, labels="xyzw", decimals=4, step=0.1, parent=None):
+    """``n`` compact number fields in a row; ``rng`` (a ``UiRange``) sets range and step."""
+
+    def __init__(self, n=3, labels="xyzw", decimals=None, step=None, rng=None, parent=None):
         super().__init__(parent)
-        lay = QHBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
+        rng = rng or range_for(None)
+        if decimals is not None or step is not None:
+            rng = dataclasses.replace(
+                rng, decimals=rng.decimals if decimals is None else decimals, step=step or rng.step
+            )
+        lay = _hbox(self)
         self.spins = []
         for i in range(n):
             lab = QLabel(labels[i])
             lab.setStyleSheet("color: gray")
-            sp = _spin(decimals, step=step)
-            sp.valueChanged.connect(lambda _v: self._emit(self.value()))
+            sp = Spin(rng.lo, rng.hi, rng.decimals, rng.step, buttons=False, chars=6)
+            sp.min_chars = 3
+            sp.valueChanged.connect(lambda v, i=i: self._component(i, float(v)))
             lay.addWidget(lab)
             lay.addWidget(sp, 1)
             self.spins.append(sp)
+        self._value = tuple(0.0 for _ in range(n))
+
+    def _component(self, i, v):
+        value = list(self._value)
+        value[i] = v
+        self._value = tuple(value)
+        self._emit(self._value)
 
     def value(self):
-        return tuple(float(s.value()) for s in self.spins)
+        return self._value
 
-    def set_value(self, value):
-        for s, v in zip(self.spins, value, strict=True):
+    def _show(self, value):
+        self._value = tuple(float(v) for v in value)
+        for s, v in zip(self.spins, self._value, strict=True):
             with QSignalBlocker(s):
-                s.setValue(float(v))
-
-
-class ColorEdit(ValueControl):
-    """A colour button (opens a picker with alpha) and RGBA numbers."""
-
-    def __init__(self, parent=None):
-        super().__init__(parent)
-        lay = QHBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        self.button = QPushButton()
-        self.button.setFixedWidth(44)
-        self.button.clicked.connect(self._pick)
-        self.vec = VecEdit(4, "rgba", decimals=3, step=0.05)
-        self.vec.edited.connect(lambda v, k: self.edited.emit(v, k))
-        lay.addWidget(self.button)
-        lay.addWidget(self.vec, 1)
-        self._value = (1.0, 1.0, 1.0, 1.0)
-
-    def _pick(self):
-        c = QColorDialog.getColor(
-            QColor.fromRgbF(*[min(max(v, 0.0), 1.0) for v in self._value]),
-            self,
-            "Colour",
-            QColorDialog.ShowAlphaChannel,
-        )
-        if c.isValid():
-            self._emit((c.redF(), c.greenF(), c.blueF(), c.alphaF()), new_gesture=True)
-
-    def set_value(self, value):
-        self._value = tuple(value)
-        self.vec.set_value(value)
-        c = QColor.fromRgbF(*[min(max(v, 0.0), 1.0) for v in value[:3]])
-        self.button.setStyleSheet(f"background-color: {c.name()}; border: 1px solid #444;")
+                s.setValue(v)
 
 
 class NumberEdit(ValueControl):
-    """A spin box, with a slider when the range is finite."""
+    """A spin box, with a slider (linear or logarithmic) when the range asks for one.
 
-    def __init__(self, lo=-1e9, hi=1e9, decimals=4, parent=None):
+    ``NumberEdit(lo, hi)`` keeps the old signature; ``rng`` (a ``UiRange``) says it all.
+    With ``rng.special`` the lowest value shows that text and means ``None``.
+    """
+
+    STEPS = 1000
+
+    def __init__(self, lo=-math.inf, hi=math.inf, decimals=4, rng: UiRange | None = None,
+                 parent=None):
         super().__init__(parent)
-        lay = QHBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        finite = math.isfinite(lo) and math.isfinite(hi)
-        self.spin = _spin(
-            decimals,
-            lo if math.isfinite(lo) else -1e9,
-            hi if math.isfinite(hi) else 1e9,
-            step=(hi - lo) / 100 if finite else 0.1,
-        )
-        self.spin.valueChanged.connect(lambda v: self._emit(float(v)))
+        if rng is None:
+            rng = dataclasses.replace(range_for(None, lo, hi), decimals=decimals)
+        self.rng = rng
+        lay = _hbox(self)
+        self.spin = Spin(rng.lo, rng.hi, rng.decimals, rng.step)
+        if rng.special:
+            self.spin.setSpecialValueText(rng.special)
+            self.spin.chars = max(self.spin.chars, len(rng.special) - 2)
+        self.spin.valueChanged.connect(lambda v: self._emit(self._from_spin(v)))
         self.slider = None
-        if finite:
-            self.lo, self.hi = lo, hi
-            self.slider = QSlider(Qt.Horizontal)
-            self.slider.setRange(0, 1000)
-            self.slider.sliderPressed.connect(lambda: self._merge_key(new_gesture=True))
+        if rng.slider is not None:
+            self.lo, self.hi = rng.slider
+            self.slider = guard(QSlider(Qt.Horizontal))
+            self.slider.setRange(0, self.STEPS)
+            self.slider.setMinimumWidth(40)
+            self.slider.sliderPressed.connect(self.begin_gesture)
             self.slider.valueChanged.connect(self._slid)
             self.slider.sliderReleased.connect(self.end_gesture)
-            lay.addWidget(self.slider, 2)
-        lay.addWidget(self.spin, 1)
+            lay.addWidget(self.slider, 3)
+        lay.addWidget(self.spin, 2)
+
+    def _from_spin(self, v):
+        if self.rng.special and v <= self.spin.minimum():
+            return None
+        return float(v)
+
+    def _to_pos(self, v: float) -> int:
+        lo, hi = self.lo, self.hi
+        if self.rng.log:
+            t = 0.0 if v <= lo else math.log(v / lo) / math.log(hi / lo)
+        else:
+            t = (v - lo) / (hi - lo)
+        return int(round(self.STEPS * min(max(t, 0.0), 1.0)))
+
+    def _from_pos(self, i: int) -> float:
+        t = i / self.STEPS
+        lo, hi = self.lo, self.hi
+        v = lo * (hi / lo) ** t if self.rng.log else lo + (hi - lo) * t
+        return round(v, self.rng.decimals)
 
     def _slid(self, i):
-        v = self.lo + (self.hi - self.lo) * i / 1000.0
+        v = self._from_pos(i)
         with QSignalBlocker(self.spin):
             self.spin.setValue(v)
-        self._emit(float(v))
+        self._emit(float(self.spin.value()))
 
-    def set_value(self, value):
+    def _show(self, value):
         with QSignalBlocker(self.spin):
-            self.spin.setValue(float(value))
-        if self.slider is not None:
+            self.spin.setValue(self.spin.minimum() if value is None else float(value))
+        if self.slider is not None and value is not None:
             with QSignalBlocker(self.slider):
-                self.slider.setValue(int(round(1000 * (value - self.lo) / (self.hi - self.lo))))
+                self.slider.setValue(self._to_pos(float(value)))
 
 
 class IntEdit(ValueControl):
     def __init__(self, lo=-(2**31), hi=2**31 - 1, parent=None):
         super().__init__(parent)
-        lay = QHBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        self.spin = QSpinBox()
-        self.spin.setRange(max(lo, -(2**31)), min(hi, 2**31 - 1))
-        self.spin.setKeyboardTracking(False)
+        lay = _hbox(self)
+        self.spin = IntSpin(lo, hi)
         self.spin.valueChanged.connect(lambda v: self._emit(int(v)))
         lay.addWidget(self.spin)
 
-    def set_value(self, value):
+    def _show(self, value):
         with QSignalBlocker(self.spin):
             self.spin.setValue(int(value))
 
@@ -198,26 +238,26 @@ class IntEdit(ValueControl):
 class ChoiceEdit(ValueControl):
     def __init__(self, options, inherit: bool = False, parent=None):
         super().__init__(parent)
-        lay = QHBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        self.combo = QComboBox()
+        lay = _hbox(self)
+        self.combo = guard(QComboBox())
+        self.combo.setMinimumContentsLength(6)
+        self.combo.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
         self.options = ([None] if inherit else []) + list(options)
         for o in self.options:
             self.combo.addItem("(inherit)" if o is None else str(o).replace("_", " "))
         self.combo.currentIndexChanged.connect(lambda i: self._emit(self.options[i], new_gesture=True))
-        lay.addWidget(self.combo)
+        lay.addWidget(self.combo, 1)
 
-    def set_value(self, value):
+    def _show(self, value):
         with QSignalBlocker(self.combo):
             self.combo.setCurrentIndex(self.options.index(value) if value in self.options else 0)
 
 
 class BoolEdit(ValueControl):
-    def __init__(self, inherit: bool = False, parent=None):
+    def __init__(self, inherit: bool = False, text: str = "", parent=None):
         super().__init__(parent)
-        lay = QHBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        self.check = QCheckBox()
+        lay = _hbox(self)
+        self.check = QCheckBox(text)
         self.check.setTristate(inherit)
         self.inherit = inherit
         self.check.stateChanged.connect(self._changed)
@@ -228,7 +268,7 @@ class BoolEdit(ValueControl):
         v = None if st == Qt.PartiallyChecked else st == Qt.Checked
         self._emit(v, new_gesture=True)
 
-    def set_value(self, value):
+    def _show(self, value):
         with QSignalBlocker(self.check):
             if value is None:
                 self.check.setCheckState(Qt.PartiallyChecked)
@@ -239,13 +279,13 @@ class BoolEdit(ValueControl):
 class TextEdit(ValueControl):
     def __init__(self, parent=None):
         super().__init__(parent)
-        lay = QHBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        self.line = QLineEdit()
+        lay = _hbox(self)
+        self.line = guard(QLineEdit())
+        self.line.setMinimumWidth(60)
         self.line.editingFinished.connect(lambda: self._emit(self.line.text(), new_gesture=True))
         lay.addWidget(self.line)
 
-    def set_value(self, value):
+    def _show(self, value):
         with QSignalBlocker(self.line):
             self.line.setText("" if value is None else str(value))
 
@@ -262,35 +302,49 @@ class MatrixEdit(ValueControl):
         for r in range(4):
             row = []
             for c in range(4):
-                sp = _spin(4, step=0.1)
+                sp = Spin(MATRIX.lo, MATRIX.hi, MATRIX.decimals, MATRIX.step, buttons=False, chars=6)
                 sp.setReadOnly(not editable)
-                sp.setButtonSymbols(QDoubleSpinBox.NoButtons if not editable else QDoubleSpinBox.UpDownArrows)
-                sp.valueChanged.connect(lambda _v: self._emit(self.value()))
+                sp.valueChanged.connect(lambda v, r=r, c=c: self._cell(r, c, float(v)))
                 grid.addWidget(sp, r, c)
                 row.append(sp)
             self.cells.append(row)
+        for c in range(4):
+            grid.setColumnStretch(c, 1)
+        self._m = [[float(r == c) for c in range(4)] for r in range(4)]
+
+    def _cell(self, r, c, v):
+        m = [list(row) for row in self._m]
+        m[r][c] = v
+        self._m = m
+        self._emit(m)
 
     def value(self):
-        return [[float(self.cells[r][c].value()) for c in range(4)] for r in range(4)]
+        return [list(row) for row in self._m]
 
-    def set_value(self, m):
+    def _show(self, m):
+        self._m = [[float(m[r][c]) for c in range(4)] for r in range(4)]
+        self._shown = [list(row) for row in self._m]
         for r in range(4):
             for c in range(4):
                 with QSignalBlocker(self.cells[r][c]):
-                    self.cells[r][c].setValue(float(m[r][c]))
+                    self.cells[r][c].setValue(self._m[r][c])
 
 
-def control_for(check, optional: bool = False) -> ValueControl:
-    """The control that edits a field validated by ``check`` (see renderer.scene.fields)."""
+def control_for(check, optional: bool = False, name: str | None = None) -> ValueControl:
+    """The control that edits a field validated by ``check`` (see renderer.scene.fields);
+    ``name`` picks the field's range and step from ``widgets.ranges``."""
+    from .color import ColorEdit
+
     kind = getattr(check, "kind", "text")
     info = getattr(check, "info", {})
     inherit = optional or info.get("optional", False)
     if kind == "rgba":
         return ColorEdit()
     if kind == "vec":
-        return VecEdit(info["n"])
-    if kind == "number":
-        return NumberEdit(info.get("lo", -math.inf), info.get("hi", math.inf))
+        return VecEdit(info["n"], rng=range_for(name))
+    known = ("rgba", "vec", "number", "integer", "choice", "bool")
+    if kind == "number" or (kind not in known and name in FIELD_RANGES):  # spot_cutoff, aspect
+        return NumberEdit(rng=range_for(name, info.get("lo", -math.inf), info.get("hi", math.inf)))
     if kind == "integer":
         return IntEdit(info.get("lo", -(2**31)), info.get("hi", 2**31 - 1))
     if kind == "choice":
@@ -298,3 +352,11 @@ def control_for(check, optional: bool = False) -> ValueControl:
     if kind == "bool":
         return BoolEdit(inherit=inherit)
     return TextEdit()
+
+
+def __getattr__(name):  # ColorEdit lives in widgets.color (it needs VecEdit from here)
+    if name == "ColorEdit":
+        from .color import ColorEdit
+
+        return ColorEdit
+    raise AttributeError(name)

@@ -8,13 +8,22 @@ parameters, presets, plots, "look through this camera".
 
 from __future__ import annotations
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QFormLayout, QLabel, QScrollArea, QVBoxLayout, QWidget
 
 from renderer.scene import fields_of
 
 from .controls import control_for
 
-__all__ = ["Inspector", "FieldsPanel"]
+__all__ = ["Inspector", "FieldsPanel", "compact_form"]
+
+
+# shorter row labels where the field name is long (the dock is narrow)
+LABELS = {
+    "constant_attenuation": "atten. constant",
+    "linear_attenuation": "atten. linear",
+    "quadratic_attenuation": "atten. quadratic",
+}
 
 
 class FieldsPanel(QWidget):
@@ -23,16 +32,18 @@ class FieldsPanel(QWidget):
     def __init__(self, node, editor, report, fields=None, skip=(), parent=None):
         super().__init__(parent)
         self.node, self.editor, self.report = node, editor, report
-        self.form = QFormLayout(self)
-        self.form.setContentsMargins(4, 4, 4, 4)
+        self.form = compact_form(self)
         self.controls = {}
         all_fields = fields_of(type(node))
         for name in fields or all_fields:
             if name in skip:
                 continue
-            ctl = control_for(all_fields[name].check)
+            ctl = control_for(all_fields[name].check, name=name)
             ctl.edited.connect(lambda v, k, n=name: self._edited(n, v, k))
-            self.form.addRow(name.replace("_", " "), ctl)
+            self.form.addRow(LABELS.get(name, name.replace("_", " ")), ctl)
+            doc = getattr(all_fields[name], "__doc__", "") or ""
+            if doc and not doc.startswith("Validated"):
+                ctl.setToolTip(doc)
             self.controls[name] = ctl
         self.refresh()
 
@@ -49,6 +60,26 @@ class FieldsPanel(QWidget):
         for name, ctl in self.controls.items():
             ctl.set_value(getattr(self.node, name))
 
+    def show_rows(self, names, visible: bool) -> None:
+        """Show or hide the rows of ``names`` (fields that do not apply, e.g. a directional
+        light's attenuation)."""
+        for name in names:
+            if name in self.controls:
+                self.form.setRowVisible(self.controls[name], visible)
+
+
+def compact_form(widget) -> QFormLayout:
+    """A form that fits a narrow dock: fields grow, and a row whose field does not fit beside
+    its label wraps below it (so the panel reflows instead of scrolling sideways)."""
+    form = QFormLayout(widget)
+    form.setContentsMargins(4, 4, 4, 4)
+    form.setHorizontalSpacing(6)
+    form.setVerticalSpacing(3)
+    form.setRowWrapPolicy(QFormLayout.WrapLongRows)
+    form.setFieldGrowthPolicy(QFormLayout.AllNonFixedFieldsGrow)
+    form.setLabelAlignment(Qt.AlignRight | Qt.AlignVCenter)
+    return form
+
 
 class Inspector(QScrollArea):
     """Shows the panel of the current node; rebuilt when the selection changes."""
@@ -63,6 +94,7 @@ class Inspector(QScrollArea):
         self.panel = None
         self._unsub = None
         self.view_state = None  # set by the app: callbacks the Camera panel needs
+        self._watched = None  # the viewport whose frames re-check the View-menu overrides
         self._show_empty()
 
     def sizeHint(self):
@@ -87,18 +119,41 @@ class Inspector(QScrollArea):
         self.setWidget(w)
         self.panel = None
 
+    def _view_state(self) -> dict:
+        """What the app gave (``view_state``), plus the viewport's View-menu overrides: the app
+        may pass ``view_state["overrides"]`` (a dict or a callable); otherwise the inspector
+        reads them from the window's viewport, and re-checks them after every frame."""
+        vs = dict(self.view_state or {})
+        vs.setdefault("overrides", self._viewport_overrides)
+        return vs
+
+    def _viewport(self):
+        from .viewport import Viewport
+
+        win = self.window()
+        vp = win.findChild(Viewport) if win is not None and win is not self else None
+        if vp is not None and vp is not self._watched:
+            self._watched = vp
+            vp.frame_done.connect(self._frame_done)
+        return vp
+
+    def _viewport_overrides(self) -> dict:
+        vp = self._viewport()
+        return dict(getattr(vp, "overrides", {}) or {})
+
+    def _frame_done(self, *_a) -> None:
+        refresh = getattr(self.panel, "refresh_overrides", None)
+        if refresh is not None:
+            refresh()
+
     def show_node(self, node) -> None:
         from .panels import panel_for
 
         self.node = node
-        if node is None:
-            if self.scene is not None:
-                self.panel = panel_for(None, self.editor, self.report, self.scene, self.view_state)
-                self.setWidget(self.panel)
-            else:
-                self._show_empty()
+        if node is None and self.scene is None:
+            self._show_empty()
             return
-        self.panel = panel_for(node, self.editor, self.report, self.scene, self.view_state)
+        self.panel = panel_for(node, self.editor, self.report, self.scene, self._view_state())
         self.setWidget(self.panel)
 
     def _on_event(self, ev) -> None:

@@ -1,9 +1,16 @@
-"""pyqtgraph plots for the light panel: intensity against distance, and the spot falloff."""
+"""pyqtgraph plots for the light panel: intensity against distance, and the spot falloff.
+
+The plots sit in the scrolling inspector, so they are small and fixed in height, and the
+mouse wheel scrolls the inspector unless the plot has focus (click it first to zoom, as in a
+three.js/Blender side panel).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
+from PySide6.QtCore import QSize, Qt
+from PySide6.QtWidgets import QSizePolicy
 
 __all__ = ["AttenuationPlot", "SpotPlot", "attenuation_curve", "spot_curve"]
 
@@ -25,10 +32,34 @@ def spot_curve(cutoff, exponent, n=361):
     return a, f
 
 
-class AttenuationPlot(pg.PlotWidget):
+class _PanelPlot(pg.PlotWidget):
+    """A plot that takes the wheel only while focused (it gets focus from a click)."""
+
+    HEIGHT = 150
+
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.setMinimumHeight(140)
+        self.setFocusPolicy(Qt.ClickFocus)
+        self.setFixedHeight(self.HEIGHT)
+        self.setMinimumWidth(120)
+        self.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Fixed)
+
+    def sizeHint(self):
+        return QSize(200, self.HEIGHT)
+
+    def minimumSizeHint(self):
+        return QSize(120, self.HEIGHT)
+
+    def wheelEvent(self, ev):
+        if not self.hasFocus():
+            ev.ignore()  # Qt passes it on to the scroll area
+            return
+        super().wheelEvent(ev)
+
+
+class AttenuationPlot(_PanelPlot):
+    def __init__(self, parent=None):
+        super().__init__(parent)
         self.setLabel("bottom", "distance")
         self.setLabel("left", "1 / (kc + kl d + kq d\u00b2)")
         self.curve = self.plot(pen=pg.mkPen("#c0392b", width=2))
@@ -38,10 +69,9 @@ class AttenuationPlot(pg.PlotWidget):
         self.curve.setData(d, np.minimum(y, 10.0))
 
 
-class SpotPlot(pg.PlotWidget):
+class SpotPlot(_PanelPlot):
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.setMinimumHeight(140)
         self.setLabel("bottom", "angle from the spot axis (degrees)")
         self.setLabel("left", "spot factor")
         self.curve = self.plot(pen=pg.mkPen("#2471a3", width=2))

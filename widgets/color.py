@@ -1,0 +1,86 @@
+"""``ColorEdit``: a colour swatch that opens a popup with RGBA fields and the colour dialog.
+
+The swatch takes one compact row (the inspector is a narrow dock); its text gives the numbers
+so they can be read without opening it.  The popup's fields (``ColorEdit.vec``) edit the
+exact components (values above 1 are allowed, as OpenGL allows them for lights), the
+"Dialog..." button opens ``QColorDialog`` with alpha.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import QColorDialog, QFrame, QPushButton, QSizePolicy, QToolButton, QVBoxLayout
+
+from .controls import ValueControl, VecEdit, _hbox
+from .ranges import COLOR
+
+__all__ = ["ColorEdit"]
+
+
+def _qcolor(value) -> QColor:
+    return QColor.fromRgbF(*[min(max(float(v), 0.0), 1.0) for v in value[:3]])
+
+
+class ColorEdit(ValueControl):
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        lay = _hbox(self)
+        self.button = QToolButton()
+        self.button.setToolButtonStyle(Qt.ToolButtonTextOnly)
+        self.button.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
+        self.button.setMinimumWidth(60)
+        self.button.clicked.connect(self.open_popup)
+        lay.addWidget(self.button, 1)
+        self.popup = QFrame(self, Qt.Popup)
+        self.popup.setFrameShape(QFrame.StyledPanel)
+        v = QVBoxLayout(self.popup)
+        v.setContentsMargins(6, 6, 6, 6)
+        self.vec = VecEdit(4, "rgba", rng=COLOR)
+        self.vec.edited.connect(lambda val, k: self._emit(tuple(val)))
+        self.vec.setMinimumWidth(260)
+        v.addWidget(self.vec)
+        more = QPushButton("Dialog...")
+        more.clicked.connect(self._pick)
+        v.addWidget(more, 0, Qt.AlignRight)
+        self._value = (1.0, 1.0, 1.0, 1.0)
+
+    def open_popup(self):
+        self.popup.adjustSize()
+        pos = self.button.mapToGlobal(QPoint(0, self.button.height()))
+        screen = self.screen().availableGeometry()
+        x = min(pos.x(), screen.right() - self.popup.width())
+        self.popup.move(max(x, screen.left()), pos.y())
+        self.popup.show()
+        self.vec.spins[0].setFocus()
+
+    def _emit(self, value, new_gesture=False):
+        self._value = tuple(value)
+        self._paint()
+        super()._emit(tuple(value), new_gesture)
+
+    def _pick(self):
+        self.popup.hide()
+        c = QColorDialog.getColor(_qcolor(self._value), self, "Colour", QColorDialog.ShowAlphaChannel)
+        if c.isValid():
+            self._emit((c.redF(), c.greenF(), c.blueF(), c.alphaF()), new_gesture=True)
+            self.vec.set_value(self._value)
+
+    def value(self):
+        return self._value
+
+    def _show(self, value):
+        self._value = tuple(float(v) for v in value)
+        self.vec.set_value(self._value)
+        self._paint()
+
+    def _paint(self):
+        c = _qcolor(self._value)
+        fg = "#000" if c.lightnessF() > 0.55 else "#fff"
+        nums = " ".join(f"{v:.2f}".rstrip("0").rstrip(".") for v in self._value)
+        self.button.setText(nums)
+        self.button.setToolTip(f"{c.name()}  alpha {self._value[3]:g}; click to edit")
+        self.button.setStyleSheet(
+            f"QToolButton {{ background-color: {c.name()}; color: {fg}; border: 1px solid #555;"
+            " border-radius: 2px; padding: 2px 4px; }"
+        )

@@ -1,0 +1,178 @@
+"""The Geometry panel (primitive parameters, the imported file, its colour and own material)
+and the Material panel (presets and the four colours with shininess)."""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QLineEdit, QVBoxLayout, QWidget
+
+from renderer.geometry import PRIMITIVES
+from renderer.scene import MATERIAL_PRESETS
+
+from ..controls import IntEdit, NumberEdit
+from ..inputs import guard
+from ..inspector import FieldsPanel, compact_form
+from ..ranges import INT_PARAM_RANGES, param_range
+from .base import Panel, note_label
+
+__all__ = ["GeometryPanel", "MaterialPanel", "effective_state"]
+
+
+def effective_state(scene, node, names=("lighting", "color_material")) -> dict:
+    """The values of render-state ``names`` where ``node`` is drawn (its first path): the scene
+    settings, then each enclosing RenderState that sets them, as the render list resolves them."""
+    out = {n: getattr(scene.settings, n) for n in names}
+    paths = scene.paths(node) if node in scene else []
+    for anc in paths[0][:-1] if paths else ():
+        if anc.kind == "render_state":
+            for n in names:
+                v = getattr(anc, n)
+                if v is not None:
+                    out[n] = v
+    return out
+
+
+def _material_in_scope(scene, geometry):
+    if geometry.material is not None:
+        return "its own material"
+    paths = scene.paths(geometry) if geometry in scene else []
+    for anc in reversed(paths[0][:-1] if paths else ()):
+        if anc.kind == "material":
+            return f"material '{anc.name}'"
+    return "OpenGL's default material"
+
+
+class GeometryPanel(Panel):
+    def __init__(self, *a):
+        super().__init__(*a)
+        g = self.node
+        self.fields = self.add(FieldsPanel(g, self.editor, self.report))
+        self.color_note = note_label()
+        self.fields.form.addRow("", self.color_note)
+        self.info = QLabel()
+        self.info.setWordWrap(True)
+        self.add(self.info)
+        self.source = None
+        if g.source:
+            self.source = QLineEdit(str(g.source))
+            self.source.setReadOnly(True)
+            self.source.setToolTip(f"imported from {g.source}")
+            self.source.setCursorPosition(0)
+            row = QWidget()
+            h = QHBoxLayout(row)
+            h.setContentsMargins(0, 0, 0, 0)
+            h.addWidget(QLabel("file"))
+            h.addWidget(self.source, 1)
+            self.add(row)
+        self.params = {}
+        if g.primitive is not None and PRIMITIVES[g.primitive][1]:
+            box = QWidget()
+            form = compact_form(box)
+            for name, (default, _check) in PRIMITIVES[g.primitive][1].items():
+                if isinstance(default, int):
+                    c = IntEdit(*INT_PARAM_RANGES.get(name, (1, 4096)))
+                else:
+                    c = NumberEdit(rng=param_range(name))
+                c.edited.connect(
+                    lambda v, k, n=name: self.guard(lambda: self.editor.set_params(g, {n: v}, merge=k))
+                )
+                form.addRow(name, c)
+                self.params[name] = c
+            self.add(box, f"Primitive: {g.primitive.replace('_', ' ')}")
+        self.own = QCheckBox("its own material (getMaterial())")
+        self.own.setToolTip("the course's Primitive::getMaterial(): a material only this geometry uses")
+        self.own.toggled.connect(lambda on: self.guard(lambda: self.editor.set_own_material(g, on)))
+        self.add(self.own)
+        self.mat_box = QWidget()
+        self.mat_lay = QVBoxLayout(self.mat_box)
+        self.mat_lay.setContentsMargins(0, 0, 0, 0)
+        self.add(self.mat_box)
+        self._mat_panel = None
+        self.finish()
+
+    def _color_note(self) -> str:
+        g = self.node
+        if g.mesh.colors is not None:
+            return "not drawn: the mesh has its own vertex colours"
+        st = effective_state(self.scene, g)
+        if st["lighting"] and not st["color_material"]:
+            return (f"not drawn while lighting is on: {_material_in_scope(self.scene, g)} gives "
+                    "the colour. This is the glColor used with lighting off or colour material on.")
+        return "drawn: " + ("colour material is on" if st["lighting"] else "lighting is off")
+
+    def refresh(self):
+        super().refresh()
+        g = self.node
+        m = g.mesh
+        self.info.setText(f"{m.vertex_count:,} vertices, {m.triangle_count:,} triangles")
+        self.color_note.setText(self._color_note())
+        if self.source is not None and self.source.text() != str(g.source):
+            self.source.setText(str(g.source))
+        for n, c in self.params.items():
+            c.set_value(g.params[n])
+        self.own.blockSignals(True)
+        self.own.setChecked(g.material is not None)
+        self.own.blockSignals(False)
+        if (self._mat_panel is None) != (g.material is None) or (
+            self._mat_panel is not None and self._mat_panel.node is not g.material
+        ):
+            if self._mat_panel is not None:
+                self._mat_panel.setParent(None)
+                self._mat_panel = None
+            if g.material is not None:
+                self._mat_panel = MaterialPanel(
+                    g.material, _OwnMaterialEditor(self.editor, g), self.report, self.scene
+                )
+                self.mat_lay.addWidget(self._mat_panel)
+        elif self._mat_panel is not None:
+            self._mat_panel.refresh()
+
+
+class _OwnMaterialEditor:
+    """Edits of a geometry's own material are edits of the geometry (one undo snapshot)."""
+
+    def __init__(self, editor, geometry):
+        self.editor, self.geometry = editor, geometry
+
+    def set_fields(self, node, values, text="", merge=None):
+        self.editor.edit(
+            self.geometry,
+            lambda g: g.material.set_fields(**values),
+            text or f"Edit {self.geometry.name} material",
+            merge,
+        )
+
+    def edit(self, node, change, text, merge=None):
+        self.editor.edit(self.geometry, lambda g: change(g.material), text, merge)
+
+
+class MaterialPanel(Panel):
+    def __init__(self, *a):
+        super().__init__(*a)
+        m = self.node
+        row = QWidget()
+        h = QHBoxLayout(row)
+        h.setContentsMargins(4, 0, 4, 0)
+        h.addWidget(QLabel("preset"))
+        self.presets = guard(QComboBox())
+        self.presets.setMinimumContentsLength(8)
+        self.presets.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.presets.addItem("(choose)")
+        self.presets.addItems(list(MATERIAL_PRESETS))
+        self.presets.activated.connect(self._preset)
+        h.addWidget(self.presets, 1)
+        self.add(row)
+        self.add(FieldsPanel(m, self.editor, self.report))
+        self.finish()
+
+    def _preset(self, i):
+        if i <= 0:
+            return
+        a, d, s, sh = MATERIAL_PRESETS[self.presets.itemText(i)]
+        self.guard(
+            lambda: self.editor.set_fields(
+                self.node,
+                {"ambient": a, "diffuse": d, "specular": s, "shininess": sh},
+                f"Material preset {self.presets.itemText(i)}",
+            )
+        )
+        self.presets.setCurrentIndex(0)

@@ -1,0 +1,108 @@
+"""The RenderState panel (each field set or inherited) and, with ``node=None``, the scene
+settings.  Where the View menu overrides a field (shading, polygon mode, culling, depth test)
+for display, the row says so: the scene keeps its own value, the viewport shows the override.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QHBoxLayout, QWidget
+
+from renderer.scene import STATE_FIELDS
+from renderer.scene.state import STATE_DEFAULTS
+
+from ..controls import BoolEdit, control_for
+from ..inspector import FieldsPanel, compact_form
+from .base import Panel, note_label
+
+__all__ = ["StatePanel", "VIEW_MENU"]
+
+# render-state fields the View menu can override, and the menu that does it
+VIEW_MENU = {"polygon_mode": "Polygon mode", "shading": "Shading", "cull": "Culling",
+             "depth_test": "Depth test"}
+
+
+def _shown(v) -> str:
+    if isinstance(v, bool):
+        return "on" if v else "off"
+    return str(v).replace("_", " ")
+
+
+class StatePanel(Panel):
+    """A RenderState (fields may inherit) or, with ``node=None``, the scene settings."""
+
+    def __init__(self, node, editor, report, scene, view_state=None):
+        super().__init__(node, editor, report, scene, view_state)
+        target = node if node is not None else scene.settings
+        if node is not None:
+            self.add(FieldsPanel(node, editor, report, fields=("name", "visible")))
+        box = QWidget()
+        form = compact_form(box)
+        self.rows = {}
+        self.view_notes = {}
+        for name, (_default, check) in STATE_FIELDS.items():
+            holder = QWidget()
+            h = QHBoxLayout(holder)
+            h.setContentsMargins(0, 0, 0, 0)
+            h.setSpacing(3)
+            kind = getattr(check, "kind", "")
+            over = None
+            if node is not None and kind not in ("choice", "bool"):
+                over = BoolEdit()
+                over.setToolTip("set here (unchecked: inherit)")
+                over.edited.connect(
+                    lambda v, k, n=name: self._set(
+                        n, (getattr(target, n) or STATE_DEFAULTS[n]) if v else None, k
+                    )
+                )
+                h.addWidget(over)
+            ctl = control_for(check, optional=node is not None, name=name)
+            ctl.edited.connect(lambda v, k, n=name: self._set(n, v, k))
+            h.addWidget(ctl, 1)
+            form.addRow(name.replace("_", " "), holder)
+            self.rows[name] = (over, ctl)
+            if name in VIEW_MENU:
+                note = note_label()
+                note.setStyleSheet("color: #a04000; font-size: 90%;")
+                form.addRow("", note)
+                form.setRowVisible(note, False)
+                self.view_notes[name] = (form, note)
+        self.target = target
+        self._last_overrides = None
+        if node is not None:
+            self.add(box, "Render state", "for this subtree; unchecked values are inherited")
+        else:
+            self.add(box, "Scene settings", "saved with the scene; a Render state node overrides "
+                     "them for its subtree")
+        self.finish()
+
+    def _set(self, name, value, key):
+        if self.node is None:
+            self.guard(lambda: self.editor.set_settings({name: value}, merge=key))
+        else:
+            self.guard(lambda: self.editor.set_fields(self.node, {name: value}, f"Set {name}", merge=key))
+
+    def refresh(self):
+        super().refresh()
+        for name, (over, ctl) in self.rows.items():
+            v = getattr(self.target, name)
+            if over is not None:
+                over.set_value(v is not None)
+                ctl.setEnabled(v is not None)
+                ctl.set_value(v if v is not None else STATE_DEFAULTS[name])
+            else:
+                ctl.set_value(v)
+        self._last_overrides = None
+        self.refresh_overrides()
+
+    def refresh_overrides(self) -> None:
+        """Show which fields the View menu currently overrides in the viewport."""
+        ov = {k: v for k, v in self.overrides().items() if k in VIEW_MENU}
+        if ov == self._last_overrides:
+            return
+        self._last_overrides = ov
+        for name, (form, note) in self.view_notes.items():
+            active = name in ov
+            if active:
+                note.setText(f"the viewport shows {_shown(ov[name])}: View > {VIEW_MENU[name]} "
+                             "overrides this (the scene keeps its value)")
+            form.setRowVisible(note, active)
