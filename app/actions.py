@@ -72,7 +72,8 @@ def build_menus(win) -> dict:
     undo = win.doc.undo_stack.createUndoAction(win, "&Undo")
     undo.setShortcut(QKeySequence.Undo)
     redo = win.doc.undo_stack.createRedoAction(win, "&Redo")
-    redo.setShortcut(QKeySequence.Redo)
+    ctrl_y = QKeySequence("Ctrl+Y")  # a second redo key everywhere, as in most editors
+    redo.setShortcuts([k for k in QKeySequence.keyBindings(QKeySequence.Redo) if k != ctrl_y] + [ctrl_y])
     m.addAction(undo)
     m.addAction(redo)
     win.shortcut_list += [("Undo", undo.shortcut().toString()), ("Redo", redo.shortcut().toString())]

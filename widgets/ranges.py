@@ -30,7 +30,7 @@ class UiRange:
 DEFAULT = UiRange()
 COLOR = UiRange(0.0, 10.0, 3, 0.01)
 MATRIX = UiRange(-1e6, 1e6, 4)
-_SIZE = UiRange(1e-4, 1e4, 4, None, (0.05, 20.0), log=True)
+_SIZE = UiRange(1e-4, 1e4, 4, None, (0.1, 10.0), log=True)
 _COORD = UiRange(-1e5, 1e5, 3)
 _DIR = UiRange(-1e4, 1e4, 3, 0.1)
 _EXPONENT = UiRange(0.0, 128.0, 1, 1.0, (0.0, 128.0))
