@@ -288,6 +288,7 @@ class TextEdit(ValueControl):
     def _show(self, value):
         with QSignalBlocker(self.line):
             self.line.setText("" if value is None else str(value))
+            self.line.setCursorPosition(0)  # a long name shows its start
 
 
 class MatrixEdit(ValueControl):
@@ -303,6 +304,7 @@ class MatrixEdit(ValueControl):
             row = []
             for c in range(4):
                 sp = Spin(MATRIX.lo, MATRIX.hi, MATRIX.decimals, MATRIX.step, buttons=False, chars=6)
+                sp.min_chars = 3
                 sp.setReadOnly(not editable)
                 sp.valueChanged.connect(lambda v, r=r, c=c: self._cell(r, c, float(v)))
                 grid.addWidget(sp, r, c)

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QObject, QSize, Qt
 from PySide6.QtGui import QKeySequence
-from PySide6.QtWidgets import QAbstractSpinBox, QDoubleSpinBox, QSpinBox, QWidget
+from PySide6.QtWidgets import QAbstractSpinBox, QDoubleSpinBox, QSizePolicy, QSpinBox, QWidget
 
 __all__ = ["InputGuard", "guard", "is_history_key", "Spin", "IntSpin"]
 
@@ -75,6 +75,10 @@ class _Compact:
     chars = 7
     min_chars = 4
 
+    def _compact(self) -> None:
+        # the stock policy is (Minimum, Fixed): the size hint would be the least width
+        self.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Fixed)
+
     def _hint(self, chars: int) -> QSize:
         base = QDoubleSpinBox.sizeHint(self) if isinstance(self, QDoubleSpinBox) else QSpinBox.sizeHint(self)
         w = self.fontMetrics().horizontalAdvance("-" + "8" * chars) + 10
@@ -107,6 +111,7 @@ class Spin(_Compact, QDoubleSpinBox):
         if not buttons:
             self.setButtonSymbols(QAbstractSpinBox.NoButtons)
         self.setAlignment(Qt.AlignRight | Qt.AlignVCenter)
+        self._compact()
         guard(self)
 
     def textFromValue(self, v: float) -> str:
@@ -127,4 +132,5 @@ class IntSpin(_Compact, QSpinBox):
         self.setStepType(QAbstractSpinBox.AdaptiveDecimalStepType)
         self.setKeyboardTracking(False)
         self.setAlignment(Qt.AlignRight | Qt.AlignVCenter)
+        self._compact()
         guard(self)

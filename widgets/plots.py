@@ -61,7 +61,7 @@ class AttenuationPlot(_PanelPlot):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setLabel("bottom", "distance")
-        self.setLabel("left", "1 / (kc + kl d + kq d\u00b2)")
+        self.setLabel("left", "intensity")
         self.curve = self.plot(pen=pg.mkPen("#c0392b", width=2))
 
     def update_curve(self, k0, k1, k2):
@@ -72,7 +72,7 @@ class AttenuationPlot(_PanelPlot):
 class SpotPlot(_PanelPlot):
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.setLabel("bottom", "angle from the spot axis (degrees)")
+        self.setLabel("bottom", "angle from the axis (\u00b0)")
         self.setLabel("left", "spot factor")
         self.curve = self.plot(pen=pg.mkPen("#2471a3", width=2))
 

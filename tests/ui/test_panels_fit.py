@@ -4,6 +4,7 @@ scrolling, every visible control inside the viewport (issue 8, item 13)."""
 import os
 
 import pytest
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QAbstractSpinBox, QComboBox, QLineEdit, QPushButton, QSlider, QWidget
 
 from renderer.scene import Camera, Geometry, Light, Material, RenderState, Transform
@@ -64,7 +65,7 @@ def _check_fits(qtbot, win, key):
         assert left >= 0 and right < vw, f"{key}: {type(w).__name__} spans {left}..{right} of {vw}"
 
 
-@pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 700), (1600, 1000)])
 def test_every_panel_fits_the_inspector_dock(qtbot, win, size):
     win.resize(*size)
     win.reset_layout()
@@ -78,3 +79,18 @@ def test_every_panel_fits_the_inspector_dock(qtbot, win, size):
         win.inspector.show_node(node)
         assert win.inspector.panel is not None
         _check_fits(qtbot, win, key)
+
+
+def test_panels_reflow_when_the_dock_narrows(qtbot, win):
+    """Dragged down to its minimum width, the dock still needs no horizontal scrolling: rows
+    wrap their field below the label."""
+    win.resize(1280, 800)
+    nodes = _nodes(win.doc.scene)
+    nodes.update(_add_missing(win))
+    dock = win.docks[1]
+    win.resizeDocks([dock], [win.inspector.minimumWidth()], Qt.Horizontal)
+    qtbot.wait(50)
+    assert dock.width() < 300
+    for key in ("transform", "spot", "render_state", "geometry", "camera"):
+        win.inspector.show_node(nodes[key])
+        _check_fits(qtbot, win, f"narrow-{key}")

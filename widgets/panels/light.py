@@ -31,7 +31,7 @@ class LightPanel(Panel):
         compact_form(row).addRow("kind", self.kind)
         self.add(row)
         self.fields = self.add(FieldsPanel(light, self.editor, self.report))
-        self.att = self.add(AttenuationPlot(), "Attenuation", "intensity against distance")
+        self.att = self.add(AttenuationPlot(), "Attenuation", "1 / (kc + kl d + kq d\u00b2) at distance d")
         self.spot = self.add(SpotPlot(), "Spot falloff", "cos(angle)^exponent inside the cutoff, 0 outside")
         ga = control_for(STATE_FIELDS["global_ambient"][1], name="global_ambient")
         ga.edited.connect(
