@@ -132,3 +132,17 @@ def test_imported_mesh_shows_its_file(qtbot, win, tmp_path):
     src.selectAll()
     assert src.selectedText() == path
     assert win.inspector.horizontalScrollBar().maximum() == 0
+
+
+def test_colour_swatch_opens_a_popup_that_edits_the_colour(qtbot, win):
+    red = _node(win, "Primitive(SPHERE, 2.5, 10)")
+    panel = _show(qtbot, win, red)
+    diffuse = panel._mat_panel.parts[0].controls["diffuse"]
+    assert not diffuse.popup.isVisible()
+    qtbot.mouseClick(diffuse.button, Qt.LeftButton)
+    qtbot.waitUntil(diffuse.popup.isVisible, timeout=2000)
+    assert diffuse.screen().availableGeometry().contains(diffuse.popup.frameGeometry())
+    diffuse.vec.spins[1].setValue(0.5)
+    assert red.material.diffuse[1] == pytest.approx(0.5)
+    assert "0.5" in win.inspector.panel._mat_panel.parts[0].controls["diffuse"].button.text()
+    assert win.doc.undo_stack.count() == 1
