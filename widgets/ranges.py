@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 
 __all__ = ["UiRange", "DEFAULT", "COLOR", "MATRIX", "FIELD_RANGES", "PARAM_RANGES", "range_for",
-           "param_range"]
+           "param_range", "int_param_range"]
 
 
 @dataclass(frozen=True)
@@ -79,14 +79,23 @@ PARAM_RANGES: dict[str, UiRange] = {
     "depth": UiRange(1e-4, 1e4, 3, None, (0.5, 200.0), log=True),
     "step": UiRange(0.5, 80.0, 2, None, (0.5, 80.0), log=True),
 }
-# whole-number primitive parameters: (lo, hi); the validators allow up to 4096
-INT_PARAM_RANGES: dict[str, tuple[int, int]] = {
-    "slices": (3, 4096),
-    "stacks": (1, 4096),
-    "sides": (3, 4096),
-    "rings": (3, 4096),
-    "divisions": (1, 4096),
-}
+
+
+def int_param_range(check, hi: int = 4096) -> tuple[int, int]:
+    """The whole-number range a primitive parameter's validator accepts, found by asking it
+    (the renderer stays the one place that says a sphere needs 2 stacks, a cone 1)."""
+
+    def ok(v):
+        try:
+            check(v)
+            return True
+        except (ValueError, TypeError):
+            return False
+
+    lo = next((v for v in range(0, 65) if ok(v)), 1)
+    while hi > lo and not ok(hi):
+        hi //= 2
+    return lo, max(hi, lo)
 
 
 def range_for(name: str | None, lo: float = -math.inf, hi: float = math.inf) -> UiRange:

@@ -11,7 +11,7 @@ from renderer.scene import MATERIAL_PRESETS
 from ..controls import IntEdit, NumberEdit
 from ..inputs import guard
 from ..inspector import FieldsPanel, compact_form
-from ..ranges import INT_PARAM_RANGES, param_range
+from ..ranges import int_param_range, param_range
 from .base import Panel, note_label
 
 __all__ = ["GeometryPanel", "MaterialPanel", "effective_state"]
@@ -67,9 +67,9 @@ class GeometryPanel(Panel):
         if g.primitive is not None and PRIMITIVES[g.primitive][1]:
             box = QWidget()
             form = compact_form(box)
-            for name, (default, _check) in PRIMITIVES[g.primitive][1].items():
+            for name, (default, check) in PRIMITIVES[g.primitive][1].items():
                 if isinstance(default, int):
-                    c = IntEdit(*INT_PARAM_RANGES.get(name, (1, 4096)))
+                    c = IntEdit(*int_param_range(check))
                 else:
                     c = NumberEdit(rng=param_range(name))
                 c.edited.connect(
