@@ -9,13 +9,19 @@ exact components (values above 1 are allowed, as OpenGL allows them for lights),
 from __future__ import annotations
 
 from PySide6.QtCore import QPoint, Qt
-from PySide6.QtGui import QColor
+from PySide6.QtGui import QAction, QColor, QKeySequence
 from PySide6.QtWidgets import QColorDialog, QFrame, QPushButton, QSizePolicy, QToolButton, QVBoxLayout
 
 from .controls import ValueControl, VecEdit, _hbox
 from .ranges import COLOR
 
 __all__ = ["ColorEdit"]
+
+_HISTORY_KEYS = [
+    *QKeySequence.keyBindings(QKeySequence.Undo),
+    *QKeySequence.keyBindings(QKeySequence.Redo),
+    QKeySequence("Ctrl+Y"),
+]
 
 
 def _qcolor(value) -> QColor:
@@ -46,6 +52,7 @@ class ColorEdit(ValueControl):
         self._value = (1.0, 1.0, 1.0, 1.0)
 
     def open_popup(self):
+        self._share_history_actions()
         self.popup.adjustSize()
         pos = self.button.mapToGlobal(QPoint(0, self.button.height()))
         screen = self.screen().availableGeometry()
@@ -53,6 +60,19 @@ class ColorEdit(ValueControl):
         self.popup.move(max(x, screen.left()), pos.y())
         self.popup.show()
         self.vec.spins[0].setFocus()
+
+    def _share_history_actions(self):
+        """The popup is a window of its own: give it the main window's undo/redo actions so
+        their shortcuts work while it is open."""
+        win = self.window()
+        if win is None or win is self:
+            return
+        for a in win.findChildren(QAction):
+            keys = a.shortcuts()
+            if a not in self.popup.actions() and any(
+                k.matches(h) == QKeySequence.ExactMatch for k in keys for h in _HISTORY_KEYS
+            ):
+                self.popup.addAction(a)
 
     def _emit(self, value, new_gesture=False):
         self._value = tuple(value)

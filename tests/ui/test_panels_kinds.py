@@ -146,3 +146,17 @@ def test_colour_swatch_opens_a_popup_that_edits_the_colour(qtbot, win):
     assert red.material.diffuse[1] == pytest.approx(0.5)
     assert "0.5" in win.inspector.panel._mat_panel.parts[0].controls["diffuse"].button.text()
     assert win.doc.undo_stack.count() == 1
+
+
+def test_undo_works_from_the_colour_popup(qtbot, win):
+    red = _node(win, "Primitive(SPHERE, 2.5, 10)")
+    before = red.material.diffuse
+    diffuse = _show(qtbot, win, red)._mat_panel.parts[0].controls["diffuse"]
+    qtbot.mouseClick(diffuse.button, Qt.LeftButton)
+    qtbot.waitUntil(diffuse.popup.isVisible, timeout=2000)
+    spin = diffuse.vec.spins[0]
+    spin.setValue(0.2)
+    assert red.material.diffuse[0] == pytest.approx(0.2)
+    qtbot.waitUntil(spin.hasFocus, timeout=2000)
+    qtbot.keyClick(spin, Qt.Key_Z, Qt.ControlModifier)
+    assert red.material.diffuse == before and win.doc.undo_stack.index() == 0
