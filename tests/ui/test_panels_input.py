@@ -160,3 +160,20 @@ def test_setting_the_value_shown_emits_no_edit(qtbot, win):
     ctl["near"].spin.setValue(cam.near)
     ctl["name"].line.editingFinished.emit()
     assert seen == [] and win.doc.undo_stack.count() == count
+
+
+def test_typing_a_number_then_return_then_a_click_is_one_step(qtbot, win):
+    sphere = _node(win, "Primitive(SPHERE, 1.0")
+    panel = _show(qtbot, win, sphere)
+    spin = panel.params["radius"].spin
+    r0 = sphere.params["radius"]
+    _focus(qtbot, win, spin)
+    spin.lineEdit().selectAll()
+    qtbot.keyClicks(spin.lineEdit(), "2")
+    qtbot.keyClick(spin, Qt.Key_Return)
+    qtbot.mouseClick(win.inspector.panel.params["slices"].spin.lineEdit(), Qt.LeftButton)
+    qtbot.wait(20)
+    assert sphere.params["radius"] == pytest.approx(2.0)
+    assert win.doc.undo_stack.count() == 1
+    win.doc.undo_stack.undo()
+    assert sphere.params["radius"] == r0
