@@ -306,7 +306,7 @@ def test_a_long_mesh_name_is_a_message(tmp_path):
 def test_the_cli_exits_2_with_one_line_for_a_bad_file(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text(_mutate(["root"], ["R"]))
-    r = subprocess.run([sys.executable, "-c", "from app.cli import main; main()", "render", str(bad),
+    r = subprocess.run([sys.executable, "-m", "app.cli", "render", str(bad),
                         "-o", str(tmp_path / "o.png")], cwd=ROOT, capture_output=True, text=True,
                        timeout=120, env={**os.environ, "QT_QPA_PLATFORM": "offscreen"})
     assert r.returncode == 2, r.stderr
