@@ -117,18 +117,20 @@ class RemoveChild(QUndoCommand):
         self.doc, self.parent_id = doc, parent_id
         self.node = doc.scene.find(node_id)
         self.index = None
-        self.was_active_camera = False
+        self.lost_camera = None
 
     def redo(self):
         scene = self.doc.scene
-        self.was_active_camera = scene.active_camera is self.node
+        cam = scene.active_camera
         self.index = scene.find(self.parent_id).remove_child(self.node)
+        # the camera went with the removed subtree (it may be the node itself or below it)
+        self.lost_camera = cam if cam is not None and scene.active_camera is None else None
 
     def undo(self):
         scene = self.doc.scene
         scene.find(self.parent_id).add_child(self.node, self.index)
-        if self.was_active_camera:
-            scene.active_camera = self.node
+        if self.lost_camera is not None and self.lost_camera in scene:
+            scene.active_camera = self.lost_camera
 
 
 class MoveChild(QUndoCommand):

@@ -181,6 +181,8 @@ class Document(QObject):
                                       f"Instance {node.name} under {new_parent.name}"))
 
     def make_unique(self, parent, node) -> None:
+        if parent not in self.scene or node not in parent.children:
+            raise ValueError(f"{node.name!r} is not a child of {parent.name!r} in this scene")
         if len(node.parents) < 2:
             raise ValueError(f"{node.name!r} is not shared; it is unique already")
         copy = clone(node)

@@ -55,9 +55,12 @@ def open_window(scene_arg=None):
 
 
 def offer_recovery(win) -> None:
+    """Offer the newest autosave left by a process that is gone.  A restored document keeps its
+    own file name (and stays modified); an autosave that cannot be restored is kept where it is,
+    and the message says where."""
     from PySide6.QtWidgets import QMessageBox
 
-    from renderer.scene import load_scene
+    from .recovery import read_autosave
 
     for f in win.recovery.orphans():
         ask = getattr(win, "ask_restore", None)
@@ -71,18 +74,19 @@ def offer_recovery(win) -> None:
             )
             == QMessageBox.Yes
         )
-        if yes:
-            try:
-                scene = load_scene(f)
-            except ValueError as exc:
-                win.show_error("Cannot recover", str(exc))
-            else:
-                win.doc.set_scene(scene)
-                win.doc.undo_stack.resetClean()  # recovered work is unsaved
-                win.status(f"Recovered unsaved work from {f.name}")
-                f.unlink(missing_ok=True)
-                break
+        if not yes:
+            f.unlink(missing_ok=True)
+            continue
+        try:
+            scene, original = read_autosave(f)
+        except ValueError as exc:
+            win.show_error("Cannot recover", f"{exc} (the autosave is kept at {f})")
+            continue
+        win.doc.set_scene(scene, original)
+        win.doc.undo_stack.resetClean()  # recovered work is unsaved
+        win.status(f"Recovered unsaved work{f' of {original.name}' if original else ''} from {f.name}")
         f.unlink(missing_ok=True)
+        break
 
 
 def run_gui(scene_arg=None, quit_after: float | None = None) -> int:

@@ -9,15 +9,40 @@ is gone means the app crashed or was killed, and the next start offers to restor
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 
 from PySide6.QtCore import QObject, QRunnable, QStandardPaths, QThreadPool, QTimer
 
-from renderer.scene import dumps
-from renderer.scene.serialize import atomic_write_text
+from renderer.scene import loads
+from renderer.scene.fileio import atomic_write_text, clean_orphan_temps, read_bytes_bounded
+from renderer.scene.limits import MAX_SCENE_FILE_BYTES
+from renderer.scene.serialize import scene_to_dict
 
-__all__ = ["Recovery", "data_dir"]
+__all__ = ["Recovery", "data_dir", "autosave_text", "read_autosave"]
+
+AUTOSAVE_OF = "autosave_of"  # top-level key of an autosave: the document's own file, if any
+
+
+def autosave_text(scene, document_path) -> str:
+    """The autosave of ``scene``: a scene file whose mesh references are absolute (so it reopens
+    from the recovery folder) and that remembers the document's own file."""
+    d = scene_to_dict(scene, None)
+    d[AUTOSAVE_OF] = str(Path(document_path).absolute()) if document_path else None
+    return json.dumps(d, indent=1, allow_nan=False)
+
+
+def read_autosave(path) -> tuple:
+    """``(scene, document_path or None)`` from an autosave; ValueError (one line) if it fails."""
+    path = Path(path)
+    text = read_bytes_bounded(path, MAX_SCENE_FILE_BYTES, "autosave").decode("utf-8", "replace")
+    scene = loads(text, path.parent, str(path))
+    try:
+        orig = json.loads(text).get(AUTOSAVE_OF)
+    except (ValueError, AttributeError):
+        orig = None
+    return scene, (Path(orig) if isinstance(orig, str) and orig else None)
 
 
 def data_dir() -> Path:
@@ -56,6 +81,7 @@ class Recovery(QObject):
         self.folder = data_dir() / "recovery"
         self.folder.mkdir(parents=True, exist_ok=True)
         self.path = self.folder / f"autosave-{os.getpid()}.json"
+        clean_orphan_temps(self.folder)  # temporary files of autosaves cut short by a kill
         self.timer = QTimer(self)
         self.timer.timeout.connect(self.autosave)
         self.set_interval(interval_s)
@@ -73,7 +99,7 @@ class Recovery(QObject):
         stack = self.doc.undo_stack
         if not self.doc.modified or self._saved_index == (id(self.doc.scene), stack.index()):
             return False
-        text = dumps(self.doc.scene)
+        text = autosave_text(self.doc.scene, self.doc.path)
         self._saved_index = (id(self.doc.scene), stack.index())
         if wait:
             atomic_write_text(self.path, text)

@@ -1,6 +1,7 @@
 """The scene graph of the course's chapter 2: nodes, state scoping, traversal, caches, files."""
 
 from .fields import Field, fields_of
+from .fileio import FileWriteError
 from .geometry import Geometry
 from .node import Group, Node, Switch
 from .scene import Scene, SceneEvent, TransformBatch
@@ -11,7 +12,7 @@ from .traversal import StackVisitor, Visitor, traverse
 
 __all__ = [
     "Field", "fields_of", "Geometry", "Group", "Node", "Switch", "Scene", "SceneEvent",
-    "TransformBatch", "SceneFormatError", "dumps", "load_scene", "loads", "save_scene",
+    "TransformBatch", "SceneFormatError", "FileWriteError", "dumps", "load_scene", "loads", "save_scene",
     "MATERIAL_PRESETS", "STATE_DEFAULTS", "STATE_FIELDS", "Light", "Material", "RenderState",
     "Camera", "Transform", "StackVisitor", "Visitor", "traverse",
 ]

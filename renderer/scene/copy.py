@@ -15,27 +15,44 @@ __all__ = ["clone"]
 
 
 def clone(node: Node) -> Node:
-    """A deep copy of ``node``'s subtree in which every node has a new id."""
+    """A deep copy of ``node``'s subtree in which every node has a new id (iterative, so any
+    depth the loader accepts can be duplicated)."""
     made: dict[int, Node] = {}
-
-    def copy(n: Node) -> Node:
-        if id(n) in made:
-            return made[id(n)]
-        d = _node_dict(n, None)
-        d["id"] = new_id()
-        if isinstance(n, Geometry) and n.primitive is None:
-            d.pop("mesh", None)
-            c = Geometry(mesh=n.mesh, name=n.name, id=d["id"], source=n.source)
-            c.color = n.color
-            c.visible = n.visible
-            if n.material is not None:
-                c.get_material().set_fields(**{k: getattr(n.material, k) for k in
-                                               ("ambient", "diffuse", "specular", "emission", "shininess")})
-        else:
-            c = _make_node(d, f"copy of {n.name}", None)
+    for n in _post_order(node):
+        c = _copy_one(n)
         made[id(n)] = c
-        for child in n.children:
-            c.add_child(copy(child))
-        return c
+        c._children.extend(made[id(k)] for k in n.children)
+        for k in c._children:
+            k._parents.append(c)
+    return made[id(node)]
 
-    return copy(node)
+
+def _post_order(node: Node):
+    """Each node of the subtree once, children before parents."""
+    out, seen, stack = [], set(), [(node, False)]
+    while stack:
+        n, expanded = stack.pop()
+        if expanded:
+            out.append(n)
+            continue
+        if id(n) in seen:
+            continue
+        seen.add(id(n))
+        stack.append((n, True))
+        stack.extend((c, False) for c in reversed(n.children) if id(c) not in seen)
+    return out
+
+
+def _copy_one(n: Node) -> Node:
+    d = _node_dict(n, None)
+    d["id"] = new_id()
+    if isinstance(n, Geometry) and n.primitive is None:
+        c = Geometry(mesh=n.mesh, name=n.name, id=d["id"], source=n.source)
+        c.color = n.color
+        c.visible = n.visible
+        if n.material is not None:
+            c.get_material().set_fields(**{k: getattr(n.material, k) for k in
+                                           ("ambient", "diffuse", "specular", "emission", "shininess")})
+        return c
+    d.pop("children", None)
+    return _make_node(d, f"copy of {n.name}", None)

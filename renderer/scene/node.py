@@ -123,7 +123,12 @@ class Node:
 
     @property
     def parents(self) -> tuple[Node, ...]:
-        return tuple(self._parents)
+        """The nodes this one is a child of.  In a scene, only parents that are in the same
+        scene count: a deleted group that still holds this node (so that undo can put it back)
+        is not a parent any more."""
+        if self._scene is None:
+            return tuple(self._parents)
+        return tuple(p for p in self._parents if p._scene is self._scene)
 
     def is_ancestor_of(self, other: Node) -> bool:
         """True when ``other`` is below this node (or is this node)."""

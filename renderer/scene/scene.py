@@ -54,6 +54,7 @@ class Scene:
         self.settings = settings if settings is not None else RenderState.defaults()
         self.settings._scene = self
         self._active_camera: Camera | None = None
+        self._parked_camera: Camera | None = None  # the active camera a removal took away
         self.cache = WorldCache(self)
 
     # events ---------------------------------------------------------------------------------
@@ -75,6 +76,10 @@ class Scene:
 
     def _inserted(self, parent, index, child) -> None:
         self._bind(child)
+        parked = self._parked_camera
+        if parked is not None and self._active_camera is None and parked._scene is self:
+            self._active_camera = parked  # a move (remove, then add) keeps the view
+            self._parked_camera = None
         self.topology_version += 1
         self._emit(SceneEvent("inserted", child, parent, index))
 
@@ -89,6 +94,7 @@ class Scene:
                 self._nodes.pop(n.id, None)
                 if n is self._active_camera:
                     self._active_camera = None
+                    self._parked_camera = n  # comes back if the node is re-inserted
         self.topology_version += 1
         self._emit(SceneEvent("removed", child, parent, index))
 
@@ -130,6 +136,7 @@ class Scene:
         if cam is not None and cam not in self:
             raise ValueError(f"camera {getattr(cam, 'name', cam)!r} is not in the scene")
         self._active_camera = cam
+        self._parked_camera = None
         self.state_version += 1
         self._emit(SceneEvent("changed", cam, field="active_camera"))
 

@@ -1,0 +1,202 @@
+"""Work is never lost: undo brings back what a delete took, autosaves always reopen, a failed
+recovery keeps the autosave.  Regression tests for issue 8's items 2 and 4, plus property-based
+undo sequences (Hypothesis): any sequence of edits, undone, gives back the starting file."""
+
+import json
+from pathlib import Path
+
+import pytest
+import trimesh
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from app.document import Document, default_scene
+from renderer.scene import Camera, Geometry, Group, Light, Scene, Transform, dumps, load_scene
+
+
+@pytest.fixture()
+def doc(qapp):
+    return Document(default_scene())
+
+
+# 4. undo and the active camera, stale parents, make unique -------------------------------------
+def test_undo_restores_the_active_camera_of_a_deleted_group(doc):
+    rig = Group("Rig")
+    cam = Camera("Cam", eye=(0, 0, 5))
+    rig.add_child(Transform(translation=(1, 0, 0))).add_child(cam)
+    doc.add_node(doc.scene.root, rig)
+    doc.set_active_camera(cam)
+    doc.remove_node(doc.scene.root, rig)
+    assert doc.scene.active_camera is None
+    doc.undo_stack.undo()
+    assert doc.scene.active_camera is cam
+    doc.undo_stack.redo()
+    assert doc.scene.active_camera is None
+    doc.undo_stack.undo()
+    assert doc.scene.active_camera is cam
+
+
+def test_a_deleted_parent_is_not_a_parent(doc):
+    a, b = Group("A"), Group("B")
+    shared = Geometry("cube", "Shared")
+    doc.add_node(doc.scene.root, a)
+    doc.add_node(doc.scene.root, b)
+    doc.add_node(a, shared)
+    doc.instance_node(shared, b)
+    assert len(shared.parents) == 2
+    doc.remove_node(doc.scene.root, b)
+    assert shared.parents == (a,)  # B holds it for undo, but B is no longer in the scene
+    with pytest.raises(ValueError, match="not shared"):
+        doc.make_unique(a, shared)
+    with pytest.raises(ValueError, match="not a child"):
+        doc.make_unique(b, shared)
+    count = doc.undo_stack.count()
+    assert doc.undo_stack.index() == count  # nothing half-done was pushed
+    start = dumps(Document(default_scene()).scene)
+    while doc.undo_stack.canUndo():
+        doc.undo_stack.undo()
+    assert a.scene is None and b.scene is None and len(dumps(doc.scene)) == len(start)
+
+
+# property-based undo sequences ---------------------------------------------------------------
+_OPS = st.lists(st.tuples(st.sampled_from(["add", "delete", "move", "instance", "unique", "edit",
+                                           "duplicate", "camera", "undo", "redo"]),
+                          st.integers(0, 10_000), st.integers(0, 10_000)), min_size=1, max_size=40)
+
+
+def _apply(doc, op, i, j):
+    nodes = doc.scene.nodes
+    node = nodes[i % len(nodes)]
+    other = nodes[j % len(nodes)]
+    parents = node.parents
+    try:
+        if op == "add":
+            doc.add_node(node, Geometry("cube") if i % 3 else Camera(eye=(0, 1, 4)))
+        elif op == "delete" and parents:
+            doc.remove_node(parents[0], node)
+        elif op == "move" and parents:
+            doc.move_node(node, parents[0], other)
+        elif op == "instance":
+            doc.instance_node(node, other)
+        elif op == "unique" and parents:
+            doc.make_unique(parents[j % len(parents)], node)
+        elif op == "edit" and isinstance(node, Transform):
+            doc.set_components(node, {"translation": (i % 7, j % 5, 1.0)})
+        elif op == "duplicate" and parents:
+            doc.duplicate(parents[0], node)
+        elif op == "camera":
+            cams = [n for n in nodes if isinstance(n, Camera)]
+            doc.set_active_camera(cams[i % len(cams)] if cams and j % 2 else None)
+        elif op == "undo":
+            doc.undo_stack.undo()
+        elif op == "redo":
+            doc.undo_stack.redo()
+    except ValueError:
+        pass  # refused edits are fine; they must leave nothing behind (checked below)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                 HealthCheck.function_scoped_fixture])
+@given(_OPS)
+def test_random_edit_sequences_undo_to_the_start_and_redo_to_the_end(qapp, ops):
+    doc = Document(default_scene())
+    start = dumps(doc.scene)
+    cam0 = doc.scene.active_camera
+    for op, i, j in ops:
+        before = dumps(doc.scene)
+        index = doc.undo_stack.index()
+        _apply(doc, op, i, j)
+        if doc.undo_stack.index() == index and op not in ("undo", "redo"):
+            assert dumps(doc.scene) == before  # a refused edit changed nothing
+    while doc.undo_stack.canRedo():
+        doc.undo_stack.redo()
+    end = dumps(doc.scene)
+    end_cam = doc.scene.active_camera
+    while doc.undo_stack.canUndo():
+        doc.undo_stack.undo()
+    assert dumps(doc.scene) == start and doc.scene.active_camera is cam0
+    while doc.undo_stack.canRedo():
+        doc.undo_stack.redo()
+    assert dumps(doc.scene) == end and doc.scene.active_camera is end_cam
+    assert dumps(load_scene_text(dumps(doc.scene))) == dumps(doc.scene)  # and it saves and loads
+
+
+def load_scene_text(text):
+    from renderer.scene import loads
+
+    return loads(text)
+
+
+# 2. autosave and recovery ----------------------------------------------------------------------
+def _relative_scene(tmp_path):
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    trimesh.creation.icosahedron().export(sub / "ico.ply")
+    nodes = [{"id": "r", "kind": "group", "children": ["l", "m"]},
+             {"id": "l", "kind": "light"},
+             {"id": "m", "kind": "geometry", "name": "Ico", "mesh": {"file": "ico.ply"}}]
+    (sub / "scene.json").write_text(json.dumps({"format": "frustum-scene", "version": 1, "root": "r",
+                                                "nodes": nodes}))
+    return sub / "scene.json"
+
+
+def test_the_autosave_of_a_scene_opened_by_a_relative_path_recovers(qtbot, win, tmp_path, monkeypatch):
+    from app.main import offer_recovery
+    from app.mainwindow import MainWindow
+
+    path = _relative_scene(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert win.open_file("sub/scene.json", ask=False)
+    win.doc.add_node(win.doc.scene.root, Group("Added"))
+    assert win.recovery.autosave(wait=True)
+    crashed = win.recovery.path.with_name("autosave-999998.json")
+    win.recovery.path.rename(crashed)
+    monkeypatch.chdir(path.parent)  # another current folder at the next start
+    other = MainWindow()
+    qtbot.addWidget(other)
+    other.ask_restore = lambda f: True
+    offer_recovery(other)
+    names = [n.name for n in other.doc.scene.nodes]
+    assert "Added" in names and "Ico" in names and not crashed.exists()
+    assert other.doc.path == path.absolute() and other.doc.modified
+    assert other.doc.title == "scene.json"
+    other.doc.undo_stack.setClean()
+    other.close()
+
+
+def test_a_recovery_that_fails_keeps_the_autosave_and_says_where(qtbot, win, tmp_path):
+    from app.main import offer_recovery
+
+    folder = win.recovery.folder
+    broken = folder / "autosave-999997.json"
+    broken.write_text('{"format": "frustum-scene", "version": 1, "nodes": []}')
+    errors = []
+    win.show_error = lambda title, msg: errors.append(msg)
+    win.ask_restore = lambda f: True
+    before = dumps(win.doc.scene)
+    offer_recovery(win)
+    assert broken.exists() and errors and str(broken) in errors[0]
+    assert dumps(win.doc.scene) == before
+
+
+def test_orphan_temporary_files_in_the_recovery_folder_are_cleaned(qapp, tmp_path):
+    from app.recovery import Recovery
+
+    doc = Document(Scene(Group("Root", children=[Light()])))
+    first = Recovery(doc, 0)
+    stale = first.folder / ".autosave-1.json.999996.abcd.tmp"
+    stale.write_bytes(b"x" * 1000)
+    Recovery(doc, 0)
+    assert not stale.exists()
+
+
+def test_an_autosave_always_reopens_when_the_mesh_file_is_referenced_absolutely(qapp, tmp_path):
+    from app.recovery import autosave_text, read_autosave
+
+    scene = load_scene(_relative_scene(tmp_path))
+    p = tmp_path / "elsewhere" / "autosave-1.json"
+    p.parent.mkdir()
+    p.write_text(autosave_text(scene, tmp_path / "sub" / "scene.json"))
+    again, original = read_autosave(p)
+    assert original == tmp_path / "sub" / "scene.json"
+    assert Path(again.find("m").source) == tmp_path / "sub" / "ico.ply"
