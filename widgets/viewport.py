@@ -21,7 +21,7 @@ from renderer.errors import ContextError
 from renderer.spatial import pick, ray_from_pixel
 
 from .camera import OrbitCamera
-from .overlay import Overlay
+from .overlay import HIGHLIGHT, Overlay
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
 
@@ -157,10 +157,13 @@ class Viewport(QOpenGLWidget):
             return
         t0 = time.perf_counter()
         view, proj = self.view_projection()
-        stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides)
-        self.overlay.set_visible(self.show_grid, self.show_axes)
         self.overlay.update_selection(self.scene, self.selection.paths)
+        selected = self.overlay.selected  # marked in the stencil by the main pass
+        stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides, selected=selected)
+        self.overlay.set_visible(self.show_grid, self.show_axes)
         self.renderer.render(self.overlay.scene, view, proj, clear=False)
+        if len(selected):
+            stats.gl_errors += self.renderer.outline(HIGHLIGHT, self.overlay.bounds, proj @ view)
         from OpenGL import GL
 
         GL.glFinish()

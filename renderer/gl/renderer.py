@@ -21,6 +21,7 @@ from OpenGL import GL
 
 from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
+from .outline import OutlinePass, partition
 from .program import ProgramCache
 from .renderlist import build_render_list
 from .resources import GpuCache
@@ -138,8 +139,10 @@ class Renderer:
         self.gl_version = check_context()
         self.programs = ProgramCache()
         self.gpu = GpuCache()
-        # per scene: (weak ref, list key, RenderList, world_version uploaded)
+        # per scene: [weak ref, list key, RenderList, world_version uploaded, selection key,
+        #             {id(group): (order, k)} of the selected instances (outline.partition)]
         self._lists: dict[int, list] = {}
+        self._outline = None
         self._frame = 0
         self._state = _StateTracker()
         self.stats = FrameStats()
@@ -152,11 +155,14 @@ class Renderer:
         projection: np.ndarray,
         clear: bool = True,
         overrides: dict | None = None,
+        selected: np.ndarray | None = None,
     ) -> FrameStats:
         """Draw ``scene`` seen through ``view`` and ``projection`` into the bound framebuffer.
 
         ``overrides`` are display settings (polygon_mode, shading, cull, depth_test, ...) that
-        beat the scene's own for this drawing only."""
+        beat the scene's own for this drawing only.  ``selected`` (WorldCache instance indices)
+        marks those instances in the stencil buffer (1 where one is the visible surface, 0
+        elsewhere) for ``outline``; without it the stencil is not touched."""
         t0 = time.perf_counter()
         self._frame += 1
         stats = FrameStats()
@@ -167,16 +173,24 @@ class Renderer:
         entry = self._lists.get(scene.serial)
         if entry is None or entry[1] != key:
             rl = build_render_list(scene, dict(ov))
-            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1]
+            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}]
             self._collect()
             stats.rebuilt = True
             stats.nodes_visited = rl.nodes_visited
         self.gpu.flush()
         rl = entry[2]
-        if stats.rebuilt or entry[3] != cache.world_version:
+        marking = selected is not None and len(selected) > 0
+        sel_key = np.asarray(selected, dtype=np.int64).tobytes() if marking else None
+        reorder = stats.rebuilt or entry[4] != sel_key
+        if reorder:
+            entry[4], entry[5] = sel_key, partition(rl.groups, selected) if marking else {}
+        marks = entry[5]
+        if reorder or entry[3] != cache.world_version:
             entry[3] = cache.world_version
             for g in rl.groups:
-                self.gpu.group(g).upload(g.instance_data(cache.world))
+                data = g.instance_data(cache.world)
+                order = marks.get(id(g), (None, 0))[0]
+                self.gpu.group(g).upload(data if order is None else data[order])
                 g.rigid = g.program.lighting and g.rigid_normals(cache.world)
                 stats.uploaded_instances += len(g.instances)
         settings = {**dict(scene.settings.overrides())}
@@ -186,6 +200,12 @@ class Renderer:
             GL.glDepthMask(GL.GL_TRUE)
             GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
         GL.glDepthFunc(GL.GL_LEQUAL)
+        if marking:
+            GL.glStencilMask(0xFF)
+            GL.glClearStencil(0)
+            GL.glClear(GL.GL_STENCIL_BUFFER_BIT)
+            GL.glEnable(GL.GL_STENCIL_TEST)
+            GL.glStencilOp(GL.GL_KEEP, GL.GL_KEEP, GL.GL_REPLACE)
         view = np.asarray(view, dtype=np.float64)
         view32 = view.astype(np.float32)
         view_n = fm.cofactor_normal_matrix(view).astype(np.float32)
@@ -221,15 +241,30 @@ class Renderer:
             GL.glBindVertexArray(gb.vao)
             if st["polygon_mode"] == "line" and mb.edge_ebo:
                 GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.edge_ebo)
-                GL.glDrawElementsInstanced(GL.GL_LINES, mb.edge_count, GL.GL_UNSIGNED_INT, None, gb.count)
+                prim, count = GL.GL_LINES, mb.edge_count
             else:
                 GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.ebo)
-                GL.glDrawElementsInstanced(mb.prim, mb.count, GL.GL_UNSIGNED_INT, None, gb.count)
-            stats.draw_calls += 1
+                prim, count = mb.prim, mb.count
+            k = marks.get(id(g), (None, 0))[1] if marking else 0
+            if k:  # the selected instances (uploaded first): stencil 1
+                GL.glStencilFunc(GL.GL_ALWAYS, 1, 0xFF)
+                GL.glDrawElementsInstanced(prim, count, GL.GL_UNSIGNED_INT, None, k)
+                stats.draw_calls += 1
+            if k < gb.count:
+                if marking:
+                    GL.glStencilFunc(GL.GL_ALWAYS, 0, 0xFF)
+                if k:
+                    gb.point_instances(k)
+                GL.glDrawElementsInstanced(prim, count, GL.GL_UNSIGNED_INT, None, gb.count - k)
+                if k:
+                    gb.point_instances(0)
+                stats.draw_calls += 1
             stats.instances += gb.count
             stats.triangles += g.mesh.triangle_count * gb.count
         GL.glBindVertexArray(0)
         GL.glUseProgram(0)
+        if marking:
+            GL.glDisable(GL.GL_STENCIL_TEST)
         self._state.reset()
         stats.groups = len(rl.groups)
         stats.programs = len(self.programs)
@@ -240,6 +275,21 @@ class Renderer:
         stats.cpu_ms = 1e3 * (time.perf_counter() - t0)
         self.stats = stats
         return stats
+
+    def outline(self, color, bounds=None, viewproj=None) -> list[int]:
+        """Draw the selection outline (``renderer.gl.outline``) of what the last
+        ``render(..., selected=...)`` into the bound framebuffer marked, in ``color``;
+        ``bounds`` (world box of the selection) and ``viewproj`` limit it to that box on screen.
+        Returns what glGetError reported (an empty list when all went well)."""
+        if self._outline is None:
+            self._outline = OutlinePass(self.gpu, self.programs)
+        self._outline.draw(color, bounds, viewproj)
+        errors = []
+        err = GL.glGetError()
+        while err != GL.GL_NO_ERROR:
+            errors.append(int(err))
+            err = GL.glGetError()
+        return errors
 
     def _collect(self) -> None:
         """Free GL objects that no live scene's render list uses."""
@@ -308,3 +358,4 @@ class Renderer:
         self.gpu.release_all()
         self.programs.delete_all()
         self._lists.clear()
+        self._outline = None

@@ -62,21 +62,34 @@ class GroupBuffers:
             GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
             GL.glEnableVertexAttribArray(loc)
             GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, 0, None)
+        for loc in range(4, 12):
+            GL.glEnableVertexAttribArray(loc)
+            GL.glVertexAttribDivisor(loc, 1)
+        self.first = -1
+        self.point_instances(0)
+        GL.glBindVertexArray(0)
+
+    def point_instances(self, first: int) -> None:
+        """Make instance ``first`` of the buffer the first one drawn, with the VAO bound.
+
+        OpenGL 3.3 has no base instance: a draw of a sub-range of instances (the selected ones,
+        which the selection outline draws apart) re-points the per-instance attributes."""
+        if first == self.first:
+            return
+        self.first = first
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.instance_vbo)
         stride = INSTANCE_FLOATS * _F
+        base = first * INSTANCE_FLOATS
         for col in range(4):  # model matrix columns
-            self._instance_attr(4 + col, 4, col * 4, stride)
+            self._instance_attr(4 + col, 4, base + col * 4, stride)
         for col in range(3):  # normal matrix columns
-            self._instance_attr(8 + col, 3, 16 + col * 3, stride)
-        self._instance_attr(11, 4, 25, stride)
-        GL.glBindVertexArray(0)
+            self._instance_attr(8 + col, 3, base + 16 + col * 3, stride)
+        self._instance_attr(11, 4, base + 25, stride)
 
     @staticmethod
     def _instance_attr(loc, size, offset_floats, stride):
-        GL.glEnableVertexAttribArray(loc)
         GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, stride,
                                  ctypes.c_void_p(offset_floats * _F))
-        GL.glVertexAttribDivisor(loc, 1)
 
     def upload(self, data: np.ndarray) -> None:
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.instance_vbo)
@@ -94,6 +107,8 @@ class GpuCache:
         self.groups: dict[int, GroupBuffers] = {}  # id(DrawGroup) -> buffers
         self._doomed_buffers: list[int] = []
         self._doomed_vaos: list[int] = []
+        self.targets: dict[str, object] = {}  # name -> MaskTarget (renderer.gl.outline)
+        self._empty_vao = 0
 
     def mesh(self, mesh) -> MeshBuffers:
         mb = self.meshes.get(mesh.id)
@@ -106,6 +121,23 @@ class GpuCache:
         if gb is None:
             gb = self.groups[id(group)] = GroupBuffers(self.mesh(group.mesh))
         return gb
+
+    def empty_vao(self) -> int:
+        """A VAO with no attributes, for full-screen passes that make their vertices from
+        ``gl_VertexID`` (a core context draws nothing without a VAO bound)."""
+        if not self._empty_vao:
+            self._empty_vao = GL.glGenVertexArrays(1)
+        return self._empty_vao
+
+    def target(self, name: str, width: int, height: int, make):
+        """The render target ``name`` at ``width`` x ``height``: ``make(width, height)`` builds it
+        (and the old one is released) when there is none yet or its size changed."""
+        t = self.targets.get(name)
+        if t is None or (t.width, t.height) != (width, height):
+            if t is not None:
+                t.release()
+            t = self.targets[name] = make(width, height)
+        return t
 
     def collect(self, live_groups) -> None:
         """Queue the deletion of every group buffer and mesh not used by ``live_groups``."""
@@ -129,4 +161,10 @@ class GpuCache:
 
     def release_all(self) -> None:
         self.collect([])
+        for t in self.targets.values():
+            t.release()
+        self.targets.clear()
+        if self._empty_vao:
+            self._doomed_vaos.append(self._empty_vao)
+            self._empty_vao = 0
         self.flush()

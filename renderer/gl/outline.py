@@ -1,0 +1,204 @@
+"""The selection outline: a ring of pixels round the visible silhouette of the selected instances.
+
+Blender and three.js's ``OutlinePass`` draw a selection as an outline over a mask of the selected
+objects.  Drawing the selected geometry a second time to make that mask would cost as much as
+the dense mesh itself, so the mask is made during the main pass, for free:
+
+1. **Stencil marks** (``Renderer.render(..., selected=...)``): with a selection, every draw
+   writes the stencil where its fragments pass the depth test, 1 for a selected instance and 0
+   for any other, so the stencil ends up 1 exactly where a selected instance is the visible
+   surface.  A draw group with both kinds of instance uploads its selected instances first
+   (``partition``) and is drawn as two instanced calls, re-pointing the instance attributes in
+   between (OpenGL 3.3 has no base instance).
+2. **Mask** (``OutlinePass.draw``): the stencil of the bound framebuffer is blitted into the mask
+   target's depth-stencil buffer, and a full-screen triangle drawn with the stencil test
+   ``== 1`` writes 1 into the target's R8 texture.  (Core OpenGL 3.3 cannot sample a stencil
+   buffer, hence the copy.)
+3. **Edge** (``OutlinePass.draw``): back in the bound framebuffer, a full-screen triangle gives
+   every pixel outside the mask with a mask pixel within ``radius`` pixels the outline colour,
+   and discards every other pixel: the model itself is left exactly as drawn.
+
+Passes 2 and 3 are scissored to the selection's bounding box projected to the screen
+(``screen_rect``), so their cost follows the selection's size on screen, not the scene's
+triangle count.  The framebuffer must have a stencil buffer (QOpenGLWidget's and the offscreen
+context's have a combined depth24/stencil8); without one the stencil reads 0 and no outline
+appears.  GL objects come from the one ``GpuCache`` (``target``, ``empty_vao``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from OpenGL import GL
+
+__all__ = ["OutlinePass", "MaskTarget", "partition", "screen_rect", "RADIUS"]
+
+RADIUS = 2  # outline width in pixels
+
+
+def partition(groups, selected: np.ndarray) -> dict[int, tuple[np.ndarray | None, int]]:
+    """For each draw group with a selected instance: ``(order, k)``, where ``order`` puts its
+    ``k`` selected instances first (None when every instance is selected).
+
+    ``selected`` holds WorldCache instance indices."""
+    out = {}
+    if selected is None or len(selected) == 0:
+        return out
+    for g in groups:
+        idx = np.asarray(g.instances, dtype=np.int64)
+        mark = np.isin(idx, selected, assume_unique=False)
+        k = int(mark.sum())
+        if k == 0:
+            continue
+        if k == len(idx):
+            out[id(g)] = (None, k)
+        else:
+            out[id(g)] = (np.concatenate([np.flatnonzero(mark), np.flatnonzero(~mark)]), k)
+    return out
+
+
+def screen_rect(bounds, viewproj: np.ndarray, width: int, height: int, pad: int):
+    """The pixel rectangle ``(x, y, w, h)`` (lower-left origin, within ``width`` x ``height``)
+    covering the world box ``bounds`` (2, 3) seen through ``viewproj``, grown by ``pad``
+    pixels; the whole viewport when the box reaches behind the eye or ``bounds`` is None, and
+    None when the box is entirely off screen."""
+    if bounds is None:
+        return (0, 0, width, height)
+    lo, hi = np.asarray(bounds, dtype=np.float64)
+    corners = np.array(
+        [(x, y, z, 1.0) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    )
+    clip = corners @ np.asarray(viewproj, dtype=np.float64).T
+    w = clip[:, 3]
+    if not np.all(np.isfinite(clip)) or np.any(w <= 1e-9):
+        return (0, 0, width, height)
+    ndc = clip[:, :2] / w[:, None]
+    x0 = int(np.floor((ndc[:, 0].min() + 1) * 0.5 * width)) - pad
+    x1 = int(np.ceil((ndc[:, 0].max() + 1) * 0.5 * width)) + pad
+    y0 = int(np.floor((ndc[:, 1].min() + 1) * 0.5 * height)) - pad
+    y1 = int(np.ceil((ndc[:, 1].max() + 1) * 0.5 * height)) + pad
+    x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, width), min(y1, height)
+    if x1 <= x0 or y1 <= y0:
+        return None
+    return (x0, y0, x1 - x0, y1 - y0)
+
+
+@dataclass(frozen=True)
+class _OutlineKey:
+    """Program key of the outline's two programs (``ProgramCache`` wants ``defines()``)."""
+
+    radius: int = RADIUS
+
+    def defines(self) -> dict[str, int]:
+        return {"RADIUS": self.radius}
+
+
+class MaskTarget:
+    """A framebuffer with an R8 texture (the mask) and a depth24/stencil8 renderbuffer (the
+    copy of the stencil); made and released only through ``GpuCache.target``."""
+
+    def __init__(self, width: int, height: int):
+        self.width, self.height = width, height
+        self.texture = GL.glGenTextures(1)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, self.texture)
+        GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_R8, width, height, 0, GL.GL_RED, GL.GL_UNSIGNED_BYTE, None)
+        for p in (GL.GL_TEXTURE_MIN_FILTER, GL.GL_TEXTURE_MAG_FILTER):
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, p, GL.GL_NEAREST)
+        for p in (GL.GL_TEXTURE_WRAP_S, GL.GL_TEXTURE_WRAP_T):
+            GL.glTexParameteri(GL.GL_TEXTURE_2D, p, GL.GL_CLAMP_TO_EDGE)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        self.stencil = GL.glGenRenderbuffers(1)
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self.stencil)
+        GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH24_STENCIL8, width, height)
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
+        self.fbo = GL.glGenFramebuffers(1)
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self.fbo)
+        GL.glFramebufferTexture2D(
+            GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_TEXTURE_2D, self.texture, 0
+        )
+        GL.glFramebufferRenderbuffer(
+            GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT, GL.GL_RENDERBUFFER, self.stencil
+        )
+        status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
+        if status != GL.GL_FRAMEBUFFER_COMPLETE:
+            self.release()
+            raise RuntimeError(f"selection mask framebuffer incomplete (status 0x{int(status):x})")
+
+    def release(self) -> None:
+        if self.fbo:
+            GL.glDeleteFramebuffers(1, [self.fbo])
+        if self.stencil:
+            GL.glDeleteRenderbuffers(1, [self.stencil])
+        if self.texture:
+            GL.glDeleteTextures([self.texture])
+        self.fbo = self.stencil = self.texture = 0
+
+
+class OutlinePass:
+    """Draws the outline of what the last ``render(..., selected=...)`` marked in the stencil."""
+
+    def __init__(self, gpu, programs, radius: int = RADIUS):
+        self.gpu, self.programs = gpu, programs
+        self.radius = int(radius)
+        key = _OutlineKey(self.radius)
+        self.mask_prog = programs.get(key, "outline.vert", "outline_mask.frag")
+        self.edge_prog = programs.get(key, "outline.vert", "outline_edge.frag")
+
+    def draw(self, color, bounds=None, viewproj=None) -> bool:
+        """Outline the stencil-marked pixels of the bound framebuffer in ``color``; ``bounds``
+        (the selection's world box) and ``viewproj`` limit the work to its rectangle on screen.
+        Returns False when there was nothing on screen to outline."""
+        target_fbo = int(GL.glGetIntegerv(GL.GL_DRAW_FRAMEBUFFER_BINDING))
+        vx, vy, vw, vh = (int(v) for v in np.asarray(GL.glGetIntegerv(GL.GL_VIEWPORT)).ravel())
+        r = self.radius
+        vp = viewproj if viewproj is not None else np.eye(4)
+        box = bounds if viewproj is not None else None
+        rect = screen_rect(box, vp, vw, vh, 2 * r + 1)  # the mask, with room for the ring's taps
+        ring = screen_rect(box, vp, vw, vh, r + 1)  # where the ring can be
+        if rect is None or ring is None:
+            return False
+        x, y, w, h = rect
+        mask = self.gpu.target("selection_mask", vw, vh, MaskTarget)
+        # 1. the stencil of the bound framebuffer -> the mask target (the rectangle only)
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, target_fbo)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, mask.fbo)
+        GL.glBlitFramebuffer(vx + x, vy + y, vx + x + w, vy + y + h, x, y, x + w, y + h,
+                             GL.GL_STENCIL_BUFFER_BIT, GL.GL_NEAREST)
+        # 2. mask texture = (stencil == 1), cleared to 0 elsewhere in the rectangle
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, mask.fbo)
+        GL.glViewport(0, 0, vw, vh)
+        GL.glEnable(GL.GL_SCISSOR_TEST)
+        GL.glScissor(x, y, w, h)
+        GL.glDisable(GL.GL_DEPTH_TEST)
+        GL.glDisable(GL.GL_BLEND)
+        GL.glDisable(GL.GL_CULL_FACE)
+        GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+        GL.glColorMask(GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE)
+        GL.glClearColor(0.0, 0.0, 0.0, 0.0)
+        GL.glClear(GL.GL_COLOR_BUFFER_BIT)
+        GL.glEnable(GL.GL_STENCIL_TEST)
+        GL.glStencilMask(0x00)
+        GL.glStencilFunc(GL.GL_EQUAL, 1, 0xFF)
+        GL.glStencilOp(GL.GL_KEEP, GL.GL_KEEP, GL.GL_KEEP)
+        GL.glBindVertexArray(self.gpu.empty_vao())
+        GL.glUseProgram(self.mask_prog.id)
+        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
+        GL.glDisable(GL.GL_STENCIL_TEST)
+        GL.glStencilMask(0xFF)
+        # 3. the ring, into the bound framebuffer; its taps stay inside the mask's rectangle
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target_fbo)
+        GL.glViewport(vx, vy, vw, vh)
+        GL.glScissor(vx + ring[0], vy + ring[1], ring[2], ring[3])
+        GL.glUseProgram(self.edge_prog.id)
+        GL.glActiveTexture(GL.GL_TEXTURE0)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, mask.texture)
+        GL.glUniform1i(self.edge_prog.loc("u_mask"), 0)
+        GL.glUniform2i(self.edge_prog.loc("u_origin"), vx, vy)
+        GL.glUniform4f(self.edge_prog.loc("u_color"), *color)
+        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+        GL.glBindVertexArray(0)
+        GL.glUseProgram(0)
+        GL.glDisable(GL.GL_SCISSOR_TEST)
+        return True

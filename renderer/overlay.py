@@ -1,0 +1,124 @@
+"""The viewport's overlay: grid, axes and the selection's bounding boxes, as a small scene of its own.
+
+It is drawn by the same renderer after the document's scene (without clearing), unlit, so the
+overlay costs a few draw calls and never touches the document.
+
+The selection is shown the way Blender and three.js's ``OutlinePass`` show it: an outline round
+the selected objects' visible silhouette (``renderer.gl.outline``: the main pass marks the
+selected instances in the stencil buffer, an edge pass draws the ring round the mask) plus the
+bounding box of each selected path.  The model itself stays visible; drawing the selection as a
+wireframe used to hide it and cost more than the whole frame on dense meshes.
+
+``update_selection`` resolves the selected paths into ``selected`` (the WorldCache instance
+indices of every geometry in the selected subtrees, which the renderer marks) and ``bounds``
+(their union's world AABB), and rebuilds the boxes only when the selection or the document's
+matrices or state change.  No Qt here, so it is tested without a window.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from renderer.geometry import MeshData
+from renderer.scene import Geometry, Group, RenderState, Scene
+
+__all__ = ["Overlay", "HIGHLIGHT", "box_lines", "selected_instances"]
+
+HIGHLIGHT = (1.0, 0.55, 0.0, 1.0)
+_BOX_EDGES = [(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
+_NONE = np.zeros(0, dtype=np.int64)
+_NONE.flags.writeable = False
+
+
+def _grid(extent=10, step=1.0) -> MeshData:
+    ticks = np.arange(-extent, extent + step / 2, step)
+    pts = []
+    for t in ticks:
+        pts += [(t, 0, -extent), (t, 0, extent), (-extent, 0, t), (extent, 0, t)]
+    return MeshData(pts, np.arange(len(pts)).reshape(-1, 2), mode="lines", name="grid")
+
+
+def _axes(length=1.5) -> MeshData:
+    pts = [(0, 0, 0), (length, 0, 0), (0, 0, 0), (0, length, 0), (0, 0, 0), (0, 0, length)]
+    col = [(1, 0, 0, 1)] * 2 + [(0, 0.8, 0, 1)] * 2 + [(0.2, 0.4, 1, 1)] * 2
+    return MeshData(pts, [(0, 1), (2, 3), (4, 5)], colors=col, mode="lines", name="axes")
+
+
+def box_lines(lo, hi) -> MeshData:
+    """The 12 edges of the axis-aligned box ``lo``..``hi`` as a line mesh."""
+    corners = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    return MeshData(corners, _BOX_EDGES, mode="lines", name="bounds")
+
+
+def instance_of(cache, path):
+    """The WorldCache instance index of a path of node ids, or None."""
+    if not path:
+        return None
+    for i in cache.by_node.get(path[-1], []):
+        if tuple(n.id for n in cache.path(i)) == tuple(path):
+            return i
+    return None
+
+
+def selected_instances(cache, roots) -> np.ndarray:
+    """Sorted instance indices of every geometry in the subtrees of instances ``roots``."""
+    if not roots:
+        return _NONE
+    kinds = np.array([n.kind == "geometry" for n in cache.nodes], dtype=bool)
+    mark = np.zeros(len(cache.nodes), dtype=bool)
+    for i in roots:
+        mark[i : int(cache.end[i])] = True
+    out = np.flatnonzero(mark & kinds).astype(np.int64)
+    out.flags.writeable = False
+    return out
+
+
+class Overlay:
+    def __init__(self):
+        root = Group("overlay")
+        self.scene = Scene(root)
+        self.scene.settings.set_fields(lighting=False)
+        self.grid = root.add_child(Geometry(mesh=_grid(), name="grid", color=(0.55, 0.55, 0.55, 1)))
+        self.axes = root.add_child(RenderState("axes", depth_test=False, line_width=2.0))
+        self.axes.add_child(Geometry(mesh=_axes(), name="axes"))
+        # depth-tested: the box's hidden edges do not cross the model it surrounds
+        self.selection = root.add_child(Group("selection"))
+        self.selected = _NONE  # instance indices of the selected geometry (for the outline)
+        self.bounds = None  # world AABB (2, 3) of the selection, or None
+        self._key = None
+
+    def set_visible(self, grid: bool, axes: bool) -> None:
+        if self.grid.visible != grid:
+            self.grid.visible = grid
+        if self.axes.visible != axes:
+            self.axes.visible = axes
+
+    def update_selection(self, scene, paths) -> None:
+        key = (
+            scene.serial,
+            tuple(paths),
+            scene.cache.world_version,
+            scene.state_version,
+            scene.topology_version,
+        )
+        if key == self._key:
+            return
+        self._key = key
+        for c in self.selection.children:
+            self.selection.remove_child(c)
+        cache = scene.cache
+        cache.update()
+        bounds = cache.bounds()
+        roots = [i for i in (instance_of(cache, p) for p in paths) if i is not None]
+        boxes = []
+        for inst in roots:
+            lo, hi = bounds[inst]
+            if np.all(np.isfinite(lo)):
+                self.selection.add_child(Geometry(mesh=box_lines(lo, hi), name="bounds", color=HIGHLIGHT))
+                boxes.append((lo, hi))
+        self.selected = selected_instances(cache, roots)
+        self.bounds = (
+            np.array([np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)])
+            if boxes
+            else None
+        )
