@@ -22,7 +22,7 @@ import numpy as np
 from renderer.geometry import MeshData
 from renderer.scene import Geometry, Group, RenderState, Scene
 
-__all__ = ["Overlay", "HIGHLIGHT", "box_lines", "selected_instances"]
+__all__ = ["Overlay", "HIGHLIGHT", "box_lines", "boxes_lines", "selected_instances"]
 
 HIGHLIGHT = (1.0, 0.55, 0.0, 1.0)
 _BOX_EDGES = [(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
@@ -46,8 +46,16 @@ def _axes(length=1.5) -> MeshData:
 
 def box_lines(lo, hi) -> MeshData:
     """The 12 edges of the axis-aligned box ``lo``..``hi`` as a line mesh."""
-    corners = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-    return MeshData(corners, _BOX_EDGES, mode="lines", name="bounds")
+    return boxes_lines([(lo, hi)])
+
+
+def boxes_lines(boxes) -> MeshData:
+    """The edges of several axis-aligned boxes ``[(lo, hi), ...]`` as one line mesh (one draw)."""
+    b = np.asarray(boxes, dtype=np.float64).reshape(-1, 2, 3)
+    pick = np.array([(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)])  # corner -> lo/hi
+    corners = b[:, pick, [0, 1, 2]].reshape(-1, 3)  # (k * 8, 3)
+    edges = (np.asarray(_BOX_EDGES)[None] + 8 * np.arange(len(b))[:, None, None]).reshape(-1, 2)
+    return MeshData(corners, edges, mode="lines", name="bounds")
 
 
 def instance_of(cache, path):
@@ -110,12 +118,9 @@ class Overlay:
         cache.update()
         bounds = cache.bounds()
         roots = [i for i in (instance_of(cache, p) for p in paths) if i is not None]
-        boxes = []
-        for inst in roots:
-            lo, hi = bounds[inst]
-            if np.all(np.isfinite(lo)):
-                self.selection.add_child(Geometry(mesh=box_lines(lo, hi), name="bounds", color=HIGHLIGHT))
-                boxes.append((lo, hi))
+        boxes = [bounds[i] for i in roots if np.all(np.isfinite(bounds[i][0]))]
+        if boxes:
+            self.selection.add_child(Geometry(mesh=boxes_lines(boxes), name="bounds", color=HIGHLIGHT))
         self.selected = selected_instances(cache, roots)
         self.bounds = (
             np.array([np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)])

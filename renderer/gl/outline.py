@@ -94,45 +94,74 @@ class _OutlineKey:
         return {"RADIUS": self.radius}
 
 
+def _texture(width, height, filter) -> int:
+    """An R8 texture with one level."""
+    tex = GL.glGenTextures(1)
+    GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
+    GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_R8, width, height, 0, GL.GL_RED, GL.GL_UNSIGNED_BYTE, None)
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, 0)
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, filter)
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, filter)
+    for p in (GL.GL_TEXTURE_WRAP_S, GL.GL_TEXTURE_WRAP_T):
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, p, GL.GL_CLAMP_TO_EDGE)
+    GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+    return tex
+
+
+def _framebuffer(texture, depth_stencil=0) -> int:
+    fbo = GL.glGenFramebuffers(1)
+    GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, fbo)
+    GL.glFramebufferTexture2D(GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_TEXTURE_2D, texture, 0)
+    if depth_stencil:
+        GL.glFramebufferRenderbuffer(
+            GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT, GL.GL_RENDERBUFFER, depth_stencil
+        )
+    status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
+    GL.glClearColor(0.0, 0.0, 0.0, 0.0)
+    GL.glClear(GL.GL_COLOR_BUFFER_BIT)
+    if status != GL.GL_FRAMEBUFFER_COMPLETE:
+        raise RuntimeError(f"selection mask framebuffer incomplete (status 0x{int(status):x})")
+    return fbo
+
+
 class MaskTarget:
-    """A framebuffer with an R8 texture (the mask) and a depth24/stencil8 renderbuffer (the
-    copy of the stencil); made and released only through ``GpuCache.target``."""
+    """The outline's render targets for a ``width`` x ``height`` viewport (made and released only
+    through ``GpuCache.target``):
+
+    - ``fbo``: the mask, an R8 texture filtered linearly, and a depth24/stencil8 renderbuffer
+      (the copy of the stencil);
+    - ``coarse_fbo``: the coarse mask, R8, one texel per 4x4 block.
+
+    Sizes are rounded up to a multiple of 4 so that blocks tile the mask exactly; the padding
+    stays 0."""
 
     def __init__(self, width: int, height: int):
         self.width, self.height = width, height
-        self.texture = GL.glGenTextures(1)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, self.texture)
-        GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_R8, width, height, 0, GL.GL_RED, GL.GL_UNSIGNED_BYTE, None)
-        for p in (GL.GL_TEXTURE_MIN_FILTER, GL.GL_TEXTURE_MAG_FILTER):
-            GL.glTexParameteri(GL.GL_TEXTURE_2D, p, GL.GL_NEAREST)
-        for p in (GL.GL_TEXTURE_WRAP_S, GL.GL_TEXTURE_WRAP_T):
-            GL.glTexParameteri(GL.GL_TEXTURE_2D, p, GL.GL_CLAMP_TO_EDGE)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
-        self.stencil = GL.glGenRenderbuffers(1)
-        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self.stencil)
-        GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH24_STENCIL8, width, height)
-        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
-        self.fbo = GL.glGenFramebuffers(1)
-        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self.fbo)
-        GL.glFramebufferTexture2D(
-            GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_TEXTURE_2D, self.texture, 0
-        )
-        GL.glFramebufferRenderbuffer(
-            GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT, GL.GL_RENDERBUFFER, self.stencil
-        )
-        status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
-        if status != GL.GL_FRAMEBUFFER_COMPLETE:
+        w4, h4 = (width + 3) & ~3, (height + 3) & ~3
+        self.texture = self.stencil = self.fbo = self.coarse = self.coarse_fbo = 0
+        try:
+            self.texture = _texture(w4, h4, GL.GL_LINEAR)
+            self.stencil = GL.glGenRenderbuffers(1)
+            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self.stencil)
+            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH24_STENCIL8, w4, h4)
+            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
+            self.fbo = _framebuffer(self.texture, self.stencil)
+            self.coarse = _texture(w4 // 4, h4 // 4, GL.GL_NEAREST)
+            self.coarse_fbo = _framebuffer(self.coarse)
+        except Exception:
             self.release()
-            raise RuntimeError(f"selection mask framebuffer incomplete (status 0x{int(status):x})")
+            raise
 
     def release(self) -> None:
-        if self.fbo:
-            GL.glDeleteFramebuffers(1, [self.fbo])
+        fbos = [f for f in (self.fbo, self.coarse_fbo) if f]
+        if fbos:
+            GL.glDeleteFramebuffers(len(fbos), fbos)
         if self.stencil:
             GL.glDeleteRenderbuffers(1, [self.stencil])
-        if self.texture:
-            GL.glDeleteTextures([self.texture])
-        self.fbo = self.stencil = self.texture = 0
+        texs = [t for t in (self.texture, self.coarse) if t]
+        if texs:
+            GL.glDeleteTextures(texs)
+        self.fbo = self.coarse_fbo = self.stencil = self.texture = self.coarse = 0
 
 
 class OutlinePass:
@@ -143,7 +172,8 @@ class OutlinePass:
         self.radius = int(radius)
         key = _OutlineKey(self.radius)
         self.mask_prog = programs.get(key, "outline.vert", "outline_mask.frag")
-        self.edge_prog = programs.get(key, "outline.vert", "outline_edge.frag")
+        self.coarse_prog = programs.get(key, "outline.vert", "outline_coarse.frag")
+        self.ring_prog = programs.get(key, "outline_ring.vert", "outline_ring.frag")
 
     def draw(self, color, bounds=None, viewproj=None) -> bool:
         """Outline the stencil-marked pixels of the bound framebuffer in ``color``; ``bounds``
@@ -160,11 +190,12 @@ class OutlinePass:
             return False
         x, y, w, h = rect
         mask = self.gpu.target("selection_mask", vw, vh, MaskTarget)
-        # 1. the stencil of the bound framebuffer -> the mask target (the rectangle only)
+        # 1. the depth and stencil of the bound framebuffer -> the mask target (the rectangle;
+        #    both, so that equal formats make it a plain copy)
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, target_fbo)
         GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, mask.fbo)
         GL.glBlitFramebuffer(vx + x, vy + y, vx + x + w, vy + y + h, x, y, x + w, y + h,
-                             GL.GL_STENCIL_BUFFER_BIT, GL.GL_NEAREST)
+                             GL.GL_DEPTH_BUFFER_BIT | GL.GL_STENCIL_BUFFER_BIT, GL.GL_NEAREST)
         # 2. mask texture = (stencil == 1), cleared to 0 elsewhere in the rectangle
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, mask.fbo)
         GL.glViewport(0, 0, vw, vh)
@@ -186,17 +217,40 @@ class OutlinePass:
         GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
         GL.glDisable(GL.GL_STENCIL_TEST)
         GL.glStencilMask(0xFF)
-        # 3. the ring, into the bound framebuffer; its taps stay inside the mask's rectangle
+        # 3. the coarse mask: the mean of each 4x4 block of the rectangle (and one block round)
+        bx0, by0 = max(ring[0] // 4 - 1, 0), max(ring[1] // 4 - 1, 0)
+        bx1 = min(-(-(ring[0] + ring[2]) // 4) + 1, (vw + 3) // 4)
+        by1 = min(-(-(ring[1] + ring[3]) // 4) + 1, (vh + 3) // 4)
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, mask.coarse_fbo)
+        GL.glViewport(0, 0, (vw + 3) // 4, (vh + 3) // 4)
+        GL.glScissor(bx0, by0, bx1 - bx0, by1 - by0)
+        GL.glActiveTexture(GL.GL_TEXTURE0)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, mask.texture)
+        GL.glUseProgram(self.coarse_prog.id)
+        GL.glUniform1i(self.coarse_prog.loc("u_mask"), 0)
+        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
+        # 4. the ring, into the bound framebuffer: a 4-pixel point per block of its rectangle,
+        #    culled unless the block is on the silhouette; taps stay inside the mask's rectangle
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, target_fbo)
         GL.glViewport(vx, vy, vw, vh)
         GL.glScissor(vx + ring[0], vy + ring[1], ring[2], ring[3])
-        GL.glUseProgram(self.edge_prog.id)
+        bx0, by0 = ring[0] // 4, ring[1] // 4
+        bx1, by1 = -(-(ring[0] + ring[2]) // 4), -(-(ring[1] + ring[3]) // 4)
+        prog = self.ring_prog
+        GL.glUseProgram(prog.id)
+        GL.glActiveTexture(GL.GL_TEXTURE1)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, mask.coarse)
+        GL.glUniform1i(prog.loc("u_mask"), 0)
+        GL.glUniform1i(prog.loc("u_coarse"), 1)
+        GL.glUniform3i(prog.loc("u_blocks"), bx0, by0, bx1 - bx0)
+        GL.glUniform2f(prog.loc("u_viewport"), float(vw), float(vh))
+        GL.glUniform2i(prog.loc("u_origin"), vx, vy)
+        GL.glUniform4f(prog.loc("u_color"), *color)
+        GL.glEnable(GL.GL_PROGRAM_POINT_SIZE)
+        GL.glDrawArrays(GL.GL_POINTS, 0, (bx1 - bx0) * (by1 - by0))
+        GL.glDisable(GL.GL_PROGRAM_POINT_SIZE)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
         GL.glActiveTexture(GL.GL_TEXTURE0)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, mask.texture)
-        GL.glUniform1i(self.edge_prog.loc("u_mask"), 0)
-        GL.glUniform2i(self.edge_prog.loc("u_origin"), vx, vy)
-        GL.glUniform4f(self.edge_prog.loc("u_color"), *color)
-        GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
         GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
         GL.glBindVertexArray(0)
         GL.glUseProgram(0)
