@@ -8,7 +8,7 @@ import pytest
 from renderer import math as fm
 from renderer.gl.outline import RADIUS, partition, screen_rect
 from renderer.overlay import HIGHLIGHT, Overlay
-from renderer.scene import Geometry, Group, Light, Scene, Transform
+from renderer.scene import Geometry, Group, Light, RenderState, Scene, Transform
 
 SIZE = 200
 HL = np.array([round(c * 255) for c in HIGHLIGHT[:3]])
@@ -29,7 +29,9 @@ def _camera():
     return view, fm.perspective(45.0, 1.0, 1.0, 20.0)
 
 
-def _frame(ctx, r, scene, paths):
+def _frame(ctx, r, scene, paths, wireframe=False):
+    """Draw as the viewport does: scene (marking the selection), overlay, outline.
+    ``wireframe``: the old highlight instead (the selected meshes again as lines)."""
     view, proj = _camera()
     ctx.make_current()
     if (ctx.width, ctx.height) != (SIZE, SIZE):
@@ -38,10 +40,15 @@ def _frame(ctx, r, scene, paths):
     ov = Overlay()
     ov.set_visible(False, False)
     ov.update_selection(scene, paths)
-    stats = _frame.stats = r.render(scene, view, proj, selected=ov.selected)
+    if wireframe:
+        for i in ov.selected:
+            t = ov.selection.add_child(Transform(scene.cache.world[i]))
+            wire = t.add_child(RenderState("wire", polygon_mode="line"))
+            wire.add_child(Geometry(mesh=scene.cache.nodes[i].mesh, name="highlight", color=HIGHLIGHT))
+    stats = _frame.stats = r.render(scene, view, proj, selected=None if wireframe else ov.selected)
     r.render(ov.scene, view, proj, clear=False)
     errors = list(stats.gl_errors)
-    if len(ov.selected):
+    if len(ov.selected) and not wireframe:
         errors += r.outline(HIGHLIGHT, ov.bounds, proj @ view)
     assert errors == []
     return ctx.read()[:, :, :3].astype(np.int16)
@@ -70,12 +77,7 @@ def gl(core_gl, renderer):
     return core_gl, renderer
 
 
-def test_outline_rings_the_silhouette_and_leaves_the_sphere_as_it_was(gl):
-    ctx, r = gl
-    scene, ball = _sphere_scene()
-    path = tuple(n.id for n in scene.paths(ball)[0])
-    plain = _frame(ctx, r, scene, [])
-    selected = _frame(ctx, r, scene, [path])
+def _check_inside_and_ring(plain, selected):
     sphere = plain.sum(axis=-1) > 0
     assert 4000 < sphere.sum() < 20000  # the ball is there, inside the frame
     assert not _is_highlight(plain).any()
@@ -86,6 +88,16 @@ def test_outline_rings_the_silhouette_and_leaves_the_sphere_as_it_was(gl):
     ring = _dilate(sphere, RADIUS) & ~sphere
     hl = _is_highlight(selected)
     assert hl[ring].mean() > 0.97, hl[ring].mean()
+    return sphere, changed, hl
+
+
+def test_outline_rings_the_silhouette_and_leaves_the_sphere_as_it_was(gl):
+    ctx, r = gl
+    scene, ball = _sphere_scene()
+    path = tuple(n.id for n in scene.paths(ball)[0])
+    plain = _frame(ctx, r, scene, [])
+    selected = _frame(ctx, r, scene, [path])
+    sphere, changed, hl = _check_inside_and_ring(plain, selected)
     # and no outline far from the ball except the bounding box's lines
     far = ~_dilate(sphere, RADIUS + 1)
     view, proj = _camera()
@@ -97,6 +109,16 @@ def test_outline_rings_the_silhouette_and_leaves_the_sphere_as_it_was(gl):
     # everything far from the ball that changed is a box line in the outline colour
     assert np.all(hl[far & changed])
     assert (far & changed).sum() < 4 * 4 * 0.5 * SIZE  # lines, not areas
+
+
+def test_the_check_fails_on_the_old_wireframe_highlight(gl):
+    ctx, r = gl
+    scene, ball = _sphere_scene()
+    path = tuple(n.id for n in scene.paths(ball)[0])
+    plain = _frame(ctx, r, scene, [])
+    wire = _frame(ctx, r, scene, [path], wireframe=True)
+    with pytest.raises(AssertionError, match="sphere pixels changed"):
+        _check_inside_and_ring(plain, wire)
 
 
 def _mask(ctx, r, scene, hide=()):
