@@ -10,19 +10,25 @@ the dense mesh itself, so the mask is made during the main pass, for free:
    surface.  A draw group with both kinds of instance uploads its selected instances first
    (``partition``) and is drawn as two instanced calls, re-pointing the instance attributes in
    between (OpenGL 3.3 has no base instance).
-2. **Mask** (``OutlinePass.draw``): the stencil of the bound framebuffer is blitted into the mask
-   target's depth-stencil buffer, and a full-screen triangle drawn with the stencil test
-   ``== 1`` writes 1 into the target's R8 texture.  (Core OpenGL 3.3 cannot sample a stencil
-   buffer, hence the copy.)
-3. **Edge** (``OutlinePass.draw``): back in the bound framebuffer, a full-screen triangle gives
-   every pixel outside the mask with a mask pixel within ``radius`` pixels the outline colour,
-   and discards every other pixel: the model itself is left exactly as drawn.
+2. **Mask** (``OutlinePass.draw``): the depth and stencil of the bound framebuffer are blitted
+   into the mask target's depth-stencil buffer (both: with equal formats that is a plain copy,
+   a stencil-only blit is a slow per-pixel path on llvmpipe), and a full-screen triangle drawn
+   with the stencil test ``== 1`` writes 1 into the target's R8 texture.  (Core OpenGL 3.3
+   cannot sample a stencil buffer, hence the copy.)
+3. **Coarse mask**: one R8 texel per 4x4 block, the block's mean (4 bilinear taps).
+4. **Ring**: one 4-pixel point per block, drawn into the bound framebuffer only when the block
+   or a neighbour holds mask pixels and not all its own pixels are mask (otherwise the vertex
+   shader culls it).  Only the blocks along the silhouette run the fragment shader, which
+   gives each pixel outside the mask with a mask pixel within 2 pixels the outline colour and
+   discards every other pixel: the model itself is left exactly as drawn.  (A full-screen edge
+   pass samples the mask at every pixel: on llvmpipe that alone cost more than the 10% of a
+   frame the outline may take.)
 
-Passes 2 and 3 are scissored to the selection's bounding box projected to the screen
-(``screen_rect``), so their cost follows the selection's size on screen, not the scene's
-triangle count.  The framebuffer must have a stencil buffer (QOpenGLWidget's and the offscreen
-context's have a combined depth24/stencil8); without one the stencil reads 0 and no outline
-appears.  GL objects come from the one ``GpuCache`` (``target``, ``empty_vao``).
+All of it is scissored to the selection's bounding box projected to the screen (``screen_rect``),
+so its cost follows the selection's size on screen, not the scene's triangle count.  The
+framebuffer must have a depth24/stencil8 buffer (QOpenGLWidget's, the screenshot FBO's and the
+offscreen context's do); without a stencil the stencil reads 0 and no outline appears.  GL
+objects come from the one ``GpuCache`` (``target``, ``empty_vao``).
 """
 
 from __future__ import annotations
@@ -34,7 +40,7 @@ from OpenGL import GL
 
 __all__ = ["OutlinePass", "MaskTarget", "partition", "screen_rect", "RADIUS"]
 
-RADIUS = 2  # outline width in pixels
+RADIUS = 2  # outline width in pixels (the ring shader's 3 x 3 bilinear taps cover 2 pixels)
 
 
 def partition(groups, selected: np.ndarray) -> dict[int, tuple[np.ndarray | None, int]]:
@@ -86,12 +92,10 @@ def screen_rect(bounds, viewproj: np.ndarray, width: int, height: int, pad: int)
 
 @dataclass(frozen=True)
 class _OutlineKey:
-    """Program key of the outline's two programs (``ProgramCache`` wants ``defines()``)."""
-
-    radius: int = RADIUS
+    """Program key of the outline's programs (``ProgramCache`` wants ``defines()``)."""
 
     def defines(self) -> dict[str, int]:
-        return {"RADIUS": self.radius}
+        return {}
 
 
 def _texture(width, height, filter) -> int:
@@ -167,10 +171,9 @@ class MaskTarget:
 class OutlinePass:
     """Draws the outline of what the last ``render(..., selected=...)`` marked in the stencil."""
 
-    def __init__(self, gpu, programs, radius: int = RADIUS):
+    def __init__(self, gpu, programs):
         self.gpu, self.programs = gpu, programs
-        self.radius = int(radius)
-        key = _OutlineKey(self.radius)
+        key = _OutlineKey()
         self.mask_prog = programs.get(key, "outline.vert", "outline_mask.frag")
         self.coarse_prog = programs.get(key, "outline.vert", "outline_coarse.frag")
         self.ring_prog = programs.get(key, "outline_ring.vert", "outline_ring.frag")
@@ -181,7 +184,7 @@ class OutlinePass:
         Returns False when there was nothing on screen to outline."""
         target_fbo = int(GL.glGetIntegerv(GL.GL_DRAW_FRAMEBUFFER_BINDING))
         vx, vy, vw, vh = (int(v) for v in np.asarray(GL.glGetIntegerv(GL.GL_VIEWPORT)).ravel())
-        r = self.radius
+        r = RADIUS
         vp = viewproj if viewproj is not None else np.eye(4)
         box = bounds if viewproj is not None else None
         rect = screen_rect(box, vp, vw, vh, 2 * r + 1)  # the mask, with room for the ring's taps

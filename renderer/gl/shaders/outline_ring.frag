@@ -1,4 +1,4 @@
-// The selection outline: a pixel outside the mask with a mask pixel within RADIUS (= 2) pixels
+// The selection outline: a pixel outside the mask with a mask pixel within 2 pixels
 // (in x and y) gets the outline colour; every other pixel is discarded, so the model shows
 // through.  Each bilinear tap at a texel corner is the mean of a 2x2 block of the mask, so
 // 3 x 3 taps cover the 5 x 5 neighbourhood.
