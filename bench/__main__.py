@@ -1,6 +1,7 @@
 """``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
 
-from . import render, transforms
+from . import render, selection, transforms
 
 transforms.main([])
 render.main([])
+selection.main([])
