@@ -134,7 +134,7 @@ class MaskTarget:
 
     - ``fbo``: the mask, an R8 texture filtered linearly, and a depth24/stencil8 renderbuffer
       (the copy of the stencil);
-    - ``coarse_fbo``: the coarse mask, R8, one texel per 4x4 block.
+    - ``coarse_fbo``: the coarse mask, R8 filtered linearly, one texel per 4x4 block.
 
     Sizes are rounded up to a multiple of 4 so that blocks tile the mask exactly; the padding
     stays 0."""
@@ -150,7 +150,7 @@ class MaskTarget:
             GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH24_STENCIL8, w4, h4)
             GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
             self.fbo = _framebuffer(self.texture, self.stencil)
-            self.coarse = _texture(w4 // 4, h4 // 4, GL.GL_NEAREST)
+            self.coarse = _texture(w4 // 4, h4 // 4, GL.GL_LINEAR)
             self.coarse_fbo = _framebuffer(self.coarse)
         except Exception:
             self.release()

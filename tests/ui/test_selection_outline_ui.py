@@ -57,6 +57,21 @@ def _highlight(img):  # the outline's colour (1, 0.55, 0)
     return (img[:, :, 0] > 245) & (np.abs(img[:, :, 1].astype(int) - 140) < 6) & (img[:, :, 2] < 10)
 
 
+def test_the_viewport_framebuffer_has_a_stencil_buffer(win):
+    from OpenGL import GL
+
+    vp = win.viewport
+    vp.makeCurrent()
+    try:
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, vp.defaultFramebufferObject())
+        bits = GL.glGetFramebufferAttachmentParameteriv(
+            GL.GL_FRAMEBUFFER, GL.GL_STENCIL_ATTACHMENT, GL.GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE
+        )
+    finally:
+        vp.doneCurrent()
+    assert int(bits) >= 8  # the outline's mask is marked in it
+
+
 def test_selecting_a_sphere_outlines_it_and_leaves_its_inside_alone(qtbot, win, grab):
     vp = win.viewport
     scene = win.doc.scene
