@@ -4,8 +4,8 @@
 what the viewport draws (``widgets.viewport.paintGL``): the scene (marking the selection in the
 stencil), the overlay (grid, axes, the selection's bounding boxes), the outline pass, then
 glFinish, at 1280x720.  S2 selects its icosphere of 1.31 M triangles; S1 selects 100 of its
-10,000 cubes (every 100th, spread over the grid).  ``--wireframe`` also times the old highlight
-(the selected meshes drawn again as lines, no outline) for comparison.
+10,000 cubes (the grid's diagonal, so that the selection spans the screen).  ``--wireframe``
+also times the old highlight (the selected meshes drawn again as lines, no outline).
 
 Each variant has its own ``Renderer`` on the same scene (so switching between them never
 re-partitions or re-uploads anything), and the variants are timed frame by frame in
@@ -32,7 +32,9 @@ TARGET = 1.10
 
 def _selected_paths(scene, key):
     geos = [n for n in scene.nodes if n.kind == "geometry"]  # S2: one; S1: one per cube
-    return [tuple(n.id for n in scene.paths(g)[0]) for g in geos[::100]][:100]
+    # S1: cube 101 k is at (k, k) on the 100 x 100 grid: the diagonal, so the selection's
+    # box covers the whole grid on screen (the outline's worst case for 100 small cubes)
+    return [tuple(n.id for n in scene.paths(g)[0]) for g in geos[::101]][:100]
 
 
 class _Frame:
