@@ -93,6 +93,7 @@ class Overlay:
         self.selection = root.add_child(Group("selection"))
         self.selected = _NONE  # instance indices of the selected geometry (for the outline)
         self.bounds = None  # world AABB (2, 3) of the selection, or None
+        self._roots: list[int] = []
         self._key = None
 
     def set_visible(self, grid: bool, axes: bool) -> None:
@@ -102,26 +103,23 @@ class Overlay:
             self.axes.visible = axes
 
     def update_selection(self, scene, paths) -> None:
-        key = (
-            scene.serial,
-            tuple(paths),
-            scene.cache.world_version,
-            scene.state_version,
-            scene.topology_version,
-        )
+        paths = tuple(paths)
+        which = (scene.serial, paths, scene.topology_version)
+        key = (*which, scene.cache.world_version, scene.state_version)
         if key == self._key:
             return
+        cache = scene.cache
+        cache.update()
+        if self._key is None or self._key[:3] != which:  # what is selected (not where it is)
+            self._roots = [i for i in (instance_of(cache, p) for p in paths) if i is not None]
+            self.selected = selected_instances(cache, self._roots)
         self._key = key
         for c in self.selection.children:
             self.selection.remove_child(c)
-        cache = scene.cache
-        cache.update()
         bounds = cache.bounds()
-        roots = [i for i in (instance_of(cache, p) for p in paths) if i is not None]
-        boxes = [bounds[i] for i in roots if np.all(np.isfinite(bounds[i][0]))]
+        boxes = [bounds[i] for i in self._roots if np.all(np.isfinite(bounds[i][0]))]
         if boxes:
             self.selection.add_child(Geometry(mesh=boxes_lines(boxes), name="bounds", color=HIGHLIGHT))
-        self.selected = selected_instances(cache, roots)
         self.bounds = (
             np.array([np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)])
             if boxes

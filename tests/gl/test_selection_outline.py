@@ -177,6 +177,15 @@ def test_one_selected_instance_of_an_instanced_group(gl):
     ring = _dilate(mine, RADIUS) & ~mine
     assert hl[ring].mean() > 0.97
     assert not hl[_dilate(others, RADIUS) & ~others & ~_dilate(mine, 12)].any()
+    # the selected cube moves: its instance data (uploaded first) follows, so does the ring
+    mover = next(n for n in scene.nodes if n.kind == "transform" and cubes[2] in n.children)
+    mover.matrix = fm.translate(0.0, 1.2, 0.0) @ fm.scale(0.35, 0.35, 0.35)
+    moved = _frame(ctx, r, scene, [third])
+    assert _frame.stats.draw_calls == 2
+    mine2 = _mask(ctx, r, scene, hide=[c for c in cubes if c is not cubes[2]])
+    assert not (mine2 & mine).any()  # it did move
+    assert _is_highlight(moved)[_dilate(mine2, RADIUS) & ~mine2].mean() > 0.97
+    assert not _is_highlight(moved)[_dilate(mine, RADIUS) & ~mine & ~_dilate(mine2, 12)].any()
     # selecting the whole group outlines every cube: one draw, all marked
     _frame(ctx, r, scene, [(root.id,)])
     assert _frame.stats.draw_calls == 1
