@@ -4,6 +4,8 @@ calls, and the wiring between document, selection and widgets."""
 
 from __future__ import annotations
 
+import warnings
+
 from PySide6.QtCore import QByteArray, QSettings, Qt
 from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QMessageBox, QUndoView
 
@@ -64,7 +66,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.actions = build_menus(self)
         self._rebuild_recent_menu()
         self.doc.scene_replaced.connect(self._scene_replaced)
-        self.doc.undo_stack.cleanChanged.connect(lambda _c: self._title())
+        # bound methods, not lambdas: a connection to a QObject's method ends with the object
+        self.doc.undo_stack.cleanChanged.connect(self._clean_changed)
         self.doc.path_changed.connect(self._title)
         self.selection.changed.connect(self._selection_changed)
         settings = QSettings()
@@ -102,7 +105,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self._fresh_layout = False
             from PySide6.QtCore import QTimer
 
-            QTimer.singleShot(0, self._default_dock_sizes)
+            QTimer.singleShot(0, self, self._default_dock_sizes)  # dies with the window
 
     def reset_layout(self) -> None:
         if self._default_state is not None:
@@ -121,7 +124,21 @@ class MainWindow(FileOpsMixin, QMainWindow):
         s.setValue("window/state", self.saveState())
         self.recovery.discard()
         self.ctm.close()
+        self._detach_document()
         e.accept()
+
+    def _detach_document(self) -> None:
+        """The window is going: the document (which may outlive it, and whose undo stack emits
+        ``cleanChanged`` when it is cleared or destroyed) must not call into it any more."""
+        stack = self.doc.undo_stack
+        for signal, slot in ((stack.cleanChanged, None), (self.doc.path_changed, self._title),
+                             (self.doc.scene_replaced, self._scene_replaced)):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                try:  # cleanChanged: Recovery's lambda too (it is a child of this window)
+                    signal.disconnect() if slot is None else signal.disconnect(slot)
+                except (RuntimeError, TypeError):
+                    pass
 
     # wiring -----------------------------------------------------------------------------------
     def _scene_replaced(self) -> None:
@@ -137,6 +154,9 @@ class MainWindow(FileOpsMixin, QMainWindow):
 
     def _selection_changed(self) -> None:
         self.inspector.show_node(self.selection.current_node(self.doc.scene))
+
+    def _clean_changed(self, _clean: bool) -> None:
+        self._title()
 
     def _title(self) -> None:
         self.setWindowTitle(f"{self.doc.title}[*] - Frustum")
