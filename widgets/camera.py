@@ -22,7 +22,7 @@ import numpy as np
 from renderer import math as fm
 from renderer.view import fitted_near_far
 
-__all__ = ["OrbitCamera", "PRESETS"]
+__all__ = ["OrbitCamera", "PRESETS", "drawn_bounds"]
 
 # name: (yaw, pitch) seen from; numpad keys as in Blender: 1 front, 3 right, 7 top (Ctrl: opposite)
 PRESETS = {
@@ -157,14 +157,29 @@ class OrbitCamera:
         self.distance = max(self.distance * factor, 1e-4)
         self._touch()
 
-    def frame(self, bounds, margin: float = 1.15) -> None:
-        """Fit ``bounds`` (``[[min], [max]]``) in view, keeping the direction."""
+    def frame(self, bounds, aspect: float = 1.0, margin: float = 1.15) -> None:
+        """Fit ``bounds`` (``[[min], [max]]``) in view, keeping the direction.
+
+        The bounding sphere fits both the vertical and the horizontal field of view (a narrow
+        viewport backs off further), the orthographic extents, or the narrowest side of the
+        frustum; ``aspect`` is the viewport's width / height."""
         if bounds is None:
             return
         lo, hi = np.asarray(bounds, dtype=np.float64)
         self.target = (lo + hi) / 2
-        r = max(float(np.linalg.norm(hi - lo)) / 2, 1e-3)
-        self.distance = margin * r / math.sin(math.radians(self.fovy) / 2)
+        r = margin * max(float(np.linalg.norm(hi - lo)) / 2, 1e-3)
+        aspect = max(float(aspect), 1e-6)
+        half_y = math.radians(self.fovy) / 2
+        if self.projection == "orthographic":  # half height h = distance * tan(fovy / 2)
+            self.distance = r / min(1.0, aspect) / math.tan(half_y)
+        else:
+            if self.projection == "frustum":
+                near = max(self.near, 1e-9)
+                sides = [s for s in (-self.frustum[0], self.frustum[1], -self.frustum[2], self.frustum[3])]
+                half = math.atan(max(min(sides), 1e-6) / near)
+            else:
+                half = min(half_y, math.atan(math.tan(half_y) * aspect))
+            self.distance = r / math.sin(half)
         self._touch()
 
     def preset(self, name: str) -> None:
@@ -213,3 +228,39 @@ class OrbitCamera:
         self.pitch = float(np.clip(self.pitch - 0.2 * dy, -89.9, 89.9))
         self.target = eye - self.distance * self._dir()
         self._touch()
+
+
+def drawn_bounds(scene, under=None) -> np.ndarray | None:
+    """World AABB of what is drawn (hidden nodes and a Switch's other children left out), over
+    every path; with ``under`` (paths of node ids) only below those paths.  None if empty."""
+    from renderer.scene.traversal import Visitor, traverse
+
+    prefixes = [tuple(p) for p in under] if under is not None else None
+    los, his = [], []
+
+    class _V(Visitor):
+        def __init__(self):
+            self.m = [np.eye(4)]
+
+        def pre(self, node, path):
+            m = self.m[-1] @ node.local_matrix if hasattr(node, "_slot") else self.m[-1]
+            self.m.append(m)
+            ids = tuple(n.id for n in path)
+            inside = prefixes is None or any(ids[: len(p)] == p for p in prefixes)
+            if inside and node.kind == "geometry":
+                box = np.asarray(node.mesh.aabb, dtype=np.float64)
+                corners = np.array([[box[i, 0], box[j, 1], box[k, 2]]
+                                    for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+                pts = corners @ m[:3, :3].T + m[:3, 3]
+                if np.all(np.isfinite(pts)):
+                    los.append(pts.min(axis=0))
+                    his.append(pts.max(axis=0))
+            return True
+
+        def post(self, node, path):
+            self.m.pop()
+
+    traverse(scene.root, _V(), drawn_only=True)
+    if not los:
+        return None
+    return np.array([np.min(los, axis=0), np.max(his, axis=0)])

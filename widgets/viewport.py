@@ -20,7 +20,7 @@ from renderer import math as fm
 from renderer.errors import ContextError
 from renderer.spatial import pick, ray_from_pixel
 
-from .camera import OrbitCamera
+from .camera import OrbitCamera, drawn_bounds
 from .overlay import Overlay
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
@@ -105,7 +105,7 @@ class Viewport(QOpenGLWidget):
         self.look_through = self.scene.active_camera
         if self.look_through is None:
             self.camera = OrbitCamera(yaw=30.0, pitch=20.0)
-            self.camera.frame(self.scene.bounds())
+            self.camera.frame(drawn_bounds(self.scene), self._aspect())
         else:
             self._free_from(self.look_through)
             self.look_through = self.scene.active_camera
@@ -235,22 +235,25 @@ class Viewport(QOpenGLWidget):
         self.view_changed.emit()
         self.update()
 
+    def _aspect(self) -> float:
+        return max(self.width(), 1) / max(self.height(), 1)
+
     def frame_selection(self) -> None:
-        nodes = self.selection.nodes(self.scene) if self.scene else []
+        """F: frame what is drawn of the selection (everything drawn if nothing is selected)."""
+        if self.scene is None:
+            return
         self._take_camera()
-        boxes = [self.scene.bounds(n) for n in nodes]
-        boxes = [b for b in boxes if b is not None]
-        if boxes:
-            lo = np.min([b[0] for b in boxes], axis=0)
-            hi = np.max([b[1] for b in boxes], axis=0)
-            self.camera.frame((lo, hi))
-        else:
-            self.camera.frame(self.scene.bounds())
+        paths = [p for p in self.selection.paths if p]
+        box = drawn_bounds(self.scene, paths) if paths else None
+        self.camera.frame(box if box is not None else drawn_bounds(self.scene), self._aspect())
         self._changed()
 
     def frame_all(self) -> None:
+        """Home: frame every drawn (visible) node."""
+        if self.scene is None:
+            return
         self._take_camera()
-        self.camera.frame(self.scene.bounds())
+        self.camera.frame(drawn_bounds(self.scene), self._aspect())
         self._changed()
 
     def set_preset(self, name: str) -> None:

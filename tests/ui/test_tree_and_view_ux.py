@@ -1,0 +1,112 @@
+"""Issue 8, tree and view UX: each test drives the app as a person would and fails on the code
+before its fix."""
+
+import gc
+import os
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, Qt
+from PySide6.QtWidgets import QApplication
+
+from renderer import math as fm
+
+pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
+
+
+def _node(win, prefix):
+    return next(n for n in win.doc.scene.nodes if n.name.startswith(prefix))
+
+
+def _path(win, node, i=0):
+    return tuple(n.id for n in win.doc.scene.paths(node)[i])
+
+
+# 6: quitting a modified document with Discard -------------------------------------------------
+def test_quit_with_discard_writes_nothing_to_stderr(qtbot, capfd):
+    from app.mainwindow import MainWindow
+
+    w = MainWindow()
+    w.show()
+    qtbot.waitExposed(w)
+    w.add_primitive("cube")
+    assert w.doc.modified
+    asked = []
+    w.ask_save_changes = lambda: asked.append(1) or "discard"
+    doc = w.doc
+    capfd.readouterr()
+    w.actions["quit"].trigger()  # File > Quit
+    assert asked and not w.isVisible()
+    w.deleteLater()
+    QApplication.sendPostedEvents(None, QEvent.DeferredDelete)
+    del w
+    gc.collect()
+    doc.undo_stack.clear()  # what the stack does when it goes away at exit
+    del doc
+    gc.collect()
+    QApplication.processEvents()
+    assert capfd.readouterr().err == ""
+
+
+# 17: F and Home fit the viewport's aspect ratio; Home frames only what is drawn -----------------
+def _corners(box):
+    lo, hi = np.asarray(box)
+    return [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+
+
+def _ndc(vp, points):
+    view, proj = vp.view_projection()
+    return np.array([fm.transform_point(proj @ view, p)[:2] for p in points])
+
+
+@pytest.fixture()
+def narrow(qtbot):
+    """A 300 x 800 viewport on a wide scene: a row of cubes plus one hidden far away."""
+    from renderer.scene import Geometry, Group, Scene, Transform
+    from widgets.selection import Selection
+    from widgets.viewport import Viewport
+
+    root = Group("Root")
+    scene = Scene(root)
+    for i, x in enumerate((-6.0, 0.0, 6.0)):
+        t = root.add_child(Transform(fm.translate(x, 0, 0), name=f"T{i}"))
+        t.add_child(Geometry("cube", f"Cube {i}"))
+    far = root.add_child(Transform(fm.translate(0, 0, -200), name="Far"))
+    hidden = far.add_child(Geometry("cube", "Hidden"))
+    hidden.visible = False
+    sel = Selection()
+    vp = Viewport(sel)
+    qtbot.addWidget(vp)
+    vp.resize(300, 800)
+    vp.show()
+    qtbot.waitExposed(vp)
+    vp.set_scene(scene)
+    vp.sel = sel
+    return vp
+
+
+@pytest.mark.parametrize("ortho", [False, True])
+def test_home_fits_a_narrow_viewport_and_ignores_hidden_nodes(qtbot, narrow, ortho):
+    vp = narrow
+    if ortho:
+        qtbot.keyClick(vp, Qt.Key_5)
+        assert vp.camera.projection == "orthographic"
+    qtbot.keyClick(vp, Qt.Key_1)  # front view: the row of cubes is horizontal on screen
+    qtbot.keyClick(vp, Qt.Key_Home)
+    visible = [n for n in vp.scene.nodes if n.name.startswith("Cube")]
+    pts = [c for n in visible for c in _corners(vp.scene.bounds(n))]
+    ndc = _ndc(vp, pts)
+    assert np.all(np.abs(ndc) <= 1.0), ndc
+    # the hidden cube 200 units away did not make the picture tiny
+    assert np.abs(ndc[:, 0]).max() > 0.5
+
+
+def test_f_frames_the_selection_in_a_narrow_viewport(qtbot, narrow):
+    vp = narrow
+    t1 = next(n for n in vp.scene.nodes if n.name == "T1")
+    vp.sel.set([(vp.scene.root.id, t1.id)])
+    qtbot.keyClick(vp, Qt.Key_1)
+    qtbot.keyClick(vp, Qt.Key_F)
+    ndc = _ndc(vp, _corners(vp.scene.bounds(t1)))
+    assert np.all(np.abs(ndc) <= 1.0), ndc
+    assert np.abs(ndc).max() > 0.4
