@@ -222,10 +222,11 @@ class OrbitCamera:
         self._touch()
 
     def fly_look(self, dx: float, dy: float) -> None:
-        """Turn the eye in place: the target swings round the eye."""
+        """Turn the eye in place: the target swings round the eye.  Dragging up (``dy < 0``)
+        looks up and dragging right looks right, as in Blender's walk mode."""
         eye = self.eye
         self.yaw = (self.yaw - 0.2 * dx) % 360.0
-        self.pitch = float(np.clip(self.pitch - 0.2 * dy, -89.9, 89.9))
+        self.pitch = float(np.clip(self.pitch + 0.2 * dy, -89.9, 89.9))  # pitch: eye above target
         self.target = eye - self.distance * self._dir()
         self._touch()
 

@@ -93,8 +93,14 @@ class Viewport(QOpenGLWidget):
         self.reset_view()
 
     def _scene_event(self, ev) -> None:
+        cam = self.scene.active_camera
         if ev.field == "active_camera":
-            self.look_through = self.scene.active_camera
+            self.look_through = cam
+            self.view_changed.emit()
+        elif ev.kind == "changed" and cam is not None and ev.node is cam and self.look_through is not cam:
+            # an edit of the active camera (its fovy, say) shows at once: look through it again
+            self.look_through = cam
+            self.message.emit(f"Looking through {cam.name} (orbit, pan or zoom to leave it)")
             self.view_changed.emit()
         self.update()
 
@@ -278,6 +284,7 @@ class Viewport(QOpenGLWidget):
         else:
             self._fly_timer.stop()
             self._keys.clear()
+            self.message.emit("")  # the fly-mode hint goes with it
         self._changed()
 
     def _fly_step(self) -> None:

@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QEvent, Qt
+from PySide6.QtCore import QEvent, QPoint, Qt
 from PySide6.QtWidgets import QApplication
 
 from renderer import math as fm
@@ -110,3 +110,58 @@ def test_f_frames_the_selection_in_a_narrow_viewport(qtbot, narrow):
     ndc = _ndc(vp, _corners(vp.scene.bounds(t1)))
     assert np.all(np.abs(ndc) <= 1.0), ndc
     assert np.abs(ndc).max() > 0.4
+
+
+# 19: the active camera's edits show at once; fly mode looks the right way; its hint goes -------
+def _drag(qtbot, widget, start, end, steps=6, button=Qt.LeftButton, mods=Qt.NoModifier):
+    qtbot.mousePress(widget, button, mods, start)
+    for i in range(1, steps + 1):
+        p = start + (end - start) * (i / steps)
+        qtbot.mouseMove(widget, p)
+    qtbot.mouseRelease(widget, button, mods, end)
+
+
+def _select_in_tree(qtbot, win, node):
+    idx = win.tree.index_of_path(_path(win, node))
+    assert idx.isValid()
+    view = win.tree.view
+    view.scrollTo(idx)
+    qtbot.mouseClick(view.viewport(), Qt.LeftButton, pos=view.visualRect(idx).center())
+
+
+def test_editing_the_active_cameras_fovy_shows_at_once(qtbot, win, grab):
+    vp = win.viewport
+    cam = win.doc.scene.active_camera
+    assert cam is not None and vp.look_through is cam
+    c = vp.rect().center()
+    _drag(qtbot, vp, c, c + QPoint(60, 0))  # orbit: the viewport leaves the scene camera
+    assert vp.look_through is None
+    _select_in_tree(qtbot, win, cam)
+    from widgets.inspector import FieldsPanel
+
+    panel = next(p for p in win.inspector.findChildren(FieldsPanel) if "fovy" in p.controls)
+    fovy = panel.controls["fovy"].spin
+    before = grab(win)
+    fovy.selectAll()
+    qtbot.keyClicks(fovy, "25")
+    qtbot.keyClick(fovy, Qt.Key_Return)
+    assert cam.fovy == pytest.approx(25.0)
+    assert vp.look_through is cam
+    _view, proj = vp.view_projection()
+    np.testing.assert_allclose(proj, cam.projection_matrix(vp.width() / vp.height()))
+    assert np.abs(grab(win).astype(int) - before).sum() > 0
+
+
+def test_fly_mode_drag_up_looks_up_and_esc_clears_its_hint(qtbot, win):
+    vp = win.viewport
+    vp.setFocus()
+    qtbot.keyClick(vp, Qt.Key_F, Qt.ShiftModifier)
+    assert vp.fly
+    assert "Fly mode" in win.statusBar().currentMessage()
+    look_y = -vp.camera._dir()[1]
+    c = vp.rect().center()
+    _drag(qtbot, vp, c, c - QPoint(0, 80))  # drag up
+    assert -vp.camera._dir()[1] > look_y + 0.1  # looks further up
+    qtbot.keyClick(vp, Qt.Key_Escape)
+    assert not vp.fly
+    assert win.statusBar().currentMessage() == ""
