@@ -234,11 +234,16 @@ class SceneModel(QAbstractItemModel):
         return False
 
     # drag and drop ----------------------------------------------------------------------------
+    # Qt picks the action from the modifiers (QPlatformDrag::defaultAction): none moves, Ctrl
+    # copies, Ctrl+Shift (or Alt) links.  Copy and link both instance (share) the node: the
+    # README's Ctrl+drag.  Without Copy here, Qt would turn a Ctrl+drag into a move.
+    DRAG_ACTIONS = Qt.MoveAction | Qt.CopyAction | Qt.LinkAction
+
     def supportedDropActions(self):
-        return Qt.MoveAction | Qt.LinkAction
+        return self.DRAG_ACTIONS
 
     def supportedDragActions(self):
-        return Qt.MoveAction | Qt.LinkAction
+        return self.DRAG_ACTIONS
 
     def mimeTypes(self):
         return [MIME]
@@ -269,7 +274,7 @@ class SceneModel(QAbstractItemModel):
             try:
                 node, old_parent = self.scene.find(p[-1]), self.scene.find(p[-2])
                 index = None if row < 0 else row
-                if action == Qt.LinkAction:
+                if action in (Qt.LinkAction, Qt.CopyAction):
                     self.editor.instance_node(node, target)
                 else:
                     self.editor.move_node(node, old_parent, target, index, keep_world=True, path=tuple(p))

@@ -7,7 +7,7 @@ from __future__ import annotations
 from PySide6.QtCore import QItemSelection, QItemSelectionModel, QSortFilterProxyModel, Qt, Signal
 from PySide6.QtWidgets import QAbstractItemView, QLineEdit, QMenu, QTreeView, QVBoxLayout, QWidget
 
-from .scene_model import SceneModel
+from .scene_model import MIME, SceneModel
 
 __all__ = ["SceneTree"]
 
@@ -18,6 +18,48 @@ class _Filter(QSortFilterProxyModel):
         self.setRecursiveFilteringEnabled(True)
         self.setFilterCaseSensitivity(Qt.CaseInsensitive)
         self.setFilterKeyColumn(-1)
+
+
+class _TreeView(QTreeView):
+    """Drops go to the model even onto the dragged node or below it: Qt's own view drops those
+    silently, and the model refuses them with the reason (a cycle) for the status bar."""
+
+    def dragMoveEvent(self, e):
+        super().dragMoveEvent(e)
+        over = self.indexAt(e.position().toPoint())
+        if not e.isAccepted() and e.mimeData().hasFormat(MIME) and over.isValid():
+            e.acceptProposedAction()
+
+    def dropEvent(self, e):
+        if not e.mimeData().hasFormat(MIME):
+            return super().dropEvent(e)
+        pos = e.position().toPoint()
+        index = self.indexAt(pos)
+        parent, row = self.rootIndex(), -1
+        if index.isValid():
+            rect = self.visualRect(index)
+            margin = max(2, min(int(rect.height() / 5.5), 12))
+            if pos.y() - rect.top() < margin and index.parent().isValid():
+                parent, row = index.parent(), index.row()
+            elif rect.bottom() - pos.y() < margin and index.parent().isValid() \
+                    and not self.isExpanded(index):
+                parent, row = index.parent(), index.row() + 1
+            else:
+                parent = index.siblingAtColumn(0)
+        self.stopAutoScroll()
+        self.setState(QAbstractItemView.NoState)
+        self.viewport().update()
+        if not parent.isValid():
+            e.ignore()
+            return
+        proxy = self.model()
+        src = proxy.mapToSource(parent)
+        if 0 <= row < proxy.rowCount(parent):
+            row = proxy.mapToSource(proxy.index(row, 0, parent)).row()
+        elif row >= 0:
+            row = proxy.sourceModel().rowCount(src)
+        proxy.sourceModel().dropMimeData(e.mimeData(), e.dropAction(), row, 0, src)
+        e.accept()
 
 
 class SceneTree(QWidget):
@@ -37,7 +79,7 @@ class SceneTree(QWidget):
         self.search.setClearButtonEnabled(True)
         self.search.textChanged.connect(self._filter)
         lay.addWidget(self.search)
-        self.view = QTreeView()
+        self.view = _TreeView()
         self.view.setModel(self.proxy)
         self.view.setHeaderHidden(False)
         self.view.setSelectionMode(QAbstractItemView.ExtendedSelection)

@@ -165,3 +165,57 @@ def test_fly_mode_drag_up_looks_up_and_esc_clears_its_hint(qtbot, win):
     qtbot.keyClick(vp, Qt.Key_Escape)
     assert not vp.fly
     assert win.statusBar().currentMessage() == ""
+
+
+# 16: tree drags: plain moves (keeping the world transform), Ctrl instances, cycles say why -----
+def _tree_drag(qtbot, win, node, onto, mods=Qt.NoModifier):
+    """A real QDrag from ``node``'s row onto ``onto``'s row: the modifiers ride on the mouse
+    events, which is where Qt's drag reads them from."""
+    from PySide6.QtCore import QPointF, QTimer
+    from PySide6.QtGui import QMouseEvent
+
+    view = win.tree.view
+    view.expandAll()
+    vp = view.viewport()
+    a = view.visualRect(win.tree.index_of_path(_path(win, node))).center()
+    b = view.visualRect(win.tree.index_of_path(_path(win, onto))).center()
+
+    def send(kind, pos, button, buttons):
+        QApplication.sendEvent(vp, QMouseEvent(kind, QPointF(pos), QPointF(vp.mapToGlobal(pos)),
+                                               button, buttons, mods))
+
+    def finish():  # runs inside QDrag.exec's loop
+        for i in range(1, 6):
+            send(QEvent.MouseMove, a + (b - a) * (i / 5), Qt.NoButton, Qt.LeftButton)
+            qtbot.wait(20)
+        send(QEvent.MouseButtonRelease, b, Qt.LeftButton, Qt.NoButton)
+
+    QTimer.singleShot(50, finish)
+    send(QEvent.MouseButtonPress, a, Qt.LeftButton, Qt.LeftButton)
+    for i in range(1, 8):  # past the start-drag distance: QDrag.exec blocks until the release
+        send(QEvent.MouseMove, a + QPoint(0, 3 * i), Qt.NoButton, Qt.LeftButton)
+    qtbot.wait(20)
+
+
+def test_ctrl_drag_in_the_tree_instances(qtbot, win):
+    sphere, dummy = _node(win, "Primitive(SPHERE, 1.0"), _node(win, "Dummy B")
+    _tree_drag(qtbot, win, sphere, dummy, Qt.ControlModifier)
+    assert {p.name for p in sphere.parents} == {"Root", "Dummy B"}
+    assert win.doc.undo_stack.undoText().startswith("Instance")
+
+
+def test_plain_drag_in_the_tree_moves_keeping_the_world_transform(qtbot, win):
+    sphere, dummy = _node(win, "Primitive(SPHERE, 2.5, 20)"), _node(win, "Dummy A")
+    world = win.doc.scene.world_matrix(sphere).copy()
+    _tree_drag(qtbot, win, sphere, dummy)
+    assert len(sphere.parents) == 1 and sphere.parents[0].name != "makeTranslate(2, 0, 0)"
+    assert dummy.is_ancestor_of(sphere)
+    np.testing.assert_allclose(win.doc.scene.world_matrix(sphere), world, atol=1e-12)
+
+
+def test_a_drag_that_would_make_a_cycle_says_why(qtbot, win):
+    t = _node(win, "makeTranslate(2, 0, 0)")
+    child = t.children[0]
+    _tree_drag(qtbot, win, t, child)
+    assert win.doc.undo_stack.count() == 0
+    assert "cycle" in win.statusBar().currentMessage()
