@@ -17,9 +17,11 @@ import json
 
 from PySide6.QtCore import QAbstractItemModel, QMimeData, QModelIndex, Qt, Signal
 
-__all__ = ["SceneModel", "MIME"]
+__all__ = ["SceneModel", "MIME", "SHARED_MARK"]
 
 MIME = "application/x-frustum-paths"
+# "shared by n parents": U+00D7 is in every shipped font (DejaVu has no U+29C9, which drew a box)
+SHARED_MARK = "\u00d7"
 KIND_LABELS = {
     "group": "Group", "transform": "Transform", "geometry": "Geometry", "material": "Material",
     "light": "Light", "camera": "Camera", "switch": "Switch", "render_state": "Render state",
@@ -187,7 +189,7 @@ class SceneModel(QAbstractItemModel):
         if role == Qt.DisplayRole:
             if index.column() == 1:
                 return KIND_LABELS.get(node.kind, node.kind)
-            return f"{node.name}  \u29c9{len(node.parents)}" if shared else node.name
+            return f"{node.name}  {SHARED_MARK}{len(node.parents)}" if shared else node.name
         if role == Qt.EditRole and index.column() == 0:
             return node.name
         if role == Qt.CheckStateRole and index.column() == 0:
@@ -222,12 +224,13 @@ class SceneModel(QAbstractItemModel):
                 name = str(value).strip()
                 if not name or name == node.name:
                     return False
-                self.editor.set_fields(node, {"name": name}, f"Rename to {name}")
+                self.editor.set_fields(node, {"name": name}, f"Rename {node.name} to {name}")
                 return True
             if role == Qt.CheckStateRole:
                 state = value.value if hasattr(value, "value") else value
                 visible = Qt.CheckState(state) == Qt.Checked
-                self.editor.set_fields(node, {"visible": visible}, "Show" if visible else "Hide")
+                self.editor.set_fields(node, {"visible": visible},
+                                       f"{'Show' if visible else 'Hide'} {node.name}")
                 return True
         except ValueError as exc:
             self.refused.emit(str(exc))

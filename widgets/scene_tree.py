@@ -4,7 +4,7 @@ and drop to reparent (Ctrl+drag instances), and a context menu of the applicatio
 
 from __future__ import annotations
 
-from PySide6.QtCore import QItemSelection, QItemSelectionModel, QSortFilterProxyModel, Qt, Signal
+from PySide6.QtCore import QItemSelection, QItemSelectionModel, QSortFilterProxyModel, Qt, QTimer, Signal
 from PySide6.QtWidgets import QAbstractItemView, QLineEdit, QMenu, QTreeView, QVBoxLayout, QWidget
 
 from .scene_model import MIME, SceneModel
@@ -95,6 +95,14 @@ class SceneTree(QWidget):
         lay.addWidget(self.view)
         self.context_actions: list = []
         self._syncing = False
+        # the Name column follows its contents (new rows, renames, expanding, File > New)
+        self._refit = QTimer(self)
+        self._refit.setSingleShot(True)
+        self._refit.setInterval(0)
+        self._refit.timeout.connect(lambda: self.view.resizeColumnToContents(0))
+        for sig in (self.proxy.rowsInserted, self.proxy.modelReset, self.proxy.dataChanged,
+                    self.proxy.layoutChanged, self.view.expanded, self.view.collapsed):
+            sig.connect(lambda *_: self._refit.start())
         selection.changed.connect(self._selection_changed)
 
     def set_scene(self, scene) -> None:

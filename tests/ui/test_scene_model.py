@@ -37,7 +37,7 @@ def test_shared_nodes_appear_once_per_parent_and_are_marked(qapp):
     doc.instance_node(green, t1)
     idx = model.indexes_of(green)
     assert len(idx) == 2
-    assert all("\u29c92" in model.data(i) for i in idx)
+    assert all("\u00d72" in model.data(i) for i in idx)
     assert model.data(model.index(0, 0)) == root.name
     assert model.rowCount(QModelIndex()) == 1 and model.rowCount(model.index(0, 0)) == len(root.children)
 

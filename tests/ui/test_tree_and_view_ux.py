@@ -219,3 +219,60 @@ def test_a_drag_that_would_make_a_cycle_says_why(qtbot, win):
     _tree_drag(qtbot, win, t, child)
     assert win.doc.undo_stack.count() == 0
     assert "cycle" in win.statusBar().currentMessage()
+
+
+# 21: the Name column refits; the shared mark is a glyph the font has; history names the node --
+def test_name_column_refits_after_file_new_and_adding(qtbot, win):
+    win.actions["new"].trigger()
+    win.add_primitive("cube")
+    win.add_primitive("sphere")
+    view = win.tree.view
+    qtbot.waitUntil(lambda: view.columnWidth(0) >= view.sizeHintForColumn(0), timeout=2000)
+    idx = win.tree.index_of_path(win.selection.current)
+    assert idx.isValid() and view.visualRect(idx).isValid()
+    text = idx.data()
+    fm_ = view.fontMetrics()
+    # the whole name shows: indentation + check box + text fit in the column
+    assert view.visualRect(idx).left() + fm_.horizontalAdvance(text) <= view.columnWidth(0)
+
+
+def test_shared_mark_is_drawn_with_a_glyph_of_the_tree_font(qtbot, win):
+    sphere, dummy = _node(win, "Primitive(SPHERE, 1.0"), _node(win, "Dummy B")
+    win.doc.instance_node(sphere, dummy)
+    text = win.tree.index_of_path(_path(win, sphere)).data()
+    assert "2" in text and text != sphere.name
+    fm_ = win.tree.view.fontMetrics()
+    mark = text[len(sphere.name):].strip()
+    assert all(fm_.inFontUcs4(ord(ch)) for ch in mark), mark
+
+
+def test_history_lines_name_the_node(qtbot, win):
+    sphere = _node(win, "Primitive(SPHERE, 1.0")
+    idx = win.tree.index_of_path(_path(win, sphere))
+    view = win.tree.view
+    view.scrollTo(idx)
+    opt_rect = view.visualRect(idx)
+    # click the visibility check box (at the left of the name cell)
+    style = view.style()
+    from PySide6.QtWidgets import QStyle, QStyleOptionViewItem
+
+    opt = QStyleOptionViewItem()
+    opt.rect = opt_rect
+    opt.features |= QStyleOptionViewItem.HasCheckIndicator
+    box = style.subElementRect(QStyle.SE_ItemViewItemCheckIndicator, opt, view)
+    qtbot.mouseClick(view.viewport(), Qt.LeftButton, pos=box.center())
+    assert not sphere.visible
+    assert win.doc.undo_stack.undoText() == f"Hide {sphere.name}"
+    from PySide6.QtWidgets import QLineEdit
+
+    view.setCurrentIndex(idx)
+    qtbot.keyClick(view, Qt.Key_F2)  # rename in place
+    editor = view.viewport().findChild(QLineEdit)
+    editor.selectAll()
+    qtbot.keyClicks(editor, "Ball")
+    qtbot.keyClick(editor, Qt.Key_Return)  # the delegate commits on the next event-loop turn
+    qtbot.waitUntil(lambda: sphere.name == "Ball", timeout=2000)
+    assert win.doc.undo_stack.undoText() == f"Rename {'Primitive(SPHERE, 1.0, 36)'} to Ball"
+    hist = win.history.model()
+    lines = [hist.index(i, 0).data() for i in range(hist.rowCount())]
+    assert f"Hide {'Primitive(SPHERE, 1.0, 36)'}" in lines
