@@ -8,6 +8,8 @@ from renderer.examples import EXAMPLES
 from renderer.geometry import PRIMITIVES
 from renderer.scene import Camera, Group, Light, Material, RenderState, Switch, Transform
 
+from .fileops import example_tip
+
 __all__ = ["build_menus", "NODE_FACTORIES"]
 
 NODE_FACTORIES = {
@@ -57,8 +59,12 @@ def build_menus(win) -> dict:
     a["new"] = _act(win, m, "&New", win.new_document, QKeySequence.New)
     a["open"] = _act(win, m, "&Open...", win.open_dialog, QKeySequence.Open)
     ex = m.addMenu("Open &example")
+    ex.setToolTipsVisible(True)
     for key, (title, _fn) in EXAMPLES.items():
-        ex.addAction(f"{key}: {title}", lambda k=key: win.open_example(k))
+        act = ex.addAction(f"{key}: {title}", lambda k=key: win.open_example(k))
+        act.setToolTip(example_tip(key))  # which example of the course this is
+        act.setStatusTip(example_tip(key))
+    win.example_menu = ex
     win.recent_menu = m.addMenu("Open &recent")
     a["save"] = _act(win, m, "&Save", win.save, QKeySequence.Save)
     a["save_as"] = _act(win, m, "Save &as...", win.save_as, QKeySequence.SaveAs)

@@ -12,18 +12,30 @@ from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QFileDialog, QInputDialog, QMessageBox, QProgressDialog
 
 from renderer.geometry.load import MESH_SUFFIXES
-from renderer.scene import Geometry, Scene
+from renderer.scene import Geometry
 
 from .importer import MeshImport
+from .new_scene import new_scene
 
-__all__ = ["FileOpsMixin", "MAX_RECENT"]
+__all__ = ["FileOpsMixin", "MAX_RECENT", "example_tip"]
 
 MAX_RECENT = 8
 SCENE_FILTER = "Frustum scenes (*.json)"
 MESH_FILTER = "Meshes (" + " ".join(f"*{s}" for s in MESH_SUFFIXES) + ")"
 
 
+def example_tip(key: str) -> str:
+    """Which of the course's examples ``key`` rebuilds: its builder's docstring, one line."""
+    from renderer.examples import EXAMPLES
+
+    title, build = EXAMPLES[key]
+    doc = " ".join((build.__doc__ or title).split())
+    return doc if doc.lower().startswith("example") else f"The course's example {key}: {doc}"
+
+
 class FileOpsMixin:
+    _next_title: str | None = None
+
     # questions (tests replace these) -----------------------------------------------------
     def ask_save_changes(self) -> str:
         """'save', 'discard' or 'cancel' for unsaved changes."""
@@ -48,8 +60,9 @@ class FileOpsMixin:
 
     # new / open / save -----------------------------------------------------------------------
     def new_document(self) -> None:
+        """A new scene with a default camera and a head-light (``app.new_scene``)."""
         if self.maybe_save():
-            self.doc.set_scene(Scene())
+            self.doc.set_scene(new_scene())
 
     def open_dialog(self) -> None:
         if not self.maybe_save():
@@ -74,8 +87,10 @@ class FileOpsMixin:
         from renderer.examples import build_example
 
         if self.maybe_save():
-            self.doc.set_scene(build_example(key))
-            self.status(f"Example {key}")
+            scene = build_example(key)
+            self._next_title = f"Example {key}"  # the window's title until it is saved
+            self.doc.set_scene(scene)
+            self.status(f"Example {key}: {example_tip(key)}")
 
     def save(self) -> bool:
         if self.doc.path is None:
@@ -147,12 +162,15 @@ class FileOpsMixin:
 
     def _imported(self, mesh, path) -> None:
         target = self.current_group()
+        parent_path = self.selection.current or (self.doc.scene.root.id,)
         node = Geometry(mesh=mesh, name=Path(path).stem, source=str(Path(path).resolve()))
         try:
             self.doc.add_node(target, node)
         except ValueError as exc:
             self.show_error("Cannot import mesh", str(exc))
             return
+        self.selection.set([tuple(parent_path) + (node.id,)])  # select it and show it whole
+        self.viewport.frame_selection()
         self.status(
             f"Imported {Path(path).name}: {mesh.vertex_count:,} vertices, {mesh.triangle_count:,} triangles"
         )

@@ -6,11 +6,14 @@ from __future__ import annotations
 
 import warnings
 
+import numpy as np
 from PySide6.QtCore import QByteArray, QSettings, Qt
 from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QMessageBox, QUndoView
 
 from renderer import __version__
-from renderer.scene import Geometry
+from renderer import math as fm
+from renderer.scene import Geometry, Transform
+from widgets.camera import drawn_bounds
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ShortcutsDialog
 from widgets.inspector import Inspector
@@ -143,6 +146,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
     # wiring -----------------------------------------------------------------------------------
     def _scene_replaced(self) -> None:
         scene = self.doc.scene
+        # a label for a scene with no file (an example's name); any other new scene has none
+        self._scene_label, self._next_title = self._next_title, None
         self.selection.clear()
         self.tree.set_scene(scene)
         self.inspector.set_scene(scene)
@@ -159,7 +164,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self._title()
 
     def _title(self) -> None:
-        self.setWindowTitle(f"{self.doc.title}[*] - Frustum")
+        name = self.doc.title if self.doc.path else (getattr(self, "_scene_label", None) or self.doc.title)
+        self.setWindowTitle(f"{name}[*] \u2014 Frustum")
         self.setWindowModified(self.doc.modified)
 
     def _stats(self, st) -> None:
@@ -218,7 +224,40 @@ class MainWindow(FileOpsMixin, QMainWindow):
         return self.doc.scene.find(p[-2]), self.doc.scene.find(p[-1])
 
     def duplicate_selected(self) -> None:
-        self._guard(lambda: self.doc.duplicate(*self._current_pair()))
+        """Ctrl+D: one undo step that copies the current node next to it, moves the copy aside
+        (by its width along x, so both show) and selects the copy."""
+        self._guard(self._duplicate)
+
+    def _duplicate(self) -> None:
+        parent, node = self._current_pair()
+        path = self.selection.current
+        box = drawn_bounds(self.doc.scene, [path])
+        width = float(box[1][0] - box[0][0]) if box is not None else 0.0
+        world_step = np.array([max(1.1 * width, 1.0), 0.0, 0.0])
+        parent_world = np.eye(4)
+        for nid in path[:-1]:
+            n = self.doc.scene.find(nid)
+            parent_world = parent_world @ (n.local_matrix if hasattr(n, "_slot") else np.eye(4))
+        try:
+            step = np.linalg.solve(parent_world[:3, :3], world_step)  # in the parent's frame
+        except np.linalg.LinAlgError:
+            step = world_step
+        row = parent.children.index(node) + 1
+        with self.doc.macro(f"Duplicate {node.name}"):
+            self.doc.duplicate(parent, node)
+            copy = parent.children[row]
+            copy_path = path[:-1] + (copy.id,)
+            if isinstance(copy, Transform) and copy.mode == "components":
+                t = np.add(copy.translation, step)
+                self.doc.set_fields(copy, {"translation": tuple(t)}, f"Move {copy.name} aside")
+            elif isinstance(copy, Transform):
+                self.doc.set_matrix(copy, fm.translate(*step) @ copy.matrix)
+            else:  # a node with no transform of its own: put one above it
+                holder = Transform(fm.translate(*step), name=f"{copy.name} offset")
+                self.doc.add_node(parent, holder, row)
+                self.doc.move_node(copy, parent, holder, keep_world=False)
+                copy_path = path[:-1] + (holder.id, copy.id)
+        self.selection.set([copy_path])
 
     def make_unique_selected(self) -> None:
         self._guard(lambda: self.doc.make_unique(*self._current_pair()))

@@ -276,3 +276,56 @@ def test_history_lines_name_the_node(qtbot, win):
     hist = win.history.model()
     lines = [hist.index(i, 0).data() for i in range(hist.rowCount())]
     assert f"Hide {'Primitive(SPHERE, 1.0, 36)'}" in lines
+
+
+# 22: a new scene is lit; imports and duplicates are selected and visible; examples are named --
+def test_file_new_has_a_camera_with_a_head_light_and_a_cube_is_lit(qtbot, win, grab):
+    win.actions["new"].trigger()
+    scene = win.doc.scene
+    cam = scene.active_camera
+    assert cam is not None and [c.kind for c in cam.children] == ["light"]
+    assert not win.doc.modified
+    win.add_primitive("cube")
+    img = grab(win)
+    h, w, _ = img.shape
+    centre = img[h // 2 - 20: h // 2 + 20, w // 2 - 20: w // 2 + 20].astype(int)
+    assert centre.sum(axis=2).mean() > 120  # lit grey, not black on black
+
+
+def test_imported_mesh_is_selected_and_framed(qtbot, win, tmp_path):
+    obj = tmp_path / "tetra.obj"
+    # a small tetrahedron far from the origin: it is off screen unless the view frames it
+    obj.write_text("v 40 40 40\nv 41 40 40\nv 40 41 40\nv 40 40 41\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    win.import_mesh(obj)
+    qtbot.waitUntil(lambda: any(n.name == "tetra" for n in win.doc.scene.nodes), timeout=10000)
+    node = _node(win, "tetra")
+    assert win.selection.current[-1] == node.id
+    ndc = _ndc(win.viewport, _corners(win.doc.scene.bounds(node)))
+    assert np.all(np.abs(ndc) <= 1.0) and np.abs(ndc).max() > 0.3
+
+
+@pytest.mark.parametrize("prefix", ["makeTranslate(2, 0, 0)", "Primitive(SPHERE, 1.0"])
+def test_duplicate_selects_the_copy_beside_the_original_in_one_step(qtbot, win, prefix):
+    node = _node(win, prefix)
+    _select_in_tree(qtbot, win, node)
+    count = win.doc.undo_stack.count()
+    before = win.doc.scene.bounds(node).copy()
+    win.actions["duplicate"].trigger()
+    assert win.doc.undo_stack.count() == count + 1
+    assert win.doc.undo_stack.undoText() == f"Duplicate {node.name}"
+    copy = win.doc.scene.find(win.selection.current[-1])
+    assert copy is not node and copy.name == f"{node.name} copy"
+    after = win.doc.scene.bounds(copy)
+    assert after[0][0] >= before[1][0] - 1e-9  # beside, not on top of, the original
+    np.testing.assert_allclose(win.doc.scene.bounds(node), before)
+    win.doc.undo_stack.undo()
+    assert copy not in win.doc.scene
+
+
+def test_an_example_opens_with_its_name_as_the_title(qtbot, win):
+    act = next(a for a in win.example_menu.actions() if a.text().startswith("1j:"))
+    assert "1j" in act.toolTip() and act.toolTip() == act.statusTip()
+    act.trigger()
+    assert win.windowTitle().replace("[*]", "") == "Example 1j \u2014 Frustum"
+    win.actions["new"].trigger()
+    assert win.windowTitle().startswith("Untitled")
