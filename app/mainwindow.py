@@ -17,7 +17,7 @@ from widgets.camera import drawn_bounds
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ShortcutsDialog
 from widgets.inspector import Inspector
-from widgets.scene_tree import SceneTree
+from widgets.scene_tree import TREE_BINDINGS, SceneTree
 from widgets.selection import Selection
 from widgets.view_camera import ViewCameraPanel
 from widgets.viewport import BINDINGS, Viewport
@@ -298,7 +298,10 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.docks[3].raise_()
 
     def show_shortcuts(self) -> None:
-        ShortcutsDialog(BINDINGS, self.shortcut_list, self).exec()
+        self.shortcuts_dialog = ShortcutsDialog(
+            BINDINGS, self.shortcut_list, self, tree_bindings=TREE_BINDINGS
+        )
+        self.shortcuts_dialog.exec()
 
     def show_about(self) -> None:
         QMessageBox.about(

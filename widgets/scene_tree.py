@@ -9,7 +9,17 @@ from PySide6.QtWidgets import QAbstractItemView, QLineEdit, QMenu, QTreeView, QV
 
 from .scene_model import MIME, SceneModel
 
-__all__ = ["SceneTree"]
+__all__ = ["SceneTree", "TREE_BINDINGS"]
+
+TREE_BINDINGS = [
+    ("Drag a node onto another", "Move it there, keeping its world transform"),
+    ("Ctrl + drag (or Ctrl + Shift + drag)", "Instance: share the node under the drop target too"),
+    ("Drag onto the top or bottom edge of a row", "Put it before or after that row"),
+    ("F2, or double click", "Rename"),
+    ("Check box", "Show or hide the node and what is below it"),
+    ("Right click", "The node's menu: add, duplicate, instance, make unique, delete"),
+    ("Type in the filter box", "Show only nodes whose name or kind matches"),
+]
 
 
 class _Filter(QSortFilterProxyModel):

@@ -329,3 +329,41 @@ def test_an_example_opens_with_its_name_as_the_title(qtbot, win):
     assert win.windowTitle().replace("[*]", "") == "Example 1j \u2014 Frustum"
     win.actions["new"].trigger()
     assert win.windowTitle().startswith("Untitled")
+
+
+def test_keyboard_and_mouse_help_lists_every_binding_whole(qtbot, win):
+    from PySide6.QtCore import QTimer
+
+    from widgets.help_dialog import ShortcutsDialog
+
+    seen = {}
+
+    def inspect():
+        d = QApplication.activeModalWidget()
+        seen["dialog"] = d
+        if not isinstance(d, ShortcutsDialog):
+            return
+        t = d.table
+        fm_ = t.fontMetrics()
+        texts, cut = [], []
+        for r in range(t.rowCount()):
+            for c in range(2):
+                item = t.item(r, c)
+                if item is None or t.columnSpan(r, c) > 1:
+                    continue
+                texts.append(item.text())
+                if fm_.horizontalAdvance(item.text()) + 6 > t.columnWidth(c):
+                    cut.append(item.text())
+        seen["texts"], seen["cut"] = texts, cut
+        seen["fits"] = t.viewport().width() >= t.columnWidth(0) + t.columnWidth(1)
+        d.grab().save(str(__import__("pathlib").Path(os.environ.get("TMPDIR", "/tmp")) / "help.png"))
+        d.reject()
+
+    QTimer.singleShot(200, inspect)
+    win.actions["shortcuts"].trigger()  # Help > Keyboard and mouse (modal)
+    assert "texts" in seen, f"the dialog did not open ({seen.get('dialog')})"
+    texts = seen["texts"]
+    assert seen["cut"] == [] and seen["fits"]
+    for binding in ("Left drag", "Shift + F", "Ctrl+Z", "F1", "Ctrl+D"):
+        assert binding in texts
+    assert any("Ctrl + drag" in t for t in texts) and any("Instance" in t for t in texts)
