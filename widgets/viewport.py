@@ -12,9 +12,10 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from PySide6.QtCore import QPoint, Qt, QTimer, Signal
+from PySide6.QtCore import QPoint, QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QPainter, QSurfaceFormat
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
+from PySide6.QtWidgets import QLabel
 
 from renderer import math as fm
 from renderer.errors import ContextError
@@ -40,6 +41,15 @@ BINDINGS = [
     ("Shift + F", "Fly mode: W/S forward/back, A/D left/right, Q/E down/up, drag to look"),
     ("Esc", "Leave fly mode"),
 ]
+
+
+HINT_SETTING = "hints/viewport_seen"
+HINT_TEXT = (
+    "<b>Getting about</b><br>Left drag: orbit &nbsp;·&nbsp; Shift+drag or middle drag: pan"
+    "<br>Wheel: zoom to the cursor &nbsp;·&nbsp; F / Home: frame the selection / everything"
+    "<br>Click: select &nbsp;·&nbsp; F1: the CTM inspector (the matrix stack at each node)"
+    "<br>Ctrl+F1: every key and mouse binding"
+)
 
 
 def surface_format() -> QSurfaceFormat:
@@ -83,6 +93,32 @@ class Viewport(QOpenGLWidget):
         self._fly_timer.setInterval(16)
         self._fly_timer.timeout.connect(self._fly_step)
         self.last_stats = None
+        self.hint = self._first_run_hint()
+
+    # first-run hint ---------------------------------------------------------------------
+    def _first_run_hint(self) -> QLabel | None:
+        """How to move about, over the picture until the first click, drag, wheel or key;
+        remembered in QSettings so it shows on the first run only."""
+        if QSettings().value(HINT_SETTING, False, type=bool):
+            return None
+        hint = QLabel(HINT_TEXT, self)
+        hint.setObjectName("first-run-hint")
+        hint.setWordWrap(True)
+        hint.setFixedWidth(380)
+        hint.setAttribute(Qt.WA_TransparentForMouseEvents)
+        hint.setStyleSheet(
+            "QLabel { background: rgba(20, 20, 20, 200); color: #eee; padding: 8px; border-radius: 6px; }"
+        )
+        hint.move(12, 12)
+        hint.adjustSize()
+        return hint
+
+    def dismiss_hint(self) -> None:
+        if self.hint is not None:
+            self.hint.hide()
+            self.hint.deleteLater()
+            self.hint = None
+            QSettings().setValue(HINT_SETTING, True)
 
     # scene ------------------------------------------------------------------------------
     def set_scene(self, scene) -> None:
@@ -298,6 +334,7 @@ class Viewport(QOpenGLWidget):
 
     # events ---------------------------------------------------------------------------------
     def mousePressEvent(self, e) -> None:
+        self.dismiss_hint()
         self._press = e.button()
         self._last = e.position().toPoint()
         self._moved = False
@@ -335,6 +372,7 @@ class Viewport(QOpenGLWidget):
             self.reset_view()
 
     def wheelEvent(self, e) -> None:
+        self.dismiss_hint()
         steps = e.angleDelta().y() / 120.0
         if not steps:
             return
@@ -345,6 +383,7 @@ class Viewport(QOpenGLWidget):
         self._changed()
 
     def keyPressEvent(self, e) -> None:
+        self.dismiss_hint()
         key, mods = e.key(), e.modifiers()
         if self.fly:
             if key == Qt.Key_Escape:

@@ -367,3 +367,25 @@ def test_keyboard_and_mouse_help_lists_every_binding_whole(qtbot, win):
     for binding in ("Left drag", "Shift + F", "Ctrl+Z", "F1", "Ctrl+D"):
         assert binding in texts
     assert any("Ctrl + drag" in t for t in texts) and any("Instance" in t for t in texts)
+
+
+def test_first_run_hint_shows_until_the_first_interaction_and_only_once(qtbot, win):
+    from PySide6.QtWidgets import QLabel
+
+    from widgets.selection import Selection
+    from widgets.viewport import Viewport
+
+    def hint(vp):
+        labels = [lab for lab in vp.findChildren(QLabel) if lab.isVisible()]
+        return next((lab for lab in labels if "F1" in lab.text() and "orbit" in lab.text()), None)
+
+    vp = win.viewport
+    assert hint(vp) is not None
+    c = vp.rect().center()
+    _drag(qtbot, vp, c, c + QPoint(40, 0))  # the first orbit
+    assert hint(vp) is None
+    again = Viewport(Selection())  # the next run
+    qtbot.addWidget(again)
+    again.show()
+    qtbot.waitExposed(again)
+    assert hint(again) is None
