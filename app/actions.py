@@ -128,6 +128,13 @@ def build_menus(win) -> dict:
         act.setChecked(kind == "perspective")
         g.addAction(act)
     win.projection_group = g
+    a["look"] = look = QAction("Look through the scene's camera", win)
+    look.setCheckable(True)
+    look.setShortcut(QKeySequence("Ctrl+0"))
+    look.triggered.connect(win.look_through_active)
+    m.addAction(look)
+    win.shortcut_list.append(("Look through the scene's camera (or leave it)", "Ctrl+0"))
+    vp.view_changed.connect(win.refresh_look_action)
     a["view_camera"] = _act(win, m, "View &camera settings...", win.show_view_camera, "Ctrl+K")
     a["fly"] = _act(win, m, "&Fly mode", lambda: vp.set_fly(not vp.fly), "Shift+F")
     m.addSeparator()

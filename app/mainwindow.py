@@ -67,6 +67,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.viewport.frame_done.connect(self._stats)
 
         self.actions = build_menus(self)
+        self.refresh_look_action()
         self._rebuild_recent_menu()
         self.doc.scene_replaced.connect(self._scene_replaced)
         # bound methods, not lambdas: a connection to a QObject's method ends with the object
@@ -152,6 +153,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.tree.set_scene(scene)
         self.inspector.set_scene(scene)
         self.viewport.set_scene(scene)
+        self.refresh_look_action()
         self._unsub_prune = scene.subscribe(
             lambda ev: self.selection.prune(scene) if ev.kind == "removed" else None
         )
@@ -292,6 +294,32 @@ class MainWindow(FileOpsMixin, QMainWindow):
         else:
             self.ctm.show()
             self.ctm.raise_()
+
+    def look_through_active(self, on: bool) -> None:
+        """View > Look through: the scene's active camera, or (unchecked) the free camera."""
+        vp = self.viewport
+        if on:
+            vp.reset_view()
+        else:
+            vp._take_camera()
+            vp._changed()
+        self.refresh_look_action()
+
+    def refresh_look_action(self) -> None:
+        """The action says which camera and whether the view is through it now."""
+        act = self.actions.get("look") if isinstance(getattr(self, "actions", None), dict) else None
+        if act is None:
+            return
+        cam = self.doc.scene.active_camera
+        through = cam is not None and self.viewport.look_through is cam
+        act.setEnabled(cam is not None)
+        act.setChecked(through)
+        if cam is None:
+            act.setText("Look through a camera (the scene has no active camera)")
+        elif through:
+            act.setText(f"Looking through {cam.name} (uncheck for the free camera)")
+        else:
+            act.setText(f"Look through {cam.name}")
 
     def show_view_camera(self) -> None:
         self.docks[3].show()

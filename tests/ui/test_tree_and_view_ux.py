@@ -389,3 +389,16 @@ def test_first_run_hint_shows_until_the_first_interaction_and_only_once(qtbot, w
     again.show()
     qtbot.waitExposed(again)
     assert hint(again) is None
+
+
+def test_view_menu_says_whether_the_view_is_through_the_scene_camera(qtbot, win):
+    vp, act = win.viewport, win.actions["look"]
+    cam = win.doc.scene.active_camera
+    assert act.isChecked() and cam.name in act.text() and act.text().startswith("Looking through")
+    c = vp.rect().center()
+    _drag(qtbot, vp, c, c + QPoint(50, 0))  # orbit: the free camera
+    assert not act.isChecked() and act.text() == f"Look through {cam.name}"
+    act.trigger()
+    assert vp.look_through is cam and act.isChecked()
+    act.trigger()
+    assert vp.look_through is None and not act.isChecked()
