@@ -25,12 +25,12 @@ MESH_FILTER = "Meshes (" + " ".join(f"*{s}" for s in MESH_SUFFIXES) + ")"
 
 
 def example_tip(key: str) -> str:
-    """Which of the course's examples ``key`` rebuilds: its builder's docstring, one line."""
+    """Which of the course's examples (and figure) ``key`` rebuilds: its builder's docstring
+    ("Example 1d (figure 1.16a): glOrtho(...)"), on one line."""
     from renderer.examples import EXAMPLES
 
     title, build = EXAMPLES[key]
-    doc = " ".join((build.__doc__ or title).split())
-    return doc if doc.lower().startswith("example") else f"The course's example {key}: {doc}"
+    return " ".join((build.__doc__ or f"Example {key}: {title}").split())
 
 
 class FileOpsMixin:
@@ -90,7 +90,7 @@ class FileOpsMixin:
             scene = build_example(key)
             self._next_title = f"Example {key}"  # the window's title until it is saved
             self.doc.set_scene(scene)
-            self.status(f"Example {key}: {example_tip(key)}")
+            self.status(example_tip(key))
 
     def save(self) -> bool:
         if self.doc.path is None:
