@@ -100,7 +100,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self.restoreState(state)
 
     def _default_dock_sizes(self) -> None:
-        self.resizeDocks(self.docks[:2], [280, 340], Qt.Horizontal)
+        self.resizeDocks(self.docks[:2], [330, 340], Qt.Horizontal)  # room for names and kinds
         self.resizeDocks([self.docks[0], self.docks[2]], [520, 200], Qt.Vertical)
 
     def showEvent(self, e) -> None:
