@@ -234,8 +234,12 @@ class MainWindow(FileOpsMixin, QMainWindow):
         parent, node = self._current_pair()
         path = self.selection.current
         box = drawn_bounds(self.doc.scene, [path])
-        width = float(box[1][0] - box[0][0]) if box is not None else 0.0
-        world_step = np.array([max(1.1 * width, 1.0), 0.0, 0.0])
+        if box is None:  # nothing to see (a light, a material, an empty group): no offset,
+            with self.doc.macro(f"Duplicate {node.name}"):  # which would change its scope
+                self.doc.duplicate(parent, node)
+            self.selection.set([path[:-1] + (parent.children[parent.children.index(node) + 1].id,)])
+            return
+        world_step = np.array([max(1.1 * float(box[1][0] - box[0][0]), 1e-3), 0.0, 0.0])
         parent_world = np.eye(4)
         for nid in path[:-1]:
             n = self.doc.scene.find(nid)

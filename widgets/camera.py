@@ -233,22 +233,23 @@ class OrbitCamera:
 
 def drawn_bounds(scene, under=None) -> np.ndarray | None:
     """World AABB of what is drawn (hidden nodes and a Switch's other children left out), over
-    every path; with ``under`` (paths of node ids) only below those paths.  None if empty."""
+    every path; with ``under`` (paths of node ids from the root) only below those paths (a path
+    through a hidden node draws nothing).  None if nothing is drawn there."""
     from renderer.scene.traversal import Visitor, traverse
 
-    prefixes = [tuple(p) for p in under] if under is not None else None
+    def local(node):
+        return node.local_matrix if hasattr(node, "_slot") else None
+
     los, his = [], []
 
     class _V(Visitor):
-        def __init__(self):
-            self.m = [np.eye(4)]
+        def __init__(self, parent_world):
+            self.m = [parent_world]
 
         def pre(self, node, path):
-            m = self.m[-1] @ node.local_matrix if hasattr(node, "_slot") else self.m[-1]
+            m = self.m[-1] if local(node) is None else self.m[-1] @ local(node)
             self.m.append(m)
-            ids = tuple(n.id for n in path)
-            inside = prefixes is None or any(ids[: len(p)] == p for p in prefixes)
-            if inside and node.kind == "geometry":
+            if node.kind == "geometry":
                 box = np.asarray(node.mesh.aabb, dtype=np.float64)
                 corners = np.array([[box[i, 0], box[j, 1], box[k, 2]]
                                     for i in (0, 1) for j in (0, 1) for k in (0, 1)])
@@ -261,7 +262,19 @@ def drawn_bounds(scene, under=None) -> np.ndarray | None:
         def post(self, node, path):
             self.m.pop()
 
-    traverse(scene.root, _V(), drawn_only=True)
+    starts = [(scene.root.id,)] if under is None else [tuple(p) for p in under if p]
+    for path in starts:
+        try:
+            nodes = [scene.find(nid) for nid in path]
+        except (KeyError, ValueError):
+            continue
+        if not all(n.visible for n in nodes[:-1]):
+            continue
+        world = np.eye(4)
+        for n in nodes[:-1]:
+            if local(n) is not None:
+                world = world @ local(n)
+        traverse(nodes[-1], _V(world), drawn_only=True)
     if not los:
         return None
     return np.array([np.min(los, axis=0), np.max(his, axis=0)])

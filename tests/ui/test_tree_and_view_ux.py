@@ -402,3 +402,11 @@ def test_view_menu_says_whether_the_view_is_through_the_scene_camera(qtbot, win)
     assert vp.look_through is cam and act.isChecked()
     act.trigger()
     assert vp.look_through is None and not act.isChecked()
+
+
+def test_duplicating_a_light_keeps_its_scope_and_selects_the_copy(qtbot, win):
+    light = _node(win, "Light")
+    _select_in_tree(qtbot, win, light)
+    win.actions["duplicate"].trigger()
+    copy = win.doc.scene.find(win.selection.current[-1])
+    assert copy.name == "Light copy" and copy.parents == light.parents  # a sibling, not wrapped
