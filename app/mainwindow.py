@@ -47,7 +47,11 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.tree = SceneTree(self.doc, self.selection)
         self.tree.message.connect(self.status)
         self.inspector = Inspector(self.doc, self.status)
-        self.inspector.view_state = {"look_through": lambda cam: self.viewport.reset_view()}
+        self.inspector.view_state = {
+            "look_through": lambda cam: self.viewport.reset_view(),
+            # for CameraPanel's button: is the view through ``cam`` now (not just active)?
+            "is_looking_through": lambda cam: self.viewport.look_through is cam,
+        }
         self.history = QUndoView(self.doc.undo_stack)
         self.history.setEmptyLabel("<opened>")
         self.view_camera = ViewCameraPanel(self.viewport)
