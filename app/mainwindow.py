@@ -4,15 +4,20 @@ calls, and the wiring between document, selection and widgets."""
 
 from __future__ import annotations
 
+import warnings
+
+import numpy as np
 from PySide6.QtCore import QByteArray, QSettings, Qt
 from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QMessageBox, QUndoView
 
 from renderer import __version__
-from renderer.scene import Geometry
+from renderer import math as fm
+from renderer.scene import Geometry, Transform
+from widgets.camera import drawn_bounds
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ShortcutsDialog
 from widgets.inspector import Inspector
-from widgets.scene_tree import SceneTree
+from widgets.scene_tree import TREE_BINDINGS, SceneTree
 from widgets.selection import Selection
 from widgets.view_camera import ViewCameraPanel
 from widgets.viewport import BINDINGS, Viewport
@@ -42,7 +47,11 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.tree = SceneTree(self.doc, self.selection)
         self.tree.message.connect(self.status)
         self.inspector = Inspector(self.doc, self.status)
-        self.inspector.view_state = {"look_through": lambda cam: self.viewport.reset_view()}
+        self.inspector.view_state = {
+            "look_through": lambda cam: self.viewport.reset_view(),
+            # for CameraPanel's button: is the view through ``cam`` now (not just active)?
+            "is_looking_through": lambda cam: self.viewport.look_through is cam,
+        }
         self.history = QUndoView(self.doc.undo_stack)
         self.history.setEmptyLabel("<opened>")
         self.view_camera = ViewCameraPanel(self.viewport)
@@ -62,9 +71,11 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.viewport.frame_done.connect(self._stats)
 
         self.actions = build_menus(self)
+        self.refresh_look_action()
         self._rebuild_recent_menu()
         self.doc.scene_replaced.connect(self._scene_replaced)
-        self.doc.undo_stack.cleanChanged.connect(lambda _c: self._title())
+        # bound methods, not lambdas: a connection to a QObject's method ends with the object
+        self.doc.undo_stack.cleanChanged.connect(self._clean_changed)
         self.doc.path_changed.connect(self._title)
         self.selection.changed.connect(self._selection_changed)
         settings = QSettings()
@@ -93,7 +104,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self.restoreState(state)
 
     def _default_dock_sizes(self) -> None:
-        self.resizeDocks(self.docks[:2], [280, 340], Qt.Horizontal)
+        self.resizeDocks(self.docks[:2], [330, 340], Qt.Horizontal)  # room for names and kinds
         self.resizeDocks([self.docks[0], self.docks[2]], [520, 200], Qt.Vertical)
 
     def showEvent(self, e) -> None:
@@ -102,7 +113,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self._fresh_layout = False
             from PySide6.QtCore import QTimer
 
-            QTimer.singleShot(0, self._default_dock_sizes)
+            QTimer.singleShot(0, self, self._default_dock_sizes)  # dies with the window
 
     def reset_layout(self) -> None:
         if self._default_state is not None:
@@ -121,15 +132,32 @@ class MainWindow(FileOpsMixin, QMainWindow):
         s.setValue("window/state", self.saveState())
         self.recovery.discard()
         self.ctm.close()
+        self._detach_document()
         e.accept()
+
+    def _detach_document(self) -> None:
+        """The window is going: the document (which may outlive it, and whose undo stack emits
+        ``cleanChanged`` when it is cleared or destroyed) must not call into it any more."""
+        stack = self.doc.undo_stack
+        for signal, slot in ((stack.cleanChanged, None), (self.doc.path_changed, self._title),
+                             (self.doc.scene_replaced, self._scene_replaced)):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                try:  # cleanChanged: Recovery's lambda too (it is a child of this window)
+                    signal.disconnect() if slot is None else signal.disconnect(slot)
+                except (RuntimeError, TypeError):
+                    pass
 
     # wiring -----------------------------------------------------------------------------------
     def _scene_replaced(self) -> None:
         scene = self.doc.scene
+        # a label for a scene with no file (an example's name); any other new scene has none
+        self._scene_label, self._next_title = self._next_title, None
         self.selection.clear()
         self.tree.set_scene(scene)
         self.inspector.set_scene(scene)
         self.viewport.set_scene(scene)
+        self.refresh_look_action()
         self._unsub_prune = scene.subscribe(
             lambda ev: self.selection.prune(scene) if ev.kind == "removed" else None
         )
@@ -138,8 +166,12 @@ class MainWindow(FileOpsMixin, QMainWindow):
     def _selection_changed(self) -> None:
         self.inspector.show_node(self.selection.current_node(self.doc.scene))
 
+    def _clean_changed(self, _clean: bool) -> None:
+        self._title()
+
     def _title(self) -> None:
-        self.setWindowTitle(f"{self.doc.title}[*] - Frustum")
+        name = self.doc.title if self.doc.path else (getattr(self, "_scene_label", None) or self.doc.title)
+        self.setWindowTitle(f"{name}[*] \u2014 Frustum")
         self.setWindowModified(self.doc.modified)
 
     def _stats(self, st) -> None:
@@ -198,7 +230,44 @@ class MainWindow(FileOpsMixin, QMainWindow):
         return self.doc.scene.find(p[-2]), self.doc.scene.find(p[-1])
 
     def duplicate_selected(self) -> None:
-        self._guard(lambda: self.doc.duplicate(*self._current_pair()))
+        """Ctrl+D: one undo step that copies the current node next to it, moves the copy aside
+        (by its width along x, so both show) and selects the copy."""
+        self._guard(self._duplicate)
+
+    def _duplicate(self) -> None:
+        parent, node = self._current_pair()
+        path = self.selection.current
+        box = drawn_bounds(self.doc.scene, [path])
+        if box is None:  # nothing to see (a light, a material, an empty group): no offset,
+            with self.doc.macro(f"Duplicate {node.name}"):  # which would change its scope
+                self.doc.duplicate(parent, node)
+            self.selection.set([path[:-1] + (parent.children[parent.children.index(node) + 1].id,)])
+            return
+        world_step = np.array([max(1.1 * float(box[1][0] - box[0][0]), 1e-3), 0.0, 0.0])
+        parent_world = np.eye(4)
+        for nid in path[:-1]:
+            n = self.doc.scene.find(nid)
+            parent_world = parent_world @ (n.local_matrix if hasattr(n, "_slot") else np.eye(4))
+        try:
+            step = np.linalg.solve(parent_world[:3, :3], world_step)  # in the parent's frame
+        except np.linalg.LinAlgError:
+            step = world_step
+        row = parent.children.index(node) + 1
+        with self.doc.macro(f"Duplicate {node.name}"):
+            self.doc.duplicate(parent, node)
+            copy = parent.children[row]
+            copy_path = path[:-1] + (copy.id,)
+            if isinstance(copy, Transform) and copy.mode == "components":
+                t = np.add(copy.translation, step)
+                self.doc.set_fields(copy, {"translation": tuple(t)}, f"Move {copy.name} aside")
+            elif isinstance(copy, Transform):
+                self.doc.set_matrix(copy, fm.translate(*step) @ copy.matrix)
+            else:  # a node with no transform of its own: put one above it
+                holder = Transform(fm.translate(*step), name=f"{copy.name} offset")
+                self.doc.add_node(parent, holder, row)
+                self.doc.move_node(copy, parent, holder, keep_world=False)
+                copy_path = path[:-1] + (holder.id, copy.id)
+        self.selection.set([copy_path])
 
     def make_unique_selected(self) -> None:
         self._guard(lambda: self.doc.make_unique(*self._current_pair()))
@@ -234,12 +303,41 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self.ctm.show()
             self.ctm.raise_()
 
+    def look_through_active(self, on: bool) -> None:
+        """View > Look through: the scene's active camera, or (unchecked) the free camera."""
+        vp = self.viewport
+        if on:
+            vp.reset_view()
+        else:
+            vp._take_camera()
+            vp._changed()
+        self.refresh_look_action()
+
+    def refresh_look_action(self) -> None:
+        """The action says which camera and whether the view is through it now."""
+        act = self.actions.get("look") if isinstance(getattr(self, "actions", None), dict) else None
+        if act is None:
+            return
+        cam = self.doc.scene.active_camera
+        through = cam is not None and self.viewport.look_through is cam
+        act.setEnabled(cam is not None)
+        act.setChecked(through)
+        if cam is None:
+            act.setText("Look through a camera (the scene has no active camera)")
+        elif through:
+            act.setText(f"Looking through {cam.name} (uncheck for the free camera)")
+        else:
+            act.setText(f"Look through {cam.name}")
+
     def show_view_camera(self) -> None:
         self.docks[3].show()
         self.docks[3].raise_()
 
     def show_shortcuts(self) -> None:
-        ShortcutsDialog(BINDINGS, self.shortcut_list, self).exec()
+        self.shortcuts_dialog = ShortcutsDialog(
+            BINDINGS, self.shortcut_list, self, tree_bindings=TREE_BINDINGS
+        )
+        self.shortcuts_dialog.exec()
 
     def show_about(self) -> None:
         QMessageBox.about(

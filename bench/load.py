@@ -64,7 +64,8 @@ def run(n: int = 100_000) -> dict:
             p.write_text(make(n))
             t_load, scene = _best(lambda p=p: load_scene(p))
             assert len(scene.nodes) >= n
-            t_save, _ = _best(lambda p=p, s=scene: save_scene(s, Path(d) / f"{name}-out.json"), 1)
+            out = Path(d) / f"{name}-out.json"
+            t_save, _ = _best(lambda s=scene, out=out: save_scene(s, out), 1)
             res[name] = {"nodes": len(scene.nodes), "load_s": t_load, "save_s": t_save,
                          "mb": p.stat().st_size / 1e6}
     return res

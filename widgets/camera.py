@@ -22,7 +22,7 @@ import numpy as np
 from renderer import math as fm
 from renderer.view import fitted_near_far
 
-__all__ = ["OrbitCamera", "PRESETS"]
+__all__ = ["OrbitCamera", "PRESETS", "drawn_bounds"]
 
 # name: (yaw, pitch) seen from; numpad keys as in Blender: 1 front, 3 right, 7 top (Ctrl: opposite)
 PRESETS = {
@@ -157,14 +157,29 @@ class OrbitCamera:
         self.distance = max(self.distance * factor, 1e-4)
         self._touch()
 
-    def frame(self, bounds, margin: float = 1.15) -> None:
-        """Fit ``bounds`` (``[[min], [max]]``) in view, keeping the direction."""
+    def frame(self, bounds, aspect: float = 1.0, margin: float = 1.15) -> None:
+        """Fit ``bounds`` (``[[min], [max]]``) in view, keeping the direction.
+
+        The bounding sphere fits both the vertical and the horizontal field of view (a narrow
+        viewport backs off further), the orthographic extents, or the narrowest side of the
+        frustum; ``aspect`` is the viewport's width / height."""
         if bounds is None:
             return
         lo, hi = np.asarray(bounds, dtype=np.float64)
         self.target = (lo + hi) / 2
-        r = max(float(np.linalg.norm(hi - lo)) / 2, 1e-3)
-        self.distance = margin * r / math.sin(math.radians(self.fovy) / 2)
+        r = margin * max(float(np.linalg.norm(hi - lo)) / 2, 1e-3)
+        aspect = max(float(aspect), 1e-6)
+        half_y = math.radians(self.fovy) / 2
+        if self.projection == "orthographic":  # half height h = distance * tan(fovy / 2)
+            self.distance = r / min(1.0, aspect) / math.tan(half_y)
+        else:
+            if self.projection == "frustum":
+                near = max(self.near, 1e-9)
+                sides = [s for s in (-self.frustum[0], self.frustum[1], -self.frustum[2], self.frustum[3])]
+                half = math.atan(max(min(sides), 1e-6) / near)
+            else:
+                half = min(half_y, math.atan(math.tan(half_y) * aspect))
+            self.distance = r / math.sin(half)
         self._touch()
 
     def preset(self, name: str) -> None:
@@ -207,9 +222,59 @@ class OrbitCamera:
         self._touch()
 
     def fly_look(self, dx: float, dy: float) -> None:
-        """Turn the eye in place: the target swings round the eye."""
+        """Turn the eye in place: the target swings round the eye.  Dragging up (``dy < 0``)
+        looks up and dragging right looks right, as in Blender's walk mode."""
         eye = self.eye
         self.yaw = (self.yaw - 0.2 * dx) % 360.0
-        self.pitch = float(np.clip(self.pitch - 0.2 * dy, -89.9, 89.9))
+        self.pitch = float(np.clip(self.pitch + 0.2 * dy, -89.9, 89.9))  # pitch: eye above target
         self.target = eye - self.distance * self._dir()
         self._touch()
+
+
+def drawn_bounds(scene, under=None) -> np.ndarray | None:
+    """World AABB of what is drawn (hidden nodes and a Switch's other children left out), over
+    every path; with ``under`` (paths of node ids from the root) only below those paths (a path
+    through a hidden node draws nothing).  None if nothing is drawn there."""
+    from renderer.scene.traversal import Visitor, traverse
+
+    def local(node):
+        return node.local_matrix if hasattr(node, "_slot") else None
+
+    los, his = [], []
+
+    class _V(Visitor):
+        def __init__(self, parent_world):
+            self.m = [parent_world]
+
+        def pre(self, node, path):
+            m = self.m[-1] if local(node) is None else self.m[-1] @ local(node)
+            self.m.append(m)
+            if node.kind == "geometry":
+                box = np.asarray(node.mesh.aabb, dtype=np.float64)
+                corners = np.array([[box[i, 0], box[j, 1], box[k, 2]]
+                                    for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+                pts = corners @ m[:3, :3].T + m[:3, 3]
+                if np.all(np.isfinite(pts)):
+                    los.append(pts.min(axis=0))
+                    his.append(pts.max(axis=0))
+            return True
+
+        def post(self, node, path):
+            self.m.pop()
+
+    starts = [(scene.root.id,)] if under is None else [tuple(p) for p in under if p]
+    for path in starts:
+        try:
+            nodes = [scene.find(nid) for nid in path]
+        except (KeyError, ValueError):
+            continue
+        if not all(n.visible for n in nodes[:-1]):
+            continue
+        world = np.eye(4)
+        for n in nodes[:-1]:
+            if local(n) is not None:
+                world = world @ local(n)
+        traverse(nodes[-1], _V(world), drawn_only=True)
+    if not los:
+        return None
+    return np.array([np.min(los, axis=0), np.max(his, axis=0)])

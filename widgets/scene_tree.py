@@ -4,12 +4,22 @@ and drop to reparent (Ctrl+drag instances), and a context menu of the applicatio
 
 from __future__ import annotations
 
-from PySide6.QtCore import QItemSelection, QItemSelectionModel, QSortFilterProxyModel, Qt, Signal
+from PySide6.QtCore import QItemSelection, QItemSelectionModel, QSortFilterProxyModel, Qt, QTimer, Signal
 from PySide6.QtWidgets import QAbstractItemView, QLineEdit, QMenu, QTreeView, QVBoxLayout, QWidget
 
-from .scene_model import SceneModel
+from .scene_model import MIME, SceneModel
 
-__all__ = ["SceneTree"]
+__all__ = ["SceneTree", "TREE_BINDINGS"]
+
+TREE_BINDINGS = [
+    ("Drag a node onto another", "Move it there, keeping its world transform"),
+    ("Ctrl + drag (or Ctrl + Shift + drag)", "Instance: share the node under the drop target too"),
+    ("Drag onto the top or bottom edge of a row", "Put it before or after that row"),
+    ("F2, or double click", "Rename"),
+    ("Check box", "Show or hide the node and what is below it"),
+    ("Right click", "The node's menu: add, duplicate, instance, make unique, delete"),
+    ("Type in the filter box", "Show only nodes whose name or kind matches"),
+]
 
 
 class _Filter(QSortFilterProxyModel):
@@ -18,6 +28,48 @@ class _Filter(QSortFilterProxyModel):
         self.setRecursiveFilteringEnabled(True)
         self.setFilterCaseSensitivity(Qt.CaseInsensitive)
         self.setFilterKeyColumn(-1)
+
+
+class _TreeView(QTreeView):
+    """Drops go to the model even onto the dragged node or below it: Qt's own view drops those
+    silently, and the model refuses them with the reason (a cycle) for the status bar."""
+
+    def dragMoveEvent(self, e):
+        super().dragMoveEvent(e)
+        over = self.indexAt(e.position().toPoint())
+        if not e.isAccepted() and e.mimeData().hasFormat(MIME) and over.isValid():
+            e.acceptProposedAction()
+
+    def dropEvent(self, e):
+        if not e.mimeData().hasFormat(MIME):
+            return super().dropEvent(e)
+        pos = e.position().toPoint()
+        index = self.indexAt(pos)
+        parent, row = self.rootIndex(), -1
+        if index.isValid():
+            rect = self.visualRect(index)
+            margin = max(2, min(int(rect.height() / 5.5), 12))
+            if pos.y() - rect.top() < margin and index.parent().isValid():
+                parent, row = index.parent(), index.row()
+            elif rect.bottom() - pos.y() < margin and index.parent().isValid() \
+                    and not self.isExpanded(index):
+                parent, row = index.parent(), index.row() + 1
+            else:
+                parent = index.siblingAtColumn(0)
+        self.stopAutoScroll()
+        self.setState(QAbstractItemView.NoState)
+        self.viewport().update()
+        if not parent.isValid():
+            e.ignore()
+            return
+        proxy = self.model()
+        src = proxy.mapToSource(parent)
+        if 0 <= row < proxy.rowCount(parent):
+            row = proxy.mapToSource(proxy.index(row, 0, parent)).row()
+        elif row >= 0:
+            row = proxy.sourceModel().rowCount(src)
+        proxy.sourceModel().dropMimeData(e.mimeData(), e.dropAction(), row, 0, src)
+        e.accept()
 
 
 class SceneTree(QWidget):
@@ -37,7 +89,7 @@ class SceneTree(QWidget):
         self.search.setClearButtonEnabled(True)
         self.search.textChanged.connect(self._filter)
         lay.addWidget(self.search)
-        self.view = QTreeView()
+        self.view = _TreeView()
         self.view.setModel(self.proxy)
         self.view.setHeaderHidden(False)
         self.view.setSelectionMode(QAbstractItemView.ExtendedSelection)
@@ -53,6 +105,14 @@ class SceneTree(QWidget):
         lay.addWidget(self.view)
         self.context_actions: list = []
         self._syncing = False
+        # the Name column follows its contents (new rows, renames, expanding, File > New)
+        self._refit = QTimer(self)
+        self._refit.setSingleShot(True)
+        self._refit.setInterval(0)
+        self._refit.timeout.connect(lambda: self.view.resizeColumnToContents(0))
+        for sig in (self.proxy.rowsInserted, self.proxy.modelReset, self.proxy.dataChanged,
+                    self.proxy.layoutChanged, self.view.expanded, self.view.collapsed):
+            sig.connect(lambda *_: self._refit.start())
         selection.changed.connect(self._selection_changed)
 
     def set_scene(self, scene) -> None:

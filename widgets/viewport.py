@@ -12,15 +12,16 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from PySide6.QtCore import QPoint, Qt, QTimer, Signal
+from PySide6.QtCore import QPoint, QSettings, Qt, QTimer, Signal
 from PySide6.QtGui import QPainter, QSurfaceFormat
 from PySide6.QtOpenGLWidgets import QOpenGLWidget
+from PySide6.QtWidgets import QLabel
 
 from renderer import math as fm
 from renderer.errors import ContextError
 from renderer.spatial import pick, ray_from_pixel
 
-from .camera import OrbitCamera
+from .camera import OrbitCamera, drawn_bounds
 from .overlay import HIGHLIGHT, Overlay
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
@@ -40,6 +41,15 @@ BINDINGS = [
     ("Shift + F", "Fly mode: W/S forward/back, A/D left/right, Q/E down/up, drag to look"),
     ("Esc", "Leave fly mode"),
 ]
+
+
+HINT_SETTING = "hints/viewport_seen"
+HINT_TEXT = (
+    "<b>Getting about</b><br>Left drag: orbit &nbsp;·&nbsp; Shift+drag or middle drag: pan"
+    "<br>Wheel: zoom to the cursor &nbsp;·&nbsp; F / Home: frame the selection / everything"
+    "<br>Click: select &nbsp;·&nbsp; F1: the CTM inspector (the matrix stack at each node)"
+    "<br>Ctrl+F1: every key and mouse binding"
+)
 
 
 def surface_format() -> QSurfaceFormat:
@@ -83,6 +93,32 @@ class Viewport(QOpenGLWidget):
         self._fly_timer.setInterval(16)
         self._fly_timer.timeout.connect(self._fly_step)
         self.last_stats = None
+        self.hint = self._first_run_hint()
+
+    # first-run hint ---------------------------------------------------------------------
+    def _first_run_hint(self) -> QLabel | None:
+        """How to move about, over the picture until the first click, drag, wheel or key;
+        remembered in QSettings so it shows on the first run only."""
+        if QSettings().value(HINT_SETTING, False, type=bool):
+            return None
+        hint = QLabel(HINT_TEXT, self)
+        hint.setObjectName("first-run-hint")
+        hint.setWordWrap(True)
+        hint.setFixedWidth(380)
+        hint.setAttribute(Qt.WA_TransparentForMouseEvents)
+        hint.setStyleSheet(
+            "QLabel { background: rgba(20, 20, 20, 200); color: #eee; padding: 8px; border-radius: 6px; }"
+        )
+        hint.move(12, 12)
+        hint.adjustSize()
+        return hint
+
+    def dismiss_hint(self) -> None:
+        if self.hint is not None:
+            self.hint.hide()
+            self.hint.deleteLater()
+            self.hint = None
+            QSettings().setValue(HINT_SETTING, True)
 
     # scene ------------------------------------------------------------------------------
     def set_scene(self, scene) -> None:
@@ -93,8 +129,14 @@ class Viewport(QOpenGLWidget):
         self.reset_view()
 
     def _scene_event(self, ev) -> None:
+        cam = self.scene.active_camera
         if ev.field == "active_camera":
-            self.look_through = self.scene.active_camera
+            self.look_through = cam
+            self.view_changed.emit()
+        elif ev.kind == "changed" and cam is not None and ev.node is cam and self.look_through is not cam:
+            # an edit of the active camera (its fovy, say) shows at once: look through it again
+            self.look_through = cam
+            self.message.emit(f"Looking through {cam.name} (orbit, pan or zoom to leave it)")
             self.view_changed.emit()
         self.update()
 
@@ -105,7 +147,7 @@ class Viewport(QOpenGLWidget):
         self.look_through = self.scene.active_camera
         if self.look_through is None:
             self.camera = OrbitCamera(yaw=30.0, pitch=20.0)
-            self.camera.frame(self.scene.bounds())
+            self.camera.frame(drawn_bounds(self.scene), self._aspect())
         else:
             self._free_from(self.look_through)
             self.look_through = self.scene.active_camera
@@ -238,22 +280,25 @@ class Viewport(QOpenGLWidget):
         self.view_changed.emit()
         self.update()
 
+    def _aspect(self) -> float:
+        return max(self.width(), 1) / max(self.height(), 1)
+
     def frame_selection(self) -> None:
-        nodes = self.selection.nodes(self.scene) if self.scene else []
+        """F: frame what is drawn of the selection (everything drawn if nothing is selected)."""
+        if self.scene is None:
+            return
         self._take_camera()
-        boxes = [self.scene.bounds(n) for n in nodes]
-        boxes = [b for b in boxes if b is not None]
-        if boxes:
-            lo = np.min([b[0] for b in boxes], axis=0)
-            hi = np.max([b[1] for b in boxes], axis=0)
-            self.camera.frame((lo, hi))
-        else:
-            self.camera.frame(self.scene.bounds())
+        paths = [p for p in self.selection.paths if p]
+        box = drawn_bounds(self.scene, paths) if paths else None
+        self.camera.frame(box if box is not None else drawn_bounds(self.scene), self._aspect())
         self._changed()
 
     def frame_all(self) -> None:
+        """Home: frame every drawn (visible) node."""
+        if self.scene is None:
+            return
         self._take_camera()
-        self.camera.frame(self.scene.bounds())
+        self.camera.frame(drawn_bounds(self.scene), self._aspect())
         self._changed()
 
     def set_preset(self, name: str) -> None:
@@ -278,6 +323,7 @@ class Viewport(QOpenGLWidget):
         else:
             self._fly_timer.stop()
             self._keys.clear()
+            self.message.emit("")  # the fly-mode hint goes with it
         self._changed()
 
     def _fly_step(self) -> None:
@@ -291,6 +337,7 @@ class Viewport(QOpenGLWidget):
 
     # events ---------------------------------------------------------------------------------
     def mousePressEvent(self, e) -> None:
+        self.dismiss_hint()
         self._press = e.button()
         self._last = e.position().toPoint()
         self._moved = False
@@ -328,6 +375,7 @@ class Viewport(QOpenGLWidget):
             self.reset_view()
 
     def wheelEvent(self, e) -> None:
+        self.dismiss_hint()
         steps = e.angleDelta().y() / 120.0
         if not steps:
             return
@@ -338,6 +386,7 @@ class Viewport(QOpenGLWidget):
         self._changed()
 
     def keyPressEvent(self, e) -> None:
+        self.dismiss_hint()
         key, mods = e.key(), e.modifiers()
         if self.fly:
             if key == Qt.Key_Escape:
