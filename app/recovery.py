@@ -18,7 +18,7 @@ from PySide6.QtCore import QObject, QRunnable, QStandardPaths, QThreadPool, QTim
 from renderer.scene import loads
 from renderer.scene.fileio import atomic_write_text, clean_orphan_temps, read_bytes_bounded
 from renderer.scene.limits import MAX_SCENE_FILE_BYTES
-from renderer.scene.serialize import scene_to_dict
+from renderer.scene.serialize import dict_to_text, scene_to_dict
 
 __all__ = ["Recovery", "data_dir", "autosave_text", "read_autosave"]
 
@@ -30,7 +30,7 @@ def autosave_text(scene, document_path) -> str:
     from the recovery folder) and that remembers the document's own file."""
     d = scene_to_dict(scene, None)
     d[AUTOSAVE_OF] = str(Path(document_path).absolute()) if document_path else None
-    return json.dumps(d, indent=1, allow_nan=False)
+    return dict_to_text(d)
 
 
 def read_autosave(path) -> tuple:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import uuid
 
-from .fields import Field, Label, boolean, fields_of, integer, text
+from .fields import Field, Label, boolean, fields_of, integer, quote, text
 
 __all__ = ["Node", "Group", "Switch", "new_id"]
 
@@ -43,12 +43,13 @@ class Node:
             self.add_child(c)
 
     @classmethod
-    def from_values(cls, node_id: str, values: dict):
-        """A new node with ``values`` for its fields, validated together as one set (the
-        loader's fast path: no per-field events, since the node is in no scene yet)."""
+    def from_values(cls, node_id: str, values: dict, skip=()):
+        """A new node with ``values`` for its fields (keys in ``skip`` ignored), validated
+        together as one set: the loader's fast path, with no per-field events since the node
+        is in no scene yet.  A missing name is the kind's."""
         node = cls.__new__(cls)
         node._init_bare(node_id)
-        node._assign(values)
+        node._assign(values, skip)
         return node
 
     def _init_bare(self, node_id: str) -> None:
@@ -60,13 +61,17 @@ class Node:
         self._scene = None
         self._version = 0
 
-    def _assign(self, values: dict) -> None:
+    def _assign(self, values: dict, skip=()) -> None:
         known = fields_of(type(self))
+        own = self.__dict__
+        own["_f_name"] = self.kind.capitalize()
         for k, v in values.items():
             f = known.get(k)
             if f is None:
-                raise ValueError(f"{type(self).__name__}: unknown field {k!r}")
-            setattr(self, f.attr, f.check(v, Label(self, k)))
+                if k in skip:
+                    continue
+                raise ValueError(f"{type(self).__name__}: unknown field {quote(k)}")
+            own[f.attr] = f.check(v, Label(self, k))
         hook = getattr(self, "_check_consistency", None)
         if hook is not None:
             hook()

@@ -12,6 +12,8 @@ may share the pool).
 
 from __future__ import annotations
 
+from contextlib import contextmanager
+
 import numpy as np
 
 __all__ = ["MatrixPool", "POOL"]
@@ -25,8 +27,11 @@ class MatrixPool:
         self.counter = 0  # the newest stamp handed out
         self._free: list[int] = []
         self._next = 1  # slot 0 is the shared identity
+        self._deferred: list | None = None
 
-    def allocate(self, owner, matrix=None) -> int:
+    def allocate(self, owner, matrix=None, write: bool = True) -> int:
+        """A slot for ``owner``, set to ``matrix`` (identity); ``write=False`` leaves the slot's
+        old content for a caller that writes it at once."""
         if self._free:
             slot = self._free.pop()
         else:
@@ -34,7 +39,8 @@ class MatrixPool:
             self._next += 1
             if slot >= len(self.data):
                 self._grow()
-        self.write(slot, _EYE if matrix is None else matrix)
+        if write:
+            self.write(slot, _EYE if matrix is None else matrix)
         return slot  # the owner gives it back with release() when it is collected
 
     def _grow(self) -> None:
@@ -55,12 +61,35 @@ class MatrixPool:
         self.stamps[slot] = self.counter
 
     def write_translation(self, slot: int, t) -> None:
-        """``write(slot, translate(t))`` without building the matrix first."""
+        """``write(slot, translate(t))`` without building the matrix first (queued inside
+        ``deferred()``)."""
+        if self._deferred is not None:
+            self._deferred.append((slot, t))
+            return
         m = self.data[slot]
         m[:] = _EYE
         m[:3, 3] = t
         self.counter += 1
         self.stamps[slot] = self.counter
+
+    @contextmanager
+    def deferred(self):
+        """Queue ``write_translation`` calls and do them in one vectorised write at the end (a
+        loader placing 100,000 transforms).  Only for slots nothing else writes meanwhile."""
+        if self._deferred is not None:
+            yield
+            return
+        self._deferred = []
+        try:
+            yield
+        finally:
+            pending, self._deferred = self._deferred, None
+            if pending:
+                slots = np.fromiter((p[0] for p in pending), np.int64, len(pending))
+                self.data[slots] = _EYE
+                self.data[slots, :3, 3] = np.array([p[1] for p in pending], dtype=np.float64)
+                self.counter += 1
+                self.stamps[slots] = self.counter
 
     def write_many(self, slots: np.ndarray, matrices: np.ndarray) -> None:
         self.data[slots] = matrices

@@ -28,6 +28,7 @@ the node and the field.
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 from pathlib import Path
@@ -39,6 +40,7 @@ from .fileio import FileWriteError, atomic_write_text, read_bytes_bounded
 from .geometry import Geometry
 from .limits import MAX_NODES, MAX_PATHS, MAX_SCENE_FILE_BYTES
 from .node import Group, Node, Switch, new_id
+from .pool import POOL
 from .scene import Scene
 from .state import STATE_FIELDS, Light, Material, RenderState
 from .transform import Camera, Transform
@@ -119,7 +121,17 @@ def scene_to_dict(scene: Scene, base_dir: Path | None = None) -> dict:
 
 
 def dumps(scene: Scene, base_dir: Path | None = None) -> str:
-    return json.dumps(scene_to_dict(scene, base_dir), indent=1, allow_nan=False)
+    """The scene file's text (see ``dict_to_text``)."""
+    return dict_to_text(scene_to_dict(scene, base_dir))
+
+
+def dict_to_text(d: dict) -> str:
+    """A scene dict as text with one node per line: readable and diffable, and written by
+    the json module's C encoder (an indented dump goes through its pure-Python one, 10x
+    slower on a 100,000-node scene)."""
+    head = {k: v for k, v in d.items() if k != "nodes"}
+    lines = ",\n".join(json.dumps(n, allow_nan=False) for n in d["nodes"])
+    return f'{json.dumps(head, allow_nan=False)[:-1]},\n"nodes": [\n{lines}\n]}}\n'
 
 
 def save_scene(scene: Scene, path) -> None:
@@ -182,6 +194,11 @@ def _matrix(value, where):
         return np.asarray(value, dtype=np.float64).reshape(4, 4)
     except (TypeError, ValueError, OverflowError):
         raise SceneFormatError(f"{where}: expected 16 numbers (row-major 4x4)") from None
+
+
+_SKIP = frozenset(("id", "kind", "children"))
+_SKIP_MATRIX = _SKIP | {"mode", "matrix"}
+_SKIP_POSE = _SKIP | {"pose"}
 
 
 def _file_fields(cls, d: dict, where: str, skip=()) -> dict:
@@ -275,19 +292,18 @@ def _make_node(d: dict, where: str, base_dir: Path | None) -> Node:
             mode = d.get("mode", "components")
             if mode == "matrix":
                 matrix = _matrix(d.get("matrix"), f"{where} matrix")
-                node = Transform.from_values(nid, _file_fields(cls, d, where, skip=("mode", "matrix")))
+                node = Transform.from_values(nid, d, _SKIP_MATRIX)
                 node.matrix = matrix
             elif mode == "components":
-                node = Transform.from_values(nid, _file_fields(cls, d, where))
+                node = Transform.from_values(nid, d, _SKIP)
             else:
                 raise SceneFormatError(f"{where}: 'mode' must be 'components' or 'matrix', got {quote(mode)}")
         elif kind == "camera":
-            values = _file_fields(cls, d, where, skip=("pose",))
-            node = Camera.from_values(nid, values)
-            if values.get("placement") == "matrix":
+            node = Camera.from_values(nid, d, _SKIP_POSE)
+            if node.placement == "matrix":
                 node.pose = _matrix(d.get("pose"), f"{where} pose")
         else:
-            node = cls.from_values(nid, _file_fields(cls, d, where))
+            node = cls.from_values(nid, d, _SKIP)
     except SceneFormatError:
         raise
     except (ValueError, TypeError, OverflowError) as exc:
@@ -352,6 +368,26 @@ def _link(by_id: dict, specs: list, root: Node, err) -> None:
             c._parents.append(node)
 
 
+def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
+    by_id: dict[str, Node] = {}
+    specs = []
+    for i, d in enumerate(nodes):
+        where = f"nodes[{i}]"
+        if not isinstance(d, dict):
+            raise err(f"{where}: each node must be an object")
+        if isinstance(d.get("name"), str):
+            where += f" ({d['name'][:40]}{'...' if len(d['name']) > 40 else ''})"
+        try:
+            node = _make_node(d, where, base_dir)
+        except SceneFormatError as exc:
+            raise err(str(exc)) from None
+        if node.id in by_id:
+            raise err(f"{where}: duplicate id {quote(node.id)}")
+        by_id[node.id] = node
+        specs.append((where, node, d.get("children", [])))
+    return by_id, specs
+
+
 def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -> Scene:
     """A ``Scene`` from the parsed file; every problem is one ``SceneFormatError``."""
     def err(msg):
@@ -371,22 +407,14 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
         raise err("'nodes' must be a non-empty list")
     if len(nodes) > MAX_NODES:
         raise err(f"{len(nodes):,} nodes: the limit is {MAX_NODES:,}")
-    by_id: dict[str, Node] = {}
-    specs = []
-    for i, d in enumerate(nodes):
-        where = f"nodes[{i}]"
-        if not isinstance(d, dict):
-            raise err(f"{where}: each node must be an object")
-        if isinstance(d.get("name"), str):
-            where += f" ({d['name'][:40]}{'...' if len(d['name']) > 40 else ''})"
-        try:
-            node = _make_node(d, where, base_dir)
-        except SceneFormatError as exc:
-            raise err(str(exc)) from None
-        if node.id in by_id:
-            raise err(f"{where}: duplicate id {quote(node.id)}")
-        by_id[node.id] = node
-        specs.append((where, node, d.get("children", [])))
+    gc_was_on = gc.isenabled()
+    gc.disable()  # ~25% of a big load is the cycle collector scanning the new nodes
+    try:
+        with POOL.deferred():
+            by_id, specs = _make_nodes(nodes, base_dir, err)
+    finally:
+        if gc_was_on:
+            gc.enable()
     rid = data.get("root")
     root = by_id.get(rid) if _is_id(rid) else None
     if root is None:

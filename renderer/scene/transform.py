@@ -46,11 +46,11 @@ class _Posed(Node):
             pass
 
     @classmethod
-    def from_values(cls, node_id: str, values: dict):
+    def from_values(cls, node_id: str, values: dict, skip=()):
         node = cls.__new__(cls)
-        node._slot = POOL.allocate(node)
+        node._slot = POOL.allocate(node, write=False)
         node._init_bare(node_id)
-        node._assign(values)
+        node._assign(values, skip)
         node._place_from_fields()
         return node
 
@@ -137,12 +137,11 @@ class Transform(_Posed):
     def _place_from_fields(self) -> None:
         d = self.__dict__
         if d.get("_f_mode", "components") != "components":
-            return
+            return  # the caller writes the raw matrix next
         if d.get("_f_rotation", _ZERO) == _ZERO and d.get("_f_shear", _ZERO) == _ZERO and \
                 d.get("_f_scale", _ONE) == _ONE:
-            t = d.get("_f_translation", _ZERO)
-            if t != _ZERO:  # a plain translation: the common case of a loaded file
-                POOL.write_translation(self._slot, t)
+            # a plain translation, the common case of a loaded file
+            POOL.write_translation(self._slot, d.get("_f_translation", _ZERO))
             return
         self._recompose()
 
