@@ -15,11 +15,15 @@ hiddenimports = (
     + collect_submodules("OpenGL.platform") + collect_submodules("OpenGL.arrays")
     + collect_submodules("OpenGL.EGL") + collect_submodules("OpenGL.raw.EGL")
     + ["OpenGL.GL", "OpenGL.GL.shaders", "PySide6.QtOpenGL", "PySide6.QtOpenGLWidgets"]
+    # what trimesh imports lazily, inside its loaders, for the formats the import dialog offers
+    + collect_submodules("collada") + collect_submodules("networkx")
+    + ["lxml.etree", "charset_normalizer"]
 )
 datas = (
     collect_data_files("renderer", includes=["gl/shaders/*"])
     + collect_data_files("resources", includes=["icons/*.png"])
     + collect_data_files("trimesh", includes=["resources/**/*"])
+    + collect_data_files("collada")  # its XML schema, read when a .dae file is loaded
 )
 # Qt and Python modules Frustum never uses; the rest of PySide6-Essentials stays out too,
 # since PyInstaller only collects the Qt modules that are imported.
@@ -32,7 +36,7 @@ EXCLUDES = [
     "PySide6.QtPrintSupport", "PySide6.QtSvgWidgets", "PySide6.QtBluetooth", "PySide6.QtPositioning",
     "PySide6.QtSerialPort", "PySide6.QtRemoteObjects", "PySide6.QtScxml", "PySide6.QtSensors",
     "PyQt5", "PyQt6", "tkinter", "matplotlib", "IPython", "pytest", "pytestqt", "hypothesis",
-    "pyqtgraph.opengl", "pyqtgraph.examples", "pyqtgraph.jupyter", "torch", "pandas", "sympy", "networkx",
+    "pyqtgraph.opengl", "pyqtgraph.examples", "pyqtgraph.jupyter", "torch", "pandas", "sympy",
 ]
 
 a = Analysis(

@@ -13,6 +13,9 @@ test -L "$PREFIX/usr/bin/frustum" && test -f "$PREFIX/usr/share/applications/fru
 export FRUSTUM_DATA_DIR="$PREFIX/data"
 "$BIN" --version
 "$BIN" render example:1a -o "$PREFIX/tri.png" --size 200x200
+# the formats that need trimesh's optional readers (pycollada, networkx/lxml) load in the bundle
+.venv/bin/python -c "import sys, trimesh; b = trimesh.creation.box(); [b.export(f'{sys.argv[1]}/box.{s}') for s in ('dae', '3mf')]" "$PREFIX"
+for s in dae 3mf; do "$BIN" render "$PREFIX/box.$s" -o "$PREFIX/box-$s.png" --size 64x64; done
 python3 - "$PREFIX/tri.png" <<'PY'
 import sys, zlib, struct
 # read the PNG with the standard library only (no project code): RGB, 8 bits
