@@ -1,7 +1,8 @@
 """``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
 
-from . import render, selection, transforms
+from . import load, render, selection, transforms
 
 transforms.main([])
+load.main([])
 render.main([])
 selection.main([])
