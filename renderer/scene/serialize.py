@@ -65,14 +65,22 @@ def _jsonable(v):
 
 
 def _field_values(node: Node, skip=()) -> dict:
-    return {k: _jsonable(getattr(node, k)) for k in fields_of(type(node))
-            if k not in ("name", "visible") and k not in skip}
+    own = node.__dict__  # (the stored values, read without a descriptor call per field)
+    out = {}
+    for k, f in fields_of(type(node)).items():
+        if k in ("name", "visible") or k in skip:
+            continue
+        v = own.get(f.attr, f.default)
+        out[k] = list(v) if type(v) is tuple else v
+    return out
 
 
 def _node_dict(node: Node, base_dir: Path | None) -> dict:
-    d = {"id": node.id, "kind": node.kind, "name": node.name, "visible": node.visible}
+    own = node.__dict__
+    d = {"id": node._id, "kind": node.kind, "name": own.get("_f_name", "Node"),
+         "visible": own.get("_f_visible", True)}
     if isinstance(node, Transform):
-        if node.mode == "matrix":
+        if own.get("_f_mode") == "matrix":
             d.update(mode="matrix", matrix=node.matrix.reshape(-1).tolist())
         else:
             d.update(_field_values(node))
@@ -105,7 +113,7 @@ def _node_dict(node: Node, base_dir: Path | None) -> dict:
         d = {k: _jsonable(v) for k, v in d.items()}
     else:
         d.update(_field_values(node))
-    d["children"] = [c.id for c in node.children]
+    d["children"] = [c._id for c in node._children]
     return d
 
 
@@ -130,7 +138,9 @@ def dict_to_text(d: dict) -> str:
     the json module's C encoder (an indented dump goes through its pure-Python one, 10x
     slower on a 100,000-node scene)."""
     head = {k: v for k, v in d.items() if k != "nodes"}
-    lines = ",\n".join(json.dumps(n, allow_nan=False) for n in d["nodes"])
+    # every node object starts with its "id" (and a quote inside a string is escaped), so the
+    # boundaries between nodes are exactly the '}, {"id": ' of one encoding of the whole list
+    lines = json.dumps(d["nodes"], allow_nan=False)[1:-1].replace('}, {"id": ', '},\n{"id": ')
     return f'{json.dumps(head, allow_nan=False)[:-1]},\n"nodes": [\n{lines}\n]}}\n'
 
 
