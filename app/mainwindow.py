@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QMessageBox, QUn
 from renderer import __version__
 from renderer import math as fm
 from renderer.scene import Geometry, Transform
-from widgets.camera import drawn_bounds
+from renderer.view import drawn_bounds
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ShortcutsDialog
 from widgets.inspector import Inspector

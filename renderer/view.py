@@ -8,7 +8,7 @@ import numpy as np
 
 from . import math as fm
 
-__all__ = ["scene_camera_matrices", "framing_view", "fitted_near_far"]
+__all__ = ["scene_camera_matrices", "framing_view", "fitted_near_far", "drawn_bounds"]
 
 
 def framing_view(center, radius: float, fovy: float = 45.0, direction=(0.0, 0.0, 1.0),
@@ -46,3 +46,52 @@ def scene_camera_matrices(scene, aspect: float) -> tuple[np.ndarray, np.ndarray]
     view, _ = framing_view(center, radius, 45.0)
     near, far = fitted_near_far(view, scene.bounds())
     return view, fm.perspective(45.0, aspect, near, far)
+
+
+def drawn_bounds(scene, under=None) -> np.ndarray | None:
+    """World AABB of what is drawn (hidden nodes and a Switch's other children left out), over
+    every path; with ``under`` (paths of node ids from the root) only below those paths (a path
+    through a hidden node draws nothing).  None if nothing is drawn there."""
+    from .scene.traversal import Visitor, traverse
+
+    def local(node):
+        return node.local_matrix if hasattr(node, "_slot") else None
+
+    los, his = [], []
+
+    class _V(Visitor):
+        def __init__(self, parent_world):
+            self.m = [parent_world]
+
+        def pre(self, node, path):
+            m = self.m[-1] if local(node) is None else self.m[-1] @ local(node)
+            self.m.append(m)
+            if node.kind == "geometry":
+                box = np.asarray(node.mesh.aabb, dtype=np.float64)
+                corners = np.array([[box[i, 0], box[j, 1], box[k, 2]]
+                                    for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+                pts = corners @ m[:3, :3].T + m[:3, 3]
+                if np.all(np.isfinite(pts)):
+                    los.append(pts.min(axis=0))
+                    his.append(pts.max(axis=0))
+            return True
+
+        def post(self, node, path):
+            self.m.pop()
+
+    starts = [(scene.root.id,)] if under is None else [tuple(p) for p in under if p]
+    for path in starts:
+        try:
+            nodes = [scene.find(nid) for nid in path]
+        except (KeyError, ValueError):
+            continue
+        if not all(n.visible for n in nodes[:-1]):
+            continue
+        world = np.eye(4)
+        for n in nodes[:-1]:
+            if local(n) is not None:
+                world = world @ local(n)
+        traverse(nodes[-1], _V(world), drawn_only=True)
+    if not los:
+        return None
+    return np.array([np.min(los, axis=0), np.max(his, axis=0)])

@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from renderer import math as fm
-from renderer.view import fitted_near_far
+from renderer.view import drawn_bounds, fitted_near_far
 
-__all__ = ["OrbitCamera", "PRESETS", "drawn_bounds"]
+__all__ = ["OrbitCamera", "PRESETS", "drawn_bounds"]  # drawn_bounds: from renderer.view
 
 # name: (yaw, pitch) seen from; numpad keys as in Blender: 1 front, 3 right, 7 top (Ctrl: opposite)
 PRESETS = {
@@ -229,52 +229,3 @@ class OrbitCamera:
         self.pitch = float(np.clip(self.pitch + 0.2 * dy, -89.9, 89.9))  # pitch: eye above target
         self.target = eye - self.distance * self._dir()
         self._touch()
-
-
-def drawn_bounds(scene, under=None) -> np.ndarray | None:
-    """World AABB of what is drawn (hidden nodes and a Switch's other children left out), over
-    every path; with ``under`` (paths of node ids from the root) only below those paths (a path
-    through a hidden node draws nothing).  None if nothing is drawn there."""
-    from renderer.scene.traversal import Visitor, traverse
-
-    def local(node):
-        return node.local_matrix if hasattr(node, "_slot") else None
-
-    los, his = [], []
-
-    class _V(Visitor):
-        def __init__(self, parent_world):
-            self.m = [parent_world]
-
-        def pre(self, node, path):
-            m = self.m[-1] if local(node) is None else self.m[-1] @ local(node)
-            self.m.append(m)
-            if node.kind == "geometry":
-                box = np.asarray(node.mesh.aabb, dtype=np.float64)
-                corners = np.array([[box[i, 0], box[j, 1], box[k, 2]]
-                                    for i in (0, 1) for j in (0, 1) for k in (0, 1)])
-                pts = corners @ m[:3, :3].T + m[:3, 3]
-                if np.all(np.isfinite(pts)):
-                    los.append(pts.min(axis=0))
-                    his.append(pts.max(axis=0))
-            return True
-
-        def post(self, node, path):
-            self.m.pop()
-
-    starts = [(scene.root.id,)] if under is None else [tuple(p) for p in under if p]
-    for path in starts:
-        try:
-            nodes = [scene.find(nid) for nid in path]
-        except (KeyError, ValueError):
-            continue
-        if not all(n.visible for n in nodes[:-1]):
-            continue
-        world = np.eye(4)
-        for n in nodes[:-1]:
-            if local(n) is not None:
-                world = world @ local(n)
-        traverse(nodes[-1], _V(world), drawn_only=True)
-    if not los:
-        return None
-    return np.array([np.min(los, axis=0), np.max(his, axis=0)])

@@ -20,8 +20,9 @@ from PySide6.QtWidgets import QLabel
 from renderer import math as fm
 from renderer.errors import ContextError
 from renderer.spatial import pick, ray_from_pixel
+from renderer.view import drawn_bounds
 
-from .camera import OrbitCamera, drawn_bounds
+from .camera import OrbitCamera
 from .overlay import HIGHLIGHT, Overlay
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
