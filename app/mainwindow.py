@@ -51,6 +51,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
             "look_through": lambda cam: self.viewport.reset_view(),
             # for CameraPanel's button: is the view through ``cam`` now (not just active)?
             "is_looking_through": lambda cam: self.viewport.look_through is cam,
+            "stop_looking": lambda: self.look_through_active(False),  # the free camera
+            "view_changed": self.viewport.view_changed,  # the panel's button follows the view
         }
         self.history = QUndoView(self.doc.undo_stack)
         self.history.setEmptyLabel("<opened>")

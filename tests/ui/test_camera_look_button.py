@@ -1,0 +1,71 @@
+"""Issue 8 item 19: the Camera panel's "Look through this camera" button follows the view."""
+
+import os
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+from renderer import math as fm
+
+pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
+
+
+def _drag(qtbot, widget, start, end, steps=6):
+    qtbot.mousePress(widget, Qt.LeftButton, Qt.NoModifier, start)
+    for i in range(1, steps + 1):
+        qtbot.mouseMove(widget, start + (end - start) * (i / steps))
+    qtbot.mouseRelease(widget, Qt.LeftButton, Qt.NoModifier, end)
+
+
+def _select(qtbot, win, node):
+    idx = win.tree.index_of_path(tuple(n.id for n in win.doc.scene.paths(node)[0]))
+    view = win.tree.view
+    view.scrollTo(idx)
+    qtbot.mouseClick(view.viewport(), Qt.LeftButton, pos=view.visualRect(idx).center())
+
+
+def _through(vp, cam):
+    view, proj = vp.view_projection()
+    return np.allclose(view, fm.invert(vp.scene.world_matrix(cam))) and np.allclose(
+        proj, cam.projection_matrix(cam.aspect or vp.width() / vp.height()))
+
+
+def _button(win):
+    from widgets.panels.camera import CameraPanel
+
+    return win.inspector.findChild(CameraPanel).look
+
+
+def test_one_click_looks_through_and_the_button_follows_the_view(qtbot, win):
+    vp, cam = win.viewport, win.doc.scene.active_camera
+    c = vp.rect().center()
+    _drag(qtbot, vp, c, c + QPoint(60, 0))  # the free camera; the scene camera is still active
+    _select(qtbot, win, cam)
+    look = _button(win)
+    assert not look.isChecked() and look.text() == "Look through this camera"
+    qtbot.mouseClick(look, Qt.LeftButton)  # one click
+    assert vp.look_through is cam and _through(vp, cam)
+    assert look.isChecked() and look.text() == "Stop looking through this camera"
+    assert win.doc.scene.active_camera is cam
+    _drag(qtbot, vp, c, c + QPoint(0, 50))  # orbit away
+    assert not _through(vp, cam)
+    assert not look.isChecked() and look.text() == "Look through this camera"
+    qtbot.mouseClick(look, Qt.LeftButton)  # one click looks through again
+    assert _through(vp, cam) and look.isChecked()
+    qtbot.mouseClick(look, Qt.LeftButton)  # and one click stops: the free camera, same camera active
+    assert vp.look_through is None and not look.isChecked()
+    assert win.doc.scene.active_camera is cam
+
+
+def test_one_click_on_an_inactive_camera_makes_it_active_and_looks_through(qtbot, win):
+    from renderer.scene import Camera
+
+    win.add_node(Camera(name="Second camera"))
+    cam = next(n for n in win.doc.scene.nodes if n.name == "Second camera")
+    _select(qtbot, win, cam)
+    look = _button(win)
+    assert not look.isChecked()
+    qtbot.mouseClick(look, Qt.LeftButton)
+    assert win.doc.scene.active_camera is cam and _through(win.viewport, cam)
+    assert look.isChecked() and look.text().startswith("Stop")
