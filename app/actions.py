@@ -47,8 +47,13 @@ def _act(win, menu, text, slot, shortcut=None, checkable=False, checked=False, t
     if tip:
         a.setStatusTip(tip)
     menu.addAction(a)
-    win.shortcut_list.append((text.replace("&", ""), a.shortcut().toString() if shortcut else ""))
+    win.shortcut_list.append((text.replace("&", ""), keys_of(a)))
     return a
+
+
+def keys_of(action) -> str:
+    """Every shortcut of ``action`` (a standard key such as Redo may have several)."""
+    return ", ".join(k.toString() for k in action.shortcuts() if not k.isEmpty())
 
 
 def build_menus(win) -> dict:
@@ -82,7 +87,7 @@ def build_menus(win) -> dict:
     redo.setShortcuts([k for k in QKeySequence.keyBindings(QKeySequence.Redo) if k != ctrl_y] + [ctrl_y])
     m.addAction(undo)
     m.addAction(redo)
-    win.shortcut_list += [("Undo", undo.shortcut().toString()), ("Redo", redo.shortcut().toString())]
+    win.shortcut_list += [("Undo", keys_of(undo)), ("Redo", keys_of(redo))]
     a["undo"], a["redo"] = undo, redo
     m.addSeparator()
     add = m.addMenu("&Add")
@@ -134,7 +139,7 @@ def build_menus(win) -> dict:
     look.setShortcut(QKeySequence("Ctrl+0"))
     look.triggered.connect(win.look_through_active)
     m.addAction(look)
-    win.shortcut_list.append(("Look through the scene's camera (or leave it)", "Ctrl+0"))
+    win.shortcut_list.append(("Look through the scene's camera (or leave it)", keys_of(look)))
     vp.view_changed.connect(win.refresh_look_action)
     a["view_camera"] = _act(win, m, "View &camera settings...", win.show_view_camera, "Ctrl+K")
     a["fly"] = _act(win, m, "&Fly mode", lambda: vp.set_fly(not vp.fly), "Shift+F")
