@@ -65,8 +65,8 @@ def build_menus(win) -> dict:
     a["open"] = _act(win, m, "&Open...", win.open_dialog, QKeySequence.Open)
     ex = m.addMenu("Open &example")
     ex.setToolTipsVisible(True)
-    for key, (title, _fn) in EXAMPLES.items():
-        act = ex.addAction(f"{key}: {title}", lambda k=key: win.open_example(k))
+    for key, example in EXAMPLES.items():
+        act = ex.addAction(f"{key}: {example.title}", lambda k=key: win.open_example(k))
         act.setToolTip(example_tip(key))  # which example of the course this is
         act.setStatusTip(example_tip(key))
     win.example_menu = ex
@@ -178,6 +178,8 @@ def build_menus(win) -> dict:
     # Help ------------------------------------------------------------------------------------
     m = mb.addMenu("&Help")
     a["shortcuts"] = _act(win, m, "&Keyboard and mouse", win.show_shortcuts, "Ctrl+F1")
+    a["about_examples"] = _act(win, m, "About the &examples", win.show_examples_help,
+                               tip="each example and the course section (and figure) it comes from")
     a["about"] = _act(win, m, "&About Frustum", win.show_about)
     ctx = [win.add_menu, None, a["rename"], a["duplicate"], a["instance"], a["unique"], None, a["delete"]]
     win.tree.context_actions = ctx

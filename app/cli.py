@@ -222,8 +222,8 @@ def _cmd_examples(argv) -> int:
     p = _Parser(prog="frustum examples", description="List the built-in examples.")
     p.parse_args(argv)
     width = max(map(len, EXAMPLES))
-    for key, (title, _fn) in EXAMPLES.items():
-        print(f"example:{key:<{width}}  {title}")
+    for key, ex in EXAMPLES.items():
+        print(f"example:{key:<{width}}  {ex.title}  [course {ex.where}]")
     return 0
 
 

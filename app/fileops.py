@@ -25,12 +25,14 @@ MESH_FILTER = "Meshes (" + " ".join(f"*{s}" for s in MESH_SUFFIXES) + ")"
 
 
 def example_tip(key: str) -> str:
-    """Which of the course's examples (and figure) ``key`` rebuilds: its builder's docstring
-    ("Example 1d (figure 1.16a): glOrtho(...)"), on one line."""
+    """Which of the course's examples ``key`` rebuilds and where the course has it: its builder's
+    docstring and the course section and figure, on one line ("Example 1j: the three spheres
+    lit ... (course section 1.6.5 Lighting, figure 1.37)")."""
     from renderer.examples import EXAMPLES
 
-    title, build = EXAMPLES[key]
-    return " ".join((build.__doc__ or f"Example {key}: {title}").split())
+    ex = EXAMPLES[key]
+    what = " ".join((ex.builder.__doc__ or f"Example {key}: {ex.title}").split())
+    return f"{what} (course section {ex.where})"
 
 
 class FileOpsMixin:

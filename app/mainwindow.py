@@ -15,7 +15,7 @@ from renderer import math as fm
 from renderer.scene import Geometry, Transform
 from renderer.view import drawn_bounds
 from widgets.ctm_dialog import CtmDialog
-from widgets.help_dialog import ShortcutsDialog
+from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
 from widgets.scene_tree import TREE_BINDINGS, SceneTree
 from widgets.selection import Selection
@@ -340,6 +340,14 @@ class MainWindow(FileOpsMixin, QMainWindow):
             BINDINGS, self.shortcut_list, self, tree_bindings=TREE_BINDINGS
         )
         self.shortcuts_dialog.exec()
+
+    def show_examples_help(self) -> None:
+        """Help > About the examples: non-modal, so the course text can be read beside it."""
+        from renderer.examples import EXAMPLES
+
+        self.examples_dialog = ExamplesDialog(EXAMPLES, self.open_example, self)
+        self.examples_dialog.setAttribute(Qt.WA_DeleteOnClose)
+        self.examples_dialog.show()
 
     def show_about(self) -> None:
         QMessageBox.about(

@@ -2,7 +2,8 @@
 
 Each builder returns a ``Scene`` whose active camera reproduces the example's projection and
 ``gluLookAt``; where the course animates an angle ``theta`` the example fixes it (``THETA``).
-``EXAMPLES`` maps a short key to ``(title, builder)``; ``build_example("6")`` makes one.
+``EXAMPLES`` maps a short key to an ``Example``: it unpacks as ``(title, builder)`` and has the
+course ``section`` and ``figure`` it comes from (``where``); ``build_example("6")`` makes one.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import math
 from . import math as fm
 from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
 
-__all__ = ["EXAMPLES", "build_example", "THETA"]
+__all__ = ["EXAMPLES", "Example", "build_example", "THETA"]
 
 THETA = 30.0  # the frozen value of the course's animated rotation angle
 GREEN, BLUE, RED = (0.0, 1.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0), (1.0, 0.0, 0.0, 1.0)
@@ -241,23 +242,59 @@ def example_6b() -> Scene:
     return _example_5_6("6b")
 
 
+class Example(tuple):
+    """One example: unpacks (and indexes) as ``(title, builder)``, and says where the course
+    has it: ``section`` (its number and heading, "1.3.5 OpenGL Viewing"), ``figure`` (the
+    figure showing its output, "figure 1.16a", or "") and ``course_name`` (how the course
+    names the program, "Example1d", or the exercise's name)."""
+
+    def __new__(cls, title: str, builder, section: str, figure: str = "", course_name: str = ""):
+        self = super().__new__(cls, (title, builder))
+        self.title, self.builder = title, builder
+        self.section, self.figure, self.course_name = section, figure, course_name
+        return self
+
+    @property
+    def where(self) -> str:
+        """"1.3.5 OpenGL Viewing, figure 1.16a": the course section (and figure) to read."""
+        return ", ".join(x for x in (self.section, self.figure) if x)
+
+
+_VIEWING = "1.3.5 OpenGL Viewing"
+_CTM = "1.5.7 The OpenGL Current Transformation Matrix (CTM)"
+_BETTER = "2.2.3 Making it Better: The Scene Graph with OpenGL"
+
 EXAMPLES = {
-    "1a": ("The RGB triangle", example_1a),
-    "1c": ("The hand-built sphere, wireframe, step 10", example_1c),
-    "1d-ortho": ("glOrtho(-1, 2, -1.5, 1.5, -1, 1)", example_1d_ortho),
-    "1d-translate": ("glOrtho then glTranslatef(0.5, 0.5, 0)", example_1d_translate),
-    "1d-perspective": ("gluPerspective(60, 1, 2, 10) and gluLookAt", example_1d_perspective),
-    "1d-narrow": ("gluPerspective(50, 1, 3, 7)", example_1d_narrow),
-    "1e": ("Three spheres from one display list (1e/1f)", example_1e),
-    "1j": ("Point light plus ambient light", example_1j),
-    "1k": ("The icosahedron with face normals", example_1k),
-    "colorcube": ("The colour cube exercise", example_color_cube),
-    "3b": ("Rotation about the fixed point (1.5, 2.5, 3.5); the course's printed C is wrong (F1)",
-           example_3b),
-    "3c": ("Call sequence and raw matrix agree (isRawMatrixMode)", example_3c),
-    "5": ("Scene graph without push/pop", example_5),
-    "6": ("Scene graph with push/pop, light and materials", example_6),
-    "6b": ("Example 6 with the small sphere nested at (0, 1.25, 0)", example_6b),
+    "1a": Example("The RGB triangle", example_1a,
+                  "1.3.2 OpenGL Full Source Code Example", "figure 1.11", "Example1a"),
+    "1c": Example("The hand-built sphere, wireframe, step 10", example_1c,
+                  "1.3.1 OpenGL Primitives and Attributes", "figure 1.9c", "Example1c"),
+    "1d-ortho": Example("glOrtho(-1, 2, -1.5, 1.5, -1, 1)", example_1d_ortho,
+                        _VIEWING, "figure 1.16a", "Example1d"),
+    "1d-translate": Example("glOrtho then glTranslatef(0.5, 0.5, 0)", example_1d_translate,
+                            _VIEWING, "figure 1.16b", "Example1d"),
+    "1d-perspective": Example("gluPerspective(60, 1, 2, 10) and gluLookAt", example_1d_perspective,
+                              _VIEWING, "figure 1.16", "Example1d"),
+    "1d-narrow": Example("gluPerspective(50, 1, 3, 7)", example_1d_narrow,
+                         _VIEWING, "figure 1.16c", "Example1d"),
+    "1e": Example("Three spheres from one display list (1e/1f)", example_1e,
+                  "1.3.6 OpenGL Display Lists", "figure 1.18", "Example 1e"),
+    "1j": Example("Point light plus ambient light", example_1j,
+                  "1.6.5 Lighting", "figure 1.37", "Example1j"),
+    "1k": Example("The icosahedron with face normals", example_1k,
+                  "1.6.3 The Normal Vector", "figure 1.34", "Example1k"),
+    "colorcube": Example("The colour cube exercise", example_color_cube,
+                         "1.3.4 Exercise: A Rotating Colour Solid", "figure 1.12", "Colour Cube Exercise"),
+    "3b": Example("Rotation about the fixed point (1.5, 2.5, 3.5); the course's printed C is wrong (F1)",
+                  example_3b, _CTM, "", "Example3b"),
+    "3c": Example("Call sequence and raw matrix agree (isRawMatrixMode)", example_3c,
+                  _CTM, "figure 1.28", "Example3c"),
+    "5": Example("Scene graph without push/pop", example_5,
+                 "2.2.2 Putting it Together: The Scene Graph with OpenGL", "figure 2.3", "Example 5"),
+    "6": Example("Scene graph with push/pop, light and materials", example_6,
+                 _BETTER, "figure 2.4a", "Example 6"),
+    "6b": Example("Example 6 with the small sphere nested at (0, 1.25, 0)", example_6b,
+                  _BETTER, "figure 2.4b", "Example 6"),
 }
 
 

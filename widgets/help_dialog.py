@@ -16,7 +16,7 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
-__all__ = ["ShortcutsDialog"]
+__all__ = ["ShortcutsDialog", "ExamplesDialog"]
 
 
 class ShortcutsDialog(QDialog):
@@ -76,3 +76,45 @@ class ShortcutsDialog(QDialog):
             height = min(height, screen.height() - 120)
         t.setMinimumHeight(min(height, 400))
         self.resize(width + 24, height + 70)
+
+
+class ExamplesDialog(QDialog):
+    """Help > About the examples: each built-in example, what it shows and the course section
+    (and figure) to read with it; double-click a row (or Open) to open that example."""
+
+    def __init__(self, examples, open_example=None, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("About the examples")
+        self.keys = list(examples)
+        table = QTableWidget(len(self.keys), 3)
+        table.setHorizontalHeaderLabels(["Example", "Shows", "Course section"])
+        table.verticalHeader().hide()
+        table.setEditTriggers(QAbstractItemView.NoEditTriggers)
+        table.setSelectionBehavior(QAbstractItemView.SelectRows)
+        table.setSelectionMode(QAbstractItemView.SingleSelection)
+        table.setWordWrap(False)
+        for r, key in enumerate(self.keys):
+            ex = examples[key]
+            for c, text in enumerate((key, ex.title, ex.where)):
+                table.setItem(r, c, QTableWidgetItem(text))
+        table.resizeColumnsToContents()
+        table.resizeRowsToContents()
+        self.table = table
+        lay = QVBoxLayout(self)
+        lay.addWidget(table)
+        bb = QDialogButtonBox(QDialogButtonBox.Close)
+        if open_example is not None:
+            go = bb.addButton("Open", QDialogButtonBox.AcceptRole)
+            go.clicked.connect(lambda: self._open(open_example, table.currentRow()))
+            table.cellDoubleClicked.connect(lambda r, _c: self._open(open_example, r))
+        bb.rejected.connect(self.reject)
+        lay.addWidget(bb)
+        width = sum(table.columnWidth(c) for c in range(3)) + table.verticalScrollBar().sizeHint().width()
+        height = sum(table.rowHeight(r) for r in range(table.rowCount())) + table.horizontalHeader().height()
+        table.setMinimumWidth(width + 2 * table.frameWidth() + 4)
+        table.setMinimumHeight(min(height + 2 * table.frameWidth() + 4, 480))
+
+    def _open(self, open_example, row: int) -> None:
+        if 0 <= row < len(self.keys):
+            self.accept()
+            open_example(self.keys[row])
