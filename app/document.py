@@ -20,7 +20,25 @@ from renderer.scene.copy import clone
 
 from .commands import AddChild, EditNode, EditSettings, MoveChild, RemoveChild, SetActiveCamera
 
-__all__ = ["Document"]
+__all__ = ["Document", "names", "fields", "named"]
+
+
+def fields(values) -> str:
+    """The changed fields, for a History entry: "translation, rotation order"."""
+    return ", ".join(str(k).replace("_", " ") for k in values)
+
+
+def names(nodes, most: int = 3) -> str:
+    """Node names for a History entry, truncated: "Cube, Sphere, Cone and 2 more"."""
+    shown = [n.name or n.id for n in nodes[:most]]
+    rest = len(nodes) - len(shown)
+    return ", ".join(shown) + (f" and {rest} more" if rest > 0 else "")
+
+
+def named(node, text: str) -> str:
+    """Every History entry names its node: ``text`` as it is if it does, else "name: text"."""
+    name = node.name or node.id
+    return text if name in text else f"{name}: {text}"
 
 
 class Document(QObject):
@@ -77,7 +95,7 @@ class Document(QObject):
     # the editor -----------------------------------------------------------------------------
     def _edit(self, node, change, text, merge=None) -> None:
         """Apply ``change(node)`` as one undo step; a ValueError leaves node and stack unchanged."""
-        cmd = EditNode(self, node.id, text, merge)
+        cmd = EditNode(self, node.id, named(node, text), merge)
         cmd.apply(change)
         self.undo_stack.push(cmd)
 
@@ -86,7 +104,8 @@ class Document(QObject):
         self._edit(node, change, text, merge)
 
     def set_fields(self, node, values: dict, text: str = "", merge=None) -> None:
-        self._edit(node, lambda n: n.set_fields(**values), text or f"Edit {node.name}", merge)
+        self._edit(node, lambda n: n.set_fields(**values), text or f"Edit {node.name} {fields(values)}",
+                   merge)
 
     def set_matrix(self, node, matrix, merge=None) -> None:
         m = fm.as_matrix(matrix, f"{node.name} matrix")
@@ -96,10 +115,11 @@ class Document(QObject):
         self._edit(node, change, f"Edit {node.name} matrix", merge)
 
     def set_components(self, node, values: dict, merge=None) -> None:
-        self._edit(node, lambda n: n.set_components(**values), f"Edit {node.name}", merge)
+        self._edit(node, lambda n: n.set_components(**values), f"Edit {node.name} {fields(values)}",
+                   merge)
 
     def set_params(self, node, params: dict, merge=None) -> None:
-        self._edit(node, lambda n: n.set_params(**params), f"Edit {node.name} parameters", merge)
+        self._edit(node, lambda n: n.set_params(**params), f"Edit {node.name} {fields(params)}", merge)
 
     def set_own_material(self, geometry, enabled: bool) -> None:
         def change(n):
@@ -110,11 +130,13 @@ class Document(QObject):
         self._edit(geometry, change, f"{'Give' if enabled else 'Remove'} {geometry.name} its own material")
 
     def set_settings(self, values: dict, merge=None) -> None:
-        self.undo_stack.push(EditSettings(self, values, "Edit scene settings", merge))
+        self.undo_stack.push(EditSettings(self, values, f"Edit scene {fields(values)}", merge))
 
     def set_active_camera(self, camera) -> None:
-        self.undo_stack.push(SetActiveCamera(self, camera.id if camera else None,
-                                             f"Look through {camera.name}" if camera else "Free camera"))
+        old = self.scene.active_camera
+        text = (f"Look through {camera.name}" if camera is not None
+                else f"No active camera (was {old.name})" if old is not None else "No active camera")
+        self.undo_stack.push(SetActiveCamera(self, camera.id if camera else None, text))
 
     def add_node(self, parent, node, index=None) -> None:
         parent.check_can_add(node)
@@ -131,7 +153,7 @@ class Document(QObject):
             if len(p) < 2:
                 raise ValueError("the root cannot be deleted")
             pairs.append((self.scene.find(p[-2]), self.scene.find(p[-1])))
-        with self.macro(f"Delete {len(pairs)} node(s)" if len(pairs) > 1 else f"Delete {pairs[0][1].name}"):
+        with self.macro(f"Delete {names([n for _p, n in pairs])}"):
             for parent, node in pairs:
                 if node in parent.children:
                     self.undo_stack.push(RemoveChild(self, parent.id, node.id, f"Delete {node.name}"))

@@ -127,6 +127,10 @@ class GeometryPanel(Panel):
             self._mat_panel.refresh()
 
 
+def _fields(values) -> str:
+    return ", ".join(k.replace("_", " ") for k in values)
+
+
 class _OwnMaterialEditor:
     """Edits of a geometry's own material are edits of the geometry (one undo snapshot)."""
 
@@ -137,12 +141,17 @@ class _OwnMaterialEditor:
         self.editor.edit(
             self.geometry,
             lambda g: g.material.set_fields(**values),
-            text or f"Edit {self.geometry.name} material",
+            self._named(text or f"Edit {self.geometry.name} material {_fields(values)}"),
             merge,
         )
 
+    def _named(self, text: str) -> str:
+        """The History entry names the geometry (its material's name may not say it)."""
+        name = self.geometry.name
+        return text if name in text else f"{name} material: {text}"
+
     def edit(self, node, change, text, merge=None):
-        self.editor.edit(self.geometry, lambda g: change(g.material), text, merge)
+        self.editor.edit(self.geometry, lambda g: change(g.material), self._named(text), merge)
 
 
 class MaterialPanel(Panel):
@@ -172,7 +181,7 @@ class MaterialPanel(Panel):
             lambda: self.editor.set_fields(
                 self.node,
                 {"ambient": a, "diffuse": d, "specular": s, "shininess": sh},
-                f"Material preset {self.presets.itemText(i)}",
+                f"Set {self.node.name} preset {self.presets.itemText(i)}",
             )
         )
         self.presets.setCurrentIndex(0)

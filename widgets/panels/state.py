@@ -79,7 +79,8 @@ class StatePanel(Panel):
         if self.node is None:
             self.guard(lambda: self.editor.set_settings({name: value}, merge=key))
         else:
-            self.guard(lambda: self.editor.set_fields(self.node, {name: value}, f"Set {name}", merge=key))
+            text = f"Set {self.node.name} {name.replace('_', ' ')}"
+            self.guard(lambda: self.editor.set_fields(self.node, {name: value}, text, merge=key))
 
     def refresh(self):
         super().refresh()

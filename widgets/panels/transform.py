@@ -30,7 +30,8 @@ class TransformPanel(Panel):
         form = compact_form(comp)
         self.mode = ChoiceEdit(("components", "matrix"))
         self.mode.edited.connect(
-            lambda v, k: self.guard(lambda: self.editor.set_fields(t, {"mode": v}, "Mode"))
+            lambda v, k: self.guard(
+                lambda: self.editor.set_fields(t, {"mode": v}, f"Set {t.name} mode to {v}"))
         )
         form.addRow("mode", self.mode)
         self.ctl = {}
