@@ -5,7 +5,15 @@ and drop to reparent (Ctrl+drag instances), and a context menu of the applicatio
 from __future__ import annotations
 
 from PySide6.QtCore import QItemSelection, QItemSelectionModel, QSortFilterProxyModel, Qt, QTimer, Signal
-from PySide6.QtWidgets import QAbstractItemView, QLineEdit, QMenu, QTreeView, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QAbstractItemView,
+    QHeaderView,
+    QLineEdit,
+    QMenu,
+    QTreeView,
+    QVBoxLayout,
+    QWidget,
+)
 
 from .scene_model import MIME, SceneModel
 
@@ -33,6 +41,12 @@ class _Filter(QSortFilterProxyModel):
 class _TreeView(QTreeView):
     """Drops go to the model even onto the dragged node or below it: Qt's own view drops those
     silently, and the model refuses them with the reason (a cycle) for the status bar."""
+
+    resized = Signal()  # the columns refit to the new width
+
+    def resizeEvent(self, e):
+        super().resizeEvent(e)
+        self.resized.emit()
 
     def dragMoveEvent(self, e):
         super().dragMoveEvent(e)
@@ -92,6 +106,7 @@ class SceneTree(QWidget):
         self.view = _TreeView()
         self.view.setModel(self.proxy)
         self.view.setHeaderHidden(False)
+        self.view.setIndentation(14)  # compact, as Blender's outliner: names and kinds fit 330 px
         self.view.setSelectionMode(QAbstractItemView.ExtendedSelection)
         self.view.setDragDropMode(QAbstractItemView.DragDrop)
         self.view.setDefaultDropAction(Qt.MoveAction)
@@ -105,20 +120,31 @@ class SceneTree(QWidget):
         lay.addWidget(self.view)
         self.context_actions: list = []
         self._syncing = False
-        # the Name column follows its contents (new rows, renames, expanding, File > New)
+        # Kind is as wide as its longest label; Name takes the rest of the width, or its
+        # contents where they need more (new rows, renames, expanding, File > New, a resize)
+        header = self.view.header()
+        header.setStretchLastSection(False)
+        header.setSectionResizeMode(1, QHeaderView.ResizeToContents)
         self._refit = QTimer(self)
         self._refit.setSingleShot(True)
         self._refit.setInterval(0)
-        self._refit.timeout.connect(lambda: self.view.resizeColumnToContents(0))
+        self._refit.timeout.connect(self.fit_columns)
         for sig in (self.proxy.rowsInserted, self.proxy.modelReset, self.proxy.dataChanged,
-                    self.proxy.layoutChanged, self.view.expanded, self.view.collapsed):
+                    self.proxy.layoutChanged, self.view.expanded, self.view.collapsed,
+                    self.view.resized):
             sig.connect(lambda *_: self._refit.start())
         selection.changed.connect(self._selection_changed)
 
     def set_scene(self, scene) -> None:
         self.model.set_scene(scene)
         self.view.expandToDepth(1)
-        self.view.resizeColumnToContents(0)
+        self.fit_columns()
+
+    def fit_columns(self) -> None:
+        """Name: its contents, widened to fill what the Kind column leaves of the view."""
+        view = self.view
+        spare = view.viewport().width() - view.header().sectionSize(1)
+        view.setColumnWidth(0, max(view.sizeHintForColumn(0), spare))
 
     def _filter(self, text):
         self.proxy.setFilterFixedString(text)

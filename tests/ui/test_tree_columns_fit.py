@@ -1,0 +1,40 @@
+"""The Scene dock's columns fit its default width: Name takes what Kind leaves, Kind is sized to
+its longest label, and nothing needs a horizontal scroll bar (Example 6, both window sizes)."""
+
+import os
+
+import pytest
+
+from renderer.scene import RenderState
+
+pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
+
+
+def _settle(qtbot, win, size):
+    win.resize(*size)
+    win.reset_layout()
+    win.resize(*size)
+    qtbot.wait(60)
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
+def test_scene_tree_needs_no_horizontal_scrolling(qtbot, win, size):
+    _settle(qtbot, win, size)
+    view = win.tree.view
+    assert 300 <= win.docks[0].width() <= 360  # the default dock width
+    qtbot.waitUntil(lambda: view.horizontalScrollBar().maximum() == 0, timeout=2000)
+    win.add_node(RenderState("Render state"))  # the longest kind label
+    qtbot.waitUntil(lambda: view.horizontalScrollBar().maximum() == 0, timeout=2000)
+    fm = view.fontMetrics()
+    header = view.header()
+    assert header.sectionSize(1) >= fm.horizontalAdvance("Render state")  # Kind shows whole
+    assert header.sectionSize(0) + header.sectionSize(1) <= view.viewport().width()
+    for node in win.doc.scene.nodes:  # every name shows whole in the Name column
+        idx = win.tree.index_of_path(tuple(n.id for n in win.doc.scene.paths(node)[0]))
+        view.scrollTo(idx)
+        rect = view.visualRect(idx)
+        assert rect.left() + fm.horizontalAdvance(idx.data()) <= header.sectionSize(0), idx.data()
+    qtbot.wait(100)
+    assert not view.horizontalScrollBar().isVisible()
+    os.makedirs("/tmp/gui2", exist_ok=True)
+    win.grab().save(f"/tmp/gui2/tree-{size[0]}.png")
