@@ -105,7 +105,7 @@ class Viewport(QOpenGLWidget):
         hint = QLabel(HINT_TEXT, self)
         hint.setObjectName("first-run-hint")
         hint.setWordWrap(True)
-        hint.setFixedWidth(380)
+        hint.setFixedWidth(self._hint_width())
         hint.setAttribute(Qt.WA_TransparentForMouseEvents)
         hint.setStyleSheet(
             "QLabel { background: rgba(20, 20, 20, 200); color: #eee; padding: 8px; border-radius: 6px; }"
@@ -113,6 +113,16 @@ class Viewport(QOpenGLWidget):
         hint.move(12, 12)
         hint.adjustSize()
         return hint
+
+    def _hint_width(self) -> int:
+        """380 px, or less in a narrow viewport (the hint wraps instead of being cut off)."""
+        return max(120, min(380, self.width() - 24))
+
+    def resizeEvent(self, e) -> None:
+        super().resizeEvent(e)
+        if self.hint is not None:
+            self.hint.setFixedWidth(self._hint_width())
+            self.hint.adjustSize()
 
     def dismiss_hint(self) -> None:
         if self.hint is not None:

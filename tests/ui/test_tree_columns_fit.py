@@ -38,3 +38,14 @@ def test_scene_tree_needs_no_horizontal_scrolling(qtbot, win, size):
     assert not view.horizontalScrollBar().isVisible()
     os.makedirs("/tmp/gui2", exist_ok=True)
     win.grab().save(f"/tmp/gui2/tree-{size[0]}.png")
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
+def test_first_run_hint_fits_inside_the_viewport(qtbot, win, size):
+    _settle(qtbot, win, size)
+    vp = win.viewport
+    hint = vp.hint
+    assert hint is not None and hint.isVisible()
+    qtbot.waitUntil(lambda: hint.geometry().right() < vp.width(), timeout=2000)
+    assert hint.geometry().bottom() < vp.height()
+    assert hint.sizeHint().height() <= hint.height()  # wrapped, every line shown
