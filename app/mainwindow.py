@@ -56,6 +56,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
         }
         self.history = QUndoView(self.doc.undo_stack)
         self.history.setEmptyLabel("<opened>")
+        self.history.setWordWrap(True)  # entries name nodes and fields: wrap, never scroll sideways
+        self.history.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
         self.view_camera = ViewCameraPanel(self.viewport)
         self.docks = [
             self._dock("Scene", self.tree, Qt.LeftDockWidgetArea),

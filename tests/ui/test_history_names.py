@@ -145,3 +145,22 @@ def test_deleting_many_nodes_lists_the_first_names(qtbot, win):
         doc.add_node(doc.scene.root, lamp)
     doc.remove_paths([_path(win, lamp) for lamp in lights])
     assert _last(win) == "Delete Lamp 0, Lamp 1, Lamp 2 and 2 more"
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
+def test_long_history_entries_wrap_in_the_dock(qtbot, win, size):
+    win.resize(*size)
+    win.reset_layout()
+    win.resize(*size)
+    doc = win.doc
+    a = _node(win, "Primitive(SPHERE, 2.5, 20)")
+    t = _node(win, "makeTranslate(-2")
+    doc.instance_node(a, t)
+    doc.set_components(t, {"translation": (1, 2, 3), "rotation": (0, 1, 0), "scale": (1, 2, 1)})
+    qtbot.wait(50)
+    h = win.history
+    assert h.horizontalScrollBar().maximum() == 0
+    idx = h.model().index(h.model().rowCount() - 1, 0)
+    rect = h.visualRect(idx)
+    assert rect.right() <= h.viewport().width()
+    assert rect.height() > h.fontMetrics().height() * 1.5  # wrapped onto a second line
