@@ -69,3 +69,14 @@ def test_one_click_on_an_inactive_camera_makes_it_active_and_looks_through(qtbot
     qtbot.mouseClick(look, Qt.LeftButton)
     assert win.doc.scene.active_camera is cam and _through(win.viewport, cam)
     assert look.isChecked() and look.text().startswith("Stop")
+
+
+def test_an_old_camera_panel_does_not_follow_the_view_after_it_is_replaced(qtbot, win):
+    vp, cam = win.viewport, win.doc.scene.active_camera
+    _select(qtbot, win, cam)
+    assert _button(win).isChecked()
+    _select(qtbot, win, win.doc.scene.find(win.doc.scene.root.children[-1].id))  # another panel
+    c = vp.rect().center()
+    _drag(qtbot, vp, c, c + QPoint(40, 10))  # view_changed: the deleted panel is not called
+    vp.reset_view()
+    assert vp.look_through is cam
