@@ -13,9 +13,9 @@ from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QMessageBox, QUn
 from renderer import __version__
 from renderer import math as fm
 from renderer.scene import Geometry, Transform
-from widgets.camera import drawn_bounds
+from renderer.view import drawn_bounds
 from widgets.ctm_dialog import CtmDialog
-from widgets.help_dialog import ShortcutsDialog
+from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
 from widgets.scene_tree import TREE_BINDINGS, SceneTree
 from widgets.selection import Selection
@@ -51,9 +51,13 @@ class MainWindow(FileOpsMixin, QMainWindow):
             "look_through": lambda cam: self.viewport.reset_view(),
             # for CameraPanel's button: is the view through ``cam`` now (not just active)?
             "is_looking_through": lambda cam: self.viewport.look_through is cam,
+            "stop_looking": lambda: self.look_through_active(False),  # the free camera
+            "view_changed": self.viewport.view_changed,  # the panel's button follows the view
         }
         self.history = QUndoView(self.doc.undo_stack)
         self.history.setEmptyLabel("<opened>")
+        self.history.setWordWrap(True)  # entries name nodes and fields: wrap, never scroll sideways
+        self.history.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
         self.view_camera = ViewCameraPanel(self.viewport)
         self.docks = [
             self._dock("Scene", self.tree, Qt.LeftDockWidgetArea),
@@ -338,6 +342,14 @@ class MainWindow(FileOpsMixin, QMainWindow):
             BINDINGS, self.shortcut_list, self, tree_bindings=TREE_BINDINGS
         )
         self.shortcuts_dialog.exec()
+
+    def show_examples_help(self) -> None:
+        """Help > About the examples: non-modal, so the course text can be read beside it."""
+        from renderer.examples import EXAMPLES
+
+        self.examples_dialog = ExamplesDialog(EXAMPLES, self.open_example, self)
+        self.examples_dialog.setAttribute(Qt.WA_DeleteOnClose)
+        self.examples_dialog.show()
 
     def show_about(self) -> None:
         QMessageBox.about(
