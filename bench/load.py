@@ -11,6 +11,7 @@ Issue 8's target: each load under 2 s on this machine.
 
 from __future__ import annotations
 
+import gc
 import json
 import sys
 import tempfile
@@ -50,6 +51,8 @@ def _best(fn, repeats=3):
     best = float("inf")
     out = None
     for _ in range(repeats):
+        out = None  # free the last run's scene before timing the next one
+        gc.collect()
         t0 = time.process_time()
         out = fn()
         best = min(best, time.process_time() - t0)

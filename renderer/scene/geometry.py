@@ -45,6 +45,25 @@ class Geometry(Node):
         if material is not None:
             self.material = material
 
+    @classmethod
+    def from_values(cls, node_id: str, values: dict, skip=(), *, primitive: str | None = None,
+                    params=None, mesh: MeshData | None = None, source=None) -> Geometry:
+        """The loader's fast path (see ``Node.from_values``): fields from ``values``, and the
+        primitive with its parameters or a ready ``MeshData``."""
+        if (primitive is None) == (mesh is None):
+            raise ValueError("Geometry needs exactly one of a primitive name or a mesh")
+        node = cls.__new__(cls)
+        node._primitive, node._params, node._mesh = None, {}, None
+        node._source, node._material = _absolute(source), None
+        node._init_bare(node_id)
+        node._assign(values, skip)
+        if primitive is not None:
+            node._params = validate_params(primitive, dict(params or {}))
+            node._primitive = primitive
+        else:
+            node._mesh = mesh
+        return node
+
     # source ---------------------------------------------------------------------------------
     @property
     def primitive(self) -> str | None:

@@ -209,6 +209,7 @@ def _matrix(value, where):
 _SKIP = frozenset(("id", "kind", "children"))
 _SKIP_MATRIX = _SKIP | {"mode", "matrix"}
 _SKIP_POSE = _SKIP | {"pose"}
+_SKIP_GEOMETRY = _SKIP | {"primitive", "params", "mesh", "material"}
 
 
 def _file_fields(cls, d: dict, where: str, skip=()) -> dict:
@@ -273,8 +274,6 @@ def _make_node(d: dict, where: str, base_dir: Path | None) -> Node:
     if not isinstance(nid, str) or not nid:
         raise SceneFormatError(f"{where}: 'id' must be a non-empty string, got {quote(nid)}")
     cls = KINDS[kind]
-    name = d.get("name", kind.capitalize())
-    node_name = name if isinstance(name, str) and name.strip() else kind.capitalize()
     try:
         if kind == "geometry":
             mat = d.get("material")
@@ -284,10 +283,10 @@ def _make_node(d: dict, where: str, base_dir: Path | None) -> Node:
                     raise SceneFormatError(f"{where}: 'primitive' must be a name, got {quote(prim)}")
                 if not isinstance(params, dict):
                     raise SceneFormatError(f"{where}: 'params' must be an object")
-                node = Geometry(prim, node_name, id=nid, params=params)
+                node = Geometry.from_values(nid, d, _SKIP_GEOMETRY, primitive=prim, params=params)
             elif "mesh" in d:
                 mesh, src = _mesh_from(d["mesh"], where, base_dir)
-                node = Geometry(mesh=mesh, name=node_name, id=nid, source=src)
+                node = Geometry.from_values(nid, d, _SKIP_GEOMETRY, mesh=mesh, source=src)
             else:
                 raise SceneFormatError(f"{where}: a geometry node needs 'primitive' or 'mesh'")
             if mat is not None:
@@ -295,9 +294,8 @@ def _make_node(d: dict, where: str, base_dir: Path | None) -> Node:
                     raise SceneFormatError(f"{where}: 'material' must be an object or null")
                 values = _file_fields(Material, mat, f"{where} material")
                 if "name" not in mat:
-                    values["name"] = f"{node_name} material"
+                    values["name"] = f"{node.name} material"
                 node.material = Material.from_values(new_id(), values)
-            node.set_fields(**_file_fields(cls, d, where, skip=("primitive", "params", "mesh", "material")))
         elif kind == "transform":
             mode = d.get("mode", "components")
             if mode == "matrix":
@@ -350,6 +348,20 @@ def _link(by_id: dict, specs: list, root: Node, err) -> None:
                 stack.append(k)
     if indeg[root.id]:
         raise err(f"the root {root.name!r} is its own descendant (a cycle)")
+    if max(indeg.values()) > 1:  # something is shared: look for cycles and count the paths
+        _check_paths(by_id, kid_lists, indeg, root, err)
+    for nid in indeg:  # acyclic and bounded: attach directly, without per-edge checks
+        node = by_id[nid]
+        kids = [by_id[k] for k in kid_lists[nid]]
+        node._children.extend(kids)
+        for c in kids:
+            c._parents.append(node)
+
+
+def _check_paths(by_id, kid_lists, indeg, root, err) -> None:
+    """Kahn's algorithm over the reachable graph: a cycle leaves nodes unvisited; on the way,
+    count the paths to each node (a tree, where every in-degree is 1, needs neither)."""
+    indeg = dict(indeg)
     paths = {root.id: 1}
     ready, done, total = [root.id], 0, 0
     while ready:
@@ -370,12 +382,6 @@ def _link(by_id: dict, specs: list, root: Node, err) -> None:
     if done < len(indeg):
         stuck = by_id[next(k for k, v in indeg.items() if v > 0)]
         raise err(f"node {stuck.name!r} ({stuck.id}) is part of a cycle: a node cannot be its own descendant")
-    for nid in indeg:  # acyclic and bounded: attach directly, without per-edge checks
-        node = by_id[nid]
-        kids = [by_id[k] for k in kid_lists[nid]]
-        node._children.extend(kids)
-        for c in kids:
-            c._parents.append(node)
 
 
 def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
