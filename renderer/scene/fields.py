@@ -106,11 +106,20 @@ def _collect(cls) -> dict[str, Field]:
 
 
 # validators: each takes (value, label) and returns the immutable stored value ----------------
+_PLAIN = {float, int}
+
+
 def _floats(value, label, n):
-    if type(value) in (tuple, list) and len(value) == n and \
-            all(type(x) is float or (type(x) is int and abs(x) < 2**53) for x in value):
-        if all(map(math.isfinite, value)):  # the common case, without numpy's overhead
-            return tuple(float(x) for x in value)
+    if type(value) in (tuple, list) and len(value) == n and set(map(type, value)) <= _PLAIN:
+        try:  # the common case, without numpy's overhead
+            t = tuple(map(float, value))
+        except OverflowError:
+            t = None
+        if t is not None and all(map(math.isfinite, t)):
+            return t
+    if isinstance(value, str | bytes) or (
+            isinstance(value, list | tuple) and any(isinstance(x, str | bytes | bool) for x in value)):
+        raise ValueError(f"{label}: expected {n} numbers, got {quote(value)}")  # not "1" or true
     try:
         a = np.asarray(value, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError, OverflowError):
@@ -118,7 +127,7 @@ def _floats(value, label, n):
     if a.size != n:
         raise ValueError(f"{label}: expected {n} numbers, got {a.size}")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{label}: {a.tolist()} contains NaN or infinity")
+        raise ValueError(f"{label}: {quote(a.tolist())} contains NaN or infinity")
     return tuple(float(x) for x in a)
 
 

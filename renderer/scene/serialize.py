@@ -31,6 +31,7 @@ from __future__ import annotations
 import gc
 import json
 import os
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -168,8 +169,27 @@ def _parse_int(text: str) -> int | float:
     return int(text)
 
 
+@contextmanager
+def _collector_paused():
+    """A big file makes a million small objects at once, and the cycle collector would scan
+    them again and again while they are made (a quarter of the load time); none of them is
+    garbage yet, so pause it for the load."""
+    was_on = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_on:
+            gc.enable()
+
+
 def loads(text: str, base_dir: Path | None = None, origin: str = "scene") -> Scene:
     """A ``Scene`` from scene-file text; ``base_dir`` resolves relative mesh files."""
+    with _collector_paused():
+        return _loads(text, base_dir, origin)
+
+
+def _loads(text: str, base_dir: Path | None, origin: str) -> Scene:
     try:
         data = json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except SceneFormatError as exc:
@@ -384,15 +404,30 @@ def _check_paths(by_id, kid_lists, indeg, root, err) -> None:
         raise err(f"node {stuck.name!r} ({stuck.id}) is part of a cycle: a node cannot be its own descendant")
 
 
+class _Where:
+    """``nodes[12] (Arm)``: where a node is in the file, formatted only for a message."""
+
+    __slots__ = ("i", "d")
+
+    def __init__(self, i: int, d: dict):
+        self.i, self.d = i, d
+
+    def __str__(self) -> str:
+        name = self.d.get("name")
+        if isinstance(name, str):
+            return f"nodes[{self.i}] ({name[:40]}{'...' if len(name) > 40 else ''})"
+        return f"nodes[{self.i}]"
+
+    __format__ = lambda self, spec: format(str(self), spec)  # noqa: E731
+
+
 def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
     by_id: dict[str, Node] = {}
     specs = []
     for i, d in enumerate(nodes):
-        where = f"nodes[{i}]"
         if not isinstance(d, dict):
-            raise err(f"{where}: each node must be an object")
-        if isinstance(d.get("name"), str):
-            where += f" ({d['name'][:40]}{'...' if len(d['name']) > 40 else ''})"
+            raise err(f"nodes[{i}]: each node must be an object")
+        where = _Where(i, d)
         try:
             node = _make_node(d, where, base_dir)
         except SceneFormatError as exc:
@@ -423,14 +458,8 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
         raise err("'nodes' must be a non-empty list")
     if len(nodes) > MAX_NODES:
         raise err(f"{len(nodes):,} nodes: the limit is {MAX_NODES:,}")
-    gc_was_on = gc.isenabled()
-    gc.disable()  # ~25% of a big load is the cycle collector scanning the new nodes
-    try:
-        with POOL.deferred():
-            by_id, specs = _make_nodes(nodes, base_dir, err)
-    finally:
-        if gc_was_on:
-            gc.enable()
+    with POOL.deferred():
+        by_id, specs = _make_nodes(nodes, base_dir, err)
     rid = data.get("root")
     root = by_id.get(rid) if _is_id(rid) else None
     if root is None:
