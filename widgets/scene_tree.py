@@ -113,6 +113,7 @@ class SceneTree(QWidget):
         self.view.setDragEnabled(True)
         self.view.setAcceptDrops(True)
         self.view.setDropIndicatorShown(True)
+        self.view.setTextElideMode(Qt.ElideMiddle)
         self.view.setEditTriggers(QAbstractItemView.DoubleClicked | QAbstractItemView.EditKeyPressed)
         self.view.setContextMenuPolicy(Qt.CustomContextMenu)
         self.view.customContextMenuRequested.connect(self._menu)
@@ -140,11 +141,14 @@ class SceneTree(QWidget):
         self.view.expandToDepth(1)
         self.fit_columns()
 
+    MIN_NAME_WIDTH = 120  # below this the Name column scrolls rather than shrinking further
+
     def fit_columns(self) -> None:
-        """Name: its contents, widened to fill what the Kind column leaves of the view."""
+        """Name fills what the Kind column leaves of the view; a name longer than that is elided
+        in the middle (its tooltip has it whole), so the dock never scrolls sideways."""
         view = self.view
         spare = view.viewport().width() - view.header().sectionSize(1)
-        view.setColumnWidth(0, max(view.sizeHintForColumn(0), spare))
+        view.setColumnWidth(0, max(self.MIN_NAME_WIDTH, spare))
 
     def _filter(self, text):
         self.proxy.setFilterFixedString(text)
