@@ -53,14 +53,16 @@ def test_first_run_hint_fits_inside_the_viewport(qtbot, win, size):
 
 @pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
 def test_long_names_are_elided_not_scrolled(qtbot, win, size):
-    win.open_example("1j")  # nested glTranslatef(-1, 0, 0) rows, wider than the dock
+    from PySide6.QtCore import Qt
+
+    win.open_example("1j")  # nested glTranslatef(-1, 0, 0) rows, wider than a narrowed dock
     _settle(qtbot, win, size)
+    win.resizeDocks([win.docks[0]], [280], Qt.Horizontal)  # as a user may drag it
+    qtbot.wait(60)
     view = win.tree.view
     view.expandAll()
     qtbot.wait(60)
     qtbot.waitUntil(lambda: view.horizontalScrollBar().maximum() == 0, timeout=2000)
     long = next(n for n in win.doc.scene.nodes if n.name.startswith("glTranslatef(-1"))
     idx = win.tree.index_of_path(tuple(n.id for n in win.doc.scene.paths(long)[0]))
-    from PySide6.QtCore import Qt
-
     assert long.name in idx.data(Qt.ToolTipRole)  # the whole name is one hover away
