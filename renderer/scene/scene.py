@@ -20,6 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .cache import WorldCache
+from .limits import MAX_PATHS
 from .node import Group, Node
 from .pool import POOL
 from .state import RenderState
@@ -51,6 +52,8 @@ class Scene:
         self.state_version = 0
         self.root = root if root is not None else Group("Root")
         self._bind(self.root)
+        self._instances = subtree_instances(self.root)  # paths from the root (see limits)
+        self._pending = 0
         self.settings = settings if settings is not None else RenderState.defaults()
         self.settings._scene = self
         self._active_camera: Camera | None = None
@@ -72,9 +75,16 @@ class Scene:
             other = self._nodes.get(n.id)
             if other is not None and other is not n:
                 raise ValueError(f"a different node with id {n.id!r} is already in the scene")
+        added = paths_to(parent, self) * subtree_instances(child)
+        if self._instances + added > MAX_PATHS:  # twenty Ctrl+drags under shared nodes: 2^20
+            raise ValueError(
+                f"adding {child.name!r} under {parent.name!r} would make {self._instances + added:,} "
+                f"instances (paths from the root); the limit is {MAX_PATHS:,}")
+        self._pending = added
         self._emit(SceneEvent("about_to_insert", child, parent, index))
 
     def _inserted(self, parent, index, child) -> None:
+        self._instances += self._pending
         self._bind(child)
         parked = self._parked_camera
         if parked is not None and self._active_camera is None and parked._scene is self:
@@ -84,9 +94,11 @@ class Scene:
         self._emit(SceneEvent("inserted", child, parent, index))
 
     def _about_to_remove(self, parent, index, child) -> None:
+        self._pending = paths_to(parent, self) * subtree_instances(child)
         self._emit(SceneEvent("about_to_remove", child, parent, index))
 
     def _removed(self, parent, index, child) -> None:
+        self._instances -= self._pending
         reachable = {id(n) for n in self.root.walk()}
         for n in child.walk():
             if id(n) not in reachable:
@@ -203,3 +215,38 @@ class TransformBatch:
             raise ValueError("TransformBatch.set: the matrices contain NaN or infinity")
         POOL.write_many(self.slots, m)
         self.scene._emit(SceneEvent("matrices", None))
+
+
+def paths_to(node: Node, scene: Scene) -> int:
+    """How many paths lead from the scene's root to ``node`` (through parents in the scene),
+    exactly; 1 for a node not yet in the scene's graph."""
+    memo: dict[int, int] = {}
+    stack = [(node, False)]
+    while stack:
+        n, ready = stack.pop()
+        if id(n) in memo:
+            continue
+        ups = [p for p in n._parents if p._scene is scene]
+        if ready or not ups:
+            memo[id(n)] = 1 if not ups else sum(memo[id(p)] for p in ups)
+            continue
+        stack.append((n, True))
+        stack.extend((p, False) for p in ups if id(p) not in memo)
+    return memo[id(node)]
+
+
+def subtree_instances(node: Node) -> int:
+    """Instances of ``node``'s subtree below one path to it: paths from ``node`` to every node
+    under it (itself included), exactly."""
+    memo: dict[int, int] = {}
+    stack = [(node, False)]
+    while stack:
+        n, ready = stack.pop()
+        if id(n) in memo:
+            continue
+        if ready:
+            memo[id(n)] = 1 + sum(memo[id(c)] for c in n._children)
+            continue
+        stack.append((n, True))
+        stack.extend((c, False) for c in n._children if id(c) not in memo)
+    return memo[id(node)]

@@ -363,3 +363,29 @@ def test_a_scene_file_that_is_a_fifo_or_a_folder_is_refused_at_once(tmp_path):
         load_scene(fifo)
     with pytest.raises(SceneFormatError, match="folder"):
         load_scene(tmp_path)
+
+
+def test_instancing_that_would_pass_the_path_limit_is_refused():
+    from renderer.scene.scene import paths_to, subtree_instances
+
+    root = Group("Root")
+    scene = Scene(root)
+    node = root.add_child(Group("L0"))
+    for i in range(1, 30):  # each level holds the one below twice: paths double per level
+        nxt = Group(f"L{i}")
+        try:
+            a, b = node.add_child(Transform(name=f"a{i}")), node.add_child(Transform(name=f"b{i}"))
+            a.add_child(nxt)
+            b.add_child(nxt)
+        except ValueError as exc:
+            assert f"limit is {MAX_PATHS:,}" in str(exc) and 2 ** i > MAX_PATHS / 4
+            break
+        node = nxt
+    else:
+        pytest.fail("2^29 instances were accepted")
+    assert subtree_instances(root) == scene._instances <= MAX_PATHS
+    assert paths_to(node, scene) == len(scene.cache.instances(node))  # the cache agrees
+    assert len(scene.cache.nodes) == scene._instances
+    node.parents[0].parents[0].remove_child(node.parents[0])  # removing takes instances away
+    scene.cache.update()
+    assert subtree_instances(root) == scene._instances == len(scene.cache.nodes)
