@@ -44,7 +44,8 @@ class SceneEvent(NamedTuple):
 class Scene:
     """A scene graph with a root ``Group``, scene-wide ``settings`` and an active camera."""
 
-    def __init__(self, root: Node | None = None, settings: RenderState | None = None):
+    def __init__(self, root: Node | None = None, settings: RenderState | None = None,
+                 _instances: int | None = None):
         self.serial = next(_serials)  # unique per scene, unlike id(), for caches keyed by scene
         self._listeners: list[Callable[[SceneEvent], None]] = []
         self._nodes: dict[str, Node] = {}
@@ -52,7 +53,8 @@ class Scene:
         self.state_version = 0
         self.root = root if root is not None else Group("Root")
         self._bind(self.root)
-        self._instances = subtree_instances(self.root)  # paths from the root (see limits)
+        # paths from the root (see limits); a loader that counted them already passes the count
+        self._instances = subtree_instances(self.root) if _instances is None else _instances
         self._pending = 0
         self.settings = settings if settings is not None else RenderState.defaults()
         self.settings._scene = self

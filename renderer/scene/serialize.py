@@ -343,9 +343,10 @@ def _is_id(v) -> bool:
     return isinstance(v, str) and bool(v)
 
 
-def _link(by_id: dict, specs: list, root: Node, err) -> None:
+def _link(by_id: dict, specs: list, root: Node, err) -> int:
     """Attach every node's children (file order), refusing unknown ids, repeats, cycles and
-    graphs whose paths would explode; linear in the size of the graph."""
+    graphs whose paths would explode; linear in the size of the graph.  Returns the number of
+    instances (paths from the root)."""
     kid_lists: dict[str, list] = {}
     for where, node, kids in specs:
         if not isinstance(kids, list):
@@ -368,17 +369,19 @@ def _link(by_id: dict, specs: list, root: Node, err) -> None:
                 stack.append(k)
     if indeg[root.id]:
         raise err(f"the root {root.name!r} is its own descendant (a cycle)")
+    total = len(indeg)  # in a tree, one instance per node
     if max(indeg.values()) > 1:  # something is shared: look for cycles and count the paths
-        _check_paths(by_id, kid_lists, indeg, root, err)
+        total = _check_paths(by_id, kid_lists, indeg, root, err)
     for nid in indeg:  # acyclic and bounded: attach directly, without per-edge checks
         node = by_id[nid]
         kids = [by_id[k] for k in kid_lists[nid]]
         node._children.extend(kids)
         for c in kids:
             c._parents.append(node)
+    return total
 
 
-def _check_paths(by_id, kid_lists, indeg, root, err) -> None:
+def _check_paths(by_id, kid_lists, indeg, root, err) -> int:
     """Kahn's algorithm over the reachable graph: a cycle leaves nodes unvisited; on the way,
     count the paths to each node (a tree, where every in-degree is 1, needs neither)."""
     indeg = dict(indeg)
@@ -402,6 +405,7 @@ def _check_paths(by_id, kid_lists, indeg, root, err) -> None:
     if done < len(indeg):
         stuck = by_id[next(k for k, v in indeg.items() if v > 0)]
         raise err(f"node {stuck.name!r} ({stuck.id}) is part of a cycle: a node cannot be its own descendant")
+    return total
 
 
 class _Where:
@@ -464,7 +468,7 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
     root = by_id.get(rid) if _is_id(rid) else None
     if root is None:
         raise err(f"'root' {quote(rid)} is not a node in this file")
-    _link(by_id, specs, root, err)
+    instances = _link(by_id, specs, root, err)
     settings = data.get("settings", {})
     if not isinstance(settings, dict):
         raise err("'settings' must be an object")
@@ -476,7 +480,7 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
         st.set_fields(**{k: _tuple(v) for k, v in settings.items()})
     except (ValueError, TypeError, OverflowError) as exc:
         raise err(f"settings: {str(exc)[:300]}") from None
-    scene = Scene(root, st)
+    scene = Scene(root, st, _instances=instances)
     cam = data.get("active_camera")
     if cam is not None:
         node = by_id.get(cam) if _is_id(cam) else None

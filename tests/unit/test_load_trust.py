@@ -210,6 +210,9 @@ def test_random_valid_scenes_save_and_load_equal(scene):
     text = dumps(scene)
     again = loads(text)
     assert dumps(again) == text
+    from renderer.scene.scene import subtree_instances
+
+    assert again._instances == subtree_instances(again.root) == scene._instances
     for n in scene.nodes:
         assert np.allclose(again.world_matrices(again.find(n.id)), scene.world_matrices(n))
         assert len(again.find(n.id).parents) == len(n.parents)
