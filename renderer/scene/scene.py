@@ -222,33 +222,29 @@ class TransformBatch:
 def paths_to(node: Node, scene: Scene) -> int:
     """How many paths lead from the scene's root to ``node`` (through parents in the scene),
     exactly; 1 for a node not yet in the scene's graph."""
-    memo: dict[int, int] = {}
-    stack = [(node, False)]
-    while stack:
-        n, ready = stack.pop()
-        if id(n) in memo:
-            continue
-        ups = [p for p in n._parents if p._scene is scene]
-        if ready or not ups:
-            memo[id(n)] = 1 if not ups else sum(memo[id(p)] for p in ups)
-            continue
-        stack.append((n, True))
-        stack.extend((p, False) for p in ups if id(p) not in memo)
-    return memo[id(node)]
+    return _dag_sum(node, lambda n: [p for p in n._parents if p._scene is scene],
+                    lambda n, ups: 0 if ups else 1)
 
 
 def subtree_instances(node: Node) -> int:
     """Instances of ``node``'s subtree below one path to it: paths from ``node`` to every node
     under it (itself included), exactly."""
+    return _dag_sum(node, lambda n: n._children, lambda n, kids: 1)
+
+
+def _dag_sum(node, neighbours, own) -> int:
+    """``f(n) = own(n, nb) + sum(f(m) for m in nb)`` with ``nb = neighbours(n)``, over a DAG,
+    each node once (iterative post-order, so any depth works)."""
     memo: dict[int, int] = {}
     stack = [(node, False)]
     while stack:
         n, ready = stack.pop()
         if id(n) in memo:
             continue
-        if ready:
-            memo[id(n)] = 1 + sum(memo[id(c)] for c in n._children)
+        nb = neighbours(n)
+        if ready or not nb:
+            memo[id(n)] = own(n, nb) + sum(memo[id(m)] for m in nb)
             continue
         stack.append((n, True))
-        stack.extend((c, False) for c in n._children if id(c) not in memo)
+        stack.extend((m, False) for m in nb if id(m) not in memo)
     return memo[id(node)]
