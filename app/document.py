@@ -110,6 +110,9 @@ class Document(QObject):
         self._edit(geometry, change, f"{'Give' if enabled else 'Remove'} {geometry.name} its own material")
 
     def set_settings(self, values: dict, merge=None) -> None:
+        nulls = [k for k, v in values.items() if v is None]
+        if nulls:  # None inherits in a render state node; at the top there is nothing to inherit
+            raise ValueError(f"scene setting {nulls[0]!r} needs a value, not None")
         self.undo_stack.push(EditSettings(self, values, "Edit scene settings", merge))
 
     def set_active_camera(self, camera) -> None:

@@ -11,3 +11,4 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import renderer.offscreen  # noqa: E402,F401  (sets PyOpenGL's platform before OpenGL loads)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "gl"))  # the fixed-function reference
+sys.path.insert(0, str(Path(__file__).resolve().parent / "support"))  # fuzz inputs (scene_mutations)

@@ -378,7 +378,7 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
         if not isinstance(d, dict):
             raise err(f"{where}: each node must be an object")
         if isinstance(d.get("name"), str):
-            where += f" ({d['name'][:40]}{'...' if len(d['name']) > 40 else ''})"
+            where += f" ({_printable(d['name'][:40])}{'...' if len(d['name']) > 40 else ''})"
         try:
             node = _make_node(d, where, base_dir)
         except SceneFormatError as exc:
@@ -399,6 +399,10 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
     unknown = [k for k in settings if k not in STATE_FIELDS]
     if unknown:
         raise err(f"settings: unknown setting {quote(unknown[0])}")
+    nulls = [k for k, v in settings.items() if v is None]
+    if nulls:  # None means "inherit" in a render state node; the scene's settings have values
+        raise err(f"settings: {quote(nulls[0])} is null; a scene setting needs a value "
+                  "(leave it out for the default)")
     try:
         st.set_fields(**{k: _tuple(v) for k, v in settings.items()})
     except (ValueError, TypeError, OverflowError) as exc:
@@ -411,6 +415,12 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
             raise err(f"'active_camera' {quote(cam)} is not a camera in the scene")
         scene.active_camera = node
     return scene
+
+
+def _printable(name: str) -> str:
+    """``name`` with control characters escaped (``\\n`` stays two characters), so that a node
+    named with a line break still gives a one-line message."""
+    return name if name.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in name)
 
 
 def _tuple(v):

@@ -58,6 +58,15 @@ def test_a_deleted_parent_is_not_a_parent(doc):
     assert a.scene is None and b.scene is None and len(dumps(doc.scene)) == len(start)
 
 
+def test_a_scene_setting_cannot_be_set_to_none(doc):
+    # None inherits in a render state node; in the scene's settings it would be saved as
+    # "left out" and reload as the default (found by the scene mutation fuzz, via the loader)
+    before, count = dumps(doc.scene), doc.undo_stack.count()
+    with pytest.raises(ValueError, match="'clear_color' needs a value"):
+        doc.set_settings({"lighting": False, "clear_color": None})
+    assert dumps(doc.scene) == before and doc.undo_stack.count() == count
+
+
 # property-based undo sequences ---------------------------------------------------------------
 _OPS = st.lists(st.tuples(st.sampled_from(["add", "delete", "move", "instance", "unique", "edit",
                                            "duplicate", "camera", "undo", "redo"]),

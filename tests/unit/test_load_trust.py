@@ -256,6 +256,27 @@ def test_unhashable_and_wrong_type_values_name_file_node_and_field(path, value, 
     assert msg.startswith("bad.json: ") and where in msg and "\n" not in msg
 
 
+@pytest.mark.parametrize("name", ["\n\t", "two\nlines", "tab\there\r"])
+def test_a_node_name_with_line_breaks_still_gives_one_line(name):
+    # found by the mutation fuzz (test_scene_mutation_fuzz): the name went into the message raw
+    text = _mutate(["nodes", 1, "name"], name).replace('"primitive": "cube"', '"primitive": "cub"')
+    with pytest.raises(SceneFormatError) as info:
+        loads(text, None, "bad.json")
+    msg = str(info.value)
+    assert msg.startswith("bad.json: nodes[1] (") and "\n" not in msg and "\r" not in msg, msg
+    assert repr(name)[1:-1][:6] in msg  # shown escaped
+
+
+@pytest.mark.parametrize("key", ["clear_color", "lighting", "shading", "fog_density"])
+def test_a_null_scene_setting_is_refused_not_dropped_on_the_next_save(key):
+    # found by the mutation fuzz: null loaded as "inherit", the save left it out, and the file
+    # then reloaded with the default: load, save, load was not what was loaded
+    with pytest.raises(SceneFormatError, match=rf"^bad\.json: settings: '{key}' is null"):
+        loads(_mutate(["settings"], {key: None}), None, "bad.json")
+    state = _mutate(["nodes", 1], {"id": "g", "kind": "render_state", "clear_color": None})
+    assert loads(state).find("g").clear_color is None  # in a render state node null inherits
+
+
 @pytest.mark.parametrize("literal", ["1e999", "-1e999"])
 def test_numbers_beyond_double_precision_name_node_and_field(literal):
     text = _doc(_BASE).replace('"kind": "geometry"', f'"kind": "geometry", "color": [{literal}, 0, 0]')
