@@ -15,8 +15,9 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
 from renderer import math as fm
-from renderer.scene import Scene, Transform, load_scene, save_scene
+from renderer.scene import STATE_FIELDS, Scene, Transform, load_scene, save_scene
 from renderer.scene.copy import clone
+from renderer.scene.fields import quote
 
 from .commands import AddChild, EditNode, EditSettings, MoveChild, RemoveChild, SetActiveCamera
 
@@ -110,6 +111,9 @@ class Document(QObject):
         self._edit(geometry, change, f"{'Give' if enabled else 'Remove'} {geometry.name} its own material")
 
     def set_settings(self, values: dict, merge=None) -> None:
+        unknown = [k for k in values if k not in STATE_FIELDS]
+        if unknown:
+            raise ValueError(f"unknown scene setting {quote(unknown[0])}")
         nulls = [k for k, v in values.items() if v is None]
         if nulls:  # None inherits in a render state node; at the top there is nothing to inherit
             raise ValueError(f"scene setting {nulls[0]!r} needs a value, not None")
@@ -135,8 +139,8 @@ class Document(QObject):
                 raise ValueError("the root cannot be deleted")
             pairs.append((self.scene.find(p[-2]), self.scene.find(p[-1])))
         with self.macro(f"Delete {len(pairs)} node(s)" if len(pairs) > 1 else f"Delete {pairs[0][1].name}"):
-            for parent, node in pairs:
-                if node in parent.children:
+            for parent, node in pairs:  # skip what went with a node deleted before it
+                if parent in self.scene and node in parent.children:
                     self.undo_stack.push(RemoveChild(self, parent.id, node.id, f"Delete {node.name}"))
 
     def move_node(self, node, old_parent, new_parent, index=None, keep_world=True, path=None) -> None:

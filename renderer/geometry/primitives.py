@@ -252,28 +252,45 @@ def plane(width: float = 10.0, depth: float = 10.0, divisions: int = 10) -> Mesh
     return MeshData(pos, tris, nrm, uv, edges=edges, name=f"plane({width:g}x{depth:g})")
 
 
+def _float(v) -> float:
+    """``float(v)``, or NaN for what is not a number (the callers' range checks then refuse it,
+    naming the parameter; ``float([1])`` alone would say neither which one nor the value)."""
+    try:
+        return float(v)
+    except (TypeError, ValueError, OverflowError):
+        return math.nan
+
+
+def quote(v) -> str:
+    """``repr(v)`` cut short: a message never repeats a huge value."""
+    r = f"<{type(v).__name__} of {len(v):,} items>" if isinstance(v, str | list | dict) and len(v) > 600 \
+        else repr(v)
+    return r if len(r) <= 60 else r[:56] + " ..."
+
+
 def _pos(name):
     def check(v):
-        v = float(v)
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive number, got {v!r}")
-        return v
+        f = _float(v)
+        if not (math.isfinite(f) and f > 0):
+            raise ValueError(f"{name} must be a positive number, got {quote(v)}")
+        return f
     return check
 
 
 def _count(name, lo, hi=4096):
     def check(v):
-        if isinstance(v, bool) or int(v) != v or not lo <= int(v) <= hi:
-            raise ValueError(f"{name} must be a whole number from {lo} to {hi}, got {v!r}")
-        return int(v)
+        f = _float(v)
+        if isinstance(v, bool) or not math.isfinite(f) or int(f) != v or not lo <= int(f) <= hi:
+            raise ValueError(f"{name} must be a whole number from {lo} to {hi}, got {quote(v)}")
+        return int(f)
     return check
 
 
 def _step(v):
-    v = float(v)
-    if not (math.isfinite(v) and 0.5 <= v <= 80.0):
-        raise ValueError(f"step must be between 0.5 and 80 degrees, got {v!r}")
-    return v
+    f = _float(v)
+    if not (math.isfinite(f) and 0.5 <= f <= 80.0):
+        raise ValueError(f"step must be between 0.5 and 80 degrees, got {quote(v)}")
+    return f
 
 
 # the parameters that set how many vertices a primitive has
@@ -329,7 +346,7 @@ def validate_params(name: str, params: dict) -> dict:
     for key, (default, check) in spec.items():
         try:
             out[key] = check(params.get(key, default))
-        except (TypeError, ValueError) as exc:
+        except (TypeError, ValueError, OverflowError) as exc:  # int(inf) is an OverflowError
             raise ValueError(f"{name}: {exc}") from None
     count = _vertex_count(name, out)
     if count > MAX_PRIMITIVE_VERTICES:

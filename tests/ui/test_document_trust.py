@@ -65,6 +65,26 @@ def test_a_scene_setting_cannot_be_set_to_none(doc):
     with pytest.raises(ValueError, match="'clear_color' needs a value"):
         doc.set_settings({"lighting": False, "clear_color": None})
     assert dumps(doc.scene) == before and doc.undo_stack.count() == count
+    with pytest.raises(ValueError, match="unknown scene setting 'bogus'"):  # was an AttributeError
+        doc.set_settings({"lighting": False, "bogus": 1})
+    assert dumps(doc.scene) == before and doc.undo_stack.count() == count
+
+
+def test_deleting_a_node_and_its_descendant_together_is_one_step(doc):
+    # found by the undo soak: the descendant went with its ancestor, and deleting it next raised
+    # half-way through the macro (the ancestor's delete stayed pushed, the call still failed)
+    a = Group("A")
+    t = Transform(translation=(1, 0, 0))
+    g = Geometry("cube", "Leaf")
+    doc.add_node(doc.scene.root, a)
+    doc.add_node(a, t)
+    doc.add_node(t, g)
+    before, count = dumps(doc.scene), doc.undo_stack.count()
+    root = doc.scene.root.id
+    doc.remove_paths([[root, a.id], [root, a.id, t.id, g.id], [root, a.id, t.id]])
+    assert a not in doc.scene and g not in doc.scene and doc.undo_stack.count() == count + 1
+    doc.undo_stack.undo()
+    assert dumps(doc.scene) == before and g.parents == (t,)
 
 
 # property-based undo sequences ---------------------------------------------------------------

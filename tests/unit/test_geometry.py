@@ -54,6 +54,21 @@ def test_color_cube_and_rgb_triangle_colours():
     assert np.allclose(t.positions[0], (0, 1, 0)) and np.allclose(t.colors[0], (1, 0, 0, 1))
 
 
+@pytest.mark.parametrize("params, where", [
+    (dict(slices=float("inf")), "slices"), (dict(stacks=float("nan")), "stacks"),
+    (dict(slices=-float("inf")), "slices"), (dict(radius=[1]), "radius"), (dict(radius={}), "radius"),
+    (dict(slices=[8]), "slices"), (dict(stacks=2 ** 70), "stacks"),
+])
+def test_infinite_or_unconvertible_parameters_are_a_value_error_naming_the_parameter(params, where):
+    # found by the undo soak: set_params(slices=inf) raised OverflowError out of the editor
+    from renderer.scene import Geometry
+
+    g = Geometry("sphere")
+    with pytest.raises(ValueError, match=f"^sphere: {where} must be"):
+        g.set_params(**params)
+    assert g.params == {"radius": 1.0, "slices": 16, "stacks": 16}
+
+
 def test_primitive_parameters_are_validated():
     with pytest.raises(ValueError, match="radius must be a positive"):
         build("sphere", radius=-1)
