@@ -193,16 +193,19 @@ def _cmd_render(argv) -> int:
     p.add_argument("--samples", type=_samples, default=0,
                    help=f"multisample anti-aliasing, 0 to {MAX_SAMPLES} (e.g. 4)")
     args = p.parse_args(argv)
+    import numpy as np
+
     from renderer.errors import ContextError
 
-    try:
-        out = check_output(args.output)  # before the (slow) scene load and render
-        scene = load_any(args.scene)
-        if args.shading:
-            scene.settings.shading = args.shading
-        if args.wireframe:
-            scene.settings.polygon_mode = "line"
-        stats = render_to_file(scene, out, args.size, args.samples)
+    try:  # numpy's overflow warnings (a scene out near 1e308) are not the user's: stderr stays one line
+        with np.errstate(all="ignore"):
+            out = check_output(args.output)  # before the (slow) scene load and render
+            scene = load_any(args.scene)
+            if args.shading:
+                scene.settings.shading = args.shading
+            if args.wireframe:
+                scene.settings.polygon_mode = "line"
+            stats = render_to_file(scene, out, args.size, args.samples)
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2

@@ -40,9 +40,23 @@ def scene_camera_matrices(scene, aspect: float) -> tuple[np.ndarray, np.ndarray]
     """``(view, projection)``: the scene's active camera, else a 45-degree camera framing it."""
     cam = scene.active_camera
     if cam is not None:
-        return fm.invert(scene.world_matrix(cam)), cam.projection_matrix(aspect)
-    sphere = scene.bounding_sphere()
-    center, radius = sphere if sphere is not None else (np.zeros(3), 1.0)
-    view, _ = framing_view(center, radius, 45.0)
-    near, far = fitted_near_far(view, scene.bounds())
+        with np.errstate(all="ignore"):
+            world = scene.world_matrix(cam)
+        if not fm.is_invertible(world):  # its parents' transforms overflow double precision
+            raise ValueError(f"camera {cam.name!r} cannot be looked through: its place in the world "
+                             "is not a finite, invertible matrix")
+        return fm.invert(world), cam.projection_matrix(aspect)
+    with np.errstate(all="ignore"):  # a scene out near 1e308 overflows: it gets the origin's view
+        bounds = scene.bounds()
+        view = None
+        if bounds is not None and np.all(np.isfinite(bounds)):
+            center, radius = scene.bounding_sphere()
+            try:
+                view, _ = framing_view(center, radius, 45.0)
+                near, far = fitted_near_far(view, bounds)
+            except ValueError:  # the eye, standing back, is beyond double precision
+                view = None
+        if view is None or not (math.isfinite(near) and math.isfinite(far)):
+            view, _ = framing_view(np.zeros(3), 1.0, 45.0)
+            near, far = fitted_near_far(view, None)
     return view, fm.perspective(45.0, aspect, near, far)

@@ -108,3 +108,31 @@ def test_a_device_or_fifo_named_as_the_scene_is_refused(tmp_path):
     os.mkfifo(tmp_path / "s.json")
     one_line_status_2(frustum("render", str(tmp_path / "s.json"), "-o", str(tmp_path / "o.png")),
                       "is a FIFO, not a regular file")
+
+
+def _far_scene(tmp_path, with_camera):
+    import json
+
+    kids = ["g", "c"] if with_camera else ["g"]
+    nodes = [{"id": "r", "kind": "group", "children": ["a"]},
+             {"id": "a", "kind": "transform", "translation": [1e308, 0, 0], "children": ["b"]},
+             {"id": "b", "kind": "transform", "translation": [1e308, 0, 0], "children": kids},
+             {"id": "g", "kind": "geometry", "primitive": "cube"}]
+    if with_camera:
+        nodes.append({"id": "c", "kind": "camera", "name": "Far cam"})
+    p = tmp_path / "far.json"
+    p.write_text(json.dumps({"format": "frustum-scene", "version": 1, "root": "r", "nodes": nodes,
+                             "active_camera": "c" if with_camera else None}))
+    return p
+
+
+def test_a_scene_beyond_double_precision_renders_or_is_one_line(tmp_path):
+    # found following numpy overflow warnings in the undo soak: a translation of 1e308 (a valid
+    # number) under another made the framing camera infinite: warnings on stderr, then a look_at error
+    out = frustum("render", str(_far_scene(tmp_path, False)), "-o", str(tmp_path / "o.png"),
+                  "--size", "32x24")
+    assert out.returncode == 0 and out.stderr == "", out.stderr
+    out = frustum("render", str(_far_scene(tmp_path, True)), "-o", str(tmp_path / "o2.png"),
+                  "--size", "32x24")
+    one_line_status_2(out, "frustum: camera 'Far cam'", "not a finite")
+    assert not (tmp_path / "o2.png").exists()

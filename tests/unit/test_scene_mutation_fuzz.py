@@ -72,6 +72,7 @@ def test_the_cli_renders_or_refuses_mutated_files_in_one_line(tmp_path):
             assert len(r.stderr.strip().splitlines()) == 1, f"{name}: {r.stderr[:2000]!r}"
             assert not out.exists()
         else:
+            assert r.stderr == "", f"{name}: {r.stderr[:2000]!r}"
             assert out.stat().st_size > 0
             out.unlink()
     print(f"\ncli fuzz: {len(sample)} files, {codes[0]} rendered, {codes[2]} refused, 0 crashed")
