@@ -1,7 +1,7 @@
 # The two commands the README gives: `make run` and `make test`. Both set the machine up first.
 XVFB := xvfb-run -a -s "-screen 0 1920x1080x24"
 
-.PHONY: setup run test lint bench package package-smoke
+.PHONY: setup run test stress lint bench package package-smoke
 
 setup:
 	@scripts/setup.sh
@@ -13,6 +13,11 @@ run: setup
 test: setup
 	.venv/bin/ruff check .
 	$(XVFB) .venv/bin/python -m pytest $(PYTEST_ARGS)
+
+# the long robustness probes of tests/stress (skipped by make test): 2,500 mutated scene files,
+# 100 kill -9s during saves, 1,000-step undo sequences, a 2,000-frame render churn
+stress: setup
+	FRUSTUM_STRESS=1 $(XVFB) .venv/bin/python -m pytest tests/stress -q -s -m stress $(PYTEST_ARGS)
 
 bench: setup
 	.venv/bin/python -m bench
