@@ -153,11 +153,17 @@ class Document(QObject):
             old_world = self._world_at(path, old_parent) @ self._local(node)
             new_parent_world = self.scene.world_matrix(new_parent)
             local = fm.invert(new_parent_world) @ old_world
-            compensate = local
+            if not np.allclose(local, self._local(node), atol=1e-9):
+                compensate = local
+                try:  # validated before anything is pushed: a refusal inside the macro half-applies
+                    Transform(local)
+                except ValueError as exc:
+                    raise ValueError(f"{node.name!r} cannot keep its place under {new_parent.name!r}: "
+                                     f"{exc}") from None
         with self.macro(f"Move {node.name} to {new_parent.name}"):
             self.undo_stack.push(MoveChild(self, node.id, old_parent.id, new_parent.id, index,
                                            f"Move {node.name}"))
-            if compensate is not None and not np.allclose(compensate, self._local(node), atol=1e-9):
+            if compensate is not None:
                 if isinstance(node, Transform):
                     self.set_matrix(node, compensate)
                 else:  # wrap the node in a transform that keeps it where it was

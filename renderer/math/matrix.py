@@ -288,6 +288,8 @@ def is_invertible(m) -> bool:
     a = np.asarray(m, dtype=np.float64)
     if a.shape != (4, 4) or not np.all(np.isfinite(a)):
         return False
+    if np.array_equal(a[3], (0.0, 0.0, 0.0, 1.0)):  # affine: only the linear part can flatten
+        a = a[:3, :3]  # (a translation by 1e7 alone has a 4x4 condition number near 1e14)
     with np.errstate(all="ignore"):
         return bool(np.linalg.cond(a) < 1e13)
 

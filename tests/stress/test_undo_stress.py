@@ -14,6 +14,7 @@ from undo_model import OPS, run_sequence  # noqa: E402
 from app.document import Document, default_scene  # noqa: E402
 
 SEQUENCES, STEPS = 4, 1000
+GROWING = OPS + ["add"] * 4 + ["instance", "duplicate"]  # more adds: 1,000 steps keep a big scene
 
 
 @pytest.mark.timeout(3600)
@@ -21,7 +22,7 @@ def test_thousand_step_undo_sequences(qapp):
     total = {"steps": 0, "refused": 0, "pushed": 0}
     for seed in range(SEQUENCES):
         rng = random.Random(1000 + seed)
-        ops = [(rng.choice(OPS), rng.randrange(10_000), rng.randrange(10_000), rng.randrange(10_000))
+        ops = [(rng.choice(GROWING), rng.randrange(10_000), rng.randrange(10_000), rng.randrange(10_000))
                for _ in range(STEPS)]
         doc = Document(default_scene())
         counts = run_sequence(doc, ops)

@@ -87,6 +87,31 @@ def test_deleting_a_node_and_its_descendant_together_is_one_step(doc):
     assert dumps(doc.scene) == before and g.parents == (t,)
 
 
+def test_a_move_that_cannot_keep_its_place_pushes_nothing(doc):
+    # found by the 1,000-step undo stress: the compensating matrix was refused inside the macro,
+    # after the move itself had been pushed (the move happened and the call raised)
+    t1, t2, g = Transform(scale=(1e7, 1, 1)), Transform(scale=(1e7, 1, 1)), Group("G")
+    doc.add_node(doc.scene.root, t1)
+    doc.add_node(t1, t2)
+    doc.add_node(t2, g)
+    before, count = dumps(doc.scene), doc.undo_stack.count()
+    for node, parent in ((g, t2), (t2, t1)):  # wrapped in a new transform / given a matrix
+        with pytest.raises(ValueError, match="cannot keep its place under 'Root'"):
+            doc.move_node(node, parent, doc.scene.root, keep_world=True)
+        assert dumps(doc.scene) == before and doc.undo_stack.count() == count
+    doc.move_node(g, t2, doc.scene.root, keep_world=False)  # without keeping its place it moves
+    assert g.parents == (doc.scene.root,)
+
+
+def test_a_far_translation_keeps_its_place_when_moved(doc):
+    # a translation by 1e7 is invertible (its 4x4 condition number, ~1e14, said singular)
+    t, g = Transform(translation=(1e7, 0, 0), scale=(2, 2, 2)), Group("G")
+    doc.add_node(doc.scene.root, t)
+    doc.add_node(t, g)
+    doc.move_node(g, t, doc.scene.root, keep_world=True)
+    assert doc.scene.world_matrix(g)[0, 3] == 1e7 and g.parents[0].name == "G (kept in place)"
+
+
 # property-based undo sequences ---------------------------------------------------------------
 _OPS = st.lists(st.tuples(st.sampled_from(["add", "delete", "move", "instance", "unique", "edit",
                                            "duplicate", "camera", "undo", "redo"]),

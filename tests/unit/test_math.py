@@ -223,3 +223,13 @@ def test_cofactor_normal_matrix_matches_the_inverse_transpose_in_direction():
         k = c[0, 0] / n[0, 0]
         assert k > 0 and np.allclose(c, k * n)  # same directions, never flipped (mirrors too)
     assert np.allclose(fm.cofactor_normal_matrix(fm.scale(0, 1, 1))[:, 0], (1, 0, 0))  # singular is fine
+
+
+def test_an_affine_matrix_is_invertible_by_its_linear_part():
+    # a translation by 1e7 has a 4x4 condition number near 1e14: it used to count as singular
+    assert fm.is_invertible(fm.translate(1e7, -3e9, 0))
+    assert fm.is_invertible(fm.translate(1e7, 0, 0) @ fm.scale(2, 2, 2))
+    assert not fm.is_invertible(fm.translate(1e7, 0, 0) @ fm.scale(1, 0, 1))
+    assert not fm.is_invertible(fm.scale(1e7, 1, 1) @ fm.scale(1e7, 1, 1))  # 1e14: flattens
+    assert fm.is_invertible(fm.perspective(60, 1, 0.1, 100)) and not fm.is_invertible(np.zeros((4, 4)))
+    assert np.allclose(fm.invert(fm.translate(1e7, 0, 0)) @ fm.translate(1e7, 0, 0), np.eye(4))
