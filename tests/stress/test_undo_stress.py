@@ -2,16 +2,12 @@
 saves and loads equal after every step, refused edits leave nothing, undo-all == start and
 redo-all == end.  Prints the numbers."""
 
-import os
 import random
 
 import pytest
+from undo_model import OPS, run_sequence
 
-os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-
-from undo_model import OPS, run_sequence  # noqa: E402
-
-from app.document import Document, default_scene  # noqa: E402
+from app.document import Document, default_scene
 
 SEQUENCES, STEPS = 4, 1000
 GROWING = OPS + ["add"] * 4 + ["instance", "duplicate"]  # more adds: 1,000 steps keep a big scene
