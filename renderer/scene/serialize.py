@@ -323,7 +323,7 @@ def _link(by_id: dict, specs: list, root: Node, err) -> None:
                 indeg[k] = 1
                 stack.append(k)
     if indeg[root.id]:
-        raise err(f"the root {root.name!r} is its own descendant (a cycle)")
+        raise err(f"the root {quote(root.name, 40)} is its own descendant (a cycle)")
     paths = {root.id: 1}
     ready, done, total = [root.id], 0, 0
     while ready:
@@ -332,7 +332,7 @@ def _link(by_id: dict, specs: list, root: Node, err) -> None:
         p = paths[nid]
         total += p
         if p > MAX_PATHS or total > MAX_PATHS:
-            what = f"node {by_id[nid].name!r} is reached by {p:,} paths" if p > MAX_PATHS else \
+            what = f"node {quote(by_id[nid].name, 40)} is reached by {p:,} paths" if p > MAX_PATHS else \
                 f"the scene has more than {MAX_PATHS:,} instances (paths from the root)"
             raise err(f"{what}: the limit is {MAX_PATHS:,} (a shared node under a shared node "
                       "multiplies its instances)")
@@ -343,7 +343,8 @@ def _link(by_id: dict, specs: list, root: Node, err) -> None:
                 ready.append(k)
     if done < len(indeg):
         stuck = by_id[next(k for k, v in indeg.items() if v > 0)]
-        raise err(f"node {stuck.name!r} ({stuck.id}) is part of a cycle: a node cannot be its own descendant")
+        raise err(f"node {quote(stuck.name, 40)} ({quote(stuck.id, 40)}) is part of a cycle: a node "
+                  "cannot be its own descendant")
     for nid in indeg:  # acyclic and bounded: attach directly, without per-edge checks
         node = by_id[nid]
         kids = [by_id[k] for k in kid_lists[nid]]

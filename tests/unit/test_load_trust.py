@@ -362,6 +362,19 @@ def test_cycles_in_the_file_are_refused():
         loads(_doc(nodes), None, "c.json")
 
 
+@pytest.mark.parametrize("name, nid", [("x" * 1000, "b"), ("B", "i" * 100_000), ("two\nlines", "b\nc")])
+def test_cycle_messages_with_long_or_multiline_names_and_ids_are_one_short_line(name, nid):
+    # found by make stress's 2,500-file fuzz: the cycle message repeated a 1,000-character name
+    for nodes in ([{"id": "r", "kind": "group", "children": ["a"]},
+                   {"id": "a", "kind": "group", "name": name, "children": [nid]},
+                   {"id": nid, "kind": "group", "name": name, "children": ["a"]}],
+                  [{"id": nid, "kind": "group", "name": name, "children": [nid]}]):
+        with pytest.raises(SceneFormatError, match="cycle") as info:
+            loads(_doc(nodes), None, "c.json")
+        msg = str(info.value)
+        assert len(msg) < 400 and "\n" not in msg and msg.startswith("c.json: "), msg[:500]
+
+
 @pytest.mark.timeout(60)
 @pytest.mark.parametrize("shape", ["flat", "deep"])
 def test_forty_thousand_children_or_twenty_thousand_levels_load(shape, tmp_path):
