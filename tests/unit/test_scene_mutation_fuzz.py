@@ -1,7 +1,8 @@
 """Fuzz: ~300 mutated scene files (every built-in example and a few rich scenes, each mutated
 deterministically, see ``tests/support/scene_mutations.py``) either load, and then save and load
 again equal, or are refused with one ``SceneFormatError`` line that starts with the file name; in
-bounded time.  A sample of them goes through ``frustum render`` too (exit 0 or 2, one line).
+bounded time.  A sample of 20 (half of them files that load) goes through ``frustum render``
+too: exit 0 with nothing on stderr, or 2 with one line.
 
 Each file is checked in a worker thread with a deadline (``tests/support/scene_fuzz.py``): one
 still running after it is a hang.  The numbers are printed (``pytest -s`` shows them).  ``make
@@ -48,9 +49,21 @@ def test_three_hundred_mutated_scene_files_load_or_are_refused_in_one_line(tmp_p
 
 
 def _cli_sample(folder: Path, n: int, seed: int):
-    every = list(mutants(300, seed))
-    step = max(1, len(every) // n)
-    return every[::step][:n]
+    """``n`` mutants, half of them files that load (so that they are rendered) and half refused."""
+    from renderer.scene import SceneFormatError, load_scene
+
+    loading, refused = [], []
+    for name, data in mutants(300, seed):
+        path = folder / name
+        path.write_bytes(data)
+        try:
+            load_scene(path)
+            loading.append((name, data))
+        except SceneFormatError:
+            refused.append((name, data))
+        path.unlink()
+    half = n // 2
+    return loading[:: max(1, len(loading) // half)][:half] + refused[:: max(1, len(refused) // half)][:half]
 
 
 @pytest.mark.timeout(300)
@@ -76,4 +89,4 @@ def test_the_cli_renders_or_refuses_mutated_files_in_one_line(tmp_path):
             assert out.stat().st_size > 0
             out.unlink()
     print(f"\ncli fuzz: {len(sample)} files, {codes[0]} rendered, {codes[2]} refused, 0 crashed")
-    assert codes[0] >= 1 and codes[2] >= 1
+    assert codes[0] >= 5 and codes[2] >= 5
