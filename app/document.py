@@ -15,8 +15,9 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
 from renderer import math as fm
-from renderer.scene import Scene, Transform, load_scene, save_scene
+from renderer.scene import STATE_FIELDS, Scene, Transform, load_scene, save_scene
 from renderer.scene.copy import clone
+from renderer.scene.fields import quote
 
 from .commands import AddChild, EditNode, EditSettings, MoveChild, RemoveChild, SetActiveCamera
 
@@ -130,6 +131,12 @@ class Document(QObject):
         self._edit(geometry, change, f"{'Give' if enabled else 'Remove'} {geometry.name} its own material")
 
     def set_settings(self, values: dict, merge=None) -> None:
+        unknown = [k for k in values if k not in STATE_FIELDS]
+        if unknown:
+            raise ValueError(f"unknown scene setting {quote(unknown[0])}")
+        nulls = [k for k, v in values.items() if v is None]
+        if nulls:  # None inherits in a render state node; at the top there is nothing to inherit
+            raise ValueError(f"scene setting {nulls[0]!r} needs a value, not None")
         self.undo_stack.push(EditSettings(self, values, f"Edit scene {fields(values)}", merge))
 
     def set_active_camera(self, camera) -> None:
@@ -154,8 +161,8 @@ class Document(QObject):
                 raise ValueError("the root cannot be deleted")
             pairs.append((self.scene.find(p[-2]), self.scene.find(p[-1])))
         with self.macro(f"Delete {names([n for _p, n in pairs])}"):
-            for parent, node in pairs:
-                if node in parent.children:
+            for parent, node in pairs:  # skip what went with a node deleted before it
+                if parent in self.scene and node in parent.children:
                     self.undo_stack.push(RemoveChild(self, parent.id, node.id, f"Delete {node.name}"))
 
     def move_node(self, node, old_parent, new_parent, index=None, keep_world=True, path=None) -> None:
@@ -168,11 +175,17 @@ class Document(QObject):
             old_world = self._world_at(path, old_parent) @ self._local(node)
             new_parent_world = self.scene.world_matrix(new_parent)
             local = fm.invert(new_parent_world) @ old_world
-            compensate = local
+            if not np.allclose(local, self._local(node), atol=1e-9):
+                compensate = local
+                try:  # validated before anything is pushed: a refusal inside the macro half-applies
+                    Transform(local)
+                except ValueError as exc:
+                    raise ValueError(f"{node.name!r} cannot keep its place under {new_parent.name!r}: "
+                                     f"{exc}") from None
         with self.macro(f"Move {node.name} to {new_parent.name}"):
             self.undo_stack.push(MoveChild(self, node.id, old_parent.id, new_parent.id, index,
                                            f"Move {node.name}"))
-            if compensate is not None and not np.allclose(compensate, self._local(node), atol=1e-9):
+            if compensate is not None:
                 if isinstance(node, Transform):
                     self.set_matrix(node, compensate)
                 else:  # wrap the node in a transform that keeps it where it was

@@ -368,7 +368,7 @@ def _link(by_id: dict, specs: list, root: Node, err) -> int:
                 indeg[k] = 1
                 stack.append(k)
     if indeg[root.id]:
-        raise err(f"the root {root.name!r} is its own descendant (a cycle)")
+        raise err(f"the root {quote(root.name, 40)} is its own descendant (a cycle)")
     total = len(indeg)  # in a tree, one instance per node
     if max(indeg.values()) > 1:  # something is shared: look for cycles and count the paths
         total = _check_paths(by_id, kid_lists, indeg, root, err)
@@ -393,7 +393,7 @@ def _check_paths(by_id, kid_lists, indeg, root, err) -> int:
         p = paths[nid]
         total += p
         if p > MAX_PATHS or total > MAX_PATHS:
-            what = f"node {by_id[nid].name!r} is reached by {p:,} paths" if p > MAX_PATHS else \
+            what = f"node {quote(by_id[nid].name, 40)} is reached by {p:,} paths" if p > MAX_PATHS else \
                 f"the scene has more than {MAX_PATHS:,} instances (paths from the root)"
             raise err(f"{what}: the limit is {MAX_PATHS:,} (a shared node under a shared node "
                       "multiplies its instances)")
@@ -404,7 +404,8 @@ def _check_paths(by_id, kid_lists, indeg, root, err) -> int:
                 ready.append(k)
     if done < len(indeg):
         stuck = by_id[next(k for k, v in indeg.items() if v > 0)]
-        raise err(f"node {stuck.name!r} ({stuck.id}) is part of a cycle: a node cannot be its own descendant")
+        raise err(f"node {quote(stuck.name, 40)} ({quote(stuck.id, 40)}) is part of a cycle: a node "
+                  "cannot be its own descendant")
     return total
 
 
@@ -419,7 +420,7 @@ class _Where:
     def __str__(self) -> str:
         name = self.d.get("name")
         if isinstance(name, str):
-            return f"nodes[{self.i}] ({name[:40]}{'...' if len(name) > 40 else ''})"
+            return f"nodes[{self.i}] ({_printable(name[:40])}{'...' if len(name) > 40 else ''})"
         return f"nodes[{self.i}]"
 
     __format__ = lambda self, spec: format(str(self), spec)  # noqa: E731
@@ -476,6 +477,10 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
     unknown = [k for k in settings if k not in STATE_FIELDS]
     if unknown:
         raise err(f"settings: unknown setting {quote(unknown[0])}")
+    nulls = [k for k, v in settings.items() if v is None]
+    if nulls:  # None means "inherit" in a render state node; the scene's settings have values
+        raise err(f"settings: {quote(nulls[0])} is null; a scene setting needs a value "
+                  "(leave it out for the default)")
     try:
         st.set_fields(**{k: _tuple(v) for k, v in settings.items()})
     except (ValueError, TypeError, OverflowError) as exc:
@@ -488,6 +493,12 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
             raise err(f"'active_camera' {quote(cam)} is not a camera in the scene")
         scene.active_camera = node
     return scene
+
+
+def _printable(name: str) -> str:
+    """``name`` with control characters escaped (``\\n`` stays two characters), so that a node
+    named with a line break still gives a one-line message."""
+    return name if name.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in name)
 
 
 def _tuple(v):

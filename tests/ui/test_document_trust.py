@@ -58,6 +58,60 @@ def test_a_deleted_parent_is_not_a_parent(doc):
     assert a.scene is None and b.scene is None and len(dumps(doc.scene)) == len(start)
 
 
+def test_a_scene_setting_cannot_be_set_to_none(doc):
+    # None inherits in a render state node; in the scene's settings it would be saved as
+    # "left out" and reload as the default (found by the scene mutation fuzz, via the loader)
+    before, count = dumps(doc.scene), doc.undo_stack.count()
+    with pytest.raises(ValueError, match="'clear_color' needs a value"):
+        doc.set_settings({"lighting": False, "clear_color": None})
+    assert dumps(doc.scene) == before and doc.undo_stack.count() == count
+    with pytest.raises(ValueError, match="unknown scene setting 'bogus'"):  # was an AttributeError
+        doc.set_settings({"lighting": False, "bogus": 1})
+    assert dumps(doc.scene) == before and doc.undo_stack.count() == count
+
+
+def test_deleting_a_node_and_its_descendant_together_is_one_step(doc):
+    # found by the undo soak: the descendant went with its ancestor, and deleting it next raised
+    # half-way through the macro (the ancestor's delete stayed pushed, the call still failed)
+    a = Group("A")
+    t = Transform(translation=(1, 0, 0))
+    g = Geometry("cube", "Leaf")
+    doc.add_node(doc.scene.root, a)
+    doc.add_node(a, t)
+    doc.add_node(t, g)
+    before, count = dumps(doc.scene), doc.undo_stack.count()
+    root = doc.scene.root.id
+    doc.remove_paths([[root, a.id], [root, a.id, t.id, g.id], [root, a.id, t.id]])
+    assert a not in doc.scene and g not in doc.scene and doc.undo_stack.count() == count + 1
+    doc.undo_stack.undo()
+    assert dumps(doc.scene) == before and g.parents == (t,)
+
+
+def test_a_move_that_cannot_keep_its_place_pushes_nothing(doc):
+    # found by the 1,000-step undo stress: the compensating matrix was refused inside the macro,
+    # after the move itself had been pushed (the move happened and the call raised)
+    t1, t2, g = Transform(scale=(1e7, 1, 1)), Transform(scale=(1e7, 1, 1)), Group("G")
+    doc.add_node(doc.scene.root, t1)
+    doc.add_node(t1, t2)
+    doc.add_node(t2, g)
+    before, count = dumps(doc.scene), doc.undo_stack.count()
+    for node, parent in ((g, t2), (t2, t1)):  # wrapped in a new transform / given a matrix
+        with pytest.raises(ValueError, match="cannot keep its place under 'Root'"):
+            doc.move_node(node, parent, doc.scene.root, keep_world=True)
+        assert dumps(doc.scene) == before and doc.undo_stack.count() == count
+    doc.move_node(g, t2, doc.scene.root, keep_world=False)  # without keeping its place it moves
+    assert g.parents == (doc.scene.root,)
+
+
+def test_a_far_translation_keeps_its_place_when_moved(doc):
+    # a translation by 1e7 is invertible (its 4x4 condition number, ~1e14, said singular)
+    t, g = Transform(translation=(1e7, 0, 0), scale=(2, 2, 2)), Group("G")
+    doc.add_node(doc.scene.root, t)
+    doc.add_node(t, g)
+    doc.move_node(g, t, doc.scene.root, keep_world=True)
+    assert doc.scene.world_matrix(g)[0, 3] == 1e7 and g.parents[0].name == "G (kept in place)"
+
+
 # property-based undo sequences ---------------------------------------------------------------
 _OPS = st.lists(st.tuples(st.sampled_from(["add", "delete", "move", "instance", "unique", "edit",
                                            "duplicate", "camera", "undo", "redo"]),

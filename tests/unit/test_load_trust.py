@@ -259,6 +259,27 @@ def test_unhashable_and_wrong_type_values_name_file_node_and_field(path, value, 
     assert msg.startswith("bad.json: ") and where in msg and "\n" not in msg
 
 
+@pytest.mark.parametrize("name", ["\n\t", "two\nlines", "tab\there\r"])
+def test_a_node_name_with_line_breaks_still_gives_one_line(name):
+    # found by the mutation fuzz (test_scene_mutation_fuzz): the name went into the message raw
+    text = _mutate(["nodes", 1, "name"], name).replace('"primitive": "cube"', '"primitive": "cub"')
+    with pytest.raises(SceneFormatError) as info:
+        loads(text, None, "bad.json")
+    msg = str(info.value)
+    assert msg.startswith("bad.json: nodes[1] (") and "\n" not in msg and "\r" not in msg, msg
+    assert repr(name)[1:-1][:6] in msg  # shown escaped
+
+
+@pytest.mark.parametrize("key", ["clear_color", "lighting", "shading", "fog_density"])
+def test_a_null_scene_setting_is_refused_not_dropped_on_the_next_save(key):
+    # found by the mutation fuzz: null loaded as "inherit", the save left it out, and the file
+    # then reloaded with the default: load, save, load was not what was loaded
+    with pytest.raises(SceneFormatError, match=rf"^bad\.json: settings: '{key}' is null"):
+        loads(_mutate(["settings"], {key: None}), None, "bad.json")
+    state = _mutate(["nodes", 1], {"id": "g", "kind": "render_state", "clear_color": None})
+    assert loads(state).find("g").clear_color is None  # in a render state node null inherits
+
+
 @pytest.mark.parametrize("literal", ["1e999", "-1e999"])
 def test_numbers_beyond_double_precision_name_node_and_field(literal):
     text = _doc(_BASE).replace('"kind": "geometry"', f'"kind": "geometry", "color": [{literal}, 0, 0]')
@@ -342,6 +363,19 @@ def test_cycles_in_the_file_are_refused():
     nodes = [{"id": "r", "kind": "group", "children": ["r"]}]
     with pytest.raises(SceneFormatError, match="cycle"):
         loads(_doc(nodes), None, "c.json")
+
+
+@pytest.mark.parametrize("name, nid", [("x" * 1000, "b"), ("B", "i" * 100_000), ("two\nlines", "b\nc")])
+def test_cycle_messages_with_long_or_multiline_names_and_ids_are_one_short_line(name, nid):
+    # found by make stress's 2,500-file fuzz: the cycle message repeated a 1,000-character name
+    for nodes in ([{"id": "r", "kind": "group", "children": ["a"]},
+                   {"id": "a", "kind": "group", "name": name, "children": [nid]},
+                   {"id": nid, "kind": "group", "name": name, "children": ["a"]}],
+                  [{"id": nid, "kind": "group", "name": name, "children": [nid]}]):
+        with pytest.raises(SceneFormatError, match="cycle") as info:
+            loads(_doc(nodes), None, "c.json")
+        msg = str(info.value)
+        assert len(msg) < 400 and "\n" not in msg and msg.startswith("c.json: "), msg[:500]
 
 
 @pytest.mark.timeout(60)
