@@ -30,6 +30,7 @@ from renderer.scene import (
     Transform,
     dumps,
 )
+from renderer.scene.serialize import dict_to_text
 
 __all__ = ["sources", "mutants", "MUTATIONS"]
 
@@ -83,7 +84,7 @@ def _stable_ids(text: str) -> str:
     doc["root"] = ids[doc["root"]]
     if doc["active_camera"] is not None:
         doc["active_camera"] = ids[doc["active_camera"]]
-    return json.dumps(doc, indent=1, allow_nan=False)
+    return dict_to_text(doc)  # the same layout as a saved file
 
 
 def sources() -> dict[str, str]:
