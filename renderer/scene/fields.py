@@ -107,6 +107,7 @@ def _collect(cls) -> dict[str, Field]:
 
 # validators: each takes (value, label) and returns the immutable stored value ----------------
 _PLAIN = {float, int}
+_SEQ = (tuple, list)
 
 
 def _floats(value, label, n):
@@ -148,6 +149,13 @@ rgba.kind, rgba.info = "rgba", {}
 
 def vec(n: int):
     def check(value, label):
+        if type(value) in _SEQ and len(value) == n and set(map(type, value)) <= _PLAIN:
+            try:  # the common case, inline (a loaded file checks a vector per transform)
+                t = tuple(map(float, value))
+            except OverflowError:
+                return _floats(value, label, n)
+            if all(map(math.isfinite, t)):
+                return t
         return _floats(value, label, n)
     return _meta(check, "vec", n=n)
 

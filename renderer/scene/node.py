@@ -66,6 +66,9 @@ class Node:
         own = self.__dict__
         own["_f_name"] = self.kind.capitalize()
         for k, v in values.items():
+            if k == "name" and type(v) is str and v.strip():  # (the check, inline: every node has one)
+                own["_f_name"] = v
+                continue
             f = known.get(k)
             if f is None:
                 if k in skip:

@@ -346,39 +346,56 @@ def _is_id(v) -> bool:
 def _link(by_id: dict, specs: list, root: Node, err) -> int:
     """Attach every node's children (file order), refusing unknown ids, repeats, cycles and
     graphs whose paths would explode; linear in the size of the graph.  Returns the number of
-    instances (paths from the root)."""
+    instances (paths from the root).  Nodes are attached as they are reached; if the file is
+    refused they are all dropped anyway."""
     kid_lists: dict[str, list] = {}
+    wheres: dict[str, object] = {}
     for where, node, kids in specs:
-        if not isinstance(kids, list):
+        if type(kids) is not list:
             raise err(f"{where}: 'children' must be a list of ids")
-        if not all(type(k) is str and k in by_id for k in kids):
-            bad = next(k for k in kids if not (type(k) is str and k in by_id))
-            raise err(f"{where}: child id {quote(bad)} is not a node in this file")
-        if len(set(kids)) != len(kids):
-            raise err(f"{where}: a child is listed twice")
-        kid_lists[node.id] = kids
-    # in-degrees over what the root reaches; then Kahn's algorithm: a cycle leaves nodes over
-    indeg = dict.fromkeys([root.id], 0)
-    stack = [root.id]
-    while stack:
-        for k in kid_lists[stack.pop()]:
+        kid_lists[node._id] = kids
+        wheres[node._id] = where
+    indeg = {root._id: 0}
+    stack = [root._id]
+    shared = False
+    while stack:  # depth-first over what the root reaches: in-degrees, and attach on the way
+        nid = stack.pop()
+        kids = kid_lists[nid]
+        if not kids:
+            continue
+        objs = _kids(by_id, kids, wheres[nid], err)
+        node = by_id[nid]
+        node._children.extend(objs)
+        for c in objs:
+            c._parents.append(node)
+        for k in kids:
             if k in indeg:
                 indeg[k] += 1
+                shared = True
             else:
                 indeg[k] = 1
                 stack.append(k)
-    if indeg[root.id]:
+    if len(indeg) < len(kid_lists):  # nodes nothing refers to: dropped, but their lists checked
+        for nid, kids in kid_lists.items():
+            if nid not in indeg and kids:
+                _kids(by_id, kids, wheres[nid], err)
+    if indeg[root._id]:
         raise err(f"the root {quote(root.name, 40)} is its own descendant (a cycle)")
-    total = len(indeg)  # in a tree, one instance per node
-    if max(indeg.values()) > 1:  # something is shared: look for cycles and count the paths
-        total = _check_paths(by_id, kid_lists, indeg, root, err)
-    for nid in indeg:  # acyclic and bounded: attach directly, without per-edge checks
-        node = by_id[nid]
-        kids = [by_id[k] for k in kid_lists[nid]]
-        node._children.extend(kids)
-        for c in kids:
-            c._parents.append(node)
-    return total
+    if shared:  # look for cycles and count the paths (a tree has one instance per node)
+        return _check_paths(by_id, kid_lists, indeg, root, err)
+    return len(indeg)
+
+
+def _kids(by_id: dict, kids: list, where, err) -> list:
+    """The nodes a children list names; unknown ids and repeats are refused."""
+    try:
+        objs = [by_id[k] for k in kids]
+    except (KeyError, TypeError):  # (TypeError: an unhashable "id" such as a list)
+        bad = next(k for k in kids if not (type(k) is str and k in by_id))
+        raise err(f"{where}: child id {quote(bad)} is not a node in this file") from None
+    if len(objs) > 1 and len(set(map(id, objs))) != len(objs):
+        raise err(f"{where}: a child is listed twice")
+    return objs
 
 
 def _check_paths(by_id, kid_lists, indeg, root, err) -> int:
