@@ -118,13 +118,16 @@ class Scene:
         self._emit(SceneEvent("changed", node, field=field))
 
     def _bind(self, node: Node) -> None:
-        for n in node.walk():
+        nodes, stack = self._nodes, [node]
+        while stack:
+            n = stack.pop()
             if n._scene is self:
-                continue
+                continue  # (and so is everything below it)
             if n._scene is not None:
                 raise ValueError(f"{n.name!r} belongs to another scene")
             n._scene = self
-            self._nodes[n.id] = n
+            nodes[n._id] = n
+            stack.extend(n._children)
 
     # lookup ---------------------------------------------------------------------------------
     def find(self, node_id: str) -> Node:

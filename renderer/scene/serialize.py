@@ -454,9 +454,9 @@ def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
             node = _make_node(d, where, base_dir)
         except SceneFormatError as exc:
             raise err(str(exc)) from None
-        if node.id in by_id:
+        if node._id in by_id:
             raise err(f"{where}: duplicate id {quote(node.id)}")
-        by_id[node.id] = node
+        by_id[node._id] = node
         specs.append((where, node, d.get("children", [])))
     return by_id, specs
 
