@@ -74,7 +74,10 @@ class Node:
                 if k in skip:
                     continue
                 raise ValueError(f"{type(self).__name__}: unknown field {quote(k)}")
-            own[f.attr] = f.check(v, Label(self, k))
+            try:  # the field name alone as the label; the node is named only if it fails
+                own[f.attr] = f.check(v, k)
+            except ValueError as exc:
+                raise ValueError(f"{type(self).__name__} {quote(own['_f_name'], 40)} {exc}") from None
         hook = getattr(self, "_check_consistency", None)
         if hook is not None:
             hook()
