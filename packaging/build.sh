@@ -6,8 +6,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}
 if ! "$PY" -c "import PyInstaller" 2>/dev/null; then
-  "$PY" -m pip install -q ".[package]" || "$PY" -m pip install -q "pyinstaller>=6.6"
+  # editable, as scripts/setup.sh installs it: a plain `pip install .` would replace the
+  # developer's live checkout in .venv with a frozen copy (make run would then run old code)
+  "$PY" -m pip install -q -e ".[package]" || "$PY" -m pip install -q "pyinstaller>=6.6"
 fi
+"$PY" - <<'CHK'
+import pathlib, sys, app
+here = pathlib.Path.cwd().resolve()
+if here not in pathlib.Path(app.__file__).resolve().parents:
+    sys.exit(f"build.sh: .venv imports app from {app.__file__}, not this checkout; run: "
+             f"{sys.executable} -m pip install -e '.[test]'")
+CHK
 VERSION=$("$PY" -c "import renderer; print(renderer.__version__)")
 rm -rf build/dist/frustum
 "$PY" -m PyInstaller --noconfirm --log-level WARN --distpath build/dist --workpath build/work packaging/frustum.spec

@@ -30,3 +30,15 @@ def test_wheel_contains_package_data_and_the_single_version(tmp_path):
     assert re.search(rf"frustum-{re.escape(renderer.__version__)}-", wheel.name)
     text = (ROOT / "packaging" / "frustum.spec").read_text()
     assert "__version__" in text and "0.1.0" not in text  # the spec reads it, never repeats it
+
+
+def test_the_venv_runs_this_checkout(tmp_path):
+    """`make run` runs the code in this folder: the project is installed editable, and building
+    the package (which installs PyInstaller) must not swap it for a frozen copy."""
+    out = subprocess.run([sys.executable, "-c", "import app, renderer; print(app.__file__); "
+                          "print(renderer.__file__)"], cwd=tmp_path, capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0, out.stderr
+    for f in out.stdout.split():
+        assert ROOT in Path(f).resolve().parents, f"{f} is not in {ROOT}"
+    assert "-e \".[package]\"" in (ROOT / "packaging" / "build.sh").read_text()
