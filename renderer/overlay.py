@@ -30,15 +30,24 @@ _NONE = np.zeros(0, dtype=np.int64)
 _NONE.flags.writeable = False
 
 
-def _grid(extent=10, step=1.0) -> MeshData:
+AXIS_LENGTH = 1.5
+
+
+def _grid(extent=10, step=1.0, gap=AXIS_LENGTH) -> MeshData:
+    """Lines on y = 0; the two through the origin leave out [0, gap], where the x and z axes
+    lie (so the depth-tested axes and grid never fight over the same pixels)."""
     ticks = np.arange(-extent, extent + step / 2, step)
     pts = []
     for t in ticks:
-        pts += [(t, 0, -extent), (t, 0, extent), (-extent, 0, t), (extent, 0, t)]
+        if abs(t) < 1e-9:
+            pts += [(0, 0, -extent), (0, 0, 0), (0, 0, gap), (0, 0, extent),
+                    (-extent, 0, 0), (0, 0, 0), (gap, 0, 0), (extent, 0, 0)]
+        else:
+            pts += [(t, 0, -extent), (t, 0, extent), (-extent, 0, t), (extent, 0, t)]
     return MeshData(pts, np.arange(len(pts)).reshape(-1, 2), mode="lines", name="grid")
 
 
-def _axes(length=1.5) -> MeshData:
+def _axes(length=AXIS_LENGTH) -> MeshData:
     pts = [(0, 0, 0), (length, 0, 0), (0, 0, 0), (0, length, 0), (0, 0, 0), (0, 0, length)]
     col = [(1, 0, 0, 1)] * 2 + [(0, 0.8, 0, 1)] * 2 + [(0.2, 0.4, 1, 1)] * 2
     return MeshData(pts, [(0, 1), (2, 3), (4, 5)], colors=col, mode="lines", name="axes")
@@ -87,7 +96,8 @@ class Overlay:
         self.scene = Scene(root)
         self.scene.settings.set_fields(lighting=False)
         self.grid = root.add_child(Geometry(mesh=_grid(), name="grid", color=(0.55, 0.55, 0.55, 1)))
-        self.axes = root.add_child(RenderState("axes", depth_test=False, line_width=2.0))
+        # depth-tested, as Blender's and three.js's axes: an object in front hides them
+        self.axes = root.add_child(RenderState("axes", line_width=2.0))
         self.axes.add_child(Geometry(mesh=_axes(), name="axes"))
         # depth-tested: the box's hidden edges do not cross the model it surrounds
         self.selection = root.add_child(Group("selection"))

@@ -213,3 +213,30 @@ def test_screen_rect_covers_the_projected_box():
     assert 40 < w < SIZE and w == h
     assert screen_rect(np.array([[50, 50, -1], [51, 51, 1.0]]), vp, SIZE, SIZE, 3) is None
     assert screen_rect(np.array([[-1, -1, 4], [1, 1, 6.0]]), vp, SIZE, SIZE, 3) == (0, 0, SIZE, SIZE)
+
+
+def test_the_axes_are_hidden_inside_a_solid_object(core_gl, renderer):
+    """A cube round the origin hides the axes inside it, as in Blender and the three.js editor
+    (they used to be drawn over everything, depth test off); outside it they show."""
+    scene = Scene(Group("Root", children=[Geometry("cube", color=(0.5, 0.5, 0.5, 1))]))
+    scene.settings.set_fields(lighting=False, clear_color=(0, 0, 0, 1))
+    view = fm.look_at((2.5, 2.0, 3.0), (0, 0, 0), (0, 1, 0))
+    proj = fm.perspective(40.0, 1.0, 0.5, 50.0)
+    core_gl.make_current()
+    if (core_gl.width, core_gl.height) != (SIZE, SIZE):
+        core_gl.resize(SIZE, SIZE)
+    core_gl.bind()
+
+    def draw(size):
+        scene.root.children[0].set_params(size=size)
+        renderer.render(scene, view, proj)
+        plain = core_gl.read()[:, :, :3].astype(np.int16)
+        ov = Overlay()
+        ov.set_visible(False, True)  # the axes alone
+        renderer.render(ov.scene, view, proj, clear=False)
+        return plain, core_gl.read()[:, :, :3].astype(np.int16)
+
+    plain, over = draw(4.0)  # the axes (1.5 long) lie inside the cube
+    assert np.array_equal(over, plain), f"{(np.abs(over - plain).max(axis=-1) > 0).sum()} pixels changed"
+    plain, over = draw(1.0)  # they stick out of a smaller one
+    assert (np.abs(over - plain).max(axis=-1) > 40).sum() > 50
