@@ -42,13 +42,21 @@ def open_window(scene_arg=None):
     if scene_arg:
         from pathlib import Path
 
+        from renderer.examples import EXAMPLES
+
+        key = scene_arg[len("example:"):] if scene_arg.startswith("example:") else scene_arg
         if Path(scene_arg).suffix.lower() == ".json" and Path(scene_arg).exists():
             win.open_file(scene_arg, ask=False)
+        elif key in EXAMPLES and not Path(scene_arg).exists():
+            win.open_example(key)
         else:
             try:
-                win.doc.set_scene(load_any(scene_arg))
+                scene = load_any(scene_arg)
             except ValueError as exc:
                 win.show_error("Cannot open", str(exc))
+            else:
+                win._next_title = Path(scene_arg).name  # an imported mesh: its file's name
+                win.doc.set_scene(scene)
     win.show()
     offer_recovery(win)
     return win

@@ -85,6 +85,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
         settings = QSettings()
         self.recovery = Recovery(self.doc, float(settings.value("autosave/interval", 30)), self)
         self._default_state = None
+        if document is None:  # the course's Example 6, named as File > Open example names it
+            self._next_title = "Example 6"
         self._scene_replaced()
         self._restore_layout()
 
