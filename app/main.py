@@ -68,20 +68,12 @@ def offer_recovery(win) -> None:
     and the message says where."""
     from PySide6.QtWidgets import QMessageBox
 
-    from .recovery import read_autosave
+    from .recovery import autosave_origin, read_autosave
 
     for f in win.recovery.orphans():
         ask = getattr(win, "ask_restore", None)
-        yes = (
-            ask(f)
-            if ask
-            else QMessageBox.question(
-                win,
-                "Recover unsaved work",
-                f"Frustum was closed without saving changes (autosaved {f.name}). Restore them?",
-            )
-            == QMessageBox.Yes
-        )
+        yes = ask(f) if ask else QMessageBox.question(
+            win, "Recover unsaved work", recovery_question(f, autosave_origin(f))) == QMessageBox.Yes
         if not yes:
             f.unlink(missing_ok=True)
             continue
@@ -95,6 +87,16 @@ def offer_recovery(win) -> None:
         win.status(f"Recovered unsaved work{f' of {original.name}' if original else ''} from {f.name}")
         f.unlink(missing_ok=True)
         break
+
+
+def recovery_question(autosave, original) -> str:
+    """What the recovery prompt asks: it names the document, and the autosave's time."""
+    import datetime
+
+    when = datetime.datetime.fromtimestamp(autosave.stat().st_mtime).strftime("%Y-%m-%d %H:%M")
+    what = f"unsaved changes to {original.name} ({original.parent})" if original else \
+        "an untitled scene with unsaved changes"
+    return f"Frustum was closed with {what}, autosaved at {when}. Restore them?"
 
 
 def run_gui(scene_arg=None, quit_after: float | None = None) -> int:

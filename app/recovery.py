@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 
 from PySide6.QtCore import QObject, QRunnable, QStandardPaths, QThreadPool, QTimer
@@ -20,7 +21,7 @@ from renderer.scene.fileio import atomic_write_text, clean_orphan_temps, read_by
 from renderer.scene.limits import MAX_SCENE_FILE_BYTES
 from renderer.scene.serialize import dict_to_text, scene_to_dict
 
-__all__ = ["Recovery", "data_dir", "autosave_text", "read_autosave"]
+__all__ = ["Recovery", "data_dir", "autosave_text", "read_autosave", "autosave_origin"]
 
 AUTOSAVE_OF = "autosave_of"  # top-level key of an autosave: the document's own file, if any
 
@@ -31,6 +32,23 @@ def autosave_text(scene, document_path) -> str:
     d = scene_to_dict(scene, None)
     d[AUTOSAVE_OF] = str(Path(document_path).absolute()) if document_path else None
     return dict_to_text(d)
+
+
+def autosave_origin(path) -> Path | None:
+    """The document an autosave was made of, read from the file's first line (where the
+    autosave writes it), without loading the scene; None for an untitled document."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(65536).decode("utf-8", "replace")
+    except OSError:
+        return None
+    m = re.search(r'"autosave_of": ("(?:[^"\\]|\\.)*")', head.split("\n", 1)[0])
+    if not m:
+        return None
+    try:
+        return Path(json.loads(m.group(1)))
+    except ValueError:
+        return None
 
 
 def read_autosave(path) -> tuple:

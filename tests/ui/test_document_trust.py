@@ -254,3 +254,17 @@ def test_an_autosave_always_reopens_when_the_mesh_file_is_referenced_absolutely(
     again, original = read_autosave(p)
     assert original == tmp_path / "sub" / "scene.json"
     assert Path(again.find("m").source) == tmp_path / "sub" / "ico.ply"
+
+
+def test_the_recovery_prompt_names_the_document(qapp, tmp_path):
+    from app.main import recovery_question
+    from app.recovery import autosave_origin, autosave_text
+
+    scene = load_scene(_relative_scene(tmp_path))
+    p = tmp_path / "autosave-7.json"
+    p.write_text(autosave_text(scene, tmp_path / "sub" / "scene.json"))
+    assert autosave_origin(p) == tmp_path / "sub" / "scene.json"
+    q = recovery_question(p, autosave_origin(p))
+    assert "scene.json" in q and "autosave-7" not in q
+    p.write_text(autosave_text(scene, None))
+    assert autosave_origin(p) is None and "untitled" in recovery_question(p, None)

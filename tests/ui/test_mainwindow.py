@@ -25,7 +25,7 @@ def _select_in_tree(qtbot, win, node):
 
 
 def test_window_starts_on_example_6(win):
-    assert win.windowTitle().replace("[*]", "") == "Example 6 \u2014 Frustum"  # named, as Open example names it
+    assert win.windowTitle().replace("[*]", "") == "Example 6 \u2014 Frustum"
     names = [n.name for n in win.doc.scene.nodes]
     assert "Primitive(SPHERE, 2.5, 20)" in names
     st = win.viewport.last_stats

@@ -3,7 +3,6 @@
 import os
 
 import pytest
-from PySide6.QtCore import Qt
 
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
 
