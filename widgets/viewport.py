@@ -328,6 +328,7 @@ class Viewport(QOpenGLWidget):
         self.fly = on
         if on:
             self._fly_timer.start()
+            self.setFocus(Qt.ShortcutFocusReason)  # W A S D must reach the viewport, not the tree
             self.message.emit(
                 "Fly mode: W/S forward/back, A/D left/right, Q/E down/up, drag to look; Esc leaves"
             )

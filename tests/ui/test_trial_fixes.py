@@ -3,6 +3,7 @@
 import os
 
 import pytest
+from PySide6.QtCore import Qt
 
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
 
@@ -17,3 +18,22 @@ def test_an_example_named_on_the_command_line_is_the_title(qtbot, arg, title, mo
     assert win.windowTitle().replace("[*]", "") == f"{title} \u2014 Frustum"
     win.doc.undo_stack.setClean()
     win.close()
+
+
+def test_fly_mode_started_from_the_tree_takes_w_a_s_d(qtbot, win):
+    """Select in the tree, Shift+F, then W: the view flies forward (the keys used to go to the
+    tree, and the click that fixed it changed the selection)."""
+    view = win.tree.view
+    view.setFocus()
+    assert win.focusWidget() is view  # (the window's focus widget: Xvfb has no window manager)
+    win.actions["fly"].trigger()  # Shift+F, the application shortcut
+    assert win.viewport.fly
+    target = win.focusWidget()
+    assert target is win.viewport
+    before = win.viewport.view_projection()[0].copy()
+    qtbot.keyPress(target, Qt.Key_W)
+    qtbot.wait(300)
+    qtbot.keyRelease(target, Qt.Key_W)
+    after = win.viewport.view_projection()[0]
+    assert abs(after - before).max() > 1e-3
+    win.viewport.set_fly(False)
