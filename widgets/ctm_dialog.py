@@ -24,10 +24,20 @@ def _m(m) -> str:
 
 
 class CtmDialog(QDialog):
+    def fit_into(self, avail) -> None:
+        """Shrink to ``avail`` (a screen's free area, less room for a title bar) and move in."""
+        w, h = min(self.width(), avail.width() - 20), min(self.height(), avail.height() - 60)
+        if (w, h) != (self.width(), self.height()):
+            self.resize(w, h)
+        x = min(max(self.x(), avail.x()), avail.x() + avail.width() - w)
+        y = min(max(self.y(), avail.y()), avail.y() + avail.height() - h - 40)
+        if (x, y) != (self.x(), self.y()):
+            self.move(x, y)
+
     def __init__(self, viewport, selection, parent=None):
         super().__init__(parent)
         self.setWindowTitle("CTM inspector")
-        self.resize(640, 720)
+        self.resize(640, 720)  # fitted to the screen when shown (showEvent)
         self.viewport, self.selection = viewport, selection
         lay = QVBoxLayout(self)
         row = QHBoxLayout()
@@ -118,6 +128,10 @@ class CtmDialog(QDialog):
 
     def showEvent(self, e):
         super().showEvent(e)
+        # fit the screen it opens on (a 1024x700 screen is shorter than the 720 px it wants)
+        screen = self.screen() or (self.parentWidget().screen() if self.parentWidget() else None)
+        if screen is not None:
+            self.fit_into(screen.availableGeometry())
         self.refresh()
 
     def copy_text(self):

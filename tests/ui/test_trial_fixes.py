@@ -37,3 +37,14 @@ def test_fly_mode_started_from_the_tree_takes_w_a_s_d(qtbot, win):
     after = win.viewport.view_projection()[0]
     assert abs(after - before).max() > 1e-3
     win.viewport.set_fly(False)
+
+
+def test_the_ctm_inspector_fits_a_1024x700_screen(qtbot, win):
+    from PySide6.QtCore import QRect
+
+    win.toggle_ctm()
+    qtbot.waitUntil(win.ctm.isVisible)
+    win.ctm.fit_into(QRect(0, 0, 1024, 700))  # what showEvent does with the screen's free area
+    assert win.ctm.height() <= 640 and win.ctm.y() + win.ctm.height() <= 700
+    assert win.ctm.x() + win.ctm.width() <= 1024
+    win.toggle_ctm()
