@@ -77,6 +77,14 @@ def instance_of(cache, path):
     return None
 
 
+def _drawn(path) -> bool:
+    """Whether the instance at the end of ``path`` (nodes from the root) is drawn: every node on
+    it visible and chosen by any Switch above it.  A hidden selection shows no box."""
+    if not all(n.visible for n in path):
+        return False
+    return all(b in a.children_to_draw() for a, b in zip(path, path[1:], strict=False))
+
+
 def selected_instances(cache, roots) -> np.ndarray:
     """Sorted instance indices of every geometry in the subtrees of instances ``roots``."""
     if not roots:
@@ -127,7 +135,8 @@ class Overlay:
         for c in self.selection.children:
             self.selection.remove_child(c)
         bounds = cache.bounds()
-        boxes = [bounds[i] for i in self._roots if np.all(np.isfinite(bounds[i][0]))]
+        boxes = [bounds[i] for i in self._roots
+                 if np.all(np.isfinite(bounds[i][0])) and _drawn(cache.path(i))]
         if boxes:
             self.selection.add_child(Geometry(mesh=boxes_lines(boxes), name="bounds", color=HIGHLIGHT))
         self.bounds = (

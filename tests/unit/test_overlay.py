@@ -46,3 +46,25 @@ def test_boxes_lines_makes_twelve_edges_per_box():
     assert np.all(np.isin(seg[..., 0], (5, 6))) and np.all(np.isin(seg[..., 2], (5, 8)))
     lengths = np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1)
     assert sorted(set(np.round(lengths, 6))) == [1.0, 2.0, 3.0]
+
+
+def test_a_hidden_selection_draws_no_box():
+    from renderer.overlay import Overlay
+    from renderer.scene import Geometry, Group, Scene, Switch
+
+    root = Group("Root")
+    cube = root.add_child(Geometry("cube", "Cube", params={"size": 4.0}))
+    sw = root.add_child(Switch("Sw", active=0))
+    a, b = sw.add_child(Geometry("sphere", "A")), sw.add_child(Geometry("cone", "B"))
+    scene = Scene(root)
+    ov = Overlay()
+    paths = [(root.id, cube.id), (root.id, sw.id, a.id), (root.id, sw.id, b.id)]
+    ov.update_selection(scene, paths)
+    assert len(ov.selection.children) == 1 and ov.bounds is not None  # cube and A: B is not drawn
+    full = ov.bounds.copy()
+    cube.visible = False
+    ov.update_selection(scene, paths)
+    assert not np.allclose(ov.bounds, full)  # only A's box now
+    a.visible = False
+    ov.update_selection(scene, paths)
+    assert ov.bounds is None and not ov.selection.children
