@@ -80,3 +80,22 @@ def test_an_old_camera_panel_does_not_follow_the_view_after_it_is_replaced(qtbot
     _drag(qtbot, vp, c, c + QPoint(40, 10))  # view_changed: the deleted panel is not called
     vp.reset_view()
     assert vp.look_through is cam
+
+
+def test_f_leaves_the_camera_and_one_click_looks_through_again(qtbot, win):
+    """The trial's steps: look through the camera, select it, press F over the viewport: the
+    button unchecks with the View menu, and one click looks through it again (no "Free camera"
+    step in the history)."""
+    vp, cam = win.viewport, win.doc.scene.active_camera
+    _select(qtbot, win, cam)
+    look = _button(win)
+    if not look.isChecked():
+        qtbot.mouseClick(look, Qt.LeftButton)
+    assert look.isChecked() and _through(vp, cam)
+    vp.setFocus()
+    qtbot.keyClick(vp, Qt.Key_F)
+    assert not look.isChecked() and not win.actions["look"].isChecked()
+    steps = win.doc.undo_stack.count()
+    qtbot.mouseClick(look, Qt.LeftButton)
+    assert _through(vp, cam) and look.isChecked() and win.doc.scene.active_camera is cam
+    assert win.doc.undo_stack.count() == steps
