@@ -183,7 +183,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
     def _stats(self, st) -> None:
         self.fps_label.setText(f"{st.cpu_ms:.1f} ms/frame")
         self.tri_label.setText(f"{st.triangles:,} triangles")
-        self.draw_label.setText(f"{st.draw_calls} draw calls")
+        self.draw_label.setText(f"{st.draw_calls} draw call{'' if st.draw_calls == 1 else 's'}")
 
     def status(self, text: str) -> None:
         self.statusBar().showMessage(text, 8000)

@@ -48,3 +48,12 @@ def test_the_ctm_inspector_fits_a_1024x700_screen(qtbot, win):
     assert win.ctm.height() <= 640 and win.ctm.y() + win.ctm.height() <= 700
     assert win.ctm.x() + win.ctm.width() <= 1024
     win.toggle_ctm()
+
+
+def test_the_status_bar_counts_draw_calls_in_english(qtbot, win):
+    from renderer.scene import Geometry, Group, Light, Scene
+
+    win.doc.set_scene(Scene(Group("Root", children=[Light(), Geometry("cube")])))
+    qtbot.waitUntil(lambda: win.viewport.last_stats is not None and win.viewport.last_stats.draw_calls == 1)
+    win.viewport.repaint()
+    qtbot.waitUntil(lambda: win.draw_label.text() == "1 draw call")
