@@ -38,6 +38,7 @@ class _Item:
 
 class SceneModel(QAbstractItemModel):
     refused = Signal(str)
+    dropped = Signal(list)  # the paths of the nodes a drop moved or instanced, where they are now
 
     def __init__(self, editor=None, parent=None):
         super().__init__(parent)
@@ -271,6 +272,8 @@ class SceneModel(QAbstractItemModel):
             paths = json.loads(bytes(data.data(MIME)).decode())
         except ValueError:
             return False
+        base = tuple(parent.internalPointer().path)
+        landed = []
         for p in paths:
             if len(p) < 2:
                 continue
@@ -284,5 +287,17 @@ class SceneModel(QAbstractItemModel):
             except ValueError as exc:
                 self.refused.emit(str(exc))
                 return False
+            landed.append(_landed(base, target, node))
+        if landed:
+            self.dropped.emit([q for q in landed if q])
         # the move is done by the editor; tell the view not to remove the source rows itself
         return False
+
+
+def _landed(base: tuple, target, node) -> tuple | None:
+    """The path of ``node`` just dropped on ``target`` (at ``base``): directly below it, or
+    inside the transform a keep-world move wrapped it in."""
+    if node in target.children:
+        return base + (node.id,)
+    wrap = next((c for c in target.children if node in c.children), None)
+    return base + (wrap.id, node.id) if wrap is not None else None

@@ -94,6 +94,9 @@ class SceneTree(QWidget):
         self.selection = selection
         self.model = SceneModel(editor, self)
         self.model.refused.connect(self.message)
+        # a dropped node stays selected where it landed (as in Blender's outliner); after the
+        # drag's own events, when the rows exist
+        self.model.dropped.connect(lambda paths: QTimer.singleShot(0, lambda: self.selection.set(paths)))
         self.proxy = _Filter(self)
         self.proxy.setSourceModel(self.model)
         lay = QVBoxLayout(self)

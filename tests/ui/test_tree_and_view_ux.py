@@ -410,3 +410,14 @@ def test_duplicating_a_light_keeps_its_scope_and_selects_the_copy(qtbot, win):
     win.actions["duplicate"].trigger()
     copy = win.doc.scene.find(win.selection.current[-1])
     assert copy.name == "Light copy" and copy.parents == light.parents  # a sibling, not wrapped
+
+
+def test_a_dragged_node_stays_selected_where_it_landed(qtbot, win):
+    """Blender's outliner keeps the moved object selected; the trial found nothing selected."""
+    sphere, dummy = _node(win, "Primitive(SPHERE, 2.5, 20)"), _node(win, "Dummy A")
+    _tree_drag(qtbot, win, sphere, dummy)
+    qtbot.waitUntil(lambda: bool(win.selection.paths), timeout=2000)
+    path = win.selection.paths[0]
+    assert path[-1] == sphere.id and dummy.id in path
+    assert win.inspector.panel is not None and type(win.inspector.panel).__name__ == "GeometryPanel"
+    assert win.tree.view.selectionModel().selectedRows(0)
