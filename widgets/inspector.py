@@ -48,10 +48,12 @@ class FieldsPanel(QWidget):
         self.refresh()
 
     def _edited(self, name, value, key):
+        if name == "visible" and isinstance(value, bool):  # worded as the tree's check box
+            text = f"{'Show' if value else 'Hide'} {self.node.name}"
+        else:
+            text = f"Set {self.node.name} {name.replace('_', ' ')}"
         try:
-            self.editor.set_fields(
-                self.node, {name: value}, f"Set {self.node.name} {name.replace('_', ' ')}", merge=key
-            )
+            self.editor.set_fields(self.node, {name: value}, text, merge=key)
         except ValueError as exc:
             self.report(str(exc))
             self.refresh()

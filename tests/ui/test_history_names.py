@@ -60,7 +60,7 @@ def test_every_history_entry_names_its_node(qtbot, win):
     panel.params[name].edited.emit(panel.params[name].value() + 2, None)  # a primitive parameter
     step(g.name, name)
     _fields(panel).controls["visible"].edited.emit(False, None)  # a field
-    step(g.name, "visible")
+    step("Hide", g.name)  # worded as the tree's check box
     for on in (False, True) if panel.own.isChecked() else (True,):  # its own material (off and on again)
         panel.own.setChecked(on)
         step(g.name, "material")
