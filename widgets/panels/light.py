@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from PySide6.QtWidgets import QWidget
 
 from renderer.scene import STATE_FIELDS, Light
@@ -55,5 +56,17 @@ class LightPanel(Panel):
         self.att.box.setVisible(positional)
         self.spot.box.setVisible(kind == "spot")
         self.att.update_curve(n.constant_attenuation, n.linear_attenuation, n.quadratic_attenuation)
+        self._fix_attenuation_range()
         self.spot.update_curve(n.spot_cutoff, n.spot_exponent)
         self._ga.set_value(self.scene.settings.global_ambient)
+
+    def _fix_attenuation_range(self):
+        """Intensity axis from 0 to at least 1.05 (a light at d = 0 with kc = 1): auto-range
+        would zoom into 0.998..1.000 for a linear term of 0.0001 and draw a steep falloff."""
+        _, y = self.att.curve.getData()
+        top = 1.05
+        if y is not None and len(y):
+            finite = y[np.isfinite(y)]
+            if len(finite):
+                top = max(top, float(finite.max()) * 1.05)
+        self.att.setYRange(0.0, top, padding=0)
