@@ -43,13 +43,20 @@ class ColorEdit(ValueControl):
         v = QVBoxLayout(self.popup)
         v.setContentsMargins(6, 6, 6, 6)
         self.vec = VecEdit(4, "rgba", rng=COLOR)
-        self.vec.edited.connect(lambda val, k: self._emit(tuple(val)))
+        self._vec_key = None
+        self.vec.edited.connect(self._from_vec)
         self.vec.setMinimumWidth(260)
         v.addWidget(self.vec)
         more = QPushButton("Dialog...")
         more.clicked.connect(self._pick)
         v.addWidget(more, 0, Qt.AlignRight)
         self._value = (1.0, 1.0, 1.0, 1.0)
+
+    def _from_vec(self, value, key):
+        # one undo step per gesture of the fields (a typed commit, a burst of arrow presses)
+        new = key != self._vec_key
+        self._vec_key = key
+        self._emit(tuple(value), new_gesture=new)
 
     def open_popup(self):
         self._share_history_actions()

@@ -98,6 +98,16 @@ class ValueControl(QWidget):
         self._shown = value
         self.edited.emit(value, self._merge_key(new_gesture))
 
+    def _emit_spin(self, spin, value):
+        """Emit ``value`` that ``spin`` changed to: a step (arrow, auto-repeat, wheel) joins the
+        current gesture; anything else (a typed commit) is an undo step of its own."""
+        if getattr(spin, "stepping", False):
+            self._emit(value)
+            return
+        self._emit(value, new_gesture=True)
+        if not self._held:
+            self.end_gesture()
+
     def begin_gesture(self):
         self._held = True
         self._merge_key(new_gesture=True)
@@ -132,19 +142,19 @@ class VecEdit(ValueControl):
         for i in range(n):
             lab = QLabel(labels[i])
             lab.setStyleSheet("color: gray")
-            sp = Spin(rng.lo, rng.hi, rng.decimals, rng.step, buttons=False, chars=6)
+            sp = Spin(rng.lo, rng.hi, rng.decimals, rng.step, buttons=False, chars=6, base=rng.base)
             sp.min_chars = 3
-            sp.valueChanged.connect(lambda v, i=i: self._component(i, float(v)))
+            sp.valueChanged.connect(lambda v, i=i, sp=sp: self._component(i, float(v), sp))
             lay.addWidget(lab)
             lay.addWidget(sp, 1)
             self.spins.append(sp)
         self._value = tuple(0.0 for _ in range(n))
 
-    def _component(self, i, v):
+    def _component(self, i, v, spin=None):
         value = list(self._value)
         value[i] = v
         self._value = tuple(value)
-        self._emit(self._value)
+        self._emit_spin(spin, self._value)
 
     def value(self):
         return self._value
@@ -172,11 +182,11 @@ class NumberEdit(ValueControl):
             rng = dataclasses.replace(range_for(None, lo, hi), decimals=decimals)
         self.rng = rng
         lay = _hbox(self)
-        self.spin = Spin(rng.lo, rng.hi, rng.decimals, rng.step)
+        self.spin = Spin(rng.lo, rng.hi, rng.decimals, rng.step, base=rng.base)
         if rng.special:
             self.spin.setSpecialValueText(rng.special)
             self.spin.chars = max(self.spin.chars, len(rng.special) - 2)
-        self.spin.valueChanged.connect(lambda v: self._emit(self._from_spin(v)))
+        self.spin.valueChanged.connect(lambda v: self._emit_spin(self.spin, self._from_spin(v)))
         self.slider = None
         if rng.slider is not None:
             self.lo, self.hi = rng.slider
@@ -227,7 +237,7 @@ class IntEdit(ValueControl):
         super().__init__(parent)
         lay = _hbox(self)
         self.spin = IntSpin(lo, hi)
-        self.spin.valueChanged.connect(lambda v: self._emit(int(v)))
+        self.spin.valueChanged.connect(lambda v: self._emit_spin(self.spin, int(v)))
         lay.addWidget(self.spin)
 
     def _show(self, value):
@@ -282,12 +292,19 @@ class TextEdit(ValueControl):
         lay = _hbox(self)
         self.line = guard(QLineEdit())
         self.line.setMinimumWidth(60)
-        self.line.editingFinished.connect(lambda: self._emit(self.line.text(), new_gesture=True))
+        self.line.editingFinished.connect(self._finished)
         lay.addWidget(self.line)
 
+    def _finished(self):
+        # the text is committed: Ctrl+Z now undoes the document, not the typing (widgets.inputs)
+        self.line.setProperty("committed_text", self.line.text())
+        self._emit(self.line.text(), new_gesture=True)
+
     def _show(self, value):
+        text = "" if value is None else str(value)
+        self.line.setProperty("committed_text", text)
         with QSignalBlocker(self.line):
-            self.line.setText("" if value is None else str(value))
+            self.line.setText(text)
             self.line.setCursorPosition(0)  # a long name shows its start
 
 
@@ -303,10 +320,11 @@ class MatrixEdit(ValueControl):
         for r in range(4):
             row = []
             for c in range(4):
-                sp = Spin(MATRIX.lo, MATRIX.hi, MATRIX.decimals, MATRIX.step, buttons=False, chars=6)
+                sp = Spin(MATRIX.lo, MATRIX.hi, MATRIX.decimals, MATRIX.step, buttons=False, chars=6,
+                          base=MATRIX.base)
                 sp.min_chars = 3
                 sp.setReadOnly(not editable)
-                sp.valueChanged.connect(lambda v, r=r, c=c: self._cell(r, c, float(v)))
+                sp.valueChanged.connect(lambda v, r=r, c=c, sp=sp: self._cell(r, c, float(v), sp))
                 grid.addWidget(sp, r, c)
                 row.append(sp)
             self.cells.append(row)
@@ -314,11 +332,11 @@ class MatrixEdit(ValueControl):
             grid.setColumnStretch(c, 1)
         self._m = [[float(r == c) for c in range(4)] for r in range(4)]
 
-    def _cell(self, r, c, v):
+    def _cell(self, r, c, v, spin=None):
         m = [list(row) for row in self._m]
         m[r][c] = v
         self._m = m
-        self._emit(m)
+        self._emit_spin(spin, m)
 
     def value(self):
         return [list(row) for row in self._m]

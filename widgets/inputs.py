@@ -2,10 +2,14 @@
 
 Two things every editor user expects, and Qt's stock inputs get wrong inside a scroll area:
 
-* The application's undo/redo shortcuts win.  ``QLineEdit`` and ``QAbstractSpinBox`` accept the
-  ``ShortcutOverride`` event for Ctrl+Z / Ctrl+Shift+Z / Ctrl+Y (to undo their own typing), so
-  the document's Undo action never fires while a field has focus.  ``InputGuard`` ignores that
-  event for those keys, so the shortcut reaches the window's actions.
+* Undo/redo keys act on the typing first, then on the document (as in Blender and browsers).
+  ``QLineEdit`` and ``QAbstractSpinBox`` accept the ``ShortcutOverride`` event for Ctrl+Z /
+  Ctrl+Shift+Z / Ctrl+Y (to undo their own typing), so the document's Undo action would never
+  fire while a field has focus.  ``InputGuard`` decides instead: while the focused field holds
+  uncommitted text (its text differs from the value it shows), Ctrl+Z puts the committed text
+  back and redo does nothing; either way the key is swallowed and the document is untouched.
+  With no uncommitted text it ignores the override, so the shortcut reaches the window's
+  actions and the document undoes or redoes.
 * The mouse wheel scrolls the inspector unless the field under it has keyboard focus (it was
   clicked or tabbed into).  ``InputGuard`` ignores wheel events on unfocused inputs, which
   Qt then passes to the parent (the scroll area); inputs use ``Qt.StrongFocus`` so that the
@@ -13,16 +17,28 @@ Two things every editor user expects, and Qt's stock inputs get wrong inside a s
 
 ``Spin``/``IntSpin`` are spin boxes with a compact size hint (the stock one is as wide as the
 longest number in the range), trailing zeros trimmed, and steps proportional to the value
-(``QAbstractSpinBox.AdaptiveDecimalStepType``) unless a fixed step is given.
+(``QAbstractSpinBox.AdaptiveDecimalStepType``) unless a fixed step is given.  An adaptive spin
+box never steps by less than its ``base`` step, so from 0 one Up gives ``base`` (0.1 for a
+coordinate) rather than the last decimal, and the step grows with the value above ``10 * base``.
+``Spin.stepping`` is true while a step (arrow key, arrow button, auto-repeat, wheel) changes
+the value, so a control can tell a step from a typed commit (Return or focus out).
 """
 
 from __future__ import annotations
 
-from PySide6.QtCore import QEvent, QObject, QSize, Qt
+from PySide6.QtCore import QEvent, QObject, QSignalBlocker, QSize, Qt
 from PySide6.QtGui import QKeySequence
-from PySide6.QtWidgets import QAbstractSpinBox, QDoubleSpinBox, QSizePolicy, QSpinBox, QWidget
+from PySide6.QtWidgets import (
+    QAbstractSpinBox,
+    QDoubleSpinBox,
+    QLineEdit,
+    QSizePolicy,
+    QSpinBox,
+    QWidget,
+)
 
-__all__ = ["InputGuard", "guard", "is_history_key", "Spin", "IntSpin"]
+__all__ = ["InputGuard", "guard", "is_history_key", "is_redo_key", "uncommitted", "revert", "Spin",
+           "IntSpin"]
 
 _HISTORY = (QKeySequence.Undo, QKeySequence.Redo)
 
@@ -35,13 +51,80 @@ def is_history_key(ev) -> bool:
     return ev.key() == Qt.Key_Y and mods == Qt.ControlModifier
 
 
+def is_redo_key(ev) -> bool:
+    """Whether key event ``ev`` is redo (Ctrl+Shift+Z, Ctrl+Y, the platform's binding)."""
+    if ev.matches(QKeySequence.Redo):
+        return True
+    mods = ev.modifiers() & ~Qt.KeypadModifier
+    return ev.key() == Qt.Key_Y and mods == Qt.ControlModifier
+
+
+def _editor(obj):
+    """The spin box or line edit that ``obj`` (a guarded widget or a spin box's line edit) is."""
+    if isinstance(obj, QLineEdit) and isinstance(obj.parent(), QAbstractSpinBox):
+        return obj.parent()
+    if isinstance(obj, QAbstractSpinBox | QLineEdit):
+        return obj
+    return None
+
+
+def _committed_text(w) -> str | None:
+    """The text ``w`` shows for its committed value (``None`` if it has no such notion)."""
+    if isinstance(w, QSpinBox | QDoubleSpinBox):
+        if w.specialValueText() and w.value() == w.minimum():
+            return w.specialValueText()
+        return w.prefix() + w.textFromValue(w.value()) + w.suffix()
+    if isinstance(w, QLineEdit):
+        committed = w.property("committed_text")
+        return None if committed is None else str(committed)
+    return None
+
+
+def uncommitted(obj) -> bool:
+    """Whether the editor ``obj`` holds typed text that is not yet its value."""
+    w = _editor(obj)
+    if w is None:
+        return False
+    committed = _committed_text(w)
+    text = w.lineEdit().text() if isinstance(w, QAbstractSpinBox) else w.text()
+    return committed is not None and text != committed
+
+
+def revert(obj) -> None:
+    """Put the committed text back into editor ``obj`` (no signal: the value is unchanged)."""
+    w = _editor(obj)
+    committed = None if w is None else _committed_text(w)
+    if committed is None:
+        return
+    line = w.lineEdit() if isinstance(w, QAbstractSpinBox) else w
+    with QSignalBlocker(w):
+        if isinstance(w, QAbstractSpinBox):
+            w.setValue(w.value())  # rewrites the text and drops the spin box's pending edit
+    if line.text() != committed:
+        with QSignalBlocker(w), QSignalBlocker(line):
+            line.setText(committed)
+    line.selectAll()
+    if isinstance(w, QLineEdit):
+        w.setModified(False)
+
+
 class InputGuard(QObject):
-    """Event filter: let undo/redo shortcuts through, and the wheel only when focused."""
+    """Event filter: undo/redo keys revert uncommitted typing, else reach the application's
+    actions; the wheel only when focused."""
 
     def eventFilter(self, obj, ev) -> bool:
         t = ev.type()
         if t == QEvent.ShortcutOverride and is_history_key(ev):
-            ev.ignore()  # not ours: the shortcut map then triggers the application's action
+            if uncommitted(obj):
+                ev.accept()  # ours: no shortcut; the key press follows and reverts the text
+            else:
+                ev.ignore()  # not ours: the shortcut map then triggers the application's action
+            return True
+        if t == QEvent.KeyPress and is_history_key(ev):
+            # reached the field: either it holds uncommitted text (undo reverts it, redo keeps
+            # it) or the application had no action to take; never the field's own undo stack
+            if uncommitted(obj) and not is_redo_key(ev):
+                revert(obj)
             return True
         if t == QEvent.Wheel and isinstance(obj, QWidget) and not _focused(obj):
             ev.ignore()  # unhandled: Qt passes it to the parent, the scroll area scrolls
@@ -93,17 +176,38 @@ class _Compact:
         return self._hint(self.min_chars)
 
 
-class Spin(_Compact, QDoubleSpinBox):
-    """A compact double spin box; ``step=None`` steps by a tenth of the value's magnitude."""
+class _Stepping:
+    """Mixin: ``stepping`` is true while ``stepBy`` changes the value (not a typed commit)."""
 
-    def __init__(self, lo=-1e6, hi=1e6, decimals=4, step=None, buttons=True, chars=7, parent=None):
+    stepping = False
+
+    def stepBy(self, steps: int) -> None:
+        self.stepping = True
+        try:
+            self._step(steps)
+        finally:
+            self.stepping = False
+
+    def _step(self, steps: int) -> None:
+        super().stepBy(steps)
+
+
+class Spin(_Stepping, _Compact, QDoubleSpinBox):
+    """A compact double spin box; ``step=None`` steps by a tenth of the value's magnitude, but
+    never by less than ``base`` (so stepping from 0 is not stuck in the last decimal)."""
+
+    def __init__(self, lo=-1e6, hi=1e6, decimals=4, step=None, buttons=True, chars=7, parent=None,
+                 base=None):
         super().__init__(parent)
         self.chars = chars
         self.setDecimals(decimals)
         self.setRange(lo, hi)
+        self.base = None
         if step is None:
             self.setStepType(QAbstractSpinBox.AdaptiveDecimalStepType)
             self.setSingleStep(10.0 ** -decimals)
+            if base is not None and base > 10.0 ** -decimals:
+                self.base = float(base)
         else:
             self.setSingleStep(step)
         self.setKeyboardTracking(False)
@@ -114,6 +218,22 @@ class Spin(_Compact, QDoubleSpinBox):
         self._compact()
         guard(self)
 
+    def _step(self, steps: int) -> None:
+        v = self.value()
+        # Qt's adaptive step is a tenth of the value's power of ten: below 10 * base it would
+        # be smaller than base, so step by base there (from 0, Up gives base, not 0.0001)
+        if self.base is None or self.isReadOnly():
+            super()._step(steps)
+            return
+        edge = 10.0 * self.base
+        toward_zero = (v > 0) == (steps < 0)
+        if abs(v) > edge * (1 + 1e-9) or (abs(v) >= edge * (1 - 1e-9) and not toward_zero):
+            super()._step(steps)
+            return
+        new = round(v + steps * self.base, self.decimals())
+        self.setValue(min(max(new, self.minimum()), self.maximum()))
+        self.selectAll()
+
     def textFromValue(self, v: float) -> str:
         text = super().textFromValue(v)
         point = self.locale().decimalPoint()
@@ -122,7 +242,7 @@ class Spin(_Compact, QDoubleSpinBox):
         return "0" if text in ("-0", "") else text
 
 
-class IntSpin(_Compact, QSpinBox):
+class IntSpin(_Stepping, _Compact, QSpinBox):
     """A compact integer spin box, stepping by 1 below 100, 10 below 1000, ..."""
 
     def __init__(self, lo=-(2**31), hi=2**31 - 1, chars=6, parent=None):

@@ -2,7 +2,8 @@
 
 The renderer's validators say what is *allowed* (a radius is any positive number); this table
 says what is *sensible to offer*: the spin box range, how many decimals, a fixed step or
-``None`` for a step proportional to the value (a tenth of its magnitude), and a slider's range
+``None`` for a step proportional to the value (a tenth of its magnitude) but never less than
+``base`` (so from 0 one Up gives ``base``, not the last decimal), and a slider's range
 (``log=True`` for quantities that span decades, such as sizes and fog density).  It is keyed by
 field or primitive-parameter name, so a field added to the renderer falls back to ``DEFAULT``.
 """
@@ -25,16 +26,17 @@ class UiRange:
     slider: tuple[float, float] | None = None
     log: bool = False
     special: str | None = None  # shown at ``lo``, meaning None (e.g. "auto")
+    base: float | None = 0.1  # with step None: the least step (near 0 the adaptive step is tiny)
 
 
 DEFAULT = UiRange()
 COLOR = UiRange(0.0, 10.0, 3, 0.01)
 MATRIX = UiRange(-1e6, 1e6, 4)
-_SIZE = UiRange(1e-4, 1e4, 4, None, (0.1, 10.0), log=True)
+_SIZE = UiRange(1e-4, 1e4, 4, None, (0.1, 10.0), log=True, base=0.01)
 _COORD = UiRange(-1e5, 1e5, 3)
 _DIR = UiRange(-1e4, 1e4, 3, 0.1)
 _EXPONENT = UiRange(0.0, 128.0, 1, 1.0, (0.0, 128.0))
-_ATTEN = UiRange(0.0, 1e3, 4)
+_ATTEN = UiRange(0.0, 1e3, 4, base=0.01)
 _CLIP = UiRange(-1e5, 1e5, 3)
 _PIXELS = UiRange(0.1, 64.0, 1, 0.5, (0.5, 16.0))
 
@@ -45,7 +47,7 @@ FIELD_RANGES: dict[str, UiRange] = {
     "spot_cutoff": UiRange(0.0, 90.0, 1, 1.0, (0.0, 90.0)),
     "constant_attenuation": _ATTEN,
     "linear_attenuation": _ATTEN,
-    "quadratic_attenuation": _ATTEN,
+    "quadratic_attenuation": UiRange(0.0, 1e3, 4, base=0.001),
     "position": _COORD,
     "spot_direction": _DIR,
     # camera
@@ -66,7 +68,7 @@ FIELD_RANGES: dict[str, UiRange] = {
     "scale": UiRange(-1e4, 1e4, 3),
     "shear": UiRange(-100.0, 100.0, 3, 0.05),
     # render state / scene settings
-    "fog_density": UiRange(0.0, 100.0, 3, None, (0.01, 10.0), log=True),
+    "fog_density": UiRange(0.0, 100.0, 3, None, (0.01, 10.0), log=True, base=0.01),
     "fog_start": _CLIP,
     "fog_end": _CLIP,
     "point_size": _PIXELS,

@@ -57,8 +57,8 @@ def test_radius_steps_and_slides_in_proportion_to_the_value(qtbot, win):
     qtbot.mouseRelease(slider, Qt.LeftButton, pos=start + QPoint(75, 0))
     after = sphere.params["radius"]
     assert before < after < 20 * before, (before, after)
-    # the typed value and the quick arrow click merge (one gesture); the drag is one more step
-    assert win.doc.undo_stack.count() == 2
+    # the typed value is a step of its own, the arrow click another, the drag one more
+    assert win.doc.undo_stack.count() == 3
 
 
 def test_number_fields_have_the_ranges_of_what_they_edit(qtbot, win):
