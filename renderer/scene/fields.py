@@ -90,10 +90,19 @@ def _same(a, b) -> bool:
 
 def fields_of(cls) -> dict[str, Field]:
     """The class's fields in declaration order (a read-only view, computed once per class)."""
-    return _FIELDS.get(cls) or _FIELDS.setdefault(cls, MappingProxyType(_collect(cls)))
+    return _FIELDS.get(cls) or _FIELDS.setdefault(cls, MappingProxyType(field_table(cls)))
+
+
+def field_table(cls) -> dict[str, Field]:
+    """``fields_of`` as the plain dict behind it, for hot loops in this package (not to edit)."""
+    t = _TABLES.get(cls)
+    if t is None:
+        t = _TABLES[cls] = _collect(cls)
+    return t
 
 
 _FIELDS: dict[type, MappingProxyType] = {}
+_TABLES: dict[type, dict] = {}
 
 
 def _collect(cls) -> dict[str, Field]:

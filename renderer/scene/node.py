@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import uuid
 
-from .fields import Field, Label, boolean, fields_of, integer, quote, text
+from .fields import Field, Label, boolean, field_table, fields_of, integer, quote, text
 
 __all__ = ["Node", "Group", "Switch", "new_id"]
 
@@ -62,7 +62,7 @@ class Node:
         self._version = 0
 
     def _assign(self, values: dict, skip=()) -> None:
-        known = fields_of(type(self))
+        known = field_table(type(self))
         own = self.__dict__
         own["_f_name"] = self.kind.capitalize()
         for k, v in values.items():
