@@ -164,7 +164,7 @@ class FileOpsMixin:
 
     def _imported(self, mesh, path) -> None:
         target = self.current_group()
-        parent_path = self.selection.current or (self.doc.scene.root.id,)
+        parent_path = self.current_group_path()
         node = Geometry(mesh=mesh, name=Path(path).stem, source=str(Path(path).resolve()))
         try:
             self.doc.add_node(target, node)

@@ -198,10 +198,24 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.error_box = box
 
     # editing actions ---------------------------------------------------------------------------
-    def current_group(self):
-        """Where new nodes go: the current node, or the root."""
+    _LEAVES = ("geometry", "light", "camera")  # added nodes go beside these, not under them
+
+    def current_group_path(self) -> tuple:
+        """The path of the node new nodes go under: the current node, or its parent when it is a
+        leaf (a geometry, light or camera: Blender and three.js add beside the selection, and a
+        mesh under a shared cube would be drawn once per instance), or the root."""
+        path = tuple(self.selection.current or ())
         node = self.selection.current_node(self.doc.scene)
-        return node if node is not None else self.doc.scene.root
+        if node is not None and node.kind in self._LEAVES and len(path) >= 2:
+            path = path[:-1]
+        return path if path else (self.doc.scene.root.id,)
+
+    def current_group(self):
+        """Where new nodes go (see ``current_group_path``)."""
+        try:
+            return self.doc.scene.find(self.current_group_path()[-1])
+        except ValueError:
+            return self.doc.scene.root
 
     def _guard(self, fn) -> None:
         try:
@@ -210,16 +224,11 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self.status(str(exc))
 
     def add_node(self, node) -> None:
+        parent_path = self.current_group_path()
         parent = self.current_group()
         self._guard(lambda: self.doc.add_node(parent, node))
         if node in self.doc.scene:
-            self.selection.set(
-                [
-                    self.selection.current + (node.id,)
-                    if self.selection.current
-                    else (self.doc.scene.root.id, node.id)
-                ]
-            )
+            self.selection.set([parent_path + (node.id,)])
 
     def add_primitive(self, name: str) -> None:
         self.add_node(Geometry(name, name.replace("_", " ").capitalize()))

@@ -57,3 +57,27 @@ def test_the_status_bar_counts_draw_calls_in_english(qtbot, win):
     qtbot.waitUntil(lambda: win.viewport.last_stats is not None and win.viewport.last_stats.draw_calls == 1)
     win.viewport.repaint()
     qtbot.waitUntil(lambda: win.draw_label.text() == "1 draw call")
+
+
+def test_add_and_import_go_beside_a_selected_geometry_not_under_it(qtbot, win, tmp_path):
+    """A mesh imported with a shared sphere selected used to become its child, drawn once per
+    instance of the sphere."""
+    import trimesh
+
+    from renderer.scene import Geometry
+
+    doc = win.doc
+    sphere = next(n for n in doc.scene.nodes if n.name.startswith("Primitive(SPHERE, 1.0"))
+    parent = sphere.parents[0]
+    win.selection.set([tuple(n.id for n in doc.scene.paths(sphere)[0])])
+    win.add_node(Geometry("cube", "Added"))
+    added = next(n for n in doc.scene.nodes if n.name == "Added")
+    assert added.parents == (parent,) and win.selection.current[-1] == added.id
+    win.selection.set([tuple(n.id for n in doc.scene.paths(sphere)[0])])
+    trimesh.creation.icosahedron().export(tmp_path / "ico.ply")
+    job = win.import_mesh(tmp_path / "ico.ply")
+    qtbot.waitUntil(lambda: any(n.name == "ico" for n in doc.scene.nodes), timeout=10000)
+    ico = next(n for n in doc.scene.nodes if n.name == "ico")
+    assert ico.parents == (parent,) and not sphere.children
+    assert win.selection.current[-1] == ico.id
+    job.wait() if hasattr(job, "wait") else None
