@@ -68,12 +68,13 @@ def offer_recovery(win) -> None:
     and the message says where."""
     from PySide6.QtWidgets import QMessageBox
 
-    from .recovery import autosave_origin, read_autosave
+    from .recovery import autosave_origin, autosave_title, read_autosave
 
     for f in win.recovery.orphans():
         ask = getattr(win, "ask_restore", None)
+        title = autosave_title(f)
         yes = ask(f) if ask else QMessageBox.question(
-            win, "Recover unsaved work", recovery_question(f, autosave_origin(f))) == QMessageBox.Yes
+            win, "Recover unsaved work", recovery_question(f, autosave_origin(f), title)) == QMessageBox.Yes
         if not yes:
             f.unlink(missing_ok=True)
             continue
@@ -82,20 +83,23 @@ def offer_recovery(win) -> None:
         except ValueError as exc:
             win.show_error("Cannot recover", f"{exc} (the autosave is kept at {f})")
             continue
+        if original is None and title:
+            win._next_title = title  # an unsaved example comes back under its name
         win.doc.set_scene(scene, original)
         win.doc.undo_stack.resetClean()  # recovered work is unsaved
-        win.status(f"Recovered unsaved work{f' of {original.name}' if original else ''} from {f.name}")
+        name = original.name if original else title
+        win.status(f"Recovered unsaved work{f' of {name}' if name else ''} from {f.name}")
         f.unlink(missing_ok=True)
         break
 
 
-def recovery_question(autosave, original) -> str:
+def recovery_question(autosave, original, title: str | None = None) -> str:
     """What the recovery prompt asks: it names the document, and the autosave's time."""
     import datetime
 
     when = datetime.datetime.fromtimestamp(autosave.stat().st_mtime).strftime("%Y-%m-%d %H:%M")
-    what = f"unsaved changes to {original.name} ({original.parent})" if original else \
-        "an untitled scene with unsaved changes"
+    what = (f"unsaved changes to {original.name} ({original.parent})" if original else
+            f"unsaved changes to {title}" if title else "an untitled scene with unsaved changes")
     return f"Frustum was closed with {what}, autosaved at {when}. Restore them?"
 
 

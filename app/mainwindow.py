@@ -84,6 +84,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.selection.changed.connect(self._selection_changed)
         settings = QSettings()
         self.recovery = Recovery(self.doc, float(settings.value("autosave/interval", 30)), self)
+        self.recovery.title = lambda: None if self.doc.path else getattr(self, "_scene_label", None)
         self._default_state = None
         if document is None:  # the course's Example 6, named as File > Open example names it
             self._next_title = "Example 6"

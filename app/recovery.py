@@ -21,34 +21,48 @@ from renderer.scene.fileio import atomic_write_text, clean_orphan_temps, read_by
 from renderer.scene.limits import MAX_SCENE_FILE_BYTES
 from renderer.scene.serialize import dict_to_text, scene_to_dict
 
-__all__ = ["Recovery", "data_dir", "autosave_text", "read_autosave", "autosave_origin"]
+__all__ = ["Recovery", "data_dir", "autosave_text", "read_autosave", "autosave_origin", "autosave_title"]
 
 AUTOSAVE_OF = "autosave_of"  # top-level key of an autosave: the document's own file, if any
 
 
-def autosave_text(scene, document_path) -> str:
+AUTOSAVE_TITLE = "autosave_title"  # ... and the name an unsaved document had ("Example 6")
+
+
+def autosave_text(scene, document_path, title: str | None = None) -> str:
     """The autosave of ``scene``: a scene file whose mesh references are absolute (so it reopens
-    from the recovery folder) and that remembers the document's own file."""
+    from the recovery folder) and that remembers the document's own file and title."""
     d = scene_to_dict(scene, None)
     d[AUTOSAVE_OF] = str(Path(document_path).absolute()) if document_path else None
+    d[AUTOSAVE_TITLE] = title
     return dict_to_text(d)
 
 
-def autosave_origin(path) -> Path | None:
-    """The document an autosave was made of, read from the file's first line (where the
-    autosave writes it), without loading the scene; None for an untitled document."""
+def _head_string(path, key: str) -> str | None:
+    """A string the autosave writes on its first line, read without loading the scene."""
     try:
         with open(path, "rb") as f:
             head = f.read(65536).decode("utf-8", "replace")
     except OSError:
         return None
-    m = re.search(r'"autosave_of": ("(?:[^"\\]|\\.)*")', head.split("\n", 1)[0])
+    m = re.search(rf'"{key}": ("(?:[^"\\]|\\.)*")', head.split("\n", 1)[0])
     if not m:
         return None
     try:
-        return Path(json.loads(m.group(1)))
+        return json.loads(m.group(1))
     except ValueError:
         return None
+
+
+def autosave_origin(path) -> Path | None:
+    """The document an autosave was made of; None for an unsaved document."""
+    p = _head_string(path, AUTOSAVE_OF)
+    return Path(p) if p else None
+
+
+def autosave_title(path) -> str | None:
+    """The title an unsaved document had when it was autosaved ("Example 6"), if any."""
+    return _head_string(path, AUTOSAVE_TITLE) or None
 
 
 def read_autosave(path) -> tuple:
@@ -106,6 +120,10 @@ class Recovery(QObject):
         self._saved_index = None
         document.undo_stack.cleanChanged.connect(lambda clean: self.discard() if clean else None)
 
+    def title(self) -> str | None:
+        """The document's title while it has no file (the window sets this; None: untitled)."""
+        return None
+
     def set_interval(self, seconds: float) -> None:
         if seconds <= 0:
             self.timer.stop()
@@ -117,7 +135,7 @@ class Recovery(QObject):
         stack = self.doc.undo_stack
         if not self.doc.modified or self._saved_index == (id(self.doc.scene), stack.index()):
             return False
-        text = autosave_text(self.doc.scene, self.doc.path)
+        text = autosave_text(self.doc.scene, self.doc.path, self.title())
         self._saved_index = (id(self.doc.scene), stack.index())
         if wait:
             atomic_write_text(self.path, text)

@@ -268,3 +268,27 @@ def test_the_recovery_prompt_names_the_document(qapp, tmp_path):
     assert "scene.json" in q and "autosave-7" not in q
     p.write_text(autosave_text(scene, None))
     assert autosave_origin(p) is None and "untitled" in recovery_question(p, None)
+
+
+def test_an_unsaved_example_recovers_under_its_name(qtbot, win):
+    """The startup Example 6, edited and killed, came back as "an untitled scene" / Untitled."""
+    from app.main import offer_recovery, recovery_question
+    from app.mainwindow import MainWindow
+    from app.recovery import autosave_origin, autosave_title
+
+    assert win.windowTitle().startswith("Example 6")
+    win.doc.add_node(win.doc.scene.root, Group("Added"))
+    assert win.recovery.autosave(wait=True)
+    crashed = win.recovery.path.with_name("autosave-999995.json")
+    win.recovery.path.rename(crashed)
+    assert autosave_title(crashed) == "Example 6" and autosave_origin(crashed) is None
+    assert "Example 6" in recovery_question(crashed, None, "Example 6")
+    other = MainWindow()
+    qtbot.addWidget(other)
+    other.ask_restore = lambda f: True
+    other.open_example("1j")  # whatever the new window shows first
+    offer_recovery(other)
+    assert other.windowTitle().replace("[*]", "").startswith("Example 6") and other.doc.modified
+    assert any(n.name == "Added" for n in other.doc.scene.nodes)
+    other.doc.undo_stack.setClean()
+    other.close()
