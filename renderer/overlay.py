@@ -21,6 +21,7 @@ import numpy as np
 
 from renderer.geometry import MeshData
 from renderer.scene import Geometry, Group, RenderState, Scene
+from renderer.view import drawn_bounds
 
 __all__ = ["Overlay", "HIGHLIGHT", "box_lines", "boxes_lines", "selected_instances"]
 
@@ -75,6 +76,11 @@ def instance_of(cache, path):
         if tuple(n.id for n in cache.path(i)) == tuple(path):
             return i
     return None
+
+
+def _shows_all(node) -> bool:
+    """A node that hides nothing below it: visible, and not a Switch (which draws one child)."""
+    return node.visible and node.kind != "switch"
 
 
 def _drawn(path) -> bool:
@@ -135,8 +141,17 @@ class Overlay:
         for c in self.selection.children:
             self.selection.remove_child(c)
         bounds = cache.bounds()
-        boxes = [bounds[i] for i in self._roots
-                 if np.all(np.isfinite(bounds[i][0])) and _drawn(cache.path(i))]
+        boxes = []
+        for i in self._roots:
+            path = cache.path(i)
+            if not (np.all(np.isfinite(bounds[i][0])) and _drawn(path)):
+                continue
+            if all(_shows_all(n) for n in cache.nodes[i : int(cache.end[i])]):
+                boxes.append(bounds[i])
+            else:  # something below is hidden: the box of what is drawn
+                box = drawn_bounds(scene, [tuple(n.id for n in path)])
+                if box is not None:
+                    boxes.append(box)
         if boxes:
             self.selection.add_child(Geometry(mesh=boxes_lines(boxes), name="bounds", color=HIGHLIGHT))
         self.bounds = (

@@ -68,3 +68,20 @@ def test_a_hidden_selection_draws_no_box():
     a.visible = False
     ov.update_selection(scene, paths)
     assert ov.bounds is None and not ov.selection.children
+
+
+def test_a_selected_parent_boxes_only_what_is_drawn_below_it():
+    from renderer.overlay import Overlay
+    from renderer.scene import Geometry, Group, Scene
+
+    root = Group("Root")
+    g = root.add_child(Group("G"))
+    g.add_child(Geometry("cube", "Small"))  # size 1: [-0.5, 0.5]
+    big = g.add_child(Geometry("cube", "Big", params={"size": 6.0}))
+    scene = Scene(root)
+    ov = Overlay()
+    ov.update_selection(scene, [(root.id, g.id)])
+    assert np.allclose(ov.bounds, [[-3] * 3, [3] * 3])
+    big.visible = False
+    ov.update_selection(scene, [(root.id, g.id)])
+    assert np.allclose(ov.bounds, [[-0.5] * 3, [0.5] * 3])  # the hidden big cube is left out
