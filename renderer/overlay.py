@@ -23,7 +23,8 @@ from renderer.geometry import MeshData
 from renderer.scene import Geometry, Group, RenderState, Scene
 from renderer.view import drawn_bounds
 
-__all__ = ["Overlay", "HIGHLIGHT", "box_lines", "boxes_lines", "selected_instances"]
+__all__ = ["Overlay", "HIGHLIGHT", "GRID_BOUNDS", "AXES_BOUNDS", "box_lines", "boxes_lines",
+           "selected_instances"]
 
 HIGHLIGHT = (1.0, 0.55, 0.0, 1.0)
 _BOX_EDGES = [(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
@@ -32,9 +33,13 @@ _NONE.flags.writeable = False
 
 
 AXIS_LENGTH = 1.5
+GRID_EXTENT = 10.0
+GRID_BOUNDS = np.array([[-GRID_EXTENT, 0.0, -GRID_EXTENT], [GRID_EXTENT, AXIS_LENGTH, GRID_EXTENT]])
+AXES_BOUNDS = np.array([[0.0, 0.0, 0.0], [AXIS_LENGTH] * 3])
+GRID_BOUNDS.flags.writeable = AXES_BOUNDS.flags.writeable = False
 
 
-def _grid(extent=10, step=1.0, gap=AXIS_LENGTH) -> MeshData:
+def _grid(extent=GRID_EXTENT, step=1.0, gap=AXIS_LENGTH) -> MeshData:
     """Lines on y = 0; the two through the origin leave out [0, gap], where the x and z axes
     lie (so the depth-tested axes and grid never fight over the same pixels)."""
     ticks = np.arange(-extent, extent + step / 2, step)

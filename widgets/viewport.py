@@ -23,7 +23,7 @@ from renderer.spatial import pick, ray_from_pixel
 from renderer.view import drawn_bounds
 
 from .camera import OrbitCamera
-from .overlay import HIGHLIGHT, Overlay
+from .overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
 
@@ -185,9 +185,16 @@ class Viewport(QOpenGLWidget):
         cam = self.look_through
         if cam is not None and self.scene is not None and cam in self.scene:
             return fm.invert(self.scene.world_matrix(cam)), cam.projection_matrix(cam.aspect or aspect)
-        return self.camera.view_matrix(), self.camera.projection_matrix(
-            aspect, self.scene.bounds() if self.scene else None
-        )
+        return self.camera.view_matrix(), self.camera.projection_matrix(aspect, self.clip_bounds())
+
+    def clip_bounds(self):
+        """What near and far are fitted to: the scene, and the grid and axes while they show (so
+        the floor grid reaches past the objects instead of being cut at their depth)."""
+        b = self.scene.bounds() if self.scene else None
+        if self.show_grid or self.show_axes:
+            g = GRID_BOUNDS if self.show_grid else AXES_BOUNDS
+            b = g if b is None else np.array([np.minimum(b[0], g[0]), np.maximum(b[1], g[1])])
+        return b
 
     # GL -----------------------------------------------------------------------------------
     def initializeGL(self) -> None:
@@ -319,8 +326,7 @@ class Viewport(QOpenGLWidget):
 
     def set_projection(self, kind: str) -> None:
         self._take_camera()
-        self.camera.set_projection(kind, self.width() / max(self.height(), 1),
-                                   self.scene.bounds() if self.scene else None)
+        self.camera.set_projection(kind, self.width() / max(self.height(), 1), self.clip_bounds())
         self._changed()
 
     def set_fly(self, on: bool) -> None:

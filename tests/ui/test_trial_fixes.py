@@ -81,3 +81,24 @@ def test_add_and_import_go_beside_a_selected_geometry_not_under_it(qtbot, win, t
     assert ico.parents == (parent,) and not sphere.children
     assert win.selection.current[-1] == ico.id
     job.wait() if hasattr(job, "wait") else None
+
+
+def test_fitted_near_and_far_keep_the_grid_when_it_shows(qtbot, win):
+    """With the default fitted clip planes, the free camera's far plane cut the floor grid at
+    the objects' depth (a thin band of grid round two cubes)."""
+    import numpy as np
+
+    from renderer import math as fm
+    from renderer.overlay import GRID_BOUNDS
+    from renderer.scene import Geometry, Group, Light, Scene
+
+    vp = win.viewport
+    win.doc.set_scene(Scene(Group("Root", children=[Light(), Geometry("cube")])))
+    vp.frame_all()
+    view, proj = vp.view_projection()
+    corners = np.array([[x, 0.0, z] for x in GRID_BOUNDS[:, 0] for z in GRID_BOUNDS[:, 2]])
+    eye = [fm.transform_point(view, c) for c in corners]
+    near, far = vp.camera.clip_planes(vp.clip_bounds())
+    assert max(-p[2] for p in eye) <= far * 1.0001  # the far plane is past every grid corner
+    vp.show_grid = vp.show_axes = False
+    assert vp.camera.clip_planes(vp.clip_bounds())[1] < far  # without them, fitted to the cube
