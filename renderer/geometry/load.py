@@ -126,6 +126,9 @@ def load_mesh(path, *, within=None) -> MeshData:
     try:
         scene = trimesh.load(io.BytesIO(data), file_type=_FILE_TYPE.get(suffix, suffix[1:]),
                              resolver=GuardedResolver(here), force="scene", process=True)
+    except IndexError as exc:  # numpy's "index 8 is out of bounds for axis 0 with size 2"
+        raise ValueError(f"cannot read mesh {name!r}: a face refers to a vertex the file does not "
+                         f"have ({_one_line(exc)})") from None
     except Exception as exc:  # trimesh and its parsers raise many types for bad files
         raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
     count = _flattened_triangles(scene)

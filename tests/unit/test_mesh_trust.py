@@ -331,3 +331,12 @@ def test_ply_texture_file_fifo(tmp_path):
     (tmp_path / "m.ply").write_bytes(ply)
     os.mkfifo(tmp_path / "pipe.png")
     assert "image file 'pipe.png' is a FIFO" in refused(tmp_path / "m.ply", fifos=[tmp_path / "pipe.png"])
+
+
+def test_an_obj_face_with_a_missing_vertex_says_so(tmp_path):
+    from renderer.geometry.load import load_mesh
+
+    p = tmp_path / "bad.obj"
+    p.write_text("v 0 0 0\nv 1 0 0\nf 1 2 9\n")
+    with pytest.raises(ValueError, match="a face refers to a vertex the file does not have"):
+        load_mesh(p)
