@@ -21,13 +21,17 @@ longest number in the range), trailing zeros trimmed, and steps proportional to 
 box never steps by less than its ``base`` step, so from 0 one Up gives ``base`` (0.1 for a
 coordinate) rather than the last decimal, and the step grows with the value above ``10 * base``.
 ``Spin.stepping`` is true while a step (arrow key, arrow button, auto-repeat, wheel) changes
-the value, so a control can tell a step from a typed commit (Return or focus out).
+the value, so a control can tell a step from a typed commit (Return or focus out).  Typing is
+never eaten: a number outside the range is accepted as typed and clamped to the range when it is
+committed (``_Clamping``), as in Blender.
 """
 
 from __future__ import annotations
 
+import math
+
 from PySide6.QtCore import QEvent, QObject, QSignalBlocker, QSize, Qt
-from PySide6.QtGui import QKeySequence
+from PySide6.QtGui import QKeySequence, QValidator
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
     QDoubleSpinBox,
@@ -176,6 +180,46 @@ class _Compact:
         return self._hint(self.min_chars)
 
 
+class _Clamping:
+    """Mixin: typing is never eaten.  Qt's spin box validator rejects the keystroke that takes
+    the text past the range (type 120 in a 0..90 field and it shows 12, then commits 12).  Here
+    a well-formed number outside the range is ``Intermediate`` instead, and with
+    ``CorrectToNearestValue`` the commit (Return, focus out) clamps it to the range, as in
+    Blender; the field then shows the clamped value."""
+
+    def _clamping(self) -> None:
+        self.setCorrectionMode(QAbstractSpinBox.CorrectToNearestValue)
+
+    def _number(self, text: str):
+        """The number ``text`` (prefix and suffix stripped) spells, or ``None``."""
+        t = text
+        if self.prefix() and t.startswith(self.prefix()):
+            t = t[len(self.prefix()):]
+        if self.suffix() and t.endswith(self.suffix()):
+            t = t[: len(t) - len(self.suffix())]
+        t = t.strip().replace(self.locale().groupSeparator(), "")
+        t = t.replace(self.locale().decimalPoint(), ".")
+        try:
+            return int(t) if isinstance(self, QSpinBox) else float(t)
+        except ValueError:
+            return None
+
+    def validate(self, text: str, pos: int):
+        state, text, pos = super().validate(text, pos)
+        if state == QValidator.Invalid:
+            v = self._number(text)
+            if v is not None and math.isfinite(v) and not self.minimum() <= v <= self.maximum():
+                return QValidator.Intermediate, text, pos
+        return state, text, pos
+
+    def fixup(self, text: str) -> str:
+        v = self._number(text)
+        if v is not None and math.isfinite(v) and not self.minimum() <= v <= self.maximum():
+            v = min(max(v, self.minimum()), self.maximum())
+            return self.prefix() + self.textFromValue(v) + self.suffix()
+        return super().fixup(text)
+
+
 class _Stepping:
     """Mixin: ``stepping`` is true while ``stepBy`` changes the value (not a typed commit)."""
 
@@ -192,7 +236,7 @@ class _Stepping:
         super().stepBy(steps)
 
 
-class Spin(_Stepping, _Compact, QDoubleSpinBox):
+class Spin(_Clamping, _Stepping, _Compact, QDoubleSpinBox):
     """A compact double spin box; ``step=None`` steps by a tenth of the value's magnitude, but
     never by less than ``base`` (so stepping from 0 is not stuck in the last decimal)."""
 
@@ -216,6 +260,7 @@ class Spin(_Stepping, _Compact, QDoubleSpinBox):
             self.setButtonSymbols(QAbstractSpinBox.NoButtons)
         self.setAlignment(Qt.AlignRight | Qt.AlignVCenter)
         self._compact()
+        self._clamping()
         guard(self)
 
     def _step(self, steps: int) -> None:
@@ -242,7 +287,7 @@ class Spin(_Stepping, _Compact, QDoubleSpinBox):
         return "0" if text in ("-0", "") else text
 
 
-class IntSpin(_Stepping, _Compact, QSpinBox):
+class IntSpin(_Clamping, _Stepping, _Compact, QSpinBox):
     """A compact integer spin box, stepping by 1 below 100, 10 below 1000, ..."""
 
     def __init__(self, lo=-(2**31), hi=2**31 - 1, chars=6, parent=None):
@@ -253,4 +298,5 @@ class IntSpin(_Stepping, _Compact, QSpinBox):
         self.setKeyboardTracking(False)
         self.setAlignment(Qt.AlignRight | Qt.AlignVCenter)
         self._compact()
+        self._clamping()
         guard(self)

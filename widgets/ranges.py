@@ -44,7 +44,7 @@ FIELD_RANGES: dict[str, UiRange] = {
     # material / light
     "shininess": _EXPONENT,
     "spot_exponent": _EXPONENT,
-    "spot_cutoff": UiRange(0.0, 90.0, 1, 1.0, (0.0, 90.0)),
+    "spot_cutoff": UiRange(0.0, 180.0, 1, 1.0, (0.0, 90.0)),  # 180: not a spot (91..179 refused)
     "constant_attenuation": _ATTEN,
     "linear_attenuation": _ATTEN,
     "quadratic_attenuation": UiRange(0.0, 1e3, 4, base=0.001),

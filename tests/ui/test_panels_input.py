@@ -66,7 +66,7 @@ def test_number_fields_have_the_ranges_of_what_they_edit(qtbot, win):
     win.doc.add_node(win.doc.scene.root, light)
     ctl = _fields(_show(qtbot, win, light)).controls
     assert (ctl["spot_exponent"].spin.minimum(), ctl["spot_exponent"].spin.maximum()) == (0, 128)
-    assert (ctl["spot_cutoff"].spin.minimum(), ctl["spot_cutoff"].spin.maximum()) == (0, 90)
+    assert (ctl["spot_cutoff"].spin.minimum(), ctl["spot_cutoff"].spin.maximum()) == (0, 180)
     for name in ("constant_attenuation", "linear_attenuation", "quadratic_attenuation"):
         spin = ctl[name].spin
         assert spin.minimum() == 0 and spin.maximum() <= 1e3

@@ -1,0 +1,83 @@
+"""Defects of the second new-user trial: each test types or clicks as a person does, and each
+fails on the code before its fix."""
+
+import os
+
+import pytest
+from PySide6.QtCore import Qt
+
+from renderer.scene import Light, Material
+
+pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
+
+
+def _show(qtbot, win, node):
+    win.inspector.show_node(node)
+    qtbot.wait(20)
+    return win.inspector.panel
+
+
+def _fields(panel):
+    from widgets.inspector import FieldsPanel
+
+    return next(p for p in panel.parts if isinstance(p, FieldsPanel))
+
+
+def _type(qtbot, spin, text):
+    """Click into ``spin``, select all, type ``text``, press Enter."""
+    spin.setFocus()
+    qtbot.mouseClick(spin.lineEdit(), Qt.LeftButton)
+    qtbot.keyClick(spin, Qt.Key_A, Qt.ControlModifier)
+    qtbot.keyClicks(spin, text)
+    shown = spin.lineEdit().text()
+    qtbot.keyClick(spin, Qt.Key_Return)
+    return shown
+
+
+def _spot(qtbot, win):
+    light = Light("Spot", position=(0, 3, 3, 1), spot_cutoff=30, spot_exponent=8)
+    win.doc.add_node(win.doc.scene.root, light)
+    return light, _fields(_show(qtbot, win, light)).controls
+
+
+def test_typing_180_in_spot_cutoff_gives_180(qtbot, win):
+    light, ctl = _spot(qtbot, win)
+    spin = ctl["spot_cutoff"].spin
+    count = win.doc.undo_stack.count()
+    assert _type(qtbot, spin, "180") == "180"  # the last digit is not eaten
+    assert light.spot_cutoff == 180.0
+    assert spin.value() == 180.0
+    assert win.doc.undo_stack.count() == count + 1
+
+
+def test_a_cutoff_the_engine_refuses_keeps_the_old_value_and_says_why(qtbot, win):
+    light, ctl = _spot(qtbot, win)
+    spin = ctl["spot_cutoff"].spin
+    count = win.doc.undo_stack.count()
+    assert _type(qtbot, spin, "120") == "120"
+    assert light.spot_cutoff == 30.0
+    assert spin.value() == 30.0 and spin.lineEdit().text() == "30"
+    assert win.doc.undo_stack.count() == count
+    msg = win.statusBar().currentMessage()
+    assert "spot cutoff" in msg and "120" in msg and "180" in msg
+
+
+def test_typing_past_the_maximum_clamps_to_it(qtbot, win):
+    mat = Material("Mat")
+    win.doc.add_node(win.doc.scene.root, mat)
+    spin = _fields(_show(qtbot, win, mat)).controls["shininess"].spin
+    count = win.doc.undo_stack.count()
+    assert _type(qtbot, spin, "200") == "200"
+    assert mat.shininess == 128.0  # clamped to the range, as in Blender; never 20
+    assert spin.value() == 128.0 and spin.lineEdit().text() == "128"
+    assert win.doc.undo_stack.count() == count + 1
+
+
+def test_typing_past_an_integer_maximum_clamps_to_it(qtbot):
+    from widgets.inputs import IntSpin
+
+    spin = IntSpin(0, 90)
+    qtbot.addWidget(spin)
+    spin.show()
+    assert _type(qtbot, spin, "120") == "120"
+    assert spin.value() == 90
