@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from renderer.examples import EXAMPLES
@@ -51,9 +52,26 @@ def _act(win, menu, text, slot, shortcut=None, checkable=False, checked=False, t
     return a
 
 
+def pressable(seq: QKeySequence) -> bool:
+    """Whether a user can press ``seq`` on an ordinary keyboard.  A standard key's bindings
+    include X11's dedicated Redo, Undo, Copy ... keys, named by a bare word ("Redo"): listed
+    next to Ctrl+Shift+Z it reads as if one typed the word.  Single keys (F, Home, F1, Del)
+    and anything with a modifier are pressable."""
+    if seq.isEmpty():
+        return False
+    for i in range(seq.count()):
+        combo = seq[i]
+        if combo.keyboardModifiers() == Qt.NoModifier and (
+            combo.key() == Qt.Key_Help or combo.key().value >= Qt.Key_Back.value
+        ):
+            return False
+    return True
+
+
 def keys_of(action) -> str:
-    """Every shortcut of ``action`` (a standard key such as Redo may have several)."""
-    return ", ".join(k.toString() for k in action.shortcuts() if not k.isEmpty())
+    """Every shortcut of ``action`` a user can press (a standard key such as Redo may have
+    several: Ctrl+Shift+Z, Ctrl+Y)."""
+    return ", ".join(k.toString() for k in action.shortcuts() if pressable(k))
 
 
 def build_menus(win) -> dict:

@@ -32,13 +32,16 @@ def test_every_shortcut_of_each_action_is_listed_and_shown_whole(qtbot, win, mon
     rows = _rows(dlg.table)
     redo = win.actions["redo"]
     assert len(redo.shortcuts()) >= 2  # Ctrl+Shift+Z and Ctrl+Y
+    from app.actions import pressable
+
     for key in redo.shortcuts():
-        assert key.toString() in rows["Redo"]
+        if pressable(key):  # not X11's dedicated Redo key (test_trial2_fixes)
+            assert key.toString() in rows["Redo"]
     assert QKeySequence("Ctrl+Y").toString() in rows["Redo"]
     for name, act in win.actions.items():
         for key in act.shortcuts():
             text = act.text().replace("&", "")
-            if text in rows:
+            if text in rows and pressable(key):
                 assert key.toString() in rows[text], name
     t = dlg.table
     fm = t.fontMetrics()

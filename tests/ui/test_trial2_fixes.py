@@ -81,3 +81,35 @@ def test_typing_past_an_integer_maximum_clamps_to_it(qtbot):
     spin.show()
     assert _type(qtbot, spin, "120") == "120"
     assert spin.value() == 90
+
+
+def _help_rows(win, monkeypatch):
+    from widgets.help_dialog import ShortcutsDialog
+
+    monkeypatch.setattr(ShortcutsDialog, "exec", lambda self: self.show())
+    win.actions["shortcuts"].trigger()
+    dlg = win.shortcuts_dialog
+    t = dlg.table
+    rows = {}
+    for r in range(t.rowCount()):
+        k, v = t.item(r, 0), t.item(r, 1)
+        if k is not None and v is not None:
+            rows[v.text()] = k.text()
+    return dlg, rows
+
+
+def test_help_lists_only_keys_a_user_can_press(qtbot, win, monkeypatch):
+    dlg, rows = _help_rows(win, monkeypatch)
+    redo = [k.strip() for k in rows["Redo"].split(",")]
+    undo = [k.strip() for k in rows["Undo"].split(",")]
+    assert "Redo" not in redo and "Undo" not in undo
+    assert "Ctrl+Shift+Z" in redo and "Ctrl+Y" in redo and "Ctrl+Z" in undo
+    bare_words = {"Redo", "Undo", "Copy", "Cut", "Paste", "Find", "Open", "Save", "Close", "Help",
+                  "Back", "Forward", "Refresh", "Zoom In", "Zoom Out"}
+    for does, keys in rows.items():
+        for key in (k.strip() for k in keys.split(",")):
+            assert key not in bare_words, (does, keys)
+    # single keys stay
+    listed = {k.strip() for keys in rows.values() for k in keys.split(",")}
+    assert {"F", "Home", "Ctrl+F1"} <= listed, sorted(listed)
+    dlg.close()
