@@ -86,6 +86,16 @@ class _TreeView(QTreeView):
         e.accept()
 
 
+# context-menu actions that make no sense for the root (by their text without "&"): "first" if
+# only the first selected node matters (Instance shares the first under the last selected)
+ROOT_REFUSALS = {
+    "Delete": ("any", "the root cannot be deleted"),
+    "Duplicate": ("any", "the root cannot be duplicated (a scene has one root)"),
+    "Instance": ("first", "the root cannot be shared under another node"),
+    "Make unique": ("any", "the root is never shared, so it is already unique"),
+}
+
+
 class SceneTree(QWidget):
     message = Signal(str)
 
@@ -206,15 +216,39 @@ class SceneTree(QWidget):
         if idx.isValid():
             self.view.edit(idx.siblingAtColumn(0))
 
+    def _refusal(self, action) -> str | None:
+        """Why ``action`` does nothing for the selection (the root selected), or ``None``."""
+        paths = self.selection.paths
+        if not paths:
+            return None
+        text = action.text().replace("&", "")
+        for prefix, (which, why) in ROOT_REFUSALS.items():
+            if text.startswith(prefix):
+                roots = [p for p in (paths[:1] if which == "first" else paths) if len(p) == 1]
+                return why if roots else None
+        return None
+
     def _menu(self, pos):
         if not self.context_actions:
             return
         menu = QMenu(self)
+        menu.setToolTipsVisible(True)
         for a in self.context_actions:
             if a is None:
                 menu.addSeparator()
             elif isinstance(a, QMenu):
                 menu.addMenu(a)
+            elif (why := self._refusal(a)) is not None:
+                # a disabled stand-in: the window's action (and its shortcut) stays as it is
+                stand_in = menu.addAction(a.icon(), a.text())
+                stand_in.setShortcut(a.shortcut())
+                stand_in.setEnabled(False)
+                stand_in.setToolTip(why)
+                stand_in.setStatusTip(why)
             else:
                 menu.addAction(a)
-        menu.exec(self.view.viewport().mapToGlobal(pos))
+        self._exec_menu(menu, self.view.viewport().mapToGlobal(pos))
+        menu.deleteLater()
+
+    def _exec_menu(self, menu, global_pos) -> None:
+        menu.exec(global_pos)

@@ -113,3 +113,51 @@ def test_help_lists_only_keys_a_user_can_press(qtbot, win, monkeypatch):
     listed = {k.strip() for keys in rows.values() for k in keys.split(",")}
     assert {"F", "Home", "Ctrl+F1"} <= listed, sorted(listed)
     dlg.close()
+
+
+def _context_menu(qtbot, win, monkeypatch, index):
+    """Right-click the row of ``index`` in the scene tree; the menu's actions as
+    ``{text: (enabled, tooltip)}``."""
+    from PySide6.QtGui import QContextMenuEvent
+    from PySide6.QtWidgets import QApplication
+
+    from widgets.scene_tree import SceneTree
+
+    seen = {}
+
+    def exec_(tree, menu, *a):
+        for act in menu.actions():
+            if act.text():
+                seen[act.text().replace("&", "")] = (act.isEnabled(), act.toolTip())
+
+    monkeypatch.setattr(SceneTree, "_exec_menu", exec_)
+    view = win.tree.view
+    vp = view.viewport()
+    pos = view.visualRect(index).center()
+    qtbot.mouseClick(vp, Qt.RightButton, pos=pos)  # selects the row, as a right press does
+    ev = QContextMenuEvent(QContextMenuEvent.Mouse, pos, vp.mapToGlobal(pos))
+    QApplication.sendEvent(vp, ev)  # what the window system sends with the right press
+    return seen
+
+
+def _action(seen, prefix):
+    return next(v for k, v in seen.items() if k.startswith(prefix))
+
+
+def test_the_roots_context_menu_disables_what_the_root_cannot_do(qtbot, win, monkeypatch):
+    tree = win.tree
+    root = tree.proxy.index(0, 0)
+    seen = _context_menu(qtbot, win, monkeypatch, root)
+    assert win.tree.selection.paths == [(win.doc.scene.root.id,)]
+    for prefix, why in (("Delete", "the root cannot be deleted"), ("Duplicate", "root"),
+                        ("Make unique", "root"), ("Instance", "root")):
+        enabled, tip = _action(seen, prefix)
+        assert not enabled, prefix
+        assert why in tip, (prefix, tip)
+    assert _action(seen, "Rename")[0]  # the root can be renamed
+    # the window's own actions are untouched, and a child's menu offers them
+    assert win.actions["delete"].isEnabled()
+    child = tree.proxy.index(0, 0, root)
+    seen = _context_menu(qtbot, win, monkeypatch, child)
+    assert len(win.tree.selection.paths[0]) == 2
+    assert all(_action(seen, p)[0] for p in ("Delete", "Duplicate", "Make unique"))
