@@ -161,3 +161,28 @@ def test_the_roots_context_menu_disables_what_the_root_cannot_do(qtbot, win, mon
     seen = _context_menu(qtbot, win, monkeypatch, child)
     assert len(win.tree.selection.paths[0]) == 2
     assert all(_action(seen, p)[0] for p in ("Delete", "Duplicate", "Make unique"))
+
+
+def test_the_material_preset_combo_shows_the_materials_preset(qtbot, win):
+    mat = Material("Mat")
+    win.doc.add_node(win.doc.scene.root, mat)
+    panel = _show(qtbot, win, mat)
+    combo = panel.presets
+    assert combo.currentText() == "(custom)"
+    combo.setFocus()
+    qtbot.mouseClick(combo, Qt.LeftButton)  # opens the list
+    view = combo.view()
+    qtbot.waitUntil(view.isVisible)
+    row = combo.findText("brass")
+    view.setCurrentIndex(view.model().index(row, 0))  # the arrow keys to "brass"
+    qtbot.keyClick(view, Qt.Key_Return)
+    qtbot.waitUntil(lambda: not view.isVisible())
+    assert mat.diffuse[0] == pytest.approx(0.780392)
+    panel = win.inspector.panel
+    assert panel.presets.currentText() == "brass"
+    win.doc.undo_stack.undo()
+    qtbot.wait(20)
+    assert win.inspector.panel.presets.currentText() == "(custom)"
+    win.doc.undo_stack.redo()
+    qtbot.wait(20)
+    assert win.inspector.panel.presets.currentText() == "brass"

@@ -3,6 +3,7 @@ and the Material panel (presets and the four colours with shininess)."""
 
 from __future__ import annotations
 
+from PySide6.QtCore import QSignalBlocker
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QLineEdit, QVBoxLayout, QWidget
 
 from renderer.geometry import PRIMITIVES
@@ -154,7 +155,29 @@ class _OwnMaterialEditor:
         self.editor.edit(self.geometry, lambda g: change(g.material), self._named(text), merge)
 
 
+CUSTOM = "(custom)"
+
+
+def matching_preset(material) -> str:
+    """The preset whose ambient, diffuse, specular and shininess ``material`` has (to 1e-6), or
+    ``CUSTOM``."""
+
+    def close(a, b):
+        a = a if isinstance(a, tuple | list) else (a,)
+        b = b if isinstance(b, tuple | list) else (b,)
+        return len(a) == len(b) and all(abs(float(x) - float(y)) <= 1e-6 for x, y in zip(a, b, strict=True))
+
+    have = (material.ambient, material.diffuse, material.specular, material.shininess)
+    for name, values in MATERIAL_PRESETS.items():
+        if all(close(h, v) for h, v in zip(have, values, strict=True)):
+            return name
+    return CUSTOM
+
+
 class MaterialPanel(Panel):
+    """Presets and the colours; the preset combo shows the preset the material's values match
+    (``(custom)`` when none does), after every refresh, undo included."""
+
     def __init__(self, *a):
         super().__init__(*a)
         m = self.node
@@ -165,7 +188,7 @@ class MaterialPanel(Panel):
         self.presets = guard(QComboBox())
         self.presets.setMinimumContentsLength(8)
         self.presets.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
-        self.presets.addItem("(choose)")
+        self.presets.addItem(CUSTOM)
         self.presets.addItems(list(MATERIAL_PRESETS))
         self.presets.activated.connect(self._preset)
         h.addWidget(self.presets, 1)
@@ -174,14 +197,21 @@ class MaterialPanel(Panel):
         self.finish()
 
     def _preset(self, i):
-        if i <= 0:
+        name = self.presets.itemText(i)
+        if i <= 0 or name == matching_preset(self.node):
+            self.refresh()
             return
-        a, d, s, sh = MATERIAL_PRESETS[self.presets.itemText(i)]
+        a, d, s, sh = MATERIAL_PRESETS[name]
         self.guard(
             lambda: self.editor.set_fields(
                 self.node,
                 {"ambient": a, "diffuse": d, "specular": s, "shininess": sh},
-                f"Set {self.node.name} preset {self.presets.itemText(i)}",
+                f"Set {self.node.name} preset {name}",
             )
         )
-        self.presets.setCurrentIndex(0)
+        self.refresh()
+
+    def refresh(self):
+        super().refresh()
+        with QSignalBlocker(self.presets):
+            self.presets.setCurrentText(matching_preset(self.node))
