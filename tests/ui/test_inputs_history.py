@@ -4,26 +4,13 @@ typed commit is one undo step, steps from 0 are the field's base step, the atten
 keeps a fixed intensity axis, and the visible check box is worded as the tree's."""
 
 import pytest
+from inspector_helpers import fields as _fields
+from inspector_helpers import node_named as _node
+from inspector_helpers import show as _show
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtWidgets import QAbstractSpinBox, QStyle, QStyleOptionSlider, QStyleOptionSpinBox
 
 from renderer.scene import Light
-
-
-def _node(win, prefix):
-    return next(n for n in win.doc.scene.nodes if n.name.startswith(prefix))
-
-
-def _show(qtbot, win, node):
-    win.inspector.show_node(node)
-    qtbot.wait(20)
-    return win.inspector.panel
-
-
-def _fields(panel):
-    from widgets.inspector import FieldsPanel
-
-    return next(p for p in panel.parts if isinstance(p, FieldsPanel))
 
 
 def _focus(qtbot, win, widget):

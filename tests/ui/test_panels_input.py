@@ -3,28 +3,14 @@ ranges and steps fit the value, undo keys reach the application while a field ha
 wheel edits only a focused field, and an unchanged value never becomes an undo step."""
 
 import pytest
+from inspector_helpers import fields as _fields
+from inspector_helpers import node_named as _node
+from inspector_helpers import show as _show
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QKeySequence, QWheelEvent
 from PySide6.QtWidgets import QAbstractSpinBox, QApplication, QStyle, QStyleOptionSlider
 
 from renderer.scene import Camera, Light
-
-
-def _node(win, prefix):
-    return next(n for n in win.doc.scene.nodes if n.name.startswith(prefix))
-
-
-def _show(qtbot, win, node):
-    win.inspector.show_node(node)
-    qtbot.wait(20)
-    return win.inspector.panel
-
-
-def _fields(panel):
-    """The panel's FieldsPanel (the rows made from the node's fields)."""
-    from widgets.inspector import FieldsPanel
-
-    return next(p for p in panel.parts if isinstance(p, FieldsPanel))
 
 
 def _wheel(widget, dy=120):

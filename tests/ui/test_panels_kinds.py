@@ -4,28 +4,15 @@ note, the View-menu override next to the scene's shading, an imported mesh's fil
 
 import numpy as np
 import pytest
+from inspector_helpers import fields as _fields
+from inspector_helpers import node_named as _node
+from inspector_helpers import show as _show
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QWheelEvent
 from PySide6.QtWidgets import QApplication, QLineEdit
 
 from renderer.geometry import MeshData
 from renderer.scene import Geometry, Light
-
-
-def _node(win, prefix):
-    return next(n for n in win.doc.scene.nodes if n.name.startswith(prefix))
-
-
-def _show(qtbot, win, node):
-    win.inspector.show_node(node)
-    qtbot.wait(20)
-    return win.inspector.panel
-
-
-def _fields(panel):
-    from widgets.inspector import FieldsPanel
-
-    return next(p for p in panel.parts if isinstance(p, FieldsPanel))
 
 
 def _row_shown(panel, name):

@@ -4,6 +4,8 @@ fails on the code before its fix."""
 import os
 
 import pytest
+from inspector_helpers import fields as _fields
+from inspector_helpers import show as _show
 from PySide6.QtCore import Qt
 
 from renderer.scene import Light, Material
@@ -11,16 +13,6 @@ from renderer.scene import Light, Material
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
 
 
-def _show(qtbot, win, node):
-    win.inspector.show_node(node)
-    qtbot.wait(20)
-    return win.inspector.panel
-
-
-def _fields(panel):
-    from widgets.inspector import FieldsPanel
-
-    return next(p for p in panel.parts if isinstance(p, FieldsPanel))
 
 
 def _type(qtbot, spin, text):

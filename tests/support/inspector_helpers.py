@@ -1,0 +1,20 @@
+"""Helpers the inspector's pytest-qt tests share: find a node, show its panel, reach its rows."""
+
+
+def node_named(win, prefix):
+    """The first node of the window's scene whose name starts with ``prefix``."""
+    return next(n for n in win.doc.scene.nodes if n.name.startswith(prefix))
+
+
+def show(qtbot, win, node):
+    """Show ``node`` in the inspector and return its panel."""
+    win.inspector.show_node(node)
+    qtbot.wait(20)
+    return win.inspector.panel
+
+
+def fields(panel):
+    """The panel's FieldsPanel (the rows made from the node's fields)."""
+    from widgets.inspector import FieldsPanel
+
+    return next(p for p in panel.parts if isinstance(p, FieldsPanel))
