@@ -450,8 +450,15 @@ def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
         if not isinstance(d, dict):
             raise err(f"nodes[{i}]: each node must be an object")
         where = _Where(i, d)
+        nid = d.get("id")
         try:
-            node = _make_node(d, where, base_dir)
+            if d.get("kind") == "transform" and "mode" not in d and type(nid) is str and nid:
+                try:  # the most common node of a big file, without the general dispatch
+                    node = Transform.from_values(nid, d, _SKIP)
+                except (ValueError, TypeError, OverflowError) as exc:
+                    raise SceneFormatError(f"{where}: {str(exc)[:300]}") from None
+            else:
+                node = _make_node(d, where, base_dir)
         except SceneFormatError as exc:
             raise err(str(exc)) from None
         if node._id in by_id:
