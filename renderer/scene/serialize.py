@@ -363,11 +363,16 @@ def _link(by_id: dict, specs: list, root: Node, err) -> int:
         kids = kid_lists[nid]
         if not kids:
             continue
-        objs = _kids(by_id, kids, wheres[nid], err)
         node = by_id[nid]
-        node._children.extend(objs)
-        for c in objs:
+        c = by_id.get(kids[0]) if len(kids) == 1 and type(kids[0]) is str else None
+        if c is not None:  # one child (a chain, a transform over its geometry): the common case
+            node._children.append(c)
             c._parents.append(node)
+        else:
+            objs = _kids(by_id, kids, wheres[nid], err)
+            node._children.extend(objs)
+            for c in objs:
+                c._parents.append(node)
         for k in kids:
             if k in indeg:
                 indeg[k] += 1
