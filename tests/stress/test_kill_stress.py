@@ -1,30 +1,13 @@
 """100 kill -9s of a process in the middle of saving: after each one the file loads as the old
 scene or the new one, and the next save leaves no temporary file behind.  Prints the numbers."""
 
-import signal
-import subprocess
-import sys
-import time
-from pathlib import Path
-
 import pytest
+from kill_saver import BIG_NODES, kill_while_saving
 
 from renderer.scene import Geometry, Group, Light, Scene, load_scene, save_scene
 
-ROOT = Path(__file__).resolve().parents[2]
 KILLS = 100
 
-_SAVER = """
-import sys
-from renderer.scene import Geometry, Group, Scene, save_scene
-root = Group("Root")
-for i in range(4000):
-    root.add_child(Geometry("cube", f"Cube {i}"))
-s = Scene(root)
-print("ready", flush=True)
-while True:
-    save_scene(s, sys.argv[1])
-"""
 
 
 def _small():
@@ -37,16 +20,11 @@ def test_a_hundred_kill_9s_during_saves(tmp_path):
     save_scene(_small(), p)
     old = new = orphans = 0
     for k in range(KILLS):
-        proc = subprocess.Popen([sys.executable, "-c", _SAVER, str(p)], cwd=ROOT, stdout=subprocess.PIPE)
-        assert proc.stdout.readline().strip() == b"ready"
-        time.sleep(0.01 + 0.6 * ((k * 37) % 100) / 100)  # spread over the phases of a save
-        proc.send_signal(signal.SIGKILL)
-        proc.wait()
-        proc.stdout.close()
+        kill_while_saving(p, 0.01 + 0.6 * ((k * 37) % 100) / 100)  # spread over the phases of a save
         n = len(load_scene(p).nodes)  # always a whole file
-        assert n in (3, 4001), f"kill {k}: a file of {n} nodes"
+        assert n in (3, BIG_NODES), f"kill {k}: a file of {n} nodes"
         old += n == 3
-        new += n == 4001
+        new += n == BIG_NODES
         orphans += sum(1 for x in tmp_path.iterdir() if x.name != "s.json")
         save_scene(_small(), p)  # the next save removes the killed one's temporary
         assert [x.name for x in tmp_path.iterdir()] == ["s.json"], f"kill {k}: left behind"

@@ -18,3 +18,17 @@ def fields(panel):
     from widgets.inspector import FieldsPanel
 
     return next(p for p in panel.parts if isinstance(p, FieldsPanel))
+
+
+def wheel(widget, dy=120):
+    """Send one wheel tick to the middle of ``widget``; returns the event (accepted or not)."""
+    from PySide6.QtCore import QPoint, QPointF, Qt
+    from PySide6.QtGui import QWheelEvent
+    from PySide6.QtWidgets import QApplication
+
+    pos = QPointF(widget.width() / 2, widget.height() / 2)
+    ev = QWheelEvent(pos, widget.mapToGlobal(pos), QPoint(0, 0), QPoint(0, dy), Qt.NoButton,
+                     Qt.NoModifier, Qt.NoScrollPhase, False)
+    ev.setAccepted(True)
+    QApplication.sendEvent(widget, ev)
+    return ev

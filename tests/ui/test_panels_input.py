@@ -6,20 +6,12 @@ import pytest
 from inspector_helpers import fields as _fields
 from inspector_helpers import node_named as _node
 from inspector_helpers import show as _show
-from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QKeySequence, QWheelEvent
-from PySide6.QtWidgets import QAbstractSpinBox, QApplication, QStyle, QStyleOptionSlider
+from inspector_helpers import wheel as _wheel
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QKeySequence
+from PySide6.QtWidgets import QAbstractSpinBox, QStyle, QStyleOptionSlider
 
 from renderer.scene import Camera, Light
-
-
-def _wheel(widget, dy=120):
-    pos = QPointF(widget.width() / 2, widget.height() / 2)
-    ev = QWheelEvent(pos, widget.mapToGlobal(pos), QPoint(0, 0), QPoint(0, dy), Qt.NoButton,
-                     Qt.NoModifier, Qt.NoScrollPhase, False)
-    ev.setAccepted(True)
-    QApplication.sendEvent(widget, ev)
-    return ev
 
 
 def test_radius_steps_and_slides_in_proportion_to_the_value(qtbot, win):

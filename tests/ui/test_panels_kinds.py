@@ -7,9 +7,9 @@ import pytest
 from inspector_helpers import fields as _fields
 from inspector_helpers import node_named as _node
 from inspector_helpers import show as _show
-from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QWheelEvent
-from PySide6.QtWidgets import QApplication, QLineEdit
+from inspector_helpers import wheel as _wheel
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QLineEdit
 
 from renderer.geometry import MeshData
 from renderer.scene import Geometry, Light
@@ -40,15 +40,6 @@ def test_light_fields_follow_the_kind(qtbot, win, position, cutoff, att, spot):
         panel.kind.combo.setCurrentIndex(panel.kind.options.index("spot"))
         assert light.light_kind == "spot"
         assert all(_row_shown(win.inspector.panel, n) for n in SPOT + ATT)
-
-
-def _wheel(widget, dy=120):
-    pos = QPointF(widget.width() / 2, widget.height() / 2)
-    ev = QWheelEvent(pos, widget.mapToGlobal(pos), QPoint(0, 0), QPoint(0, dy), Qt.NoButton,
-                     Qt.NoModifier, Qt.NoScrollPhase, False)
-    ev.setAccepted(True)
-    QApplication.sendEvent(widget, ev)
-    return ev
 
 
 def test_light_plots_leave_the_wheel_to_the_inspector(qtbot, win):

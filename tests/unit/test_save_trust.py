@@ -6,14 +6,13 @@ became mode 0600, a symlink replaced by a file, raw OSErrors from ``save_scene``
 
 import errno
 import os
-import signal
 import stat
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from kill_saver import BIG_NODES, kill_while_saving
 
 from renderer.scene import FileWriteError, Geometry, Group, Light, Scene, load_scene, save_scene
 from renderer.scene.fileio import clean_orphan_temps
@@ -104,17 +103,6 @@ def test_orphan_temporaries_of_dead_processes_are_removed_by_the_next_save(tmp_p
     assert clean_orphan_temps(tmp_path) == 1 and not other.exists()
 
 
-_SAVER = """
-import sys
-from renderer.scene import Geometry, Group, Scene, save_scene
-root = Group("Root")
-for i in range(4000):
-    root.add_child(Geometry("cube", f"Cube {i}"))
-s = Scene(root)
-print("ready", flush=True)
-while True:
-    save_scene(s, sys.argv[1])
-"""
 
 
 @pytest.mark.timeout(120)
@@ -123,13 +111,8 @@ def test_kill_9_during_saves_never_tears_the_file_and_the_next_save_cleans_up(tm
     save_scene(_scene(1), p)
     kills = 6
     for k in range(kills):
-        proc = subprocess.Popen([sys.executable, "-c", _SAVER, str(p)], cwd=ROOT, stdout=subprocess.PIPE)
-        assert proc.stdout.readline().strip() == b"ready"
-        time.sleep(0.05 + 0.07 * k)
-        proc.send_signal(signal.SIGKILL)
-        proc.wait()
-        proc.stdout.close()
+        kill_while_saving(p, 0.05 + 0.07 * k)
         n = len(load_scene(p).nodes)  # always a whole file: the old one or a new one
-        assert n in (3, 4001)
+        assert n in (3, BIG_NODES)
     save_scene(_scene(2), p)
     assert [x.name for x in tmp_path.iterdir()] == ["s.json"]
