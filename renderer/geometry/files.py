@@ -35,6 +35,7 @@ import urllib.parse
 import zipfile
 from pathlib import Path
 
+from ..scene.fileio import not_regular
 from .limits import MAX_ARCHIVE_MEMBERS, MAX_DECOMPRESSED_BYTES, MAX_MESH_FILE_BYTES, MAX_REFERENCES, MB
 
 __all__ = ["MESH_SUFFIXES", "IMAGE_SUFFIXES", "KINDS", "check_readable", "read_bytes",
@@ -146,18 +147,8 @@ def _stat(p, label: str, text: str):
 
 
 def _check_mode(st, label: str, text: str) -> None:
-    m = st.st_mode
-    if stat.S_ISREG(m):
-        return
-    if stat.S_ISDIR(m):
-        raise ValueError(f"{label} {text!r} is a folder")
-    if stat.S_ISFIFO(m):
-        raise ValueError(f"{label} {text!r} is a FIFO, not a regular file")
-    if stat.S_ISCHR(m) or stat.S_ISBLK(m):
-        raise ValueError(f"{label} {text!r} is a device, not a regular file")
-    if stat.S_ISSOCK(m):
-        raise ValueError(f"{label} {text!r} is a socket, not a regular file")
-    raise ValueError(f"{label} {text!r} is not a regular file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{label} {text!r} is {not_regular(st.st_mode)}")
 
 
 def read_bytes(path, *, max_bytes: int = MAX_MESH_FILE_BYTES, label: str = "file") -> bytes:

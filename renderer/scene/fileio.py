@@ -27,7 +27,7 @@ import threading
 from pathlib import Path
 
 __all__ = ["FileWriteError", "atomic_write_text", "atomic_write_bytes", "read_bytes_bounded",
-           "clean_orphan_temps", "describe_os_error", "file_kind"]
+           "clean_orphan_temps", "describe_os_error", "file_kind", "not_regular"]
 
 _umask_lock = threading.Lock()
 
@@ -54,17 +54,26 @@ def describe_os_error(exc: OSError) -> str:
     return reasons.get(exc.errno, exc.strerror or type(exc).__name__)
 
 
-def file_kind(mode: int) -> str:
-    """What a non-regular file is, in words ("a folder", "a FIFO", "a device", ...)."""
+def file_kind(mode: int) -> str | None:
+    """What a file that is not a regular one is, in words ("a folder", "a FIFO", "a device",
+    "a socket"); None for a regular file or anything else."""
     if stat.S_ISDIR(mode):
         return "a folder"
     if stat.S_ISFIFO(mode):
-        return "a FIFO (named pipe)"
+        return "a FIFO"
     if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
         return "a device"
     if stat.S_ISSOCK(mode):
         return "a socket"
-    return "not a regular file"
+    return None
+
+
+def not_regular(mode: int) -> str:
+    """Why a file of ``mode`` is refused: "a folder", or "a FIFO, not a regular file", ..."""
+    kind = file_kind(mode)
+    if kind == "a folder":
+        return kind
+    return f"{kind}, not a regular file" if kind else "not a regular file"
 
 
 def _umask() -> int:
@@ -132,7 +141,7 @@ def atomic_write_bytes(path, data: bytes) -> None:
         except FileNotFoundError:
             st = None
         if st is not None and not stat.S_ISREG(st.st_mode):
-            raise FileWriteError(f"cannot save {path}: it is {file_kind(st.st_mode)}")
+            raise FileWriteError(f"cannot save {path}: it is {file_kind(st.st_mode) or 'not a regular file'}")
         if not folder.is_dir():
             why = "the folder does not exist" if not folder.exists() else f"{folder} is not a folder"
             raise FileWriteError(f"cannot save {path}: {why}")
@@ -188,7 +197,7 @@ def read_bytes_bounded(path, limit: int, what: str = "file") -> bytes:
     except OSError as exc:
         raise ValueError(f"{path}: cannot read the {what} ({describe_os_error(exc)})") from None
     if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"{path}: the {what} is {file_kind(st.st_mode)}, not a regular file")
+        raise ValueError(f"{path}: the {what} is {not_regular(st.st_mode)}")
     if st.st_size > limit:
         raise ValueError(f"{path}: the {what} is {st.st_size / 2**20:,.0f} MiB, larger than the "
                          f"{limit / 2**20:,.0f} MiB limit")
