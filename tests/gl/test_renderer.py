@@ -197,12 +197,16 @@ def test_deleting_nodes_frees_their_gl_objects(draw, renderer):
     root.remove_child(gone)
     draw(scene)
     assert gone.mesh.id not in renderer.gpu.meshes and keep.mesh.id in renderer.gpu.meshes
-    assert not any(GL.glIsBuffer(b) for b in buffers)
+
+    def live():  # buffer names the cache holds now (GL may hand a freed name out again)
+        return {b for m in renderer.gpu.meshes.values() for b in m.buffers()}
+
+    assert not any(GL.glIsBuffer(b) and b not in live() for b in buffers)
     g = keep.mesh
     keep.set_params(radius=2.0)  # a new mesh replaces the old one, whose buffers go
     old = renderer.gpu.meshes[g.id].buffers()
     draw(scene)
-    assert not any(GL.glIsBuffer(b) for b in old)
+    assert not any(GL.glIsBuffer(b) and b not in live() for b in old)
 
 
 def test_no_current_context_is_a_clear_error(core_gl):
