@@ -7,6 +7,7 @@ from .node import Group, Node, Switch
 from .scene import Scene, SceneEvent, TransformBatch
 from .serialize import SceneFormatError, dumps, load_scene, loads, save_scene
 from .state import MATERIAL_PRESETS, STATE_DEFAULTS, STATE_FIELDS, Light, Material, RenderState
+from .texture import Texture
 from .transform import Camera, Transform
 from .traversal import StackVisitor, Visitor, traverse
 
@@ -14,5 +15,5 @@ __all__ = [
     "Field", "fields_of", "Geometry", "Group", "Node", "Switch", "Scene", "SceneEvent",
     "TransformBatch", "SceneFormatError", "FileWriteError", "dumps", "load_scene", "loads", "save_scene",
     "MATERIAL_PRESETS", "STATE_DEFAULTS", "STATE_FIELDS", "Light", "Material", "RenderState",
-    "Camera", "Transform", "StackVisitor", "Visitor", "traverse",
+    "Camera", "Transform", "Texture", "StackVisitor", "Visitor", "traverse",
 ]

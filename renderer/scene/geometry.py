@@ -16,6 +16,7 @@ from ..geometry import MeshData, build, validate_params
 from .fields import Field, rgba
 from .node import Node
 from .state import Material
+from .texture import Texture
 
 __all__ = ["Geometry"]
 
@@ -26,7 +27,7 @@ class Geometry(Node):
 
     def __init__(self, primitive: str | None = None, name: str | None = None, *, params=None,
                  mesh: MeshData | None = None, source: str | None = None,
-                 material: Material | None = None, **kw):
+                 material: Material | None = None, texture: Texture | None = None, **kw):
         if (primitive is None) == (mesh is None):
             raise ValueError("Geometry needs exactly one of a primitive name or a mesh")
         self._primitive = None
@@ -34,6 +35,7 @@ class Geometry(Node):
         self._mesh: MeshData | None = None
         self._source = _absolute(source)
         self._material: Material | None = None
+        self._texture: Texture | None = None
         super().__init__(name or (primitive or getattr(mesh, "name", None) or "Mesh"), **kw)
         if primitive is not None:
             self._params = validate_params(primitive, dict(params or {}))
@@ -44,6 +46,8 @@ class Geometry(Node):
             self._mesh = mesh
         if material is not None:
             self.material = material
+        if texture is not None:
+            self.texture = texture
 
     @classmethod
     def from_values(cls, node_id: str, values: dict, skip=(), *, primitive: str | None = None,
@@ -54,7 +58,7 @@ class Geometry(Node):
             raise ValueError("Geometry needs exactly one of a primitive name or a mesh")
         node = cls.__new__(cls)
         node._primitive, node._params, node._mesh = None, {}, None
-        node._source, node._material = _absolute(source), None
+        node._source, node._material, node._texture = _absolute(source), None, None
         node._init_bare(node_id)
         node._assign(values, skip)
         if primitive is not None:
@@ -121,6 +125,35 @@ class Geometry(Node):
         if m is not None:
             m._owner = self
         self._changed("material")
+
+    @classmethod
+    def uniform_field(cls, field: str) -> bool:
+        """The own material's and own texture's uniform fields are uniforms here too."""
+        head, _, rest = field.partition(".")
+        if head == "material" and rest:
+            return Material.uniform_field(rest)
+        if head == "texture" and rest:
+            return Texture.uniform_field(rest)
+        return field == "name"
+
+    # texture --------------------------------------------------------------------------------
+    @property
+    def texture(self) -> Texture | None:
+        """The geometry's own texture (beats a ``Texture`` node in scope), or None."""
+        return self._texture
+
+    @texture.setter
+    def texture(self, t: Texture | None) -> None:
+        if t is not None and not isinstance(t, Texture):
+            raise ValueError(f"Geometry '{self.name}' texture must be a Texture, not {t!r}")
+        if t is not None and t._owner not in (None, self):
+            raise ValueError(f"Texture {t.name!r} is already the own texture of {t._owner.name!r}")
+        if self._texture is not None:
+            self._texture._owner = None
+        self._texture = t
+        if t is not None:
+            t._owner = self
+        self._changed("texture")
 
     def get_material(self) -> Material:
         """The course's ``getMaterial()``: the own material, created on first use."""

@@ -122,6 +122,13 @@ class Node:
             if old[k] != staged[k]:
                 self._changed(k)
 
+    @classmethod
+    def uniform_field(cls, field: str) -> bool:
+        """True when a change of ``field`` only changes a uniform value of what is drawn (a
+        colour, a density), so a renderer updates it without rebuilding its render list; the
+        name never affects drawing."""
+        return field == "name"
+
     def _changed(self, what: str) -> None:
         self._version += 1
         if self._scene is not None:

@@ -7,8 +7,10 @@ Listeners get ``SceneEvent``s in pairs around structural edits (``about_to_inser
 for a batch of new transforms.
 
 Three counters say what kind of change happened, so each consumer does only the work needed:
-``topology_version`` (children added or removed), ``state_version`` (any other field) and the
-matrix pool's stamps (transforms; see ``WorldCache``).
+``topology_version`` (children added or removed), ``state_version`` (a field that changes what
+is drawn or how: a renderer rebuilds its render list), ``uniform_version`` (a field that only
+changes a uniform value, ``Node.uniform_field``: a colour, a fog density) and the matrix pool's
+stamps (transforms; see ``WorldCache``).
 """
 
 from __future__ import annotations
@@ -51,6 +53,7 @@ class Scene:
         self._nodes: dict[str, Node] = {}
         self.topology_version = 0
         self.state_version = 0
+        self.uniform_version = 0  # uniform-only fields (Node.uniform_field): no list rebuild
         self.root = root if root is not None else Group("Root")
         self._bind(self.root)
         # paths from the root (see limits); a loader that counted them already passes the count
@@ -113,7 +116,9 @@ class Scene:
         self._emit(SceneEvent("removed", child, parent, index))
 
     def _node_changed(self, node, field) -> None:
-        if not (field in _MATRIX_FIELDS and isinstance(node, Transform | Camera)):
+        if node.uniform_field(field):
+            self.uniform_version += 1
+        elif not (field in _MATRIX_FIELDS and isinstance(node, Transform | Camera)):
             self.state_version += 1
         self._emit(SceneEvent("changed", node, field=field))
 

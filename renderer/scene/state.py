@@ -21,7 +21,8 @@ from __future__ import annotations
 from .fields import Field, boolean, choice, number, optional, rgba, vec
 from .node import Node
 
-__all__ = ["Material", "Light", "RenderState", "STATE_DEFAULTS", "MATERIAL_PRESETS"]
+__all__ = ["Material", "Light", "RenderState", "STATE_DEFAULTS", "MATERIAL_PRESETS",
+           "UNIFORM_STATE_FIELDS"]
 
 
 class Material(Node):
@@ -48,10 +49,15 @@ class Material(Node):
 
     _owner = None  # the Geometry whose own material this is, if any
 
+    @classmethod
+    def uniform_field(cls, field: str) -> bool:
+        """Every reflectance is a uniform: editing one never rebuilds a render list."""
+        return field != "visible"
+
     def _changed(self, what: str) -> None:
         super()._changed(what)
         if self._owner is not None:
-            self._owner._changed("material")
+            self._owner._changed("material." + what)
 
     def values(self) -> tuple:
         return (self.ambient, self.diffuse, self.specular, self.emission, self.shininess)
@@ -116,6 +122,12 @@ class Light(Node):
 
     KINDS = ("ambient", "point", "spot", "directional")
 
+    @classmethod
+    def uniform_field(cls, field: str) -> bool:
+        """Colours, attenuation and the spot's direction and exponent are uniforms; being on,
+        the position (w = 0 or not) and the cutoff (a spot or not) change the program."""
+        return field not in ("enabled", "position", "spot_cutoff", "visible")
+
     def _check_consistency(self) -> None:
         if self.position[3] != 0.0 and self.constant_attenuation == 0 and \
                 self.linear_attenuation == 0 and self.quadratic_attenuation == 0:
@@ -179,6 +191,9 @@ STATE_FIELDS = {
     "line_width": (1.0, number(0.0, 64.0, lo_open=True)),
 }
 STATE_DEFAULTS = {k: v[0] for k, v in STATE_FIELDS.items()}
+# the RenderState fields that only set uniforms or GL state; the others change the program
+UNIFORM_STATE_FIELDS = frozenset(("global_ambient", "fog_color", "fog_density", "fog_start",
+                                  "fog_end", "clear_color", "point_size", "line_width", "name"))
 
 
 class RenderState(Node):
@@ -191,6 +206,10 @@ class RenderState(Node):
 
     kind = "render_state"
     locals().update({k: Field(None, optional(chk)) for k, (_, chk) in STATE_FIELDS.items()})
+
+    @classmethod
+    def uniform_field(cls, field: str) -> bool:
+        return field in UNIFORM_STATE_FIELDS
 
     def overrides(self) -> dict:
         return {k: getattr(self, k) for k in STATE_FIELDS if getattr(self, k) is not None}
