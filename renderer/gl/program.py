@@ -1,8 +1,10 @@
 """Shader programs compiled per feature key, with their uniform locations looked up once.
 
-The GLSL sources live in ``shaders/``; ``#include "file"`` is expanded here, and the
-``ProgramKey``'s defines are prepended after ``#version 330 core``.  A compile or link error
-raises ``ShaderError`` with the driver's log and the key, never a silent black frame.
+The GLSL sources live in ``shaders/``; ``#include "file"`` is expanded here, each
+``#pragma frustum POINT`` line of a skeleton is replaced by the chunks (``shaders/chunks``) the
+key's features put at that point (``ProgramKey.chunks``), and the key's defines (every
+feature's, with the defaults of those that are off) are prepended after ``#version 330 core``.
+A compile or link error raises ``ShaderError`` with the driver's log and the key, never a silent black frame.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from importlib import resources
 
 from OpenGL import GL
 
-__all__ = ["Program", "ProgramCache", "ShaderError"]
+__all__ = ["Program", "ProgramCache", "ShaderError", "compose"]
 
 
 class ShaderError(RuntimeError):
@@ -27,6 +29,21 @@ def _source(name: str) -> str:
         s = line.strip()
         if s.startswith("#include"):
             out.append(_source(s.split('"')[1]))
+        else:
+            out.append(line)
+    return "\n".join(out)
+
+
+def compose(name: str, chunks: dict[str, list[str]] | None = None) -> str:
+    """The skeleton ``name`` with the chunks of each ``#pragma frustum POINT`` line in place."""
+    out = []
+    for line in _source(name).splitlines():
+        s = line.strip()
+        if s.startswith("#pragma frustum"):
+            point = s.split()[2]
+            for file in (chunks or {}).get(point, ()):
+                out.append(f"// --- {point}: {file}")
+                out.append(_source("chunks/" + file))
         else:
             out.append(line)
     return "\n".join(out)
@@ -47,10 +64,10 @@ def _compile(kind, source: str, label: str) -> int:
 class Program:
     """A linked program and its active uniforms' locations."""
 
-    def __init__(self, vert: str, frag: str, defines: dict[str, int], label: str):
+    def __init__(self, vert: str, frag: str, defines: dict[str, int], label: str, chunks=None):
         head = "#version 330 core\n" + "".join(f"#define {k} {v}\n" for k, v in defines.items())
-        vs = _compile(GL.GL_VERTEX_SHADER, head + _source(vert), f"{label} vertex shader")
-        fs = _compile(GL.GL_FRAGMENT_SHADER, head + _source(frag), f"{label} fragment shader")
+        vs = _compile(GL.GL_VERTEX_SHADER, head + compose(vert, chunks), f"{label} vertex shader")
+        fs = _compile(GL.GL_FRAGMENT_SHADER, head + compose(frag, chunks), f"{label} fragment shader")
         prog = GL.glCreateProgram()
         GL.glAttachShader(prog, vs)
         GL.glAttachShader(prog, fs)
@@ -88,7 +105,8 @@ class ProgramCache:
     def get(self, key, vert="scene.vert", frag="scene.frag") -> Program:
         p = self._programs.get((key, vert, frag))
         if p is None:
-            p = self._programs[(key, vert, frag)] = Program(vert, frag, key.defines(), repr(key))
+            chunks = key.chunks() if hasattr(key, "chunks") else None
+            p = self._programs[(key, vert, frag)] = Program(vert, frag, key.defines(), repr(key), chunks)
         return p
 
     def __len__(self) -> int:

@@ -1,8 +1,10 @@
 """``Renderer``: draws a scene into whatever framebuffer is bound, with OpenGL 3.3 core.
 
 One frame: refresh world matrices (dirty subtrees only) -> rebuild the render list if the
-scene's topology or state changed -> upload instance data that changed -> put the lights into
-eye space -> draw each group instanced, with state changes only where they differ.
+scene's topology or a feature field changed (a uniform-only field changes nothing here) ->
+upload the instance data that changed -> put the lights into the lighting frame -> run the
+passes (``renderer.gl.passes``: the main pass draws each group instanced, each shader feature
+binding its own uniforms, with fixed-function state changes only where they differ).
 
 The viewport (Qt binds its FBO) and the offscreen tests/CLI (``renderer.offscreen`` binds its
 own) call the same ``render``.  Errors: no current context or one older than 3.3 is a
@@ -14,17 +16,19 @@ from __future__ import annotations
 import math
 import time
 import weakref
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from OpenGL import GL
 
 from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
+from .features.texture import DEBUG_VIEWS
 from .outline import OutlinePass, partition
+from .passes import Frame, MainPass
 from .program import ProgramCache
 from .renderlist import build_render_list
-from .resources import GpuCache
+from .resources import INSTANCE_FLOATS, GpuCache
 
 __all__ = ["Renderer", "FrameStats", "check_context"]
 
@@ -120,18 +124,6 @@ def _is_rigid(m: np.ndarray) -> bool:
     )
 
 
-def _effective_key(group, world_space: bool):
-    """The group's program key with the per-frame features (rigid view, rigid normals) set."""
-    rigid = bool(getattr(group, "rigid", False))
-    cached = getattr(group, "_eff", None)
-    if cached is None or cached[0] != (world_space, rigid):
-        group._eff = (
-            (world_space, rigid),
-            replace(group.program, world_space=world_space, rigid_normals=rigid),
-        )
-    return group._eff[1]
-
-
 class Renderer:
     """Draws scenes; create it (and call it) with the target GL context current."""
 
@@ -146,6 +138,7 @@ class Renderer:
         self._frame = 0
         self._state = _StateTracker()
         self.stats = FrameStats()
+        self.passes = [MainPass()]  # run in order every frame (renderer.gl.passes)
 
     # the frame -------------------------------------------------------------------------------
     def render(
@@ -159,16 +152,21 @@ class Renderer:
     ) -> FrameStats:
         """Draw ``scene`` seen through ``view`` and ``projection`` into the bound framebuffer.
 
-        ``overrides`` are display settings (polygon_mode, shading, cull, depth_test, ...) that
-        beat the scene's own for this drawing only.  ``selected`` (WorldCache instance indices)
-        marks those instances in the stencil buffer (1 where one is the visible surface, 0
-        elsewhere) for ``outline``; without it the stencil is not touched."""
+        ``overrides`` are display settings (polygon_mode, shading, cull, depth_test, ...,
+        ``texture_debug``: off, levels, texel_ratio) that beat the scene's own for this drawing
+        only.  ``selected`` (WorldCache instance indices) marks those instances in the stencil
+        buffer (1 where one is the visible surface, 0 elsewhere) for ``outline``; without it
+        the stencil is not touched."""
         t0 = time.perf_counter()
         self._frame += 1
         stats = FrameStats()
         cache = scene.cache
         cache.update()
-        ov = tuple(sorted((overrides or {}).items()))
+        overrides = dict(overrides or {})
+        debug = overrides.get("texture_debug", "off")
+        if debug not in DEBUG_VIEWS:
+            raise ValueError(f"texture_debug must be one of {', '.join(DEBUG_VIEWS)}, got {debug!r}")
+        ov = tuple(sorted(overrides.items()))
         key = (scene.topology_version, scene.state_version, cache.rebuilds, ov)
         entry = self._lists.get(scene.serial)
         if entry is None or entry[1] != key:
@@ -187,12 +185,7 @@ class Renderer:
         marks = entry[5]
         if reorder or entry[3] != cache.world_version:
             entry[3] = cache.world_version
-            for g in rl.groups:
-                data = g.instance_data(cache.world)
-                order = marks.get(id(g), (None, 0))[0]
-                self.gpu.group(g).upload(data if order is None else data[order])
-                g.rigid = g.program.lighting and g.rigid_normals(cache.world)
-                stats.uploaded_instances += len(g.instances)
+            stats.uploaded_instances = self._upload(rl, cache, marks)
         settings = {**dict(scene.settings.overrides())}
         if clear:
             cc = settings.get("clear_color", (0.0, 0.0, 0.0, 1.0))
@@ -206,63 +199,10 @@ class Renderer:
             GL.glClear(GL.GL_STENCIL_BUFFER_BIT)
             GL.glEnable(GL.GL_STENCIL_TEST)
             GL.glStencilOp(GL.GL_KEEP, GL.GL_KEEP, GL.GL_REPLACE)
-        view = np.asarray(view, dtype=np.float64)
-        view32 = view.astype(np.float32)
-        view_n = fm.cofactor_normal_matrix(view).astype(np.float32)
-        viewproj32 = (np.asarray(projection, dtype=np.float64) @ view).astype(np.float32)
-        world_space = _is_rigid(view)
-        if world_space:  # light in world coordinates: the eye and its (0, 0, 1) axis in world
-            frame = np.eye(4)
-            eye_pos = -view[:3, :3].T @ view[:3, 3]
-            eye_dir = view[2, :3].copy()
-        else:  # OpenGL's eye coordinates
-            frame, eye_pos, eye_dir = view, np.zeros(3), np.array([0.0, 0.0, 1.0])
-        eye_lights = self._eye_lights(cache, frame, rl.lights, eye_dir)
-        view_z = view[2].astype(np.float32)
-        current = None
-        for g in rl.groups:
-            prog = self.programs.get(_effective_key(g, world_space))
-            if prog is not current:
-                GL.glUseProgram(prog.id)
-                current = prog
-                if prog.frame_set != self._frame:
-                    GL.glUniformMatrix4fv(prog.loc("u_view"), 1, GL.GL_TRUE, view32)
-                    GL.glUniformMatrix3fv(prog.loc("u_view_normal"), 1, GL.GL_TRUE, view_n)
-                    GL.glUniformMatrix4fv(prog.loc("u_viewproj"), 1, GL.GL_TRUE, viewproj32)
-                    GL.glUniform3f(prog.loc("u_eye_pos"), *eye_pos)
-                    GL.glUniform3f(prog.loc("u_eye_dir"), *eye_dir)
-                    GL.glUniform4f(prog.loc("u_view_z"), *view_z)
-                    prog.frame_set = self._frame
-            st = g.settings
-            self._set_group_uniforms(prog, g, st, eye_lights)
-            self._state.set(st)
-            gb = self.gpu.group(g)
-            mb = gb.mesh
-            GL.glBindVertexArray(gb.vao)
-            if st["polygon_mode"] == "line" and mb.edge_ebo:
-                GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.edge_ebo)
-                prim, count = GL.GL_LINES, mb.edge_count
-            else:
-                GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.ebo)
-                prim, count = mb.prim, mb.count
-            k = marks.get(id(g), (None, 0))[1] if marking else 0
-            if k:  # the selected instances (uploaded first): stencil 1
-                GL.glStencilFunc(GL.GL_ALWAYS, 1, 0xFF)
-                GL.glDrawElementsInstanced(prim, count, GL.GL_UNSIGNED_INT, None, k)
-                stats.draw_calls += 1
-            if k < gb.count:
-                if marking:
-                    GL.glStencilFunc(GL.GL_ALWAYS, 0, 0xFF)
-                if k:
-                    gb.point_instances(k)
-                GL.glDrawElementsInstanced(prim, count, GL.GL_UNSIGNED_INT, None, gb.count - k)
-                if k:
-                    gb.point_instances(0)
-                stats.draw_calls += 1
-            stats.instances += gb.count
-            stats.triangles += g.mesh.triangle_count * gb.count
-        GL.glBindVertexArray(0)
-        GL.glUseProgram(0)
+        frame = self._frame_context(scene, rl, view, projection, stats)
+        frame.marks, frame.marking = marks, marking
+        for p in self.passes:
+            p.run(frame)
         if marking:
             GL.glDisable(GL.GL_STENCIL_TEST)
         self._state.reset()
@@ -275,6 +215,45 @@ class Renderer:
         stats.cpu_ms = 1e3 * (time.perf_counter() - t0)
         self.stats = stats
         return stats
+
+    def _upload(self, rl, cache, marks) -> int:
+        """Upload the instance data of each group whose matrices, instances, colours or
+        selection order changed since its buffer was last filled; returns how many instances."""
+        n = 0
+        for g in rl.groups:
+            ib = self.gpu.instance_buffer(g)
+            order = marks.get(id(g), (None, 0))[0]
+            stamp = (cache.world_version, g.content_key(), None if order is None else order.tobytes())
+            needs_normals = "normal" in g.program.layout
+            if ib.stamp == stamp and ib.count == len(g.instances):
+                g.rigid = ib.width != INSTANCE_FLOATS
+                continue
+            g.rigid = not needs_normals or g.rigid_normals(cache.world)
+            data = g.instance_data(cache.world, with_normals=not g.rigid)
+            ib.upload(data if order is None else data[order])
+            ib.stamp = stamp
+            n += len(g.instances)
+        return n
+
+    def _frame_context(self, scene, rl, view, projection, stats) -> Frame:
+        cache = scene.cache
+        view = np.asarray(view, dtype=np.float64)
+        world_space = _is_rigid(view)
+        if world_space:  # light in world coordinates: the eye and its (0, 0, 1) axis in world
+            lframe = np.eye(4)
+            eye_pos = -view[:3, :3].T @ view[:3, 3]
+            eye_dir = view[2, :3].copy()
+        else:  # OpenGL's eye coordinates
+            lframe, eye_pos, eye_dir = view, np.zeros(3), np.array([0.0, 0.0, 1.0])
+        return Frame(
+            number=self._frame, scene=scene, cache=cache, render_list=rl, gpu=self.gpu,
+            programs=self.programs, state=self._state, stats=stats, view=view,
+            projection=np.asarray(projection, dtype=np.float64), world_space=world_space,
+            eye_lights=self._eye_lights(cache, lframe, rl.lights, eye_dir),
+            view32=view.astype(np.float32),
+            view_n=fm.cofactor_normal_matrix(view).astype(np.float32),
+            viewproj32=(np.asarray(projection, dtype=np.float64) @ view).astype(np.float32),
+            eye_pos=eye_pos, eye_dir=eye_dir, view_z=view[2].astype(np.float32))
 
     def outline(self, color, bounds=None, viewproj=None) -> list[int]:
         """Draw the selection outline (``renderer.gl.outline``) of what the last
@@ -336,21 +315,6 @@ class Renderer:
                 dtype=np.float32,
             )
         return out
-
-    @staticmethod
-    def _set_group_uniforms(prog, g, st, eye_lights) -> None:
-        if g.program.lighting:
-            a, d, s, e, sh = g.material
-            GL.glUniform4fv(
-                prog.loc("u_material"), 5, np.array([a, d, s, e, (sh, 0, 0, 0)], dtype=np.float32)
-            )
-            GL.glUniform4f(prog.loc("u_global_ambient"), *st["global_ambient"])
-            if g.lights:
-                block = np.concatenate([eye_lights[li] for li in g.lights])
-                GL.glUniform4fv(prog.loc("u_lights"), len(block), block)
-        if g.program.fog != "off":
-            GL.glUniform4f(prog.loc("u_fog_color"), *st["fog_color"])
-            GL.glUniform3f(prog.loc("u_fog"), st["fog_start"], st["fog_end"], st["fog_density"])
 
     # lifetime ----------------------------------------------------------------------------------
     def release(self) -> None:

@@ -6,9 +6,12 @@ geometry inherits (nearest ``RenderState`` values, nearest ``Material`` or the g
 the lights whose scope covers it), and groups draws that share mesh, material, state and
 lights into one ``DrawGroup`` drawn instanced with per-instance matrices and colours.
 
+Each geometry's program key is the tuple of the shader features' keys (``renderer.gl.features``).
 Groups are sorted by program, then material, then mesh, so that state changes are few.  The
-list is rebuilt only when the scene's topology or state changes; a change of matrices only
-refreshes each group's instance data (``instance_data``).
+list is rebuilt only when the scene's topology or a feature field changes; a change of matrices
+only refreshes each group's instance data (``instance_data``), and a uniform-only field
+(``Node.uniform_field``: a material colour, a fog density) changes nothing here at all: the
+groups hold the nodes and read those values when they are drawn.
 """
 
 from __future__ import annotations
@@ -18,69 +21,87 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import math as fm
-from ..scene.state import STATE_DEFAULTS, Material
+from ..scene.state import STATE_DEFAULTS, STATE_FIELDS, UNIFORM_STATE_FIELDS, Material
+from .features import BuildContext, ProgramKey, program_key
+from .features.lighting import MAX_LIGHTS
 
 __all__ = ["DrawGroup", "RenderList", "build_render_list", "MAX_LIGHTS", "ProgramKey"]
 
-MAX_LIGHTS = 8
 _GL_DEFAULT_MATERIAL = Material.opengl_default().values()
+_FEATURE_STATE = tuple(k for k in STATE_FIELDS if k not in UNIFORM_STATE_FIELDS)
 
 
-@dataclass(frozen=True)
-class ProgramKey:
-    """The features a shader program is compiled for; programs are cached by this key."""
-
-    shading: str = "gouraud"  # flat | gouraud | phong
-    lighting: bool = True
-    lights: int = 0
-    specular_model: str = "blinn"
-    local_viewer: bool = False
-    two_sided: bool = False
-    color_material: bool = False
-    vertex_colors: bool = False
-    fog: str = "off"
-    positional: bool = False  # some light has w != 0 (attenuation, a direction per vertex)
-    spots: bool = False  # some light is a spot
-    world_space: bool = False  # light in world coordinates (the view is rigid: same result)
-    rigid_normals: bool = False  # no instance has non-uniform scale or shear: mat3(model) will do
-
-    @property
-    def needs_eye_position(self) -> bool:
-        return self.lighting and (self.positional or self.local_viewer) or self.fog != "off"
-
-    def defines(self) -> dict[str, int]:
-        return {
-            "SHADING": {"flat": 0, "gouraud": 1, "phong": 2}[self.shading],
-            "LIGHTING": int(self.lighting),
-            "NUM_LIGHTS": self.lights if self.lighting else 0,
-            "SPECULAR_PHONG": int(self.specular_model == "phong"),
-            "LOCAL_VIEWER": int(self.local_viewer),
-            "TWO_SIDED": int(self.two_sided),
-            "COLOR_MATERIAL": int(self.color_material),
-            "VERTEX_COLORS": int(self.vertex_colors),
-            "FOG": {"off": 0, "linear": 1, "exp": 2, "exp2": 3}[self.fog],
-            "POSITIONAL": int(self.positional),
-            "SPOTS": int(self.spots),
-            "NEEDS_EYE": int(self.needs_eye_position),
-            "WORLD_SPACE": int(self.world_space),
-            "RIGID_NORMALS": int(self.rigid_normals),
-        }
+def _block(values) -> np.ndarray:
+    a, d, s, e, sh = values
+    return np.array([a, d, s, e, (sh, 0, 0, 0)], dtype=np.float32)
 
 
-@dataclass
+_DEFAULT_BLOCK = _block(_GL_DEFAULT_MATERIAL)
+
+
+@dataclass(eq=False)
 class DrawGroup:
+    """Instances drawn with one program, mesh, material, state, lights and texture.
+
+    ``key`` is stable across list rebuilds (the scene's serial and node ids, not object
+    identities), so the GPU cache keeps the group's instance buffer when the same group comes
+    back.  Uniform-only values are
+    not copied here: ``material_block`` and ``uniform_state`` read them from the nodes."""
+
     mesh: object  # MeshData
-    material: tuple  # (ambient, diffuse, specular, emission, shininess)
-    state: tuple  # sorted (name, value) pairs of the resolved RenderState
+    material_node: object  # Material node in scope (or the geometry's own), or None
+    state: tuple  # sorted (name, value) pairs of the resolved feature state
+    state_nodes: tuple  # the RenderState nodes in scope, outermost first
+    base_state: dict  # the scene settings with the display overrides
     lights: tuple[int, ...]  # instance indices of the lights in scope
     program: ProgramKey
+    texture: object = None  # Texture node in scope (or the geometry's own), or None
+    texture_instance: int = -1  # its instance (the frame of its eye planes)
+    key: tuple = ()
     instances: list[int] = field(default_factory=list)  # instance indices into WorldCache
     colors: list[tuple] = field(default_factory=list)  # the Geometry colour per instance
     node_ids: list[str] = field(default_factory=list)
 
     @property
+    def material(self) -> tuple:
+        """(ambient, diffuse, specular, emission, shininess) as they are now."""
+        m = self.material_node
+        return m.values() if m is not None else _GL_DEFAULT_MATERIAL
+
+    def material_block(self) -> np.ndarray:
+        """The material as ``u_material``'s five vec4, re-made only when the node changed."""
+        m = self.material_node
+        if m is None:
+            return _DEFAULT_BLOCK
+        c = self.__dict__.get("_mat")
+        if c is None or c[0] != m.version:
+            c = self._mat = (m.version, _block(m.values()))
+        return c[1]
+
+    def uniform_state(self) -> dict:
+        """The resolved state with the uniform-only values as they are now."""
+        stamp = tuple(n.version for n in self.state_nodes)
+        c = self.__dict__.get("_ust")
+        if c is None or c[0] != stamp:
+            st = dict(self.base_state)
+            for n in self.state_nodes:
+                st.update(n.overrides())
+            st.update(self.state)
+            c = self._ust = (stamp, st)
+        return c[1]
+
+    @property
     def settings(self) -> dict:
-        return dict(self.state)
+        return self.uniform_state()
+
+    rigid = False  # set per upload: every instance a rotation times a uniform scale
+
+    def frame_program(self, world_space: bool) -> ProgramKey:
+        """The program key with this frame's switches (rigid view, rigid normals)."""
+        c = self.__dict__.get("_eff")
+        if c is None or c[0] != (world_space, self.rigid):
+            c = self._eff = ((world_space, self.rigid), self.program.for_frame(world_space, self.rigid))
+        return c[1]
 
     def rigid_normals(self, world: np.ndarray) -> bool:
         """True when every instance's 3x3 is a rotation times a uniform scale (no shear), so the
@@ -99,10 +120,21 @@ class DrawGroup:
             self._colors = np.asarray(self.colors, dtype=np.float32).reshape(-1, 4)
         return self._idx
 
-    def instance_data(self, world: np.ndarray) -> np.ndarray:
-        """``(k, 29)`` float32: model matrix (column-major), normal matrix (column-major), colour."""
+    def content_key(self) -> bytes:
+        """What the instance data is made of besides the matrices (instances and colours)."""
+        self._index()
+        return self._idx.tobytes() + self._colors.tobytes()
+
+    def instance_data(self, world: np.ndarray, with_normals: bool = True) -> np.ndarray:
+        """``(k, 29)`` float32: model matrix (column-major), normal matrix (column-major),
+        colour; ``(k, 20)`` without the normal matrix (rigid instances do not read it)."""
         w = world[self._index()]
         k = len(w)
+        if not with_normals:
+            out = np.empty((k, 20), dtype=np.float32)
+            out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
+            out[:, 16:20] = self._colors
+            return out
         out = np.empty((k, 29), dtype=np.float32)
         out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
         out[:, 16:25] = fm.cofactor_normal_matrix(w).transpose(0, 2, 1).reshape(k, 9)
@@ -163,13 +195,13 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
     n = len(nodes)
     visible = _visibility(cache)
     scopes = _light_scopes(cache, visible)
+    state_overrides = {k: v for k, v in overrides.items() if k in STATE_FIELDS}
     base_state = dict(STATE_DEFAULTS)
     base_state.update(scene.settings.overrides())
-    base_state.update(overrides)
-    # scope stack entries: (end, state dict, state as a sorted tuple, material values)
-    stack: list[tuple[int, dict, tuple, tuple | None]] = [
-        (n, base_state, tuple(sorted(base_state.items())), None)
-    ]
+    base_state.update(state_overrides)
+    # scope stack entries: (end, state dict, feature state tuple, RenderState nodes, material,
+    #                       (texture, its instance))
+    stack: list[tuple] = [(n, base_state, _feature_tuple(base_state), (), None, (None, -1))]
     groups: dict[tuple, DrawGroup] = {}
     visited = dropped = 0
     for i in range(n):
@@ -178,43 +210,48 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
         visited += 1
         while stack[-1][0] <= i:
             stack.pop()
-        _, state, st, material = stack[-1]
+        top = stack[-1]
+        _, state, fst, rs_nodes, material, tex = top
         node = nodes[i]
         kind = node.kind
         if kind == "render_state":
-            ov = {k: v for k, v in node.overrides().items() if k not in overrides}
+            ov = {k: v for k, v in node.overrides().items() if k not in state_overrides}
             if ov:
                 new = {**state, **ov}
-                stack.append((int(end[i]), new, tuple(sorted(new.items())), material))
+                stack.append((int(end[i]), new, _feature_tuple(new), rs_nodes + (node,), material, tex))
         elif kind == "material":
-            stack.append((int(end[i]), state, st, node.values()))
+            stack.append((int(end[i]), state, fst, rs_nodes, node, tex))
+        elif kind == "texture":
+            stack.append((int(end[i]), state, fst, rs_nodes, material, (node, i)))
         elif kind == "geometry":
             mesh = node.mesh
-            mat = node.material.values() if node.material is not None else (material or _GL_DEFAULT_MATERIAL)
+            mat = node.material if node.material is not None else material
+            tnode, ti = (node.texture, i) if node.texture is not None else tex
             lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)
             if len(lights) > MAX_LIGHTS:
                 dropped += len(lights) - MAX_LIGHTS
                 lights = lights[:MAX_LIGHTS]
-            lit = bool(state["lighting"]) and mesh.normals is not None
-            key_prog = ProgramKey(
-                shading=state["shading"],
-                lighting=lit,
-                lights=len(lights) if lit else 0,
-                specular_model=state["specular_model"],
-                local_viewer=state["local_viewer"],
-                two_sided=state["two_sided"],
-                color_material=state["color_material"],
-                vertex_colors=mesh.colors is not None,
-                fog=state["fog_mode"],
-                positional=lit and any(nodes[li].position[3] != 0.0 for li in lights),
-                spots=lit and any(nodes[li].spot_cutoff != 180.0 for li in lights),
-            )
-            key = (mesh.id, mat, st, lights if lit else (), key_prog)
+            ctx = BuildContext(state, mesh, tuple(nodes[li] for li in lights), mat, tnode, overrides)
+            prog = program_key(ctx)
+            lit = prog.part("lighting") is not None
+            tkey = prog.part("texture")
+            if tkey is None:
+                tnode, ti = None, -1
+            elif not tkey.eye_linear:
+                ti = -1  # only eye planes depend on where the texture node sits
+            key = (scene.serial, mesh.id, mat.id if mat is not None else None, fst,
+                   tuple(r.id for r in rs_nodes), lights if lit else (), prog,
+                   tnode.id if tnode is not None else None, ti)
             g = groups.get(key)
             if g is None:
-                g = groups[key] = DrawGroup(mesh, mat, st, lights if lit else (), key_prog)
+                g = groups[key] = DrawGroup(mesh, mat, fst, rs_nodes, base_state,
+                                            lights if lit else (), prog, tnode, ti, key)
             g.instances.append(i)
             g.colors.append(node.color)
             g.node_ids.append(node.id)
-    ordered = sorted(groups.values(), key=lambda g: (repr(g.program), g.material, g.mesh.id))
+    ordered = sorted(groups.values(), key=lambda g: (repr(g.program), repr(g.key[2:]), g.mesh.id))
     return RenderList(ordered, [li for li, _, _ in scopes], visited, dropped)
+
+
+def _feature_tuple(state: dict) -> tuple:
+    return tuple((k, state[k]) for k in _FEATURE_STATE)

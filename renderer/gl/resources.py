@@ -1,10 +1,18 @@
-"""The one place that creates, uploads and deletes GL buffers and vertex arrays.
+"""The one place that creates, uploads and deletes GL buffers, vertex arrays and textures.
 
-Scene objects never hold GL ids.  ``GpuCache`` maps a ``MeshData`` (by its ``id``) to its
-vertex and index buffers, uploaded once and reused by every draw group that draws the mesh;
-each group owns an instance buffer and a vertex array object.  After the render list is
-rebuilt, ``collect`` frees whatever no group uses any more.  Frees are queued and carried out
-by ``flush`` while the context is current (never from ``__del__``).
+Scene objects never hold GL ids.  ``GpuCache`` keeps
+
+* per mesh (``MeshData.id``): its vertex and index buffers, uploaded once;
+* per (mesh, vertex layout): a vertex array object.  The layout is the set of attributes the
+  program reads; the per-instance attributes are re-pointed at a group's instance buffer when
+  a different group draws with it (``VertexArray.point``), so VAOs survive render-list rebuilds;
+* per draw group key (stable across rebuilds, ``DrawGroup.key``): an instance buffer, which is
+  re-uploaded only when its matrices or its instances and colours changed;
+* per Texture node: a texture object (``renderer.gl.textures``), re-uploaded when its image or
+  mipmap levels change, its sampler parameters set when they change.
+
+``collect`` queues the deletion of whatever no live group uses; ``flush`` carries the deletions
+out while the context is current (never from ``__del__``).
 """
 
 from __future__ import annotations
@@ -14,16 +22,19 @@ import ctypes
 import numpy as np
 from OpenGL import GL
 
-__all__ = ["GpuCache", "MeshBuffers", "GroupBuffers"]
+from .textures import LevelTint, TextureObject
+
+__all__ = ["GpuCache", "MeshBuffers", "VertexArray", "InstanceBuffer"]
 
 _F = 4  # sizeof(float)
-INSTANCE_FLOATS = 29  # mat4 model + mat3 normal + vec4 colour
+INSTANCE_FLOATS = 29  # mat4 model + mat3 normal + vec4 colour (20 without the normal matrix)
+_ATTR = {"normal": 1, "uv": 2, "color": 3}
 
 
 class MeshBuffers:
     def __init__(self, mesh):
         self.mesh_id = mesh.id
-        self.vbos: dict[int, int] = {}  # attribute location -> buffer
+        self.vbos: dict[int, tuple[int, int]] = {}  # attribute location -> (buffer, size)
         for loc, arr in ((0, mesh.positions), (1, mesh.normals), (2, mesh.uvs), (3, mesh.colors)):
             if arr is None:
                 continue
@@ -48,67 +59,92 @@ class MeshBuffers:
         return [b for b, _ in self.vbos.values()] + [b for b in (self.ebo, self.edge_ebo) if b]
 
 
-class GroupBuffers:
-    """The VAO and instance buffer of one draw group."""
+class InstanceBuffer:
+    """One draw group's per-instance data: ``width`` floats per instance (29, or 20 when the
+    instances are rigid and the normal matrix is not read)."""
 
-    def __init__(self, mesh: MeshBuffers):
-        self.mesh = mesh
-        self.vao = GL.glGenVertexArrays(1)
-        self.instance_vbo = GL.glGenBuffers(1)
+    def __init__(self):
+        self.vbo = GL.glGenBuffers(1)
         self.capacity = 0
         self.count = 0
-        GL.glBindVertexArray(self.vao)
-        for loc, (buf, size) in mesh.vbos.items():
-            GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
-            GL.glEnableVertexAttribArray(loc)
-            GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, 0, None)
-        for loc in range(4, 12):
-            GL.glEnableVertexAttribArray(loc)
-            GL.glVertexAttribDivisor(loc, 1)
-        self.first = -1
-        self.point_instances(0)
-        GL.glBindVertexArray(0)
-
-    def point_instances(self, first: int) -> None:
-        """Make instance ``first`` of the buffer the first one drawn, with the VAO bound.
-
-        OpenGL 3.3 has no base instance: a draw of a sub-range of instances (the selected ones,
-        which the selection outline draws apart) re-points the per-instance attributes."""
-        if first == self.first:
-            return
-        self.first = first
-        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.instance_vbo)
-        stride = INSTANCE_FLOATS * _F
-        base = first * INSTANCE_FLOATS
-        for col in range(4):  # model matrix columns
-            self._instance_attr(4 + col, 4, base + col * 4, stride)
-        for col in range(3):  # normal matrix columns
-            self._instance_attr(8 + col, 3, base + 16 + col * 3, stride)
-        self._instance_attr(11, 4, base + 25, stride)
-
-    @staticmethod
-    def _instance_attr(loc, size, offset_floats, stride):
-        GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, stride,
-                                 ctypes.c_void_p(offset_floats * _F))
+        self.width = INSTANCE_FLOATS
+        self.stamp = None  # what the data was made from (world version, content, order)
+        self.uploads = 0
 
     def upload(self, data: np.ndarray) -> None:
-        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.instance_vbo)
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.vbo)
         if data.nbytes > self.capacity:
             GL.glBufferData(GL.GL_ARRAY_BUFFER, data.nbytes, data, GL.GL_DYNAMIC_DRAW)
             self.capacity = data.nbytes
         else:
             GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, data.nbytes, data)
-        self.count = len(data)
+        self.count, self.width = len(data), int(data.shape[1])
+        self.uploads += 1
+
+
+class VertexArray:
+    """A VAO for one mesh and vertex layout; ``point`` aims its instance attributes."""
+
+    def __init__(self, mesh: MeshBuffers, layout: tuple[str, ...]):
+        self.mesh = mesh
+        self.layout = layout
+        self.vao = GL.glGenVertexArrays(1)
+        GL.glBindVertexArray(self.vao)
+        for loc, (buf, size) in mesh.vbos.items():
+            if loc != 0 and not any(_ATTR[a] == loc for a in layout):
+                continue
+            GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
+            GL.glEnableVertexAttribArray(loc)
+            GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, 0, None)
+        for loc in range(4, 12):
+            GL.glVertexAttribDivisor(loc, 1)
+        for loc in (4, 5, 6, 7, 11):
+            GL.glEnableVertexAttribArray(loc)
+        self.aimed = None  # (instance buffer, its width, first instance)
+        GL.glBindVertexArray(0)
+
+    def point(self, buf: InstanceBuffer, first: int = 0) -> None:
+        """Aim the per-instance attributes at instance ``first`` of ``buf`` (the VAO bound).
+
+        OpenGL 3.3 has no base instance: a draw of a sub-range of instances (the selected ones,
+        which the selection outline draws apart) re-points the attributes too."""
+        aim = (buf.vbo, buf.width, first)
+        if aim == self.aimed:
+            return
+        normals = buf.width == INSTANCE_FLOATS
+        if self.aimed is None or (self.aimed[1] == INSTANCE_FLOATS) != normals:
+            for loc in (8, 9, 10):
+                (GL.glEnableVertexAttribArray if normals else GL.glDisableVertexAttribArray)(loc)
+        self.aimed = aim
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf.vbo)
+        stride = buf.width * _F
+        base = first * buf.width
+        for col in range(4):  # model matrix columns
+            _attr(4 + col, 4, base + col * 4, stride)
+        if normals:
+            for col in range(3):  # normal matrix columns
+                _attr(8 + col, 3, base + 16 + col * 3, stride)
+        _attr(11, 4, base + buf.width - 4, stride)
+
+
+def _attr(loc, size, offset_floats, stride):
+    GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, stride,
+                             ctypes.c_void_p(offset_floats * _F))
 
 
 class GpuCache:
     def __init__(self):
         self.meshes: dict[int, MeshBuffers] = {}
-        self.groups: dict[int, GroupBuffers] = {}  # id(DrawGroup) -> buffers
+        self.vaos: dict[tuple, VertexArray] = {}  # (mesh id, layout) -> VAO
+        self.instances: dict[tuple, InstanceBuffer] = {}  # DrawGroup.key -> buffer
+        self.textures: dict[str, TextureObject] = {}  # Texture node id -> texture object
+        self.tints: dict[tuple, LevelTint] = {}
         self._doomed_buffers: list[int] = []
         self._doomed_vaos: list[int] = []
-        self.targets: dict[str, object] = {}  # name -> MaskTarget (renderer.gl.outline)
+        self._doomed_textures: list[int] = []
+        self.targets: dict[str, object] = {}  # name -> render target (renderer.gl.targets)
         self._empty_vao = 0
+        self._max_texture_size = 0
 
     def mesh(self, mesh) -> MeshBuffers:
         mb = self.meshes.get(mesh.id)
@@ -116,11 +152,41 @@ class GpuCache:
             mb = self.meshes[mesh.id] = MeshBuffers(mesh)
         return mb
 
-    def group(self, group) -> GroupBuffers:
-        gb = self.groups.get(id(group))
-        if gb is None:
-            gb = self.groups[id(group)] = GroupBuffers(self.mesh(group.mesh))
-        return gb
+    def vao(self, mesh, layout: tuple[str, ...]) -> VertexArray:
+        key = (mesh.id, layout)
+        va = self.vaos.get(key)
+        if va is None:
+            va = self.vaos[key] = VertexArray(self.mesh(mesh), layout)
+        return va
+
+    def instance_buffer(self, group) -> InstanceBuffer:
+        ib = self.instances.get(group.key)
+        if ib is None:
+            ib = self.instances[group.key] = InstanceBuffer()
+        return ib
+
+    @property
+    def max_texture_size(self) -> int:
+        if not self._max_texture_size:
+            self._max_texture_size = int(GL.glGetIntegerv(GL.GL_MAX_TEXTURE_SIZE))
+        return self._max_texture_size
+
+    def texture(self, node) -> TextureObject:
+        """The texture object of Texture ``node``, uploaded and with its parameters current."""
+        t = self.textures.get(node.id)
+        if t is None:
+            t = self.textures[node.id] = TextureObject()
+        t.refresh(node, self.max_texture_size)
+        return t
+
+    def level_tint(self, tex: TextureObject) -> LevelTint:
+        """A texture with ``tex``'s level sizes and sampler state, each level one colour."""
+        key = (tex.width, tex.height, tex.levels)
+        t = self.tints.get(key)
+        if t is None:
+            t = self.tints[key] = LevelTint(tex.width, tex.height, tex.levels)
+        t.copy_sampler(tex)
+        return t
 
     def empty_vao(self) -> int:
         """A VAO with no attributes, for full-screen passes that make their vertices from
@@ -140,15 +206,23 @@ class GpuCache:
         return t
 
     def collect(self, live_groups) -> None:
-        """Queue the deletion of every group buffer and mesh not used by ``live_groups``."""
-        live = {id(g) for g in live_groups}
-        for key in [k for k in self.groups if k not in live]:
-            gb = self.groups.pop(key)
-            self._doomed_vaos.append(gb.vao)
-            self._doomed_buffers.append(gb.instance_vbo)
+        """Queue the deletion of every buffer, VAO and texture not used by ``live_groups``."""
+        live_groups = list(live_groups)
+        keys = {g.key for g in live_groups}
+        for key in [k for k in self.instances if k not in keys]:
+            self._doomed_buffers.append(self.instances.pop(key).vbo)
         used = {g.mesh.id for g in live_groups}
+        for key in [k for k in self.vaos if k[0] not in used]:
+            self._doomed_vaos.append(self.vaos.pop(key).vao)
         for key in [k for k in self.meshes if k not in used]:
             self._doomed_buffers += self.meshes.pop(key).buffers()
+        textures = {g.texture.id for g in live_groups if g.texture is not None}
+        for key in [k for k in self.textures if k not in textures]:
+            self._doomed_textures += self.textures.pop(key).names()
+        if not textures:
+            for t in self.tints.values():
+                self._doomed_textures += t.names()
+            self.tints.clear()
 
     def flush(self) -> None:
         """Delete what ``collect`` queued; the context must be current."""
@@ -158,6 +232,9 @@ class GpuCache:
         if self._doomed_buffers:
             GL.glDeleteBuffers(len(self._doomed_buffers), self._doomed_buffers)
             self._doomed_buffers = []
+        if self._doomed_textures:
+            GL.glDeleteTextures(self._doomed_textures)
+            self._doomed_textures = []
 
     def release_all(self) -> None:
         self.collect([])

@@ -72,13 +72,14 @@ def test_equal_spheres_look_equal_in_ortho_and_unequal_in_perspective(draw):
     assert near_w > far_w * 1.3
 
 
-def test_material_change_changes_pixels_and_rebuilds(draw):
+def test_material_change_changes_pixels_without_a_rebuild(draw):
+    """A material colour is uniform-only: new pixels, but no list rebuild and no upload."""
     scene = build_example("6")
     before = draw(scene)
     green = next(n for n in scene.nodes if n.name.startswith("Primitive(SPHERE, 1.0"))
     green.material.diffuse = (0.9, 0.1, 0.9, 1)
     after = draw(scene)
-    assert draw.stats.rebuilt
+    assert not draw.stats.rebuilt and draw.stats.uploaded_instances == 0
     changed = np.abs(after - before).max(axis=2) > 20
     assert 0.005 < changed.mean() < 0.2
     again = draw(scene)

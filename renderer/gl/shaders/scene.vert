@@ -1,5 +1,5 @@
-// Frustum's scene vertex shader. Feature switches (#define) come from ProgramKey.
-// Lighting follows the OpenGL 2.1 fixed-function equations (section 2.14.1), in eye space.
+// Frustum's scene vertex shader: the skeleton.  Features (renderer/gl/features) include their
+// chunks at the "#pragma frustum POINT" lines and switch them with #defines (ProgramKey).
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
@@ -26,7 +26,7 @@ out vec4 v_front;
 out vec4 v_back;
 #endif
 
-#include "lighting.glsl"
+#pragma frustum vertex_pars
 
 void main() {
     vec4 world = i_model * vec4(a_position, 1.0);
@@ -49,26 +49,15 @@ void main() {
 #else
     vec3 lit_n = u_view_normal * obj_n;
 #endif
-#if VERTEX_COLORS
-    vec4 color = a_color;
-#else
     vec4 color = i_color;
-#endif
+#pragma frustum vertex_color
 #if SHADING == 2
     v_normal = lit_n;
     v_color = color;
 #else
-  #if LIGHTING
-    vec3 n = normalize(lit_n);
-    v_front = light_model(v_eye, n, color);
-    #if TWO_SIDED
-    v_back = light_model(v_eye, -n, color);
-    #else
-    v_back = v_front;
-    #endif
-  #else
     v_front = color;
     v_back = color;
-  #endif
+#pragma frustum vertex_lighting
 #endif
+#pragma frustum vertex_end
 }

@@ -1,0 +1,78 @@
+"""Fixed-function lighting (OpenGL 2.1, section 2.14.1): the material, the global ambient
+light and up to ``MAX_LIGHTS`` lights, per vertex (flat, Gouraud) or per fragment (Phong).
+
+The key holds what changes the code (how many lights, positional or spot lights present, the
+specular model, local viewer, two-sided, colour material); the reflectances, light colours and
+attenuation are uniform-only and are read from the nodes at ``bind``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from OpenGL import GL
+
+from .base import Feature
+
+__all__ = ["LIGHTING", "LightingKey", "MAX_LIGHTS"]
+
+MAX_LIGHTS = 8
+
+
+@dataclass(frozen=True)
+class LightingKey:
+    lighting: bool = True
+    lights: int = 0
+    specular_model: str = "blinn"
+    local_viewer: bool = False
+    two_sided: bool = False
+    color_material: bool = False
+    positional: bool = False  # some light has w != 0 (attenuation, a direction per vertex)
+    spots: bool = False  # some light is a spot
+
+
+class Lighting(Feature):
+    name = "lighting"
+    chunks = {"vertex_pars": "lighting.glsl", "vertex_lighting": "lighting.vert",
+              "fragment_pars": "lighting.glsl", "fragment_lighting": "lighting.frag"}
+    DEFAULTS = {"LIGHTING": 0, "NUM_LIGHTS": 0, "SPECULAR_PHONG": 0, "LOCAL_VIEWER": 0,
+                "TWO_SIDED": 0, "COLOR_MATERIAL": 0, "POSITIONAL": 0, "SPOTS": 0}
+    OFF = LightingKey(lighting=False)
+
+    def key(self, ctx):
+        st = ctx.state
+        if not st["lighting"] or ctx.mesh.normals is None:
+            return None
+        lights = ctx.lights
+        return LightingKey(
+            lights=len(lights),
+            specular_model=st["specular_model"],
+            local_viewer=st["local_viewer"],
+            two_sided=st["two_sided"],
+            color_material=st["color_material"],
+            positional=any(li.position[3] != 0.0 for li in lights),
+            spots=any(li.spot_cutoff != 180.0 for li in lights),
+        )
+
+    def defines(self, key):
+        return {"LIGHTING": 1, "NUM_LIGHTS": key.lights,
+                "SPECULAR_PHONG": int(key.specular_model == "phong"),
+                "LOCAL_VIEWER": int(key.local_viewer), "TWO_SIDED": int(key.two_sided),
+                "COLOR_MATERIAL": int(key.color_material), "POSITIONAL": int(key.positional),
+                "SPOTS": int(key.spots)}
+
+    def needs_eye(self, key):
+        return key.positional or key.local_viewer
+
+    def attributes(self, key):
+        return ("normal",)
+
+    def bind(self, prog, group, frame):
+        GL.glUniform4fv(prog.loc("u_material"), 5, group.material_block())
+        GL.glUniform4f(prog.loc("u_global_ambient"), *group.uniform_state()["global_ambient"])
+        if group.lights:
+            block = np.concatenate([frame.eye_lights[li] for li in group.lights])
+            GL.glUniform4fv(prog.loc("u_lights"), len(block), block)
+
+
+LIGHTING = Lighting()

@@ -1,0 +1,6 @@
+// Texture coordinates: per vertex (glTexCoord) or generated (glTexGen), then the texture
+// matrix, interpolated as (s, t, r, q) and divided by q per fragment, as OpenGL does.
+uniform vec4 u_object_plane[4];  // GL_OBJECT_PLANE of s, t, r, q
+uniform vec4 u_eye_plane[4];     // GL_EYE_PLANE of s, t, r, q, already times M^-1
+uniform mat4 u_texture_matrix;   // GL_TEXTURE
+out vec4 v_texcoord;

@@ -1,0 +1,1 @@
+    color = a_color;  // per-vertex colours replace the current colour

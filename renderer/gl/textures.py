@@ -1,0 +1,154 @@
+"""Texture objects (made only by ``GpuCache``): a Texture node's image and mipmap levels on the
+GPU, with its sampler state; and the level-tint texture of the "which mip level" debug view.
+
+The image goes up as ``glTexImage2D`` would take it from the course's code: RGB8 or RGBA8,
+rows bottom first, unpack alignment 1.  With a mipmapped minification filter every level of
+``renderer.imaging.mipmap_chain`` is uploaded (level 0 is then the image resized to a power
+of two as ``gluBuild2DMipmaps`` does); otherwise only the image itself, with
+``GL_TEXTURE_MAX_LEVEL`` 0 so the texture is complete.  An image larger than
+``GL_MAX_TEXTURE_SIZE`` is scaled down first (``imaging.fit_max_size``, which records the
+warning on the image).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from OpenGL import GL
+
+from .. import imaging
+
+__all__ = ["TextureObject", "LevelTint", "MIPMAPPED"]
+
+MIPMAPPED = frozenset(("nearest_mipmap_nearest", "linear_mipmap_nearest", "nearest_mipmap_linear",
+                       "linear_mipmap_linear"))
+_WRAP = {"repeat": GL.GL_REPEAT, "clamp_to_edge": GL.GL_CLAMP_TO_EDGE,
+         "clamp_to_border": GL.GL_CLAMP_TO_BORDER, "mirrored_repeat": GL.GL_MIRRORED_REPEAT}
+_FILTER = {"nearest": GL.GL_NEAREST, "linear": GL.GL_LINEAR,
+           "nearest_mipmap_nearest": GL.GL_NEAREST_MIPMAP_NEAREST,
+           "linear_mipmap_nearest": GL.GL_LINEAR_MIPMAP_NEAREST,
+           "nearest_mipmap_linear": GL.GL_NEAREST_MIPMAP_LINEAR,
+           "linear_mipmap_linear": GL.GL_LINEAR_MIPMAP_LINEAR}
+_MAX_ANISOTROPY = 0x84FE  # GL_TEXTURE_MAX_ANISOTROPY (4.6 core / EXT_texture_filter_anisotropic)
+_MAX_ANISOTROPY_LIMIT = 0x84FF
+_anisotropy_limit: float | None = None
+
+
+def anisotropy_limit() -> float:
+    """The driver's largest anisotropy, or 1.0 when it offers no anisotropic filtering."""
+    global _anisotropy_limit
+    if _anisotropy_limit is None:
+        n = int(GL.glGetIntegerv(GL.GL_NUM_EXTENSIONS))
+        names = {GL.glGetStringi(GL.GL_EXTENSIONS, i) for i in range(n)}
+        names = {x.decode() if isinstance(x, bytes) else x for x in names}
+        if names & {"GL_EXT_texture_filter_anisotropic", "GL_ARB_texture_filter_anisotropic"}:
+            _anisotropy_limit = float(GL.glGetFloatv(_MAX_ANISOTROPY_LIMIT))
+        else:
+            _anisotropy_limit = 1.0
+    return _anisotropy_limit
+
+
+def _fit(img, max_size: int):
+    fit = getattr(imaging, "fit_max_size", None)
+    if fit is not None:
+        return fit(img, max_size)
+    if max(img.width, img.height) <= max_size:
+        return img
+    step = -(-max(img.width, img.height) // max_size)
+    return imaging.Image(np.ascontiguousarray(img.pixels[::step, ::step]), img.name, img.source_format)
+
+
+class _Sampled:
+    def __init__(self):
+        self.id = int(GL.glGenTextures(1))
+        self.params = None
+
+    def set_params(self, params) -> None:
+        if params == self.params:
+            return
+        wrap_s, wrap_t, border, mag, min_, aniso = params
+        GL.glBindTexture(GL.GL_TEXTURE_2D, self.id)
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, _WRAP[wrap_s])
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, _WRAP[wrap_t])
+        GL.glTexParameterfv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_BORDER_COLOR, np.asarray(border, np.float32))
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, _FILTER[mag])
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, _FILTER[min_])
+        limit = anisotropy_limit()
+        if limit > 1.0:
+            GL.glTexParameterf(GL.GL_TEXTURE_2D, _MAX_ANISOTROPY, min(float(aniso), limit))
+        self.params = params
+
+    def names(self) -> list[int]:
+        return [self.id] if self.id else []
+
+
+class TextureObject(_Sampled):
+    """The GPU copy of one Texture node."""
+
+    def __init__(self):
+        super().__init__()
+        self.data_key = None
+        self.width = self.height = 0
+        self.levels = 0
+        self.uploads = 0
+        self.image = None  # the imaging.Image uploaded (after fitting the size limit)
+
+    def refresh(self, node, max_size: int) -> None:
+        mip = node.min_filter in MIPMAPPED
+        key = (node._key(), mip, node.mipmap_filter if mip else None)
+        if key != self.data_key:
+            self._upload(_fit(node.resolve(), max_size), mip, node.mipmap_filter)
+            self.data_key = key
+        self.set_params((node.wrap_s, node.wrap_t, node.border_color, node.mag_filter,
+                         node.min_filter, node.anisotropy))
+
+    def _upload(self, img, mip: bool, mip_filter: str) -> None:
+        levels = imaging.mipmap_chain(img.pixels, mip_filter) if mip else [img.pixels]
+        fmt = GL.GL_RGBA if img.channels == 4 else GL.GL_RGB
+        internal = GL.GL_RGBA8 if img.channels == 4 else GL.GL_RGB8
+        GL.glBindTexture(GL.GL_TEXTURE_2D, self.id)
+        GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+        for i, px in enumerate(levels):
+            px = np.ascontiguousarray(px, dtype=np.uint8)
+            GL.glTexImage2D(GL.GL_TEXTURE_2D, i, internal, px.shape[1], px.shape[0], 0, fmt,
+                            GL.GL_UNSIGNED_BYTE, px)
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_BASE_LEVEL, 0)
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, len(levels) - 1)
+        GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 4)
+        self.width, self.height = int(levels[0].shape[1]), int(levels[0].shape[0])
+        self.levels = len(levels)
+        self.image = img
+        self.uploads += 1
+
+
+def tint_colors(n: int) -> np.ndarray:
+    """``n`` distinct saturated colours, level 0 first (imaging's palette when it has one)."""
+    fn = getattr(imaging, "level_tint_colors", None)
+    if fn is not None:
+        return np.asarray(fn(n), dtype=np.uint8).reshape(n, -1)[:, :3]
+    base = np.array([(255, 40, 40), (255, 160, 0), (240, 240, 0), (40, 220, 40), (0, 200, 220),
+                     (40, 90, 255), (170, 60, 255), (255, 60, 200), (255, 255, 255),
+                     (128, 128, 128), (90, 50, 20), (0, 0, 0), (0, 110, 60), (120, 0, 0)], np.uint8)
+    return base[np.arange(n) % len(base)]
+
+
+class LevelTint(_Sampled):
+    """Same level sizes as a texture, each level one solid colour: sampled with the texture's
+    coordinates and filters it shows which level OpenGL picks where (the debug view)."""
+
+    def __init__(self, width: int, height: int, levels: int):
+        super().__init__()
+        self.width, self.height, self.levels = width, height, levels
+        colors = tint_colors(levels)
+        GL.glBindTexture(GL.GL_TEXTURE_2D, self.id)
+        GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+        w, h = width, height
+        for i in range(levels):
+            px = np.empty((h, w, 3), np.uint8)
+            px[:] = colors[i]
+            GL.glTexImage2D(GL.GL_TEXTURE_2D, i, GL.GL_RGB8, w, h, 0, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, px)
+            w, h = max(1, w // 2), max(1, h // 2)
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, levels - 1)
+        GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 4)
+
+    def copy_sampler(self, tex: TextureObject) -> None:
+        self.set_params(tex.params)
