@@ -124,6 +124,16 @@ def _is_rigid(m: np.ndarray) -> bool:
     )
 
 
+def _formats_changed(rl) -> bool:
+    """True when a texture's new image has another base format (RGB, RGBA) than its program
+    was made for: a new image is uniform-only unless that changes."""
+    for g in rl.groups:
+        t = g.texture
+        if t is not None and t.resolve().format != g.program.part("texture").format:
+            return True
+    return False
+
+
 class Renderer:
     """Draws scenes; create it (and call it) with the target GL context current."""
 
@@ -169,7 +179,7 @@ class Renderer:
         ov = tuple(sorted(overrides.items()))
         key = (scene.topology_version, scene.state_version, cache.rebuilds, ov)
         entry = self._lists.get(scene.serial)
-        if entry is None or entry[1] != key:
+        if entry is None or entry[1] != key or _formats_changed(entry[2]):
             rl = build_render_list(scene, dict(ov))
             entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}]
             self._collect()

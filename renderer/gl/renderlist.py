@@ -122,8 +122,18 @@ class DrawGroup:
 
     def content_key(self) -> bytes:
         """What the instance data is made of besides the matrices (instances and colours)."""
-        self._index()
-        return self._idx.tobytes() + self._colors.tobytes()
+        c = self.__dict__.get("_content")
+        if c is None:
+            self._index()
+            c = self._content = self._idx.tobytes() + self._colors.tobytes()
+        return c
+
+    @property
+    def buffer_key(self) -> tuple:
+        """The instance buffer's key: the scene and the instances with their colours.  A group
+        whose program, material or texture changed draws the same instance data, so its buffer
+        (and its upload) survives the rebuild."""
+        return (self.key[0], self.content_key())
 
     def instance_data(self, world: np.ndarray, with_normals: bool = True) -> np.ndarray:
         """``(k, 29)`` float32: model matrix (column-major), normal matrix (column-major),
@@ -216,9 +226,9 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
         kind = node.kind
         if kind == "render_state":
             ov = {k: v for k, v in node.overrides().items() if k not in state_overrides}
-            if ov:
-                new = {**state, **ov}
-                stack.append((int(end[i]), new, _feature_tuple(new), rs_nodes + (node,), material, tex))
+            new = {**state, **ov} if ov else state  # (in scope even when empty: a uniform-only
+            stack.append((int(end[i]), new, _feature_tuple(new) if ov else fst,  # value set later
+                          rs_nodes + (node,), material, tex))  # needs no rebuild)
         elif kind == "material":
             stack.append((int(end[i]), state, fst, rs_nodes, node, tex))
         elif kind == "texture":

@@ -6,8 +6,9 @@ Scene objects never hold GL ids.  ``GpuCache`` keeps
 * per (mesh, vertex layout): a vertex array object.  The layout is the set of attributes the
   program reads; the per-instance attributes are re-pointed at a group's instance buffer when
   a different group draws with it (``VertexArray.point``), so VAOs survive render-list rebuilds;
-* per draw group key (stable across rebuilds, ``DrawGroup.key``): an instance buffer, which is
-  re-uploaded only when its matrices or its instances and colours changed;
+* per draw group content (``DrawGroup.buffer_key``: the scene, the instances and their colours,
+  so it is stable across rebuilds that change programs, materials or textures): an instance
+  buffer, re-uploaded only when its matrices, its instances or their colours changed;
 * per Texture node: a texture object (``renderer.gl.textures``), re-uploaded when its image or
   mipmap levels change, its sampler parameters set when they change.
 
@@ -136,7 +137,7 @@ class GpuCache:
     def __init__(self):
         self.meshes: dict[int, MeshBuffers] = {}
         self.vaos: dict[tuple, VertexArray] = {}  # (mesh id, layout) -> VAO
-        self.instances: dict[tuple, InstanceBuffer] = {}  # DrawGroup.key -> buffer
+        self.instances: dict[tuple, InstanceBuffer] = {}  # DrawGroup.buffer_key -> buffer
         self.textures: dict[str, TextureObject] = {}  # Texture node id -> texture object
         self.tints: dict[tuple, LevelTint] = {}
         self._doomed_buffers: list[int] = []
@@ -160,9 +161,10 @@ class GpuCache:
         return va
 
     def instance_buffer(self, group) -> InstanceBuffer:
-        ib = self.instances.get(group.key)
+        key = group.buffer_key
+        ib = self.instances.get(key)
         if ib is None:
-            ib = self.instances[group.key] = InstanceBuffer()
+            ib = self.instances[key] = InstanceBuffer()
         return ib
 
     @property
@@ -208,7 +210,7 @@ class GpuCache:
     def collect(self, live_groups) -> None:
         """Queue the deletion of every buffer, VAO and texture not used by ``live_groups``."""
         live_groups = list(live_groups)
-        keys = {g.key for g in live_groups}
+        keys = {g.buffer_key for g in live_groups}
         for key in [k for k in self.instances if k not in keys]:
             self._doomed_buffers.append(self.instances.pop(key).vbo)
         used = {g.mesh.id for g in live_groups}

@@ -159,8 +159,10 @@ class Texture(Node):
     scroll = Field((0.0, 0.0), vec(2), "animation: offset change per second")
     spin = Field(0.0, number(-3600.0, 3600.0), "animation: rotation change, degrees per second")
 
-    # fields that change the shader program (or nothing drawn at all); all others are uniforms
-    FEATURE_FIELDS = frozenset(("enabled", "image", "env_mode", "combine_rgb", "combine_alpha",
+    # fields that change the shader program (or what is drawn); all others are uniforms.  The
+    # image is a uniform too: a renderer re-uploads it, and rebuilds only if its base format
+    # (RGB or RGBA) changed, which it sees in the texture's key.
+    FEATURE_FIELDS = frozenset(("enabled", "env_mode", "combine_rgb", "combine_alpha",
                                 "rgb_sources", "rgb_operands", "alpha_sources", "alpha_operands",
                                 "texgen_s", "texgen_t", "texgen_r", "texgen_q", "visible"))
 

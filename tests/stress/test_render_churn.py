@@ -45,8 +45,8 @@ def _geometry(rng):
 
 def _live_ids(r):
     bufs = {b for mb in r.gpu.meshes.values() for b in mb.buffers()}
-    bufs |= {gb.instance_vbo for gb in r.gpu.groups.values()}
-    vaos = {gb.vao for gb in r.gpu.groups.values()} | ({r.gpu._empty_vao} - {0})
+    bufs |= {ib.vbo for ib in r.gpu.instances.values()}
+    vaos = {va.vao for va in r.gpu.vaos.values()} | ({r.gpu._empty_vao} - {0})
     return bufs, vaos
 
 
@@ -68,7 +68,7 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
 
     for _ in range(3):
         frame()
-    baseline = (len(r.gpu.meshes), len(r.gpu.groups))
+    baseline = (len(r.gpu.meshes), len(r.gpu.instances))
     rng = random.Random(2026)
     added: list[tuple] = []  # (parent, node) added by the churn
     seen_bufs, seen_vaos = set(), set()
@@ -116,7 +116,7 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
         bufs, vaos = _live_ids(r)
         seen_bufs |= bufs
         seen_vaos |= vaos
-        peak = (max(peak[0], len(r.gpu.meshes)), max(peak[1], len(r.gpu.groups)))
+        peak = (max(peak[0], len(r.gpu.meshes)), max(peak[1], len(r.gpu.instances)))
         if f % ROUND == 0:  # take everything added away again: back to the baseline
             for parent, node in reversed(added):
                 if node in parent.children:
@@ -126,7 +126,7 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
                 scene.find(tid).translation = tr
             frame()
             frame()
-            assert (len(r.gpu.meshes), len(r.gpu.groups)) == baseline, f"frame {f}: cache not at baseline"
+            assert (len(r.gpu.meshes), len(r.gpu.instances)) == baseline, f"frame {f}: cache not at baseline"
             bufs, vaos = _live_ids(r)
             leaked_b = [b for b in seen_bufs - bufs if GL.glIsBuffer(b)]
             leaked_v = [v for v in seen_vaos - vaos if GL.glIsVertexArray(v)]
