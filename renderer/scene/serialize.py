@@ -1,9 +1,9 @@
 """The Frustum scene file: versioned JSON, loaded strictly (no eval, no pickle).
 
-Format (``"format": "frustum-scene"``, ``"version": 1``)::
+Format (``"format": "frustum-scene"``, ``"version": 2``)::
 
     {
-      "format": "frustum-scene", "version": 1,
+      "format": "frustum-scene", "version": 2,
       "settings": {"clear_color": [0, 0, 0, 1], "shading": "gouraud", ...},
       "root": "<id>", "active_camera": "<id>" | null,
       "nodes": [
@@ -11,7 +11,10 @@ Format (``"format": "frustum-scene"``, ``"version": 1``)::
         {"id": "...", "kind": "transform", "mode": "components", "translation": [2, 0, 0], ...},
         {"id": "...", "kind": "transform", "mode": "matrix", "matrix": [16 numbers, row-major]},
         {"id": "...", "kind": "geometry", "primitive": "sphere", "params": {"radius": 1},
-         "color": [1, 1, 1, 1], "material": {"diffuse": [...], ...} | null},
+         "color": [1, 1, 1, 1], "material": {"diffuse": [...], ...} | null,
+         "texture": {"image": "brick.png", "min_filter": "linear", ...}},
+        {"id": "...", "kind": "texture", "image": "builtin:checkerboard", "embed": false, ...},
+        {"id": "...", "kind": "texture", "image": "photo.jpg", "embed": true, "data": "<base64>"},
         {"id": "...", "kind": "geometry", "mesh": {"file": "bunny.ply"}},
         {"id": "...", "kind": "geometry", "mesh": {"positions": [[x, y, z], ...],
                                                     "indices": [[i, j, k], ...]}},
@@ -21,9 +24,14 @@ Format (``"format": "frustum-scene"``, ``"version": 1``)::
 
 Nodes are listed once each and refer to their children by id, so a shared node (the DAG)
 round-trips as one node with several parents.  Matrices are written row-major, in the same
-``M[row][col]`` order as ``renderer.math``.  Mesh files are resolved relative to the scene
-file.  Every problem is a ``SceneFormatError`` (a ``ValueError``) whose message names the file,
-the node and the field.
+``M[row][col]`` order as ``renderer.math``.  Mesh and image files are resolved relative to the
+scene file.  Every problem is a ``SceneFormatError`` (a ``ValueError``) whose message names the
+file, the node and the field.
+
+Version 2 added textures (``texture`` nodes and a geometry's own ``"texture"``; see
+``texfile``); a version-1 file is a version-2 file without them and loads unchanged.  A texture
+whose image is missing or corrupt does not refuse the file: it loads with the placeholder image
+and ``load_scene(..., warnings=[])`` collects one line per broken texture.
 """
 
 from __future__ import annotations
@@ -44,14 +52,17 @@ from .node import Group, Node, Switch, new_id
 from .pool import POOL
 from .scene import Scene
 from .state import STATE_FIELDS, Light, Material, RenderState
+from .texfile import attach_embedded, check_images, texture_dict, texture_values
+from .texture import Texture
 from .transform import Camera, Transform
 
 __all__ = ["FORMAT", "VERSION", "SceneFormatError", "scene_to_dict", "scene_from_dict",
            "save_scene", "load_scene", "dumps", "loads", "atomic_write_text", "FileWriteError"]
 
 FORMAT = "frustum-scene"
-VERSION = 1
-KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light, Camera, RenderState)}
+VERSION = 2
+KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light, Camera, RenderState,
+                             Texture)}
 
 
 class SceneFormatError(ValueError):
@@ -109,6 +120,10 @@ def _node_dict(node: Node, base_dir: Path | None) -> dict:
                     mesh[k] = getattr(m, k).tolist()
             d["mesh"] = mesh
         d["material"] = _field_values(node.material) if node.material is not None else None
+        if node.texture is not None:
+            d["texture"] = texture_dict(node.texture, base_dir)
+    elif isinstance(node, Texture):
+        d.update(texture_dict(node, base_dir, with_name=False))
     elif isinstance(node, RenderState):
         d.update(node.overrides())
         d = {k: _jsonable(v) for k, v in d.items()}
@@ -183,13 +198,16 @@ def _collector_paused():
             gc.enable()
 
 
-def loads(text: str, base_dir: Path | None = None, origin: str = "scene") -> Scene:
-    """A ``Scene`` from scene-file text; ``base_dir`` resolves relative mesh files."""
+def loads(text: str, base_dir: Path | None = None, origin: str = "scene", *,
+          warnings: list | None = None) -> Scene:
+    """A ``Scene`` from scene-file text; ``base_dir`` resolves relative mesh and image files.
+    ``warnings``, if given, gets one line for each texture whose image cannot be used (the
+    scene still loads; those textures show the placeholder)."""
     with _collector_paused():
-        return _loads(text, base_dir, origin)
+        return _loads(text, base_dir, origin, warnings)
 
 
-def _loads(text: str, base_dir: Path | None, origin: str) -> Scene:
+def _loads(text: str, base_dir: Path | None, origin: str, warnings: list | None) -> Scene:
     try:
         data = json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except SceneFormatError as exc:
@@ -199,12 +217,14 @@ def _loads(text: str, base_dir: Path | None, origin: str) -> Scene:
                                f"column {exc.colno})") from None
     except RecursionError:
         raise SceneFormatError(f"{origin}: the JSON is nested too deeply") from None
-    return scene_from_dict(data, base_dir, origin)
+    return scene_from_dict(data, base_dir, origin, warnings=warnings)
 
 
-def load_scene(path) -> Scene:
-    """Load a scene file: strict, bounded (see ``limits``), never half-applied.  Mesh files are
-    resolved relative to the scene file and kept as absolute paths."""
+def load_scene(path, *, warnings: list | None = None) -> Scene:
+    """Load a scene file: strict, bounded (see ``limits``), never half-applied.  Mesh and image
+    files are resolved relative to the scene file and kept as absolute paths.  A texture whose
+    image is missing or corrupt loads with the placeholder image; ``warnings``, if given, gets
+    one line (naming the file, the node and the image) for each."""
     path = Path(path)
     try:
         raw = read_bytes_bounded(path, MAX_SCENE_FILE_BYTES, "scene file")
@@ -214,7 +234,7 @@ def load_scene(path) -> Scene:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise SceneFormatError(f"{path}: not a text file (not UTF-8)") from None
-    return loads(text, Path(os.path.abspath(path)).parent, str(path))
+    return loads(text, Path(os.path.abspath(path)).parent, str(path), warnings=warnings)
 
 
 def _matrix(value, where):
@@ -229,7 +249,8 @@ def _matrix(value, where):
 _SKIP = frozenset(("id", "kind", "children"))
 _SKIP_MATRIX = _SKIP | {"mode", "matrix"}
 _SKIP_POSE = _SKIP | {"pose"}
-_SKIP_GEOMETRY = _SKIP | {"primitive", "params", "mesh", "material"}
+_SKIP_GEOMETRY = _SKIP | {"primitive", "params", "mesh", "material", "texture"}
+_SKIP_TEXTURE = _SKIP | {"data"}
 
 
 def _file_fields(cls, d: dict, where: str, skip=()) -> dict:
@@ -284,9 +305,11 @@ def _mesh_from(d, where: str, base_dir: Path | None):
         raise SceneFormatError(f"{where}: mesh: {str(exc)[:200]}") from None
 
 
-def _make_node(d: dict, where: str, base_dir: Path | None) -> Node:
+def _make_node(d: dict, where: str, base_dir: Path | None, textures: list) -> Node:
     """One node from its file entry.  A node's fields are validated together, as one set (so
-    a camera's eye and centre, or a light's attenuation factors, may come in any order)."""
+    a camera's eye and centre, or a light's attenuation factors, may come in any order).
+    Textures made (a node, or a geometry's own) are appended to ``textures`` as
+    ``(where, texture)``, for their images to be read once the whole file is accepted."""
     kind = d.get("kind")
     if not isinstance(kind, str) or kind not in KINDS:
         raise SceneFormatError(f"{where}: unknown node kind {quote(kind)} (known: {', '.join(KINDS)})")
@@ -316,6 +339,22 @@ def _make_node(d: dict, where: str, base_dir: Path | None) -> Node:
                 if "name" not in mat:
                     values["name"] = f"{node.name} material"
                 node.material = Material.from_values(new_id(), values)
+            tex = d.get("texture")
+            if tex is not None:
+                if not isinstance(tex, dict):
+                    raise SceneFormatError(f"{where}: 'texture' must be an object or null")
+                tw = f"{where} texture"
+                values = _file_fields(Texture, texture_values(tex, base_dir), tw)
+                if "name" not in tex:
+                    values["name"] = f"{node.name} texture"
+                own = Texture.from_values(new_id(), values)
+                attach_embedded(own, tex, tw)
+                node.texture = own
+                textures.append((f"{where} own texture", own))
+        elif kind == "texture":
+            node = Texture.from_values(nid, texture_values(d, base_dir), _SKIP_TEXTURE)
+            attach_embedded(node, d, where)
+            textures.append((f"{where} texture", node))
         elif kind == "transform":
             mode = d.get("mode", "components")
             if mode == "matrix":
@@ -448,7 +487,7 @@ class _Where:
     __format__ = lambda self, spec: format(str(self), spec)  # noqa: E731
 
 
-def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
+def _make_nodes(nodes: list, base_dir, err, textures: list) -> tuple[dict, list]:
     by_id: dict[str, Node] = {}
     specs = []
     for i, d in enumerate(nodes):
@@ -463,7 +502,7 @@ def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
                 except (ValueError, TypeError, OverflowError) as exc:
                     raise SceneFormatError(f"{where}: {str(exc)[:300]}") from None
             else:
-                node = _make_node(d, where, base_dir)
+                node = _make_node(d, where, base_dir, textures)
         except SceneFormatError as exc:
             raise err(str(exc)) from None
         if node._id in by_id:
@@ -473,8 +512,10 @@ def _make_nodes(nodes: list, base_dir, err) -> tuple[dict, list]:
     return by_id, specs
 
 
-def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -> Scene:
-    """A ``Scene`` from the parsed file; every problem is one ``SceneFormatError``."""
+def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene", *,
+                    warnings: list | None = None) -> Scene:
+    """A ``Scene`` from the parsed file; every problem is one ``SceneFormatError``.  Broken
+    texture images are not problems of the file: see ``loads``'s ``warnings``."""
     def err(msg):
         return SceneFormatError(f"{origin}: {msg}")
 
@@ -492,8 +533,9 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
         raise err("'nodes' must be a non-empty list")
     if len(nodes) > MAX_NODES:
         raise err(f"{len(nodes):,} nodes: the limit is {MAX_NODES:,}")
+    textures: list = []
     with POOL.deferred():
-        by_id, specs = _make_nodes(nodes, base_dir, err)
+        by_id, specs = _make_nodes(nodes, base_dir, err, textures)
     rid = data.get("root")
     root = by_id.get(rid) if _is_id(rid) else None
     if root is None:
@@ -521,6 +563,11 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene") -
         if not isinstance(node, Camera) or node not in scene:
             raise err(f"'active_camera' {quote(cam)} is not a camera in the scene")
         scene.active_camera = node
+    if textures:  # the file is accepted: read the images of the textures that are in the scene
+        used = [(w, t) for w, t in textures if (t._owner if t._owner is not None else t) in scene]
+        found = check_images(used, origin)
+        if warnings is not None:
+            warnings.extend(found)
     return scene
 
 

@@ -1,0 +1,146 @@
+"""Textures in the scene file (format version 2): how a ``Texture`` is written and read back.
+
+A ``texture`` node is written like any node (every field, one key each); a geometry's own
+texture is written inline under the geometry's ``"texture"`` key, as its own material is.  The
+``image`` is written
+
+* as is when it is a built-in image (``builtin:checkerboard``);
+* as a path relative to the folder of the scene file, exactly as a mesh ``file`` is (absolute
+  when no relative path exists, another drive on Windows); read back relative to the scene
+  file's folder and kept absolute in memory;
+* with the image file's bytes as base64 under ``"data"`` when ``embed`` is true, or when the
+  image cannot be read back from a file of its own (an image inside a GLB, ``model.glb#image0``).
+  ``data`` is decoded strictly (``validate=True``) and may not exceed
+  ``MAX_EMBEDDED_IMAGE_BYTES``; a bad ``data`` refuses the file like any bad field.
+
+A missing or corrupt image does not refuse the file: the scene loads, the texture resolves to
+the placeholder, and the loader reports one warning line per broken texture
+(``check_images``).  Image files a scene names are checked as mesh files are
+(``renderer.geometry.files.check_readable``: regular files of an image type, bounded in size,
+never a FIFO or a device) and read once by the loader, which hands the bytes to the texture
+(``Texture.attach_data``), so nothing later opens a file the check refused.
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import os
+from pathlib import Path
+
+from .fields import fields_of, quote
+from .texture import BUILTIN_PREFIX, Texture
+
+__all__ = ["MAX_EMBEDDED_IMAGE_BYTES", "texture_dict", "texture_values", "attach_embedded",
+           "check_images"]
+
+MAX_EMBEDDED_IMAGE_BYTES = 64 * 1024 * 1024  # the decoded bytes of one embedded image
+
+
+def _relative(ref: str, base_dir: Path | None) -> str:
+    if ref.startswith(BUILTIN_PREFIX):
+        return ref
+    src = Path(ref)
+    if base_dir is not None and src.is_absolute():
+        try:
+            src = Path(os.path.relpath(src, base_dir))
+        except ValueError:  # another drive
+            pass
+    return src.as_posix()
+
+
+def _readable_as_file(ref: str) -> bool:
+    """True when the image can be read back from its own file (not ``model.glb#image0``)."""
+    from ..geometry.files import IMAGE_SUFFIXES
+
+    return Path(ref).suffix.lower() in IMAGE_SUFFIXES
+
+
+def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True) -> dict:
+    """Every field of ``tex`` (``name`` and ``visible`` too when ``with_name``), the image
+    relative to ``base_dir``, and ``data`` when the bytes must travel with the file."""
+    own = tex.__dict__
+    out = {}
+    for k, f in fields_of(Texture).items():
+        if not with_name and k in ("name", "visible"):
+            continue
+        v = own.get(f.attr, f.default)
+        out[k] = list(v) if type(v) is tuple else v
+    ref = out["image"]
+    out["image"] = _relative(ref, base_dir)
+    data = tex.data
+    if data is not None and not ref.startswith(BUILTIN_PREFIX) and (
+            out["embed"] or not _readable_as_file(ref)):
+        out["data"] = base64.b64encode(data).decode("ascii")
+    return out
+
+
+def texture_values(d: dict, base_dir: Path | None) -> dict:
+    """``d``'s values with a relative ``image`` made absolute against ``base_dir`` (the field's
+    own check then validates it); ``data`` is left for ``attach_embedded``."""
+    values = {k: v for k, v in d.items() if k != "data"}
+    ref = values.get("image")
+    if isinstance(ref, str) and ref and "\0" not in ref and not ref.startswith(BUILTIN_PREFIX):
+        p = Path(ref)
+        if not p.is_absolute() and base_dir is not None:
+            p = base_dir / p
+        values["image"] = os.path.abspath(p)
+    return values
+
+
+def attach_embedded(tex: Texture, d: dict, where) -> None:
+    """Give ``tex`` the bytes under ``d["data"]`` (if any); ``ValueError`` naming ``where``
+    when they are not strict base64 or too large."""
+    if "data" not in d:
+        return
+    text = d["data"]
+    if not isinstance(text, str):
+        raise ValueError(f"{where}: texture 'data' must be a base64 string, got {quote(text)}")
+    if len(text) > (MAX_EMBEDDED_IMAGE_BYTES + 2) // 3 * 4:
+        raise ValueError(f"{where}: texture 'data' is larger than the "
+                         f"{MAX_EMBEDDED_IMAGE_BYTES // (1024 * 1024)} MB limit for an embedded image")
+    if tex.image.startswith(BUILTIN_PREFIX):
+        raise ValueError(f"{where}: texture 'data' given for the built-in image {quote(tex.image)}")
+    try:
+        raw = base64.b64decode(text.encode("ascii"), validate=True)
+    except (binascii.Error, ValueError, UnicodeEncodeError):
+        raise ValueError(f"{where}: texture 'data' is not valid base64") from None
+    if not raw:
+        raise ValueError(f"{where}: texture 'data' is empty")
+    tex.attach_data(raw)
+
+
+def check_images(textures, origin: str) -> list[str]:
+    """Read and decode the image of each ``(where, texture)``; one warning line for each one
+    that cannot be used (the texture then resolves to the placeholder)."""
+    from ..geometry.files import check_readable, read_bytes
+
+    warnings, cache = [], {}
+    for where, tex in textures:
+        ref = tex.image
+        if ref.startswith(BUILTIN_PREFIX):
+            continue
+        problem = None
+        if tex.data is None:
+            try:
+                data = cache.get(ref)
+                if data is None:
+                    real = check_readable(ref, "image")
+                    data = cache[ref] = read_bytes(real, label="image file")
+                tex.attach_data(data)
+            except ValueError as exc:
+                problem = str(exc)
+        if problem is None:
+            problem = tex.error
+        else:
+            tex._resolved = (tex._key(), _placeholder(), problem)  # never open the refused file
+        if problem:
+            line = " ".join(problem.split())
+            warnings.append(f"{origin}: {where}: {line[:300]} (the texture shows the placeholder)")
+    return warnings
+
+
+def _placeholder():
+    from .. import imaging
+
+    return imaging.placeholder()
