@@ -1,7 +1,8 @@
 """Deterministic mutations of valid scene files, for the fuzz tests (tests/unit) and ``make stress``.
 
 ``sources()`` gives the text of every built-in example and of a few rich scenes (every node kind,
-a shared node, a raw-matrix transform, a camera placed by matrix, an inline mesh, settings).
+textures with every field varied, embedded image bytes, a shared node, a raw-matrix transform, a
+camera placed by matrix, an inline mesh, settings).
 ``mutants(n, seed)`` yields ``n`` ``(name, bytes)`` pairs, each one or more mutations of one of
 them: structural ones on the parsed JSON (a key deleted, a value of another type, duplicate or
 swapped ids, cycles, deep nesting, unknown keys, unicode/NUL, long strings, huge or negative
@@ -11,6 +12,7 @@ The same ``(n, seed)`` always gives the same files.
 
 from __future__ import annotations
 
+import copy
 import json
 import random
 
@@ -27,6 +29,7 @@ from renderer.scene import (
     RenderState,
     Scene,
     Switch,
+    Texture,
     Transform,
     dumps,
 )
@@ -65,6 +68,8 @@ def _rich_scenes() -> dict[str, Scene]:
     s.active_camera = cam
     out["rich"] = s
 
+    out["textured"] = _textured_scene()
+
     deep = Group("Root")
     node = deep
     for i in range(30):
@@ -72,6 +77,23 @@ def _rich_scenes() -> dict[str, Scene]:
     node.add_child(Geometry("icosahedron", "Tip"))
     out["deep"] = Scene(deep)
     return out
+
+
+def _textured_scene() -> Scene:
+    """Texture nodes (one shared, every field varied, one embedded) and an own texture."""
+    from texture_values import png_bytes, varied_texture
+
+    root = Group("Root")
+    shared = root.add_child(varied_texture(11))
+    shared.add_child(Geometry("cube", "Boxed"))
+    root.add_child(Transform(translation=(2, 0, 0), name="Again")).add_child(shared)
+    emb = root.add_child(Texture("Embedded", image="/nonexistent/photo.png", embed=True,
+                                 min_filter="linear_mipmap_linear"))
+    emb.attach_data(png_bytes(8, 4, 5))
+    emb.add_child(Geometry("sphere", "Photo ball"))
+    g = root.add_child(Geometry("torus", "Own"))
+    g.texture = varied_texture(12)
+    return Scene(root)
 
 
 def _stable_ids(text: str) -> str:
@@ -103,6 +125,12 @@ _HUGE_LITERALS = ["NaN", "Infinity", "-Infinity", "1e999", "-1e999", "1" * 400, 
 _SIZE_VALUES = [0, -1, -1e9, 1e9, 2 ** 31, 2 ** 62, 1e308, 4096, 4097, 3.5, 0.0001, "16", None, [16]]
 
 
+def _odd(rng, values):
+    """One of ``values``, copied: a shared list put into one document would otherwise be changed
+    in place by a later mutation (and so change every later mutant: they were not reproducible)."""
+    return copy.deepcopy(rng.choice(values))
+
+
 def _node(rng, doc):
     return rng.choice(doc["nodes"])
 
@@ -132,7 +160,7 @@ def m_retype(rng, doc):
     hit = _path_values(rng, doc)
     if hit:
         c, k = hit
-        c[k] = rng.choice(_ODD_VALUES)
+        c[k] = _odd(rng, _ODD_VALUES)
 
 
 def m_literal(rng, doc):
@@ -186,7 +214,7 @@ def m_nest(rng, doc):
 def m_unknown_key(rng, doc):
     target = rng.choice([doc, _node(rng, doc), doc.get("settings") or {}])
     if isinstance(target, dict):
-        target[rng.choice(["bogus", "", "kind ", "Id", "\u00e9t\u00e9", "x" * 500])] = rng.choice(_ODD_VALUES)
+        target[rng.choice(["bogus", "", "kind ", "Id", "\u00e9t\u00e9", "x" * 500])] = _odd(rng, _ODD_VALUES)
 
 
 def m_unicode(rng, doc):
@@ -212,7 +240,7 @@ def m_primitive_size(rng, doc):
     g = rng.choice(geoms)
     key = rng.choice(["radius", "slices", "stacks", "step", "size", "divisions", "sides", "rings",
                       "inner", "outer", "height", "width"])
-    g["params"][key] = rng.choice(_SIZE_VALUES)
+    g["params"][key] = _odd(rng, _SIZE_VALUES)
     if rng.random() < 0.3:
         g["primitive"] = rng.choice(["sphere", "plane", "torus", "course_sphere", "teapot", ""])
 
@@ -235,7 +263,7 @@ def m_settings(rng, doc):
     st = doc.setdefault("settings", {})
     if isinstance(st, dict):
         st[rng.choice(["clear_color", "shading", "lighting", "fog_mode", "point_size", "line_width",
-                       "polygon_mode", "cull"])] = rng.choice(_ODD_VALUES)
+                       "polygon_mode", "cull"])] = _odd(rng, _ODD_VALUES)
 
 
 def m_kind(rng, doc):
