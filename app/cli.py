@@ -2,7 +2,7 @@
 
     frustum [SCENE]                            open the app (optionally with a scene or mesh file)
     frustum render SCENE -o out.png [--size WxH] [--shading flat|gouraud|phong] [--wireframe]
-                   [--samples 0..16]
+                   [--samples 0..16] [--texture-debug off|levels|texel_ratio]
     frustum examples                           list the built-in course examples
 
 ``SCENE`` is a scene file (``.json``), a mesh file trimesh reads (``.obj``, ``.stl``, ...), or a
@@ -11,7 +11,12 @@ headless EGL context.  Bad input prints one line naming the problem and exits wi
 an unreadable scene or mesh, an output that is empty, a folder, a device or in a missing or
 read-only folder (checked before rendering; the PNG is written to a temporary file and renamed),
 ``--samples`` outside 0..16 (and above the GL's ``GL_MAX_SAMPLES`` it is lowered, with a note),
-an unknown command or file, or no display for the GUI.
+an unknown command or file, or no display for the GUI.  A texture whose image is missing or
+corrupt is not an error: the scene renders with the placeholder image and a
+``frustum: warning: ...`` line on stderr says which.
+``--texture-debug`` asks the renderer for a texture view instead of the colours (``levels``:
+the mipmap level each pixel samples; ``texel_ratio``: texels per pixel), passed to it as the
+display override ``texture_debug``.
 """
 
 from __future__ import annotations
@@ -31,8 +36,9 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)\n")
 
 
-def load_any(spec: str):
-    """A ``Scene`` from a scene file, a mesh file or an example key; ValueError when none fits."""
+def load_any(spec: str, warnings: list | None = None):
+    """A ``Scene`` from a scene file, a mesh file or an example key; ValueError when none fits.
+    ``warnings`` (a list) gets one line per texture whose image cannot be used."""
     from renderer.examples import EXAMPLES, build_example
     from renderer.geometry.files import check_readable
     from renderer.geometry.load import MESH_SUFFIXES
@@ -49,7 +55,7 @@ def load_any(spec: str):
     if not os.path.lexists(path):
         raise ValueError(f"{spec!r} is neither a file nor a built-in example (see 'frustum examples')")
     check_readable(path, None)  # a FIFO or a device would block or never end
-    return load_scene(path)
+    return load_scene(path, warnings=warnings)
 
 
 def mesh_scene(path: Path):
@@ -75,6 +81,7 @@ def _size(text: str) -> tuple[int, int]:
 
 
 MAX_SAMPLES = 16
+TEXTURE_DEBUG = ("off", "levels", "texel_ratio")  # the renderer's "texture_debug" override
 
 
 def _samples(text: str) -> int:
@@ -154,9 +161,11 @@ def write_png(img, out: Path) -> None:
                 pass
 
 
-def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0):
+def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
+                   overrides: dict | None = None):
     """Render ``scene`` headless into the PNG ``out``.  ``samples`` above the context's
-    ``GL_MAX_SAMPLES`` is lowered to it, with a note on stderr."""
+    ``GL_MAX_SAMPLES`` is lowered to it, with a note on stderr.  ``overrides`` are the
+    renderer's display overrides (``Renderer.render(..., overrides=)``)."""
     import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
     from renderer.gl import Renderer
     from renderer.view import scene_camera_matrices
@@ -176,7 +185,7 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0):
                 ctx.resize(w, h)
         r = Renderer()
         view, proj = scene_camera_matrices(scene, w / h)
-        stats = r.render(scene, view, proj)
+        stats = r.render(scene, view, proj, overrides=overrides or None)
         img = ctx.read()
         r.release()
     write_png(img, out)
@@ -192,6 +201,8 @@ def _cmd_render(argv) -> int:
     p.add_argument("--wireframe", action="store_true", help="draw polygons as lines")
     p.add_argument("--samples", type=_samples, default=0,
                    help=f"multisample anti-aliasing, 0 to {MAX_SAMPLES} (e.g. 4)")
+    p.add_argument("--texture-debug", choices=TEXTURE_DEBUG, default="off",
+                   help="show textures' mipmap levels or texels per pixel instead of their colours")
     args = p.parse_args(argv)
     import numpy as np
 
@@ -200,18 +211,29 @@ def _cmd_render(argv) -> int:
     try:  # numpy's overflow warnings (a scene out near 1e308) are not the user's: stderr stays one line
         with np.errstate(all="ignore"):
             out = check_output(args.output)  # before the (slow) scene load and render
-            scene = load_any(args.scene)
+            warnings: list[str] = []
+            scene = load_any(args.scene, warnings)
+            for w in warnings:
+                print(f"frustum: warning: {_one_line(w)}", file=sys.stderr)
             if args.shading:
                 scene.settings.shading = args.shading
             if args.wireframe:
                 scene.settings.polygon_mode = "line"
-            stats = render_to_file(scene, out, args.size, args.samples)
+            stats = render_to_file(scene, out, args.size, args.samples,
+                                   render_overrides(args.texture_debug))
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2
     print(f"wrote {out} ({args.size[0]}x{args.size[1]}, {stats.draw_calls} draw calls, "
           f"{stats.triangles:,} triangles)")
     return 0
+
+
+def render_overrides(texture_debug: str = "off") -> dict:
+    """The renderer's display overrides for ``frustum render``'s options ("off" adds none)."""
+    if texture_debug not in TEXTURE_DEBUG:
+        raise ValueError(f"--texture-debug {texture_debug!r} is not one of {', '.join(TEXTURE_DEBUG)}")
+    return {} if texture_debug == "off" else {"texture_debug": texture_debug}
 
 
 def _one_line(exc: BaseException) -> str:

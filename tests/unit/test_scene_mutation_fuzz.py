@@ -2,7 +2,8 @@
 deterministically, see ``tests/support/scene_mutations.py``) either load, and then save and load
 again equal, or are refused with one ``SceneFormatError`` line that starts with the file name; in
 bounded time.  A sample of 20 (half of them files that load) goes through ``frustum render``
-too: exit 0 with nothing on stderr, or 2 with one line.
+too: exit 0 with nothing on stderr (but a warning line for a texture image that cannot be
+used), or 2 with one line.
 
 Each file is checked in a worker thread with a deadline (``tests/support/scene_fuzz.py``): one
 still running after it is a hang.  The numbers are printed (``pytest -s`` shows them).  ``make
@@ -85,7 +86,9 @@ def test_the_cli_renders_or_refuses_mutated_files_in_one_line(tmp_path):
             assert len(r.stderr.strip().splitlines()) == 1, f"{name}: {r.stderr[:2000]!r}"
             assert not out.exists()
         else:
-            assert r.stderr == "", f"{name}: {r.stderr[:2000]!r}"
+            # nothing on stderr but a warning line per texture whose image cannot be used
+            assert all(ln.startswith("frustum: warning: ") for ln in r.stderr.splitlines()), \
+                f"{name}: {r.stderr[:2000]!r}"
             assert out.stat().st_size > 0
             out.unlink()
     print(f"\ncli fuzz: {len(sample)} files, {codes[0]} rendered, {codes[2]} refused, 0 crashed")
