@@ -51,22 +51,27 @@ def load_any(spec: str, warnings: list | None = None):
     if key is not None:
         return build_example(key)
     if path.suffix.lower() in MESH_SUFFIXES:
-        return mesh_scene(path)
+        return mesh_scene(path, warnings)
     if not os.path.lexists(path):
         raise ValueError(f"{spec!r} is neither a file nor a built-in example (see 'frustum examples')")
     check_readable(path, None)  # a FIFO or a device would block or never end
     return load_scene(path, warnings=warnings)
 
 
-def mesh_scene(path: Path):
-    """A scene showing one imported mesh under a head-light."""
-    from renderer.geometry.load import load_mesh
+def mesh_scene(path: Path, warnings: list | None = None):
+    """A scene showing one imported mesh under a head-light, with the mesh's base-colour texture
+    as its own texture if it has one (``warnings`` gets why a texture was left out)."""
+    from renderer.geometry.load import load_model
     from renderer.scene import Geometry, Group, Light, Material, Scene
 
+    model = load_model(path)
+    if warnings is not None:
+        warnings.extend(model.warnings)
     root = Group("Root")
     root.add_child(Light("Light", position=(0.3, 0.5, 1.0, 0.0)))
     mat = root.add_child(Material.preset("silver", "Material"))
-    mat.add_child(Geometry(mesh=load_mesh(path), name=path.stem, source=str(path.resolve())))
+    mat.add_child(Geometry(mesh=model.mesh, name=path.stem, source=str(path.resolve()),
+                           texture=model.texture))
     return Scene(root)
 
 

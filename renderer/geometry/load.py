@@ -2,9 +2,11 @@
 
 ``load_mesh`` returns ``MeshData`` or raises ``ValueError`` with a one-line reason naming the file
 (missing file, unknown format, corrupt data, no triangles); several meshes in one file are merged
-with their scene transforms applied.  Every format in ``MESH_SUFFIXES`` (the import dialog's list)
-loads with the project's declared dependencies (3MF needs networkx and lxml, DAE pycollada,
-non-UTF-8 text formats charset-normalizer).
+with their scene transforms applied.  ``load_model`` also gives the mesh's base-colour texture
+(OBJ ``map_Kd``, glTF/GLB ``baseColorTexture``, PLY ``TextureFile``; see ``mesh_images``) as a
+``Texture`` for the geometry's own texture, when the mesh has texture coordinates.  Every format
+in ``MESH_SUFFIXES`` (the import dialog's list) loads with the project's declared dependencies
+(3MF needs networkx and lxml, DAE pycollada, non-UTF-8 text formats charset-normalizer).
 
 What a mesh (and so a scene) may make Frustum read
 --------------------------------------------------
@@ -36,6 +38,7 @@ from __future__ import annotations
 import io
 import os
 from pathlib import Path
+from typing import NamedTuple
 
 from .files import (
     MESH_SUFFIXES,
@@ -48,7 +51,7 @@ from .files import (
 from .limits import MAX_MESH_TRIANGLES
 from .mesh import MeshData
 
-__all__ = ["load_mesh", "MESH_SUFFIXES"]
+__all__ = ["load_mesh", "load_model", "LoadedModel", "MESH_SUFFIXES"]
 
 _FILE_TYPE = {".stl_ascii": "stl"}
 
@@ -89,6 +92,44 @@ def _flattened_triangles(scene) -> int:
     return total
 
 
+class LoadedModel(NamedTuple):
+    """What ``load_model`` read: the mesh, its texture (a ``renderer.scene.Texture`` for
+    ``Geometry.texture``, or None) and one-line notes about what was left out."""
+
+    mesh: MeshData
+    texture: object
+    warnings: tuple[str, ...] = ()
+
+
+def load_model(path, *, within=None) -> LoadedModel:
+    """The mesh file ``path`` (see ``load_mesh``) with its base-colour texture.
+
+    The texture's ``image`` is the image file's absolute path; an image stored inside the mesh
+    file (a GLB's ``bufferView``, a ``data:`` URI) is kept as its bytes with ``embed`` set and
+    named ``<mesh file>#image<N>``.  A texture image that cannot be used is not an error: the
+    mesh loads without it and ``warnings`` says why.  Raises ``ValueError`` as ``load_mesh``."""
+    from ..scene.texture import Texture
+    from .mesh_images import base_color_image
+
+    mesh, here, data, loaded = _load(path, within)
+    if mesh.uvs is None:
+        return LoadedModel(mesh, None)
+    found, note = base_color_image(here, data, loaded)
+    notes = [note] if note else []
+    tex = None
+    if found is not None:
+        tex = Texture(f"{Path(os.fspath(path)).stem} texture")
+        try:
+            tex.set_image(found.ref, found.data)
+        except ValueError as exc:
+            tex = None
+            notes.append(f"mesh file {here.name!r}: its texture image is not used: "
+                         f"{' '.join(str(exc).split())}")
+        else:
+            tex.embed = found.embedded
+    return LoadedModel(mesh, tex, tuple(notes))
+
+
 def load_mesh(path, *, within=None) -> MeshData:
     """The triangles of the mesh file ``path``.
 
@@ -106,6 +147,11 @@ def load_mesh(path, *, within=None) -> MeshData:
         One line naming the file: the reason it may not be read (see the module docstring),
         or why trimesh could not make triangles of it.
     """
+    return _load(path, within)[0]
+
+
+def _load(path, within):
+    """``(MeshData, the mesh's absolute path, its bytes, the trimesh.Trimesh)``."""
     real = check_readable(path, "mesh", within=within)
     given = Path(os.fspath(path))
     name = given.name
@@ -142,6 +188,6 @@ def load_mesh(path, *, within=None) -> MeshData:
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise ValueError(f"mesh file {name!r} contains no triangles")
     try:
-        return MeshData.from_trimesh(loaded, name=given.stem)
+        return MeshData.from_trimesh(loaded, name=given.stem), here, data, loaded
     except Exception as exc:  # corrupt normals, colours or uvs that trimesh let through
         raise ValueError(f"cannot read mesh {name!r}: {_one_line(exc)}") from None
