@@ -3,13 +3,16 @@
 Each builder returns a ``Scene`` whose active camera reproduces the example's projection and
 ``gluLookAt``; where the course animates an angle ``theta`` the example fixes it (``THETA``).
 ``EXAMPLES`` maps a short key to an ``Example``: it unpacks as ``(title, builder)`` and has the
-course ``section`` and ``figure`` it comes from (``where``); ``build_example("6")`` makes one.
+course ``section`` and ``figure`` it comes from (``where``); ``build_example("6")`` makes one.  The
+texture-mapping examples of section 3.2 (Example 7, figures 3.2 to 3.5) are built in
+``renderer.examples_texture``.
 """
 
 from __future__ import annotations
 
 import math
 
+from . import examples_texture as tx
 from . import math as fm
 from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
 
@@ -261,6 +264,7 @@ class Example(tuple):
 
 
 _VIEWING = "1.3.5 OpenGL Viewing"
+_TEXTURE = "3.2 Texture Mapping in OpenGL"
 _CTM = "1.5.7 The OpenGL Current Transformation Matrix (CTM)"
 _BETTER = "2.2.3 Making it Better: The Scene Graph with OpenGL"
 
@@ -295,6 +299,24 @@ EXAMPLES = {
                  _BETTER, "figure 2.4a", "Example 6"),
     "6b": Example("Example 6 with the small sphere nested at (0, 1.25, 0)", example_6b,
                   _BETTER, "figure 2.4b", "Example 6"),
+    "7": Example("Textured cube (per-vertex coordinates) and sphere (object-linear texgen, "
+                 "s (0.25, 0, 0, 0), t (0, 0.5, 0, 0))", tx.example_7, _TEXTURE, "figure 3.2",
+                 "Example 7"),
+    "7-texgen-a": Example("Object-linear texgen, s (0.25, 0, 0, 0), t (0, 0.25, 0, 0)",
+                          tx.example_texgen_a, _TEXTURE, "figure 3.3a", "GL_OBJECT_LINEAR"),
+    "7-texgen-b": Example("Object-linear texgen, s (0.125, 0, 0, 0), t (0, 0.125, 0, 0)",
+                          tx.example_texgen_b, _TEXTURE, "figure 3.3b", "GL_OBJECT_LINEAR"),
+    "7-texgen-c": Example("Object-linear texgen, s (0.125, 0.125, 0, 0), t (0, 0.125, 0.125, 0)",
+                          tx.example_texgen_c, _TEXTURE, "figure 3.3c", "GL_OBJECT_LINEAR"),
+    "7-eye-linear": Example("Eye-linear texgen (figure 3.3b's planes)", tx.example_eye_linear,
+                            _TEXTURE, "figure 3.4a", "GL_EYE_LINEAR"),
+    "7-sphere-map": Example("Sphere-map texgen", tx.example_sphere_map,
+                            _TEXTURE, "figure 3.4b", "GL_SPHERE_MAP"),
+    "mipmap": Example("Receding checkerboards: GL_LINEAR shimmers (b), GL_LINEAR_MIPMAP_LINEAR "
+                      "does not (c)", tx.example_mipmap, "3.2.1 Mipmapping", "figure 3.5",
+                      "gluBuild2DMipmaps"),
+    "textured-model": Example("A textured model: per-vertex texture coordinates and its own texture",
+                              tx.example_textured_model, _TEXTURE, "", "glTexCoord2d"),
 }
 
 
