@@ -305,11 +305,13 @@ def _mesh_from(d, where: str, base_dir: Path | None):
         raise SceneFormatError(f"{where}: mesh: {str(exc)[:200]}") from None
 
 
-def _make_node(d: dict, where: str, base_dir: Path | None, textures: list) -> Node:
+def _make_node(d: dict, where: str, base_dir: Path | None, textures: list | None = None) -> Node:
     """One node from its file entry.  A node's fields are validated together, as one set (so
     a camera's eye and centre, or a light's attenuation factors, may come in any order).
-    Textures made (a node, or a geometry's own) are appended to ``textures`` as
+    Textures made (a node, or a geometry's own) are appended to ``textures`` (if given) as
     ``(where, texture)``, for their images to be read once the whole file is accepted."""
+    if textures is None:  # (``copy.clone`` makes one node at a time)
+        textures = []
     kind = d.get("kind")
     if not isinstance(kind, str) or kind not in KINDS:
         raise SceneFormatError(f"{where}: unknown node kind {quote(kind)} (known: {', '.join(KINDS)})")

@@ -229,3 +229,17 @@ def test_a_newer_version_is_refused_and_warnings_only_come_from_a_loaded_file(tm
     d["nodes"][0]["children"] = []
     loads(json.dumps(d), tmp_path, "f.json", warnings=warnings)
     assert warnings == []
+
+
+def test_duplicating_a_texture_node_and_an_own_texture_copies_every_field(tmp_path):
+    from renderer.scene.copy import clone
+
+    t = varied_texture(21, image=str(_write_png(tmp_path / "c.png", 5)), data=png_bytes(4, 2, 5))
+    g = t.add_child(Geometry("cube", "boxed"))
+    g.texture = varied_texture(22)
+    copy = clone(t)
+    assert copy.id != t.id and texture_fields_equal(copy, t) == []
+    g2 = copy.children[0]
+    assert g2.id != g.id and texture_fields_equal(g2.texture, g.texture) == []
+    assert g2.texture is not g.texture and g2.texture._owner is g2
+    assert copy.error is None and copy.resolve().width == 4
