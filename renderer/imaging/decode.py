@@ -72,6 +72,15 @@ def _header_size(data: bytes):
     return None
 
 
+def _signature(data: bytes) -> str | None:
+    """The format a file's first bytes announce (TGA has no signature), or None."""
+    for magic, kind in ((b"\x89PNG\r\n\x1a\n", "PNG"), (b"\xff\xd8\xff", "JPEG"),
+                        (b"GIF87a", "GIF"), (b"GIF89a", "GIF"), (b"BM", "BMP")):
+        if data.startswith(magic):
+            return kind
+    return None
+
+
 def _grey(g: np.ndarray, alpha=None) -> np.ndarray:
     planes = [g, g, g] + ([np.where(alpha, 255, 0).astype(np.uint8)] if alpha is not None else [])
     return np.stack(planes, axis=2)
@@ -226,8 +235,12 @@ def decode_image(data, name: str = "image") -> Image:
             warnings.simplefilter("error", PILImage.DecompressionBombWarning)
             im = PILImage.open(io.BytesIO(data), formats=FORMATS)
     except PILImage.UnidentifiedImageError:
+        kind = _signature(data)
+        if kind:
+            raise ImageError(f"image {name}: a {kind} file whose header is truncated or "
+                             f"damaged") from None
         raise ImageError(f"image {name}: not a PNG, JPEG, BMP, TGA or GIF file "
-                         f"(unknown format or a damaged header)") from None
+                         f"(unknown format)") from None
     except (PILImage.DecompressionBombError, PILImage.DecompressionBombWarning) as exc:
         raise ImageError(f"image {name}: refused as a possible decompression bomb "
                          f"({_one_line(exc)})") from None
