@@ -112,7 +112,11 @@ def _steps(n_in: int, n_out: int, clamp: bool):
 
 
 def _scale_ubyte(px: np.ndarray, wout: int, hout: int, exact: bool) -> np.ndarray:
-    """GLU's ``scale_internal_ubyte``, vectorised; float32 operations in GLU's order."""
+    """GLU's ``scale_internal_ubyte``, vectorised; float32 operations in GLU's order.
+
+    Which of GLU's four cases an output texel takes depends on its row (does the box span more
+    than one source row?) and its column (more than one source column?) separately, so each
+    case is worked out on its own block of rows x columns."""
     hin, win, c = px.shape
     if win == 2 * wout and hin == 2 * hout:
         return _halve(px)
@@ -120,74 +124,73 @@ def _scale_ubyte(px: np.ndarray, wout: int, hout: int, exact: bool) -> np.ndarra
     convx, lx, lxf, hx, hxf = _steps(win, wout, clamp=False)
     area = _F32(convx * convy)
     src = px.astype(_F32)
-    one = _F32(1)
-    nx = int(max(0, (hx - lx - 1).max()))
     out = np.empty((hout, wout, c), np.uint8)
-    band = max(1, (1 << 22) // max(1, wout * c))
+    multi_x = hx > lx
+    band = max(1, (1 << 21) // max(1, wout * c))
     for r0 in range(0, hout, band):
-        r = slice(r0, min(hout, r0 + band))
-        bly, blyf, bhy, bhyf = ly[r], lyf[r], hy[r], hyf[r]
-        ny = int(max(0, (bhy - bly - 1).max()))
-        multi_y, multi_x = (bhy > bly)[:, None], (hx > lx)[None, :]
-        case_a, case_b = multi_y & multi_x, multi_y & ~multi_x
-        case_c, case_d = ~multi_y & multi_x, ~multi_y & ~multi_x
-        tot = np.zeros((len(bly), wout, c), _F32)
-
-        def v(rows, cols):
-            rows = np.clip(rows, 0, hin - 1)
-            cols = np.clip(cols, 0, win - 1)
-            return src[rows[:, None], cols[None, :]] if rows.ndim == 1 else src[rows, cols]
-
-        def add(mask, term):
-            nonlocal tot
-            tot = tot + np.where(mask[..., None], term, _F32(0))
-
-        def w(a):  # a per-pixel weight, broadcast over channels
-            return a[..., None]
-
-        col_lo = (one - lxf)[None, :]
-        # case A: both sides span more than one source texel
-        yb = (one - blyf)[:, None]
-        add(case_a, v(bly, lx) * w(yb * col_lo))
-        for t in range(nx):
-            inner = case_a & (lx + 1 + t < hx)[None, :]
-            add(inner, v(bly, lx + 1 + t) * w(np.broadcast_to(yb, inner.shape)))
-        add(case_a, v(bly, hx) * w(yb * hxf[None, :]))
-        yt = bhyf[:, None]
-        add(case_a, v(bhy, lx) * w(yt * col_lo))
-        for t in range(nx):
-            inner = case_a & (lx + 1 + t < hx)[None, :]
-            add(inner, v(bhy, lx + 1 + t) * w(np.broadcast_to(yt, inner.shape)))
-        add(case_a, v(bhy, hx) * w(yt * hxf[None, :]))
-        for u in range(ny):
-            inner = case_a & (bly + 1 + u < bhy)[:, None]
-            side = v(bly + 1 + u, lx) * w(np.broadcast_to(col_lo, inner.shape)) \
-                + v(bly + 1 + u, hx) * w(np.broadcast_to(hxf[None, :], inner.shape))
-            add(inner, side)
-        # case B: one source column, several rows
-        xp = (hxf - lxf)[None, :]
-        add(case_b, v(bly, lx) * w((one - blyf)[:, None] * xp))
-        for u in range(ny):
-            inner = case_b & (bly + 1 + u < bhy)[:, None]
-            add(inner, v(bly + 1 + u, lx) * w(np.broadcast_to(xp, inner.shape)))
-        add(case_b, v(bhy, lx) * w(xp * bhyf[:, None]))
-        # case C: one source row, several columns
-        yp = (bhyf - blyf)[:, None]
-        add(case_c, v(bly, lx) * w(col_lo * yp))
-        for t in range(nx):
-            inner = case_c & (lx + 1 + t < hx)[None, :]
-            add(inner, v(bly, lx + 1 + t) * w(np.broadcast_to(yp, inner.shape)))
-        add(case_c, v(bly, hx) * w(yp * hxf[None, :]))
-        # case D: inside one source texel
-        add(case_d, v(bly, lx) * w(yp * xp))
-        # the body: texels wholly inside the box, row by row
-        for u in range(ny):
-            for t in range(nx):
-                inner = ((bly + 1 + u < bhy)[:, None]) & ((lx + 1 + t < hx)[None, :])
-                add(inner, v(bly + 1 + u, lx + 1 + t))
-        q = tot / area
-        out[r] = np.clip(np.trunc(q), 0, 255).astype(np.uint8)
+        rows = np.arange(r0, min(hout, r0 + band))
+        multi_y = hy[rows] > ly[rows]
+        for ry in (True, False):
+            for cx in (True, False):
+                rsel, csel = rows[multi_y == ry], np.nonzero(multi_x == cx)[0]
+                if len(rsel) and len(csel):
+                    box = _box(src, area, (ly[rsel], lyf[rsel], hy[rsel], hyf[rsel]),
+                               (lx[csel], lxf[csel], hx[csel], hxf[csel]), ry, cx)
+                    out[np.ix_(rsel, csel)] = box
     return out
+
+
+def _box(src, area, ys, xs, multi_y: bool, multi_x: bool) -> np.ndarray:
+    """One of ``scale_internal_ubyte``'s cases for a block of output rows x columns."""
+    hin, win = src.shape[:2]
+    ly, lyf, hy, hyf = (a[:, None] for a in ys)  # (rows, 1)
+    lx, lxf, hx, hxf = (a[None, :] for a in xs)  # (1, cols)
+    one = _F32(1)
+    shape = (ly.shape[0], lx.shape[1])
+    nx = int(max(0, (hx - lx - 1).max()))
+    ny = int(max(0, (hy - ly - 1).max()))
+
+    def v(r, k):  # source texels, indices clamped (out-of-range ones only ever weigh 0)
+        rows = src.take(np.clip(r[:, 0], 0, hin - 1), axis=0)
+        return rows.take(np.clip(k[0], 0, win - 1), axis=1)
+
+    def w(a):  # a weight per output texel, over its channels
+        return np.broadcast_to(a, shape)[..., None]
+
+    tot = np.zeros(shape + (src.shape[2],), _F32)
+
+    def add(term, mask=None):  # adding 0.0 where the mask is off leaves a float unchanged
+        if mask is not None and not mask.all():
+            term = np.where(np.broadcast_to(mask, shape)[..., None], term, _F32(0))
+        np.add(tot, term, out=tot)
+
+    if multi_y and multi_x:
+        for row, yw in ((ly, one - lyf), (hy, hyf)):  # the first and the last row
+            add(v(row, lx) * w(yw * (one - lxf)))
+            for t in range(nx):
+                add(v(row, lx + 1 + t) * w(yw), lx + 1 + t < hx)
+            add(v(row, hx) * w(yw * hxf))
+        for u in range(ny):  # the first and last column, row by row
+            m = ly + 1 + u
+            add(v(m, lx) * w(one - lxf) + v(m, hx) * w(hxf), m < hy)
+    elif multi_y:
+        xp = hxf - lxf
+        add(v(ly, lx) * w((one - lyf) * xp))
+        for u in range(ny):
+            add(v(ly + 1 + u, lx) * w(xp), ly + 1 + u < hy)
+        add(v(hy, lx) * w(xp * hyf))
+    elif multi_x:
+        yp = hyf - lyf
+        add(v(ly, lx) * w((one - lxf) * yp))
+        for t in range(nx):
+            add(v(ly, lx + 1 + t) * w(yp), lx + 1 + t < hx)
+        add(v(ly, hx) * w(yp * hxf))
+    else:
+        add(v(ly, lx) * w((hyf - lyf) * (hxf - lxf)))
+    for u in range(ny):  # the body: texels wholly inside the box
+        for t in range(nx):
+            add(v(ly + 1 + u, lx + 1 + t), (ly + 1 + u < hy) & (lx + 1 + t < hx))
+    return np.clip(np.trunc(tot / area), 0, 255).astype(np.uint8)
 
 
 def _pillow_resize(a: np.ndarray, size: tuple[int, int], resample) -> np.ndarray:
