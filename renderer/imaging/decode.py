@@ -165,6 +165,8 @@ def image_from_pil(im, name: str = "image", source_format: str | None = None) ->
         px, notes = _to_array(im)
     except ImageError as exc:
         raise ImageError(f"image {name}: {exc}") from None
+    except Exception as exc:  # a lazily opened image whose data is bad
+        raise _load_error(name, exc) from None
     if source_format is None:
         desc = _describe(im.mode, None, im.info.get("transparency"), False, 0)
         source_format = f"{im.width}x{im.height}, {desc}"

@@ -209,6 +209,9 @@ def test_modes_no_file_format_here_stores():
     assert image_from_pil(cmyk).pixels[0, 0].tolist() == [245, 155, 5]
     ycc = PILImage.fromarray(RGB).convert("YCbCr")
     assert np.abs(image_from_pil(ycc).pixels.astype(int) - flip(RGB)).max() <= 3
+    assert image_from_pil(ycc, "y").source_format == "30x20, YCbCr"
+    cut = PILImage.open(io.BytesIO(saved(PILImage.fromarray(RGB), "PNG")[:300]))
+    assert "truncated" in refused(image_from_pil, cut, "lazy.png")
 
 
 # refusals: one line, naming the file, never blocking -------------------------------------------
@@ -249,6 +252,8 @@ def test_files_that_are_not_regular_files_are_refused_at_once(tmp_path):
     assert "a device" in refused(load_image, "/dev/null")
     assert "does not exist" in refused(load_image, str(tmp_path / "missing.png"))
     assert "does not exist" in refused(imaging.read_image_file, str(tmp_path / "gone.png"))
+    (tmp_path / "file.png").write_bytes(b"x")
+    assert "not a folder" in refused(load_image, str(tmp_path / "file.png" / "inner.png"))
 
 
 def test_too_large_a_file_is_refused_before_reading(tmp_path):
