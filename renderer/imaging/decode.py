@@ -33,7 +33,17 @@ import warnings
 
 import numpy as np
 
-from .image import MAX_FILE_BYTES, MAX_PIXELS, MAX_SIDE, Image, ImageError, _frozen, _one_line, label
+from .image import (
+    MAX_FILE_BYTES,
+    MAX_PIXELS,
+    MAX_SIDE,
+    Image,
+    ImageError,
+    _frozen,
+    _one_line,
+    label,
+    read_image_file,
+)
 
 __all__ = ["decode_image", "load_image", "image_from_pil", "FORMATS"]
 
@@ -267,6 +277,8 @@ def decode_image(data, name: str = "image") -> Image:
             px, notes = _to_array(src, rawmode)
         except ImageError as exc:
             raise ImageError(f"image {name}: {exc}") from None
+        except MemoryError:
+            raise ImageError(f"image {name}: not enough memory to decode {w}x{h}") from None
         except Exception as exc:  # truncated and corrupt data: OSError, SyntaxError, ...
             raise _load_error(name, exc) from None
         desc = _describe(mode0, rawmode, im.info.get("transparency"), animated, orientation)
@@ -275,6 +287,4 @@ def decode_image(data, name: str = "image") -> Image:
 
 def load_image(path) -> Image:
     """``decode_image`` of the file ``path`` (read with ``read_image_file``)."""
-    from .image import read_image_file
-
     return decode_image(read_image_file(path), str(path))
