@@ -8,7 +8,7 @@ channel or transparency (a palette or colour-key ``tRNS``, a GIF transparent ind
 * 16-bit samples (``I;16*``; PNG's 16-bit RGB/RGBA/LA, which Pillow reads as 8-bit) keep their
   high byte, ``v >> 8``, the same rule for grey and colour (libpng's ``png_set_strip_16``);
   ``I`` (32-bit integers) is taken as 16-bit data and clipped to 0..65535 first;
-* ``F`` (float) is in Pillow's 0..255 scale: rounded and clipped, NaN is 0;
+* ``F`` (float) is in Pillow's 0..255 scale: rounded (half to even), clipped, NaN is 0;
 * ``CMYK`` (JPEG, Adobe-inverted or not) and ``YCbCr`` use Pillow's conversions;
 * a JPEG's EXIF orientation is applied.
 
