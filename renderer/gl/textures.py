@@ -4,7 +4,8 @@ GPU, with its sampler state; and the level-tint texture of the "which mip level"
 The image goes up as ``glTexImage2D`` would take it from the course's code: RGB8 or RGBA8,
 rows bottom first, unpack alignment 1.  With a mipmapped minification filter every level of
 ``renderer.imaging.mipmap_chain`` is uploaded (level 0 is then the image resized to a power
-of two as ``gluBuild2DMipmaps`` does); otherwise only the image itself, with
+of two as ``gluBuild2DMipmaps`` does, byte for byte, less GLU's bug that blanks the top row
+when only one side is a power of two); otherwise only the image itself, with
 ``GL_TEXTURE_MAX_LEVEL`` 0 so the texture is complete.  An image larger than
 ``GL_MAX_TEXTURE_SIZE`` is scaled down first (``imaging.fit_max_size``, which records the
 warning on the image).
@@ -47,16 +48,6 @@ def anisotropy_limit() -> float:
     return _anisotropy_limit
 
 
-def _fit(img, max_size: int):
-    fit = getattr(imaging, "fit_max_size", None)
-    if fit is not None:
-        return fit(img, max_size)
-    if max(img.width, img.height) <= max_size:
-        return img
-    step = -(-max(img.width, img.height) // max_size)
-    return imaging.Image(np.ascontiguousarray(img.pixels[::step, ::step]), img.name, img.source_format)
-
-
 class _Sampled:
     def __init__(self):
         self.id = int(GL.glGenTextures(1))
@@ -96,13 +87,17 @@ class TextureObject(_Sampled):
         mip = node.min_filter in MIPMAPPED
         key = (node._key(), mip, node.mipmap_filter if mip else None)
         if key != self.data_key:
-            self._upload(_fit(node.resolve(), max_size), mip, node.mipmap_filter)
+            self._upload(imaging.fit_max_size(node.resolve(), max_size), mip, node.mipmap_filter,
+                         max_size)
             self.data_key = key
         self.set_params((node.wrap_s, node.wrap_t, node.border_color, node.mag_filter,
                          node.min_filter, node.anisotropy))
 
-    def _upload(self, img, mip: bool, mip_filter: str) -> None:
-        levels = imaging.mipmap_chain(img.pixels, mip_filter) if mip else [img.pixels]
+    def _upload(self, img, mip: bool, mip_filter: str, max_size: int) -> None:
+        # (exact=False: GLU's own rounding and sizes, without its bug that blanks the top row
+        # of level 0 when only one side is a power of two)
+        levels = imaging.mipmap_chain(img.pixels, mip_filter, max_size=max_size, exact=False) \
+            if mip else [img.pixels]
         fmt = GL.GL_RGBA if img.channels == 4 else GL.GL_RGB
         internal = GL.GL_RGBA8 if img.channels == 4 else GL.GL_RGB8
         GL.glBindTexture(GL.GL_TEXTURE_2D, self.id)
@@ -121,14 +116,8 @@ class TextureObject(_Sampled):
 
 
 def tint_colors(n: int) -> np.ndarray:
-    """``n`` distinct saturated colours, level 0 first (imaging's palette when it has one)."""
-    fn = getattr(imaging, "level_tint_colors", None)
-    if fn is not None:
-        return np.asarray(fn(n), dtype=np.uint8).reshape(n, -1)[:, :3]
-    base = np.array([(255, 40, 40), (255, 160, 0), (240, 240, 0), (40, 220, 40), (0, 200, 220),
-                     (40, 90, 255), (170, 60, 255), (255, 60, 200), (255, 255, 255),
-                     (128, 128, 128), (90, 50, 20), (0, 0, 0), (0, 110, 60), (120, 0, 0)], np.uint8)
-    return base[np.arange(n) % len(base)]
+    """``n`` distinct saturated colours (uint8 RGB), level 0 first."""
+    return np.asarray(imaging.level_tint_colors(n), dtype=np.uint8).reshape(n, 3)
 
 
 class LevelTint(_Sampled):
