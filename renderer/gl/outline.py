@@ -38,6 +38,8 @@ from dataclasses import dataclass
 import numpy as np
 from OpenGL import GL
 
+from .targets import RenderTarget
+
 __all__ = ["OutlinePass", "MaskTarget", "partition", "screen_rect", "RADIUS"]
 
 RADIUS = 2  # outline width in pixels (the ring shader's 3 x 3 bilinear taps cover 2 pixels)
@@ -98,43 +100,13 @@ class _OutlineKey:
         return {}
 
 
-def _texture(width, height, filter) -> int:
-    """An R8 texture with one level."""
-    tex = GL.glGenTextures(1)
-    GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
-    GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, GL.GL_R8, width, height, 0, GL.GL_RED, GL.GL_UNSIGNED_BYTE, None)
-    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, 0)
-    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, filter)
-    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, filter)
-    for p in (GL.GL_TEXTURE_WRAP_S, GL.GL_TEXTURE_WRAP_T):
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, p, GL.GL_CLAMP_TO_EDGE)
-    GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
-    return tex
-
-
-def _framebuffer(texture, depth_stencil=0) -> int:
-    fbo = GL.glGenFramebuffers(1)
-    GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, fbo)
-    GL.glFramebufferTexture2D(GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_TEXTURE_2D, texture, 0)
-    if depth_stencil:
-        GL.glFramebufferRenderbuffer(
-            GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT, GL.GL_RENDERBUFFER, depth_stencil
-        )
-    status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
-    GL.glClearColor(0.0, 0.0, 0.0, 0.0)
-    GL.glClear(GL.GL_COLOR_BUFFER_BIT)
-    if status != GL.GL_FRAMEBUFFER_COMPLETE:
-        raise RuntimeError(f"selection mask framebuffer incomplete (status 0x{int(status):x})")
-    return fbo
-
-
 class MaskTarget:
     """The outline's render targets for a ``width`` x ``height`` viewport (made and released only
-    through ``GpuCache.target``):
+    through ``GpuCache.target``), two ``RenderTarget``s:
 
-    - ``fbo``: the mask, an R8 texture filtered linearly, and a depth24/stencil8 renderbuffer
-      (the copy of the stencil);
-    - ``coarse_fbo``: the coarse mask, R8 filtered linearly, one texel per 4x4 block.
+    - ``mask``: an R8 texture filtered linearly, and a depth24/stencil8 renderbuffer (the copy
+      of the stencil);
+    - ``coarse_mask``: R8 filtered linearly, one texel per 4x4 block.
 
     Sizes are rounded up to a multiple of 4 so that blocks tile the mask exactly; the padding
     stays 0."""
@@ -142,34 +114,25 @@ class MaskTarget:
     def __init__(self, width: int, height: int):
         self.width, self.height = width, height
         w4, h4 = (width + 3) & ~3, (height + 3) & ~3
-        self.texture = self.stencil = self.fbo = self.coarse = self.coarse_fbo = 0
+        self.mask = RenderTarget(w4, h4, color=("r8",), depth="depth_stencil", label="selection mask")
         try:
-            self.texture = _texture(w4, h4, GL.GL_LINEAR)
-            self.stencil = GL.glGenRenderbuffers(1)
-            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self.stencil)
-            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH24_STENCIL8, w4, h4)
-            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
-            self.fbo = _framebuffer(self.texture, self.stencil)
-            self.coarse = _texture(w4 // 4, h4 // 4, GL.GL_LINEAR)
-            self.coarse_fbo = _framebuffer(self.coarse)
+            self.coarse_mask = RenderTarget(w4 // 4, h4 // 4, color=("r8",), label="coarse selection mask")
         except Exception:
-            self.release()
+            self.mask.release()
             raise
+        self.fbo, self.texture = self.mask.fbo, self.mask.texture
+        self.coarse_fbo, self.coarse = self.coarse_mask.fbo, self.coarse_mask.texture
 
     def release(self) -> None:
-        fbos = [f for f in (self.fbo, self.coarse_fbo) if f]
-        if fbos:
-            GL.glDeleteFramebuffers(len(fbos), fbos)
-        if self.stencil:
-            GL.glDeleteRenderbuffers(1, [self.stencil])
-        texs = [t for t in (self.texture, self.coarse) if t]
-        if texs:
-            GL.glDeleteTextures(texs)
-        self.fbo = self.coarse_fbo = self.stencil = self.texture = self.coarse = 0
+        self.mask.release()
+        self.coarse_mask.release()
+        self.fbo = self.texture = self.coarse_fbo = self.coarse = 0
 
 
 class OutlinePass:
-    """Draws the outline of what the last ``render(..., selected=...)`` marked in the stencil."""
+    """Draws the outline of what the last ``render(..., selected=...)`` marked in the stencil:
+    a pass drawn on request, after the scene and its overlay (``Renderer.outline``), into the
+    bound framebuffer, with its own targets."""
 
     def __init__(self, gpu, programs):
         self.gpu, self.programs = gpu, programs
