@@ -178,6 +178,17 @@ def build_menus(win) -> dict:
             act.setCheckable(True)
             act.setChecked(opt is None)
             grp.addAction(act)
+    # the texture debug views (renderer/gl/features/texture.py): which mip level is sampled
+    # where (each level tinted its own colour), and texels per pixel (blue magnified, red minified)
+    sub = m.addMenu("&Texture debug")
+    grp = QActionGroup(win)
+    for opt, label in ((None, "off"), ("levels", "mip &levels (each level its own colour)"),
+                       ("texel_ratio", "&texels per pixel (blue < 1 < red)")):
+        act = sub.addAction(label, lambda o=opt: win.set_override("texture_debug", o))
+        act.setCheckable(True)
+        act.setChecked(opt is None)
+        grp.addAction(act)
+        a[f"texture_debug_{opt or 'off'}"] = act
     a["depth"] = _act(
         win,
         m,
