@@ -2,7 +2,7 @@
 
     frustum [SCENE]                            open the app (optionally with a scene or mesh file)
     frustum render SCENE -o out.png [--size WxH] [--shading flat|gouraud|phong] [--wireframe]
-                   [--samples 0..16] [--texture-debug off|levels|texel_ratio]
+                   [--samples 0..16] [--texture-debug off|levels|texel_ratio] [--time SECONDS]
     frustum examples                           list the built-in course examples
 
 ``SCENE`` is a scene file (``.json``), a mesh file trimesh reads (``.obj``, ``.stl``, ...), or a
@@ -16,12 +16,14 @@ corrupt is not an error: the scene renders with the placeholder image and a
 ``frustum: warning: ...`` line on stderr says which.
 ``--texture-debug`` asks the renderer for a texture view instead of the colours (``levels``:
 the mipmap level each pixel samples; ``texel_ratio``: texels per pixel), passed to it as the
-display override ``texture_debug``.
+display override ``texture_debug``.  ``--time`` renders animated textures (scroll, spin) that
+many seconds in.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from pathlib import Path
@@ -167,7 +169,7 @@ def write_png(img, out: Path) -> None:
 
 
 def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
-                   overrides: dict | None = None):
+                   overrides: dict | None = None, time: float = 0.0):
     """Render ``scene`` headless into the PNG ``out``.  ``samples`` above the context's
     ``GL_MAX_SAMPLES`` is lowered to it, with a note on stderr.  ``overrides`` are the
     renderer's display overrides (``Renderer.render(..., overrides=)``)."""
@@ -190,7 +192,7 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
                 ctx.resize(w, h)
         r = Renderer()
         view, proj = scene_camera_matrices(scene, w / h)
-        stats = r.render(scene, view, proj, overrides=overrides or None)
+        stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
         img = ctx.read()
         r.release()
     write_png(img, out)
@@ -208,6 +210,8 @@ def _cmd_render(argv) -> int:
                    help=f"multisample anti-aliasing, 0 to {MAX_SAMPLES} (e.g. 4)")
     p.add_argument("--texture-debug", choices=TEXTURE_DEBUG, default="off",
                    help="show textures' mipmap levels or texels per pixel instead of their colours")
+    p.add_argument("--time", type=_seconds, default=0.0,
+                   help="seconds into animated textures (scroll, spin); default 0")
     args = p.parse_args(argv)
     import numpy as np
 
@@ -225,13 +229,23 @@ def _cmd_render(argv) -> int:
             if args.wireframe:
                 scene.settings.polygon_mode = "line"
             stats = render_to_file(scene, out, args.size, args.samples,
-                                   render_overrides(args.texture_debug))
+                                   render_overrides(args.texture_debug), args.time)
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2
     print(f"wrote {out} ({args.size[0]}x{args.size[1]}, {stats.draw_calls} draw calls, "
           f"{stats.triangles:,} triangles)")
     return 0
+
+
+def _seconds(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r:.40}") from None
+    if not (math.isfinite(v) and abs(v) <= 1e6):
+        raise argparse.ArgumentTypeError(f"{text!r:.40} is not a time between -1e6 and 1e6 seconds")
+    return v
 
 
 def render_overrides(texture_debug: str = "off") -> dict:

@@ -93,6 +93,12 @@ class Viewport(QOpenGLWidget):
         self._fly_timer = QTimer(self)
         self._fly_timer.setInterval(16)
         self._fly_timer.timeout.connect(self._fly_step)
+        # animated uniforms (a texture's scroll and spin): redrawn about 60 times a second
+        # while the last frame drew something animated, on a clock that runs from the start
+        self._clock0 = time.perf_counter()
+        self._anim_timer = QTimer(self)
+        self._anim_timer.setInterval(16)
+        self._anim_timer.timeout.connect(self.update)
         self.last_stats = None
         self.hint = self._first_run_hint()
 
@@ -206,6 +212,10 @@ class Viewport(QOpenGLWidget):
             self.error = str(exc)
             self.message.emit(self.error)
 
+    def clock(self) -> float:
+        """Seconds since the viewport was made: the time of animated uniforms."""
+        return time.perf_counter() - self._clock0
+
     def paintGL(self) -> None:
         if self.renderer is None or self.scene is None:
             if self.error:
@@ -219,7 +229,8 @@ class Viewport(QOpenGLWidget):
         view, proj = self.view_projection()
         self.overlay.update_selection(self.scene, self.selection.paths)
         selected = self.overlay.selected  # marked in the stencil by the main pass
-        stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides, selected=selected)
+        stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides, selected=selected,
+                                     time=self.clock())
         self.overlay.set_visible(self.show_grid, self.show_axes)
         self.renderer.render(self.overlay.scene, view, proj, clear=False)
         if len(selected):
@@ -229,6 +240,8 @@ class Viewport(QOpenGLWidget):
         GL.glFinish()
         stats.cpu_ms = 1e3 * (time.perf_counter() - t0)
         self.last_stats = stats
+        if stats.animated != self._anim_timer.isActive():
+            (self._anim_timer.start if stats.animated else self._anim_timer.stop)()
         if stats.gl_errors:
             self.message.emit(f"OpenGL reported errors {stats.gl_errors}")
         self.frame_done.emit(stats)
@@ -262,7 +275,7 @@ class Viewport(QOpenGLWidget):
                     self.camera.view_matrix(),
                     self.camera.projection_matrix(width / height, self.scene.bounds()),
                 )
-            self.renderer.render(self.scene, view, proj, overrides=self.overrides)
+            self.renderer.render(self.scene, view, proj, overrides=self.overrides, time=self.clock())
             img = fbo.toImage()
             fbo.release()
         finally:

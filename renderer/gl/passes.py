@@ -45,6 +45,7 @@ class Frame:
     eye_pos: np.ndarray = None
     eye_dir: np.ndarray = None
     view_z: np.ndarray = None
+    time: float = 0.0  # seconds, for animated uniforms (a texture's scroll and spin)
     marks: dict = field(default_factory=dict)  # id(group) -> (order, k) of selected instances
     marking: bool = False
 

@@ -14,9 +14,9 @@ own) call the same ``render``.  Errors: no current context or one older than 3.3
 from __future__ import annotations
 
 import math
-import time
 import weakref
 from dataclasses import dataclass, field
+from time import perf_counter as _clock
 
 import numpy as np
 from OpenGL import GL
@@ -44,6 +44,7 @@ class FrameStats:
     uploaded_instances: int = 0
     programs: int = 0
     cpu_ms: float = 0.0
+    animated: bool = False  # something drawn moves with ``time`` (redraw to animate)
     gl_errors: list[int] = field(default_factory=list)
 
 
@@ -159,6 +160,7 @@ class Renderer:
         clear: bool = True,
         overrides: dict | None = None,
         selected: np.ndarray | None = None,
+        time: float = 0.0,
     ) -> FrameStats:
         """Draw ``scene`` seen through ``view`` and ``projection`` into the bound framebuffer.
 
@@ -166,8 +168,9 @@ class Renderer:
         ``texture_debug``: off, levels, texel_ratio) that beat the scene's own for this drawing
         only.  ``selected`` (WorldCache instance indices) marks those instances in the stencil
         buffer (1 where one is the visible surface, 0 elsewhere) for ``outline``; without it
-        the stencil is not touched."""
-        t0 = time.perf_counter()
+        the stencil is not touched.  ``time`` (seconds) drives animated uniforms such as a
+        texture's scroll and spin; ``FrameStats.animated`` says whether anything used it."""
+        t0 = _clock()
         self._frame += 1
         stats = FrameStats()
         cache = scene.cache
@@ -210,6 +213,7 @@ class Renderer:
             GL.glEnable(GL.GL_STENCIL_TEST)
             GL.glStencilOp(GL.GL_KEEP, GL.GL_KEEP, GL.GL_REPLACE)
         frame = self._frame_context(scene, rl, view, projection, stats)
+        frame.time = float(time)
         frame.marks, frame.marking = marks, marking
         for p in self.passes:
             p.run(frame)
@@ -222,7 +226,7 @@ class Renderer:
         while err != GL.GL_NO_ERROR:
             stats.gl_errors.append(int(err))
             err = GL.glGetError()
-        stats.cpu_ms = 1e3 * (time.perf_counter() - t0)
+        stats.cpu_ms = 1e3 * (_clock() - t0)
         self.stats = stats
         return stats
 

@@ -253,19 +253,25 @@ class Texture(Node):
     # texture matrix and animation --------------------------------------------------------------
     @property
     def texture_matrix(self) -> np.ndarray:
-        """The ``GL_TEXTURE`` matrix (4x4, column-vector convention, read-only)."""
+        """The ``GL_TEXTURE`` matrix (4x4, column-vector convention, read-only) at time 0."""
+        return self.texture_matrix_at(0.0)
+
+    @property
+    def animated(self) -> bool:
+        """True when ``scroll`` or ``spin`` move the texture matrix with time."""
+        return self.matrix_mode == "components" and (self.scroll != (0.0, 0.0) or self.spin != 0.0)
+
+    def texture_matrix_at(self, t: float) -> np.ndarray:
+        """The texture matrix ``t`` seconds into an animation: the offset moved by ``scroll * t``
+        and the rotation turned by ``spin * t`` (the stored fields never change by themselves,
+        so the file saved is the file loaded)."""
         if self.matrix_mode == "matrix":
             m = np.array(self.matrix, dtype=np.float64).reshape(4, 4)
         else:
-            m = texture_matrix(self.offset, self.rotation, self.scale)
+            (ox, oy), (sx, sy) = self.offset, self.scroll
+            m = texture_matrix((ox + sx * t, oy + sy * t), self.rotation + self.spin * t, self.scale)
         m.flags.writeable = False
         return m
-
-    def update(self, dt: float) -> None:
-        if dt and (self.scroll != (0.0, 0.0) or self.spin != 0.0):
-            self.set_fields(
-                offset=(self.offset[0] + self.scroll[0] * dt, self.offset[1] + self.scroll[1] * dt),
-                rotation=math.remainder(self.rotation + self.spin * dt, 360.0))
 
 
 def texture_matrix(offset=(0.0, 0.0), rotation: float = 0.0, scale=(1.0, 1.0)) -> np.ndarray:

@@ -19,3 +19,21 @@ def test_texture_debug_views_change_the_textured_viewport_and_back(qtbot, win, g
         assert (np.abs(img - plain).max(axis=2) > 40).mean() > 0.02
     assert (np.abs(again - plain).max(axis=2) > 2).mean() < 0.001
     assert win.viewport.last_stats.gl_errors == []
+
+
+def test_a_scrolling_texture_animates_the_viewport_and_stops_when_still(qtbot, win, grab):
+    from renderer.scene import Texture
+
+    win.open_example("7")
+    tex = next(n for n in win.doc.scene.nodes if isinstance(n, Texture))
+    qtbot.waitUntil(lambda: win.viewport.last_stats is not None)
+    assert not win.viewport._anim_timer.isActive()
+    win.doc.edit(tex, lambda t: t.set_fields(scroll=(0.5, 0.0)), "Scroll texture")
+    qtbot.waitUntil(lambda: win.viewport._anim_timer.isActive(), timeout=3000)
+    a = grab(win).astype(np.int16)
+    qtbot.wait(300)
+    b = grab(win).astype(np.int16)
+    assert (np.abs(a - b).max(axis=2) > 30).mean() > 0.005  # it moved by itself
+    assert tex.offset == (0.0, 0.0)  # the stored offset never changes: the file stays the same
+    win.doc.undo_stack.undo()
+    qtbot.waitUntil(lambda: not win.viewport._anim_timer.isActive(), timeout=3000)

@@ -28,7 +28,7 @@ def captured(monkeypatch):
     class _Stats:
         draw_calls, triangles = 1, 12
 
-    def fake(scene, out, size, samples=0, overrides=None):
+    def fake(scene, out, size, samples=0, overrides=None, time=0.0):
         calls.append({"scene": scene, "size": size, "samples": samples, "overrides": overrides})
         return _Stats()
 
@@ -59,46 +59,22 @@ def test_a_bad_texture_debug_value_is_one_line_naming_the_choices(tmp_path):
         cli.render_overrides("mip")
 
 
-def test_the_override_reaches_renderer_render(monkeypatch, tmp_path):
-    """``render_to_file`` hands its overrides to ``Renderer.render`` (checked without a GL)."""
-    import renderer.gl as rgl
-    import renderer.offscreen as off
+def test_the_override_reaches_the_renderer(tmp_path):
+    """The real renderer, headless: example 7 with --texture-debug levels and texel_ratio
+    differs from its plain rendering, and off is the plain rendering."""
+    import numpy as np
+    from PIL import Image
 
-    seen = {}
-
-    class _Ctx:
-        def __init__(self, *a, **k):
-            pass
-
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *a):
-            return False
-
-        def read(self):
-            import numpy as np
-
-            return np.zeros((2, 2, 3), np.uint8)
-
-    class _Renderer:
-        def render(self, scene, view, proj, overrides=None):
-            seen["overrides"] = overrides
-            return "stats"
-
-        def release(self):
-            pass
-
-    monkeypatch.setattr(off, "OffscreenContext", _Ctx)
-    monkeypatch.setattr(rgl, "Renderer", _Renderer)
-    monkeypatch.setattr(cli, "write_png", lambda img, out: None)
     from renderer.examples import build_example
 
-    assert cli.render_to_file(build_example("1a"), tmp_path / "o.png", (2, 2), 0,
-                              {"texture_debug": "levels"}) == "stats"
-    assert seen["overrides"] == {"texture_debug": "levels"}
-    cli.render_to_file(build_example("1a"), tmp_path / "o.png", (2, 2))
-    assert seen["overrides"] is None  # no options: the renderer's defaults, as before
+    imgs = {}
+    for mode in ("off", "levels", "texel_ratio"):
+        out = tmp_path / f"{mode}.png"
+        stats = cli.render_to_file(build_example("7"), out, (120, 90), 0, cli.render_overrides(mode))
+        assert stats.gl_errors == []
+        imgs[mode] = np.asarray(Image.open(out).convert("RGB")).astype(np.int16)
+    for mode in ("levels", "texel_ratio"):
+        assert (np.abs(imgs[mode] - imgs["off"]).max(axis=2) > 40).mean() > 0.02, mode
 
 
 def test_a_missing_texture_image_renders_with_one_warning_line(tmp_path, captured, capsys):

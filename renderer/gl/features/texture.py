@@ -106,7 +106,8 @@ class Texturing(Feature):
             GL.glBindTexture(GL.GL_TEXTURE_2D, frame.gpu.level_tint(tex).id)
             GL.glActiveTexture(GL.GL_TEXTURE0)
         cached = group.__dict__.get("_tex_block")
-        stamp = (node.version, frame.number if key.eye_linear else 0)
+        animated = node.animated
+        stamp = (node.version, frame.number if key.eye_linear or animated else 0)
         if cached is None or cached[0] != stamp:
             eye = np.zeros((4, 4))
             planes = np.array([node.object_plane_s, node.object_plane_t, node.object_plane_r,
@@ -122,7 +123,9 @@ class Texturing(Feature):
             else:
                 eye = raw_eye
             cached = group._tex_block = (stamp, planes.astype(np.float32), eye.astype(np.float32),
-                                         np.asarray(node.texture_matrix, dtype=np.float32))
+                                         np.asarray(node.texture_matrix_at(frame.time), dtype=np.float32))
+        if animated:
+            frame.stats.animated = True
         _, planes, eye, tm = cached
         GL.glUniform1i(prog.loc("u_tex"), 0)
         GL.glUniform1i(prog.loc("u_tex_tint"), 1)
