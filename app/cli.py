@@ -233,6 +233,8 @@ def _cmd_render(argv) -> int:
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2
+    for w in stats.warnings:
+        print(f"frustum: warning: {_one_line(w)}", file=sys.stderr)
     print(f"wrote {out} ({args.size[0]}x{args.size[1]}, {stats.draw_calls} draw calls, "
           f"{stats.triangles:,} triangles)")
     return 0

@@ -244,6 +244,8 @@ class Viewport(QOpenGLWidget):
             (self._anim_timer.start if stats.animated else self._anim_timer.stop)()
         if stats.gl_errors:
             self.message.emit(f"OpenGL reported errors {stats.gl_errors}")
+        for w in stats.warnings:
+            self.message.emit(w)
         self.frame_done.emit(stats)
 
     def screenshot(self, width: int, height: int):

@@ -46,6 +46,7 @@ class FrameStats:
     cpu_ms: float = 0.0
     animated: bool = False  # something drawn moves with ``time`` (redraw to animate)
     gl_errors: list[int] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)  # e.g. an image cut to GL_MAX_TEXTURE_SIZE
 
 
 def check_context() -> str:
@@ -222,6 +223,7 @@ class Renderer:
         self._state.reset()
         stats.groups = len(rl.groups)
         stats.programs = len(self.programs)
+        stats.warnings, self.gpu.warnings = self.gpu.warnings, []
         err = GL.glGetError()
         while err != GL.GL_NO_ERROR:
             stats.gl_errors.append(int(err))

@@ -146,6 +146,7 @@ class GpuCache:
         self.targets: dict[str, object] = {}  # name -> render target (renderer.gl.targets)
         self._empty_vao = 0
         self._max_texture_size = 0
+        self.warnings: list[str] = []  # one line per upload that had to change an image
 
     def mesh(self, mesh) -> MeshBuffers:
         mb = self.meshes.get(mesh.id)
@@ -179,6 +180,9 @@ class GpuCache:
         if t is None:
             t = self.textures[node.id] = TextureObject()
         t.refresh(node, self.max_texture_size)
+        if t.warnings:
+            self.warnings += t.warnings
+            t.warnings = []
         return t
 
     def level_tint(self, tex: TextureObject) -> LevelTint:

@@ -82,14 +82,16 @@ class TextureObject(_Sampled):
         self.levels = 0
         self.uploads = 0
         self.image = None  # the imaging.Image uploaded (after fitting the size limit)
+        self.warnings: list[str] = []  # what the last upload had to do (a size cut), once
 
     def refresh(self, node, max_size: int) -> None:
         mip = node.min_filter in MIPMAPPED
         key = (node._key(), mip, node.mipmap_filter if mip else None)
         if key != self.data_key:
-            self._upload(imaging.fit_max_size(node.resolve(), max_size), mip, node.mipmap_filter,
-                         max_size)
+            img = imaging.fit_max_size(node.resolve(), max_size)
+            self._upload(img, mip, node.mipmap_filter, max_size)
             self.data_key = key
+            self.warnings = [f"texture {node.name!r:.40}: {w}" for w in img.warnings]
         self.set_params((node.wrap_s, node.wrap_t, node.border_color, node.mag_filter,
                          node.min_filter, node.anisotropy))
 

@@ -210,3 +210,20 @@ def test_a_receding_plane_samples_deeper_levels_further_away(draw, renderer, tmp
     drawn = [c for c in column if c is not None]
     assert len(drawn) > 40 and len(set(drawn)) >= 3
     assert drawn == sorted(drawn)  # never a shallower level further up the floor
+
+
+def test_an_image_larger_than_the_texture_limit_is_scaled_down_with_a_warning(draw, renderer, tmp_path):
+    tex = Texture("big", image=_white(tmp_path, 256))
+    scene, _, _ = _scene(tex)
+    old = renderer.gpu._max_texture_size
+    renderer.gpu._max_texture_size = 64  # as a driver with GL_MAX_TEXTURE_SIZE 64 would say
+    try:
+        draw(scene, VIEW, PROJ)
+        warnings = draw.stats.warnings
+        obj = renderer.gpu.textures[tex.id]
+        assert (obj.width, obj.height) == (64, 64)
+        assert len(warnings) == 1 and "'big'" in warnings[0] and "64" in warnings[0]
+        draw(scene, VIEW, PROJ)
+        assert draw.stats.warnings == []  # said once, not every frame
+    finally:
+        renderer.gpu._max_texture_size = old
