@@ -1,13 +1,15 @@
 """Whole-node state snapshots, so that an undo puts a node back exactly as it was.
 
 ``capture`` records every field plus what fields do not hold: a Transform's raw matrix, a
-Camera's pose, a Geometry's primitive/parameters or mesh and its own material.  ``restore``
+Camera's pose, a Geometry's primitive/parameters or mesh and its own material and texture, a
+Texture's image bytes (``Texture.data``: an undo of "set image" must bring back the old bytes,
+not only the old file name).  ``restore``
 applies a snapshot through the nodes' own validated setters.
 """
 
 from __future__ import annotations
 
-from renderer.scene import Camera, Geometry, Transform, fields_of
+from renderer.scene import Camera, Geometry, Texture, Transform, fields_of
 
 __all__ = ["capture", "restore"]
 
@@ -24,7 +26,11 @@ def capture(node) -> dict:
         st.update(primitive=node.primitive, params=node.params, mesh=node._mesh, source=node.source,
                   material=node.material,
                   material_fields={k: getattr(node.material, k) for k in _MAT_FIELDS}
-                  if node.material is not None else None)
+                  if node.material is not None else None,
+                  texture=node.texture,
+                  texture_state=capture(node.texture) if node.texture is not None else None)
+    elif isinstance(node, Texture):
+        st["data"] = node.data
     return st
 
 
@@ -56,4 +62,13 @@ def restore(node, st: dict) -> None:
             node.material = st["material"]
         if st["material"] is not None:
             st["material"].set_fields(**st["material_fields"])
+        if "texture" in st:
+            if node.texture is not st["texture"]:
+                node.texture = st["texture"]
+            if st["texture"] is not None:
+                restore(st["texture"], st["texture_state"])
+    if isinstance(node, Texture) and node.data is not st.get("data"):
+        node._data = st.get("data")  # the bytes of the image named by the restored field
+        if f.get("image") == node.image:
+            node._changed("image")  # same file name, other bytes: decode again
     node.set_fields(**f)
