@@ -15,10 +15,11 @@ from .geometry import GeometryPanel, MaterialPanel
 from .inspector_fields import GenericPanel
 from .light import LightPanel
 from .state import StatePanel
+from .texture import TexturePanel
 from .transform import TransformPanel
 
 __all__ = ["panel_for", "Panel", "TransformPanel", "GeometryPanel", "MaterialPanel", "LightPanel",
-           "CameraPanel", "StatePanel", "GenericPanel"]
+           "CameraPanel", "StatePanel", "TexturePanel", "GenericPanel"]
 
 
 def panel_for(node, editor, report, scene, view_state=None) -> QWidget:
@@ -31,5 +32,6 @@ def panel_for(node, editor, report, scene, view_state=None) -> QWidget:
         "light": LightPanel,
         "camera": CameraPanel,
         "render_state": StatePanel,
+        "texture": TexturePanel,
     }.get(node.kind, GenericPanel)
     return cls(node, editor, report, scene, view_state)

@@ -1,0 +1,84 @@
+"""Two small one-property controls the texture panel needs and ``widgets.controls`` lacks.
+
+* ``TripleChoice``: three choices edited as one value, such as ``GL_SRC0_RGB .. GL_SRC2_RGB``
+  (a tuple of three option names); one combo per argument, stacked, so that two of them side by
+  side (sources, operands) line up row by row.
+* ``LabelledChoice``: a ``ChoiceEdit`` whose options are shown with labels of their own (the
+  combine scales 1.0, 2.0, 4.0 read "1x", "2x", "4x").
+
+Like every control they block their own signals while they refresh (``set_value``) and emit
+``edited(value, merge_key)`` only for a change the user made.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QSignalBlocker
+from PySide6.QtWidgets import QComboBox, QGridLayout, QLabel
+
+from ..controls import ChoiceEdit, ValueControl
+from ..inputs import guard
+
+__all__ = ["TripleChoice", "LabelledChoice"]
+
+
+def _shown(option) -> str:
+    return str(option).replace("_", " ")
+
+
+class TripleChoice(ValueControl):
+    """Three combos of ``options``; the value is a tuple of three options.  ``row_labels``
+    (say "0", "1", "2") go to the left of the combos, ``title`` above them."""
+
+    def __init__(self, options, row_labels=None, title: str | None = None, parent=None):
+        super().__init__(parent)
+        self.options = tuple(options)
+        grid = QGridLayout(self)
+        grid.setContentsMargins(0, 0, 0, 0)
+        grid.setHorizontalSpacing(3)
+        grid.setVerticalSpacing(2)
+        top = 0
+        if title:
+            head = QLabel(title)
+            head.setStyleSheet("color: gray")
+            grid.addWidget(head, 0, 1 if row_labels else 0)
+            top = 1
+        self.combos = []
+        for i in range(3):
+            if row_labels:
+                lab = QLabel(row_labels[i])
+                lab.setStyleSheet("color: gray")
+                grid.addWidget(lab, top + i, 0)
+            c = guard(QComboBox())
+            c.setMinimumContentsLength(5)
+            c.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+            for o in self.options:
+                c.addItem(_shown(o))
+            c.currentIndexChanged.connect(lambda _i, i=i: self._picked(i))
+            grid.addWidget(c, top + i, 1 if row_labels else 0)
+            self.combos.append(c)
+        grid.setColumnStretch(1 if row_labels else 0, 1)
+        self._value = tuple(self.options[0] for _ in range(3))
+
+    def _picked(self, i: int) -> None:
+        value = list(self._value)
+        value[i] = self.options[self.combos[i].currentIndex()]
+        self._value = tuple(value)
+        self._emit(self._value, new_gesture=True)
+
+    def value(self):
+        return self._value
+
+    def _show(self, value) -> None:
+        self._value = tuple(value)
+        for c, v in zip(self.combos, self._value, strict=True):
+            with QSignalBlocker(c):
+                c.setCurrentIndex(self.options.index(v) if v in self.options else 0)
+
+
+class LabelledChoice(ChoiceEdit):
+    """A ``ChoiceEdit`` of ``options`` shown as ``labels``."""
+
+    def __init__(self, options, labels, parent=None):
+        super().__init__(options, parent=parent)
+        for i, text in enumerate(labels):
+            self.combo.setItemText(i, text)
