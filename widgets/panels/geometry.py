@@ -1,5 +1,9 @@
-"""The Geometry panel (primitive parameters, the imported file, its colour and own material)
-and the Material panel (presets and the four colours with shininess)."""
+"""The Geometry panel (primitive parameters, the imported file, its colour, own material and
+own texture) and the Material panel (presets and the four colours with shininess).
+
+A geometry's own material and own texture are not nodes of the scene (``scene.find`` does not
+know them), so their panels edit them through an editor that turns each edit into an edit of
+the geometry (``_OwnEditor``): one undo step, named after the geometry."""
 
 from __future__ import annotations
 
@@ -7,13 +11,14 @@ from PySide6.QtCore import QSignalBlocker
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QLineEdit, QVBoxLayout, QWidget
 
 from renderer.geometry import PRIMITIVES
-from renderer.scene import MATERIAL_PRESETS
+from renderer.scene import MATERIAL_PRESETS, Texture
 
 from ..controls import IntEdit, NumberEdit
 from ..inputs import guard
 from ..inspector import FieldsPanel, compact_form
 from ..ranges import int_param_range, param_range
 from .base import Panel, note_label
+from .texture import TexturePanel
 
 __all__ = ["GeometryPanel", "MaterialPanel", "effective_state"]
 
@@ -88,7 +93,27 @@ class GeometryPanel(Panel):
         self.mat_lay.setContentsMargins(0, 0, 0, 0)
         self.add(self.mat_box)
         self._mat_panel = None
+        self.own_texture = QCheckBox("its own texture")
+        self.own_texture.setToolTip("a texture only this geometry uses; it beats a Texture node "
+                                    "above it (drop an image file on the geometry to set one)")
+        self.own_texture.toggled.connect(lambda on: self.guard(lambda: self._set_own_texture(on)))
+        self.add(self.own_texture)
+        self.tex_box = QWidget()
+        self.tex_lay = QVBoxLayout(self.tex_box)
+        self.tex_lay.setContentsMargins(0, 0, 0, 0)
+        self.add(self.tex_box)
+        self._tex_panel = None
         self.finish()
+
+    def _set_own_texture(self, on: bool) -> None:
+        g = self.node
+
+        def change(n):
+            n.texture = Texture(f"{n.name} texture") if on else None
+        if on == (g.texture is not None):
+            return
+        self.editor.edit(g, change, f"Give {g.name} its own texture" if on
+                         else f"Remove {g.name}'s own texture")
 
     def _color_note(self) -> str:
         g = self.node
@@ -110,49 +135,59 @@ class GeometryPanel(Panel):
             self.source.setText(str(g.source))
         for n, c in self.params.items():
             c.set_value(g.params[n])
-        self.own.blockSignals(True)
-        self.own.setChecked(g.material is not None)
-        self.own.blockSignals(False)
-        if (self._mat_panel is None) != (g.material is None) or (
-            self._mat_panel is not None and self._mat_panel.node is not g.material
-        ):
-            if self._mat_panel is not None:
-                self._mat_panel.setParent(None)
-                self._mat_panel = None
-            if g.material is not None:
-                self._mat_panel = MaterialPanel(
-                    g.material, _OwnMaterialEditor(self.editor, g), self.report, self.scene
-                )
-                self.mat_lay.addWidget(self._mat_panel)
-        elif self._mat_panel is not None:
-            self._mat_panel.refresh()
+        for box, own in ((self.own, g.material), (self.own_texture, g.texture)):
+            with QSignalBlocker(box):
+                box.setChecked(own is not None)
+        self._mat_panel = self._own_panel(self._mat_panel, g.material, MaterialPanel, "material",
+                                          self.mat_lay)
+        self._tex_panel = self._own_panel(self._tex_panel, g.texture, TexturePanel, "texture",
+                                          self.tex_lay)
+
+    def _own_panel(self, panel, node, cls, attr, lay):
+        """The sub-panel of the own ``attr`` (``node``, or None): made, replaced, dropped or
+        refreshed as the node now is."""
+        if panel is not None and panel.node is node:
+            panel.refresh()
+            return panel
+        if panel is not None:
+            panel.setParent(None)
+            panel = None
+        if node is not None:
+            panel = cls(node, _OwnEditor(self.editor, self.node, attr), self.report, self.scene)
+            lay.addWidget(panel)
+        return panel
 
 
 def _fields(values) -> str:
     return ", ".join(k.replace("_", " ") for k in values)
 
 
-class _OwnMaterialEditor:
-    """Edits of a geometry's own material are edits of the geometry (one undo snapshot)."""
+class _OwnEditor:
+    """Edits of a geometry's own material or texture (``attr``) are edits of the geometry (one
+    undo snapshot, which holds the own material or texture too)."""
 
-    def __init__(self, editor, geometry):
-        self.editor, self.geometry = editor, geometry
+    def __init__(self, editor, geometry, attr="material"):
+        self.editor, self.geometry, self.attr = editor, geometry, attr
 
     def set_fields(self, node, values, text="", merge=None):
         self.editor.edit(
             self.geometry,
-            lambda g: g.material.set_fields(**values),
-            self._named(text or f"Edit {self.geometry.name} material {_fields(values)}"),
+            lambda g: getattr(g, self.attr).set_fields(**values),
+            self._named(text or f"Edit {self.geometry.name} {self.attr} {_fields(values)}"),
             merge,
         )
 
     def _named(self, text: str) -> str:
         """The History entry names the geometry (its material's name may not say it)."""
         name = self.geometry.name
-        return text if name in text else f"{name} material: {text}"
+        return text if name in text else f"{name} {self.attr}: {text}"
 
     def edit(self, node, change, text, merge=None):
-        self.editor.edit(self.geometry, lambda g: change(g.material), self._named(text), merge)
+        self.editor.edit(self.geometry, lambda g: change(getattr(g, self.attr)), self._named(text),
+                         merge)
+
+
+_OwnMaterialEditor = _OwnEditor  # the name it had when only the material was own
 
 
 CUSTOM = "(custom)"
