@@ -7,7 +7,7 @@ from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from renderer.examples import EXAMPLES
 from renderer.geometry import PRIMITIVES
-from renderer.scene import Camera, Group, Light, Material, RenderState, Switch, Transform
+from renderer.scene import Camera, Group, Light, Material, RenderState, Switch, Texture, Transform
 
 from .fileops import example_tip
 
@@ -17,6 +17,7 @@ NODE_FACTORIES = {
     "Group": lambda: Group("Group"),
     "Transform": lambda: Transform(name="Transform"),
     "Material": lambda: Material("Material"),
+    "Texture": lambda: Texture("Texture"),
     "Point light": lambda: Light("Point light", position=(2, 3, 4, 1)),
     "Spot light": lambda: Light(
         "Spot light", position=(0, 3, 3, 1), spot_direction=(0, -1, -1), spot_cutoff=30, spot_exponent=8

@@ -43,6 +43,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
 
         self.viewport = Viewport(self.selection)
         self.viewport.message.connect(self.status)
+        self.viewport.editor = self.doc  # image files dropped on a shape
         self.setCentralWidget(self.viewport)
         self.tree = SceneTree(self.doc, self.selection)
         self.tree.message.connect(self.status)

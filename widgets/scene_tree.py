@@ -1,6 +1,7 @@
 """The scene tree: a QTreeView over ``SceneModel`` with a search filter, multi-selection kept in
 step with the shared ``Selection`` (both ways), in-place rename, visibility check boxes, drag
-and drop to reparent (Ctrl+drag instances), and a context menu of the application's actions."""
+and drop to reparent (Ctrl+drag instances), an image file dropped on a texture or geometry
+row to texture it (``widgets.image_drop``), and a context menu of the application's actions."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from .image_drop import dropped_file, set_image_of
 from .scene_model import MIME, SceneModel
 
 __all__ = ["SceneTree", "TREE_BINDINGS"]
@@ -23,6 +25,7 @@ TREE_BINDINGS = [
     ("Drag a node onto another", "Move it there, keeping its world transform"),
     ("Ctrl + drag (or Ctrl + Shift + drag)", "Instance: share the node under the drop target too"),
     ("Drag onto the top or bottom edge of a row", "Put it before or after that row"),
+    ("Drop an image file on a texture or geometry", "Use it as the texture's image (a geometry's own)"),
     ("F2, or double click", "Rename"),
     ("Check box", "Show or hide the node and what is below it"),
     ("Right click", "The node's menu: add, duplicate, instance, make unique, delete"),
@@ -43,18 +46,40 @@ class _TreeView(QTreeView):
     silently, and the model refuses them with the reason (a cycle) for the status bar."""
 
     resized = Signal()  # the columns refit to the new width
+    file_dropped = Signal(object, str)  # the (proxy) index a file was dropped on, the file
 
     def resizeEvent(self, e):
         super().resizeEvent(e)
         self.resized.emit()
 
+    def dragEnterEvent(self, e):
+        if dropped_file(e.mimeData()) is not None:  # an image for a node (meshes: the window)
+            e.acceptProposedAction()
+            return
+        super().dragEnterEvent(e)
+
     def dragMoveEvent(self, e):
+        if dropped_file(e.mimeData()) is not None:
+            if self.indexAt(e.position().toPoint()).isValid():
+                e.acceptProposedAction()
+            else:
+                e.ignore()
+            return
         super().dragMoveEvent(e)
         over = self.indexAt(e.position().toPoint())
         if not e.isAccepted() and e.mimeData().hasFormat(MIME) and over.isValid():
             e.acceptProposedAction()
 
     def dropEvent(self, e):
+        path = dropped_file(e.mimeData())
+        if path is not None:
+            index = self.indexAt(e.position().toPoint())
+            if index.isValid():
+                e.acceptProposedAction()
+                self.file_dropped.emit(index, path)
+            else:
+                e.ignore()
+            return
         if not e.mimeData().hasFormat(MIME):
             return super().dropEvent(e)
         pos = e.position().toPoint()
@@ -131,6 +156,7 @@ class SceneTree(QWidget):
         self.view.setContextMenuPolicy(Qt.CustomContextMenu)
         self.view.customContextMenuRequested.connect(self._menu)
         self.view.selectionModel().selectionChanged.connect(self._tree_selection)
+        self.view.file_dropped.connect(self._file_dropped)
         lay.addWidget(self.view)
         self.context_actions: list = []
         self._syncing = False
@@ -162,6 +188,22 @@ class SceneTree(QWidget):
         view = self.view
         spare = view.viewport().width() - view.header().sectionSize(1)
         view.setColumnWidth(0, max(self.MIN_NAME_WIDTH, spare))
+
+    def _file_dropped(self, index, path: str) -> None:
+        """An image file dropped on a row: the texture's image, or the geometry's own texture's
+        (one undo step); the row is selected so the inspector shows it.  A refusal (not an
+        image, not a texture or geometry) is one line in the status bar."""
+        tree_path = self.model.path_at(self.proxy.mapToSource(index.siblingAtColumn(0)))
+        if not tree_path or self.model.editor is None:
+            return
+        node = self.model.scene.find(tree_path[-1])
+        try:
+            done = set_image_of(self.model.editor, node, path)
+        except ValueError as exc:
+            self.message.emit(str(exc))
+            return
+        self.selection.set([tuple(tree_path)])
+        self.message.emit(done)
 
     def _filter(self, text):
         self.proxy.setFilterFixedString(text)

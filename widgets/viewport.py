@@ -23,6 +23,7 @@ from renderer.spatial import pick, ray_from_pixel
 from renderer.view import drawn_bounds
 
 from .camera import OrbitCamera
+from .image_drop import dropped_file, set_image_of
 from .overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
@@ -41,6 +42,7 @@ BINDINGS = [
     ("A / S", "Narrow / widen the field of view by one degree (the course's keys)"),
     ("Shift + F", "Fly mode: W/S forward/back, A/D left/right, Q/E down/up, drag to look"),
     ("Esc", "Leave fly mode"),
+    ("Drop an image file on a shape", "Give it its own texture with that image (undoable)"),
 ]
 
 
@@ -95,6 +97,8 @@ class Viewport(QOpenGLWidget):
         self._fly_timer.timeout.connect(self._fly_step)
         self.last_stats = None
         self.hint = self._first_run_hint()
+        self.editor = None  # the SceneEditor image drops go to (the app sets it)
+        self.setAcceptDrops(True)
 
     # first-run hint ---------------------------------------------------------------------
     def _first_run_hint(self) -> QLabel | None:
@@ -287,6 +291,46 @@ class Viewport(QOpenGLWidget):
             self.selection.set(paths)
         else:
             self.selection.set([path] if path else [])
+
+    # an image file dropped on a shape ---------------------------------------------------------
+    # Meshes and scene files are not taken here (``dropped_file`` is None): the drag goes on to
+    # the main window, which imports or opens them.
+    def dragEnterEvent(self, e) -> None:
+        if dropped_file(e.mimeData()) is not None and self.editor is not None:
+            e.acceptProposedAction()
+        else:
+            e.ignore()
+
+    def dragMoveEvent(self, e) -> None:
+        if dropped_file(e.mimeData()) is not None and self.editor is not None:
+            e.acceptProposedAction()
+        else:
+            e.ignore()
+
+    def dropEvent(self, e) -> None:
+        path = dropped_file(e.mimeData())
+        if path is None or self.editor is None:
+            e.ignore()
+            return
+        e.acceptProposedAction()
+        self.drop_image(e.position().x(), e.position().y(), path)
+
+    def drop_image(self, x: float, y: float, path: str) -> bool:
+        """Give the shape under (``x``, ``y``) its own texture with the image file ``path``
+        (one undo step) and select it; a miss or a refusal is one line (``message``)."""
+        hit = self.pick_at(x, y)
+        if hit is None:
+            self.message.emit("drop the image on a shape (there is none under the cursor), or on "
+                              "a texture or geometry in the scene tree")
+            return False
+        try:
+            done = set_image_of(self.editor, hit.path[-1], path)
+        except ValueError as exc:
+            self.message.emit(str(exc))
+            return False
+        self.selection.set([tuple(n.id for n in hit.path)])
+        self.message.emit(done)
+        return True
 
     # navigation -----------------------------------------------------------------------------
     def _take_camera(self) -> None:

@@ -1,0 +1,80 @@
+"""Setting a texture's image from a file: the file dialog's filter, and image files dropped on
+a node (in the scene tree or the viewport).
+
+A file dropped on a ``Texture`` node becomes its image; dropped on a ``Geometry`` it becomes
+the image of the geometry's own texture, which is created if there is none.  Either is one
+undo step through the ``SceneEditor``; a file that is not an image (by its suffix, or because
+it does not decode) is refused with a one-line ``ValueError`` and nothing changes.  Meshes and
+scene files are not ours: the main window imports or opens them (``window_file``).
+"""
+
+from __future__ import annotations
+
+import os
+
+from renderer.geometry.files import IMAGE_SUFFIXES, MESH_SUFFIXES
+from renderer.scene import Texture
+
+__all__ = ["IMAGE_SUFFIXES", "IMAGE_FILTER", "dropped_file", "window_file", "set_image_of",
+           "image_target", "DIALOG_SUFFIXES"]
+
+# the file dialog offers the course's formats first; a drop takes every suffix the renderer
+# knows as an image (renderer.geometry.files), and decoding says whether the file really is one
+DIALOG_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".gif")
+IMAGE_FILTER = ("Images (" + " ".join(f"*{s}" for s in DIALOG_SUFFIXES) + ");;"
+                "All images (" + " ".join(f"*{s}" for s in IMAGE_SUFFIXES) + ");;All files (*)")
+
+
+def window_file(path: str) -> bool:
+    """Whether the main window takes ``path`` itself when dropped (a mesh to import, a scene)."""
+    return os.path.splitext(path)[1].lower() in tuple(MESH_SUFFIXES) + (".json",)
+
+
+def dropped_file(mime) -> str | None:
+    """The local file a drag carries for a node (the first one), or None: no file, or one the
+    main window opens or imports instead (``window_file``)."""
+    if mime is None or not mime.hasUrls():
+        return None
+    files = [u.toLocalFile() for u in mime.urls() if u.isLocalFile()]
+    if not files or window_file(files[0]):
+        return None
+    return files[0]
+
+
+def image_target(node) -> bool:
+    """Whether an image can be dropped on ``node`` (a texture, or a geometry for its own)."""
+    return node is not None and node.kind in ("texture", "geometry")
+
+
+def _check_image_file(path: str) -> None:
+    name = os.path.basename(path) or path
+    if os.path.splitext(path)[1].lower() not in IMAGE_SUFFIXES:
+        raise ValueError(f"{name} is not an image: drop a PNG, JPEG, BMP, TGA or GIF file")
+
+
+def set_image_of(editor, node, path: str) -> str:
+    """Make the image file ``path`` the image of ``node`` (a Texture, or a Geometry's own
+    texture, created if needed) as one undo step; return what was done, for the status bar.
+    Raises ``ValueError`` (one line) when refused; then nothing has changed."""
+    if not image_target(node):
+        kind = getattr(node, "kind", "nothing").replace("_", " ")
+        raise ValueError(f"an image can be dropped on a texture or a geometry, not on a {kind}")
+    _check_image_file(path)
+    name = os.path.basename(path)
+    if node.kind == "texture":
+        editor.edit(node, lambda t: t.set_image(path), f"Set {node.name} image {name}")
+        return f"{node.name} now uses {name}"
+
+    def change(g):
+        tex = g.texture
+        if tex is None:
+            tex = Texture(f"{g.name} texture")
+            tex.set_image(path)  # refused here: the geometry never gets the texture
+            g.texture = tex
+        else:
+            tex.set_image(path)
+
+    had = node.texture is not None
+    editor.edit(node, change, f"Set {node.name} texture image {name}" if had
+                else f"Give {node.name} its own texture {name}")
+    return f"{node.name}'s own texture now uses {name}"
