@@ -7,7 +7,7 @@ import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QAbstractSpinBox, QComboBox, QLineEdit, QPushButton, QSlider, QWidget
 
-from renderer.scene import Camera, Geometry, Light, Material, RenderState, Transform
+from renderer.scene import Camera, Geometry, Light, Material, RenderState, Texture, Transform
 
 SHOTS = os.environ.get("FRUSTUM_PANEL_SHOTS")  # a folder: save a PNG of every panel there
 
@@ -26,7 +26,8 @@ def _nodes(scene):
 
 
 def _add_missing(win):
-    """Example 6 has no material node, render state, spot or directional light: add them."""
+    """Example 6 has no material node, render state, spot or directional light, no texture:
+    add them."""
     doc = win.doc
     root = doc.scene.root
     extra = {
@@ -37,6 +38,12 @@ def _add_missing(win):
                       spot_exponent=8),
         "directional": Light("Sun", position=(1, 1, 1, 0)),
         "ortho": Camera("Ortho", eye=(0, 0, 5), projection="orthographic"),
+        "texture": Texture("Texture"),
+        # every optional row shown: border colour, env colour and combine, all four planes, raw matrix
+        "texture_all": Texture("Texture with everything", wrap_s="clamp_to_border",
+                               env_mode="combine", texgen_s="object_linear", texgen_t="eye_linear",
+                               texgen_r="object_linear", texgen_q="eye_linear",
+                               matrix_mode="matrix"),
     }
     for node in extra.values():
         doc.add_node(root, node)
@@ -91,6 +98,6 @@ def test_panels_reflow_when_the_dock_narrows(qtbot, win):
     win.resizeDocks([dock], [win.inspector.minimumWidth()], Qt.Horizontal)
     qtbot.wait(50)
     assert dock.width() < 300
-    for key in ("transform", "spot", "render_state", "geometry", "camera"):
+    for key in ("transform", "spot", "render_state", "geometry", "camera", "texture_all"):
         win.inspector.show_node(nodes[key])
         _check_fits(qtbot, win, f"narrow-{key}")

@@ -157,7 +157,7 @@ class TexturePanel(Panel):
         self.path = QLineEdit()
         self.path.setReadOnly(True)
         v.addWidget(self.path)
-        self.embed = BoolEdit(text="embed the image in the scene file")
+        self.embed = BoolEdit(text="embed in the scene file")
         self.embed.setToolTip(self._fields["embed"].__doc__ or "")
         self.embed.edited.connect(lambda val, k: self._set({"embed": val}, k))
         v.addWidget(self.embed)
