@@ -297,3 +297,51 @@ def test_drop_an_image_on_a_shape_in_the_viewport(qtbot, win, png):
     assert win.doc.undo_stack.count() == n + 1
     win.doc.undo_stack.undo()
     assert geo.texture is had
+
+
+def test_own_texture_check_box_of_a_geometry(qtbot, win, png, monkeypatch):
+    sphere = _node(win, SPHERE)
+    panel = _show(qtbot, win, sphere)
+    stack = win.doc.undo_stack
+    n = stack.count()
+    box = panel.own_texture
+    win.inspector.ensureWidgetVisible(box)
+    qtbot.mouseClick(box, Qt.LeftButton, pos=QPoint(8, box.height() // 2))  # on the box itself
+    assert sphere.texture is not None and stack.count() == n + 1
+    sub = panel._tex_panel
+    assert sub is not None and sub.node is sphere.texture
+    _key(qtbot, win, sub.ctls["wrap_t"].combo, Qt.Key_Down)  # an edit of the own texture ...
+    assert sphere.texture.wrap_t == "clamp_to_edge"
+    assert stack.count() == n + 2 and sphere.name in stack.text(n + 1)  # ... names the geometry
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: (png, "")))
+    win.inspector.ensureWidgetVisible(sub.choose)  # scrolled to, as a person would
+    qtbot.wait(20)
+    qtbot.mouseClick(sub.choose, Qt.LeftButton)
+    assert sphere.texture.image == png and stack.count() == n + 3
+    stack.undo()
+    assert sphere.texture.image == "builtin:checkerboard"
+    stack.undo()
+    assert sphere.texture.wrap_t == "repeat"
+    stack.undo()
+    assert sphere.texture is None and not win.inspector.panel.own_texture.isChecked()
+
+
+def test_the_levels_of_a_large_image_follow_once_the_panel_shows(qtbot, win, tmp_path,
+                                                                  monkeypatch):
+    from PIL import Image
+
+    path = tmp_path / "big.png"
+    Image.fromarray(np.full((1024, 1024, 3), 90, np.uint8)).save(path)
+    tex, panel = _texture(qtbot, win)
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: (str(path), "")))
+    qtbot.mouseClick(panel.choose, Qt.LeftButton)
+    assert tex.image == str(path)
+    qtbot.waitUntil(lambda: panel.mips.labels()[:1] == ["1024x1024"], timeout=10000)
+    assert len(panel.mips.labels()) == 11 and panel.mips.labels()[-1] == "1x1"
+    assert panel.mip_note.text().startswith("11 levels")
+    # shown again (selected again): the levels are not made again
+    from renderer import imaging
+
+    monkeypatch.setattr(imaging, "mipmap_chain", lambda *a, **k: pytest.fail("made again"))
+    again = _show(qtbot, win, tex)
+    assert again.mips.labels()[0] == "1024x1024"

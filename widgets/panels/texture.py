@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import os
 
-from PySide6.QtCore import QSignalBlocker
+from PySide6.QtCore import QSignalBlocker, QTimer
 from PySide6.QtWidgets import (
     QComboBox,
     QFileDialog,
@@ -52,7 +52,7 @@ from ..inputs import guard
 from ..inspector import FieldsPanel, compact_form
 from .base import Panel, note_label
 from .texture_controls import LabelledChoice, TripleChoice
-from .texture_view import ImageView, MipStrip
+from .texture_view import SYNC_TEXELS, ImageView, MipStrip, cached_levels, mip_levels
 
 __all__ = ["TexturePanel", "CUSTOM", "matching_texgen_preset"]
 
@@ -104,6 +104,7 @@ class TexturePanel(Panel):
         self._mip_section()
         self._mips_key = None
         self._mip_error = None
+        self._mip_pending = False
         self.finish()
 
     # building ---------------------------------------------------------------------------------
@@ -373,21 +374,47 @@ class TexturePanel(Panel):
         key = (img, t.mipmap_filter)
         if self._mips_key is None or self._mips_key[0] is not img or self._mips_key[1] != key[1]:
             self._mips_key = key
-            try:
-                levels = imaging.mipmap_chain(img.pixels, t.mipmap_filter)
+            levels = cached_levels(img, t.mipmap_filter)
+            if levels is None and img.width * img.height > SYNC_TEXELS:
+                # a large image takes a while (GLU's box filter: about 1 s for 3000x2000): show
+                # the panel first, then the levels
+                self.mips.set_levels([])
                 self._mip_error = None
-            except ValueError as exc:
-                levels, self._mip_error = [], str(exc).splitlines()[0]
-            self.mips.set_levels(levels)
-        n = len(self.mips.sizes)
-        mip = "mipmap" in t.min_filter
-        if self._mip_error:
+                self._mip_pending = True
+                QTimer.singleShot(0, self, lambda k=key: self._make_mips(k))
+            else:
+                self._make_mips(key, levels)
+        self._mip_text()
+
+    def _make_mips(self, key, levels=None) -> None:
+        if self._mips_key is None or self._mips_key[0] is not key[0] or self._mips_key[1] != key[1]:
+            return  # the image or the filter changed meanwhile
+        try:
+            levels = mip_levels(*key) if levels is None else levels
+            self._mip_error = None
+        except (ValueError, TypeError, NotImplementedError) as exc:
+            levels, self._mip_error = [], str(exc).splitlines()[0] if str(exc) else repr(exc)
+        self._mip_pending = False
+        self.mips.set_levels(levels)
+        self._mip_text()
+
+    def _mip_text(self) -> None:
+        t = self.node
+        sizes = self.mips.sizes
+        n = len(sizes)
+        if self._mip_pending:
+            text = "making the mipmap levels..."
+        elif self._mip_error:
             text = f"cannot make the levels: {self._mip_error}"
-        elif mip:
+        elif "mipmap" in t.min_filter:
             text = (f"{n} level{'s' if n != 1 else ''}, each half the one before, made with the "
                     f"{t.mipmap_filter} filter; the {t.min_filter.replace('_', ' ')} filter "
                     "picks between them")
         else:
             text = (f"not used while the minify filter is {t.min_filter} (no mipmaps); these "
                     f"{n} levels are what a mipmapped filter would use")
+        img = self._mips_key[0] if self._mips_key else None
+        if sizes and img is not None and sizes[0] != (img.width, img.height):
+            text += (f". Level 0 is the {img.width}x{img.height} image scaled to "
+                     f"{sizes[0][0]}x{sizes[0][1]}, as gluBuild2DMipmaps does")
         self.mip_note.setText(text)

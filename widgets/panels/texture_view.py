@@ -15,7 +15,33 @@ from PySide6.QtCore import QRect, QSize, Qt
 from PySide6.QtGui import QColor, QImage, QPainter, QPixmap
 from PySide6.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
-__all__ = ["to_qimage", "thumbnail", "ImageView", "MipStrip"]
+__all__ = ["to_qimage", "thumbnail", "ImageView", "MipStrip", "mip_levels", "cached_levels",
+           "SYNC_TEXELS"]
+
+SYNC_TEXELS = 512 * 512  # images up to this size get their levels at once, larger ones later
+_LEVELS: list = []  # [(image, filter, levels)], the last few, for panels made again (reselect)
+_KEEP = 2
+
+
+def cached_levels(image, filter: str):
+    """The mipmap levels of ``image`` made with ``filter`` if they were made lately, or None."""
+    for img, f, levels in _LEVELS:
+        if img is image and f == filter:
+            return levels
+    return None
+
+
+def mip_levels(image, filter: str) -> list:
+    """``renderer.imaging.mipmap_chain`` of ``image`` (a ``renderer.imaging.Image``), kept for
+    the last few images so that selecting a texture again does not make them again."""
+    from renderer import imaging
+
+    levels = cached_levels(image, filter)
+    if levels is None:
+        levels = imaging.mipmap_chain(image.pixels, filter)
+        _LEVELS.insert(0, (image, filter, levels))
+        del _LEVELS[_KEEP:]
+    return levels
 
 
 def to_qimage(pixels) -> QImage:
