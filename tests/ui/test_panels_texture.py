@@ -129,9 +129,10 @@ def test_a_file_then_a_built_in_image(qtbot, win, png, monkeypatch):
     # a built-in from the combo (keyboard: Up from "file" is the last built-in image)
     _key(qtbot, win, panel.source, Qt.Key_Up)
     assert tex.image == "builtin:" + list(BUILTIN_IMAGES)[-1]
-    _key(qtbot, win, panel.source, Qt.Key_PageUp)  # the first: the checkerboard
+    for _ in range(len(BUILTIN_IMAGES) - 1):  # up to the first: the checkerboard
+        _key(qtbot, win, panel.source, Qt.Key_Up)
     assert tex.image == "builtin:checkerboard"
-    assert win.doc.undo_stack.count() == n + (2 if len(BUILTIN_IMAGES) > 1 else 1)
+    assert win.doc.undo_stack.count() == n + len(BUILTIN_IMAGES)  # one step per image shown
     assert panel.view.info.text().startswith("64 x 64 texels")
     assert not panel.path.isVisibleTo(panel) and not panel.embed.isEnabled()
     assert panel.mips.labels()[0] == "64x64" and panel.mips.labels()[-1] == "1x1"

@@ -72,8 +72,8 @@ def thumbnail(img: QImage, box: int) -> QPixmap:
 
 
 class ImageView(QWidget):
-    """The image, its size and channels and source format, and (red) why the placeholder is
-    drawn instead of it."""
+    """The image, its size and channels and source format, what decoding had to change
+    (orange: ``Image.warnings``) and (red) why the placeholder is drawn instead of it."""
 
     BOX = 128
 
@@ -92,6 +92,11 @@ class ImageView(QWidget):
         self.info = QLabel()
         self.info.setWordWrap(True)
         lay.addWidget(self.info)
+        self.warnings = QLabel()
+        self.warnings.setWordWrap(True)
+        self.warnings.setStyleSheet("color: #a04000;")
+        self.warnings.hide()
+        lay.addWidget(self.warnings)
         self.error = QLabel()
         self.error.setWordWrap(True)
         self.error.setStyleSheet("color: #c00000;")
@@ -108,8 +113,9 @@ class ImageView(QWidget):
             src = f", from {image.source_format}" if image.source_format else ""
             self.info.setText(f"{image.width} x {image.height} texels, {image.channels} channels "
                               f"({ch}){src}")
-            tip = "; ".join(getattr(image, "warnings", ()) or ())
-            self.info.setToolTip(tip)
+            warnings = "; ".join(getattr(image, "warnings", ()) or ())
+            self.warnings.setText(warnings)  # e.g. scaled down to GL_MAX_TEXTURE_SIZE
+            self.warnings.setVisible(bool(warnings))
         if error:
             self.error.setText(f"placeholder drawn: {error}")
         self.error.setVisible(bool(error))
