@@ -60,7 +60,7 @@ def _sphere(name="drawSphere()") -> Geometry:
 def example_7() -> Scene:
     """Example 7 (figure 3.2): a cube textured by per-vertex coordinates and a sphere textured
     by object-linear generation, s plane (0.25, 0, 0, 0) and t plane (0, 0.5, 0, 0)."""
-    scene, lit = _lit_scene()
+    scene, lit = _lit_scene(eye=(0.0, 0.0, 9.0))  # both shapes even in a narrow viewport
     tex = lit.add_child(_course_texture())
     left = tex.add_child(Transform(translation=(-1.5, 0, 0), name="glTranslatef(-1.5, 0, 0)"))
     left.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)")).add_child(
