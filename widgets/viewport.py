@@ -18,12 +18,11 @@ from PySide6.QtOpenGLWidgets import QOpenGLWidget
 from PySide6.QtWidgets import QLabel
 
 from renderer import math as fm
+from renderer.camera import OrbitCamera
 from renderer.errors import ContextError
+from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 from renderer.spatial import pick, ray_from_pixel
 from renderer.view import drawn_bounds
-
-from .camera import OrbitCamera
-from .overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
 

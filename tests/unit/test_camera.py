@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from renderer import math as fm
-from widgets.camera import OrbitCamera
+from renderer.camera import OrbitCamera
 
 
 def test_orbit_keeps_distance_and_target():

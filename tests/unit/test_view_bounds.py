@@ -23,7 +23,7 @@ def test_drawn_bounds_is_in_the_renderer_and_leaves_hidden_nodes_out():
     assert np.allclose(drawn_bounds(scene, [(root.id, t1.id)]), [lo, hi])
 
 
-def test_widgets_camera_defines_no_bounds_of_its_own():
-    src = pathlib.Path(__file__).parents[2] / "widgets" / "camera.py"
+def test_the_camera_defines_no_bounds_of_its_own():
+    src = pathlib.Path(__file__).parents[2] / "renderer" / "camera.py"
     defs = {n.name for n in ast.walk(ast.parse(src.read_text())) if isinstance(n, ast.FunctionDef)}
     assert "drawn_bounds" not in defs
