@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import math as fm
+from .visibility import visibility
 
 __all__ = ["Hit", "ray_from_pixel", "pick", "ray_triangles"]
 
@@ -64,11 +65,9 @@ def _slab(origin, direction, lo, hi) -> bool:
 
 def pick(scene, origin, direction, visible_only: bool = True) -> Hit | None:
     """The nearest geometry instance hit by the world ray, or None."""
-    from ..gl.renderlist import _visibility
-
     cache = scene.cache
     bounds = cache.bounds()
-    visible = _visibility(cache) if visible_only else np.ones(len(cache.nodes), bool)
+    visible = visibility(cache) if visible_only else np.ones(len(cache.nodes), bool)
     origin = np.asarray(origin, dtype=np.float64)
     direction = np.asarray(direction, dtype=np.float64)
     best: Hit | None = None
