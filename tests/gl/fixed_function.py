@@ -5,6 +5,13 @@ multiplies its matrix in, a Material or RenderState pushes the attribute stack, 
 pop.  Lights are set with glLight at the modelview where their node sits (all lights are
 enabled for the whole scene, so test scenes keep lights where that is their scope).
 GL_NORMALIZE is on, as Frustum always renormalises normals.
+
+A Texture node is a state node too, drawn as an OpenGL 2.1 program would (``TextureStack``):
+its pre-visit pushes GL_TEXTURE_BIT | GL_ENABLE_BIT | GL_TRANSFORM_BIT, makes a GL texture of
+its image, sets the parameters, the environment and texgen (eye planes at the modelview current
+there) and loads the texture matrix; its post-visit pops, reloads the outer texture matrix and
+deletes the texture.  So the nearest Texture wins, and a geometry's own texture (applied the same
+way around its draw, at its own modelview) beats them all.
 """
 
 from __future__ import annotations
@@ -12,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from OpenGL import GL
 
+from renderer.imaging import mipmap_chain
 from renderer.scene import STATE_DEFAULTS, Material, Visitor, traverse
 
 _GL_DEFAULT = Material.opengl_default()
@@ -58,6 +66,11 @@ def _material(values) -> None:
 
 def _draw_mesh(mesh, color, line_mode: bool) -> None:
     GL.glColor4f(*color)
+    if mesh.uvs is not None:
+        GL.glEnableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+        GL.glTexCoordPointer(2, GL.GL_FLOAT, 0, mesh.uvs)
+    else:
+        GL.glTexCoord4f(0.0, 0.0, 0.0, 1.0)  # the initial current texture coordinate
     GL.glEnableClientState(GL.GL_VERTEX_ARRAY)
     GL.glVertexPointer(3, GL.GL_FLOAT, 0, mesh.positions)
     if mesh.normals is not None:
@@ -70,13 +83,152 @@ def _draw_mesh(mesh, color, line_mode: bool) -> None:
         GL.glDrawElements(GL.GL_LINES, mesh.edges.size, GL.GL_UNSIGNED_INT, mesh.edges)
     else:
         GL.glDrawElements(GL.GL_TRIANGLES, mesh.indices.size, GL.GL_UNSIGNED_INT, mesh.indices)
-    for c in (GL.GL_VERTEX_ARRAY, GL.GL_NORMAL_ARRAY, GL.GL_COLOR_ARRAY):
+    for c in (GL.GL_VERTEX_ARRAY, GL.GL_NORMAL_ARRAY, GL.GL_COLOR_ARRAY, GL.GL_TEXTURE_COORD_ARRAY):
         GL.glDisableClientState(c)
+
+
+# --- textures -----------------------------------------------------------------------------------
+_WRAP = {"repeat": GL.GL_REPEAT, "clamp_to_edge": GL.GL_CLAMP_TO_EDGE,
+         "clamp_to_border": GL.GL_CLAMP_TO_BORDER, "mirrored_repeat": GL.GL_MIRRORED_REPEAT}
+_FILTER = {"nearest": GL.GL_NEAREST, "linear": GL.GL_LINEAR,
+           "nearest_mipmap_nearest": GL.GL_NEAREST_MIPMAP_NEAREST,
+           "linear_mipmap_nearest": GL.GL_LINEAR_MIPMAP_NEAREST,
+           "nearest_mipmap_linear": GL.GL_NEAREST_MIPMAP_LINEAR,
+           "linear_mipmap_linear": GL.GL_LINEAR_MIPMAP_LINEAR}
+_ENV = {"modulate": GL.GL_MODULATE, "decal": GL.GL_DECAL, "blend": GL.GL_BLEND,
+        "replace": GL.GL_REPLACE, "add": GL.GL_ADD, "combine": GL.GL_COMBINE}
+_COMBINE = {"replace": GL.GL_REPLACE, "modulate": GL.GL_MODULATE, "add": GL.GL_ADD,
+            "add_signed": GL.GL_ADD_SIGNED, "interpolate": GL.GL_INTERPOLATE,
+            "subtract": GL.GL_SUBTRACT, "dot3_rgb": GL.GL_DOT3_RGB, "dot3_rgba": GL.GL_DOT3_RGBA}
+_SOURCE = {"texture": GL.GL_TEXTURE, "constant": GL.GL_CONSTANT,
+           "primary_color": GL.GL_PRIMARY_COLOR, "previous": GL.GL_PREVIOUS}
+_OPERAND = {"src_color": GL.GL_SRC_COLOR, "one_minus_src_color": GL.GL_ONE_MINUS_SRC_COLOR,
+            "src_alpha": GL.GL_SRC_ALPHA, "one_minus_src_alpha": GL.GL_ONE_MINUS_SRC_ALPHA}
+_SRC_RGB = (GL.GL_SRC0_RGB, GL.GL_SRC1_RGB, GL.GL_SRC2_RGB)
+_SRC_ALPHA = (GL.GL_SRC0_ALPHA, GL.GL_SRC1_ALPHA, GL.GL_SRC2_ALPHA)
+_OPERAND_RGB = (GL.GL_OPERAND0_RGB, GL.GL_OPERAND1_RGB, GL.GL_OPERAND2_RGB)
+_OPERAND_ALPHA = (GL.GL_OPERAND0_ALPHA, GL.GL_OPERAND1_ALPHA, GL.GL_OPERAND2_ALPHA)
+_TEXGEN = {"object_linear": GL.GL_OBJECT_LINEAR, "eye_linear": GL.GL_EYE_LINEAR,
+           "sphere_map": GL.GL_SPHERE_MAP}
+_COORDS = (("s", GL.GL_S, GL.GL_TEXTURE_GEN_S), ("t", GL.GL_T, GL.GL_TEXTURE_GEN_T),
+           ("r", GL.GL_R, GL.GL_TEXTURE_GEN_R), ("q", GL.GL_Q, GL.GL_TEXTURE_GEN_Q))
+_MAX_ANISOTROPY_EXT = 0x84FE  # GL_TEXTURE_MAX_ANISOTROPY_EXT
+_MAX_TEXTURE_MAX_ANISOTROPY_EXT = 0x84FF
+_TEXTURE_BITS = GL.GL_TEXTURE_BIT | GL.GL_ENABLE_BIT | GL.GL_TRANSFORM_BIT
+
+
+def _max_anisotropy() -> float | None:
+    """The context's largest anisotropy, or None without GL_EXT_texture_filter_anisotropic."""
+    exts = (GL.glGetString(GL.GL_EXTENSIONS) or b"").split()
+    if b"GL_EXT_texture_filter_anisotropic" not in exts:
+        return None
+    return float(GL.glGetFloatv(_MAX_TEXTURE_MAX_ANISOTROPY_EXT))
+
+
+def _upload(texture) -> int:
+    """A new GL texture object holding ``texture``'s image (and its mipmaps), bound, with the
+    texture's parameters set."""
+    px = np.ascontiguousarray(texture.resolve().pixels, dtype=np.uint8)
+    fmt = GL.GL_RGBA if px.shape[2] == 4 else GL.GL_RGB
+    mipmapped = texture.min_filter not in ("nearest", "linear")
+    levels = mipmap_chain(px, texture.mipmap_filter) if mipmapped else [px]
+    name = int(GL.glGenTextures(1))
+    GL.glBindTexture(GL.GL_TEXTURE_2D, name)
+    GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
+    for level, a in enumerate(levels):
+        a = np.ascontiguousarray(a, dtype=np.uint8)
+        GL.glTexImage2D(GL.GL_TEXTURE_2D, level, fmt, a.shape[1], a.shape[0], 0, fmt,
+                        GL.GL_UNSIGNED_BYTE, a)
+    GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 4)
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, len(levels) - 1)
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, _WRAP[texture.wrap_s])
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, _WRAP[texture.wrap_t])
+    GL.glTexParameterfv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_BORDER_COLOR, texture.border_color)
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, _FILTER[texture.mag_filter])
+    GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, _FILTER[texture.min_filter])
+    most = _max_anisotropy()
+    if most is not None:
+        GL.glTexParameterf(GL.GL_TEXTURE_2D, _MAX_ANISOTROPY_EXT, min(texture.anisotropy, most))
+    return name
+
+
+def _environment(texture) -> None:
+    env = GL.GL_TEXTURE_ENV
+    GL.glTexEnvi(env, GL.GL_TEXTURE_ENV_MODE, _ENV[texture.env_mode])
+    GL.glTexEnvfv(env, GL.GL_TEXTURE_ENV_COLOR, texture.env_color)
+    GL.glTexEnvi(env, GL.GL_COMBINE_RGB, _COMBINE[texture.combine_rgb])
+    GL.glTexEnvi(env, GL.GL_COMBINE_ALPHA, _COMBINE[texture.combine_alpha])
+    for i in range(3):
+        GL.glTexEnvi(env, _SRC_RGB[i], _SOURCE[texture.rgb_sources[i]])
+        GL.glTexEnvi(env, _SRC_ALPHA[i], _SOURCE[texture.alpha_sources[i]])
+        GL.glTexEnvi(env, _OPERAND_RGB[i], _OPERAND[texture.rgb_operands[i]])
+        GL.glTexEnvi(env, _OPERAND_ALPHA[i], _OPERAND[texture.alpha_operands[i]])
+    GL.glTexEnvf(env, GL.GL_RGB_SCALE, texture.rgb_scale)
+    GL.glTexEnvf(env, GL.GL_ALPHA_SCALE, texture.alpha_scale)
+
+
+def _texgen(texture) -> None:
+    """glTexGen for s, t, r, q; the eye planes are taken at the current modelview, as GL does."""
+    for c, coord, enable in _COORDS:
+        mode = getattr(texture, "texgen_" + c)
+        if mode == "off":
+            GL.glDisable(enable)
+            continue
+        GL.glTexGeni(coord, GL.GL_TEXTURE_GEN_MODE, _TEXGEN[mode])
+        if mode != "sphere_map":
+            GL.glTexGenfv(coord, GL.GL_OBJECT_PLANE, getattr(texture, "object_plane_" + c))
+            GL.glTexGenfv(coord, GL.GL_EYE_PLANE, getattr(texture, "eye_plane_" + c))
+        GL.glEnable(enable)
+
+
+def _load_texture_matrix(m) -> None:
+    GL.glMatrixMode(GL.GL_TEXTURE)
+    GL.glLoadMatrixd(np.ascontiguousarray(np.asarray(m, dtype=np.float64).T))
+    GL.glMatrixMode(GL.GL_MODELVIEW)
+
+
+class TextureStack:
+    """The Texture nodes in scope, applied to GL as they are entered and undone as they are left.
+
+    ``push`` saves GL_TEXTURE_BIT | GL_ENABLE_BIT | GL_TRANSFORM_BIT and applies the texture at
+    the current modelview; ``pop`` restores them (which rebinds the outer texture), reloads the
+    outer texture matrix (the matrix is in no attribute group) and deletes the GL texture.
+    """
+
+    def __init__(self):
+        self._entries: list[tuple[int | None, np.ndarray]] = []
+
+    @property
+    def depth(self) -> int:
+        return len(self._entries)
+
+    def push(self, texture) -> None:
+        GL.glPushAttrib(_TEXTURE_BITS)
+        name = None
+        if texture.enabled:
+            name = _upload(texture)
+            _environment(texture)
+            _texgen(texture)
+            GL.glEnable(GL.GL_TEXTURE_2D)
+            matrix = np.array(texture.texture_matrix, dtype=np.float64)
+        else:
+            GL.glDisable(GL.GL_TEXTURE_2D)
+            matrix = self._entries[-1][1] if self._entries else np.eye(4)
+        _load_texture_matrix(matrix)
+        self._entries.append((name, matrix))
+
+    def pop(self) -> None:
+        name, _ = self._entries.pop()
+        GL.glPopAttrib()
+        _load_texture_matrix(self._entries[-1][1] if self._entries else np.eye(4))
+        if name is not None:
+            GL.glDeleteTextures([name])
 
 
 class _Draw(Visitor):
     def __init__(self, state):
         self.state = [state]
+        self.textures = TextureStack()
 
     def pre(self, node, path):
         if hasattr(node, "_slot"):
@@ -90,18 +242,26 @@ class _Draw(Visitor):
             st = {**self.state[-1], **node.overrides()}
             self.state.append(st)
             _apply_state(st)
+        elif node.kind == "texture":
+            self.textures.push(node)
         elif node.kind == "geometry":
             own = node.material is not None
             if own:
                 GL.glPushAttrib(GL.GL_LIGHTING_BIT)
                 _material(node.material.values())
+            if node.texture is not None:
+                self.textures.push(node.texture)
             _draw_mesh(node.mesh, node.color, self.state[-1]["polygon_mode"] == "line")
+            if node.texture is not None:
+                self.textures.pop()
             if own:
                 GL.glPopAttrib()
         return True
 
     def post(self, node, path):
-        if node.kind in ("material", "render_state"):
+        if node.kind == "texture":
+            self.textures.pop()
+        elif node.kind in ("material", "render_state"):
             GL.glPopAttrib()
             if node.kind == "render_state":
                 self.state.pop()
@@ -139,6 +299,8 @@ def draw_fixed_function(scene, view, projection) -> None:
         GL.glLightf(li, GL.GL_QUADRATIC_ATTENUATION, light.quadratic_attenuation)
         GL.glEnable(li)
     GL.glLoadMatrixd(np.ascontiguousarray(np.asarray(view, dtype=np.float64).T))
-    traverse(scene.root, _Draw(st), drawn_only=True)
+    drawer = _Draw(st)
+    traverse(scene.root, drawer, drawn_only=True)
+    assert drawer.textures.depth == 0
     GL.glFinish()
     assert GL.glGetError() == GL.GL_NO_ERROR
