@@ -269,8 +269,26 @@ class _Draw(Visitor):
             GL.glPopMatrix()
 
 
+def _reset() -> None:
+    """Undo what an earlier draw that raised half-way left on the session's context: pushed
+    attributes and matrices, a texture bound or enabled, a texture matrix."""
+    for _ in range(int(GL.glGetIntegerv(GL.GL_ATTRIB_STACK_DEPTH))):
+        GL.glPopAttrib()
+    for mode, depth in ((GL.GL_MODELVIEW, GL.GL_MODELVIEW_STACK_DEPTH),
+                        (GL.GL_TEXTURE, GL.GL_TEXTURE_STACK_DEPTH)):
+        GL.glMatrixMode(mode)
+        for _ in range(int(GL.glGetIntegerv(depth)) - 1):
+            GL.glPopMatrix()
+        GL.glLoadIdentity()
+    GL.glMatrixMode(GL.GL_MODELVIEW)
+    GL.glBindTexture(GL.GL_TEXTURE_2D, 0)
+    for cap in (GL.GL_TEXTURE_2D, *(enable for _, _, enable in _COORDS)):
+        GL.glDisable(cap)
+
+
 def draw_fixed_function(scene, view, projection) -> None:
     """Draw ``scene`` with legacy GL into the bound framebuffer (compat context current)."""
+    _reset()
     st = {**STATE_DEFAULTS, **scene.settings.overrides()}
     GL.glClearColor(*st["clear_color"])
     GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)

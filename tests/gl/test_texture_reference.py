@@ -669,5 +669,6 @@ def test_every_comparison_case_draws_and_is_stable(legacy_gl, name):
     scene, view, proj = tc.CASES[name]()
     got = _render(legacy_gl, scene, view, proj)
     nudged = _render(legacy_gl, scene, fm.translate(5e-5, -3e-5, 0.0) @ view, proj)
-    channels = 4 if name in tc.ALPHA_CASES else 3
-    tc.compare(nudged[..., :channels].astype(np.int16), got[..., :channels].astype(np.int16))
+    tc.compare(nudged[..., :3].astype(np.int16), got[..., :3].astype(np.int16))
+    if name in tc.ALPHA_CASES:
+        tc.compare(tc.framebuffer_alpha(legacy_gl), got[::-1, :, 3:].astype(np.int16))

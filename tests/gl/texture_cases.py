@@ -18,7 +18,12 @@ a sphere, a projective q), ``texmatrix-*`` (offset, rotate, scale, all three, ra
 ``scope-*`` (nearest Texture wins, own beats scoped, a disabled inner texture, siblings).
 
 The cases in ``ALPHA_CASES`` differ only in the alpha they write (Frustum has no blending yet),
-so compare their framebuffer alpha too (``ctx.read()`` has 4 channels; ``draw`` keeps RGB).
+so compare their framebuffer alpha too; ``draw`` and ``draw_legacy`` keep RGB, and
+``framebuffer_alpha(ctx)`` reads the alpha of what was drawn last::
+
+    if name in texture_cases.ALPHA_CASES:
+        texture_cases.compare(texture_cases.framebuffer_alpha(draw.ctx),
+                              texture_cases.framebuffer_alpha(legacy_gl))
 
 Images are small power-of-two PNGs made here (``image_texture``); the pixel arrays are bottom
 row first, as ``renderer.imaging`` holds them.
@@ -37,8 +42,8 @@ from renderer.geometry import MeshData
 from renderer.scene import Geometry, Group, Light, Material, Scene, Texture, Transform
 from renderer.scene.texture import COMBINE_ALPHA, COMBINE_RGB, ENV_MODES, MIN_FILTERS, TEXGEN_PRESETS
 
-__all__ = ["CASES", "ALPHA_CASES", "params", "compare", "image_texture", "quad_mesh", "rgb_image",
-           "rgba_image", "coordinate_image"]
+__all__ = ["CASES", "ALPHA_CASES", "params", "compare", "framebuffer_alpha", "image_texture",
+           "quad_mesh", "rgb_image", "rgba_image", "coordinate_image"]
 
 
 def compare(ours, ref, tol: int = 2, frac: float = 0.995) -> None:
@@ -46,6 +51,11 @@ def compare(ours, ref, tol: int = 2, frac: float = 0.995) -> None:
     from test_vs_fixed_function import _compare
 
     _compare(ours, ref, tol=tol, frac=frac)
+
+
+def framebuffer_alpha(ctx) -> np.ndarray:
+    """The alpha of ``ctx``'s framebuffer as ``(h, w, 1)`` int16, like ``draw``'s RGB."""
+    return ctx.read()[:, :, 3:].astype(np.int16)
 
 
 # --- images and meshes ------------------------------------------------------------------------
@@ -302,7 +312,7 @@ def _cases() -> dict:
         "rgb-texture-of-rgb-image": dict(combine_rgb="subtract", img="rgb",
                                          rgb_sources=("primary_color", "texture", "constant"),
                                          rgb_operands=("src_color", "src_alpha", "src_color")),
-        "alpha-scale-2": dict(combine_alpha="add", alpha_scale=2.0, **alpha_sources),
+        "alpha-scale-2": dict(combine_alpha="modulate", alpha_scale=2.0, **alpha_sources),
         "alpha-operands": dict(combine_alpha="interpolate", combine_rgb="replace",
                                alpha_sources=("constant", "texture", "primary_color"),
                                alpha_operands=("one_minus_src_alpha", "src_alpha", "one_minus_src_alpha")),
