@@ -3,10 +3,10 @@
 Before Frustum's texturing is compared with ``fixed_function.draw_fixed_function``, the reference
 itself must be right: these tests draw simple scenes with it (mostly a quad filling the window,
 view and projection identity, so pixel (x, y) has texture coordinates ((x + .5)/W, (y + .5)/H))
-and compare the pixels with what the OpenGL 2.1 specification predicts, computed here in numpy:
-texel lookup with every wrap mode (section 3.8.8, written with the integer wrap of the 4.x
-specification), bilinear filtering, mipmap selection, the texture functions of table 3.22, the
-combiner functions and operands of tables 3.23-3.25, texgen (section 2.12.4) and the texture
+and compare the pixels with what the OpenGL 2.1 specification predicts, computed in numpy
+(``texture_equations``): texel lookup with every wrap mode, bilinear filtering, mipmap selection
+(section 3.8.8), the texture functions of table 3.22, the combiner functions and operands of
+tables 3.23-3.25, texgen (section 2.12.4: object and eye linear, sphere map, q) and the texture
 matrix.  They also check the GL state the reference sets and that it leaves none behind.
 """
 
@@ -15,6 +15,7 @@ import pytest
 import texture_cases as tc
 from fixed_function import TextureStack, _environment, _texgen, _upload, draw_fixed_function
 from OpenGL import GL
+from texture_equations import clear_of_edges, combiner_expected, env_expected, sample
 
 from renderer import math as fm
 from renderer.imaging import mipmap_chain
@@ -63,56 +64,6 @@ def _close(got, want, tol=2.0, frac=1.0, mask=None):
         diff = diff[mask]
     ok = (diff <= tol).mean()
     assert ok >= frac, f"only {ok:.4f} within {tol} (max {diff.max():.1f}, at least {frac} wanted)"
-
-
-# --- OpenGL's sampling, in numpy ----------------------------------------------------------------
-def _mirror(a):
-    return np.where(a >= 0, a, -(1 + a))
-
-
-def _wrap(i, size, mode):
-    """Integer texel index wrap (GL 4.5 table 8.20); -1 means the border."""
-    if mode == "repeat":
-        return np.mod(i, size)
-    if mode == "clamp_to_edge":
-        return np.clip(i, 0, size - 1)
-    if mode == "clamp_to_border":
-        return np.where((i < 0) | (i >= size), -1, i)
-    return (size - 1) - _mirror(np.mod(i, 2 * size) - size)
-
-
-def _clear_of_edges(img, s, t, eps=1e-3):
-    """Where nearest sampling of ``img`` at (s, t) is not within ``eps`` texels of a texel edge
-    (there a rounding either way is right)."""
-    h, w = img.shape[:2]
-    fu, fv = np.mod(s * w, 1.0), np.mod(t * h, 1.0)
-    return (np.minimum(fu, 1 - fu) > eps) & (np.minimum(fv, 1 - fv) > eps)
-
-
-def _fetch(img, i, j, border):
-    """Texels [j, i] as floats 0..1 (RGBA, alpha 1 for RGB), the border colour where -1."""
-    a = img.astype(np.float64) / 255.0
-    if a.shape[2] == 3:
-        a = np.dstack([a, np.ones(a.shape[:2])])
-    out = a[np.clip(j, 0, None), np.clip(i, 0, None)]
-    out[(i < 0) | (j < 0)] = border
-    return out
-
-
-def sample(img, s, t, filt="nearest", wrap=("repeat", "repeat"), border=(0, 0, 0, 0)):
-    """OpenGL's texture lookup of one level at (s, t): RGBA floats 0..1."""
-    h, w = img.shape[:2]
-    u, v = s * w, t * h
-    border = np.asarray(border, float)
-    if filt == "nearest":
-        return _fetch(img, _wrap(np.floor(u).astype(int), w, wrap[0]),
-                      _wrap(np.floor(v).astype(int), h, wrap[1]), border)
-    i0, j0 = np.floor(u - 0.5).astype(int), np.floor(v - 0.5).astype(int)
-    a, b = (u - 0.5 - i0)[..., None], (v - 0.5 - j0)[..., None]
-    i1, j1 = _wrap(i0 + 1, w, wrap[0]), _wrap(j0 + 1, h, wrap[1])
-    i0, j0 = _wrap(i0, w, wrap[0]), _wrap(j0, h, wrap[1])
-    return ((1 - a) * (1 - b) * _fetch(img, i0, j0, border) + a * (1 - b) * _fetch(img, i1, j0, border)
-            + (1 - a) * b * _fetch(img, i0, j1, border) + a * b * _fetch(img, i1, j1, border))
 
 
 def _image_texture(pixels, **fields):
@@ -215,23 +166,6 @@ CF = np.array([0.9, 0.6, 0.3, 0.7])  # the fragment's (primary) colour
 CC = np.array([0.2, 0.5, 0.9, 0.4])  # GL_TEXTURE_ENV_COLOR
 
 
-def _env_expected(mode, tex, rgb_image: bool):
-    """GL 2.1 table 3.22, ``tex`` the texel RGBA (alpha 1 for an RGB image)."""
-    ct, at = tex[..., :3], tex[..., 3:]
-    cf, af = CF[:3], CF[3:]
-    if mode == "replace":
-        c, a = ct, (np.broadcast_to(af, at.shape) if rgb_image else at)
-    elif mode == "modulate":
-        c, a = cf * ct, af * at
-    elif mode == "decal":
-        c, a = cf * (1 - at) + ct * at, np.broadcast_to(af, at.shape)
-    elif mode == "blend":
-        c, a = cf * (1 - ct) + CC[:3] * ct, af * at
-    elif mode == "add":
-        c, a = cf + ct, af * at
-    return np.clip(np.concatenate([c, a], axis=-1), 0, 1)
-
-
 @pytest.mark.parametrize("mode", ["replace", "modulate", "decal", "blend", "add"])
 @pytest.mark.parametrize("img", ["rgb", "rgba"])
 def test_texture_functions(legacy_gl, mode, img):
@@ -239,7 +173,7 @@ def test_texture_functions(legacy_gl, mode, img):
     tex = _image_texture(pixels, env_mode=mode, env_color=tuple(CC))
     got = _render(legacy_gl, _fullscreen(tex, color=tuple(CF)))
     s, t = _pixel_uv()
-    _close(got, _env_expected(mode, sample(pixels, s, t), img == "rgb") * 255, tol=2)
+    _close(got, env_expected(mode, sample(pixels, s, t), img == "rgb", CF, CC) * 255, tol=2)
 
 
 def test_modulate_multiplies_the_lit_colour(legacy_gl):
@@ -262,47 +196,6 @@ def test_modulate_multiplies_the_lit_colour(legacy_gl):
     _close(got[..., :3], lit[..., :3] * texel[..., :3], tol=2)
 
 
-def _operand(x, op):
-    rgb, a = x[..., :3], x[..., 3:]
-    return {"src_color": rgb, "one_minus_src_color": 1 - rgb, "src_alpha": np.broadcast_to(a, rgb.shape),
-            "one_minus_src_alpha": np.broadcast_to(1 - a, rgb.shape)}[op]
-
-
-def _dot3(a0, a1):
-    d = 4 * np.sum((a0 - 0.5) * (a1 - 0.5), axis=-1, keepdims=True)
-    return np.broadcast_to(d, a0.shape)
-
-
-def _combine(fn, a0, a1, a2):
-    if fn in ("dot3_rgb", "dot3_rgba"):
-        return _dot3(a0, a1)
-    if fn == "replace":
-        return a0
-    if fn == "modulate":
-        return a0 * a1
-    if fn == "add":
-        return a0 + a1
-    if fn == "add_signed":
-        return a0 + a1 - 0.5
-    if fn == "interpolate":
-        return a0 * a2 + a1 * (1 - a2)
-    assert fn == "subtract", fn
-    return a0 - a1
-
-
-def _combiner_expected(tex, cf, t: Texture):
-    """GL 2.1 section 3.8.13 (tables 3.23-3.25) for one texture unit (PREVIOUS is the primary
-    colour): RGBA floats, scaled and clamped."""
-    src = {"texture": tex, "constant": np.broadcast_to(np.array(t.env_color), tex.shape),
-           "primary_color": cf, "previous": cf}
-    rgb = [_operand(src[s], o) for s, o in zip(t.rgb_sources, t.rgb_operands, strict=True)]
-    alpha = [_operand(src[s], o)[..., :1] for s, o in zip(t.alpha_sources, t.alpha_operands, strict=True)]
-    c = _combine(t.combine_rgb, *rgb)
-    # DOT3_RGBA puts the dot product in alpha too, and COMBINE_ALPHA is ignored
-    a = c[..., :1] if t.combine_rgb == "dot3_rgba" else _combine(t.combine_alpha, *alpha)
-    return np.concatenate([np.clip(c * t.rgb_scale, 0, 1), np.clip(a * t.alpha_scale, 0, 1)], axis=-1)
-
-
 COLOURS = ((0.9, 0.2, 0.1, 1.0), (0.2, 0.9, 0.3, 0.6), (0.1, 0.3, 0.9, 0.2), (0.9, 0.9, 0.2, 0.9))
 
 
@@ -319,7 +212,7 @@ def _combine_check(legacy_gl, img, **fields):
     tex = _image_texture(img, env_mode="combine", **fields)
     got = _render(legacy_gl, _fullscreen(tex, colors=COLOURS, divisions=8))
     s, t = _pixel_uv()
-    want = _combiner_expected(sample(img, s, t), _primary(), tex)
+    want = combiner_expected(sample(img, s, t), _primary(), tex)
     # the scales multiply the rounding of the interpolated colour too
     _close(got, want * 255, tol=2 + max(tex.rgb_scale, tex.alpha_scale), frac=0.995)
 
@@ -359,7 +252,7 @@ def test_rgb_scale_does_not_apply_outside_combine(legacy_gl):
     tex = _image_texture(IMG_RGB, env_mode="modulate", rgb_scale=4.0, alpha_scale=2.0)
     got = _render(legacy_gl, _fullscreen(tex, color=tuple(CF)))
     s, t = _pixel_uv()
-    _close(got, _env_expected("modulate", sample(IMG_RGB, s, t), True) * 255, tol=2)
+    _close(got, env_expected("modulate", sample(IMG_RGB, s, t), True, CF, CC) * 255, tol=2)
 
 
 # --- texgen and the texture matrix ----------------------------------------------------------------
@@ -388,7 +281,7 @@ def test_object_linear_with_the_course_planes(legacy_gl, preset):
     x, y = _ndc()  # object coordinates of the full-window quad (z = 0)
     s = ps[0] * x + ps[1] * y + ps[3]
     t = pt[0] * x + pt[1] * y + pt[3]
-    _close(got[..., :3], sample(IMG_RGB, s, t)[..., :3] * 255, tol=1, mask=_clear_of_edges(IMG_RGB, s, t))
+    _close(got[..., :3], sample(IMG_RGB, s, t)[..., :3] * 255, tol=1, mask=clear_of_edges(IMG_RGB, s, t))
 
 
 def _eye_scene(where: str):
@@ -531,7 +424,7 @@ def test_the_nearest_texture_wins_and_the_outer_comes_back(legacy_gl):
     s, t = _half_uv()  # each quad spans the texture once
     want = sample(IMG_RGB, s, t)[..., :3] * 255
     want_left = sample(IMG_RGBA, s + 0.25, t)[..., :3] * 255
-    ok = _clear_of_edges(IMG_RGB, s, t)
+    ok = clear_of_edges(IMG_RGB, s, t)
     _close(left, want_left[:, : N // 2], tol=1, mask=ok[:, : N // 2])
     _close(right, want[:, N // 2 :], tol=1, mask=ok[:, N // 2 :])  # the outer one, identity matrix
 
@@ -541,7 +434,7 @@ def test_a_geometry_s_own_texture_beats_the_scoped_one(legacy_gl):
     got = _render(legacy_gl, _two_quads(own=own, outer=outer))
     left, right = _halves(got)
     s, t = _half_uv()
-    ok = _clear_of_edges(IMG_RGB, 2 * s, 2 * t)
+    ok = clear_of_edges(IMG_RGB, 2 * s, 2 * t)
     _close(left, sample(IMG_RGBA, 2 * s, 2 * t)[:, : N // 2, :3] * 255, tol=1, mask=ok[:, : N // 2])
     _close(right, sample(IMG_RGB, s, t)[:, N // 2 :, :3] * 255, tol=1, mask=ok[:, N // 2 :])
 
@@ -551,7 +444,7 @@ def test_a_disabled_texture_in_scope_turns_texturing_off(legacy_gl):
     left, right = _halves(got)
     _close(left, np.broadcast_to(np.array([0.2, 0.4, 0.6]) * 255, left.shape), tol=1)
     s, t = _half_uv()
-    ok = _clear_of_edges(IMG_RGB, s, t)[:, N // 2 :]
+    ok = clear_of_edges(IMG_RGB, s, t)[:, N // 2 :]
     _close(right, sample(IMG_RGB, s, t)[:, N // 2 :, :3] * 255, tol=1, mask=ok)
 
 

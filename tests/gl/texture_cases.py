@@ -1,32 +1,37 @@
 """Small textured scenes, one per texture feature, for comparing Frustum with the reference.
 
 Each case is a builder returning a fresh ``(scene, view, projection)``; ``CASES`` maps an id to
-its builder and ``params()`` gives them as ``pytest.param``\\ s with those ids, so a comparison
-test is::
+its builder (``params()`` gives the builders as ``pytest.param``\\ s with those ids).  A
+comparison test is::
 
-    @pytest.mark.parametrize("case", texture_cases.params())
-    def test_texturing_matches_fixed_function(draw, draw_legacy, case):
-        scene, view, proj = case()
+    @pytest.mark.parametrize("name", list(texture_cases.CASES))
+    def test_texturing_matches_fixed_function(draw, draw_legacy, legacy_gl, name):
+        scene, view, proj = texture_cases.CASES[name]()
         texture_cases.compare(draw(scene, view, proj), draw_legacy(scene, view, proj))
+        if name in texture_cases.ALPHA_CASES:
+            texture_cases.compare(texture_cases.framebuffer_alpha(draw.ctx),
+                                  texture_cases.framebuffer_alpha(legacy_gl))
 
-Ids: ``wrap-*`` (every wrap mode, nearest and linear), ``mag-*`` (2 filters), ``min-*`` (6
-filters), ``aniso-*``, ``mipmap-*`` (each ``mipmap_filter``), ``env-MODE-rgb|rgba`` on a lit
-sphere, ``combine-rgb-*`` (8 functions), ``combine-alpha-*`` (6), ``combine-src-*`` (sources,
-operands and scales), ``texgen-*`` (object linear with the course's figure 3.3 and Example 7
-planes, eye linear at the Texture node's place and for a geometry's own texture, sphere map on
-a sphere, a projective q), ``texmatrix-*`` (offset, rotate, scale, all three, raw) and
-``scope-*`` (nearest Texture wins, own beats scoped, a disabled inner texture, siblings).
+``compare`` is test_vs_fixed_function's (within 2/255 on >= 99.5% of pixels).  The cases in
+``ALPHA_CASES`` differ only in the alpha they write (Frustum has no blending yet), so their
+framebuffer alpha is compared too; ``draw`` and ``draw_legacy`` keep RGB only.
 
-The cases in ``ALPHA_CASES`` differ only in the alpha they write (Frustum has no blending yet),
-so compare their framebuffer alpha too; ``draw`` and ``draw_legacy`` keep RGB, and
-``framebuffer_alpha(ctx)`` reads the alpha of what was drawn last::
+Ids: ``wrap-*`` (every wrap mode, nearest and linear, and mixed s/t), ``mag-*`` (2 filters),
+``min-*`` (6 filters, on a window-filling quad at exactly 3 texels a pixel, view and projection
+identity) and ``min-*-ground`` (on a plane in perspective), ``aniso-*`` (a footprint 16 times
+longer than wide; on llvmpipe 22.3 anisotropy 4 and 16 look the same) and ``aniso-*-ground``,
+``mipmap-*`` (each ``mipmap_filter``, level 2 filling the window), ``env-MODE-rgb|rgba`` on a
+lit sphere, ``combine-rgb-*`` (8 functions), ``combine-alpha-*`` (6), ``combine-src-*``
+(sources, operands and scales), ``texgen-*`` (object linear with the course's figure 3.3 and
+Example 7 planes, eye linear at the Texture node's place and for a geometry's own texture, sphere
+map on a sphere, s only, a projective q), ``texmatrix-*`` (offset, rotate, scale, all three, raw
+projective) and ``scope-*`` (nearest Texture wins, own beats scoped, a disabled inner texture;
+each with a sibling after the inner scope and a quad outside every texture).
 
-    if name in texture_cases.ALPHA_CASES:
-        texture_cases.compare(texture_cases.framebuffer_alpha(draw.ctx),
-                              texture_cases.framebuffer_alpha(legacy_gl))
-
-Images are small power-of-two PNGs made here (``image_texture``); the pixel arrays are bottom
-row first, as ``renderer.imaging`` holds them.
+Images are small power-of-two PNGs made here (``image_texture``): the Texture holds their bytes
+(``set_image(ref, data)``) under a made-up path, so a renderer must draw ``texture.resolve()``
+and not read ``texture.image`` from disk.  Pixel arrays are bottom row first, as
+``renderer.imaging`` holds them.
 """
 
 from __future__ import annotations
