@@ -12,9 +12,10 @@ comparison test is::
             texture_cases.compare(texture_cases.framebuffer_alpha(draw.ctx),
                                   texture_cases.framebuffer_alpha(legacy_gl))
 
-``compare`` is test_vs_fixed_function's (within 2/255 on >= 99.5% of pixels).  The cases in
-``ALPHA_CASES`` differ only in the alpha they write (Frustum has no blending yet), so their
-framebuffer alpha is compared too; ``draw`` and ``draw_legacy`` keep RGB only.
+``compare`` is test_vs_fixed_function's (within 2/255 on >= 99.5% of pixels).  In the cases of
+``ALPHA_CASES`` (the alpha combiners, the env modes of an RGBA image) what is tested is in the
+alpha written (Frustum has no blending yet to show it in RGB), so their framebuffer alpha is
+compared too; ``draw`` and ``draw_legacy`` keep RGB only.
 
 Ids: ``wrap-*`` (every wrap mode, nearest and linear, and mixed s/t), ``mag-*`` (2 filters),
 ``min-*`` (6 filters, on a window-filling quad at exactly 3 texels a pixel, view and projection
@@ -353,8 +354,9 @@ def _cases() -> dict:
 
 
 CASES = _cases()
-# results that show in the framebuffer's alpha only
-ALPHA_CASES = frozenset(k for k in CASES if k.startswith(("combine-alpha-", "combine-src-alpha-")))
+# the cases whose alpha is the point: the alpha combiners, and each env mode of an RGBA image
+ALPHA_CASES = frozenset(k for k in CASES if k.startswith(("combine-alpha-", "combine-src-alpha-"))
+                        or (k.startswith("env-") and k.endswith("-rgba")))
 
 
 def params() -> list:
