@@ -63,8 +63,8 @@ def load_any(spec: str, warnings: list | None = None):
 def mesh_scene(path: Path, warnings: list | None = None):
     """A scene showing one imported mesh under a head-light, with the mesh's base-colour texture
     as its own texture if it has one (``warnings`` gets why a texture was left out)."""
-    from renderer.geometry.load import load_model
     from renderer.scene import Geometry, Group, Light, Material, Scene
+    from renderer.scene.model import load_model
 
     model = load_model(path)
     if warnings is not None:

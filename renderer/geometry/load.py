@@ -2,9 +2,9 @@
 
 ``load_mesh`` returns ``MeshData`` or raises ``ValueError`` with a one-line reason naming the file
 (missing file, unknown format, corrupt data, no triangles); several meshes in one file are merged
-with their scene transforms applied.  ``load_model`` also gives the mesh's base-colour texture
-(OBJ ``map_Kd``, glTF/GLB ``baseColorTexture``, PLY ``TextureFile``; see ``mesh_images``) as a
-``Texture`` for the geometry's own texture, when the mesh has texture coordinates.  Every format
+with their scene transforms applied.  ``read_model`` also gives the mesh's base-colour image
+(OBJ ``map_Kd``, glTF/GLB ``baseColorTexture``, PLY ``TextureFile``; see ``mesh_images``), when
+the mesh has texture coordinates; ``renderer.scene.model.load_model`` makes it a ``Texture``.  Every format
 in ``MESH_SUFFIXES`` (the import dialog's list) loads with the project's declared dependencies
 (3MF needs networkx and lxml, DAE pycollada, non-UTF-8 text formats charset-normalizer).
 
@@ -51,7 +51,7 @@ from .files import (
 from .limits import MAX_MESH_TRIANGLES
 from .mesh import MeshData
 
-__all__ = ["load_mesh", "load_model", "LoadedModel", "MESH_SUFFIXES"]
+__all__ = ["load_mesh", "read_model", "ModelData", "MESH_SUFFIXES"]
 
 _FILE_TYPE = {".stl_ascii": "stl"}
 
@@ -92,42 +92,29 @@ def _flattened_triangles(scene) -> int:
     return total
 
 
-class LoadedModel(NamedTuple):
-    """What ``load_model`` read: the mesh, its texture (a ``renderer.scene.Texture`` for
-    ``Geometry.texture``, or None) and one-line notes about what was left out."""
+class ModelData(NamedTuple):
+    """What ``read_model`` read: the mesh, its base-colour image (``mesh_images.FoundImage``:
+    ``ref``, ``data``, ``embedded``; or None) and one-line notes about what was left out.  The
+    scene layer makes the image a Texture node (``renderer.scene.model.load_model``)."""
 
     mesh: MeshData
-    texture: object
+    image: object
     warnings: tuple[str, ...] = ()
 
 
-def load_model(path, *, within=None) -> LoadedModel:
-    """The mesh file ``path`` (see ``load_mesh``) with its base-colour texture.
+def read_model(path, *, within=None) -> ModelData:
+    """The mesh file ``path`` (see ``load_mesh``) with where its base-colour image is.
 
-    The texture's ``image`` is the image file's absolute path; an image stored inside the mesh
-    file (a GLB's ``bufferView``, a ``data:`` URI) is kept as its bytes with ``embed`` set and
-    named ``<mesh file>#image<N>``.  A texture image that cannot be used is not an error: the
-    mesh loads without it and ``warnings`` says why.  Raises ``ValueError`` as ``load_mesh``."""
-    from ..scene.texture import Texture
+    The image's ``ref`` is the image file's absolute path; an image stored inside the mesh
+    file (a GLB's ``bufferView``, a ``data:`` URI) is kept as its bytes (``embedded``) and
+    named ``<mesh file>#image<N>``.  Raises ``ValueError`` as ``load_mesh``."""
     from .mesh_images import base_color_image
 
     mesh, here, data, loaded = _load(path, within)
     if mesh.uvs is None:
-        return LoadedModel(mesh, None)
+        return ModelData(mesh, None)
     found, note = base_color_image(here, data, loaded)
-    notes = [note] if note else []
-    tex = None
-    if found is not None:
-        tex = Texture(f"{Path(os.fspath(path)).stem} texture")
-        try:
-            tex.set_image(found.ref, found.data)
-        except ValueError as exc:
-            tex = None
-            notes.append(f"mesh file {here.name!r}: its texture image is not used: "
-                         f"{' '.join(str(exc).split())}")
-        else:
-            tex.embed = found.embedded
-    return LoadedModel(mesh, tex, tuple(notes))
+    return ModelData(mesh, found, (note,) if note else ())
 
 
 def load_mesh(path, *, within=None) -> MeshData:

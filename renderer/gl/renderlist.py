@@ -22,6 +22,7 @@ import numpy as np
 
 from .. import math as fm
 from ..scene.state import STATE_DEFAULTS, STATE_FIELDS, UNIFORM_STATE_FIELDS, Material
+from ..spatial.visibility import visibility
 from .features import BuildContext, ProgramKey, program_key
 from .features.lighting import MAX_LIGHTS
 
@@ -176,25 +177,6 @@ def _light_scopes(cache, visible: np.ndarray):
     return out
 
 
-def _visibility(cache) -> np.ndarray:
-    n = len(cache.nodes)
-    visible = np.ones(n, dtype=bool)
-    i = 0
-    nodes, parent, end = cache.nodes, cache.parent, cache.end
-    while i < n:
-        node = nodes[i]
-        p = int(parent[i])
-        hidden = not node.visible or (
-            p >= 0 and nodes[p].kind == "switch" and node not in nodes[p].children_to_draw()
-        )
-        if hidden or (p >= 0 and not visible[p]):
-            visible[i : end[i]] = False
-            i = int(end[i])
-            continue
-        i += 1
-    return visible
-
-
 def build_render_list(scene, overrides: dict | None = None) -> RenderList:
     """Draw groups for ``scene``; ``overrides`` (a viewport's display toggles such as
     ``polygon_mode``) beat every RenderState in the scene, without changing the scene."""
@@ -203,7 +185,7 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
     cache.update()
     nodes, end = cache.nodes, cache.end
     n = len(nodes)
-    visible = _visibility(cache)
+    visible = visibility(cache)
     scopes = _light_scopes(cache, visible)
     state_overrides = {k: v for k, v in overrides.items() if k in STATE_FIELDS}
     base_state = dict(STATE_DEFAULTS)

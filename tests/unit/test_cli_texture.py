@@ -26,7 +26,7 @@ def captured(monkeypatch):
     calls = []
 
     class _Stats:
-        draw_calls, triangles = 1, 12
+        draw_calls, triangles, warnings = 1, 12, ()
 
     def fake(scene, out, size, samples=0, overrides=None, time=0.0):
         calls.append({"scene": scene, "size": size, "samples": samples, "overrides": overrides})

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from renderer.geometry.load import load_mesh, load_model
+from renderer.geometry.load import load_mesh
 from renderer.scene import Geometry, Group, Scene, load_scene, save_scene
+from renderer.scene.model import load_model
 
 # a unit quad in z = 0; each corner's texture coordinate in OpenGL's convention (t up)
 CORNERS = {(0.0, 0.0): (0.0, 0.0), (1.0, 0.0): (1.0, 0.0), (1.0, 1.0): (1.0, 1.0),
@@ -150,7 +151,7 @@ def test_frustum_render_of_a_textured_obj_gives_the_geometry_its_texture(tmp_pat
 
     seen = []
     monkeypatch.setattr(cli, "render_to_file", lambda scene, *a, **k: seen.append(scene) or
-                        type("S", (), {"draw_calls": 1, "triangles": 2})())
+                        type("S", (), {"draw_calls": 1, "triangles": 2, "warnings": ()})())
     assert cli.main(["render", str(_textured_obj(tmp_path)), "-o", str(tmp_path / "o.png")]) == 0
     geo = next(n for n in seen[0].root.walk() if isinstance(n, Geometry))
     assert geo.texture is not None and geo.texture.image == str(tmp_path / "tex.png")
