@@ -131,7 +131,8 @@ def _upload(texture) -> int:
     px = np.ascontiguousarray(texture.resolve().pixels, dtype=np.uint8)
     fmt = GL.GL_RGBA if px.shape[2] == 4 else GL.GL_RGB
     mipmapped = texture.min_filter not in ("nearest", "linear")
-    levels = mipmap_chain(px, texture.mipmap_filter) if mipmapped else [px]
+    # as the renderer makes them: GLU's sizes and rounding, without GLU's blank-row bug
+    levels = mipmap_chain(px, texture.mipmap_filter, exact=False) if mipmapped else [px]
     name = int(GL.glGenTextures(1))
     GL.glBindTexture(GL.GL_TEXTURE_2D, name)
     GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)

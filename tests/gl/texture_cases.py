@@ -286,6 +286,12 @@ def _cases() -> dict:
         c[f"mipmap-{mf}"] = lambda mf=mf: _fullscreen_case(image_texture(  # level 2 everywhere
             fine, "rgb64", min_filter="linear_mipmap_nearest", mipmap_filter=mf),
             (lo, lo), (lo + 9.375, lo + 9.375))
+    for w, h in ((100, 60), (64, 48), (48, 64)):  # not powers of two: resized as GLU does first
+        rng = np.random.default_rng(w * h)
+        npot = np.ascontiguousarray(rng.integers(0, 256, (h // 4, w // 4, 3), dtype=np.uint8)
+                                    .repeat(4, 0).repeat(4, 1))
+        c[f"mipmap-npot-{w}x{h}"] = lambda p=npot, w=w, h=h: _fullscreen_case(image_texture(
+            p, f"npot{w}x{h}", min_filter="linear_mipmap_linear"), (0.0, 0.0), (2.0, 2.0))
     for img, pixels in (("rgb", rgb_image(16, seed=6, block=2)), ("rgba", rgba_image(16, seed=7, block=2))):
         for mode in ENV_MODES:
             c[f"env-{mode}-{img}"] = lambda m=mode, p=pixels, i=img: _lit_sphere_case(image_texture(
