@@ -32,14 +32,6 @@ _GL_DEFAULT_MATERIAL = Material.opengl_default().values()
 _FEATURE_STATE = tuple(k for k in STATE_FIELDS if k not in UNIFORM_STATE_FIELDS)
 
 
-def _block(values) -> np.ndarray:
-    a, d, s, e, sh = values
-    return np.array([a, d, s, e, (sh, 0, 0, 0)], dtype=np.float32)
-
-
-_DEFAULT_BLOCK = _block(_GL_DEFAULT_MATERIAL)
-
-
 @dataclass(eq=False)
 class DrawGroup:
     """Instances drawn with one program, mesh, material, state, lights and texture.
@@ -47,7 +39,7 @@ class DrawGroup:
     ``key`` is stable across list rebuilds (the scene's serial and node ids, not object
     identities), so the GPU cache keeps the group's instance buffer when the same group comes
     back.  Uniform-only values are
-    not copied here: ``material_block`` and ``uniform_state`` read them from the nodes."""
+    not copied here: ``material`` and ``uniform_state`` read them from the nodes."""
 
     mesh: object  # MeshData
     material_node: object  # Material node in scope (or the geometry's own), or None
@@ -68,16 +60,6 @@ class DrawGroup:
         """(ambient, diffuse, specular, emission, shininess) as they are now."""
         m = self.material_node
         return m.values() if m is not None else _GL_DEFAULT_MATERIAL
-
-    def material_block(self) -> np.ndarray:
-        """The material as ``u_material``'s five vec4, re-made only when the node changed."""
-        m = self.material_node
-        if m is None:
-            return _DEFAULT_BLOCK
-        c = self.__dict__.get("_mat")
-        if c is None or c[0] != m.version:
-            c = self._mat = (m.version, _block(m.values()))
-        return c[1]
 
     def uniform_state(self) -> dict:
         """The resolved state with the uniform-only values as they are now."""

@@ -3,7 +3,9 @@ light and up to ``MAX_LIGHTS`` lights, per vertex (flat, Gouraud) or per fragmen
 
 The key holds what changes the code (how many lights, positional or spot lights present, the
 specular model, local viewer, two-sided, colour material); the reflectances, light colours and
-attenuation are uniform-only and are read from the nodes at ``bind``."""
+attenuation are uniform-only and are read from the nodes at ``bind``, which also makes the
+products of material and light colours that do not vary per vertex (as Mesa's fixed-function
+shaders do; see ``shaders/chunks/lighting.glsl``)."""
 
 from __future__ import annotations
 
@@ -68,10 +70,24 @@ class Lighting(Feature):
         return ("normal",)
 
     def bind(self, prog, group, frame):
-        GL.glUniform4fv(prog.loc("u_material"), 5, group.material_block())
-        GL.glUniform4f(prog.loc("u_global_ambient"), *group.uniform_state()["global_ambient"])
+        a, d, s, e, shininess = group.material
+        ga = group.uniform_state()["global_ambient"]
+        key = group.program.part("lighting")
+        if key.color_material:  # a_cm = d_cm = the colour, multiplied in the shader
+            base = (e[0], e[1], e[2], 1.0)
+        else:
+            base = tuple(e[i] + a[i] * ga[i] for i in range(3)) + (d[3],)
+        GL.glUniform4f(prog.loc("u_base"), *base)
+        GL.glUniform4f(prog.loc("u_global_ambient"), *ga)
+        GL.glUniform1f(prog.loc("u_shininess"), shininess)
         if group.lights:
             block = np.concatenate([frame.eye_lights[li] for li in group.lights])
+            n = len(group.lights)
+            rows = block.reshape(n, 7, 4)
+            if not key.color_material:
+                rows[:, 1, :3] *= np.asarray(a[:3], np.float32)
+                rows[:, 2, :3] *= np.asarray(d[:3], np.float32)
+            rows[:, 3, :3] *= np.asarray(s[:3], np.float32)
             GL.glUniform4fv(prog.loc("u_lights"), len(block), block)
 
 

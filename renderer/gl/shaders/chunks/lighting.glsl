@@ -4,10 +4,16 @@
 // u_lights packs 7 vec4 per light: position (eye space, homogeneous; a unit direction when
 // w = 0), ambient, diffuse, specular, (spot direction xyz, cos cutoff or -2 for no spot),
 // (k0, k1, k2, spot exponent), and the half vector of a directional light for the infinite
-// viewer, which (as in fixed-function OpenGL) is the same for every vertex.
+// viewer, which (as in fixed-function OpenGL) is the same for every vertex.  As Mesa's own
+// fixed-function shaders do, the products of material and light colours that do not vary per
+// vertex are made once on the CPU (features/lighting.py): the ambient, diffuse and specular
+// rows are a_cm * a_cli, d_cm * d_cli and s_cm * s_cli, and u_base is e_cm + a_cm * a_cs with
+// the diffuse alpha; with COLOR_MATERIAL the colour is a_cm = d_cm, so those rows hold the
+// light's own ambient and diffuse and the colour multiplies their sums here.
 #if LIGHTING
-uniform vec4 u_material[5];  // ambient, diffuse, specular, emission, (shininess, 0, 0, 0)
-uniform vec4 u_global_ambient;
+uniform vec4 u_base;            // e_cm + a_cm * a_cs, d_cm alpha (COLOR_MATERIAL: e_cm)
+uniform vec4 u_global_ambient;  // a_cs (read with COLOR_MATERIAL)
+uniform float u_shininess;
 uniform vec3 u_eye_pos;  // the eye in the lighting frame (the origin in eye space)
 uniform vec3 u_eye_dir;  // the infinite viewer's direction (0, 0, 1) in the lighting frame
   #if NUM_LIGHTS > 0
@@ -15,16 +21,14 @@ uniform vec4 u_lights[7 * NUM_LIGHTS];
   #endif
 
 vec4 light_model(vec3 P, vec3 n, vec4 color) {
+    vec3 c = u_base.rgb;
   #if COLOR_MATERIAL
-    vec4 a_cm = color;  // GL_AMBIENT_AND_DIFFUSE
-    vec4 d_cm = color;
+    vec3 amb = u_global_ambient.rgb;  // sums of the light reaching the surface, times the
+    vec3 dif = vec3(0.0);             // colour (GL_AMBIENT_AND_DIFFUSE) at the end
+    float alpha = color.a;
   #else
-    vec4 a_cm = u_material[0];
-    vec4 d_cm = u_material[1];
+    float alpha = u_base.a;
   #endif
-    vec4 s_cm = u_material[2];
-    float shin = u_material[4].x;
-    vec3 c = u_material[3].rgb + a_cm.rgb * u_global_ambient.rgb;
   #if NUM_LIGHTS > 0
   #if LOCAL_VIEWER
     vec3 to_eye = normalize(u_eye_pos - P);
@@ -54,7 +58,7 @@ vec4 light_model(vec3 P, vec3 n, vec4 color) {
         }
   #endif
         float ndl = max(dot(n, VP), 0.0);
-        vec3 term = a_cm.rgb * u_lights[7 * k + 1].rgb + ndl * d_cm.rgb * u_lights[7 * k + 2].rgb;
+        vec3 spec = vec3(0.0);
         if (ndl > 0.0) {
   #if SPECULAR_PHONG
             float s = max(dot(reflect(-VP, n), to_eye), 0.0);
@@ -68,12 +72,22 @@ vec4 light_model(vec3 P, vec3 n, vec4 color) {
     #endif
             float s = max(dot(n, H), 0.0);
   #endif
-            float f = shin == 0.0 ? 1.0 : pow(s, shin);
-            term += f * s_cm.rgb * u_lights[7 * k + 3].rgb;
+            float f = u_shininess == 0.0 ? 1.0 : pow(s, u_shininess);
+            spec = f * u_lights[7 * k + 3].rgb;
         }
-        c += att * sp * term;
+        float w = att * sp;
+  #if COLOR_MATERIAL
+        amb += w * u_lights[7 * k + 1].rgb;
+        dif += (w * ndl) * u_lights[7 * k + 2].rgb;
+        c += w * spec;
+  #else
+        c += w * (u_lights[7 * k + 1].rgb + ndl * u_lights[7 * k + 2].rgb + spec);
+  #endif
     }
   #endif
-    return vec4(clamp(c, 0.0, 1.0), d_cm.a);
+  #if COLOR_MATERIAL
+    c += color.rgb * (amb + dif);
+  #endif
+    return vec4(clamp(c, 0.0, 1.0), alpha);
 }
 #endif
