@@ -133,14 +133,9 @@ def check_images(textures, origin: str) -> list[str]:
         if problem is None:
             problem = tex.error
         else:
-            tex._resolved = (tex._key(), _placeholder(), problem)  # never open the refused file
+            tex.mark_unusable(problem)  # never open the refused file
         if problem:
             line = " ".join(problem.split())
             warnings.append(f"{origin}: {where}: {line[:300]} (the texture shows the placeholder)")
     return warnings
 
-
-def _placeholder():
-    from .. import imaging
-
-    return imaging.placeholder()

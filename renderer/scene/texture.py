@@ -226,6 +226,14 @@ class Texture(Node):
     def _key(self):
         return (self.image, id(self._data))
 
+    def mark_unusable(self, reason: str) -> None:
+        """Use the placeholder for the current image, with ``reason`` (one line) as ``error``,
+        without opening or decoding anything: for an image file that was refused (a FIFO, a
+        device, too large), which nothing may then open.  Lasts until the image or its bytes
+        change (``set_image``, ``attach_data``, a new ``image``)."""
+        line = " ".join(str(reason).split()) or "the image cannot be used"
+        self._resolved = (self._key(), imaging.placeholder(), line)
+
     def resolve(self) -> imaging.Image:
         """The decoded image, or the placeholder when it cannot be used (``error`` says why)."""
         r = self._resolved
