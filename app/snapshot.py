@@ -1,9 +1,11 @@
 """Whole-node state snapshots, so that an undo puts a node back exactly as it was.
 
 ``capture`` records every field plus what fields do not hold: a Transform's raw matrix, a
-Camera's pose, a Geometry's primitive/parameters or mesh and its own material and texture, a
-Texture's image bytes (``Texture.data``: an undo of "set image" must bring back the old bytes,
-not only the old file name).  ``restore``
+Camera's pose, a Geometry's primitive/parameters or mesh, its own material and its own texture
+(the objects, so undo re-attaches the very same ones, and their fields), and a Texture's image
+state: the image bytes it holds and what its image resolved to.  The bytes are immutable and
+kept by reference; restoring the resolved state means an image that was refused (a FIFO, a file
+too large: ``Texture.mark_unusable``) is refused again on undo and never opened.  ``restore``
 applies a snapshot through the nodes' own validated setters.
 """
 
@@ -30,7 +32,7 @@ def capture(node) -> dict:
                   texture=node.texture,
                   texture_state=capture(node.texture) if node.texture is not None else None)
     elif isinstance(node, Texture):
-        st["data"] = node.data
+        st["image_state"] = (node._data, node._resolved)
     return st
 
 
@@ -52,6 +54,9 @@ def restore(node, st: dict) -> None:
         else:
             node.set_fields(placement="look_at", **f)
         return
+    if isinstance(node, Texture):
+        _restore_texture(node, f, st["image_state"])
+        return
     if isinstance(node, Geometry):
         if st["primitive"] is not None:
             if node.primitive != st["primitive"] or node.params != st["params"]:
@@ -62,13 +67,21 @@ def restore(node, st: dict) -> None:
             node.material = st["material"]
         if st["material"] is not None:
             st["material"].set_fields(**st["material_fields"])
-        if "texture" in st:
-            if node.texture is not st["texture"]:
-                node.texture = st["texture"]
-            if st["texture"] is not None:
-                restore(st["texture"], st["texture_state"])
-    if isinstance(node, Texture) and node.data is not st.get("data"):
-        node._data = st.get("data")  # the bytes of the image named by the restored field
-        if f.get("image") == node.image:
-            node._changed("image")  # same file name, other bytes: decode again
+        if node.texture is not st["texture"]:
+            node.texture = st["texture"]
+        if st["texture"] is not None:
+            restore(st["texture"], st["texture_state"])
     node.set_fields(**f)
+
+
+def _restore_texture(tex, fields: dict, image_state) -> None:
+    """The fields, then the image bytes and the resolved image exactly as captured (the same
+    bytes object, so the resolved image's key matches and nothing is read or decoded again)."""
+    data, resolved = image_state
+    bytes_changed = tex._data is not data
+    tex._data = data
+    image_changed = tex.image != fields["image"]
+    tex.set_fields(**fields)  # (a new image resets what it resolved to, and says so)
+    if bytes_changed and not image_changed:
+        tex._changed("image")  # the same file name with other bytes: redraw it
+    tex._resolved = resolved
