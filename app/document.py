@@ -72,10 +72,14 @@ class Document(QObject):
     def modified(self) -> bool:
         return not self.undo_stack.isClean()
 
-    def open(self, path) -> None:
-        """Load ``path``; on any error raise ValueError and keep the current scene untouched."""
-        scene = load_scene(path)
+    def open(self, path) -> list[str]:
+        """Load ``path``; on any error raise ValueError and keep the current scene untouched.
+        Returns the warnings, one line each, about texture images that cannot be used (the
+        scene opens all the same, and those textures show the placeholder)."""
+        warnings: list[str] = []
+        scene = load_scene(path, warnings=warnings)
         self.set_scene(scene, Path(path))
+        return warnings
 
     def save(self, path=None) -> None:
         path = Path(path) if path else self.path

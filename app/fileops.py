@@ -1,14 +1,16 @@
 """File operations of the main window: new, open, save, recent files, import, screenshot, drop.
 
 Every failure is shown as a one-line message (a dialog plus the status bar) and leaves the open
-document as it was.
+document as it was.  Warnings about a file that opened all the same (a texture image that is
+missing or corrupt, a mesh's texture left out) are shown by ``show_warnings``: one line each, in
+the status bar and a window that does not block, and kept in ``last_warnings``.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QSettings
+from PySide6.QtCore import QSettings, Qt
 from PySide6.QtWidgets import QFileDialog, QInputDialog, QMessageBox, QProgressDialog
 
 from renderer.geometry.load import MESH_SUFFIXES
@@ -37,6 +39,32 @@ def example_tip(key: str) -> str:
 
 class FileOpsMixin:
     _next_title: str | None = None
+    last_warnings: tuple[str, ...] = ()
+    warning_box = None  # the warnings window (a QMessageBox), once there were warnings
+
+    # warnings ----------------------------------------------------------------------------------
+    def show_warnings(self, title: str, what: str, lines) -> None:
+        """Warnings about something that worked all the same: the first in the status bar
+        (with how many more), every one on its own line in a window that does not block."""
+        lines = tuple(" ".join(str(w).split()) for w in lines)
+        self.last_warnings = lines
+        if not lines:
+            return
+        more = f" (and {len(lines) - 1} more: see the {title} window)" if len(lines) > 1 else ""
+        self.status(lines[0] + more)
+        box = self.warning_box
+        if box is None:  # one window, kept: each new set of warnings replaces the last
+            box = self.warning_box = QMessageBox(QMessageBox.Warning, title, "", QMessageBox.Ok, self)
+            box.setTextFormat(Qt.PlainText)  # (a file name may hold "<")
+            box.setTextInteractionFlags(Qt.TextSelectableByMouse)
+            box.setWindowModality(Qt.NonModal)
+        box.setWindowTitle(title)
+        box.setText(what + "\n\n" + "\n".join(lines))
+        box.show()
+
+    def show_import_warnings(self, name: str, warnings) -> None:
+        """The notes of a mesh import (``load_model``): what was left out of the mesh ``name``."""
+        self.show_warnings("Import mesh", f"{name} is imported, but not all of it:", warnings)
 
     # questions (tests replace these) -----------------------------------------------------
     def ask_save_changes(self) -> str:
@@ -77,13 +105,21 @@ class FileOpsMixin:
         if ask and not self.maybe_save():
             return False
         try:
-            self.doc.open(path)
+            warnings = self.doc.open(path)
         except ValueError as exc:
             self.show_error("Cannot open scene", str(exc))
             return False
         self.add_recent(path)
         self.status(f"Opened {path}")
+        self.show_texture_warnings(Path(path).name, warnings)
         return True
+
+    def show_texture_warnings(self, name: str, warnings) -> None:
+        """The warnings about the texture images of the scene ``name`` that was just opened."""
+        n = len(warnings)
+        self.show_warnings(
+            "Texture images", f"{name} is open, but {n} texture image{'s' if n != 1 else ''} "
+            f"cannot be used; {'they show' if n != 1 else 'it shows'} the placeholder:", warnings)
 
     def open_example(self, key: str) -> None:
         from renderer.examples import build_example

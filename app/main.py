@@ -43,6 +43,7 @@ def open_window(scene_arg=None):
         from pathlib import Path
 
         from renderer.examples import EXAMPLES
+        from renderer.geometry.load import MESH_SUFFIXES
 
         key = scene_arg[len("example:"):] if scene_arg.startswith("example:") else scene_arg
         if Path(scene_arg).suffix.lower() == ".json" and Path(scene_arg).exists():
@@ -50,13 +51,18 @@ def open_window(scene_arg=None):
         elif key in EXAMPLES and not Path(scene_arg).exists():
             win.open_example(key)
         else:
+            warnings: list[str] = []
             try:
-                scene = load_any(scene_arg)
+                scene = load_any(scene_arg, warnings)
             except ValueError as exc:
                 win.show_error("Cannot open", str(exc))
             else:
                 win._next_title = Path(scene_arg).name  # an imported mesh: its file's name
                 win.doc.set_scene(scene)
+                if Path(scene_arg).suffix.lower() in MESH_SUFFIXES:
+                    win.show_import_warnings(Path(scene_arg).name, warnings)
+                else:
+                    win.show_texture_warnings(Path(scene_arg).name, warnings)
     win.show()
     offer_recovery(win)
     return win
@@ -78,8 +84,9 @@ def offer_recovery(win) -> None:
         if not yes:
             f.unlink(missing_ok=True)
             continue
+        warnings: list[str] = []
         try:
-            scene, original = read_autosave(f)
+            scene, original = read_autosave(f, warnings=warnings)
         except ValueError as exc:
             win.show_error("Cannot recover", f"{exc} (the autosave is kept at {f})")
             continue
@@ -89,6 +96,7 @@ def offer_recovery(win) -> None:
         win.doc.undo_stack.resetClean()  # recovered work is unsaved
         name = original.name if original else title
         win.status(f"Recovered unsaved work{f' of {name}' if name else ''} from {f.name}")
+        win.show_texture_warnings(f"The recovered work{f' of {name}' if name else ''}", warnings)
         f.unlink(missing_ok=True)
         break
 

@@ -65,11 +65,13 @@ def autosave_title(path) -> str | None:
     return _head_string(path, AUTOSAVE_TITLE) or None
 
 
-def read_autosave(path) -> tuple:
-    """``(scene, document_path or None)`` from an autosave; ValueError (one line) if it fails."""
+def read_autosave(path, *, warnings: list | None = None) -> tuple:
+    """``(scene, document_path or None)`` from an autosave; ValueError (one line) if it fails.
+    ``warnings``, if given, gets one line for each texture whose image cannot be used (the
+    scene is restored all the same; those textures show the placeholder)."""
     path = Path(path)
     text = read_bytes_bounded(path, MAX_SCENE_FILE_BYTES, "autosave").decode("utf-8", "replace")
-    scene = loads(text, path.parent, str(path))
+    scene = loads(text, path.parent, str(path), warnings=warnings)
     try:
         orig = json.loads(text).get(AUTOSAVE_OF)
     except (ValueError, AttributeError):
