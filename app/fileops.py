@@ -190,7 +190,7 @@ class FileOpsMixin:
         progress.setWindowTitle("Import mesh")
         progress.setMinimumDuration(300)
         progress.canceled.connect(job.cancel)
-        job.done.connect(lambda mesh, p: self._imported(mesh, p))
+        job.done.connect(lambda model, p: self._imported(model, p))
         job.failed.connect(lambda msg: self.show_error("Cannot import mesh", msg))
         job.finished.connect(progress.reset)
         self._jobs.append(job)
@@ -198,10 +198,14 @@ class FileOpsMixin:
         job.start()
         return job
 
-    def _imported(self, mesh, path) -> None:
+    def _imported(self, model, path) -> None:
+        """One undo step adds the mesh with its texture as its own texture (undo removes both);
+        the notes about what was left out are shown as warnings."""
         target = self.current_group()
         parent_path = self.current_group_path()
-        node = Geometry(mesh=mesh, name=Path(path).stem, source=str(Path(path).resolve()))
+        mesh = model.mesh
+        node = Geometry(mesh=mesh, name=Path(path).stem, source=str(Path(path).resolve()),
+                        texture=model.texture)
         try:
             self.doc.add_node(target, node)
         except ValueError as exc:
@@ -209,9 +213,10 @@ class FileOpsMixin:
             return
         self.selection.set([tuple(parent_path) + (node.id,)])  # select it and show it whole
         self.viewport.frame_selection()
-        self.status(
-            f"Imported {Path(path).name}: {mesh.vertex_count:,} vertices, {mesh.triangle_count:,} triangles"
-        )
+        textured = f", textured by {Path(model.texture.image).name}" if model.texture is not None else ""
+        self.status(f"Imported {Path(path).name}: {mesh.vertex_count:,} vertices, "
+                    f"{mesh.triangle_count:,} triangles{textured}")
+        self.show_import_warnings(Path(path).name, model.warnings)
 
     # screenshot ------------------------------------------------------------------------------
     def screenshot_dialog(self) -> None:

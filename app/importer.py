@@ -1,15 +1,16 @@
 """Mesh import on a worker thread, so a large file never freezes the window.
 
-``MeshImport`` runs ``load_mesh`` in a ``QThread``; ``done(mesh, path)`` or ``failed(message)``
-arrive on the GUI thread.  Cancelling cannot interrupt trimesh mid-parse, but the result is
-then dropped and nothing changes in the document.
+``MeshImport`` runs ``load_model`` in a ``QThread``; ``done(model, path)`` (a ``LoadedModel``:
+the mesh, its base-colour texture or None, and one-line notes about what was left out) or
+``failed(message)`` arrive on the GUI thread.  Cancelling cannot interrupt trimesh mid-parse,
+but the result is then dropped and nothing changes in the document.
 """
 
 from __future__ import annotations
 
 from PySide6.QtCore import QObject, QThread, Signal
 
-from renderer.geometry.load import load_mesh
+from renderer.scene.model import load_model
 
 __all__ = ["MeshImport"]
 
@@ -24,14 +25,14 @@ class _Worker(QObject):
 
     def run(self):
         try:
-            mesh = load_mesh(self.path)
+            model = load_model(self.path)
         except ValueError as exc:
             self.failed.emit(str(exc))
         except Exception as exc:  # anything trimesh or a codec throws
             reason = " ".join(str(exc).split()) or type(exc).__name__  # one line for the status bar
             self.failed.emit(f"cannot read mesh {self.path!r}: {reason}")
         else:
-            self.done.emit(mesh, self.path)
+            self.done.emit(model, self.path)
 
 
 class MeshImport(QObject):
@@ -60,10 +61,10 @@ class MeshImport(QObject):
         self.thread.wait()
         self.finished.emit()
 
-    def _done(self, mesh, path):
+    def _done(self, model, path):
         self._finish()
         if not self.cancelled:
-            self.done.emit(mesh, path)
+            self.done.emit(model, path)
 
     def _failed(self, msg):
         self._finish()

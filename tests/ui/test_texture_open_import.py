@@ -6,7 +6,7 @@ an OBJ with a map_Kd gives the geometry its own texture, in one undo step."""
 import numpy as np
 from PIL import Image
 
-from renderer.scene import Geometry, Group, Scene, Texture, save_scene
+from renderer.scene import Geometry, Group, Scene, Texture, dumps, save_scene
 
 
 def _png(path, w=2, h=2):
@@ -83,3 +83,46 @@ def test_the_command_line_and_crash_recovery_show_the_warnings(qtbot, win, tmp_p
     _check_opened_with_warnings(third, path, node_id, geometry_id)
     third.doc.undo_stack.setClean()
     third.close()
+
+
+def _textured_obj(folder, image="tex.png"):
+    _png(folder / "tex.png", 4, 2)
+    (folder / "quad.mtl").write_text(f"newmtl skin\nKd 1 1 1\nmap_Kd {image}\n")
+    (folder / "quad.obj").write_text(
+        "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+        "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl skin\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n")
+    return folder / "quad.obj"
+
+
+def _import(qtbot, win, path):
+    before = {n.id for n in win.doc.scene.nodes}
+    win.import_mesh(path)
+    qtbot.waitUntil(lambda: len(win.doc.scene.nodes) == len(before) + 1, timeout=10000)
+    return next(n for n in win.doc.scene.nodes if n.id not in before)
+
+
+def test_importing_an_obj_with_a_map_kd_gives_the_geometry_its_own_texture(qtbot, win, tmp_path):
+    obj = _textured_obj(tmp_path)
+    start = dumps(win.doc.scene)
+    node = _import(qtbot, win, obj)
+    tex = node.texture
+    assert isinstance(tex, Texture) and tex._owner is node
+    assert tex.image == str(tmp_path / "tex.png") and tex.data == (tmp_path / "tex.png").read_bytes()
+    assert tex.error is None and tex.resolve().width == 4
+    assert win.last_warnings == () and "tex.png" in win.statusBar().currentMessage()
+    assert win.doc.undo_stack.count() == 1
+    win.doc.undo_stack.undo()  # one step removes the mesh and its texture
+    assert node not in win.doc.scene and dumps(win.doc.scene) == start
+    win.doc.undo_stack.redo()
+    assert node in win.doc.scene and node.texture is tex and tex.resolve().width == 4
+
+
+def test_an_import_whose_texture_image_is_missing_shows_the_note(qtbot, win, tmp_path):
+    obj = _textured_obj(tmp_path, image="gone.png")
+    node = _import(qtbot, win, obj)
+    assert node.texture is None and node.mesh.uvs is not None
+    assert len(win.last_warnings) == 1 and "gone.png" in win.last_warnings[0]
+    assert "gone.png" in win.statusBar().currentMessage()
+    assert win.warning_box.isVisible() and not win.warning_box.isModal()
+    assert win.last_error is None
+    win.warning_box.close()
