@@ -126,3 +126,18 @@ def test_an_import_whose_texture_image_is_missing_shows_the_note(qtbot, win, tmp
     assert win.warning_box.isVisible() and not win.warning_box.isModal()
     assert win.last_error is None
     win.warning_box.close()
+
+
+def test_opening_a_mesh_from_the_command_line_shows_its_notes(qtbot, win, tmp_path):
+    from app.main import open_window
+
+    obj = _textured_obj(tmp_path, image="gone.png")
+    w = open_window(str(obj))
+    qtbot.addWidget(w)
+    geo = next(n for n in w.doc.scene.nodes if isinstance(n, Geometry))
+    assert geo.texture is None and geo.mesh.uvs is not None
+    assert len(w.last_warnings) == 1 and "gone.png" in w.last_warnings[0]
+    assert "gone.png" in w.statusBar().currentMessage() and w.warning_box.isVisible()
+    w.warning_box.close()
+    w.doc.undo_stack.setClean()
+    w.close()
