@@ -78,10 +78,5 @@ def _restore_texture(tex, fields: dict, image_state) -> None:
     """The fields, then the image bytes and the resolved image exactly as captured (the same
     bytes object, so the resolved image's key matches and nothing is read or decoded again)."""
     data, resolved = image_state
-    bytes_changed = tex._data is not data
-    tex._data = data
-    image_changed = tex.image != fields["image"]
-    tex.set_fields(**fields)  # (a new image resets what it resolved to, and says so)
-    if bytes_changed and not image_changed:
-        tex._changed("image")  # the same file name with other bytes: redraw it
-    tex._resolved = resolved
+    tex.set_fields(**fields)  # (a new image resets its bytes and what it resolved to)
+    tex.restore_image(data, resolved)

@@ -182,9 +182,13 @@ class Texture(Node):
     def uniform_field(cls, field: str) -> bool:
         return field not in cls.FEATURE_FIELDS
 
+    _keep_data = False  # set while set_image / restore_image put bytes with their image
+
     def _changed(self, what: str) -> None:
         if what == "image":
             self._resolved = None
+            if not self._keep_data:  # a new file name: the old file's bytes are not its bytes
+                self._data = None
         super()._changed(what)
         if self._owner is not None:
             self._owner._changed("texture." + what)
@@ -208,6 +212,7 @@ class Texture(Node):
             img = imaging.decode_image(data, os.path.basename(checked))
         old = (self.image, self._data, self._resolved)
         self._data = data
+        self._keep_data = True
         try:
             if self.image == checked:
                 self._changed("image")
@@ -216,7 +221,22 @@ class Texture(Node):
         except ValueError:
             self.__dict__["_f_image"], self._data, self._resolved = old
             raise
+        finally:
+            self._keep_data = False
         self._resolved = (self._key(), img, None)
+
+    def restore_image(self, data: bytes | None, resolved) -> None:
+        """Undo's hook: the image bytes and what they resolved to exactly as captured (the
+        same bytes object, so nothing is read or decoded again); says so when they changed."""
+        changed = data is not self._data
+        self._data = data
+        if changed:
+            self._keep_data = True
+            try:
+                self._changed("image")
+            finally:
+                self._keep_data = False
+        self._resolved = resolved
 
     def attach_data(self, data: bytes) -> None:
         """The loader's hook: the embedded bytes of the image (decoded on first use)."""

@@ -130,3 +130,22 @@ def test_shared_nodes_in_the_subtree_stay_shared_in_the_copy():
     c = clone(root)
     assert c.children[0].children[0] is c.children[1].children[0]
     assert c.children[0].children[0] is not tex
+
+
+def test_a_new_image_name_drops_the_old_images_bytes(tmp_path):
+    """Assigning ``image`` (not set_image) used to keep the previous file's bytes, which were
+    then decoded under the new name: the old picture under the new file's name."""
+    from PIL import Image
+
+    from renderer.scene import Texture
+
+    red, blue = tmp_path / "red.png", tmp_path / "blue.png"
+    Image.new("RGB", (4, 4), (255, 0, 0)).save(red)
+    Image.new("RGB", (4, 4), (0, 0, 255)).save(blue)
+    t = Texture("t")
+    t.set_image(str(red))
+    assert t.data is not None and tuple(t.resolve().pixels[0, 0]) == (255, 0, 0)
+    t.set_fields(image=str(blue))
+    assert t.data is None and tuple(t.resolve().pixels[0, 0]) == (0, 0, 255)
+    t.image = str(red)
+    assert tuple(t.resolve().pixels[0, 0]) == (255, 0, 0)
