@@ -24,6 +24,7 @@ from OpenGL import GL
 from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
 from .features.texture import DEBUG_VIEWS
+from .features.texture import stale as texture_stale
 from .outline import OutlinePass, partition
 from .passes import Frame, MainPass
 from .program import ProgramCache
@@ -126,14 +127,11 @@ def _is_rigid(m: np.ndarray) -> bool:
     )
 
 
-def _formats_changed(rl) -> bool:
-    """True when a texture's new image has another base format (RGB, RGBA) than its program
-    was made for: a new image is uniform-only unless that changes."""
-    for g in rl.groups:
-        t = g.texture
-        if t is not None and t.resolve().format != g.program.part("texture").format:
-            return True
-    return False
+def _textures_stale(rl) -> bool:
+    """True when a texture no longer fits the program made for it (``features.texture.stale``:
+    a new image of another base format, a raw matrix that became projective): those are
+    uniform-only fields unless that happens."""
+    return any(g.texture is not None and texture_stale(g) for g in rl.groups)
 
 
 class Renderer:
@@ -183,7 +181,7 @@ class Renderer:
         ov = tuple(sorted(overrides.items()))
         key = (scene.topology_version, scene.state_version, cache.rebuilds, ov)
         entry = self._lists.get(scene.serial)
-        if entry is None or entry[1] != key or _formats_changed(entry[2]):
+        if entry is None or entry[1] != key or _textures_stale(entry[2]):
             rl = build_render_list(scene, dict(ov))
             entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}]
             self._collect()

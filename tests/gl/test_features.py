@@ -227,3 +227,21 @@ def test_an_image_larger_than_the_texture_limit_is_scaled_down_with_a_warning(dr
         assert draw.stats.warnings == []  # said once, not every frame
     finally:
         renderer.gpu._max_texture_size = old
+
+
+def test_a_raw_texture_matrix_turning_projective_rebuilds_and_matches_opengl(draw, draw_legacy):
+    """The raw matrix is uniform-only, but a last row other than (0, 0, 0, 1) makes q differ
+    from 1: the program must divide by q, so that edit rebuilds the list."""
+    import texture_cases
+
+    tex = Texture("t", matrix_mode="matrix", min_filter="linear", env_mode="replace")
+    scene, _, _ = _scene(tex)
+    draw(scene, VIEW, PROJ)
+    m = np.eye(4)
+    m[3] = (0.4, 0.3, 0.0, 1.0)
+    tex.matrix = tuple(m.reshape(-1))
+    ours = draw(scene, VIEW, PROJ)
+    assert draw.stats.rebuilt and draw.stats.uploaded_instances == 0
+    texture_cases.compare(ours, draw_legacy(scene, VIEW, PROJ))
+    tex.matrix = tuple(np.eye(4).reshape(-1))
+    texture_cases.compare(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ))

@@ -20,7 +20,7 @@ from OpenGL import GL
 
 from .base import Feature
 
-__all__ = ["TEXTURE", "TextureKey", "DEBUG_VIEWS"]
+__all__ = ["TEXTURE", "TextureKey", "DEBUG_VIEWS", "projective", "stale"]
 
 DEBUG_VIEWS = ("off", "levels", "texel_ratio")
 _ENV = {"modulate": 0, "decal": 1, "blend": 2, "replace": 3, "add": 4, "combine": 5}
@@ -42,10 +42,27 @@ class TextureKey:
     has_uv: bool = False
     own: bool = False
     debug: str = "off"
+    projective: bool = False  # q may differ from 1: q generated, or a raw matrix's last row
 
     @property
     def eye_linear(self) -> bool:
         return "eye_linear" in self.texgen and not self.own
+
+
+def projective(t) -> bool:
+    """Whether ``t``'s q coordinate can differ from 1 (then s and t are divided by it per
+    fragment): q is generated, or the raw texture matrix's last row is not (0, 0, 0, 1)."""
+    if t.texgen_q != "off":
+        return True
+    return t.matrix_mode == "matrix" and tuple(t.matrix[12:]) != (0.0, 0.0, 0.0, 1.0)
+
+
+def stale(group) -> bool:
+    """True when the group's texture no longer fits its program: its image's base format
+    (RGB, RGBA) or whether q is projective changed through a uniform-only field (the image,
+    the raw matrix), so the render list must be rebuilt."""
+    t, key = group.texture, group.program.part("texture")
+    return t.resolve().format != key.format or projective(t) != key.projective
 
 
 class Texturing(Feature):
@@ -67,14 +84,14 @@ class Texturing(Feature):
         return TextureKey(format=t.resolve().format, env_mode=t.env_mode, combine=combine,
                           texgen=(t.texgen_s, t.texgen_t, t.texgen_r, t.texgen_q),
                           has_uv=ctx.mesh.uvs is not None, own=t._owner is not None,
-                          debug=debug)
+                          debug=debug, projective=projective(t))
 
     def defines(self, key):
         s, t, r, q = key.texgen
         d = {"TEXTURE": 1, "TEX_RGBA": int(key.format == "rgba"), "ENV_MODE": _ENV[key.env_mode],
              "TEXGEN_S": _GEN[s], "TEXGEN_T": _GEN[t], "TEXGEN_R": _GEN[r], "TEXGEN_Q": _GEN[q],
              "TEX_HAS_UV": int(key.has_uv), "TEX_OWN": int(key.own),
-             "TEX_DEBUG": DEBUG_VIEWS.index(key.debug)}
+             "TEX_DEBUG": DEBUG_VIEWS.index(key.debug), "TEX_PROJECTIVE": int(key.projective)}
         d["TEX_EYE"] = int(key.eye_linear or "sphere_map" in key.texgen)
         if key.combine is not None:
             frgb, falpha, srgb, orgb, salpha, oalpha = key.combine

@@ -1,6 +1,6 @@
     {
         vec4 Cf = c;  // the primary colour, lit
-        vec4 Ct = textureProj(u_tex, v_texcoord);  // an RGB texture reads alpha 1
+        vec4 Ct = TEX_LOOKUP(u_tex);  // an RGB texture reads alpha 1
 #if ENV_MODE == 0
         c = Cf * Ct;                                        // GL_MODULATE
 #elif ENV_MODE == 1
@@ -65,12 +65,12 @@
 #endif
 #if TEX_DEBUG == 1
         // which mip level is sampled: the tint texture has one solid colour per level
-        vec4 tint = textureProj(u_tex_tint, v_texcoord);
+        vec4 tint = TEX_LOOKUP(u_tex_tint);
         float luma = dot(c.rgb, vec3(0.299, 0.587, 0.114));
         c.rgb = tint.rgb * (0.45 + 0.55 * luma);
 #elif TEX_DEBUG == 2
         // texels per pixel: log2 of the footprint, blue (magnified) - green (1:1) - red
-        vec2 st = v_texcoord.xy / v_texcoord.w * u_tex_size;
+        vec2 st = TEX_ST * u_tex_size;
         float rho = max(length(dFdx(st)), length(dFdy(st)));
         float lam = clamp(log2(max(rho, 1e-6)) / 3.0, -1.0, 1.0);
         c.rgb = lam < 0.0 ? mix(vec3(0.0, 0.8, 0.0), vec3(0.1, 0.2, 1.0), -lam)

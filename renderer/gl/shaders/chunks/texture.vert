@@ -49,5 +49,9 @@
 #elif TEXGEN_Q == 2
         tc.q = dot(u_eye_plane[3], TEX_EYE_POINT);
 #endif
+#if TEX_PROJECTIVE
         v_texcoord = u_texture_matrix * tc;
+#else
+        v_texcoord = (u_texture_matrix * tc).st;
+#endif
     }

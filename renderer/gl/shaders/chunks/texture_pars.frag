@@ -1,5 +1,13 @@
 // The texture environment (OpenGL 2.1 tables 3.22-3.24), for an RGB or RGBA texture on unit 0.
-in vec4 v_texcoord;
+#if TEX_PROJECTIVE
+in vec4 v_texcoord;  // (s, t, r, q): divided by q per fragment
+  #define TEX_LOOKUP(sampler) textureProj(sampler, v_texcoord)
+  #define TEX_ST (v_texcoord.xy / v_texcoord.w)
+#else
+in vec2 v_texcoord;  // q is 1 everywhere (no q generation, an affine texture matrix)
+  #define TEX_LOOKUP(sampler) texture(sampler, v_texcoord)
+  #define TEX_ST v_texcoord
+#endif
 uniform sampler2D u_tex;
 uniform sampler2D u_tex_tint;   // debug view "levels": each mip level one solid colour
 uniform vec4 u_env_color;       // GL_TEXTURE_ENV_COLOR (Cc, Ac)

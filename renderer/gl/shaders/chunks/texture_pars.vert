@@ -3,4 +3,8 @@
 uniform vec4 u_object_plane[4];  // GL_OBJECT_PLANE of s, t, r, q
 uniform vec4 u_eye_plane[4];     // GL_EYE_PLANE of s, t, r, q, already times M^-1
 uniform mat4 u_texture_matrix;   // GL_TEXTURE
+#if TEX_PROJECTIVE
 out vec4 v_texcoord;
+#else
+out vec2 v_texcoord;
+#endif
