@@ -51,7 +51,10 @@
 #endif
 #if TEX_PROJECTIVE
         v_texcoord = u_texture_matrix * tc;
-#else
-        v_texcoord = (u_texture_matrix * tc).st;
+#else  // q stays 1: only the s and t rows of the matrix matter (and r is 0 unless generated)
+        v_texcoord = tc.s * u_texture_matrix[0].xy + tc.t * u_texture_matrix[1].xy + u_texture_matrix[3].xy;
+  #if TEXGEN_R
+        v_texcoord += tc.p * u_texture_matrix[2].xy;
+  #endif
 #endif
     }
