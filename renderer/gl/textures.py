@@ -48,6 +48,14 @@ def anisotropy_limit() -> float:
     return _anisotropy_limit
 
 
+def _wrap(mode: str, mag: str, min_: str) -> int:
+    """The sampler's wrap mode.  GL_CLAMP samples as clamp to border (a linear filter at the
+    edge puts half its weight on the border colour, as OpenGL 2.1 says); the shader clamps the
+    coordinate, to [0, 1] for linear filtering and to the edge texels' centres for nearest
+    filtering (which never reaches the border at a coordinate in [0, 1])."""
+    return GL.GL_CLAMP_TO_BORDER if mode == "clamp" else _WRAP[mode]
+
+
 class _Sampled:
     def __init__(self):
         self.id = int(GL.glGenTextures(1))
@@ -58,8 +66,8 @@ class _Sampled:
             return
         wrap_s, wrap_t, border, mag, min_, aniso = params
         GL.glBindTexture(GL.GL_TEXTURE_2D, self.id)
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, _WRAP[wrap_s])
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, _WRAP[wrap_t])
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_S, _wrap(wrap_s, mag, min_))
+        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_WRAP_T, _wrap(wrap_t, mag, min_))
         GL.glTexParameterfv(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_BORDER_COLOR, np.asarray(border, np.float32))
         GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, _FILTER[mag])
         GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, _FILTER[min_])

@@ -9,7 +9,10 @@ with its functions, sources, operands and scales), texture-coordinate generation
 texture matrix (``GL_TEXTURE`` matrix mode: offset, rotation, scale, or a raw matrix).
 
 A ``Texture`` node textures the geometry below it that has no texture of its own (the nearest
-one wins, as the last ``glBindTexture`` would); ``Geometry.texture`` is a geometry's own.  Eye
+one wins); ``Geometry.texture`` is a geometry's own.  A node holds both what OpenGL keeps in the
+texture object (image, wrap, filters) and what it keeps in the texture unit (environment,
+texgen, the texture matrix): a nearer Texture replaces all of it, so a geometry's own texture
+made in the app starts as a copy of the one in scope.  Eye
 planes are given in the coordinates where the node sits (the modelview current at its place
 in the graph, as ``glTexGen(GL_EYE_PLANE)`` transforms by the modelview current when it is
 called), and the texture matrix is applied after generation, as OpenGL does.
@@ -38,7 +41,9 @@ __all__ = ["Texture", "WRAP_MODES", "MIN_FILTERS", "MAG_FILTERS", "ENV_MODES", "
            "COMBINE_ALPHA", "COMBINE_SOURCES", "RGB_OPERANDS", "ALPHA_OPERANDS", "TEXGEN_MODES",
            "TEXGEN_PRESETS", "texture_matrix"]
 
-WRAP_MODES = ("repeat", "clamp_to_edge", "clamp_to_border", "mirrored_repeat")
+# "clamp" is the course's GL_CLAMP: coordinates clamped to [0, 1], so a linear filter at the
+# edge mixes in the border colour (gone from core OpenGL; the renderer clamps in the shader)
+WRAP_MODES = ("repeat", "clamp", "clamp_to_edge", "clamp_to_border", "mirrored_repeat")
 MAG_FILTERS = ("nearest", "linear")
 MIN_FILTERS = ("nearest", "linear", "nearest_mipmap_nearest", "linear_mipmap_nearest",
                "nearest_mipmap_linear", "linear_mipmap_linear")

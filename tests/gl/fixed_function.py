@@ -88,7 +88,7 @@ def _draw_mesh(mesh, color, line_mode: bool) -> None:
 
 
 # --- textures -----------------------------------------------------------------------------------
-_WRAP = {"repeat": GL.GL_REPEAT, "clamp_to_edge": GL.GL_CLAMP_TO_EDGE,
+_WRAP = {"repeat": GL.GL_REPEAT, "clamp": GL.GL_CLAMP, "clamp_to_edge": GL.GL_CLAMP_TO_EDGE,
          "clamp_to_border": GL.GL_CLAMP_TO_BORDER, "mirrored_repeat": GL.GL_MIRRORED_REPEAT}
 _FILTER = {"nearest": GL.GL_NEAREST, "linear": GL.GL_LINEAR,
            "nearest_mipmap_nearest": GL.GL_NEAREST_MIPMAP_NEAREST,

@@ -245,3 +245,20 @@ def test_a_raw_texture_matrix_turning_projective_rebuilds_and_matches_opengl(dra
     texture_cases.compare(ours, draw_legacy(scene, VIEW, PROJ))
     tex.matrix = tuple(np.eye(4).reshape(-1))
     texture_cases.compare(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ))
+
+
+def test_switching_a_wrap_mode_to_gl_clamp_rebuilds_and_matches_opengl(draw, draw_legacy):
+    """Wrap modes are sampler state (uniform-only), except GL_CLAMP, which the shader clamps."""
+    import texture_cases
+
+    tex = Texture("t", min_filter="linear", scale=(2.0, 2.0), offset=(-0.5, -0.5),
+                  border_color=(0.9, 0.1, 0.8, 1.0))
+    scene, _, _ = _scene(tex)
+    draw(scene, VIEW, PROJ)
+    tex.wrap_s = "clamp_to_edge"
+    draw(scene, VIEW, PROJ)
+    assert not draw.stats.rebuilt
+    tex.set_fields(wrap_s="clamp", wrap_t="clamp")
+    ours = draw(scene, VIEW, PROJ)
+    assert draw.stats.rebuilt and draw.stats.uploaded_instances == 0
+    texture_cases.compare(ours, draw_legacy(scene, VIEW, PROJ))

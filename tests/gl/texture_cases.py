@@ -256,12 +256,13 @@ def _scope_case(kind: str) -> tuple:
 
 def _cases() -> dict:
     c: dict = {}
-    wraps = ("repeat", "clamp_to_edge", "clamp_to_border", "mirrored_repeat")
+    wraps = ("repeat", "clamp", "clamp_to_edge", "clamp_to_border", "mirrored_repeat")
     for filt in ("nearest", "linear"):
         for w in wraps:
             c[f"wrap-{w}-{filt}"] = lambda w=w, f=filt: _wrap_case(w, w, f)
         c[f"wrap-repeat-border-{filt}"] = lambda f=filt: _wrap_case("repeat", "clamp_to_border", f)
         c[f"wrap-mirrored-edge-{filt}"] = lambda f=filt: _wrap_case("mirrored_repeat", "clamp_to_edge", f)
+        c[f"wrap-clamp-repeat-{filt}"] = lambda f=filt: _wrap_case("clamp", "repeat", f)
     for filt in ("nearest", "linear"):
         c[f"mag-{filt}"] = lambda f=filt: _quad_case(_mag(mag_filter=f), tilt=20.0)
     # 3 texels a pixel on a 200-pixel window, pixel centres a quarter texel off texel centres
@@ -275,6 +276,10 @@ def _cases() -> dict:
     ground = rgb_image(64, seed=3, block=8)
     for filt in MIN_FILTERS:
         c[f"min-{filt}-ground"] = lambda f=filt: _ground_case(image_texture(ground, "rgb64g", min_filter=f))
+    for filt in ("linear_mipmap_linear", "nearest_mipmap_nearest"):  # GL_CLAMP while minifying
+        c[f"wrap-clamp-{filt}-ground"] = lambda f=filt: _ground_case(image_texture(
+            ground, "rgb64g", min_filter=f, wrap_s="clamp", wrap_t="clamp", scale=(1.6, 1.6),
+            offset=(-0.3, -0.3), border_color=(0.9, 0.1, 0.8, 1.0)))
     for a in (1.0, 4.0, 16.0):
         # 1.25 texels a pixel across, 20 up: the footprint is 16 times longer than wide
         c[f"aniso-{a:g}"] = lambda a=a: _fullscreen_case(image_texture(

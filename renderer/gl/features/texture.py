@@ -43,6 +43,7 @@ class TextureKey:
     own: bool = False
     debug: str = "off"
     projective: bool = False  # q may differ from 1: q generated, or a raw matrix's last row
+    clamp: tuple = (False, False)  # GL_CLAMP on s, t: coordinates clamped to [0, 1] here
 
     @property
     def eye_linear(self) -> bool:
@@ -57,12 +58,19 @@ def projective(t) -> bool:
     return t.matrix_mode == "matrix" and tuple(t.matrix[12:]) != (0.0, 0.0, 0.0, 1.0)
 
 
+def clamps(t) -> tuple[bool, bool]:
+    """GL_CLAMP on s and t (core OpenGL has none: the shader clamps the coordinate to [0, 1]
+    and the sampler, clamp to border, mixes in the border colour at the edge)."""
+    return (t.wrap_s == "clamp", t.wrap_t == "clamp")
+
+
 def stale(group) -> bool:
     """True when the group's texture no longer fits its program: its image's base format
-    (RGB, RGBA) or whether q is projective changed through a uniform-only field (the image,
-    the raw matrix), so the render list must be rebuilt."""
+    (RGB, RGBA), whether q is projective or a wrap mode is GL_CLAMP changed through a
+    uniform-only field (the image, the raw matrix, the wrap), so the list must be rebuilt."""
     t, key = group.texture, group.program.part("texture")
-    return t.resolve().format != key.format or projective(t) != key.projective
+    return t.resolve().format != key.format or projective(t) != key.projective or \
+        clamps(t) != key.clamp
 
 
 class Texturing(Feature):
@@ -84,14 +92,15 @@ class Texturing(Feature):
         return TextureKey(format=t.resolve().format, env_mode=t.env_mode, combine=combine,
                           texgen=(t.texgen_s, t.texgen_t, t.texgen_r, t.texgen_q),
                           has_uv=ctx.mesh.uvs is not None, own=t._owner is not None,
-                          debug=debug, projective=projective(t))
+                          debug=debug, projective=projective(t), clamp=clamps(t))
 
     def defines(self, key):
         s, t, r, q = key.texgen
         d = {"TEXTURE": 1, "TEX_RGBA": int(key.format == "rgba"), "ENV_MODE": _ENV[key.env_mode],
              "TEXGEN_S": _GEN[s], "TEXGEN_T": _GEN[t], "TEXGEN_R": _GEN[r], "TEXGEN_Q": _GEN[q],
              "TEX_HAS_UV": int(key.has_uv), "TEX_OWN": int(key.own),
-             "TEX_DEBUG": DEBUG_VIEWS.index(key.debug), "TEX_PROJECTIVE": int(key.projective)}
+             "TEX_DEBUG": DEBUG_VIEWS.index(key.debug), "TEX_PROJECTIVE": int(key.projective),
+             "TEX_CLAMP_S": int(key.clamp[0]), "TEX_CLAMP_T": int(key.clamp[1])}
         d["TEX_EYE"] = int(key.eye_linear or "sphere_map" in key.texgen)
         if key.combine is not None:
             frgb, falpha, srgb, orgb, salpha, oalpha = key.combine
@@ -152,6 +161,9 @@ class Texturing(Feature):
         GL.glUniform4fv(prog.loc("u_eye_plane"), 4, eye)
         GL.glUniformMatrix4fv(prog.loc("u_texture_matrix"), 1, GL.GL_TRUE, tm)
         GL.glUniform2f(prog.loc("u_tex_size"), tex.width, tex.height)
+        if key.clamp != (False, False):
+            GL.glUniform2f(prog.loc("u_clamp_nearest"), float(node.mag_filter == "nearest"),
+                           float(node.min_filter.startswith("nearest")))
 
 
 TEXTURE = Texturing()
