@@ -121,7 +121,7 @@ def example_sphere_map() -> Scene:
     return _texgen_sphere("sphere_map", TEXGEN_PRESETS["Figure 3.3 (b)"], "GL_SPHERE_MAP")
 
 
-MIPMAP_REPEATS = 32.0  # checker tiles along each receding plane
+MIPMAP_REPEATS = 40.0  # checkerboard images along each receding plane (2 across it)
 
 
 def example_mipmap() -> Scene:
@@ -134,13 +134,13 @@ def example_mipmap() -> Scene:
     cam = root.add_child(Camera("Camera", fovy=60, near=0.1, far=200, eye=(0.0, 1.2, 4.0),
                                 center=(0.0, 0.0, -30.0)))
     scene.active_camera = cam
-    image = _image("fine_checker")
+    image = _image("checkerboard")  # 8 x 8 squares: 16 across a plane, square tiles of 0.25
     for x, label, min_filter in ((-2.1, "(b) GL_LINEAR, no mipmaps", "linear"),
                                  (2.1, "(c) GL_LINEAR_MIPMAP_LINEAR", "linear_mipmap_linear")):
         t = root.add_child(Transform(translation=(x, 0.0, -38.0), name=f"glTranslatef({x:g}, 0, -38)"))
         tex = t.add_child(Texture(label, image=image, min_filter=min_filter, mag_filter="linear",
                                   wrap_s="repeat", wrap_t="repeat", mipmap_filter="box",
-                                  scale=(MIPMAP_REPEATS / 20.0, MIPMAP_REPEATS)))
+                                  scale=(MIPMAP_REPEATS / 20.0, MIPMAP_REPEATS)))  # (2, 40)
         tex.add_child(Geometry("plane", f"plane {label[:3]}",
                                params={"width": 4.0, "depth": 80.0, "divisions": 8}))
     return scene
