@@ -1,7 +1,8 @@
 """2,000 frames of the offscreen renderer while nodes are added, removed and edited between
 frames: no GL error in any frame, and every 250 frames, once what was added is removed again,
-the GPU cache holds as many meshes and draw groups as at the start and every buffer and VAO it
-ever made for the removed nodes is deleted (``glIsBuffer``/``glIsVertexArray`` false).
+the GPU cache holds as many meshes and draw groups as at the start and every buffer, VAO and
+texture it ever made for the removed nodes is deleted (``glIsBuffer``/``glIsVertexArray``/
+``glIsTexture`` false).  Textures come and go too: Texture nodes, own textures, new images.
 Prints the numbers."""
 
 import random
@@ -11,9 +12,11 @@ import pytest
 from OpenGL import GL
 
 from renderer.examples import build_example
-from renderer.scene import Geometry, Group, Light, Material, RenderState, Transform
+from renderer.scene import Geometry, Group, Light, Material, RenderState, Texture, Transform
 
 FRAMES, ROUND = 2000, 250
+_IMAGES = ["builtin:checkerboard", "builtin:bricks", "builtin:uv_grid", "builtin:decal", "builtin:mip_test"]
+_MINS = ["linear", "nearest_mipmap_nearest", "linear_mipmap_linear"]
 _PRIMS = [("sphere", {"slices": (3, 24), "stacks": (2, 12)}), ("torus", {"sides": (3, 12), "rings": (3, 16)}),
           ("plane", {"divisions": (1, 8)}), ("cone", {"slices": (3, 16)}), ("cube", {}),
           ("course_sphere", {}), ("cylinder", {"slices": (3, 16)})]
@@ -47,7 +50,8 @@ def _live_ids(r):
     bufs = {b for mb in r.gpu.meshes.values() for b in mb.buffers()}
     bufs |= {ib.vbo for ib in r.gpu.instances.values()}
     vaos = {va.vao for va in r.gpu.vaos.values()} | ({r.gpu._empty_vao} - {0})
-    return bufs, vaos
+    texs = {t.id for t in r.gpu.textures.values()} | {t.id for t in r.gpu.tints.values()}
+    return bufs, vaos, texs
 
 
 @pytest.mark.timeout(3600)
@@ -71,7 +75,7 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
     baseline = (len(r.gpu.meshes), len(r.gpu.instances))
     rng = random.Random(2026)
     added: list[tuple] = []  # (parent, node) added by the churn
-    seen_bufs, seen_vaos = set(), set()
+    seen_bufs, seen_vaos, seen_texs = set(), set(), set()
     counts = {"added": 0, "removed": 0, "edited": 0, "rounds": 0, "draw_calls": 0}
     peak = baseline
     for f in range(1, FRAMES + 1):
@@ -82,8 +86,12 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
                                lambda rg: Transform(translation=(rg.uniform(-2, 2), 0, 0)),
                                lambda rg: RenderState(polygon_mode=rg.choice(["line", "fill", "point"])),
                                lambda rg: Light(position=(0, 2, 2, 1.0)),
-                               lambda rg: Material(diffuse=(rg.random(), 0, 0, 1))])(rng)
-            if isinstance(node, Transform | RenderState):
+                               lambda rg: Material(diffuse=(rg.random(), 0, 0, 1)),
+                               lambda rg: Texture(image=rg.choice(_IMAGES), min_filter=rg.choice(_MINS),
+                                                  texgen_s=rg.choice(("off", "object_linear")))])(rng)
+            if rng.random() < 0.2 and isinstance(node, Geometry):
+                node.texture = Texture(image=rng.choice(_IMAGES), env_mode=rng.choice(("decal", "add")))
+            if isinstance(node, Transform | RenderState | Texture):
                 node.add_child(_geometry(rng))
             parent.add_child(node)
             added.append((parent, node))
@@ -95,7 +103,7 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
             counts["removed"] += 1
         else:
             geoms = [n for _, n in added for n in n.walk() if isinstance(n, Geometry)]
-            kind = rng.choice(["color", "params", "material", "visible", "move"])
+            kind = rng.choice(["color", "params", "material", "visible", "move", "texture"])
             if kind == "move":
                 t = rng.choice([scene.find(i) for i in base_translations])
                 t.translation = (rng.uniform(-1, 1), rng.uniform(-1, 1), 0)
@@ -108,14 +116,20 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
                     g.set_params(**{key: rng.randint(3, 12)})
                 elif kind == "material":
                     g.get_material().shininess = rng.uniform(0, 128)
+                elif kind == "texture":  # an own texture added, re-imaged, re-filtered or dropped
+                    if g.texture is None or rng.random() < 0.3:
+                        g.texture = None if g.texture is not None else Texture(image=rng.choice(_IMAGES))
+                    else:
+                        g.texture.set_fields(image=rng.choice(_IMAGES), min_filter=rng.choice(_MINS))
                 else:
                     g.visible = not g.visible
             counts["edited"] += 1
         stats = frame()
         counts["draw_calls"] += stats.draw_calls
-        bufs, vaos = _live_ids(r)
+        bufs, vaos, texs = _live_ids(r)
         seen_bufs |= bufs
         seen_vaos |= vaos
+        seen_texs |= texs
         peak = (max(peak[0], len(r.gpu.meshes)), max(peak[1], len(r.gpu.instances)))
         if f % ROUND == 0:  # take everything added away again: back to the baseline
             for parent, node in reversed(added):
@@ -127,7 +141,9 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
             frame()
             frame()
             assert (len(r.gpu.meshes), len(r.gpu.instances)) == baseline, f"frame {f}: cache not at baseline"
-            bufs, vaos = _live_ids(r)
+            bufs, vaos, texs = _live_ids(r)
+            leaked_t = [t for t in seen_texs - texs if GL.glIsTexture(t)]
+            assert not leaked_t and not r.gpu.textures, f"frame {f}: {len(leaked_t)} textures left"
             leaked_b = [b for b in seen_bufs - bufs if GL.glIsBuffer(b)]
             leaked_v = [v for v in seen_vaos - vaos if GL.glIsVertexArray(v)]
             assert not leaked_b and not leaked_v, f"frame {f}: {len(leaked_b)} buffers, {len(leaked_v)} VAOs"
@@ -137,6 +153,7 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
     print(f"\nstress churn: {FRAMES} frames, {counts['added']} nodes added, {counts['removed']} removed, "
           f"{counts['edited']} edits, {counts['draw_calls']} draw calls; {counts['rounds']} returns to the "
           f"baseline of {baseline[0]} meshes and {baseline[1]} draw groups (peak {peak[0]} and {peak[1]}), "
-          f"{len(seen_bufs)} buffers and {len(seen_vaos)} VAOs made, all of the removed ones deleted; "
+          f"{len(seen_bufs)} buffers, {len(seen_vaos)} VAOs and {len(seen_texs)} textures made, "
+          "all of the removed ones deleted; "
           f"{len(r.programs)} programs; 0 GL errors")
     assert counts["rounds"] == FRAMES // ROUND and peak[0] > baseline[0] + 5
