@@ -66,13 +66,20 @@ class FileOpsMixin:
         """The notes of a mesh import (``load_model``): what was left out of the mesh ``name``."""
         self.show_warnings("Import mesh", f"{name} is imported, but not all of it:", warnings)
 
+    def document_label(self) -> str:
+        """The document's name as the window title shows it: the file's name, else the label of
+        a scene with no file (an example's name, an imported mesh's), else "Untitled"."""
+        if self.doc.path:
+            return self.doc.title
+        return getattr(self, "_scene_label", None) or self.doc.title
+
     # questions (tests replace these) -----------------------------------------------------
     def ask_save_changes(self) -> str:
         """'save', 'discard' or 'cancel' for unsaved changes."""
         box = QMessageBox(
             QMessageBox.Warning,
             "Unsaved changes",
-            f"{self.doc.title} has unsaved changes. Save them first?",
+            f"{self.document_label()} has unsaved changes. Save them first?",
             QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel,
             self,
         )

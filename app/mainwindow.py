@@ -178,8 +178,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self._title()
 
     def _title(self) -> None:
-        name = self.doc.title if self.doc.path else (getattr(self, "_scene_label", None) or self.doc.title)
-        self.setWindowTitle(f"{name}[*] \u2014 Frustum")
+        self.setWindowTitle(f"{self.document_label()}[*] \u2014 Frustum")
         self.setWindowModified(self.doc.modified)
 
     def _stats(self, st) -> None:
