@@ -69,7 +69,8 @@ def _label(kinds) -> str:
     return f"{kinds[0]} file" if len(kinds) == 1 else "file"
 
 
-def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_MESH_FILE_BYTES) -> Path:
+def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_MESH_FILE_BYTES,
+                   shown: str | None = None) -> Path:
     """Check that ``path`` is a file Frustum may read and return its resolved absolute path.
 
     Parameters
@@ -84,6 +85,9 @@ def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_M
         A folder the resolved file must lie inside (a mesh's references: the mesh's folder).
     max_bytes : int
         Largest size accepted.
+    shown : str, optional
+        The name the messages give the file (a scene's texture images: the bare file name, as
+        the image decoder's messages have it); ``path`` as given when omitted.
 
     Raises
     ------
@@ -102,6 +106,8 @@ def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_M
     if "\0" in text:
         raise ValueError(f"{label} name {text!r} contains a NUL character")
     p = Path(text)
+    if shown is not None:
+        text = shown
     suffix = p.suffix.lower()
     allowed = tuple(s for k in kinds for s in KINDS[k])
     what = " or ".join(kinds)
@@ -109,7 +115,7 @@ def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_M
                          f"(known: {', '.join(allowed)})") if kinds and suffix not in allowed else None
     if within is not None:
         root = Path(os.path.realpath(within))
-        if len(urllib.parse.urlparse(text).scheme) > 1:  # (one letter is a Windows drive)
+        if len(urllib.parse.urlparse(os.fspath(path)).scheme) > 1:  # (one letter: a Windows drive)
             raise ValueError(f"{label} {text!r} is a URL; only file names are read")
         p = root / p
         real = Path(os.path.realpath(p))

@@ -28,6 +28,7 @@ A file whose pixel data is complete but whose trailer is cut (a PNG without ``IE
 from __future__ import annotations
 
 import io
+import os
 import struct
 import warnings
 
@@ -287,4 +288,5 @@ def decode_image(data, name: str = "image") -> Image:
 
 def load_image(path) -> Image:
     """``decode_image`` of the file ``path`` (read with ``read_image_file``)."""
-    return decode_image(read_image_file(path), str(path))
+    text = os.fspath(path) if isinstance(path, (str, os.PathLike)) else str(path)
+    return decode_image(read_image_file(path), os.path.basename(text) or text)

@@ -138,7 +138,9 @@ def read_image_file(path) -> bytes:
         The file is missing, unreadable, not a regular file (a folder, FIFO, device or socket:
         refused at once, never waited on), or larger than ``MAX_FILE_BYTES``.
     """
-    name = label(os.fspath(path) if isinstance(path, os.PathLike) else path)
+    # the bare file name, as ``decode_image``'s messages have it (the full path is in the field)
+    name = label((os.path.basename(os.fspath(path)) or os.fspath(path))
+                 if isinstance(path, (str, os.PathLike)) else path)
     try:
         st = os.stat(path)
     except (OSError, ValueError, TypeError) as exc:

@@ -125,7 +125,8 @@ def check_images(textures, origin: str) -> list[str]:
             try:
                 data = cache.get(ref)
                 if data is None:
-                    real = check_readable(ref, "image")
+                    shown = os.path.basename(ref) or ref  # as the decoder's messages name it
+                    real = check_readable(ref, "image", shown=shown)
                     data = cache[ref] = read_bytes(real, label="image file")
                 tex.attach_data(data)
             except ValueError as exc:

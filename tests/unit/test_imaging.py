@@ -238,7 +238,11 @@ def refused(fn, arg, name=None, seconds=10):
     assert isinstance(err, ImageError), f"expected ImageError, got {err!r}"
     msg = str(err)
     assert "\n" not in msg and msg.startswith("image ")
-    assert str(name if name is not None else arg) in msg
+    # the bare file name, as every image message has it (the full path is in the field)
+    shown = name if name is not None else (os.path.basename(arg) if isinstance(arg, str) else arg)
+    assert str(shown) in msg
+    if name is None and isinstance(arg, str) and os.sep in arg.rstrip(os.sep):
+        assert os.path.dirname(arg) not in msg
     return msg
 
 
@@ -329,13 +333,13 @@ def test_decompression_bombs_are_refused_from_the_header_fast(recwarn):
             PILImage.open(io.BytesIO(jpeg_claiming(10000, 10000)))
 
 
-def test_load_image_names_the_path_and_texture_falls_back(tmp_path):
+def test_load_image_names_the_file_and_texture_falls_back(tmp_path):
     from renderer.scene import Texture
 
     p = tmp_path / "ok.png"
     p.write_bytes(saved(PILImage.fromarray(RGBA), "PNG"))
     img = load_image(p)
-    assert img.name == str(p) and np.array_equal(img.pixels, flip(RGBA))
+    assert img.name == "ok.png" and np.array_equal(img.pixels, flip(RGBA))
     (tmp_path / "cut.png").write_bytes(p.read_bytes()[:100])
     tex = Texture(image=str(tmp_path / "cut.png"))
     assert tex.resolve() is imaging.placeholder()
