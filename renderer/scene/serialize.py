@@ -52,7 +52,7 @@ from .node import Group, Node, Switch, new_id
 from .pool import POOL
 from .scene import Scene
 from .state import STATE_FIELDS, Light, Material, RenderState
-from .texfile import attach_embedded, check_images, texture_dict, texture_values
+from .texfile import attach_embedded, check_embedded_sizes, check_images, texture_dict, texture_values
 from .texture import Texture
 from .transform import Camera, Transform
 
@@ -87,7 +87,7 @@ def _field_values(node: Node, skip=()) -> dict:
     return out
 
 
-def _node_dict(node: Node, base_dir: Path | None) -> dict:
+def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None) -> dict:
     own = node.__dict__
     d = {"id": node._id, "kind": node.kind, "name": own.get("_f_name", "Node"),
          "visible": own.get("_f_visible", True)}
@@ -121,9 +121,9 @@ def _node_dict(node: Node, base_dir: Path | None) -> dict:
             d["mesh"] = mesh
         d["material"] = _field_values(node.material) if node.material is not None else None
         if node.texture is not None:
-            d["texture"] = texture_dict(node.texture, base_dir)
+            d["texture"] = texture_dict(node.texture, base_dir, kept=kept)
     elif isinstance(node, Texture):
-        d.update(texture_dict(node, base_dir, with_name=False))
+        d.update(texture_dict(node, base_dir, with_name=False, kept=kept))
     elif isinstance(node, RenderState):
         d.update(node.overrides())
         d = {k: _jsonable(v) for k, v in d.items()}
@@ -133,20 +133,22 @@ def _node_dict(node: Node, base_dir: Path | None) -> dict:
     return d
 
 
-def scene_to_dict(scene: Scene, base_dir: Path | None = None) -> dict:
+def scene_to_dict(scene: Scene, base_dir: Path | None = None, *, kept: list | None = None) -> dict:
+    """The scene as the file's dict; ``kept``, if given, gets each texture whose image bytes are
+    written only because its image file is gone (see ``texfile``)."""
     return {
         "format": FORMAT,
         "version": VERSION,
         "settings": {k: _jsonable(v) for k, v in scene.settings.overrides().items()},
         "root": scene.root.id,
         "active_camera": scene.active_camera.id if scene.active_camera else None,
-        "nodes": [_node_dict(n, base_dir) for n in scene.root.walk()],
+        "nodes": [_node_dict(n, base_dir, kept) for n in scene.root.walk()],
     }
 
 
-def dumps(scene: Scene, base_dir: Path | None = None) -> str:
-    """The scene file's text (see ``dict_to_text``)."""
-    return dict_to_text(scene_to_dict(scene, base_dir))
+def dumps(scene: Scene, base_dir: Path | None = None, *, kept: list | None = None) -> str:
+    """The scene file's text (see ``dict_to_text``); ``kept`` as for ``scene_to_dict``."""
+    return dict_to_text(scene_to_dict(scene, base_dir, kept=kept))
 
 
 def dict_to_text(d: dict) -> str:
@@ -160,14 +162,43 @@ def dict_to_text(d: dict) -> str:
     return f'{json.dumps(head, allow_nan=False)[:-1]},\n"nodes": [\n{lines}\n]}}\n'
 
 
-def save_scene(scene: Scene, path) -> None:
+def _textures(scene: Scene):
+    for n in scene.root.walk():
+        if isinstance(n, Texture):
+            yield n
+        elif isinstance(n, Geometry) and n.texture is not None:
+            yield n.texture
+
+
+def save_scene(scene: Scene, path, *, warnings: list | None = None) -> None:
     """Write atomically (see ``fileio.atomic_write_text``): an existing file is replaced only
     whole, keeps its permissions, and a symlink is written through.  Mesh files are referred to
     relative to the folder of the file written.  Failures are a ``FileWriteError`` (a
-    ``ValueError``) with one line naming the file and the reason."""
+    ``ValueError``) with one line naming the file and the reason.
+
+    What is saved can be loaded: an embedded image over ``MAX_EMBEDDED_IMAGE_BYTES`` or a file
+    over ``MAX_SCENE_FILE_BYTES`` is refused before anything is written (an existing file is
+    left as it was).  ``warnings``, if given, gets one line for each texture whose image bytes
+    are kept in the file although ``embed`` is off, because its image file is gone."""
     path = Path(path)
     folder = Path(os.path.abspath(os.path.realpath(path) if path.is_symlink() else path)).parent
-    atomic_write_text(path, dumps(scene, folder))
+    try:
+        check_embedded_sizes(_textures(scene))
+    except ValueError as exc:
+        raise FileWriteError(f"cannot save {path}: {exc}") from None
+    kept: list = []
+    text = dumps(scene, folder, kept=kept)
+    size = len(text.encode("utf-8")) if len(text) * 4 > MAX_SCENE_FILE_BYTES else len(text)
+    if size > MAX_SCENE_FILE_BYTES:
+        raise FileWriteError(f"cannot save {path}: the scene file would be {size / 2**20:,.1f} MB, "
+                             f"larger than the {MAX_SCENE_FILE_BYTES / 2**20:,.0f} MB a scene file "
+                             "may be (embedded images count 4/3 of their size)")
+    atomic_write_text(path, text)
+    if warnings is not None:
+        for tex in kept:
+            warnings.append(f"{path.name}: texture {quote(tex.name, 60)}: its image file "
+                            f"{quote(os.path.basename(tex.image) or tex.image, 80)} is gone, so its "
+                            "image is kept in the scene file although 'embed' is off")
 
 
 # reading ---------------------------------------------------------------------------------------
@@ -350,12 +381,12 @@ def _make_node(d: dict, where: str, base_dir: Path | None, textures: list | None
                 if "name" not in tex:
                     values["name"] = f"{node.name} texture"
                 own = Texture.from_values(new_id(), values)
-                attach_embedded(own, tex, tw)
+                _attach(own, tex, tw)
                 node.texture = own
                 textures.append((f"{where} own texture", own))
         elif kind == "texture":
             node = Texture.from_values(nid, texture_values(d, base_dir), _SKIP_TEXTURE)
-            attach_embedded(node, d, where)
+            _attach(node, d, where)
             textures.append((f"{where} texture", node))
         elif kind == "transform":
             mode = d.get("mode", "components")
@@ -378,6 +409,14 @@ def _make_node(d: dict, where: str, base_dir: Path | None, textures: list | None
     except (ValueError, TypeError, OverflowError) as exc:
         raise SceneFormatError(f"{where}: {str(exc)[:300]}") from None
     return node
+
+
+def _attach(tex: Texture, d: dict, where) -> None:
+    """``attach_embedded``, whose message already names ``where`` (not to be prefixed again)."""
+    try:
+        attach_embedded(tex, d, where)
+    except ValueError as exc:
+        raise SceneFormatError(str(exc)) from None
 
 
 def _is_id(v) -> bool:

@@ -9,9 +9,18 @@ texture is written inline under the geometry's ``"texture"`` key, as its own mat
   when no relative path exists, another drive on Windows); read back relative to the scene
   file's folder and kept absolute in memory;
 * with the image file's bytes as base64 under ``"data"`` when ``embed`` is true, or when the
-  image cannot be read back from a file of its own (an image inside a GLB, ``model.glb#image0``).
+  image cannot be read back from a file of its own: an image inside a GLB
+  (``model.glb#image0``), or an image file that is gone (or is no longer a readable regular
+  file) while the texture still holds its bytes -- unticking ``embed`` must not throw the
+  picture away; ``texture_dict`` reports those textures (``kept``) and ``save_scene`` says so
+  in one warning line each.
   ``data`` is decoded strictly (``validate=True``) and may not exceed
   ``MAX_EMBEDDED_IMAGE_BYTES``; a bad ``data`` refuses the file like any bad field.
+
+What saves, loads: ``MAX_EMBEDDED_IMAGE_BYTES`` is the largest image whose base64 (4/3 of it)
+fits the scene-file limit (``MAX_SCENE_FILE_BYTES``, 256 MiB: 192 MiB of image), and
+``save_scene`` refuses, before anything is written, an embedded image over it
+(``check_embedded_sizes``) or a file text over the scene-file limit.
 
 A missing or corrupt image does not refuse the file: the scene loads, the texture resolves to
 the placeholder, and the loader reports one warning line per broken texture
@@ -26,15 +35,19 @@ from __future__ import annotations
 import base64
 import binascii
 import os
+import stat
 from pathlib import Path
 
 from .fields import fields_of, quote
+from .limits import MAX_SCENE_FILE_BYTES
 from .texture import BUILTIN_PREFIX, Texture
 
 __all__ = ["MAX_EMBEDDED_IMAGE_BYTES", "texture_dict", "texture_values", "attach_embedded",
-           "check_images"]
+           "check_images", "embeds_data", "check_embedded_sizes"]
 
-MAX_EMBEDDED_IMAGE_BYTES = 64 * 1024 * 1024  # the decoded bytes of one embedded image
+MB = 1024 * 1024
+#: the decoded bytes of one embedded image: the most whose base64 fits a scene file
+MAX_EMBEDDED_IMAGE_BYTES = MAX_SCENE_FILE_BYTES // 4 * 3
 
 
 def _relative(ref: str, base_dir: Path | None) -> str:
@@ -56,9 +69,54 @@ def _readable_as_file(ref: str) -> bool:
     return Path(ref).suffix.lower() in IMAGE_SUFFIXES
 
 
-def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True) -> dict:
+def _file_usable(ref: str) -> bool:
+    """True when the image file ``ref`` is there to be read back: a readable regular file."""
+    try:
+        st = os.stat(ref)
+    except (OSError, ValueError):
+        return False
+    return stat.S_ISREG(st.st_mode) and os.access(ref, os.R_OK)
+
+
+def embeds_data(tex: Texture) -> str | None:
+    """Why ``tex``'s bytes go into the scene file: ``"embed"`` (asked for), ``"inside"`` (an
+    image inside another file, ``model.glb#image0``), ``"gone"`` (the image file is missing or
+    not a readable regular file, and the bytes are all that is left), or None (not written)."""
+    ref = tex.image
+    if tex.data is None or ref.startswith(BUILTIN_PREFIX):
+        return None
+    if tex.embed:
+        return "embed"
+    if not _readable_as_file(ref):
+        return "inside"
+    if not _file_usable(ref):
+        return "gone"
+    return None
+
+
+def _size(n: int) -> str:
+    return f"{n / MB:,.1f} MB" if n >= MB // 10 else f"{n:,} bytes"
+
+
+def check_embedded_sizes(textures) -> None:
+    """``ValueError`` (one line naming the texture, the image's size and the limit) for the
+    first texture whose bytes would be embedded and are over ``MAX_EMBEDDED_IMAGE_BYTES``: a
+    file holding it could never be opened again."""
+    limit = MAX_EMBEDDED_IMAGE_BYTES
+    for tex in textures:
+        if embeds_data(tex) is not None and len(tex.data) > limit:
+            raise ValueError(
+                f"texture {quote(tex.name, 60)}: its image ({os.path.basename(tex.image) or tex.image}) is "
+                f"{_size(len(tex.data))}, larger than the {_size(limit)} limit for an image embedded "
+                "in a scene file; untick 'embed' to refer to the image file instead")
+
+
+def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True,
+                 kept: list | None = None) -> dict:
     """Every field of ``tex`` (``name`` and ``visible`` too when ``with_name``), the image
-    relative to ``base_dir``, and ``data`` when the bytes must travel with the file."""
+    relative to ``base_dir``, and ``data`` when the bytes must travel with the file
+    (``embeds_data``); a texture whose bytes are kept only because its image file is gone is
+    appended to ``kept`` (if given)."""
     own = tex.__dict__
     out = {}
     for k, f in fields_of(Texture).items():
@@ -68,10 +126,11 @@ def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True)
         out[k] = list(v) if type(v) is tuple else v
     ref = out["image"]
     out["image"] = _relative(ref, base_dir)
-    data = tex.data
-    if data is not None and not ref.startswith(BUILTIN_PREFIX) and (
-            out["embed"] or not _readable_as_file(ref)):
-        out["data"] = base64.b64encode(data).decode("ascii")
+    why = embeds_data(tex)
+    if why is not None:
+        out["data"] = base64.b64encode(tex.data).decode("ascii")
+        if why == "gone" and kept is not None:
+            kept.append(tex)
     return out
 
 
@@ -96,9 +155,11 @@ def attach_embedded(tex: Texture, d: dict, where) -> None:
     text = d["data"]
     if not isinstance(text, str):
         raise ValueError(f"{where}: texture 'data' must be a base64 string, got {quote(text)}")
-    if len(text) > (MAX_EMBEDDED_IMAGE_BYTES + 2) // 3 * 4:
-        raise ValueError(f"{where}: texture 'data' is larger than the "
-                         f"{MAX_EMBEDDED_IMAGE_BYTES // (1024 * 1024)} MB limit for an embedded image")
+    limit = MAX_EMBEDDED_IMAGE_BYTES
+    too_large = ValueError(f"{where}: texture 'data' is larger than the {_size(limit)} limit "
+                           "for an embedded image")
+    if len(text) > (limit + 2) // 3 * 4:
+        raise too_large
     if tex.image.startswith(BUILTIN_PREFIX):
         raise ValueError(f"{where}: texture 'data' given for the built-in image {quote(tex.image)}")
     try:
@@ -107,6 +168,8 @@ def attach_embedded(tex: Texture, d: dict, where) -> None:
         raise ValueError(f"{where}: texture 'data' is not valid base64") from None
     if not raw:
         raise ValueError(f"{where}: texture 'data' is empty")
+    if len(raw) > limit:  # (the text's length bounds the bytes only to a multiple of 3)
+        raise too_large
     tex.attach_data(raw)
 
 

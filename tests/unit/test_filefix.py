@@ -5,8 +5,21 @@ import json
 import os
 
 import pytest
+from texture_values import png_bytes
 
-from renderer.scene import Texture, loads
+from renderer.scene import (
+    FileWriteError,
+    Geometry,
+    Group,
+    Scene,
+    SceneFormatError,
+    Texture,
+    load_scene,
+    loads,
+    save_scene,
+    texfile,
+)
+from renderer.scene import serialize as ser
 
 
 def _scene_json(nodes):
@@ -33,3 +46,128 @@ def test_image_messages_name_the_bare_file_for_a_fifo_as_for_a_corrupt_file(tmp_
     with pytest.raises(ValueError) as exc:
         t.set_image(str(img / "fifo.png"))
     assert "fifo.png" in str(exc.value) and str(img) not in str(exc.value)
+
+
+# 1. what saves, loads: the embedded-image limit -----------------------------------------------
+def _embedded_scene(folder, data, name="big photo"):
+    (folder / "photo.png").write_bytes(data)
+    tex = Texture(name, embed=True)
+    tex.set_image(str(folder / "photo.png"))
+    root = Group("Root")
+    root.add_child(tex).add_child(Geometry("cube"))
+    return Scene(root), tex
+
+
+def test_the_embedded_image_limit_is_what_a_scene_file_can_hold():
+    from renderer.scene.limits import MAX_SCENE_FILE_BYTES
+
+    n = texfile.MAX_EMBEDDED_IMAGE_BYTES
+    assert (n + 2) // 3 * 4 <= MAX_SCENE_FILE_BYTES  # its base64 fits a file the loader reads
+    assert n >= 64 * 2**20 * 2  # and an image the trial saved (100 MB) fits it
+
+
+def test_an_image_at_the_limit_saves_and_loads_and_one_over_is_refused_before_writing(
+        tmp_path, monkeypatch):
+    data = png_bytes(8, 8, 1)
+    scene, tex = _embedded_scene(tmp_path, data)
+    monkeypatch.setattr(texfile, "MAX_EMBEDDED_IMAGE_BYTES", len(data))
+    out = tmp_path / "s.json"
+    save_scene(scene, out)  # exactly at the limit
+    (tmp_path / "photo.png").unlink()
+    again = load_scene(out).find(tex.id)
+    assert again.data == data and again.error is None
+    before = out.read_bytes()
+    for limit in (len(data) - 1, len(data) - 2, len(data) - 3):  # (base64 pads to 3 bytes)
+        monkeypatch.setattr(texfile, "MAX_EMBEDDED_IMAGE_BYTES", limit)
+        with pytest.raises(FileWriteError) as exc:
+            save_scene(scene, out)
+        msg = str(exc.value)
+        assert "\n" not in msg and "'big photo'" in msg and "photo.png" in msg
+        assert f"{len(data):,} bytes" in msg and f"{limit:,} bytes limit" in msg
+        assert out.read_bytes() == before  # the old file is untouched
+        assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+        # and a file holding it (written by an older Frustum) is refused on load, not crashed
+        with pytest.raises(SceneFormatError, match="larger than"):
+            load_scene(out)
+
+
+def test_a_scene_file_over_the_file_limit_is_refused_before_writing(tmp_path, monkeypatch):
+    data = png_bytes(8, 8, 2)
+    scene, _ = _embedded_scene(tmp_path, data)
+    out = tmp_path / "s.json"
+    out.write_text("old")
+    monkeypatch.setattr(ser, "MAX_SCENE_FILE_BYTES", 1000)
+    with pytest.raises(FileWriteError, match="larger than the .* a scene file may be"):
+        save_scene(scene, out)
+    assert out.read_text() == "old"
+
+
+def test_an_over_limit_embedded_image_names_the_node_once_on_load(tmp_path, monkeypatch):
+    monkeypatch.setattr(texfile, "MAX_EMBEDDED_IMAGE_BYTES", 30)
+    import base64
+
+    big = base64.b64encode(b"x" * 60).decode()
+    nodes = [{"id": "r", "kind": "group", "children": ["t", "g"]},
+             {"id": "t", "kind": "texture", "name": "glBindTexture", "image": "a.png", "data": big},
+             {"id": "g", "kind": "geometry", "name": "cube", "primitive": "cube",
+              "texture": {"image": "b.png", "data": big}}]
+    with pytest.raises(SceneFormatError) as exc:
+        loads(_scene_json(nodes), tmp_path, "f.json")
+    assert str(exc.value).count("nodes[1]") == 1 and "larger than the 30 bytes limit" in str(exc.value)
+    del nodes[0]["children"][0], nodes[1]
+    with pytest.raises(SceneFormatError) as exc:
+        loads(_scene_json(nodes), tmp_path, "f.json")
+    assert str(exc.value).count("nodes[1]") == 1 and "texture" in str(exc.value)
+
+
+# 2. unticking embed when the image file is gone keeps the image ----------------------------------
+def test_unembedding_an_image_whose_file_is_gone_keeps_its_bytes_with_one_warning(tmp_path):
+    data = png_bytes(4, 4, 3)
+    scene, tex = _embedded_scene(tmp_path, data, "photo")
+    g = scene.root.add_child(Geometry("sphere", "own"))
+    own = Texture("own texture", embed=True)
+    own.set_image(str(tmp_path / "photo.png"))
+    g.texture = own
+    out = tmp_path / "s.json"
+    save_scene(scene, out)
+    (tmp_path / "photo.png").unlink()
+    loaded = load_scene(out)
+    t, o = loaded.find(tex.id), loaded.find(g.id).texture
+    t.set_fields(embed=False)
+    o.set_fields(embed=False)
+    warnings = []
+    save_scene(loaded, out, warnings=warnings)
+    assert len(warnings) == 2 and all("\n" not in w for w in warnings)
+    assert "'photo'" in warnings[0] and "photo.png" in warnings[0] and "embed" in warnings[0]
+    load_warnings = []
+    back = load_scene(out, warnings=load_warnings)
+    assert load_warnings == []
+    for t2 in (back.find(tex.id), back.find(g.id).texture):
+        assert not t2.embed and t2.data == data and t2.error is None
+        assert t2.resolve().name != "placeholder"
+
+
+@pytest.mark.parametrize("what", ["folder", "fifo"])
+def test_an_image_file_that_is_no_longer_a_regular_file_keeps_the_bytes(tmp_path, what):
+    data = png_bytes(4, 4, 5)
+    scene, tex = _embedded_scene(tmp_path, data)
+    tex.set_fields(embed=False)
+    (tmp_path / "photo.png").unlink()
+    if what == "folder":
+        (tmp_path / "photo.png").mkdir()
+    else:
+        os.mkfifo(tmp_path / "photo.png")
+    warnings = []
+    save_scene(scene, tmp_path / "s.json", warnings=warnings)
+    assert len(warnings) == 1
+    d = json.loads((tmp_path / "s.json").read_text())["nodes"][1]
+    assert d["embed"] is False and "data" in d
+
+
+def test_unembedding_an_image_whose_file_is_there_writes_only_the_reference(tmp_path):
+    scene, tex = _embedded_scene(tmp_path, png_bytes(4, 4, 6))
+    tex.set_fields(embed=False)
+    warnings = []
+    save_scene(scene, tmp_path / "s.json", warnings=warnings)
+    d = json.loads((tmp_path / "s.json").read_text())["nodes"][1]
+    assert warnings == [] and "data" not in d and d["image"] == "photo.png"
