@@ -81,17 +81,22 @@ class Document(QObject):
         self.set_scene(scene, Path(path))
         return warnings
 
-    def save(self, path=None) -> None:
+    def save(self, path=None) -> list[str]:
+        """Save to ``path`` (or the document's file); on any error raise ValueError and write
+        nothing.  Returns the warnings, one line each, as ``open`` does: textures whose image
+        is kept in the file although 'embed' is off, because their image file is gone."""
         path = Path(path) if path else self.path
         if path is None:
             raise ValueError("no file name to save to")
+        warnings: list[str] = []
         try:
-            save_scene(self.scene, path)
+            save_scene(self.scene, path, warnings=warnings)
         except OSError as exc:
             raise ValueError(f"cannot save {path}: {exc.strerror or exc}") from None
         self.path = path
         self.undo_stack.setClean()
         self.path_changed.emit()
+        return warnings
 
     @property
     def title(self) -> str:

@@ -152,14 +152,19 @@ class FileOpsMixin:
 
     def _save_to(self, path) -> bool:
         try:
-            self.doc.save(path)
+            warnings = self.doc.save(path)
         except ValueError as exc:
             self.show_error("Cannot save", str(exc))
             return False
         self.recovery.discard()
         self.add_recent(path)
         self.status(f"Saved {path}")
+        self.show_save_warnings(Path(path).name, warnings)
         return True
+
+    def show_save_warnings(self, name: str, warnings) -> None:
+        """The warnings of a save that worked (``Document.save``), shown as load warnings are."""
+        self.show_warnings("Save scene", f"{name} is saved; note:", warnings)
 
     def _last_dir(self) -> str:
         recent = self.recent_files()
