@@ -11,10 +11,14 @@ The rule (see also ``renderer.geometry.load``):
   refused when their members declare more than ``MAX_DECOMPRESSED_BYTES`` in all; a mesh and the
   files it references may not come to more than ``MAX_DECOMPRESSED_BYTES`` either.
 * Files **referenced by a mesh** (OBJ ``mtllib`` and ``map_*``, glTF/GLB ``buffers[].uri`` and
-  ``images[].uri``, PLY ``TextureFile``) resolve relative to the mesh's folder and must stay
-  inside it (after symlinks are resolved); URLs are refused.  A reference
-  that does not exist is skipped (the mesh loads without that texture or material), except a glTF
-  buffer, without which there is no mesh.
+  ``images[].uri``, PLY ``TextureFile``) resolve relative to the mesh's folder; URLs are refused.
+  Materials and buffers must stay inside that folder (after symlinks are resolved).  **Texture
+  images may be anywhere** (exported models commonly put ``model/`` beside ``../textures/``, and
+  a scene file may name an image anywhere too): they are still only regular image files within
+  the size limit.  A reference that does not exist is skipped (the mesh loads without that
+  texture or material), except a glTF buffer, without which there is no mesh; an image that is
+  refused (a FIFO, a device, too large) is skipped as well -- the mesh imports untextured and
+  ``mesh_images`` says why in one line.
 
 ``check_readable(path, kinds)`` applies the first three rules and returns the resolved absolute
 path, or raises ``ValueError`` with one line such as ``mesh file 'a.obj' is a FIFO, not a regular
@@ -70,7 +74,7 @@ def _label(kinds) -> str:
 
 
 def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_MESH_FILE_BYTES,
-                   shown: str | None = None) -> Path:
+                   shown: str | None = None, confine: bool = True) -> Path:
     """Check that ``path`` is a file Frustum may read and return its resolved absolute path.
 
     Parameters
@@ -82,7 +86,11 @@ def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_M
         Kinds of file acceptable here (keys of ``KINDS``: mesh, image, material, buffer, scene);
         the suffix must be one of theirs.  ``None`` accepts any suffix.
     within : str or os.PathLike, optional
-        A folder the resolved file must lie inside (a mesh's references: the mesh's folder).
+        The folder relative names resolve from (a mesh's references: the mesh's folder), which
+        the resolved file must lie inside unless ``confine`` is false.
+    confine : bool
+        With ``within``: refuse a file outside that folder (materials and buffers); false for a
+        mesh's texture images, which may be in a sibling folder (``../textures/``).
     max_bytes : int
         Largest size accepted.
     shown : str, optional
@@ -119,7 +127,7 @@ def check_readable(path, kinds=("mesh",), *, within=None, max_bytes: int = MAX_M
             raise ValueError(f"{label} {text!r} is a URL; only file names are read")
         p = root / p
         real = Path(os.path.realpath(p))
-        if not real.is_relative_to(root):
+        if confine and not real.is_relative_to(root):
             raise ValueError(f"{label} {text!r} is outside the folder {str(root)!r}")
     try:
         st = _stat(p, label, text)
@@ -324,8 +332,10 @@ def check_references(mesh_path: Path, data: bytes) -> list[Path]:
         if not required and not os.path.lexists(root / ref):
             continue
         try:
-            real = check_readable(ref, kind, within=root)
+            real = check_readable(ref, kind, within=root, confine=kind != "image")
         except ValueError as exc:
+            if kind == "image":  # skipped: the mesh loads untextured (mesh_images says why)
+                continue
             raise ValueError(f"mesh file {mesh_path.name!r}: {exc}") from None
         if real not in found:
             found.append(real)
@@ -341,7 +351,8 @@ def check_references(mesh_path: Path, data: bytes) -> list[Path]:
 
 def GuardedResolver(mesh_path):
     """A trimesh resolver rooted at the mesh's folder that reads only files ``check_readable``
-    allows (kinds image, material, buffer, inside that folder), never blocking, never writing."""
+    allows (kinds image, material, buffer; materials and buffers inside that folder, images
+    anywhere), never blocking, never writing; a refused image is treated as missing."""
     from trimesh.resolvers import FilePathResolver
 
     class _Guarded(FilePathResolver):
@@ -360,7 +371,14 @@ def GuardedResolver(mesh_path):
             name = str(name)
             for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
                 if candidate and os.path.lexists(self.root / candidate):
-                    real = check_readable(candidate, REFERENCE_KINDS, within=self.root)
+                    image = Path(candidate).suffix.lower() in IMAGE_SUFFIXES
+                    try:
+                        real = check_readable(candidate, REFERENCE_KINDS, within=self.root,
+                                              confine=not image)
+                    except ValueError:
+                        if image:  # as if it were missing: the mesh loads untextured
+                            raise FileNotFoundError(name) from None
+                        raise
                     data = read_bytes(real)
                     self.total += len(data)
                     if self.total > MAX_DECOMPRESSED_BYTES:

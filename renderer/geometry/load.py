@@ -24,8 +24,10 @@ anything opens it (``renderer.geometry.files``, limits in ``renderer.geometry.li
   (one mesh instanced a million times) is refused before the copies are made;
 * files a mesh references (OBJ ``mtllib`` and the ``map_*`` lines of its materials, glTF/GLB
   ``buffers[].uri`` and ``images[].uri``, PLY ``TextureFile``) resolve relative to the mesh's
-  folder and must stay inside it; URLs are never fetched.  A missing texture or material is
-  skipped; a missing glTF buffer is an error;
+  folder; materials and buffers must stay inside it, texture images may be in another folder
+  (``../textures/``); URLs are never fetched.  A missing texture or material is skipped, and so
+  is a refused texture image (with a one-line note from ``read_model``); a missing glTF buffer
+  is an error;
 * nothing blocks: files are ``stat``-ed before they are opened and opened with ``O_NONBLOCK``;
   the mesh is read by Frustum and handed to trimesh as bytes, with a resolver that applies the
   same checks to every file trimesh asks for.

@@ -9,8 +9,9 @@
   bytes inside the file (a ``bufferView``, or a ``data:`` URI), which are kept as they are
   (a JPEG stays a JPEG) and named ``<mesh file>#image<N>``.
 
-Every file is read under the same rules as the mesh's other references (``files``: inside the
-mesh's folder, a regular file of an image type, bounded size).  Nothing here raises for a
+Every file is read under the same rules as the mesh's other references (``files``: a regular
+file of an image type, bounded size, relative to the mesh's folder but, being an image, possibly
+in another folder such as ``../textures/``).  Nothing here raises for a
 problem with the image: ``base_color_image`` returns ``None`` with a one-line reason instead,
 and the mesh loads untextured.
 
@@ -46,7 +47,7 @@ class MeshImage(NamedTuple):
 
 
 def _file(folder: Path, name: str) -> MeshImage:
-    real = check_readable(name, "image", within=folder)
+    real = check_readable(name, "image", within=folder, confine=False)  # (``../textures/``)
     return MeshImage(os.path.abspath(folder / name), read_bytes(real, label="image file"), False)
 
 

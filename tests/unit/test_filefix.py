@@ -171,3 +171,69 @@ def test_unembedding_an_image_whose_file_is_there_writes_only_the_reference(tmp_
     save_scene(scene, tmp_path / "s.json", warnings=warnings)
     d = json.loads((tmp_path / "s.json").read_text())["nodes"][1]
     assert warnings == [] and "data" not in d and d["image"] == "photo.png"
+
+
+# 3. texture images in sibling folders --------------------------------------------------------
+_OBJ = "mtllib box.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl a\nf 1/1 2/2 3/3\n"
+
+
+def _model_tree(root, image_ref="../textures/good.png"):
+    (root / "model").mkdir(parents=True)
+    (root / "textures").mkdir()
+    (root / "textures" / "good.png").write_bytes(png_bytes(4, 4, 11))
+    (root / "model" / "box.obj").write_text(_OBJ)
+    (root / "model" / "box.mtl").write_text(f"newmtl a\nKd 1 1 1\nmap_Kd {image_ref}\n")
+    return root / "model" / "box.obj"
+
+
+def test_an_obj_whose_map_kd_is_in_a_sibling_folder_imports_textured(tmp_path):
+    from renderer.scene.model import load_model
+
+    model = load_model(_model_tree(tmp_path))
+    assert model.warnings == ()
+    assert model.mesh.triangle_count == 1 and model.texture is not None
+    assert model.texture.image == str(tmp_path / "textures" / "good.png")
+    assert model.texture.data == png_bytes(4, 4, 11) and model.texture.error is None
+
+
+@pytest.mark.parametrize("what", ["fifo", "device", "folder"])
+def test_a_refused_texture_image_imports_the_mesh_with_one_warning(tmp_path, what):
+    from renderer.scene.model import load_model
+
+    obj = _model_tree(tmp_path)
+    bad = tmp_path / "textures" / "good.png"
+    bad.unlink()
+    if what == "fifo":
+        os.mkfifo(bad)
+    elif what == "device":
+        os.symlink("/dev/zero", bad)
+    else:
+        bad.mkdir()
+    model = load_model(obj)  # (a FIFO is never opened: this returns at once)
+    assert model.mesh.triangle_count == 1 and model.texture is None
+    assert len(model.warnings) == 1 and "good.png" in model.warnings[0]
+    assert "\n" not in model.warnings[0]
+
+
+def test_a_scene_names_meshes_and_images_in_sibling_folders(tmp_path):
+    _model_tree(tmp_path)
+    (tmp_path / "scenes").mkdir()
+    tex = Texture("photo")
+    tex.set_image(str(tmp_path / "textures" / "good.png"))
+    root = Group("Root")
+    root.add_child(tex).add_child(Geometry("cube"))
+    scene = Scene(root)
+    out = tmp_path / "scenes" / "s.json"
+    save_scene(scene, out)
+    d = json.loads(out.read_text())
+    assert d["nodes"][1]["image"] == "../textures/good.png" and "data" not in d["nodes"][1]
+    d["nodes"][0]["children"].append("m")
+    d["nodes"].append({"id": "m", "kind": "geometry", "name": "box",
+                       "mesh": {"file": "../model/box.obj"}})
+    out.write_text(json.dumps(d))
+    warnings = []
+    back = load_scene(out, warnings=warnings)
+    assert warnings == []
+    t2 = back.find(tex.id)
+    assert t2.data == png_bytes(4, 4, 11) and t2.error is None
+    assert back.find("m").mesh.triangle_count == 1

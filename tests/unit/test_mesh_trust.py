@@ -50,6 +50,23 @@ def bounded(fn, *args, fifos=(), seconds=20):
     return box["value"]
 
 
+def imported_with_warning(path, **kw):
+    """A mesh whose texture image is refused imports untextured, with one warning line."""
+    model = imported(path, **kw)
+    assert len(model.warnings) == 1
+    return model.warnings[0]
+
+
+def imported(path, **kw):
+    """The mesh imports (never blocking on a FIFO it references), without a refused texture;
+    any warning is one line."""
+    from renderer.scene.model import load_model
+
+    model = bounded(load_model, path, fifos=kw.pop("fifos", ()))
+    assert model.texture is None and all("\n" not in w for w in model.warnings)
+    return model
+
+
 def refused(path, **kw):
     with pytest.raises(ValueError) as info:
         bounded(load_mesh, path, fifos=kw.pop("fifos", ()))
@@ -182,7 +199,7 @@ def test_obj_mtllib_fifo_folder_device_outside(tmp_path):
 def test_obj_texture_fifo_and_missing_material_is_skipped(tmp_path):
     os.mkfifo(tmp_path / "tex.png")
     (tmp_path / "a.mtl").write_text("newmtl a\nKd 1 1 1\nmap_Kd -s 1 1 1 tex.png\n")
-    msg = refused(_obj(tmp_path, "mtllib a.mtl\n"), fifos=[tmp_path / "tex.png"])
+    msg = imported_with_warning(_obj(tmp_path, "mtllib a.mtl\n"), fifos=[tmp_path / "tex.png"])
     assert "image file 'tex.png' is a FIFO, not a regular file" in msg
     mesh = bounded(load_mesh, _obj(tmp_path, "mtllib nothere.mtl\n"))  # a missing material is skipped
     assert mesh.triangle_count == 1
@@ -220,7 +237,8 @@ def test_gltf_image_fifo(tmp_path):
     tree["images"] = [{"uri": "tex%20a.png"}]
     g.write_text(json.dumps(tree))
     os.mkfifo(tmp_path / "tex a.png")
-    assert "image file 'tex a.png' is a FIFO" in refused(g, fifos=[tmp_path / "tex a.png"])
+    # (no material uses the image: the mesh imports untextured, and nothing opened the FIFO)
+    assert imported(g, fifos=[tmp_path / "tex a.png"]).mesh.triangle_count == 12
 
 
 def test_glb_external_buffer_fifo(tmp_path):
@@ -275,8 +293,11 @@ def test_resolver_refuses_what_trimesh_asks_for(tmp_path):
     (tmp_path / "m.obj").write_text("v 0 0 0\n")
     os.mkfifo(tmp_path / "p.png")
     r = files.GuardedResolver(tmp_path / "m.obj")
-    with pytest.raises(ValueError, match="is a FIFO"):
+    with pytest.raises(FileNotFoundError):  # a refused image is as good as missing: untextured
         bounded(r.get, "p.png", fifos=[tmp_path / "p.png"])
+    os.mkfifo(tmp_path / "p.mtl")
+    with pytest.raises(ValueError, match="is a FIFO"):  # a material is still refused
+        bounded(r.get, "p.mtl", fifos=[tmp_path / "p.mtl"])
     with pytest.raises(FileNotFoundError):
         r.get("none.png")
     with pytest.raises(ValueError, match="unknown"):
@@ -327,10 +348,11 @@ def test_references_are_bounded_in_total(tmp_path, monkeypatch):
 
 def test_ply_texture_file_fifo(tmp_path):
     ply = trimesh.creation.box().export(file_type="ply", encoding="ascii")
-    ply = ply.replace(b"ply\n", b"ply\ncomment TextureFile pipe.png\n", 1)
+    ply = ply.replace(b"ascii 1.0\n", b"ascii 1.0\ncomment TextureFile pipe.png\n", 1)
     (tmp_path / "m.ply").write_bytes(ply)
     os.mkfifo(tmp_path / "pipe.png")
-    assert "image file 'pipe.png' is a FIFO" in refused(tmp_path / "m.ply", fifos=[tmp_path / "pipe.png"])
+    model = imported(tmp_path / "m.ply", fifos=[tmp_path / "pipe.png"])  # (no uvs: no texture)
+    assert model.mesh.triangle_count == 12
 
 
 def test_an_obj_face_with_a_missing_vertex_says_so(tmp_path):
