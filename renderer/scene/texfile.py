@@ -104,11 +104,14 @@ def check_embedded_sizes(textures) -> None:
     file holding it could never be opened again."""
     limit = MAX_EMBEDDED_IMAGE_BYTES
     for tex in textures:
-        if embeds_data(tex) is not None and len(tex.data) > limit:
+        why = embeds_data(tex)
+        if why is not None and len(tex.data) > limit:
+            hint = ("; untick 'embed' to refer to the image file instead" if why == "embed" else
+                    " (it has no image file of its own to refer to)")
             raise ValueError(
                 f"texture {quote(tex.name, 60)}: its image ({os.path.basename(tex.image) or tex.image}) is "
                 f"{_size(len(tex.data))}, larger than the {_size(limit)} limit for an image embedded "
-                "in a scene file; untick 'embed' to refer to the image file instead")
+                f"in a scene file{hint}")
 
 
 def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True,
