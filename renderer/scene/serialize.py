@@ -52,7 +52,14 @@ from .node import Group, Node, Switch, new_id
 from .pool import POOL
 from .scene import Scene
 from .state import STATE_FIELDS, Light, Material, RenderState
-from .texfile import attach_embedded, check_embedded_sizes, check_images, texture_dict, texture_values
+from .texfile import (
+    attach_embedded,
+    check_embedded_sizes,
+    check_images,
+    kept_warnings,
+    texture_dict,
+    texture_values,
+)
 from .texture import Texture
 from .transform import Camera, Transform
 
@@ -162,14 +169,6 @@ def dict_to_text(d: dict) -> str:
     return f'{json.dumps(head, allow_nan=False)[:-1]},\n"nodes": [\n{lines}\n]}}\n'
 
 
-def _textures(scene: Scene):
-    for n in scene.root.walk():
-        if isinstance(n, Texture):
-            yield n
-        elif isinstance(n, Geometry) and n.texture is not None:
-            yield n.texture
-
-
 def save_scene(scene: Scene, path, *, warnings: list | None = None) -> None:
     """Write atomically (see ``fileio.atomic_write_text``): an existing file is replaced only
     whole, keeps its permissions, and a symlink is written through.  Mesh files are referred to
@@ -183,7 +182,7 @@ def save_scene(scene: Scene, path, *, warnings: list | None = None) -> None:
     path = Path(path)
     folder = Path(os.path.abspath(os.path.realpath(path) if path.is_symlink() else path)).parent
     try:
-        check_embedded_sizes(_textures(scene))
+        check_embedded_sizes(scene.root.walk())
     except ValueError as exc:
         raise FileWriteError(f"cannot save {path}: {exc}") from None
     kept: list = []
@@ -195,10 +194,7 @@ def save_scene(scene: Scene, path, *, warnings: list | None = None) -> None:
                              "may be (embedded images count 4/3 of their size)")
     atomic_write_text(path, text)
     if warnings is not None:
-        for tex in kept:
-            warnings.append(f"{path.name}: texture {quote(tex.name, 60)}: its image file "
-                            f"{quote(os.path.basename(tex.image) or tex.image, 80)} is gone, so its "
-                            "image is kept in the scene file although 'embed' is off")
+        warnings.extend(kept_warnings(path.name, kept))
 
 
 # reading ---------------------------------------------------------------------------------------

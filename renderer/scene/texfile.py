@@ -43,7 +43,7 @@ from .limits import MAX_SCENE_FILE_BYTES
 from .texture import BUILTIN_PREFIX, Texture
 
 __all__ = ["MAX_EMBEDDED_IMAGE_BYTES", "texture_dict", "texture_values", "attach_embedded",
-           "check_images", "embeds_data", "check_embedded_sizes"]
+           "check_images", "embeds_data", "check_embedded_sizes", "kept_warnings"]
 
 MB = 1024 * 1024
 #: the decoded bytes of one embedded image: the most whose base64 fits a scene file
@@ -98,12 +98,23 @@ def _size(n: int) -> str:
     return f"{n / MB:,.1f} MB" if n >= MB // 10 else f"{n:,} bytes"
 
 
-def check_embedded_sizes(textures) -> None:
+def _textures(nodes):
+    """The textures of ``nodes``: texture nodes and geometries' own textures."""
+    from .geometry import Geometry
+
+    for n in nodes:
+        if isinstance(n, Texture):
+            yield n
+        elif isinstance(n, Geometry) and n.texture is not None:
+            yield n.texture
+
+
+def check_embedded_sizes(nodes) -> None:
     """``ValueError`` (one line naming the texture, the image's size and the limit) for the
-    first texture whose bytes would be embedded and are over ``MAX_EMBEDDED_IMAGE_BYTES``: a
-    file holding it could never be opened again."""
+    first texture of ``nodes`` whose bytes would be embedded and are over
+    ``MAX_EMBEDDED_IMAGE_BYTES``: a file holding it could never be opened again."""
     limit = MAX_EMBEDDED_IMAGE_BYTES
-    for tex in textures:
+    for tex in _textures(nodes):
         why = embeds_data(tex)
         if why is not None and len(tex.data) > limit:
             hint = ("; untick 'embed' to refer to the image file instead" if why == "embed" else
@@ -112,6 +123,13 @@ def check_embedded_sizes(textures) -> None:
                 f"texture {quote(tex.name, 60)}: its image ({os.path.basename(tex.image) or tex.image}) is "
                 f"{_size(len(tex.data))}, larger than the {_size(limit)} limit for an image embedded "
                 f"in a scene file{hint}")
+
+
+def kept_warnings(file_name: str, kept) -> list[str]:
+    """One line for each texture of ``kept`` (see ``texture_dict``) saved into ``file_name``."""
+    return [f"{file_name}: texture {quote(tex.name, 60)}: its image file "
+            f"{quote(os.path.basename(tex.image) or tex.image, 80)} is gone, so its image is "
+            "kept in the scene file although 'embed' is off" for tex in kept]
 
 
 def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True,
