@@ -20,7 +20,7 @@ hiddenimports = (
     + ["lxml.etree", "charset_normalizer"]
 )
 datas = (
-    collect_data_files("renderer", includes=["gl/shaders/*"])
+    collect_data_files("renderer", includes=["gl/shaders/*", "gl/shaders/chunks/*"])
     + collect_data_files("resources", includes=["icons/*.png"])
     + collect_data_files("trimesh", includes=["resources/**/*"])
     + collect_data_files("collada")  # its XML schema, read when a .dae file is loaded
