@@ -16,6 +16,19 @@ export FRUSTUM_DATA_DIR="$PREFIX/data"
 # the formats that need trimesh's optional readers (pycollada, networkx/lxml) load in the bundle
 .venv/bin/python -c "import sys, trimesh; b = trimesh.creation.box(); [b.export(f'{sys.argv[1]}/box.{s}') for s in ('dae', '3mf')]" "$PREFIX"
 for s in dae 3mf; do "$BIN" render "$PREFIX/box.$s" -o "$PREFIX/box-$s.png" --size 64x64; done
+# texturing in the bundle: the shader chunks, the built-in images (Pillow draws the UV grid's
+# labels), an image file through Pillow's decoders, the mip-level debug view
+"$BIN" render example:textured-model -o "$PREFIX/vase.png" --size 96x96
+"$BIN" render example:mipmap -o "$PREFIX/mip.png" --size 96x96 --texture-debug levels
+.venv/bin/python -c "import sys; from PIL import Image; Image.new('RGB', (8, 8), (200, 30, 30)).save(sys.argv[1] + '/red.jpg')" "$PREFIX"
+cat > "$PREFIX/tex.json" <<JSON
+{"format": "frustum-scene", "version": 2, "root": "r", "nodes": [
+ {"id": "r", "kind": "group", "children": ["t"]},
+ {"id": "t", "kind": "texture", "image": "red.jpg", "children": ["g"]},
+ {"id": "g", "kind": "geometry", "primitive": "cube", "children": []}]}
+JSON
+OUT=$("$BIN" render "$PREFIX/tex.json" -o "$PREFIX/tex.png" --size 64x64 2>&1)
+case "$OUT" in *warning*) echo "textured scene warned: $OUT"; exit 1;; esac
 python3 - "$PREFIX/tri.png" <<'PY'
 import sys, zlib, struct
 # read the PNG with the standard library only (no project code): RGB, 8 bits
