@@ -23,14 +23,17 @@ coordinate) rather than the last decimal, and the step grows with the value abov
 ``Spin.stepping`` is true while a step (arrow key, arrow button, auto-repeat, wheel) changes
 the value, so a control can tell a step from a typed commit (Return or focus out).  Typing is
 never eaten: a number outside the range is accepted as typed and clamped to the range when it is
-committed (``_Clamping``), as in Blender.
+committed (``_Clamping``), as in Blender.  Scientific notation is a number like any other
+(``2.5e-1`` is 0.25); a text that is no finite number (``1e400``, an unfinished ``2.5e``) is
+refused on commit: the value stays and one line (the panel's ``report``) says why.
 """
 
 from __future__ import annotations
 
 import math
+import re
 
-from PySide6.QtCore import QEvent, QObject, QSignalBlocker, QSize, Qt
+from PySide6.QtCore import QEvent, QObject, QSignalBlocker, QSize, Qt, QTimer
 from PySide6.QtGui import QKeySequence, QValidator
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
@@ -38,6 +41,7 @@ from PySide6.QtWidgets import (
     QLineEdit,
     QSizePolicy,
     QSpinBox,
+    QToolTip,
     QWidget,
 )
 
@@ -45,6 +49,9 @@ __all__ = ["InputGuard", "guard", "is_history_key", "is_redo_key", "uncommitted"
            "IntSpin"]
 
 _HISTORY = (QKeySequence.Undo, QKeySequence.Redo)
+
+#: a number in scientific notation, complete or still being typed ("2.5e", "2.5e-", "2.5e-1")
+_SCI_PARTIAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d*)?")
 
 
 def is_history_key(ev) -> bool:
@@ -190,21 +197,44 @@ class _Clamping:
     def _clamping(self) -> None:
         self.setCorrectionMode(QAbstractSpinBox.CorrectToNearestValue)
 
-    def _number(self, text: str):
-        """The number ``text`` (prefix and suffix stripped) spells, or ``None``."""
+    def _body(self, text: str) -> str:
+        """``text`` with prefix, suffix, group separators stripped and a '.' decimal point."""
         t = text
         if self.prefix() and t.startswith(self.prefix()):
             t = t[len(self.prefix()):]
         if self.suffix() and t.endswith(self.suffix()):
             t = t[: len(t) - len(self.suffix())]
         t = t.strip().replace(self.locale().groupSeparator(), "")
-        t = t.replace(self.locale().decimalPoint(), ".")
+        return t.replace(self.locale().decimalPoint(), ".")
+
+    def _number(self, text: str):
+        """The number ``text`` (prefix and suffix stripped) spells, or ``None``; scientific
+        notation (``2.5e-1``) included, and for an integer field only a whole number."""
+        t = self._body(text)
         try:
-            return int(t) if isinstance(self, QSpinBox) else float(t)
+            v = float(t)
         except ValueError:
             return None
+        if isinstance(self, QSpinBox):
+            if not math.isfinite(v) or not v.is_integer():
+                return None
+            return int(v)
+        return v
+
+    def _scientific(self, text: str) -> bool:
+        """Whether ``text`` is (the start of) a number in scientific notation, which Qt's own
+        validator would refuse keystroke by keystroke (it ate the "e" of ``2.5e-1``)."""
+        if self.specialValueText() and text == self.specialValueText():
+            return False
+        body = self._body(text)
+        return "e" in body.lower() and _SCI_PARTIAL.fullmatch(body) is not None
 
     def validate(self, text: str, pos: int):
+        if self._scientific(text):
+            v = self._number(text)
+            if v is not None and math.isfinite(v) and self.minimum() <= v <= self.maximum():
+                return QValidator.Acceptable, text, pos
+            return QValidator.Intermediate, text, pos  # being typed, too big, or out of range
         state, text, pos = super().validate(text, pos)
         if state == QValidator.Invalid:
             v = self._number(text)
@@ -212,12 +242,44 @@ class _Clamping:
                 return QValidator.Intermediate, text, pos
         return state, text, pos
 
+    def valueFromText(self, text: str):
+        v = self._number(text)
+        if v is not None and math.isfinite(v):
+            return min(max(v, self.minimum()), self.maximum())
+        return super().valueFromText(text)
+
     def fixup(self, text: str) -> str:
         v = self._number(text)
         if v is not None and math.isfinite(v) and not self.minimum() <= v <= self.maximum():
             v = min(max(v, self.minimum()), self.maximum())
             return self.prefix() + self.textFromValue(v) + self.suffix()
+        if self._scientific(text) or (v is not None and not math.isfinite(v)):
+            # not a finite number (1e400 overflows, "2.5e" is unfinished): refuse it, keep the
+            # value, say why in one line
+            kept = self.textFromValue(self.value())
+            self._refuse(f"{self._body(text)!r} is not a finite number; the field keeps {kept}")
+            return self.prefix() + kept + self.suffix()
         return super().fixup(text)
+
+    def _refuse(self, message: str) -> None:
+        """Show ``message`` where the panel reports refused edits (an ancestor's ``report``),
+        once per refused text (Qt calls ``fixup`` more than once per commit)."""
+        if getattr(self, "_refused", None) == message:
+            return
+        self._refused = message
+        w = self.parentWidget()
+        while w is not None:
+            report = getattr(w, "report", None)
+            if callable(report):
+                report(message)
+                break
+            w = w.parentWidget()
+        else:
+            QToolTip.showText(self.mapToGlobal(self.rect().bottomLeft()), message, self)
+        QTimer.singleShot(0, self._forget_refusal)
+
+    def _forget_refusal(self) -> None:
+        self._refused = None
 
 
 class _Stepping:
