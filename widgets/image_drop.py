@@ -2,7 +2,11 @@
 a node (in the scene tree or the viewport).
 
 A file dropped on a ``Texture`` node becomes its image; dropped on a ``Geometry`` it becomes
-the image of the geometry's own texture, which is created if there is none.  Either is one
+the image of the geometry's own texture, which is created if there is none.  A new own texture
+starts as a copy of the texture in scope (``texture_in_scope``: the nearest Texture node above
+the geometry on its path), and only the image is replaced: in OpenGL glTexEnv, glTexGen and the
+texture matrix are texture-unit state that binding another texture keeps, so the geometry keeps
+its env mode, texgen and matrix.  With no texture in scope it starts from OpenGL's defaults.  Either is one
 undo step through the ``SceneEditor``; a file that is not an image (by its suffix, or because
 it does not decode) is refused with a one-line ``ValueError`` and nothing changes.  Meshes and
 scene files are not ours: the main window imports or opens them (``window_file``).
@@ -14,9 +18,10 @@ import os
 
 from renderer.geometry.files import IMAGE_SUFFIXES, MESH_SUFFIXES
 from renderer.scene import Texture
+from renderer.scene.copy import copy_texture
 
 __all__ = ["IMAGE_SUFFIXES", "IMAGE_FILTER", "dropped_file", "window_file", "set_image_of",
-           "image_target", "DIALOG_SUFFIXES"]
+           "image_target", "DIALOG_SUFFIXES", "texture_in_scope", "new_own_texture"]
 
 # the file dialog offers the course's formats first; a drop takes every suffix the renderer
 # knows as an image (renderer.geometry.files), and decoding says whether the file really is one
@@ -52,9 +57,28 @@ def _check_image_file(path: str) -> None:
         raise ValueError(f"{name} is not an image: drop a PNG, JPEG, BMP, TGA or GIF file")
 
 
-def set_image_of(editor, node, path: str) -> str:
+def texture_in_scope(scope) -> Texture | None:
+    """The Texture node nearest above the last node of ``scope`` (its path, root first), or
+    None; the geometry's own texture is not looked at."""
+    for anc in reversed(tuple(scope or ())[:-1]):
+        if getattr(anc, "kind", None) == "texture":
+            return anc
+    return None
+
+
+def new_own_texture(geometry, scope=None) -> Texture:
+    """A new own texture for ``geometry``: a copy of the texture in ``scope`` (the geometry's
+    path, root first; every field and the image), or OpenGL's defaults when none is."""
+    inherited = texture_in_scope(scope)
+    tex = Texture(f"{geometry.name} texture") if inherited is None else copy_texture(inherited)
+    tex.name = f"{geometry.name} texture"
+    return tex
+
+
+def set_image_of(editor, node, path: str, scope=None) -> str:
     """Make the image file ``path`` the image of ``node`` (a Texture, or a Geometry's own
-    texture, created if needed) as one undo step; return what was done, for the status bar.
+    texture, created if needed from the texture in ``scope``, the geometry's path, root first)
+    as one undo step; return what was done, for the status bar.
     Raises ``ValueError`` (one line) when refused; then nothing has changed."""
     if not image_target(node):
         kind = getattr(node, "kind", "nothing").replace("_", " ")
@@ -68,7 +92,7 @@ def set_image_of(editor, node, path: str) -> str:
     def change(g):
         tex = g.texture
         if tex is None:
-            tex = Texture(f"{g.name} texture")
+            tex = new_own_texture(g, scope)
             tex.set_image(path)  # refused here: the geometry never gets the texture
             g.texture = tex
         else:

@@ -198,7 +198,8 @@ class SceneTree(QWidget):
             return
         node = self.model.scene.find(tree_path[-1])
         try:
-            done = set_image_of(self.model.editor, node, path)
+            scope = [self.model.scene.find(i) for i in tree_path]
+            done = set_image_of(self.model.editor, node, path, scope=scope)
         except ValueError as exc:
             self.message.emit(str(exc))
             return

@@ -339,7 +339,7 @@ class Viewport(QOpenGLWidget):
                               "a texture or geometry in the scene tree")
             return False
         try:
-            done = set_image_of(self.editor, hit.path[-1], path)
+            done = set_image_of(self.editor, hit.path[-1], path, scope=hit.path)
         except ValueError as exc:
             self.message.emit(str(exc))
             return False

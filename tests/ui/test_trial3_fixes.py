@@ -8,8 +8,11 @@ import os
 
 import pytest
 from inspector_helpers import fields as _fields
+from inspector_helpers import node_named as _node
 from inspector_helpers import show as _show
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
+from PySide6.QtWidgets import QApplication
 
 from renderer.scene import Material, Texture
 
@@ -72,3 +75,82 @@ def test_scientific_notation_in_a_material_field_and_an_integer_field(qtbot, win
     _type(qtbot, ispin, "1e3")
     assert ispin.value() == 1000
     assert not math.isnan(ispin.value())
+
+
+# 2. a new own texture starts from the texture in scope ---------------------------------------
+_DRAG_WARNINGS = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+
+@pytest.fixture()
+def png(tmp_path):
+    import numpy as np
+    from PIL import Image
+
+    path = tmp_path / "leaf.png"
+    Image.fromarray(np.full((8, 16, 3), 90, np.uint8)).save(path)
+    return str(path)
+
+
+def _drag(target, pos, paths, action=Qt.CopyAction | Qt.MoveAction):
+    """Drag ``paths`` (files) over ``target`` at ``pos`` and drop them; the three events."""
+    md = QMimeData()
+    md.setUrls([QUrl.fromLocalFile(p) for p in paths])
+    enter = QDragEnterEvent(pos, action, md, Qt.LeftButton, Qt.NoModifier)
+    QApplication.sendEvent(target, enter)
+    move = QDragMoveEvent(pos, action, md, Qt.LeftButton, Qt.NoModifier)
+    QApplication.sendEvent(target, move)
+    drop = QDropEvent(QPointF(pos), action, md, Qt.LeftButton, Qt.NoModifier)
+    QApplication.sendEvent(target, drop)
+    return enter, move, drop
+
+
+def _row_pos(win, node):
+    tree = win.tree
+    path = next(p for p in win.doc.scene.paths(node))
+    idx = tree.index_of_path(tuple(n.id for n in path))
+    tree.view.scrollTo(idx)
+    return tree.view.visualRect(idx).center()
+
+
+def _example_7_sphere(qtbot, win):
+    win.open_example("7")
+    qtbot.wait(20)
+    sphere = _node(win, "drawSphere()")
+    gen = next(t for t in win.doc.scene.paths(sphere)[0] if t.kind == "texture"
+               and t.texgen_s == "object_linear")
+    return sphere, gen
+
+
+@_DRAG_WARNINGS
+def test_an_image_dropped_on_example_7s_sphere_keeps_its_texgen(qtbot, win, png):
+    sphere, gen = _example_7_sphere(qtbot, win)
+    assert sphere.texture is None
+    _, _, drop = _drag(win.tree.view.viewport(), _row_pos(win, sphere), [png])
+    assert drop.isAccepted()
+    own = sphere.texture
+    assert own is not None and own is not gen and own.image == png
+    assert own.texgen_s == "object_linear" and own.texgen_t == "object_linear"
+    assert tuple(own.object_plane_s) == tuple(gen.object_plane_s)
+    assert tuple(own.object_plane_t) == tuple(gen.object_plane_t)
+    assert own.env_mode == gen.env_mode and own.wrap_s == gen.wrap_s
+    assert gen.image != png  # the Texture node in scope is untouched
+
+
+def test_its_own_texture_checkbox_copies_the_texture_in_scope(qtbot, win):
+    sphere, gen = _example_7_sphere(qtbot, win)
+    panel = _show(qtbot, win, sphere)
+    panel.own_texture.setChecked(True)
+    own = sphere.texture
+    assert own is not None and own is not gen
+    assert own.texgen_s == "object_linear"
+    assert tuple(own.object_plane_s) == tuple(gen.object_plane_s)
+    assert own.image == gen.image and own.min_filter == gen.min_filter
+    win.doc.undo_stack.undo()
+    assert sphere.texture is None
+
+
+def test_its_own_texture_with_no_texture_in_scope_is_the_default(qtbot, win):
+    sphere = _node(win, "Primitive(SPHERE, 1.0")
+    panel = _show(qtbot, win, sphere)
+    panel.own_texture.setChecked(True)
+    assert sphere.texture is not None and sphere.texture.texgen_s == Texture().texgen_s

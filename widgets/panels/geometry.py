@@ -11,9 +11,10 @@ from PySide6.QtCore import QSignalBlocker
 from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QLineEdit, QVBoxLayout, QWidget
 
 from renderer.geometry import PRIMITIVES
-from renderer.scene import MATERIAL_PRESETS, Texture
+from renderer.scene import MATERIAL_PRESETS
 
 from ..controls import IntEdit, NumberEdit
+from ..image_drop import new_own_texture
 from ..inputs import guard
 from ..inspector import FieldsPanel, compact_form
 from ..ranges import int_param_range, param_range
@@ -108,8 +109,13 @@ class GeometryPanel(Panel):
     def _set_own_texture(self, on: bool) -> None:
         g = self.node
 
+        paths = self.scene.paths(g) if g in self.scene else []
+        # the new texture starts as the one in scope: env mode, texgen and the texture matrix
+        # are texture-unit state in OpenGL, which binding another texture keeps
+        new = new_own_texture(g, paths[0] if paths else None) if on else None
+
         def change(n):
-            n.texture = Texture(f"{n.name} texture") if on else None
+            n.texture = new
         if on == (g.texture is not None):
             return
         self.editor.edit(g, change, f"Give {g.name} its own texture" if on
