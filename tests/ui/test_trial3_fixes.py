@@ -154,3 +154,68 @@ def test_its_own_texture_with_no_texture_in_scope_is_the_default(qtbot, win):
     panel = _show(qtbot, win, sphere)
     panel.own_texture.setChecked(True)
     assert sphere.texture is not None and sphere.texture.texgen_s == Texture().texgen_s
+
+
+# 3. thumbnails and the mip strip are filtered when shrunk, crisp when enlarged ----------------
+def _checker(n):
+    import numpy as np
+
+    y, x = np.mgrid[:n, :n]
+    a = np.where(((x + y) % 2)[..., None] == 1, 255, 0).astype(np.uint8)
+    return np.repeat(a, 3, axis=2)
+
+
+def _grey(qimg):
+    import numpy as np
+
+    qimg = qimg.convertToFormat(qimg.Format.Format_RGB888)
+    w, h = qimg.width(), qimg.height()
+    a = np.frombuffer(qimg.constBits(), np.uint8).reshape(h, qimg.bytesPerLine())[:, : w * 3]
+    return a.reshape(h, w, 3)[..., 1].astype(float)
+
+
+def test_a_fine_checker_thumbnail_is_grey_and_a_small_one_keeps_its_texels(qtbot):
+    from widgets.panels.texture_view import thumbnail, to_qimage
+
+    big = _grey(thumbnail(to_qimage(_checker(256)), 64).toImage())
+    assert 90 < big.mean() < 165 and 40 < big.min() and big.max() < 215  # no pure white/black
+    small = _grey(thumbnail(to_qimage(_checker(16)), 128).toImage())
+    assert set(map(int, small.ravel())) <= {0, 255}  # nearest: 8 x 8 squares, not blurred
+    assert small[:8, :8].std() == 0 and small[0, 0] != small[0, 8]
+
+
+def test_the_mip_strip_draws_level_0_of_a_fine_checker_filtered(qtbot):
+    from widgets.panels.texture_view import MipStrip
+
+    strip = MipStrip()
+    qtbot.addWidget(strip)
+    strip.resize(400, 200)
+    strip.set_levels([_checker(256), _checker(128)])  # level 0 drawn at 64 x 64
+    strip.show()
+    qtbot.waitExposed(strip)
+    pics, _texts, _h = strip._layout(strip.width())
+    shot = _grey(strip.grab().toImage())
+    r = pics[0]
+    cell = shot[r.top() + 2: r.bottom() - 2, r.left() + 2: r.right() - 2]
+    assert 90 < cell.mean() < 165 and cell.max() < 215 and cell.min() > 40
+
+
+def test_a_fine_checker_preview_stands_out_from_its_frame(qtbot):
+    from types import SimpleNamespace
+
+    from widgets.panels.texture_view import ImageView
+
+    view = ImageView()
+    qtbot.addWidget(view)
+    view.resize(300, 200)
+    img = SimpleNamespace(pixels=_checker(256), width=256, height=256, channels=3,
+                          source_format="", warnings=())
+    view.show_image(img, None)
+    view.show()
+    qtbot.waitExposed(view)
+    shot = _grey(view.picture.grab().toImage())
+    h, w = shot.shape
+    inside = shot[h // 2 - 20: h // 2 + 20, w // 2 - 20: w // 2 + 20]
+    outside = shot[h // 2 - 20: h // 2 + 20, 3:8]  # beside the square picture
+    assert 90 < inside.mean() < 165
+    assert abs(inside.mean() - outside.mean()) > 40  # the grey picture does not vanish

@@ -3,9 +3,11 @@
 ``renderer.imaging`` keeps pixels in OpenGL's row order (row 0 is the *bottom* row, t = 0), so
 ``to_qimage`` flips them once to show the picture the right way up.  Small images are scaled
 up without smoothing, so a texel stays a crisp square (what ``GL_NEAREST`` magnification shows);
-large ones are scaled down smoothly.  ``MipStrip`` paints every level of a mipmap chain in a
-row that wraps to the panel's width (it never asks for more width than one level needs), each
-labelled with its size, as the course's figure 3.5 shows 16x16, 8x8, 4x4, 2x2.
+large ones are scaled down smoothly (area-filtered: a 1-texel checker is grey, never white
+or black, which nearest sampling of every 4th texel would show); the mip strip's levels too.
+``MipStrip`` paints every level of a mipmap chain in a row that wraps to the panel's width (it
+never asks for more width than one level needs), each labelled with its size, as
+the course's figure 3.5 shows 16x16, 8x8, 4x4, 2x2.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from PySide6.QtCore import QRect, QSize, Qt
 from PySide6.QtGui import QColor, QImage, QPainter, QPixmap
 from PySide6.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
-__all__ = ["to_qimage", "thumbnail", "ImageView", "MipStrip", "mip_levels", "cached_levels",
+__all__ = ["to_qimage", "fitted", "thumbnail", "ImageView", "MipStrip", "mip_levels", "cached_levels",
            "SYNC_TEXELS"]
 
 SYNC_TEXELS = 512 * 512  # images up to this size get their levels at once, larger ones later
@@ -61,14 +63,23 @@ def to_qimage(pixels) -> QImage:
     return QImage(a.data, w, h, w * c, fmt).copy()  # copy: the array's memory is not kept
 
 
+def fitted(img: QImage, w: int, h: int) -> QImage:
+    """``img`` scaled to ``w`` x ``h``: smoothly (filtered) where it shrinks, by nearest texel
+    where it grows (a texel stays a crisp square)."""
+    if img.isNull() or (img.width() == w and img.height() == h):
+        return img
+    shrink = w < img.width() or h < img.height()
+    mode = Qt.SmoothTransformation if shrink else Qt.FastTransformation
+    return img.scaled(w, h, Qt.IgnoreAspectRatio, mode)
+
+
 def thumbnail(img: QImage, box: int) -> QPixmap:
     """``img`` fitted into a ``box`` x ``box`` square: upscaled crisply, downscaled smoothly."""
     if img.isNull():
         return QPixmap()
     scale = box / max(img.width(), img.height())
     w, h = max(1, round(img.width() * scale)), max(1, round(img.height() * scale))
-    mode = Qt.FastTransformation if scale >= 1 else Qt.SmoothTransformation
-    return QPixmap.fromImage(img.scaled(w, h, Qt.IgnoreAspectRatio, mode))
+    return QPixmap.fromImage(fitted(img, w, h))
 
 
 class ImageView(QWidget):
@@ -85,7 +96,8 @@ class ImageView(QWidget):
         self.picture = QLabel()
         self.picture.setAlignment(Qt.AlignCenter)
         self.picture.setMinimumHeight(self.BOX)
-        self.picture.setStyleSheet("QLabel { background: #808080; border: 1px solid #555; }")
+        # (darker than a fine checker's filtered grey, so such a picture does not vanish in it)
+        self.picture.setStyleSheet("QLabel { background: #303030; border: 1px solid #555; }")
         self.picture.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Fixed)
         self.picture.setFixedHeight(self.BOX + 4)
         lay.addWidget(self.picture)
@@ -133,6 +145,7 @@ class MipStrip(QWidget):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.levels: list[QImage] = []
+        self._scaled: dict = {}  # (level, w, h) -> the level fitted to its cell
         self.sizes: list[tuple[int, int]] = []
         sp = QSizePolicy(QSizePolicy.Preferred, QSizePolicy.Preferred)
         sp.setHeightForWidth(True)
@@ -140,6 +153,7 @@ class MipStrip(QWidget):
 
     def set_levels(self, levels) -> None:
         self.levels = [to_qimage(lv) for lv in levels]
+        self._scaled = {}
         self.sizes = [(int(np.shape(lv)[1]), int(np.shape(lv)[0])) for lv in levels]
         self.updateGeometry()
         self._fit_height()
@@ -207,13 +221,20 @@ class MipStrip(QWidget):
         super().resizeEvent(e)
         self._fit_height()
 
+    def level_image(self, i: int, w: int, h: int) -> QImage:
+        """Level ``i`` as drawn in a ``w`` x ``h`` cell (``fitted``: filtered when shrunk)."""
+        key = (i, w, h)
+        if key not in self._scaled:
+            self._scaled[key] = fitted(self.levels[i], w, h)
+        return self._scaled[key]
+
     def paintEvent(self, _e) -> None:
         p = QPainter(self)
         p.setRenderHint(QPainter.SmoothPixmapTransform, False)
         pics, texts, _h = self._layout(max(self.width(), 1))
-        for img, r, t, text in zip(self.levels, pics, texts, self.labels(), strict=True):
+        for i, (r, t, text) in enumerate(zip(pics, texts, self.labels(), strict=True)):
             p.fillRect(r.adjusted(-1, -1, 1, 1), QColor("#555"))
-            p.drawImage(r, img)
+            p.drawImage(r, self.level_image(i, r.width(), r.height()))
             p.setPen(self.palette().windowText().color())
             p.drawText(t, Qt.AlignHCenter | Qt.AlignTop, text)
         p.end()
