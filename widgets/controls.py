@@ -139,9 +139,11 @@ class VecEdit(ValueControl):
             )
         lay = _hbox(self)
         self.spins = []
+        self.labels = []
         for i in range(n):
             lab = QLabel(labels[i])
             lab.setStyleSheet("color: gray")
+            self.labels.append(lab)
             sp = Spin(rng.lo, rng.hi, rng.decimals, rng.step, buttons=False, chars=6, base=rng.base)
             sp.min_chars = 3
             sp.valueChanged.connect(lambda v, i=i, sp=sp: self._component(i, float(v), sp))

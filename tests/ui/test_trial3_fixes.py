@@ -219,3 +219,24 @@ def test_a_fine_checker_preview_stands_out_from_its_frame(qtbot):
     outside = shot[h // 2 - 20: h // 2 + 20, 3:8]  # beside the square picture
     assert 90 < inside.mean() < 165
     assert abs(inside.mean() - outside.mean()) > 40  # the grey picture does not vanish
+
+
+# 4. texgen plane fields show the course's values in full -------------------------------------
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
+def test_texgen_planes_show_0_125_and_0_0625_in_full(qtbot, win, size):
+    win.resize(*size)
+    win.reset_layout()
+    win.resize(*size)
+    tex = Texture("Tex", texgen_s="object_linear", texgen_t="eye_linear",
+                  object_plane_s=(0.125, -0.0625, 0.0, 0.0), eye_plane_t=(-0.0625, 0.125, 0, 1))
+    win.doc.add_node(win.doc.scene.root, tex)
+    panel = _show(qtbot, win, tex)
+    qtbot.wait(50)
+    for name in ("object_plane_s", "eye_plane_t"):
+        for sp in panel.ctls[name].spins:
+            line = sp.lineEdit()
+            text = line.text()
+            assert text in ("0", "1", "0.125", "-0.0625"), text
+            room = line.contentsRect().width() - 4  # QLineEdit's own horizontal margin
+            assert line.fontMetrics().horizontalAdvance(text) <= room, (name, text, room)
+    assert win.inspector.horizontalScrollBar().maximum() == 0

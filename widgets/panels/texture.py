@@ -50,8 +50,9 @@ from ..controls import BoolEdit, MatrixEdit, control_for
 from ..image_drop import IMAGE_FILTER
 from ..inputs import guard
 from ..inspector import FieldsPanel, compact_form
+from ..ranges import range_for
 from .base import Panel, note_label
-from .texture_controls import LabelledChoice, TripleChoice
+from .texture_controls import LabelledChoice, PlaneEdit, TripleChoice
 from .texture_view import SYNC_TEXELS, ImageView, MipStrip, cached_levels, mip_levels
 
 __all__ = ["TexturePanel", "CUSTOM", "matching_texgen_preset"]
@@ -213,9 +214,16 @@ class TexturePanel(Panel):
         self.presets.activated.connect(self._preset)
         form.addRow("preset", self.presets)
         self._rows([f"texgen_{c}" for c in COORDS], form)
-        self._rows([f"{k}_plane_{c}" for c in COORDS for k in ("object", "eye")], form)
+        self._rows([f"{k}_plane_{c}" for c in COORDS for k in ("object", "eye")], form,
+                   make=self._plane)
         self.add(box, "Texture coordinates", "glTexGen; off uses the mesh's own (glTexCoord). "
                  "A plane (p1, p2, p3, p4) gives s = p1 x + p2 y + p3 z + p4 w")
+
+    def _plane(self, name) -> PlaneEdit:
+        """A plane's four fields, wide enough for 0.125 and -0.0625 (two rows when narrow)."""
+        ctl = PlaneEdit(rng=range_for(name))
+        ctl.edited.connect(lambda v, k, n=name: self._set({n: v}, k))
+        return ctl
 
     def _matrix_section(self) -> None:
         box = QWidget()

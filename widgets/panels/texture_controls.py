@@ -3,6 +3,9 @@
 * ``TripleChoice``: three choices edited as one value, such as ``GL_SRC0_RGB .. GL_SRC2_RGB``
   (a tuple of three option names); one combo per argument, stacked, so that two of them side by
   side (sources, operands) line up row by row.
+* ``PlaneEdit``: a texgen plane (p1, p2, p3, p4), four fields wide enough for the course's
+  0.125 and -0.0625; in one row when the dock is wide enough, else in two (x y / z w), so the
+  panel never scrolls sideways.
 * ``LabelledChoice``: a ``ChoiceEdit`` whose options are shown with labels of their own (the
   combine scales 1.0, 2.0, 4.0 read "1x", "2x", "4x").
 
@@ -12,13 +15,63 @@ Like every control they block their own signals while they refresh (``set_value`
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSignalBlocker
-from PySide6.QtWidgets import QComboBox, QGridLayout, QLabel
+from PySide6.QtCore import QSignalBlocker, QSize
+from PySide6.QtWidgets import QComboBox, QGridLayout, QLabel, QWidget
 
-from ..controls import ChoiceEdit, ValueControl
+from ..controls import ChoiceEdit, ValueControl, VecEdit
 from ..inputs import guard
 
-__all__ = ["TripleChoice", "LabelledChoice"]
+__all__ = ["TripleChoice", "LabelledChoice", "PlaneEdit"]
+
+
+class PlaneEdit(VecEdit):
+    """Four plane coefficients, each field room for ``-0.0625``; 4 columns or 2 by width."""
+
+    CHARS = 6
+
+    def __init__(self, rng=None, parent=None):
+        super().__init__(4, rng=rng, parent=parent)
+        old = self.layout()
+        while old.count():
+            old.takeAt(0)
+        QWidget().setLayout(old)  # (a widget has one layout: hand the row's to a throwaway)
+        self.grid = QGridLayout(self)
+        self.grid.setContentsMargins(0, 0, 0, 0)
+        self.grid.setHorizontalSpacing(3)
+        self.grid.setVerticalSpacing(2)
+        for sp in self.spins:
+            sp.min_chars = self.CHARS
+            sp.updateGeometry()
+        self.columns = 0
+        self._place(4)
+
+    def _place(self, cols: int) -> None:
+        if cols == self.columns:
+            return
+        self.columns = cols
+        while self.grid.count():
+            self.grid.takeAt(0)
+        for i, (lab, sp) in enumerate(zip(self.labels, self.spins, strict=True)):
+            self.grid.addWidget(lab, i // cols, 2 * (i % cols))
+            self.grid.addWidget(sp, i // cols, 2 * (i % cols) + 1)
+        for c in range(8):
+            self.grid.setColumnStretch(c, 1 if c % 2 and c < 2 * cols else 0)
+        self.grid.invalidate()
+        self.updateGeometry()
+
+    def _width(self, cols: int) -> int:
+        pair = max(lab.sizeHint().width() for lab in self.labels) + 3 + max(
+            sp.minimumSizeHint().width() for sp in self.spins)
+        return cols * pair + (cols - 1) * 3
+
+    def minimumSizeHint(self) -> QSize:
+        rows = 4 // self.columns
+        h = max(sp.minimumSizeHint().height() for sp in self.spins)
+        return QSize(self._width(2), rows * h + (rows - 1) * 2)
+
+    def resizeEvent(self, e) -> None:
+        self._place(4 if e.size().width() >= self._width(4) else 2)
+        super().resizeEvent(e)
 
 
 def _shown(option) -> str:
