@@ -22,6 +22,7 @@ import math
 import time
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
+from PySide6.QtGui import QPalette
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -310,8 +311,24 @@ class TextEdit(ValueControl):
             self.line.setCursorPosition(0)  # a long name shows its start
 
 
+def _read_only_look(spin) -> None:
+    """Make ``spin`` look like text, not an input: no frame, the window's background, grey
+    text, no focus (a click or Tab never lands in it)."""
+    spin.setFrame(False)
+    spin.setFocusPolicy(Qt.NoFocus)
+    spin.lineEdit().setFocusPolicy(Qt.NoFocus)
+    pal = spin.palette()
+    for role in (QPalette.Base, QPalette.Button):
+        pal.setColor(role, pal.color(QPalette.Window))
+    pal.setColor(QPalette.Text, pal.color(QPalette.PlaceholderText))
+    spin.setPalette(pal)
+    spin.lineEdit().setPalette(pal)
+    spin.setAutoFillBackground(False)
+
+
 class MatrixEdit(ValueControl):
-    """A 4x4 matrix, ``M[row][col]`` as in renderer.math; read-only or editable."""
+    """A 4x4 matrix, ``M[row][col]`` as in renderer.math; editable, or read-only and looking
+    it (no frame, no input background, grey text, never focused)."""
 
     def __init__(self, editable=True, parent=None):
         super().__init__(parent)
@@ -326,6 +343,8 @@ class MatrixEdit(ValueControl):
                           base=MATRIX.base)
                 sp.min_chars = 3
                 sp.setReadOnly(not editable)
+                if not editable:
+                    _read_only_look(sp)
                 sp.valueChanged.connect(lambda v, r=r, c=c, sp=sp: self._cell(r, c, float(v), sp))
                 grid.addWidget(sp, r, c)
                 row.append(sp)

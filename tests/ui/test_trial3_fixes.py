@@ -240,3 +240,22 @@ def test_texgen_planes_show_0_125_and_0_0625_in_full(qtbot, win, size):
             room = line.contentsRect().width() - 4  # QLineEdit's own horizontal margin
             assert line.fontMetrics().horizontalAdvance(text) <= room, (name, text, room)
     assert win.inspector.horizontalScrollBar().maximum() == 0
+
+
+# 5. the "makes" matrix looks read-only and takes no focus ------------------------------------
+def test_the_makes_matrix_is_visibly_read_only(qtbot, win):
+    from PySide6.QtGui import QPalette
+
+    tex = Texture("Tex", offset=(0.5, 0.0))
+    win.doc.add_node(win.doc.scene.root, tex)
+    panel = _show(qtbot, win, tex)
+    cell = panel.result.cells[0][3]
+    assert cell.isReadOnly() and cell.lineEdit().text() == "0.5"
+    assert cell.focusPolicy() == Qt.NoFocus and not cell.hasFrame()
+    pal = cell.lineEdit().palette()
+    assert pal.color(QPalette.Base) == pal.color(QPalette.Window)  # no input's white box
+    win.activateWindow()
+    qtbot.mouseClick(cell.lineEdit(), Qt.LeftButton)
+    assert not cell.hasFocus() and not cell.lineEdit().hasFocus()
+    editable = panel.ctls["offset"].spins[0]
+    assert editable.focusPolicy() == Qt.StrongFocus and editable.hasFrame()
