@@ -10,18 +10,26 @@ its env mode, texgen and matrix.  With no texture in scope it starts from OpenGL
 undo step through the ``SceneEditor``; a file that is not an image (by its suffix, or because
 it does not decode) is refused with a one-line ``ValueError`` and nothing changes.  Meshes and
 scene files are not ours: the main window imports or opens them (``window_file``).
+
+A file drop is always a copy (``accept_copy``): the drag source is told ``CopyAction``, never
+``MoveAction``, so a file manager never deletes the user's file, and a refused drop is ignored
+(the source is told nothing was done).  One image per drop: of several files the first is used
+and the status line says the others were not (``extra_files_note``).
 """
 
 from __future__ import annotations
 
 import os
 
+from PySide6.QtCore import Qt
+
 from renderer.geometry.files import IMAGE_SUFFIXES, MESH_SUFFIXES
 from renderer.scene import Texture
 from renderer.scene.copy import copy_texture
 
 __all__ = ["IMAGE_SUFFIXES", "IMAGE_FILTER", "dropped_file", "window_file", "set_image_of",
-           "image_target", "DIALOG_SUFFIXES", "texture_in_scope", "new_own_texture"]
+           "image_target", "DIALOG_SUFFIXES", "texture_in_scope", "new_own_texture", "accept_copy",
+           "extra_files_note"]
 
 # the file dialog offers the course's formats first; a drop takes every suffix the renderer
 # knows as an image (renderer.geometry.files), and decoding says whether the file really is one
@@ -44,6 +52,27 @@ def dropped_file(mime) -> str | None:
     if not files or window_file(files[0]):
         return None
     return files[0]
+
+
+def accept_copy(event) -> bool:
+    """Accept drag or drop ``event`` as a copy (never a move, which would delete the source's
+    file); ignore it and return False when the source does not offer copying."""
+    if not event.possibleActions() & Qt.CopyAction:
+        event.ignore()
+        return False
+    event.setDropAction(Qt.CopyAction)
+    event.accept()
+    return True
+
+
+def extra_files_note(mime) -> str:
+    """"" for a one-file drop; else one clause saying only the first file was used."""
+    files = [u for u in mime.urls() if u.isLocalFile()] if mime is not None and mime.hasUrls() else []
+    if len(files) < 2:
+        return ""
+    more = len(files) - 1
+    return (f" (one image per drop: used {os.path.basename(files[0].toLocalFile())}, "
+            f"not the other {more} file{'s' if more > 1 else ''})")
 
 
 def image_target(node) -> bool:

@@ -16,7 +16,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from .image_drop import dropped_file, set_image_of
+from .image_drop import accept_copy, dropped_file, extra_files_note, set_image_of
 from .scene_model import MIME, SceneModel
 
 __all__ = ["SceneTree", "TREE_BINDINGS"]
@@ -46,7 +46,9 @@ class _TreeView(QTreeView):
     silently, and the model refuses them with the reason (a cycle) for the status bar."""
 
     resized = Signal()  # the columns refit to the new width
-    file_dropped = Signal(object, str)  # the (proxy) index a file was dropped on, the file
+    file_dropped = Signal(object, str, str)  # the (proxy) index a file was dropped on, the
+    # file, a note on files not used; the slot sets ``file_taken`` when it took the file
+    file_taken = False
 
     def resizeEvent(self, e):
         super().resizeEvent(e)
@@ -54,14 +56,14 @@ class _TreeView(QTreeView):
 
     def dragEnterEvent(self, e):
         if dropped_file(e.mimeData()) is not None:  # an image for a node (meshes: the window)
-            e.acceptProposedAction()
+            accept_copy(e)  # a copy, never a move (the source would delete its file)
             return
         super().dragEnterEvent(e)
 
     def dragMoveEvent(self, e):
         if dropped_file(e.mimeData()) is not None:
             if self.indexAt(e.position().toPoint()).isValid():
-                e.acceptProposedAction()
+                accept_copy(e)
             else:
                 e.ignore()
             return
@@ -74,11 +76,13 @@ class _TreeView(QTreeView):
         path = dropped_file(e.mimeData())
         if path is not None:
             index = self.indexAt(e.position().toPoint())
+            self.file_taken = False
             if index.isValid():
-                e.acceptProposedAction()
-                self.file_dropped.emit(index, path)
+                self.file_dropped.emit(index, path, extra_files_note(e.mimeData()))
+            if self.file_taken:
+                accept_copy(e)
             else:
-                e.ignore()
+                e.ignore()  # refused: the drag source is told nothing was done
             return
         if not e.mimeData().hasFormat(MIME):
             return super().dropEvent(e)
@@ -189,7 +193,7 @@ class SceneTree(QWidget):
         spare = view.viewport().width() - view.header().sectionSize(1)
         view.setColumnWidth(0, max(self.MIN_NAME_WIDTH, spare))
 
-    def _file_dropped(self, index, path: str) -> None:
+    def _file_dropped(self, index, path: str, note: str = "") -> None:
         """An image file dropped on a row: the texture's image, or the geometry's own texture's
         (one undo step); the row is selected so the inspector shows it.  A refusal (not an
         image, not a texture or geometry) is one line in the status bar."""
@@ -203,8 +207,9 @@ class SceneTree(QWidget):
         except ValueError as exc:
             self.message.emit(str(exc))
             return
+        self.view.file_taken = True
         self.selection.set([tuple(tree_path)])
-        self.message.emit(done)
+        self.message.emit(done + note)
 
     def _filter(self, text):
         self.proxy.setFilterFixedString(text)

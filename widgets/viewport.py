@@ -24,7 +24,7 @@ from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 from renderer.spatial import pick, ray_from_pixel
 from renderer.view import drawn_bounds
 
-from .image_drop import dropped_file, set_image_of
+from .image_drop import accept_copy, dropped_file, extra_files_note, set_image_of
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
 
@@ -312,25 +312,25 @@ class Viewport(QOpenGLWidget):
     # the main window, which imports or opens them.
     def dragEnterEvent(self, e) -> None:
         if dropped_file(e.mimeData()) is not None and self.editor is not None:
-            e.acceptProposedAction()
+            accept_copy(e)  # a copy, never a move (the source would delete its file)
         else:
             e.ignore()
 
     def dragMoveEvent(self, e) -> None:
-        if dropped_file(e.mimeData()) is not None and self.editor is not None:
-            e.acceptProposedAction()
-        else:
-            e.ignore()
+        self.dragEnterEvent(e)
 
     def dropEvent(self, e) -> None:
         path = dropped_file(e.mimeData())
         if path is None or self.editor is None:
             e.ignore()
             return
-        e.acceptProposedAction()
-        self.drop_image(e.position().x(), e.position().y(), path)
+        if self.drop_image(e.position().x(), e.position().y(), path,
+                           extra_files_note(e.mimeData())):
+            accept_copy(e)
+        else:
+            e.ignore()  # refused: the drag source is told nothing was done
 
-    def drop_image(self, x: float, y: float, path: str) -> bool:
+    def drop_image(self, x: float, y: float, path: str, note: str = "") -> bool:
         """Give the shape under (``x``, ``y``) its own texture with the image file ``path``
         (one undo step) and select it; a miss or a refusal is one line (``message``)."""
         hit = self.pick_at(x, y)
@@ -344,7 +344,7 @@ class Viewport(QOpenGLWidget):
             self.message.emit(str(exc))
             return False
         self.selection.set([tuple(n.id for n in hit.path)])
-        self.message.emit(done)
+        self.message.emit(done + note)
         return True
 
     # navigation -----------------------------------------------------------------------------

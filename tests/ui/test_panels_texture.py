@@ -261,7 +261,7 @@ def test_drop_an_image_on_a_geometry_in_the_tree(qtbot, win, png, tmp_path):
     # not an image: one line, nothing changed
     notes = tmp_path / "notes.txt"
     notes.write_text("hello")
-    assert _drop(win.tree.view.viewport(), _row_pos(win, sphere), str(notes))
+    assert not _drop(win.tree.view.viewport(), _row_pos(win, sphere), str(notes))  # ignored
     assert stack.count() == n + 1 and sphere.texture.image == png
     msg = win.statusBar().currentMessage()
     assert "notes.txt is not an image" in msg and "\n" not in msg

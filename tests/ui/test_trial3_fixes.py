@@ -259,3 +259,48 @@ def test_the_makes_matrix_is_visibly_read_only(qtbot, win):
     assert not cell.hasFocus() and not cell.lineEdit().hasFocus()
     editable = panel.ctls["offset"].spins[0]
     assert editable.focusPolicy() == Qt.StrongFocus and editable.hasFrame()
+
+
+# 6. a file drop is a copy, never a move; a refused drop is ignored ----------------------------
+@_DRAG_WARNINGS
+def test_an_image_drop_on_the_tree_is_a_copy_and_a_refused_one_is_ignored(qtbot, win, png,
+                                                                          tmp_path):
+    sphere = _node(win, "Primitive(SPHERE, 1.0")
+    enter, move, drop = _drag(win.tree.view.viewport(), _row_pos(win, sphere), [png])
+    for ev in (enter, move, drop):
+        assert ev.isAccepted() and ev.dropAction() == Qt.CopyAction
+    assert sphere.texture.image == png
+    notes = tmp_path / "notes.txt"
+    notes.write_text("hello")
+    n = win.doc.undo_stack.count()
+    _, _, drop = _drag(win.tree.view.viewport(), _row_pos(win, sphere), [str(notes)])
+    assert not drop.isAccepted()  # the file manager is told nothing was done: it keeps the file
+    assert win.doc.undo_stack.count() == n and "not an image" in win.statusBar().currentMessage()
+
+
+@_DRAG_WARNINGS
+def test_a_two_file_drop_uses_the_first_and_says_so(qtbot, win, png, tmp_path):
+    other = tmp_path / "second.png"
+    other.write_bytes(open(png, "rb").read())
+    sphere = _node(win, "Primitive(SPHERE, 1.0")
+    _, _, drop = _drag(win.tree.view.viewport(), _row_pos(win, sphere), [png, str(other)])
+    assert drop.isAccepted() and drop.dropAction() == Qt.CopyAction
+    assert sphere.texture.image == png
+    msg = win.statusBar().currentMessage()
+    assert "one image per drop" in msg and "\n" not in msg
+
+
+@_DRAG_WARNINGS
+def test_an_image_drop_on_the_viewport_is_a_copy_and_a_miss_is_ignored(qtbot, win, png):
+    from PySide6.QtCore import QPoint
+
+    vp = win.viewport
+    hit = next((QPoint(x, y) for y in range(20, vp.height(), 20) for x in range(20, vp.width(), 20)
+                if vp.pick_at(x, y) is not None), None)
+    assert hit is not None
+    enter, _, drop = _drag(vp, hit, [png])
+    assert enter.dropAction() == Qt.CopyAction
+    assert drop.isAccepted() and drop.dropAction() == Qt.CopyAction
+    miss = next(QPoint(x, 2) for x in range(2, vp.width(), 4) if vp.pick_at(x, 2) is None)
+    _, _, drop = _drag(vp, miss, [png])
+    assert not drop.isAccepted()
