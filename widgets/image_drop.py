@@ -27,6 +27,8 @@ from renderer.geometry.files import IMAGE_SUFFIXES, MESH_SUFFIXES
 from renderer.scene import Texture
 from renderer.scene.copy import copy_texture
 
+from .busy import busy
+
 __all__ = ["IMAGE_SUFFIXES", "IMAGE_FILTER", "dropped_file", "window_file", "set_image_of",
            "image_target", "DIALOG_SUFFIXES", "texture_in_scope", "new_own_texture", "accept_copy",
            "extra_files_note"]
@@ -115,7 +117,8 @@ def set_image_of(editor, node, path: str, scope=None) -> str:
     _check_image_file(path)
     name = os.path.basename(path)
     if node.kind == "texture":
-        editor.edit(node, lambda t: t.set_image(path), f"Set {node.name} image {name}")
+        with busy():  # reading and decoding a large file takes seconds
+            editor.edit(node, lambda t: t.set_image(path), f"Set {node.name} image {name}")
         return f"{node.name} now uses {name}"
 
     def change(g):
@@ -128,6 +131,7 @@ def set_image_of(editor, node, path: str, scope=None) -> str:
             tex.set_image(path)
 
     had = node.texture is not None
-    editor.edit(node, change, f"Set {node.name} texture image {name}" if had
-                else f"Give {node.name} its own texture {name}")
+    with busy():
+        editor.edit(node, change, f"Set {node.name} texture image {name}" if had
+                    else f"Give {node.name} its own texture {name}")
     return f"{node.name}'s own texture now uses {name}"

@@ -304,3 +304,48 @@ def test_an_image_drop_on_the_viewport_is_a_copy_and_a_miss_is_ignored(qtbot, wi
     miss = next(QPoint(x, 2) for x in range(2, vp.width(), 4) if vp.pick_at(x, 2) is None)
     _, _, drop = _drag(vp, miss, [png])
     assert not drop.isAccepted()
+
+
+# 7. the wait cursor while an image is read and decoded ----------------------------------------
+def _recording_decode(monkeypatch, seen, fail=False):
+    from renderer import imaging
+
+    real = imaging.decode_image
+
+    def decode(*a, **kw):
+        cur = QApplication.overrideCursor()
+        seen.append(None if cur is None else cur.shape())
+        if fail:
+            raise ValueError("leaf.png is not a PNG this test accepts")
+        return real(*a, **kw)
+
+    monkeypatch.setattr(imaging, "decode_image", decode)
+
+
+def test_choosing_an_image_shows_the_wait_cursor_restored_even_on_error(qtbot, win, png,
+                                                                       monkeypatch):
+    tex = Texture("Tex")
+    win.doc.add_node(win.doc.scene.root, tex)
+    panel = _show(qtbot, win, tex)
+    monkeypatch.setattr(panel, "ask_image_file", lambda: png)
+    seen = []
+    _recording_decode(monkeypatch, seen)
+    panel.choose_file()
+    assert tex.image == png and seen and seen[0] == Qt.WaitCursor
+    assert QApplication.overrideCursor() is None
+    seen.clear()
+    _recording_decode(monkeypatch, seen, fail=True)
+    n = win.doc.undo_stack.count()
+    panel.set_image(png)
+    assert seen == [Qt.WaitCursor] and win.doc.undo_stack.count() == n
+    assert QApplication.overrideCursor() is None  # restored after the refusal
+
+
+@_DRAG_WARNINGS
+def test_a_dropped_image_is_decoded_under_the_wait_cursor(qtbot, win, png, monkeypatch):
+    sphere = _node(win, "Primitive(SPHERE, 1.0")
+    seen = []
+    _recording_decode(monkeypatch, seen, fail=True)
+    _drag(win.tree.view.viewport(), _row_pos(win, sphere), [png])
+    assert seen == [Qt.WaitCursor] and sphere.texture is None
+    assert QApplication.overrideCursor() is None

@@ -46,6 +46,7 @@ from renderer.scene.texture import (
     TEXGEN_PRESETS,
 )
 
+from ..busy import busy
 from ..controls import BoolEdit, MatrixEdit, control_for
 from ..image_drop import IMAGE_FILTER
 from ..inputs import guard
@@ -279,7 +280,8 @@ class TexturePanel(Panel):
         t = self.node
         label = ref[len(BUILTIN_PREFIX):] if ref.startswith(BUILTIN_PREFIX) else os.path.basename(ref)
         try:
-            self.editor.edit(t, lambda n: n.set_image(ref), f"Set {t.name} image {label}")
+            with busy():  # reading and decoding an 8192x8192 file takes seconds
+                self.editor.edit(t, lambda n: n.set_image(ref), f"Set {t.name} image {label}")
         except ValueError as exc:
             msg = str(exc).splitlines()[0] if str(exc) else repr(exc)
             self.report(msg)
@@ -288,7 +290,8 @@ class TexturePanel(Panel):
             self.refresh()
             return False
         self.refusal.hide()
-        self.refresh()
+        with busy():  # (the mipmap levels of a small image are made at once)
+            self.refresh()
         return True
 
     def ask_image_file(self) -> str:
@@ -398,7 +401,9 @@ class TexturePanel(Panel):
         if self._mips_key is None or self._mips_key[0] is not key[0] or self._mips_key[1] != key[1]:
             return  # the image or the filter changed meanwhile
         try:
-            levels = mip_levels(*key) if levels is None else levels
+            if levels is None:
+                with busy():
+                    levels = mip_levels(*key)
             self._mip_error = None
         except (ValueError, TypeError, NotImplementedError) as exc:
             levels, self._mip_error = [], str(exc).splitlines()[0] if str(exc) else repr(exc)
