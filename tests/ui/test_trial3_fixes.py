@@ -349,3 +349,41 @@ def test_a_dropped_image_is_decoded_under_the_wait_cursor(qtbot, win, png, monke
     _drag(win.tree.view.viewport(), _row_pos(win, sphere), [png])
     assert seen == [Qt.WaitCursor] and sphere.texture is None
     assert QApplication.overrideCursor() is None
+
+
+# 8. the image dialog starts in the image's folder, else the last one used ---------------------
+def test_the_image_dialog_starts_in_the_images_folder_else_the_last_one(qtbot, win, tmp_path,
+                                                                       monkeypatch):
+    import shutil
+
+    from PIL import Image
+    from PySide6.QtWidgets import QFileDialog
+
+    a, b = tmp_path / "photos", tmp_path / "bricks"
+    a.mkdir()
+    b.mkdir()
+    Image.new("RGB", (4, 4), (200, 10, 10)).save(a / "red.png")
+    shutil.copy(a / "red.png", b / "wall.png")
+    asked = []
+    answer = [str(a / "red.png")]
+
+    def dialog(parent, caption, folder, filt):
+        asked.append(folder)
+        return answer[0], filt
+
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(dialog))
+    tex = Texture("Tex")  # a built-in image, no folder used yet
+    win.doc.add_node(win.doc.scene.root, tex)
+    panel = _show(qtbot, win, tex)
+    panel.choose_file()
+    assert tex.image == str(a / "red.png")
+    other = Texture("Other")  # built-in: the folder last used
+    win.doc.add_node(win.doc.scene.root, other)
+    panel = _show(qtbot, win, other)
+    answer[0] = ""
+    panel.choose_file()
+    assert asked[-1] == str(a)
+    win.doc.edit(other, lambda t: t.set_image(str(b / "wall.png")), "wall")
+    panel = _show(qtbot, win, other)
+    panel.choose_file()
+    assert asked[-1] == str(b)  # the image's own folder wins

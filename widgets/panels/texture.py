@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import os
 
-from PySide6.QtCore import QSignalBlocker, QTimer
+from PySide6.QtCore import QSettings, QSignalBlocker, QTimer
 from PySide6.QtWidgets import (
     QComboBox,
     QFileDialog,
@@ -60,6 +60,7 @@ __all__ = ["TexturePanel", "CUSTOM", "matching_texgen_preset"]
 
 CUSTOM = "(custom)"
 COORDS = "strq"
+LAST_IMAGE_DIR = "texture/last_image_folder"  # QSettings key: where File... last found an image
 LABELS = {"border_color": "border color", "mag_filter": "magnify", "min_filter": "minify",
           "env_mode": "mode", "env_color": "env color", "combine_rgb": "rgb function",
           "combine_alpha": "alpha function", "matrix_mode": "matrix from",
@@ -294,11 +295,25 @@ class TexturePanel(Panel):
             self.refresh()
         return True
 
-    def ask_image_file(self) -> str:
-        """The image file the user picks ("" if cancelled); tests replace this."""
+    def dialog_folder(self) -> str:
+        """Where the image dialog starts: the folder of the texture's image file, else the
+        folder an image was last chosen from (QSettings), else the home folder."""
         ref = self.node.image
-        start = os.path.dirname(ref) if not ref.startswith(BUILTIN_PREFIX) else os.getcwd()
-        path, _ = QFileDialog.getOpenFileName(self, "Texture image", start, IMAGE_FILTER)
+        if not ref.startswith(BUILTIN_PREFIX):
+            folder = os.path.dirname(os.path.abspath(ref))
+            if os.path.isdir(folder):
+                return folder
+        last = QSettings().value(LAST_IMAGE_DIR, "")
+        if isinstance(last, str) and last and os.path.isdir(last):
+            return last
+        return os.path.expanduser("~")
+
+    def ask_image_file(self) -> str:
+        """The image file the user picks ("" if cancelled); its folder is remembered."""
+        path, _ = QFileDialog.getOpenFileName(self, "Texture image", self.dialog_folder(),
+                                              IMAGE_FILTER)
+        if path:
+            QSettings().setValue(LAST_IMAGE_DIR, os.path.dirname(os.path.abspath(path)))
         return path
 
     def choose_file(self) -> None:
