@@ -26,6 +26,20 @@ LABELS = {
 }
 
 
+STATE_KINDS = ("texture", "material", "render_state")  # nodes that apply to their subtree
+
+
+def _subtree_visible(ctl, node) -> None:
+    """Say on a state node's "visible" check box that it hides the whole subtree (the
+    geometry the state applies to vanishes too), not only the state."""
+    ctl.check.setText("draws its subtree")
+    tip = (f"unchecked, nothing below this {node.kind.replace('_', ' ')} is drawn: the "
+           "geometry it applies to disappears too")
+    if node.kind == "texture":
+        tip += "; to draw the geometry untextured, uncheck enabled instead"
+    ctl.setToolTip(tip)
+
+
 class FieldsPanel(QWidget):
     """Rows of controls for ``fields`` of ``node``; each edit goes to ``editor.set_fields``."""
 
@@ -44,6 +58,8 @@ class FieldsPanel(QWidget):
             doc = getattr(all_fields[name], "__doc__", "") or ""
             if doc and not doc.startswith("Validated"):
                 ctl.setToolTip(doc)
+            if name == "visible" and getattr(node, "kind", None) in STATE_KINDS:
+                _subtree_visible(ctl, node)
             self.controls[name] = ctl
         self.refresh()
 

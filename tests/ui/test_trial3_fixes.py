@@ -387,3 +387,28 @@ def test_the_image_dialog_starts_in_the_images_folder_else_the_last_one(qtbot, w
     panel = _show(qtbot, win, other)
     panel.choose_file()
     assert asked[-1] == str(b)  # the image's own folder wins
+
+
+# 9. wording ------------------------------------------------------------------------------------
+def test_a_builtin_image_is_called_a_built_in_image(qtbot, win):
+    tex = Texture("Tex")
+    win.doc.add_node(win.doc.scene.root, tex)
+    info = _show(qtbot, win, tex).view.info.text()
+    assert "built-in image" in info and "from built in" not in info
+
+
+def test_a_state_nodes_visible_box_says_it_draws_its_subtree(qtbot, win):
+    from renderer.scene import RenderState, Transform
+
+    for node in (Texture("Tex"), Material("Mat"), RenderState("RS")):
+        win.doc.add_node(win.doc.scene.root, node)
+        ctl = _fields(_show(qtbot, win, node)).controls["visible"]
+        assert "subtree" in ctl.check.text(), node.kind
+        assert "geometry" in ctl.toolTip() and "disappears" in ctl.toolTip()
+    tr = Transform(name="T")
+    win.doc.add_node(win.doc.scene.root, tr)
+    panel = _show(qtbot, win, tr)
+    from widgets.inspector import FieldsPanel
+
+    ctl = next(p for p in panel.findChildren(FieldsPanel) if "visible" in p.controls).controls["visible"]
+    assert "subtree" not in ctl.check.text()

@@ -82,6 +82,16 @@ def thumbnail(img: QImage, box: int) -> QPixmap:
     return QPixmap.fromImage(fitted(img, w, h))
 
 
+def _source_text(source_format: str) -> str:
+    """The image info's last clause: ", a built-in image", ", from 640x480, RGB PNG", ""."""
+    if not source_format:
+        return ""
+    if source_format.startswith("built in"):
+        rest = source_format[len("built in"):].strip(" ()")
+        return f", the built-in {rest}" if rest else ", a built-in image"
+    return f", from {source_format}"
+
+
 class ImageView(QWidget):
     """The image, its size and channels and source format, what decoding had to change
     (orange: ``Image.warnings``) and (red) why the placeholder is drawn instead of it."""
@@ -122,7 +132,7 @@ class ImageView(QWidget):
             self._image = image
             self.picture.setPixmap(thumbnail(to_qimage(image.pixels), self.BOX))
             ch = {3: "RGB", 4: "RGBA"}.get(image.channels, f"{image.channels} channels")
-            src = f", from {image.source_format}" if image.source_format else ""
+            src = _source_text(image.source_format)
             self.info.setText(f"{image.width} x {image.height} texels, {image.channels} channels "
                               f"({ch}){src}")
             warnings = "; ".join(getattr(image, "warnings", ()) or ())
