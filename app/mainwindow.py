@@ -311,6 +311,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self.viewport.overrides.pop(key, None)
         else:
             self.viewport.overrides[key] = value
+        self.viewport.sync_legend()  # (the texture debug legend)
         self.viewport.update()
 
     def toggle_ctm(self) -> None:

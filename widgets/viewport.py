@@ -24,6 +24,7 @@ from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 from renderer.spatial import pick, ray_from_pixel
 from renderer.view import drawn_bounds
 
+from .debug_legend import TextureDebugLegend
 from .image_drop import accept_copy, dropped_file, extra_files_note, set_image_of
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
@@ -103,6 +104,7 @@ class Viewport(QOpenGLWidget):
         self._anim_timer.timeout.connect(self.update)
         self.last_stats = None
         self.hint = self._first_run_hint()
+        self.legend = TextureDebugLegend(self)  # View > Texture debug's colours explained
         self.editor = None  # the SceneEditor image drops go to (the app sets it)
         self.setAcceptDrops(True)
 
@@ -128,8 +130,16 @@ class Viewport(QOpenGLWidget):
         """380 px, or less in a narrow viewport (the hint wraps instead of being cut off)."""
         return max(120, min(380, self.width() - 24))
 
+    def sync_legend(self) -> None:
+        """Show the texture debug legend while ``overrides`` has a texture debug view."""
+        self.legend.set_mode(self.overrides.get("texture_debug"))
+        if self.legend.isVisible():
+            self.legend.place()
+
     def resizeEvent(self, e) -> None:
         super().resizeEvent(e)
+        if self.legend.isVisible():
+            self.legend.place()
         if self.hint is not None:
             self.hint.setFixedWidth(self._hint_width())
             self.hint.adjustSize()
@@ -233,6 +243,8 @@ class Viewport(QOpenGLWidget):
         view, proj = self.view_projection()
         self.overlay.update_selection(self.scene, self.selection.paths)
         selected = self.overlay.selected  # marked in the stencil by the main pass
+        if (self.legend.mode or "off") != self.overrides.get("texture_debug", "off"):
+            QTimer.singleShot(0, self.sync_legend)  # (overrides set elsewhere: not while painting)
         stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides, selected=selected,
                                      time=self.clock())
         self.overlay.set_visible(self.show_grid, self.show_axes)

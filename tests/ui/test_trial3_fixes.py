@@ -412,3 +412,35 @@ def test_a_state_nodes_visible_box_says_it_draws_its_subtree(qtbot, win):
 
     ctl = next(p for p in panel.findChildren(FieldsPanel) if "visible" in p.controls).controls["visible"]
     assert "subtree" not in ctl.check.text()
+
+
+# 10. the texture debug legend ------------------------------------------------------------------
+def _pixel(img, x, y):
+    c = img.pixelColor(x, y)
+    return c.red(), c.green(), c.blue()
+
+
+def test_the_texture_debug_views_show_a_legend_and_hide_it_when_off(qtbot, win):
+    from renderer.gl.textures import tint_colors
+
+    win.open_example("7")
+    legend = win.viewport.legend
+    assert not legend.isVisible()
+    win.actions["texture_debug_levels"].trigger()
+    qtbot.waitUntil(legend.isVisible, timeout=2000)
+    assert legend.text() == "mip level sampled"
+    assert legend.parentWidget() is win.viewport
+    assert win.viewport.rect().contains(legend.geometry())
+    shot = legend.grab().toImage()
+    tints = tint_colors(4)
+    for r, want in zip(legend.swatch_rects()[:4], tints, strict=True):
+        got = _pixel(shot, r.center().x(), r.center().y())
+        assert max(abs(a - int(b)) for a, b in zip(got, want, strict=True)) <= 2, (got, want)
+    win.actions["texture_debug_texel_ratio"].trigger()
+    assert legend.isVisible() and "texels per pixel" in legend.text()
+    assert "blue" in legend.text() and "red" in legend.text()
+    shot = legend.grab().toImage()
+    blue, green, red = (_pixel(shot, r.center().x(), r.center().y()) for r in legend.swatch_rects())
+    assert blue[2] > 200 > blue[0] and green[1] > 150 > green[0] and red[0] > 200 > red[2]
+    win.actions["texture_debug_off"].trigger()
+    assert not legend.isVisible()
