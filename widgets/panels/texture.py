@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import os
 
-from PySide6.QtCore import QSignalBlocker, QTimer
+from PySide6.QtCore import QSettings, QSignalBlocker, QTimer
 from PySide6.QtWidgets import (
     QComboBox,
     QFileDialog,
@@ -46,18 +46,21 @@ from renderer.scene.texture import (
     TEXGEN_PRESETS,
 )
 
+from ..busy import busy
 from ..controls import BoolEdit, MatrixEdit, control_for
 from ..image_drop import IMAGE_FILTER
 from ..inputs import guard
 from ..inspector import FieldsPanel, compact_form
+from ..ranges import range_for
 from .base import Panel, note_label
-from .texture_controls import LabelledChoice, TripleChoice
+from .texture_controls import LabelledChoice, PlaneEdit, TripleChoice
 from .texture_view import SYNC_TEXELS, ImageView, MipStrip, cached_levels, mip_levels
 
 __all__ = ["TexturePanel", "CUSTOM", "matching_texgen_preset"]
 
 CUSTOM = "(custom)"
 COORDS = "strq"
+LAST_IMAGE_DIR = "texture/last_image_folder"  # QSettings key: where File... last found an image
 LABELS = {"border_color": "border color", "mag_filter": "magnify", "min_filter": "minify",
           "env_mode": "mode", "env_color": "env color", "combine_rgb": "rgb function",
           "combine_alpha": "alpha function", "matrix_mode": "matrix from",
@@ -213,9 +216,16 @@ class TexturePanel(Panel):
         self.presets.activated.connect(self._preset)
         form.addRow("preset", self.presets)
         self._rows([f"texgen_{c}" for c in COORDS], form)
-        self._rows([f"{k}_plane_{c}" for c in COORDS for k in ("object", "eye")], form)
+        self._rows([f"{k}_plane_{c}" for c in COORDS for k in ("object", "eye")], form,
+                   make=self._plane)
         self.add(box, "Texture coordinates", "glTexGen; off uses the mesh's own (glTexCoord). "
                  "A plane (p1, p2, p3, p4) gives s = p1 x + p2 y + p3 z + p4 w")
+
+    def _plane(self, name) -> PlaneEdit:
+        """A plane's four fields, wide enough for 0.125 and -0.0625 (two rows when narrow)."""
+        ctl = PlaneEdit(rng=range_for(name))
+        ctl.edited.connect(lambda v, k, n=name: self._set({n: v}, k))
+        return ctl
 
     def _matrix_section(self) -> None:
         box = QWidget()
@@ -271,7 +281,8 @@ class TexturePanel(Panel):
         t = self.node
         label = ref[len(BUILTIN_PREFIX):] if ref.startswith(BUILTIN_PREFIX) else os.path.basename(ref)
         try:
-            self.editor.edit(t, lambda n: n.set_image(ref), f"Set {t.name} image {label}")
+            with busy():  # reading and decoding an 8192x8192 file takes seconds
+                self.editor.edit(t, lambda n: n.set_image(ref), f"Set {t.name} image {label}")
         except ValueError as exc:
             msg = str(exc).splitlines()[0] if str(exc) else repr(exc)
             self.report(msg)
@@ -280,14 +291,29 @@ class TexturePanel(Panel):
             self.refresh()
             return False
         self.refusal.hide()
-        self.refresh()
+        with busy():  # (the mipmap levels of a small image are made at once)
+            self.refresh()
         return True
 
-    def ask_image_file(self) -> str:
-        """The image file the user picks ("" if cancelled); tests replace this."""
+    def dialog_folder(self) -> str:
+        """Where the image dialog starts: the folder of the texture's image file, else the
+        folder an image was last chosen from (QSettings), else the home folder."""
         ref = self.node.image
-        start = os.path.dirname(ref) if not ref.startswith(BUILTIN_PREFIX) else os.getcwd()
-        path, _ = QFileDialog.getOpenFileName(self, "Texture image", start, IMAGE_FILTER)
+        if not ref.startswith(BUILTIN_PREFIX):
+            folder = os.path.dirname(os.path.abspath(ref))
+            if os.path.isdir(folder):
+                return folder
+        last = QSettings().value(LAST_IMAGE_DIR, "")
+        if isinstance(last, str) and last and os.path.isdir(last):
+            return last
+        return os.path.expanduser("~")
+
+    def ask_image_file(self) -> str:
+        """The image file the user picks ("" if cancelled); its folder is remembered."""
+        path, _ = QFileDialog.getOpenFileName(self, "Texture image", self.dialog_folder(),
+                                              IMAGE_FILTER)
+        if path:
+            QSettings().setValue(LAST_IMAGE_DIR, os.path.dirname(os.path.abspath(path)))
         return path
 
     def choose_file(self) -> None:
@@ -390,7 +416,9 @@ class TexturePanel(Panel):
         if self._mips_key is None or self._mips_key[0] is not key[0] or self._mips_key[1] != key[1]:
             return  # the image or the filter changed meanwhile
         try:
-            levels = mip_levels(*key) if levels is None else levels
+            if levels is None:
+                with busy():
+                    levels = mip_levels(*key)
             self._mip_error = None
         except (ValueError, TypeError, NotImplementedError) as exc:
             levels, self._mip_error = [], str(exc).splitlines()[0] if str(exc) else repr(exc)
