@@ -15,6 +15,7 @@ from PySide6.QtWidgets import QFileDialog, QInputDialog, QMessageBox, QProgressD
 
 from renderer.geometry.load import MESH_SUFFIXES
 from renderer.scene import Geometry
+from widgets.image_drop import accept_copy
 
 from .importer import MeshImport
 from .new_scene import new_scene
@@ -264,12 +265,16 @@ class FileOpsMixin:
     # drag and drop of files onto the window ------------------------------------------------
     def dragEnterEvent(self, e) -> None:
         if e.mimeData().hasUrls() and any(self._droppable(u.toLocalFile()) for u in e.mimeData().urls()):
-            e.acceptProposedAction()
+            accept_copy(e)  # a copy, never a move: the file manager must leave the file alone
 
     def dropEvent(self, e) -> None:
-        for u in e.mimeData().urls():
-            self.open_dropped(u.toLocalFile())
-        e.acceptProposedAction()
+        paths = [u.toLocalFile() for u in e.mimeData().urls() if self._droppable(u.toLocalFile())]
+        if not paths:
+            e.ignore()
+            return
+        accept_copy(e)
+        for p in paths:
+            self.open_dropped(p)
 
     @staticmethod
     def _droppable(path: str) -> bool:

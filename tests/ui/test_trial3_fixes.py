@@ -91,15 +91,16 @@ def png(tmp_path):
     return str(path)
 
 
-def _drag(target, pos, paths, action=Qt.CopyAction | Qt.MoveAction):
-    """Drag ``paths`` (files) over ``target`` at ``pos`` and drop them; the three events."""
+def _drag(target, pos, paths, action=Qt.CopyAction | Qt.MoveAction, mods=Qt.NoModifier):
+    """Drag ``paths`` (files) over ``target`` at ``pos`` and drop them; the three events.
+    ``mods`` Shift makes the source propose a move, as a file manager does."""
     md = QMimeData()
     md.setUrls([QUrl.fromLocalFile(p) for p in paths])
-    enter = QDragEnterEvent(pos, action, md, Qt.LeftButton, Qt.NoModifier)
+    enter = QDragEnterEvent(pos, action, md, Qt.LeftButton, mods)
     QApplication.sendEvent(target, enter)
-    move = QDragMoveEvent(pos, action, md, Qt.LeftButton, Qt.NoModifier)
+    move = QDragMoveEvent(pos, action, md, Qt.LeftButton, mods)
     QApplication.sendEvent(target, move)
-    drop = QDropEvent(QPointF(pos), action, md, Qt.LeftButton, Qt.NoModifier)
+    drop = QDropEvent(QPointF(pos), action, md, Qt.LeftButton, mods)
     QApplication.sendEvent(target, drop)
     return enter, move, drop
 
@@ -444,3 +445,22 @@ def test_the_texture_debug_views_show_a_legend_and_hide_it_when_off(qtbot, win):
     assert blue[2] > 200 > blue[0] and green[1] > 150 > green[0] and red[0] > 200 > red[2]
     win.actions["texture_debug_off"].trigger()
     assert not legend.isVisible()
+
+
+@_DRAG_WARNINGS
+def test_a_mesh_dropped_on_the_window_is_a_copy_and_a_stray_file_is_ignored(qtbot, win, tmp_path):
+    """The main window's own drops (meshes, scene files) told the source "move" too."""
+    import trimesh
+    from PySide6.QtCore import QPoint
+
+    mesh = tmp_path / "box.obj"
+    trimesh.creation.box().export(mesh)
+    enter, _, drop = _drag(win, QPoint(5, 5), [str(mesh)], mods=Qt.ShiftModifier)
+    assert drop.proposedAction() == Qt.MoveAction  # what the source asked for
+    assert enter.isAccepted() and enter.dropAction() == Qt.CopyAction
+    assert drop.isAccepted() and drop.dropAction() == Qt.CopyAction
+    qtbot.waitUntil(lambda: any(n.name.startswith("box") for n in win.doc.scene.nodes), timeout=10000)
+    notes = tmp_path / "notes.txt"
+    notes.write_text("hello")
+    _, _, drop = _drag(win, QPoint(5, 5), [str(notes)])
+    assert not drop.isAccepted()

@@ -355,7 +355,7 @@ class TexturePanel(Panel):
         for name, ctl in self.ctls.items():
             v = getattr(t, name)
             ctl.set_value([list(v[r * 4:r * 4 + 4]) for r in range(4)] if name == "matrix" else v)
-        border = "clamp_to_border" in (t.wrap_s, t.wrap_t)
+        border = bool({"clamp_to_border", "clamp"} & {t.wrap_s, t.wrap_t})  # GL_CLAMP uses it too
         self._show_row("border_color", border)
         self._show_row("env_color", t.env_mode in ("blend", "combine"))
         self.combine.setVisible(t.env_mode == "combine")
