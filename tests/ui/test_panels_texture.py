@@ -63,21 +63,25 @@ def test_wrap_mode_from_the_combo_is_one_undo_step(qtbot, win):
     stack = win.doc.undo_stack
     n = stack.count()
     combo = panel.ctls["wrap_s"].combo
-    _key(qtbot, win, combo, Qt.Key_Down)  # repeat -> clamp to edge
-    assert tex.wrap_s == "clamp_to_edge" and tex.wrap_t == "repeat"
-    assert stack.count() == n + 1 and "wrap s" in stack.text(n)
     assert not panel.forms["border_color"].isRowVisible(panel.ctls["border_color"])
-    _key(qtbot, win, combo, Qt.Key_Down)  # clamp to border: the border colour appears
+    _key(qtbot, win, combo, Qt.Key_Down)  # repeat -> GL_CLAMP, which mixes in the border colour
+    assert tex.wrap_s == "clamp" and tex.wrap_t == "repeat"
+    assert stack.count() == n + 1 and "wrap s" in stack.text(n)
+    assert panel.forms["border_color"].isRowVisible(panel.ctls["border_color"])
+    _key(qtbot, win, combo, Qt.Key_Down)  # clamp to edge: no border colour
+    assert tex.wrap_s == "clamp_to_edge"
+    assert not panel.forms["border_color"].isRowVisible(panel.ctls["border_color"])
+    _key(qtbot, win, combo, Qt.Key_Down)  # clamp to border: the border colour again
     assert tex.wrap_s == "clamp_to_border"
     assert panel.forms["border_color"].isRowVisible(panel.ctls["border_color"])
-    _undo(qtbot, win, combo)
-    _undo(qtbot, win, combo)
+    for _ in range(3):
+        _undo(qtbot, win, combo)
     assert tex.wrap_s == "repeat"
     panel = win.inspector.panel
     assert panel.ctls["wrap_s"].combo.currentText() == "repeat"
     _redo(qtbot, win, panel.ctls["wrap_s"].combo)
-    assert tex.wrap_s == "clamp_to_edge"
-    assert win.inspector.panel.ctls["wrap_s"].combo.currentText() == "clamp to edge"
+    assert tex.wrap_s == "clamp"
+    assert win.inspector.panel.ctls["wrap_s"].combo.currentText() == "clamp"
 
 
 def test_combine_mode_shows_the_combine_controls(qtbot, win):
@@ -312,7 +316,7 @@ def test_own_texture_check_box_of_a_geometry(qtbot, win, png, monkeypatch):
     sub = panel._tex_panel
     assert sub is not None and sub.node is sphere.texture
     _key(qtbot, win, sub.ctls["wrap_t"].combo, Qt.Key_Down)  # an edit of the own texture ...
-    assert sphere.texture.wrap_t == "clamp_to_edge"
+    assert sphere.texture.wrap_t == "clamp"
     assert stack.count() == n + 2 and sphere.name in stack.text(n + 1)  # ... names the geometry
     monkeypatch.setattr(QFileDialog, "getOpenFileName", staticmethod(lambda *a, **k: (png, "")))
     win.inspector.ensureWidgetVisible(sub.choose)  # scrolled to, as a person would
