@@ -262,3 +262,29 @@ def test_switching_a_wrap_mode_to_gl_clamp_rebuilds_and_matches_opengl(draw, dra
     ours = draw(scene, VIEW, PROJ)
     assert draw.stats.rebuilt and draw.stats.uploaded_instances == 0
     texture_cases.compare(ours, draw_legacy(scene, VIEW, PROJ))
+
+
+def test_forty_textures_each_draw_their_own_image(draw, renderer, tmp_path):
+    """40 cubes with 40 solid-colour images (more than texture units) each show their own."""
+    from PIL import Image
+
+    root = Group("root")
+    colors = []
+    for i in range(40):
+        c = (40 + 5 * i, 255 - 5 * i, (97 * i) % 256)
+        p = tmp_path / f"c{i}.png"
+        Image.new("RGB", (4, 4), c).save(p)
+        colors.append(c)
+        x, y = i % 8, i // 8
+        t = root.add_child(Transform(fm.translate(-3.5 + x, -2.0 + y, 0.0) @ fm.scale(0.4, 0.4, 0.4)))
+        t.add_child(Texture(f"t{i}", image=str(p), env_mode="replace", min_filter="nearest")).add_child(
+            Geometry("cube"))
+    scene = Scene(root)
+    scene.settings.lighting = False
+    proj = fm.ortho(-4.0, 4.0, -4.0, 4.0, -10.0, 10.0)
+    for _ in range(2):  # the second frame starts from the bindings the first one left
+        img = draw(scene, np.eye(4), proj)
+        for i, c in enumerate(colors):
+            x, y = i % 8, i // 8
+            col, row = int((x - 3.5 + 4) / 8 * 200), int((4 - (y - 2.0)) / 8 * 200)
+            assert np.abs(img[row, col] - c).max() <= 1, (i, img[row, col], c)
