@@ -32,3 +32,12 @@ def wheel(widget, dy=120):
     ev.setAccepted(True)
     QApplication.sendEvent(widget, ev)
     return ev
+
+
+def row_pos(win, node):
+    """The centre of ``node``'s first row in the scene tree (scrolled into view)."""
+    tree = win.tree
+    path = next(p for p in win.doc.scene.paths(node))
+    idx = tree.index_of_path(tuple(n.id for n in path))
+    tree.view.scrollTo(idx)
+    return tree.view.visualRect(idx).center()

@@ -5,6 +5,7 @@ image reported in one line with nothing changed."""
 import numpy as np
 import pytest
 from inspector_helpers import node_named as _node
+from inspector_helpers import row_pos as _row_pos
 from inspector_helpers import show as _show
 from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
@@ -235,14 +236,6 @@ def _drop(target, pos, path):
     drop = QDropEvent(p, Qt.CopyAction, md, Qt.LeftButton, Qt.NoModifier)
     QApplication.sendEvent(target, drop)
     return drop.isAccepted()
-
-
-def _row_pos(win, node):
-    tree = win.tree
-    path = next(p for p in win.doc.scene.paths(node))
-    idx = tree.index_of_path(tuple(n.id for n in path))
-    tree.view.scrollTo(idx)
-    return tree.view.visualRect(idx).center()
 
 
 @_DRAG_WARNINGS

@@ -9,6 +9,7 @@ import os
 import pytest
 from inspector_helpers import fields as _fields
 from inspector_helpers import node_named as _node
+from inspector_helpers import row_pos as _row_pos
 from inspector_helpers import show as _show
 from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
@@ -103,14 +104,6 @@ def _drag(target, pos, paths, action=Qt.CopyAction | Qt.MoveAction, mods=Qt.NoMo
     drop = QDropEvent(QPointF(pos), action, md, Qt.LeftButton, mods)
     QApplication.sendEvent(target, drop)
     return enter, move, drop
-
-
-def _row_pos(win, node):
-    tree = win.tree
-    path = next(p for p in win.doc.scene.paths(node))
-    idx = tree.index_of_path(tuple(n.id for n in path))
-    tree.view.scrollTo(idx)
-    return tree.view.visualRect(idx).center()
 
 
 def _example_7_sphere(qtbot, win):
