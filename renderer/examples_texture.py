@@ -122,6 +122,10 @@ def example_sphere_map() -> Scene:
 
 
 MIPMAP_REPEATS = 40.0  # checkerboard images along each receding plane (2 across it)
+# the floor lies a little below the viewport's grid (y = 0, ``renderer.overlay``) so the two do
+# not z-fight: 0.01 is far beyond the depth buffer's resolution where the grid is (within 15
+# units of the camera), and too little for the floor to look raised off its grid
+FLOOR_Y = -0.01
 
 
 def example_mipmap() -> Scene:
@@ -137,7 +141,8 @@ def example_mipmap() -> Scene:
     image = _image("checkerboard")  # 8 x 8 squares: 16 across a plane, square tiles of 0.25
     for x, label, min_filter in ((-2.1, "(b) GL_LINEAR, no mipmaps", "linear"),
                                  (2.1, "(c) GL_LINEAR_MIPMAP_LINEAR", "linear_mipmap_linear")):
-        t = root.add_child(Transform(translation=(x, 0.0, -38.0), name=f"glTranslatef({x:g}, 0, -38)"))
+        t = root.add_child(Transform(translation=(x, FLOOR_Y, -38.0),
+                                     name=f"glTranslatef({x:g}, {FLOOR_Y:g}, -38)"))
         tex = t.add_child(Texture(label, image=image, min_filter=min_filter, mag_filter="linear",
                                   wrap_s="repeat", wrap_t="repeat", mipmap_filter="box",
                                   scale=(MIPMAP_REPEATS / 20.0, MIPMAP_REPEATS)))  # (2, 40)
