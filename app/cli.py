@@ -2,7 +2,8 @@
 
     frustum [SCENE]                            open the app (optionally with a scene or mesh file)
     frustum render SCENE -o out.png [--size WxH] [--shading flat|gouraud|phong] [--wireframe]
-                   [--samples 0..16] [--texture-debug off|levels|texel_ratio] [--time SECONDS]
+                   [--samples 0..16] [--texture-debug off|levels|texel_ratio [--no-legend]]
+                   [--time SECONDS]
     frustum examples                           list the built-in course examples
 
 ``SCENE`` is a scene file (``.json``), a mesh file trimesh reads (``.obj``, ``.stl``, ...), or a
@@ -16,8 +17,10 @@ corrupt is not an error: the scene renders with the placeholder image and a
 ``frustum: warning: ...`` line on stderr says which.
 ``--texture-debug`` asks the renderer for a texture view instead of the colours (``levels``:
 the mipmap level each pixel samples; ``texel_ratio``: texels per pixel), passed to it as the
-display override ``texture_debug``.  ``--time`` renders animated textures (scroll, spin) that
-many seconds in.
+display override ``texture_debug``; the image then carries a legend in its bottom-left corner
+(``renderer.legend``: the tint colour of each mip level 0 .. N, N the highest level of any
+texture drawn, or the texels-per-pixel ramp with its ratios) unless ``--no-legend``.
+``--time`` renders animated textures (scroll, spin) that many seconds in.
 """
 
 from __future__ import annotations
@@ -169,10 +172,12 @@ def write_png(img, out: Path) -> None:
 
 
 def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
-                   overrides: dict | None = None, time: float = 0.0):
+                   overrides: dict | None = None, time: float = 0.0, legend: bool = True):
     """Render ``scene`` headless into the PNG ``out``.  ``samples`` above the context's
     ``GL_MAX_SAMPLES`` is lowered to it, with a note on stderr.  ``overrides`` are the
-    renderer's display overrides (``Renderer.render(..., overrides=)``)."""
+    renderer's display overrides (``Renderer.render(..., overrides=)``); with a
+    ``texture_debug`` view among them the image gets that view's legend unless ``legend`` is
+    false."""
     import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
     from renderer.gl import Renderer
     from renderer.view import scene_camera_matrices
@@ -194,6 +199,12 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
         view, proj = scene_camera_matrices(scene, w / h)
         stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
         img = ctx.read()
+        mode = (overrides or {}).get("texture_debug")
+        if legend and mode in ("levels", "texel_ratio"):
+            from renderer.legend import draw_legend
+
+            levels = max((t.levels for t in r.gpu.textures.values()), default=0)
+            img = draw_legend(img, mode, levels)
         r.release()
     write_png(img, out)
     return stats
@@ -210,6 +221,8 @@ def _cmd_render(argv) -> int:
                    help=f"multisample anti-aliasing, 0 to {MAX_SAMPLES} (e.g. 4)")
     p.add_argument("--texture-debug", choices=TEXTURE_DEBUG, default="off",
                    help="show textures' mipmap levels or texels per pixel instead of their colours")
+    p.add_argument("--no-legend", action="store_true",
+                   help="with --texture-debug: leave out the legend of the colours")
     p.add_argument("--time", type=_seconds, default=0.0,
                    help="seconds into animated textures (scroll, spin); default 0")
     args = p.parse_args(argv)
@@ -229,7 +242,8 @@ def _cmd_render(argv) -> int:
             if args.wireframe:
                 scene.settings.polygon_mode = "line"
             stats = render_to_file(scene, out, args.size, args.samples,
-                                   render_overrides(args.texture_debug), args.time)
+                                   render_overrides(args.texture_debug), args.time,
+                                   legend=not args.no_legend)
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2

@@ -28,8 +28,9 @@ def captured(monkeypatch):
     class _Stats:
         draw_calls, triangles, warnings = 1, 12, ()
 
-    def fake(scene, out, size, samples=0, overrides=None, time=0.0):
-        calls.append({"scene": scene, "size": size, "samples": samples, "overrides": overrides})
+    def fake(scene, out, size, samples=0, overrides=None, time=0.0, legend=True):
+        calls.append({"scene": scene, "size": size, "samples": samples, "overrides": overrides,
+                      "legend": legend})
         return _Stats()
 
     monkeypatch.setattr(cli, "render_to_file", fake)

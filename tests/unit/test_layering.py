@@ -35,8 +35,9 @@ RENDERER_LAYERS = (
     # picking, visibility, culling (BVH/BSP later): scene data and numpy, never GL
     (("spatial",),),
     # the GL backend and the headless context it runs in | the Qt-free parts of the viewport and
-    # the CLI (view fitting, orbit camera, overlay geometry, the example scenes), which need no GL
-    (("gl", "offscreen"), ("view", "camera", "overlay", "examples", "examples_texture")),
+    # the CLI (view fitting, orbit camera, overlay geometry, the example scenes, the texture
+    # debug legend drawn into a CLI image), which need no GL
+    (("gl", "offscreen"), ("view", "camera", "overlay", "examples", "examples_texture", "legend")),
 )
 
 # (importing module prefix, imported module prefix): why it is allowed
