@@ -21,6 +21,7 @@ from renderer import math as fm
 from renderer.camera import OrbitCamera
 from renderer.errors import ContextError
 from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
+from renderer.scene.texwatch import ImageWatch
 from renderer.spatial import pick, ray_from_pixel
 from renderer.view import drawn_bounds
 
@@ -102,6 +103,13 @@ class Viewport(QOpenGLWidget):
         self._anim_timer = QTimer(self)
         self._anim_timer.setInterval(16)
         self._anim_timer.timeout.connect(self.update)
+        # texture image files that appear or change on disk are loaded again (scene events then
+        # redraw): one look a second, one stat per image path
+        self.image_watch = ImageWatch()
+        self._watch_timer = QTimer(self)
+        self._watch_timer.setInterval(1000)
+        self._watch_timer.timeout.connect(self._watch_files)
+        self._watch_timer.start()
         self.last_stats = None
         self.hint = self._first_run_hint()
         self.legend = TextureDebugLegend(self)  # View > Texture debug's colours explained
@@ -158,6 +166,9 @@ class Viewport(QOpenGLWidget):
         self.scene = scene
         self._unsub = scene.subscribe(lambda ev: self._scene_event(ev)) if scene else None
         self.reset_view()
+
+    def _watch_files(self) -> None:
+        self.image_watch.refresh(self.scene)
 
     def _scene_event(self, ev) -> None:
         cam = self.scene.active_camera

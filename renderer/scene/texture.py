@@ -248,8 +248,32 @@ class Texture(Node):
         self._data = bytes(data)
         self._resolved = None
 
+    _reloads = 0  # how often ``reload`` replaced the image from its file (part of the key)
+
     def _key(self):
-        return (self.image, id(self._data))
+        return (self.image, id(self._data), self._reloads)
+
+    def reload(self, data: bytes | None, img=None, error: str | None = None) -> None:
+        """The file watcher's hook (``texwatch``): the image file changed on disk (it appeared,
+        or was rewritten).  ``data`` are its new bytes and ``img`` what they decode to, or
+        ``error`` (one line) says why they cannot be used and the placeholder is drawn.  The
+        image field stays; the texture says its image changed, so a renderer uploads it again."""
+        self._reloads += 1
+        self._data = data
+        self._keep_data = True
+        try:
+            self._changed("image")
+        finally:
+            self._keep_data = False
+        if error is not None:
+            self._resolved = (self._key(), imaging.placeholder(), " ".join(str(error).split()))
+        elif img is not None:
+            self._resolved = (self._key(), img, None)
+
+    def resolved_error(self) -> str | None:
+        """``error`` if the image was already resolved, else None: nothing is read or decoded."""
+        r = self._resolved
+        return r[2] if r is not None and r[0] == self._key() else None
 
     def mark_unusable(self, reason: str) -> None:
         """Use the placeholder for the current image, with ``reason`` (one line) as ``error``,
