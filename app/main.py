@@ -74,7 +74,7 @@ def offer_recovery(win) -> None:
     and the message says where."""
     from PySide6.QtWidgets import QMessageBox
 
-    from .recovery import autosave_origin, autosave_title, read_autosave
+    from .recovery import autosave_origin, autosave_title, read_autosave, remove_autosave
 
     for f in win.recovery.orphans():
         ask = getattr(win, "ask_restore", None)
@@ -82,7 +82,7 @@ def offer_recovery(win) -> None:
         yes = ask(f) if ask else QMessageBox.question(
             win, "Recover unsaved work", recovery_question(f, autosave_origin(f), title)) == QMessageBox.Yes
         if not yes:
-            f.unlink(missing_ok=True)
+            remove_autosave(f)  # (and its side image files)
             continue
         warnings: list[str] = []
         try:
@@ -97,7 +97,7 @@ def offer_recovery(win) -> None:
         name = original.name if original else title
         win.status(f"Recovered unsaved work{f' of {name}' if name else ''} from {f.name}")
         win.show_texture_warnings(f"The recovered work{f' of {name}' if name else ''}", warnings)
-        f.unlink(missing_ok=True)
+        remove_autosave(f)  # (and its side image files)
         break
 
 

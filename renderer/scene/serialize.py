@@ -96,7 +96,7 @@ def _field_values(node: Node, skip=()) -> dict:
     return out
 
 
-def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None) -> dict:
+def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side=None) -> dict:
     own = node.__dict__
     d = {"id": node._id, "kind": node.kind, "name": own.get("_f_name", "Node"),
          "visible": own.get("_f_visible", True)}
@@ -130,9 +130,9 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None) -> d
             d["mesh"] = mesh
         d["material"] = _field_values(node.material) if node.material is not None else None
         if node.texture is not None:
-            d["texture"] = texture_dict(node.texture, base_dir, kept=kept)
+            d["texture"] = texture_dict(node.texture, base_dir, kept=kept, side=side)
     elif isinstance(node, Texture):
-        d.update(texture_dict(node, base_dir, with_name=False, kept=kept))
+        d.update(texture_dict(node, base_dir, with_name=False, kept=kept, side=side))
     elif isinstance(node, RenderState):
         d.update(node.overrides())
         d = {k: _jsonable(v) for k, v in d.items()}
@@ -142,16 +142,18 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None) -> d
     return d
 
 
-def scene_to_dict(scene: Scene, base_dir: Path | None = None, *, kept: list | None = None) -> dict:
+def scene_to_dict(scene: Scene, base_dir: Path | None = None, *, kept: list | None = None,
+                  side=None) -> dict:
     """The scene as the file's dict; ``kept``, if given, gets each texture whose image bytes are
-    written only because its image file is gone (see ``texfile``)."""
+    written only because its image file is gone (see ``texfile``).  ``side`` is the autosave's
+    hook for image bytes kept in files of their own (see ``texfile.texture_dict``)."""
     return {
         "format": FORMAT,
         "version": VERSION,
         "settings": {k: _jsonable(v) for k, v in scene.settings.overrides().items()},
         "root": scene.root.id,
         "active_camera": scene.active_camera.id if scene.active_camera else None,
-        "nodes": [_node_dict(n, base_dir, kept) for n in scene.root.walk()],
+        "nodes": [_node_dict(n, base_dir, kept, side) for n in scene.root.walk()],
     }
 
 
@@ -228,15 +230,18 @@ def _collector_paused():
 
 
 def loads(text: str, base_dir: Path | None = None, origin: str = "scene", *,
-          warnings: list | None = None) -> Scene:
+          warnings: list | None = None, prepare=None) -> Scene:
     """A ``Scene`` from scene-file text; ``base_dir`` resolves relative mesh and image files.
     ``warnings``, if given, gets one line for each texture whose image cannot be used (the
-    scene still loads; those textures show the placeholder)."""
+    scene still loads; those textures show the placeholder).  ``prepare``, if given, is called
+    with the parsed JSON before it is read (the autosave's reader puts the bytes of its side
+    image files in; a ``ValueError`` from it refuses the file)."""
     with _collector_paused():
-        return _loads(text, base_dir, origin, warnings)
+        return _loads(text, base_dir, origin, warnings, prepare)
 
 
-def _loads(text: str, base_dir: Path | None, origin: str, warnings: list | None) -> Scene:
+def _loads(text: str, base_dir: Path | None, origin: str, warnings: list | None,
+           prepare=None) -> Scene:
     try:
         data = json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except SceneFormatError as exc:
@@ -246,6 +251,11 @@ def _loads(text: str, base_dir: Path | None, origin: str, warnings: list | None)
                                f"column {exc.colno})") from None
     except RecursionError:
         raise SceneFormatError(f"{origin}: the JSON is nested too deeply") from None
+    if prepare is not None:
+        try:
+            prepare(data)
+        except ValueError as exc:
+            raise SceneFormatError(f"{origin}: {exc}") from None
     return scene_from_dict(data, base_dir, origin, warnings=warnings)
 
 

@@ -15,7 +15,9 @@ texture is written inline under the geometry's ``"texture"`` key, as its own mat
   picture away; ``texture_dict`` reports those textures (``kept``) and ``save_scene`` says so
   in one warning line each.
   ``data`` is decoded strictly (``validate=True``) and may not exceed
-  ``MAX_EMBEDDED_IMAGE_BYTES``; a bad ``data`` refuses the file like any bad field.
+  ``MAX_EMBEDDED_IMAGE_BYTES``; a bad ``data`` refuses the file like any bad field.  (An
+  autosave, ``app.recovery``, keeps large bytes in side files instead: its reader hands them
+  over as ``bytes``, which no JSON file can give.)
 
 What saves, loads: ``MAX_EMBEDDED_IMAGE_BYTES`` is the largest image whose base64 (4/3 of it)
 fits the scene-file limit (``MAX_SCENE_FILE_BYTES``, 256 MiB: 192 MiB of image), and
@@ -133,11 +135,15 @@ def kept_warnings(file_name: str, kept) -> list[str]:
 
 
 def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True,
-                 kept: list | None = None) -> dict:
+                 kept: list | None = None, side=None) -> dict:
     """Every field of ``tex`` (``name`` and ``visible`` too when ``with_name``), the image
     relative to ``base_dir``, and ``data`` when the bytes must travel with the file
     (``embeds_data``); a texture whose bytes are kept only because its image file is gone is
-    appended to ``kept`` (if given)."""
+    appended to ``kept`` (if given).
+
+    ``side`` (the autosave's hook, never a scene file's) is called with such a texture and
+    returns the name of a file of its own that will hold its bytes, written as ``data_file``
+    instead of ``data``, or None to embed them as usual."""
     own = tex.__dict__
     out = {}
     for k, f in fields_of(Texture).items():
@@ -149,7 +155,11 @@ def texture_dict(tex: Texture, base_dir: Path | None, *, with_name: bool = True,
     out["image"] = _relative(ref, base_dir)
     why = embeds_data(tex)
     if why is not None:
-        out["data"] = base64.b64encode(tex.data).decode("ascii")
+        name = side(tex) if side is not None else None
+        if name is not None:
+            out["data_file"] = name
+        else:
+            out["data"] = base64.b64encode(tex.data).decode("ascii")
         if why == "gone" and kept is not None:
             kept.append(tex)
     return out
@@ -174,6 +184,12 @@ def attach_embedded(tex: Texture, d: dict, where) -> None:
     if "data" not in d:
         return
     text = d["data"]
+    if isinstance(text, bytes):  # an autosave's side file, put in by its reader (JSON has no bytes)
+        if tex.image.startswith(BUILTIN_PREFIX) or not text:
+            raise ValueError(f"{where}: texture image bytes given for {quote(tex.image)} are "
+                             "empty or for a built-in image")
+        tex.attach_data(text)
+        return
     if not isinstance(text, str):
         raise ValueError(f"{where}: texture 'data' must be a base64 string, got {quote(text)}")
     limit = MAX_EMBEDDED_IMAGE_BYTES
