@@ -148,6 +148,19 @@ def _side_files(autosave: Path) -> list[Path]:
     return list(autosave.parent.glob(f"{autosave.stem}.image-*.img"))
 
 
+def _clean_orphan_side_files(folder: Path) -> None:
+    """Side image files of processes that are gone whose autosave is gone too (killed between
+    writing its images and its text, or removed by hand)."""
+    for f in folder.glob("autosave-*.image-*.img"):
+        stem = f.name.split(".", 1)[0]
+        try:
+            pid = int(stem.split("-", 1)[1])
+        except ValueError:
+            continue
+        if pid != os.getpid() and not _alive(pid) and not (folder / f"{stem}.json").exists():
+            f.unlink(missing_ok=True)
+
+
 def remove_autosave(path) -> None:
     """Delete the autosave ``path`` and its side image files."""
     path = Path(path)
@@ -213,6 +226,7 @@ class Recovery(QObject):
         self.folder.mkdir(parents=True, exist_ok=True)
         self.path = self.folder / f"autosave-{os.getpid()}.json"
         clean_orphan_temps(self.folder)  # temporary files of autosaves cut short by a kill
+        _clean_orphan_side_files(self.folder)
         self.timer = QTimer(self)
         self.timer.timeout.connect(self.autosave)
         self.set_interval(interval_s)
@@ -220,7 +234,8 @@ class Recovery(QObject):
         self._side_names: dict[int, tuple[bytes, str]] = {}  # id(bytes) -> (bytes, side file)
         self._side_count = 0  # side file names are never reused: an old autosave keeps its own
         self._written: dict[str, bytes] = {}  # side files on disk -> their bytes
-        self._pool = QThreadPool(self)  # one writer at a time: they share what was written
+        self._pool = QThreadPool()  # one writer at a time (they share what was written); no Qt
+        # parent: it lives as long as this object does in Python (discard runs from a signal)
         self._pool.setMaxThreadCount(1)
         document.undo_stack.cleanChanged.connect(lambda clean: self.discard() if clean else None)
 

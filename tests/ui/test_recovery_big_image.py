@@ -137,3 +137,16 @@ def test_the_startup_offer_restores_it_and_removes_its_image_files(qtbot, win, t
     assert _texture(win.doc.scene, "gone").data == gone.data
     assert not orphan.exists()
     assert not list(win.recovery.folder.glob("autosave-999995*"))
+
+
+def test_image_files_of_a_dead_process_without_an_autosave_are_cleaned(qapp, tmp_path):
+    from app.recovery import Recovery
+
+    first = Recovery(Document(Scene()), 0)
+    lone = first.folder / "autosave-999994.image-0.img"  # its autosave is gone
+    kept = first.folder / "autosave-999993.image-0.img"  # its autosave may still be restored
+    for f in (lone, kept):
+        f.write_bytes(b"x")
+    (first.folder / "autosave-999993.json").write_text("{}")
+    Recovery(Document(Scene()), 0)
+    assert not lone.exists() and kept.exists()

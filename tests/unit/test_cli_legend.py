@@ -8,7 +8,7 @@ from PIL import Image
 
 import app.cli as cli
 from renderer import imaging
-from renderer.legend import BACKGROUND, legend_layout, ramp_color
+from renderer.legend import BACKGROUND, TEXT, legend_layout, ramp_color
 
 pytestmark = pytest.mark.timeout(300)
 W, H = 320, 240
@@ -54,13 +54,10 @@ def test_levels_legend_shows_each_level_in_its_tint_colour(images):
     assert y1 <= H and x1 <= W
     box = img[y0:y1, x0:x1].reshape(-1, 3)
     assert (box == BACKGROUND).all(axis=1).mean() > 0.3  # the dark box behind it
-    assert (box == TEXT_LIKE).all(axis=1).any() or (box.min(axis=1) > 150).any()  # its text
+    assert (box.min(axis=1) > 150).sum() > 20 and TEXT[0] > 150  # its text (light on dark)
     # no swatch for a level no texture has
     extra = tuple(int(v) for v in tint_colors(n + 1)[-1])
     assert not (box == extra).all(axis=1).any()
-
-
-TEXT_LIKE = (238, 238, 238)
 
 
 def test_no_legend_leaves_the_render_alone(images):
