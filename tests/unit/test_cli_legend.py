@@ -95,3 +95,16 @@ def test_texel_ratio_legend_is_the_shaders_ramp_with_its_ratios(images):
     x0, y0, x1, y1 = lay.ramp
     row = img[(y0 + y1) // 2, x0:x1].astype(int)
     assert row[0, 2] > 200 and row[-1, 0] > 200 and row[len(row) // 2, 1] > 150  # blue..green..red
+
+
+def test_no_legend_reaches_render_to_file(monkeypatch, tmp_path):
+    seen = []
+
+    class _Stats:
+        draw_calls, triangles, warnings = 1, 12, ()
+
+    monkeypatch.setattr(cli, "render_to_file", lambda *a, legend=True, **k: seen.append(legend) or _Stats())
+    out = str(tmp_path / "o.png")
+    assert cli.main(["render", "example:1a", "-o", out, "--texture-debug", "levels"]) == 0
+    assert cli.main(["render", "example:1a", "-o", out, "--texture-debug", "levels", "--no-legend"]) == 0
+    assert seen == [True, False]
