@@ -25,7 +25,6 @@ from PySide6.QtCore import QSignalBlocker, Qt, Signal
 from PySide6.QtGui import QPalette
 from PySide6.QtWidgets import (
     QCheckBox,
-    QComboBox,
     QGridLayout,
     QHBoxLayout,
     QLabel,
@@ -34,7 +33,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from .inputs import IntSpin, Spin, guard
+from .inputs import Combo, IntSpin, Spin, guard
 from .ranges import FIELD_RANGES, MATRIX, UiRange, range_for
 
 __all__ = [
@@ -252,9 +251,7 @@ class ChoiceEdit(ValueControl):
     def __init__(self, options, inherit: bool = False, parent=None):
         super().__init__(parent)
         lay = _hbox(self)
-        self.combo = guard(QComboBox())
-        self.combo.setMinimumContentsLength(6)
-        self.combo.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.combo = Combo(6)
         self.options = ([None] if inherit else []) + list(options)
         for o in self.options:
             self.combo.addItem("(inherit)" if o is None else str(o).replace("_", " "))

@@ -13,7 +13,11 @@ Two things every editor user expects, and Qt's stock inputs get wrong inside a s
 * The mouse wheel scrolls the inspector unless the field under it has keyboard focus (it was
   clicked or tabbed into).  ``InputGuard`` ignores wheel events on unfocused inputs, which
   Qt then passes to the parent (the scroll area); inputs use ``Qt.StrongFocus`` so that the
-  wheel alone never gives them focus.
+  wheel alone never gives them focus.  A combo box (``Combo``) never takes the wheel, focused
+  or not: the click that opens its popup also focuses it, so after picking an item the next
+  scroll of the inspector would step through its items (the trial's texgen presets).  Its
+  open popup is a window of its own and scrolls its list as usual; a focused combo still
+  steps with the arrow keys.
 
 ``Spin``/``IntSpin`` are spin boxes with a compact size hint (the stock one is as wide as the
 longest number in the range), trailing zeros trimmed, and steps proportional to the value
@@ -37,6 +41,7 @@ from PySide6.QtCore import QEvent, QObject, QSignalBlocker, QSize, Qt, QTimer
 from PySide6.QtGui import QKeySequence, QValidator
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
+    QComboBox,
     QDoubleSpinBox,
     QLineEdit,
     QSizePolicy,
@@ -46,7 +51,7 @@ from PySide6.QtWidgets import (
 )
 
 __all__ = ["InputGuard", "guard", "is_history_key", "is_redo_key", "uncommitted", "revert", "Spin",
-           "IntSpin"]
+           "IntSpin", "Combo"]
 
 _HISTORY = (QKeySequence.Undo, QKeySequence.Redo)
 
@@ -137,7 +142,8 @@ class InputGuard(QObject):
             if uncommitted(obj) and not is_redo_key(ev):
                 revert(obj)
             return True
-        if t == QEvent.Wheel and isinstance(obj, QWidget) and not _focused(obj):
+        if t == QEvent.Wheel and isinstance(obj, QWidget) and (isinstance(obj, QComboBox)
+                                                               or not _focused(obj)):
             ev.ignore()  # unhandled: Qt passes it to the parent, the scroll area scrolls
             return True
         return False
@@ -161,6 +167,20 @@ def guard(widget: QWidget) -> QWidget:
     if isinstance(widget, QAbstractSpinBox):
         widget.lineEdit().installEventFilter(_GUARD)
     return widget
+
+
+class Combo(QComboBox):
+    """A guarded combo box (undo keys reach the application, the wheel always goes to the
+    inspector) as narrow as ``chars`` characters, wider when its column has room."""
+
+    def __init__(self, chars: int = 6, parent=None):
+        super().__init__(parent)
+        self.setMinimumContentsLength(chars)
+        self.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        guard(self)
+
+    def wheelEvent(self, ev) -> None:  # (the guard already ignores it; this keeps it so unguarded)
+        ev.ignore()
 
 
 class _Compact:

@@ -3,9 +3,10 @@ the frustum's left/right/bottom/top.  These are view settings, not document edit
 
 from __future__ import annotations
 
-from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QLabel, QWidget
+from PySide6.QtWidgets import QCheckBox, QFormLayout, QLabel, QWidget
 
 from .controls import NumberEdit, VecEdit
+from .inputs import Combo
 
 __all__ = ["ViewCameraPanel"]
 
@@ -15,7 +16,7 @@ class ViewCameraPanel(QWidget):
         super().__init__(parent)
         self.vp = viewport
         f = QFormLayout(self)
-        self.kind = QComboBox()
+        self.kind = Combo(12)  # (the wheel over it scrolls, never switches the projection)
         self.kind.addItems(["perspective", "orthographic", "frustum"])
         self.kind.currentTextChanged.connect(lambda k: self._do(lambda: viewport.set_projection(k)))
         f.addRow("projection", self.kind)

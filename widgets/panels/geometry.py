@@ -8,14 +8,14 @@ the geometry (``_OwnEditor``): one undo step, named after the geometry."""
 from __future__ import annotations
 
 from PySide6.QtCore import QSignalBlocker
-from PySide6.QtWidgets import QCheckBox, QComboBox, QHBoxLayout, QLabel, QLineEdit, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QCheckBox, QHBoxLayout, QLabel, QLineEdit, QVBoxLayout, QWidget
 
 from renderer.geometry import PRIMITIVES
 from renderer.scene import MATERIAL_PRESETS
 
 from ..controls import IntEdit, NumberEdit
 from ..image_drop import new_own_texture
-from ..inputs import guard
+from ..inputs import Combo
 from ..inspector import FieldsPanel, compact_form
 from ..ranges import int_param_range, param_range
 from .base import Panel, note_label
@@ -226,9 +226,7 @@ class MaterialPanel(Panel):
         h = QHBoxLayout(row)
         h.setContentsMargins(4, 0, 4, 0)
         h.addWidget(QLabel("preset"))
-        self.presets = guard(QComboBox())
-        self.presets.setMinimumContentsLength(8)
-        self.presets.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.presets = Combo(8)
         self.presets.addItem(CUSTOM)
         self.presets.addItems(list(MATERIAL_PRESETS))
         self.presets.activated.connect(self._preset)

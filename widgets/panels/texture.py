@@ -26,7 +26,6 @@ import os
 
 from PySide6.QtCore import QSettings, QSignalBlocker, QTimer
 from PySide6.QtWidgets import (
-    QComboBox,
     QFileDialog,
     QHBoxLayout,
     QLabel,
@@ -49,7 +48,7 @@ from renderer.scene.texture import (
 from ..busy import busy
 from ..controls import BoolEdit, MatrixEdit, control_for
 from ..image_drop import IMAGE_FILTER
-from ..inputs import guard
+from ..inputs import Combo
 from ..inspector import FieldsPanel, compact_form
 from ..ranges import range_for
 from .base import Panel, note_label
@@ -143,9 +142,7 @@ class TexturePanel(Panel):
         h = QHBoxLayout(row)
         h.setContentsMargins(0, 0, 0, 0)
         h.setSpacing(3)
-        self.source = guard(QComboBox())
-        self.source.setMinimumContentsLength(8)
-        self.source.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.source = Combo(8)
         for name, desc in imaging.BUILTIN_IMAGES.items():
             self.source.addItem(f"built-in: {name}", BUILTIN_PREFIX + name)
             self.source.setItemData(self.source.count() - 1, desc, 3)  # Qt.ToolTipRole
@@ -207,9 +204,7 @@ class TexturePanel(Panel):
     def _texgen_section(self) -> None:
         box = QWidget()
         form = compact_form(box)
-        self.presets = guard(QComboBox())
-        self.presets.setMinimumContentsLength(8)
-        self.presets.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+        self.presets = Combo(8)
         self.presets.addItem(CUSTOM)
         self.presets.addItems(list(TEXGEN_PRESETS))
         self.presets.setToolTip("the course's s and t plane coefficients (figure 3.3, Example 7)")

@@ -16,10 +16,10 @@ Like every control they block their own signals while they refresh (``set_value`
 from __future__ import annotations
 
 from PySide6.QtCore import QSignalBlocker, QSize
-from PySide6.QtWidgets import QComboBox, QGridLayout, QLabel, QWidget
+from PySide6.QtWidgets import QGridLayout, QLabel, QWidget
 
 from ..controls import ChoiceEdit, ValueControl, VecEdit
-from ..inputs import guard
+from ..inputs import Combo
 
 __all__ = ["TripleChoice", "LabelledChoice", "PlaneEdit"]
 
@@ -101,9 +101,7 @@ class TripleChoice(ValueControl):
                 lab = QLabel(row_labels[i])
                 lab.setStyleSheet("color: gray")
                 grid.addWidget(lab, top + i, 0)
-            c = guard(QComboBox())
-            c.setMinimumContentsLength(5)
-            c.setSizeAdjustPolicy(QComboBox.AdjustToMinimumContentsLengthWithIcon)
+            c = Combo(5)
             for o in self.options:
                 c.addItem(_shown(o))
             c.currentIndexChanged.connect(lambda _i, i=i: self._picked(i))
