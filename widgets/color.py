@@ -4,11 +4,15 @@ The swatch takes one compact row (the inspector is a narrow dock); its text give
 so they can be read without opening it.  The popup's fields (``ColorEdit.vec``) edit the
 exact components (values above 1 are allowed, as OpenGL allows them for lights), the
 "Dialog..." button opens ``QColorDialog`` with alpha.
+
+One opening of the popup is one gesture, so one undo step: whatever is typed or stepped in
+its four fields, and a colour chosen with its "Dialog..." button, until it closes (as a colour
+picker's OK is one step in Blender).  Each new opening starts a new step.
 """
 
 from __future__ import annotations
 
-from PySide6.QtCore import QPoint, Qt
+from PySide6.QtCore import QEvent, QPoint, Qt
 from PySide6.QtGui import QAction, QColor, QKeySequence
 from PySide6.QtWidgets import QColorDialog, QFrame, QPushButton, QSizePolicy, QToolButton, QVBoxLayout
 
@@ -40,6 +44,7 @@ class ColorEdit(ValueControl):
         lay.addWidget(self.button, 1)
         self.popup = QFrame(self, Qt.Popup)
         self.popup.setFrameShape(QFrame.StyledPanel)
+        self.popup.installEventFilter(self)  # its closing ends the popup's one gesture
         v = QVBoxLayout(self.popup)
         v.setContentsMargins(6, 6, 6, 6)
         self.vec = VecEdit(4, "rgba", rng=COLOR)
@@ -51,15 +56,23 @@ class ColorEdit(ValueControl):
         more.clicked.connect(self._pick)
         v.addWidget(more, 0, Qt.AlignRight)
         self._value = (1.0, 1.0, 1.0, 1.0)
+        self._picking = False  # (the popup hides for the dialog: its gesture goes on)
 
     def _from_vec(self, value, key):
+        # while the popup is open its edits are one gesture (begun by open_popup); otherwise
         # one undo step per gesture of the fields (a typed commit, a burst of arrow presses)
-        new = key != self._vec_key
+        new = not self._held and key != self._vec_key
         self._vec_key = key
         self._emit(tuple(value), new_gesture=new)
 
+    def eventFilter(self, obj, ev):
+        if obj is self.popup and ev.type() == QEvent.Hide and not self._picking:
+            self.end_gesture()
+        return False
+
     def open_popup(self):
         self._share_history_actions()
+        self.begin_gesture()  # everything until the popup closes is one undo step
         self.popup.adjustSize()
         pos = self.button.mapToGlobal(QPoint(0, self.button.height()))
         screen = self.screen().availableGeometry()
@@ -87,11 +100,17 @@ class ColorEdit(ValueControl):
         super()._emit(tuple(value), new_gesture)
 
     def _pick(self):
-        self.popup.hide()
+        opened = self._held  # from the popup: the dialog's colour joins the popup's step
+        self._picking = True
+        try:
+            self.popup.hide()
+        finally:
+            self._picking = False
         c = QColorDialog.getColor(_qcolor(self._value), self, "Colour", QColorDialog.ShowAlphaChannel)
         if c.isValid():
-            self._emit((c.redF(), c.greenF(), c.blueF(), c.alphaF()), new_gesture=True)
+            self._emit((c.redF(), c.greenF(), c.blueF(), c.alphaF()), new_gesture=not opened)
             self.vec.set_value(self._value)
+        self.end_gesture()
 
     def value(self):
         return self._value

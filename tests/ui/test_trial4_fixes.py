@@ -87,3 +87,73 @@ def test_the_keyboard_still_steps_a_focused_combo(qtbot, win):
     qtbot.waitUntil(combo.hasFocus, timeout=2000)
     qtbot.keyClick(combo, Qt.Key_Down)
     assert tex.wrap_s == "clamp"
+
+
+# 5. one colour popup edit, one undo step ------------------------------------------------------
+def _colour_controls(qtbot, win, which):
+    """(the ColorEdit, a function reading the value it edits) for ``which``."""
+    if which in ("border", "env"):
+        tex, panel = _texture(qtbot, win, wrap_s="clamp", env_mode="blend")
+        name = "border_color" if which == "border" else "env_color"
+        return panel.ctls[name], lambda: getattr(tex, name)
+    if which == "material":
+        from inspector_helpers import node_named
+
+        red = node_named(win, "Primitive(SPHERE, 2.5, 10)")
+        panel = _show(qtbot, win, red)
+        return panel._mat_panel.parts[0].controls["diffuse"], lambda: red.material.diffuse
+    panel = _show(qtbot, win, None)  # the scene settings
+    return panel.rows["fog_color"][1], lambda: win.doc.scene.settings.fog_color
+
+
+def _type(qtbot, spin, text):
+    qtbot.waitUntil(spin.hasFocus, timeout=2000)
+    qtbot.keyClick(spin, Qt.Key_A, Qt.ControlModifier)
+    qtbot.keyClicks(spin, text)
+
+
+@pytest.mark.parametrize("which", ["border", "env", "material", "fog"])
+def test_one_colour_popup_edit_is_one_undo_step(qtbot, win, which, monkeypatch):
+    ctl, value = _colour_controls(qtbot, win, which)
+    stack = win.doc.undo_stack
+    before, n = value(), stack.count()
+    qtbot.mouseClick(ctl.button, Qt.LeftButton)
+    qtbot.waitUntil(ctl.popup.isVisible, timeout=2000)
+    r, g, b = ctl.vec.spins[:3]
+    _type(qtbot, r, "0.5")
+    qtbot.keyClick(r, Qt.Key_Tab)  # on to green
+    _type(qtbot, g, "0.25")
+    qtbot.keyClick(g, Qt.Key_Tab)
+    _type(qtbot, b, "0.125")
+    qtbot.keyClick(b, Qt.Key_Return)
+    qtbot.keyClick(b, Qt.Key_Up)  # and one arrow step
+    ctl.popup.hide()  # closed (a click outside)
+    assert tuple(value()[:3]) == pytest.approx((0.5, 0.25, 0.135)), value()
+    assert stack.count() == n + 1, [stack.text(i) for i in range(n, stack.count())]
+    stack.undo()
+    assert tuple(value()) == pytest.approx(tuple(before))
+    stack.redo()
+    # a second opening of the popup is a second step
+    qtbot.mouseClick(ctl.button, Qt.LeftButton)
+    qtbot.waitUntil(ctl.popup.isVisible, timeout=2000)
+    _type(qtbot, ctl.vec.spins[0], "0.75")
+    qtbot.keyClick(ctl.vec.spins[0], Qt.Key_Return)
+    ctl.popup.hide()
+    assert stack.count() == n + 2 and value()[0] == pytest.approx(0.75)
+
+
+def test_the_colour_dialog_from_the_popup_joins_the_popup_edit(qtbot, win, monkeypatch):
+    from PySide6.QtGui import QColor
+    from PySide6.QtWidgets import QColorDialog
+
+    ctl, value = _colour_controls(qtbot, win, "border")
+    stack = win.doc.undo_stack
+    n = stack.count()
+    qtbot.mouseClick(ctl.button, Qt.LeftButton)
+    qtbot.waitUntil(ctl.popup.isVisible, timeout=2000)
+    _type(qtbot, ctl.vec.spins[0], "0.5")
+    qtbot.keyClick(ctl.vec.spins[0], Qt.Key_Return)
+    monkeypatch.setattr(QColorDialog, "getColor", staticmethod(lambda *a, **k: QColor(255, 0, 0)))
+    ctl._pick()  # the popup's Dialog... button
+    assert tuple(value()) == pytest.approx((1.0, 0.0, 0.0, 1.0))
+    assert stack.count() == n + 1
