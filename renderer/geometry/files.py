@@ -45,7 +45,9 @@ from .limits import MAX_ARCHIVE_MEMBERS, MAX_DECOMPRESSED_BYTES, MAX_MESH_FILE_B
 __all__ = ["MESH_SUFFIXES", "IMAGE_SUFFIXES", "KINDS", "check_readable", "read_bytes",
            "check_archive", "mesh_references", "check_references", "GuardedResolver"]
 
-MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".3mf", ".dae", ".stl_ascii")
+#: the suffixes of mesh files (the import dialog's filter): an ASCII STL is a ``.stl`` too
+#: (trimesh's "stl_ascii" is its exporter's name for it, no suffix a file has)
+MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".3mf", ".dae")
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".gif", ".tif", ".tiff", ".webp")
 
 #: kind -> the suffixes a file of that kind may have

@@ -55,8 +55,6 @@ from .mesh import MeshData
 
 __all__ = ["load_mesh", "read_model", "ModelData", "MESH_SUFFIXES"]
 
-_FILE_TYPE = {".stl_ascii": "stl"}
-
 
 def _one_line(exc: BaseException) -> str:
     text = str(exc).strip()
@@ -159,7 +157,7 @@ def _load(path, within):
     import trimesh
 
     try:
-        scene = trimesh.load(io.BytesIO(data), file_type=_FILE_TYPE.get(suffix, suffix[1:]),
+        scene = trimesh.load(io.BytesIO(data), file_type=suffix[1:],
                              resolver=GuardedResolver(here), force="scene", process=True)
     except IndexError as exc:  # numpy's "index 8 is out of bounds for axis 0 with size 2"
         raise ValueError(f"cannot read mesh {name!r}: a face refers to a vertex the file does not "

@@ -157,3 +157,15 @@ def test_the_colour_dialog_from_the_popup_joins_the_popup_edit(qtbot, win, monke
     ctl._pick()  # the popup's Dialog... button
     assert tuple(value()) == pytest.approx((1.0, 0.0, 0.0, 1.0))
     assert stack.count() == n + 1
+
+
+# 6. the mesh filter ---------------------------------------------------------------------------
+def test_the_import_dialog_filter_lists_only_real_suffixes():
+    import re
+
+    from app.fileops import MESH_FILTER
+
+    patterns = re.fullmatch(r"Meshes \((.*)\)", MESH_FILTER).group(1).split()
+    assert "*.stl" in patterns and "*.obj" in patterns
+    assert "*.stl_ascii" not in patterns
+    assert all(re.fullmatch(r"\*\.[a-z0-9]+", p) for p in patterns), patterns

@@ -21,7 +21,7 @@ def _write(tmp_path, suffix):
         for name, data in box.export(file_type="gltf").items():
             (tmp_path / name).write_bytes(data)
         return tmp_path / "model.gltf"
-    kind = {".stl_ascii": "stl_ascii", ".ply_ascii": "ply"}.get(suffix, suffix[1:])
+    kind = {".ply_ascii": "ply"}.get(suffix, suffix[1:])
     kw = {"encoding": "ascii"} if suffix == ".ply_ascii" else {}
     data = box.export(file_type=kind, **kw)
     path = tmp_path / f"box{'.ply' if suffix == '.ply_ascii' else suffix}"
@@ -36,6 +36,14 @@ def test_every_offered_format_loads(tmp_path, suffix):
         assert b"format ascii" in path.read_bytes()[:100]
     mesh = load_mesh(path)
     assert mesh.triangle_count == 12 and mesh.vertex_count >= 8
+
+
+def test_the_offered_suffixes_are_suffixes_files_have():
+    """Not trimesh's internal type names ("stl_ascii" is its exporter's, an ASCII STL is .stl)."""
+    import re
+
+    assert ".stl_ascii" not in MESH_SUFFIXES and ".stl" in MESH_SUFFIXES
+    assert all(re.fullmatch(r"\.[a-z0-9]+", s) for s in MESH_SUFFIXES), MESH_SUFFIXES
 
 
 def test_stl_ascii_file_named_stl_loads(tmp_path):

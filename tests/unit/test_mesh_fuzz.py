@@ -24,7 +24,7 @@ def _valid(tmp_path):
     """name -> bytes of valid meshes of every format (glTF with its .bin files beside it)."""
     m = trimesh.creation.icosphere(subdivisions=1)
     out = {}
-    for suffix, kind, kw in ((".obj", "obj", {}), (".stl", "stl", {}), (".stl_ascii", "stl_ascii", {}),
+    for suffix, kind, kw in ((".obj", "obj", {}), (".stl", "stl", {}), ("_a.stl", "stl_ascii", {}),
                              (".ply", "ply", {}), ("_a.ply", "ply", {"encoding": "ascii"}),
                              (".off", "off", {}), (".glb", "glb", {}), (".3mf", "3mf", {}),
                              (".dae", "dae", {})):
