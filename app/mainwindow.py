@@ -19,6 +19,7 @@ from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
 from widgets.scene_tree import TREE_BINDINGS, SceneTree
 from widgets.selection import Selection
+from widgets.status import StatusBar
 from widgets.view_camera import ViewCameraPanel
 from widgets.viewport import BINDINGS, Viewport
 
@@ -69,9 +70,12 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.docks[3].hide()
         self.ctm = CtmDialog(self.viewport, self.selection, self)
 
+        self.setStatusBar(StatusBar(self))  # a long message elides, its tooltip has all of it
         self.fps_label, self.tri_label, self.draw_label = QLabel(), QLabel(), QLabel()
-        for lab, width in ((self.fps_label, 120), (self.tri_label, 140), (self.draw_label, 100)):
-            lab.setMinimumWidth(width)
+        fm_ = self.fontMetrics()
+        for lab, widest in ((self.fps_label, "999.9 ms/frame"), (self.tri_label, "99,999,999 triangles"),
+                            (self.draw_label, "9999 draw calls")):
+            lab.setMinimumWidth(fm_.horizontalAdvance(widest) + 8)  # room for their text, no more
             self.statusBar().addPermanentWidget(lab)
         self.viewport.frame_done.connect(self._stats)
 

@@ -89,6 +89,33 @@ def test_the_keyboard_still_steps_a_focused_combo(qtbot, win):
     assert tex.wrap_s == "clamp"
 
 
+# 4. status-bar messages ------------------------------------------------------------------------
+LONG = ("Imported a_mesh_with_a_rather_long_file_name_from_a_scanner.obj: 1,234,567 vertices, "
+        "2,469,134 triangles, textured by a_texture_with_an_equally_long_name_4096x4096.png")
+
+
+@pytest.mark.parametrize("size", [(1024, 700), (1280, 800)])
+def test_a_long_status_message_elides_and_its_tooltip_has_all_of_it(qtbot, win, size):
+    win.resize(*size)
+    qtbot.wait(200)
+    assert (win.width(), win.height()) == size, (win.size(), win.minimumSizeHint())
+    bar = win.statusBar()
+    win.status(LONG)
+    qtbot.wait(20)
+    assert bar.currentMessage() == LONG  # the whole text is still the message
+    assert bar.toolTip() == LONG  # and it can be read whole
+    shown = bar.shown_message()
+    assert shown.endswith("\u2026") and LONG.startswith(shown[:-1]) and len(shown) > 40
+    assert bar.fontMetrics().horizontalAdvance(shown) <= bar.message_rect().width()
+    assert bar.message_rect().width() >= 0.45 * bar.width()  # permanent labels leave it room
+    for lab in (win.fps_label, win.tri_label, win.draw_label):
+        assert lab.isVisible() and lab.width() >= lab.fontMetrics().horizontalAdvance(lab.text())
+    win.status("Saved")
+    assert bar.shown_message() == "Saved" and bar.toolTip() == ""
+    bar.clearMessage()
+    assert bar.toolTip() == ""
+
+
 # 5. one colour popup edit, one undo step ------------------------------------------------------
 def _colour_controls(qtbot, win, which):
     """(the ColorEdit, a function reading the value it edits) for ``which``."""
