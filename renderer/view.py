@@ -8,7 +8,7 @@ import numpy as np
 
 from . import math as fm
 
-__all__ = ["scene_camera_matrices", "framing_view", "fitted_near_far", "drawn_bounds"]
+__all__ = ["scene_camera_matrices", "framing_view", "fitted_near_far", "drawn_bounds", "mip_level_count"]
 
 
 def framing_view(center, radius: float, fovy: float = 45.0, direction=(0.0, 0.0, 1.0),
@@ -109,3 +109,43 @@ def drawn_bounds(scene, under=None) -> np.ndarray | None:
     if not los:
         return None
     return np.array([np.min(los, axis=0), np.max(his, axis=0)])
+
+
+def mip_level_count(scene, max_size: int | None = None) -> int:
+    """The most texture levels any texture drawn in ``scene`` has: what the mip-level debug
+    view (View > Texture debug > levels) can tint, so its legend shows levels 0 .. n-1.
+
+    Counted over the enabled Texture nodes in drawn subtrees and the own textures of drawn
+    geometries, as the renderer uploads them: a mipmapped texture (a ``*_mipmap_*`` minifying
+    filter) has every ``gluBuild2DMipmaps`` level of its image (scaled to ``max_size``,
+    ``GL_MAX_TEXTURE_SIZE``, first): 7 for 64x64, 11 for 1024x1024; any other has level 0 only.
+    0 when nothing drawn has a texture.
+    """
+    from .imaging import level_sizes
+    from .scene.traversal import Visitor, traverse
+
+    found = []
+
+    class _V(Visitor):
+        def pre(self, node, path):
+            if node.kind == "texture":
+                found.append(node)
+            elif node.kind == "geometry" and getattr(node, "texture", None) is not None:
+                found.append(node.texture)
+            return True
+
+    traverse(scene.root, _V(), drawn_only=True)
+    most = 0
+    for tex in found:
+        if not tex.enabled:
+            continue
+        if "mipmap" not in tex.min_filter:
+            most = max(most, 1)
+            continue
+        img = tex.resolve()  # (cached: decoded once per image)
+        w, h = img.width, img.height
+        if max_size and max(w, h) > max_size:  # as imaging.fit_max_size scales it
+            f = max_size / max(w, h)
+            w, h = min(max_size, max(1, round(w * f))), min(max_size, max(1, round(h * f)))
+        most = max(most, len(level_sizes(w, h, max_size)))
+    return most

@@ -1,7 +1,9 @@
 """The legend of View > Texture debug, over the viewport's bottom-left corner.
 
 * ``levels``: one swatch per mipmap level in the tint colours the debug view draws
-  (``renderer.gl.textures.tint_colors``), numbered 0 1 2 ..., captioned "mip level sampled";
+  (``renderer.gl.textures.tint_colors``), numbered 0 1 2 ... up to the last level the scene's
+  textures have (``set_levels``; the viewport counts them with ``renderer.view.mip_level_count``
+  as it draws, so the legend follows a new image or filter), captioned "mip level sampled";
 * ``texel_ratio``: the blue-green-red ramp of the texels-per-pixel view (the same colours as
   the shader: blue at 1/8 texel per pixel, green at 1, red at 8), captioned with what they mean.
 
@@ -15,13 +17,13 @@ from PySide6.QtCore import QRect, QSize, Qt
 from PySide6.QtGui import QColor, QLinearGradient, QPainter
 from PySide6.QtWidgets import QWidget
 
-__all__ = ["TextureDebugLegend", "LEVELS_SHOWN", "RAMP"]
+__all__ = ["TextureDebugLegend", "RAMP"]
 
-LEVELS_SHOWN = 9  # 0 .. 8: a 256x256 texture's levels
 # (texels per pixel, colour) as renderer/gl/shaders/chunks/texture.frag mixes them
 RAMP = ((0.125, (26, 51, 255)), (1.0, (0, 204, 0)), (8.0, (255, 26, 0)))
 _TEXT = {
     "levels": "mip level sampled",
+    "no_levels": "mip level sampled (nothing drawn has a texture)",
     "texel_ratio": "texels per pixel: < 1 magnified (blue), 1 (green), > 1 minified (red)",
 }
 
@@ -37,37 +39,56 @@ class TextureDebugLegend(QWidget):
         self.setObjectName("texture-debug-legend")
         self.setAttribute(Qt.WA_TransparentForMouseEvents)
         self.mode = None
+        self.levels = 0  # how many mipmap levels the scene's textures have (levels mode)
         self.colors: list[tuple[int, int, int]] = []
         self.hide()
 
     def text(self) -> str:
+        if self.mode == "levels" and not self.levels:
+            return _TEXT["no_levels"]
         return _TEXT.get(self.mode, "")
 
-    def set_mode(self, mode) -> None:
-        """Show the legend of debug view ``mode``; hide it for None / "off"."""
-        mode = mode if mode in _TEXT else None
-        if mode == self.mode and self.isVisible() == (mode is not None):
+    def set_levels(self, n: int) -> None:
+        """Show levels 0 .. ``n``-1 (the most levels of any texture drawn; 0: no texture)."""
+        n = max(int(n), 0)
+        if n == self.levels:
             return
-        self.mode = mode
-        if mode == "levels":
+        self.levels = n
+        if self.mode == "levels":
+            self._colors()
+            self._relayout()
+
+    def _colors(self) -> None:
+        if self.mode == "levels":
             from renderer.gl.textures import tint_colors
 
-            self.colors = [tuple(int(v) for v in c) for c in tint_colors(LEVELS_SHOWN)]
-        elif mode == "texel_ratio":
+            self.colors = [tuple(int(v) for v in c) for c in tint_colors(self.levels)]
+        elif self.mode == "texel_ratio":
             self.colors = [c for _r, c in RAMP]
         else:
             self.colors = []
+
+    def _relayout(self) -> None:
+        self.resize(self.sizeHint())
+        self.place()
+        self.raise_()
+        self.update()
+
+    def set_mode(self, mode) -> None:
+        """Show the legend of debug view ``mode``; hide it for None / "off"."""
+        mode = mode if mode in ("levels", "texel_ratio") else None
+        if mode == self.mode and self.isVisible() == (mode is not None):
+            return
+        self.mode = mode
+        self._colors()
         self.setVisible(mode is not None)
         if mode is not None:
-            self.resize(self.sizeHint())
-            self.place()
-            self.raise_()
-            self.update()
+            self._relayout()
 
     def _width(self) -> int:
         fm = self.fontMetrics()
-        body = max(fm.horizontalAdvance(self.text()),
-                   LEVELS_SHOWN * (self.SW + 2) + fm.horizontalAdvance(" ..."))
+        swatches = len(self.colors) * (self.SW + 2) if self.mode == "levels" else 0
+        body = max(fm.horizontalAdvance(self.text()), swatches)
         return body + 2 * self.PAD
 
     def _text_height(self, width: int) -> int:
@@ -113,10 +134,7 @@ class TextureDebugLegend(QWidget):
         if self.mode == "levels":
             for i, (r, c) in enumerate(zip(self.swatch_rects(), self.colors, strict=True)):
                 p.fillRect(r, QColor(*c))
-                p.drawText(QRect(r.x(), y0 + sw, sw, th), Qt.AlignCenter, str(i))
-            last = self.swatch_rects()[-1]
-            p.drawText(QRect(last.right() + 2, y0 + sw, 40, th), Qt.AlignLeft | Qt.AlignVCenter,
-                       " ...")
+                p.drawText(QRect(r.x() - 4, y0 + sw, sw + 8, th), Qt.AlignCenter, str(i))
         else:
             width = self.width() - 2 * self.PAD
             grad = QLinearGradient(self.PAD, 0, self.PAD + width, 0)

@@ -22,7 +22,7 @@ from renderer.camera import OrbitCamera
 from renderer.errors import ContextError
 from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 from renderer.spatial import pick, ray_from_pixel
-from renderer.view import drawn_bounds
+from renderer.view import drawn_bounds, mip_level_count
 
 from .debug_legend import TextureDebugLegend
 from .image_drop import accept_copy, dropped_file, extra_files_note, set_image_of
@@ -132,7 +132,11 @@ class Viewport(QOpenGLWidget):
 
     def sync_legend(self) -> None:
         """Show the texture debug legend while ``overrides`` has a texture debug view."""
-        self.legend.set_mode(self.overrides.get("texture_debug"))
+        mode = self.overrides.get("texture_debug")
+        if mode == "levels" and self.renderer is not None and self.scene is not None:
+            # (GL_MAX_TEXTURE_SIZE as the first frame read it: no GL call outside paintGL)
+            self.legend.set_levels(mip_level_count(self.scene, self.renderer.gpu._max_texture_size or None))
+        self.legend.set_mode(mode)
         if self.legend.isVisible():
             self.legend.place()
 
@@ -245,6 +249,10 @@ class Viewport(QOpenGLWidget):
         selected = self.overlay.selected  # marked in the stencil by the main pass
         if (self.legend.mode or "off") != self.overrides.get("texture_debug", "off"):
             QTimer.singleShot(0, self.sync_legend)  # (overrides set elsewhere: not while painting)
+        if self.overrides.get("texture_debug") == "levels":  # the legend's levels: what is drawn
+            n = mip_level_count(self.scene, self.renderer.gpu.max_texture_size)
+            if n != self.legend.levels:
+                QTimer.singleShot(0, self.legend, lambda n=n: self.legend.set_levels(n))
         stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides, selected=selected,
                                      time=self.clock())
         self.overlay.set_visible(self.show_grid, self.show_axes)

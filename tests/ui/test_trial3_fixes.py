@@ -426,8 +426,8 @@ def test_the_texture_debug_views_show_a_legend_and_hide_it_when_off(qtbot, win):
     assert legend.parentWidget() is win.viewport
     assert win.viewport.rect().contains(legend.geometry())
     shot = legend.grab().toImage()
-    tints = tint_colors(4)
-    for r, want in zip(legend.swatch_rects()[:4], tints, strict=True):
+    tints = tint_colors(len(legend.swatch_rects()))  # the levels there are (level 0 here)
+    for r, want in zip(legend.swatch_rects(), tints, strict=True):
         got = _pixel(shot, r.center().x(), r.center().y())
         assert max(abs(a - int(b)) for a, b in zip(got, want, strict=True)) <= 2, (got, want)
     win.actions["texture_debug_texel_ratio"].trigger()

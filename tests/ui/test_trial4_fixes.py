@@ -89,6 +89,47 @@ def test_the_keyboard_still_steps_a_focused_combo(qtbot, win):
     assert tex.wrap_s == "clamp"
 
 
+# 2. the mip-level legend shows the levels there are --------------------------------------------
+def _mipmapped(win, image):
+    for t in [n for n in win.doc.scene.nodes if isinstance(n, Texture)]:
+        win.doc.edit(t, lambda n: n.set_fields(min_filter="linear_mipmap_linear"), "mip")
+        win.doc.edit(t, lambda n, image=image: n.set_image(image), "image")
+
+
+def _labels(legend):
+    return [str(i) for i in range(len(legend.colors))]
+
+
+def test_the_level_legend_shows_exactly_the_levels_of_the_textures_drawn(qtbot, win):
+    from renderer.gl.textures import tint_colors
+
+    win.open_example("7")
+    _mipmapped(win, "builtin:checkerboard")  # 64x64: levels 0..6
+    legend = win.viewport.legend
+    win.actions["texture_debug_levels"].trigger()
+    qtbot.waitUntil(legend.isVisible, timeout=3000)
+    assert len(legend.colors) == 7 and len(legend.swatch_rects()) == 7  # (it showed 0..8)
+    assert legend.levels == 7 and legend.text() == "mip level sampled"  # right when it shows
+    assert legend.colors == [tuple(int(v) for v in c) for c in tint_colors(7)]
+    assert win.viewport.rect().contains(legend.geometry())
+    shot = legend.grab().toImage()
+    last = legend.swatch_rects()[-1]
+    c = shot.pixelColor(last.center().x(), last.center().y())
+    assert max(abs(a - int(b)) for a, b in zip((c.red(), c.green(), c.blue()), tint_colors(7)[6],
+                                                strict=True)) <= 2
+    _mipmapped(win, "builtin:uv_grid")  # 256x256: levels 0..8, the legend follows
+    qtbot.waitUntil(lambda: legend.levels == 9, timeout=3000)
+    assert len(legend.swatch_rects()) == 9 and win.viewport.rect().contains(legend.geometry())
+
+
+def test_the_level_legend_of_unmipmapped_textures_is_level_0_only(qtbot, win):
+    win.open_example("7")  # GL_LINEAR minification: one level each
+    legend = win.viewport.legend
+    win.actions["texture_debug_levels"].trigger()
+    qtbot.waitUntil(legend.isVisible, timeout=3000)
+    assert len(legend.swatch_rects()) == 1 and legend.levels == 1
+
+
 # 4. status-bar messages ------------------------------------------------------------------------
 LONG = ("Imported a_mesh_with_a_rather_long_file_name_from_a_scanner.obj: 1,234,567 vertices, "
         "2,469,134 triangles, textured by a_texture_with_an_equally_long_name_4096x4096.png")
