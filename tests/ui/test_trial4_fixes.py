@@ -4,11 +4,13 @@ messages, a colour popup that made several undo steps, and the mesh filter's "*.
 
 import os
 
+import numpy as np
 import pytest
 from inspector_helpers import show as _show
 from inspector_helpers import wheel as _wheel
 from PySide6.QtCore import Qt
 
+from renderer import math as fm
 from renderer.scene import Texture
 
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
@@ -128,6 +130,34 @@ def test_the_level_legend_of_unmipmapped_textures_is_level_0_only(qtbot, win):
     win.actions["texture_debug_levels"].trigger()
     qtbot.waitUntil(legend.isVisible, timeout=3000)
     assert len(legend.swatch_rects()) == 1 and legend.levels == 1
+
+
+# 3. import while looking through a camera ----------------------------------------------------
+def _corners(box):
+    lo, hi = np.asarray(box)
+    return [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+
+
+def test_an_import_while_looking_through_a_camera_frames_the_mesh(qtbot, win, tmp_path):
+    scene = win.doc.scene
+    cam = scene.active_camera  # the default scene's camera
+    assert cam is not None
+    win.actions["look"].trigger()  # off: the free camera
+    win.actions["look"].trigger()  # on again, as a person turns it on
+    assert win.viewport.look_through is cam and win.actions["look"].isChecked()
+    obj = tmp_path / "tetra.obj"
+    obj.write_text("v 40 40 40\nv 41 40 40\nv 40 41 40\nv 40 40 41\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    win.import_mesh(obj)
+    qtbot.waitUntil(lambda: any(n.name == "tetra" for n in scene.nodes), timeout=10000)
+    node = next(n for n in scene.nodes if n.name == "tetra")
+    qtbot.wait(50)
+    vp = win.viewport
+    view, proj = vp.view_projection()
+    ndc = np.array([fm.transform_point(proj @ view, p)[:2] for p in _corners(scene.bounds(node))])
+    assert np.all(np.abs(ndc) <= 1.0) and np.abs(ndc).max() > 0.3, ndc
+    # the view left the camera, and the View menu and the Camera panel say so
+    assert vp.look_through is None and not win.actions["look"].isChecked()
+    assert scene.active_camera is cam  # the scene's camera is not changed
 
 
 # 4. status-bar messages ------------------------------------------------------------------------
