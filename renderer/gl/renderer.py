@@ -29,7 +29,7 @@ from .outline import OutlinePass, partition
 from .passes import Frame, MainPass
 from .program import ProgramCache
 from .renderlist import build_render_list
-from .resources import INSTANCE_FLOATS, GpuCache
+from .resources import GpuCache
 
 __all__ = ["Renderer", "FrameStats", "check_context"]
 
@@ -240,11 +240,12 @@ class Renderer:
             stamp = (cache.world_version, g.content_key(), None if order is None else order.tobytes())
             needs_normals = "normal" in g.program.layout
             if ib.stamp == stamp and ib.count == len(g.instances):
-                g.rigid = ib.width != INSTANCE_FLOATS
+                g.rigid = not ib.normals
                 continue
             g.rigid = not needs_normals or g.rigid_normals(cache.world)
             data = g.instance_data(cache.world, with_normals=not g.rigid)
-            ib.upload(data if order is None else data[order])
+            ib.upload(data if order is None else data[order], normals=not g.rigid,
+                      layered=bool(g.textures))
             ib.stamp = stamp
             n += len(g.instances)
         return n

@@ -7,7 +7,10 @@ the lights whose scope covers it), and groups draws that share mesh, material, s
 lights into one ``DrawGroup`` drawn instanced with per-instance matrices and colours.
 
 Each geometry's program key is the tuple of the shader features' keys (``renderer.gl.features``).
-Groups are sorted by program, then material, then mesh, so that state changes are few.  The
+Groups that differ only in their texture's pixels are merged into one that samples a texture
+array (``features.texture``: ``signature``, ``TextureKey.array``), each instance with its
+texture's layer.  Groups are sorted by program, then material, then mesh, so that state
+changes are few.  The
 list is rebuilt only when the scene's topology or a feature field changes; a change of matrices
 only refreshes each group's instance data (``instance_data``), and a uniform-only field
 (``Node.uniform_field``: a material colour, a fog density) changes nothing here at all: the
@@ -16,7 +19,7 @@ groups hold the nodes and read those values when they are drawn.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -25,6 +28,7 @@ from ..scene.state import STATE_DEFAULTS, STATE_FIELDS, UNIFORM_STATE_FIELDS, Ma
 from ..spatial.visibility import visibility
 from .features import BuildContext, ProgramKey, program_key
 from .features.lighting import MAX_LIGHTS
+from .features.texture import MAX_LAYERS, batchable, signature
 
 __all__ = ["DrawGroup", "RenderList", "build_render_list", "MAX_LIGHTS", "ProgramKey"]
 
@@ -54,6 +58,11 @@ class DrawGroup:
     instances: list[int] = field(default_factory=list)  # instance indices into WorldCache
     colors: list[tuple] = field(default_factory=list)  # the Geometry colour per instance
     node_ids: list[str] = field(default_factory=list)
+    # a batch of textures (``TextureKey.array``): the Texture nodes, layer order (``texture``
+    # is the first), the layer of each instance, and the signature they shared when built
+    textures: tuple = ()
+    layers: list[int] = field(default_factory=list)
+    signature: tuple = ()
 
     @property
     def material(self) -> tuple:
@@ -101,6 +110,7 @@ class DrawGroup:
         if getattr(self, "_idx", None) is None or len(self._idx) != len(self.instances):
             self._idx = np.asarray(self.instances, dtype=np.int64)
             self._colors = np.asarray(self.colors, dtype=np.float32).reshape(-1, 4)
+            self._layers = np.asarray(self.layers, dtype=np.float32)
         return self._idx
 
     def content_key(self) -> bytes:
@@ -108,7 +118,7 @@ class DrawGroup:
         c = self.__dict__.get("_content")
         if c is None:
             self._index()
-            c = self._content = self._idx.tobytes() + self._colors.tobytes()
+            c = self._content = self._idx.tobytes() + self._colors.tobytes() + self._layers.tobytes()
         return c
 
     @property
@@ -120,18 +130,18 @@ class DrawGroup:
 
     def instance_data(self, world: np.ndarray, with_normals: bool = True) -> np.ndarray:
         """``(k, 29)`` float32: model matrix (column-major), normal matrix (column-major),
-        colour; ``(k, 20)`` without the normal matrix (rigid instances do not read it)."""
+        colour; ``(k, 20)`` without the normal matrix (rigid instances do not read it); one
+        more column, the texture-array layer, for a batch of textures."""
         w = world[self._index()]
         k = len(w)
-        if not with_normals:
-            out = np.empty((k, 20), dtype=np.float32)
-            out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
-            out[:, 16:20] = self._colors
-            return out
-        out = np.empty((k, 29), dtype=np.float32)
+        c = 16 if not with_normals else 25
+        out = np.empty((k, c + 4 + bool(self.textures)), dtype=np.float32)
         out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
-        out[:, 16:25] = fm.cofactor_normal_matrix(w).transpose(0, 2, 1).reshape(k, 9)
-        out[:, 25:29] = self._colors
+        if with_normals:
+            out[:, 16:25] = fm.cofactor_normal_matrix(w).transpose(0, 2, 1).reshape(k, 9)
+        out[:, c:c + 4] = self._colors
+        if self.textures:
+            out[:, c + 4] = self._layers
         return out
 
 
@@ -223,9 +233,56 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
             g.instances.append(i)
             g.colors.append(node.color)
             g.node_ids.append(node.id)
-    ordered = sorted(groups.values(), key=lambda g: (repr(g.program), repr(g.key[2:]), g.mesh.id))
+    ordered = sorted(_batch_textures(groups), key=lambda g: (repr(g.program), repr(g.key[2:]), g.mesh.id))
     return RenderList(ordered, [li for li, _, _ in scopes], visited, dropped)
 
 
 def _feature_tuple(state: dict) -> tuple:
     return tuple((k, state[k]) for k in _FEATURE_STATE)
+
+
+ARRAY_BYTES = 256 << 20  # one texture array holds at most this much of its layers' level 0
+
+
+def _batch_textures(groups: dict) -> list[DrawGroup]:
+    """The groups with those that differ only in their texture's pixels merged, up to
+    ``MAX_LAYERS`` textures (and ``ARRAY_BYTES``) per merged group
+    (``features.texture.signature``)."""
+    out, buckets = [], {}
+    for key, g in groups.items():
+        tkey = g.program.part("texture")
+        if tkey is None or g.texture_instance != -1 or not batchable(tkey):
+            out.append(g)
+            continue
+        sig = signature(g.texture)
+        buckets.setdefault(key[:7] + (sig,), []).append(g)
+    for bkey, gs in buckets.items():
+        if len(gs) == 1:
+            out.append(gs[0])
+            continue
+        first = gs[0]
+        program = _array_program(first.program)
+        w, h, channels = bkey[7][:3]  # at most ARRAY_BYTES of level 0 in one array
+        step = max(1, min(MAX_LAYERS, ARRAY_BYTES // max(1, w * h * channels)))
+        for lo in range(0, len(gs), step):
+            part = gs[lo:lo + step]
+            if len(part) == 1:
+                out.append(part[0])
+                continue
+            textures = tuple(g.texture for g in part)
+            m = DrawGroup(first.mesh, first.material_node, first.state, first.state_nodes,
+                          first.base_state, first.lights, program, textures[0], -1,
+                          bkey[:6] + (program, tuple(t.id for t in textures), -1),
+                          textures=textures, signature=bkey[7])
+            for layer, g in enumerate(part):
+                m.instances += g.instances
+                m.colors += g.colors
+                m.node_ids += g.node_ids
+                m.layers += [layer] * len(g.instances)
+            out.append(m)
+    return out
+
+
+def _array_program(key: ProgramKey) -> ProgramKey:
+    parts = tuple((n, replace(k, array=True)) if n == "texture" else (n, k) for n, k in key.parts)
+    return replace(key, parts=parts)

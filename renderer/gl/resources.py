@@ -10,7 +10,9 @@ Scene objects never hold GL ids.  ``GpuCache`` keeps
   so it is stable across rebuilds that change programs, materials or textures): an instance
   buffer, re-uploaded only when its matrices, its instances or their colours changed;
 * per Texture node: a texture object (``renderer.gl.textures``), re-uploaded when its image or
-  mipmap levels change, its sampler parameters set when they change.
+  mipmap levels change, its sampler parameters set when they change; per batch of Texture
+  nodes that a draw group samples as one array (``DrawGroup.textures``): a texture array, one
+  layer per node, a layer re-uploaded when its node's image changes.
 
 ``collect`` queues the deletion of whatever no live group uses; ``flush`` carries the deletions
 out while the context is current (never from ``__del__``).
@@ -23,13 +25,14 @@ import ctypes
 import numpy as np
 from OpenGL import GL
 
-from .textures import LevelTint, TextureObject
+from .textures import LevelTint, TextureArray, TextureObject
 
 __all__ = ["GpuCache", "MeshBuffers", "VertexArray", "InstanceBuffer"]
 
 _F = 4  # sizeof(float)
 INSTANCE_FLOATS = 29  # mat4 model + mat3 normal + vec4 colour (20 without the normal matrix)
 _ATTR = {"normal": 1, "uv": 2, "color": 3}
+_LAYER = 12  # the per-instance texture-array layer (a group that batches textures)
 
 
 class MeshBuffers:
@@ -61,18 +64,21 @@ class MeshBuffers:
 
 
 class InstanceBuffer:
-    """One draw group's per-instance data: ``width`` floats per instance (29, or 20 when the
-    instances are rigid and the normal matrix is not read)."""
+    """One draw group's per-instance data: ``width`` floats per instance: the model matrix,
+    the normal matrix (left out when the instances are rigid and it is not read: ``normals``),
+    the colour, and the texture-array layer when the group batches textures (``layered``)."""
 
     def __init__(self):
         self.vbo = GL.glGenBuffers(1)
         self.capacity = 0
         self.count = 0
         self.width = INSTANCE_FLOATS
+        self.normals = True
+        self.layered = False
         self.stamp = None  # what the data was made from (world version, content, order)
         self.uploads = 0
 
-    def upload(self, data: np.ndarray) -> None:
+    def upload(self, data: np.ndarray, normals: bool = True, layered: bool = False) -> None:
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.vbo)
         if data.nbytes > self.capacity:
             GL.glBufferData(GL.GL_ARRAY_BUFFER, data.nbytes, data, GL.GL_DYNAMIC_DRAW)
@@ -80,6 +86,8 @@ class InstanceBuffer:
         else:
             GL.glBufferSubData(GL.GL_ARRAY_BUFFER, 0, data.nbytes, data)
         self.count, self.width = len(data), int(data.shape[1])
+        self.normals, self.layered = normals, layered
+        assert self.width == 20 + 9 * normals + layered, (self.width, normals, layered)
         self.uploads += 1
 
 
@@ -97,7 +105,7 @@ class VertexArray:
             GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
             GL.glEnableVertexAttribArray(loc)
             GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, 0, None)
-        for loc in range(4, 12):
+        for loc in range(4, _LAYER + 1):
             GL.glVertexAttribDivisor(loc, 1)
         for loc in (4, 5, 6, 7, 11):
             GL.glEnableVertexAttribArray(loc)
@@ -109,13 +117,15 @@ class VertexArray:
 
         OpenGL 3.3 has no base instance: a draw of a sub-range of instances (the selected ones,
         which the selection outline draws apart) re-points the attributes too."""
-        aim = (buf.vbo, buf.width, first)
+        normals, layered = buf.normals, buf.layered
+        aim = (buf.vbo, normals, layered, first)
         if aim == self.aimed:
             return
-        normals = buf.width == INSTANCE_FLOATS
-        if self.aimed is None or (self.aimed[1] == INSTANCE_FLOATS) != normals:
+        if self.aimed is None or self.aimed[1] != normals:
             for loc in (8, 9, 10):
                 (GL.glEnableVertexAttribArray if normals else GL.glDisableVertexAttribArray)(loc)
+        if self.aimed is None or self.aimed[2] != layered:
+            (GL.glEnableVertexAttribArray if layered else GL.glDisableVertexAttribArray)(_LAYER)
         self.aimed = aim
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf.vbo)
         stride = buf.width * _F
@@ -125,7 +135,10 @@ class VertexArray:
         if normals:
             for col in range(3):  # normal matrix columns
                 _attr(8 + col, 3, base + 16 + col * 3, stride)
-        _attr(11, 4, base + buf.width - 4, stride)
+        color = 16 + 9 * normals
+        _attr(11, 4, base + color, stride)
+        if layered:
+            _attr(_LAYER, 1, base + color + 4, stride)
 
 
 def _attr(loc, size, offset_floats, stride):
@@ -139,6 +152,7 @@ class GpuCache:
         self.vaos: dict[tuple, VertexArray] = {}  # (mesh id, layout) -> VAO
         self.instances: dict[tuple, InstanceBuffer] = {}  # DrawGroup.buffer_key -> buffer
         self.textures: dict[str, TextureObject] = {}  # Texture node id -> texture object
+        self.arrays: dict[tuple, TextureArray] = {}  # Texture node ids (the layers) -> array
         self.tints: dict[tuple, LevelTint] = {}
         self._doomed_buffers: list[int] = []
         self._doomed_vaos: list[int] = []
@@ -185,6 +199,19 @@ class GpuCache:
             t.warnings = []
         return t
 
+    def texture_array(self, nodes) -> TextureArray:
+        """The texture array whose layers are the images of Texture ``nodes`` (alike in size,
+        format, levels and parameters), uploaded and with its parameters current."""
+        key = tuple(n.id for n in nodes)
+        t = self.arrays.get(key)
+        if t is None:
+            t = self.arrays[key] = TextureArray(len(key))
+        t.refresh(nodes, self.max_texture_size)
+        if t.warnings:
+            self.warnings += t.warnings
+            t.warnings = []
+        return t
+
     def level_tint(self, tex: TextureObject) -> LevelTint:
         """A texture with ``tex``'s level sizes and sampler state, each level one colour."""
         key = (tex.width, tex.height, tex.levels)
@@ -222,9 +249,12 @@ class GpuCache:
             self._doomed_vaos.append(self.vaos.pop(key).vao)
         for key in [k for k in self.meshes if k not in used]:
             self._doomed_buffers += self.meshes.pop(key).buffers()
-        textures = {g.texture.id for g in live_groups if g.texture is not None}
+        textures = {g.texture.id for g in live_groups if g.texture is not None and not g.textures}
         for key in [k for k in self.textures if k not in textures]:
             self._doomed_textures += self.textures.pop(key).names()
+        arrays = {tuple(t.id for t in g.textures) for g in live_groups if g.textures}
+        for key in [k for k in self.arrays if k not in arrays]:
+            self._doomed_textures += self.arrays.pop(key).names()
         if not textures:
             for t in self.tints.values():
                 self._doomed_textures += t.names()

@@ -51,6 +51,7 @@ def _live_ids(r):
     bufs |= {ib.vbo for ib in r.gpu.instances.values()}
     vaos = {va.vao for va in r.gpu.vaos.values()} | ({r.gpu._empty_vao} - {0})
     texs = {t.id for t in r.gpu.textures.values()} | {t.id for t in r.gpu.tints.values()}
+    texs |= {t.id for t in r.gpu.arrays.values()}
     return bufs, vaos, texs
 
 
@@ -143,7 +144,8 @@ def test_two_thousand_frames_of_churn_return_the_gpu_cache_to_its_baseline(gl_re
             assert (len(r.gpu.meshes), len(r.gpu.instances)) == baseline, f"frame {f}: cache not at baseline"
             bufs, vaos, texs = _live_ids(r)
             leaked_t = [t for t in seen_texs - texs if GL.glIsTexture(t)]
-            assert not leaked_t and not r.gpu.textures, f"frame {f}: {len(leaked_t)} textures left"
+            assert not leaked_t and not r.gpu.textures and not r.gpu.arrays, \
+                f"frame {f}: {len(leaked_t)} textures left"
             leaked_b = [b for b in seen_bufs - bufs if GL.glIsBuffer(b)]
             leaked_v = [v for v in seen_vaos - vaos if GL.glIsVertexArray(v)]
             assert not leaked_b and not leaked_v, f"frame {f}: {len(leaked_b)} buffers, {len(leaked_v)} VAOs"

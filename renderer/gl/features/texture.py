@@ -9,6 +9,14 @@ geometry's own (its eye planes are then given at the geometry's own modelview, w
 Uniform-only (read from the node at ``bind``, cached by its version): the environment colour,
 the combine scales, the planes, the texture matrix; the sampler state (wrap, filters, border
 colour, anisotropy) is set on the texture object by the cache when it changes.
+
+Batching: draw groups that differ only in their texture's pixels (same mesh, material, state,
+lights and program; textures alike in image size and format and in every other field:
+``signature``) are drawn as one group that samples a ``GL_TEXTURE_2D_ARRAY``, one layer per
+texture, the layer a per-instance attribute (``TextureKey.array``).  llvmpipe pays for every
+textured draw call; ten textures over 10,000 cubes are then one draw, not ten.  A later edit
+that makes the textures unlike (one texture's wrap mode, an image of another size) makes the
+group ``stale`` and the list is rebuilt; an image of the same size only re-uploads its layer.
 """
 
 from __future__ import annotations
@@ -18,9 +26,11 @@ from dataclasses import dataclass
 import numpy as np
 from OpenGL import GL
 
+from ...scene.fields import fields_of
 from .base import Feature
 
-__all__ = ["TEXTURE", "TextureKey", "DEBUG_VIEWS", "projective", "stale"]
+__all__ = ["TEXTURE", "TextureKey", "DEBUG_VIEWS", "projective", "stale", "signature",
+           "batchable", "MAX_LAYERS"]
 
 DEBUG_VIEWS = ("off", "levels", "texel_ratio")
 _ENV = {"modulate": 0, "decal": 1, "blend": 2, "replace": 3, "add": 4, "combine": 5}
@@ -44,6 +54,7 @@ class TextureKey:
     debug: str = "off"
     projective: bool = False  # q may differ from 1: q generated, or a raw matrix's last row
     clamp: tuple = (False, False)  # GL_CLAMP on s, t: coordinates clamped to [0, 1] here
+    array: bool = False  # a batch: the images are the layers of a texture array
 
     @property
     def eye_linear(self) -> bool:
@@ -67,10 +78,41 @@ def clamps(t) -> tuple[bool, bool]:
 def stale(group) -> bool:
     """True when the group's texture no longer fits its program: its image's base format
     (RGB, RGBA), whether q is projective or a wrap mode is GL_CLAMP changed through a
-    uniform-only field (the image, the raw matrix, the wrap), so the list must be rebuilt."""
+    uniform-only field (the image, the raw matrix, the wrap), so the list must be rebuilt; for
+    a batch, also when its textures are no longer alike (``signature``)."""
     t, key = group.texture, group.program.part("texture")
-    return t.resolve().format != key.format or projective(t) != key.projective or \
-        clamps(t) != key.clamp
+    if t.resolve().format != key.format or projective(t) != key.projective or \
+            clamps(t) != key.clamp:
+        return True
+    if not key.array:
+        return False
+    stamp = tuple(n.version for n in group.textures)
+    if group.__dict__.get("_sig_stamp") == stamp:
+        return False
+    first = signature(group.textures[0])
+    if any(signature(n) != first for n in group.textures[1:]) or first != group.signature:
+        return True
+    group._sig_stamp = stamp
+    return False
+
+
+MAX_LAYERS = 256  # GL_MAX_ARRAY_TEXTURE_LAYERS is at least 256 in OpenGL 3.3
+_PIXEL_FIELDS = frozenset(("name", "image", "embed"))
+
+
+def batchable(key: TextureKey) -> bool:
+    """Whether draws with this key may share a texture array: not for a projective q
+    (``textureProj`` has no array form) nor the debug views (their tint is per texture)."""
+    return not key.projective and key.debug == "off"
+
+
+def signature(t) -> tuple:
+    """What textures batched into one array must share: the image's size and base format,
+    and every field but the image (wrap, filters, environment, planes, matrix, animation)."""
+    img = t.resolve()
+    own = t._owner is not None
+    return (img.width, img.height, img.channels, own) + \
+        tuple(getattr(t, f) for f in fields_of(type(t)) if f not in _PIXEL_FIELDS)
 
 
 class Texturing(Feature):
@@ -100,7 +142,8 @@ class Texturing(Feature):
              "TEXGEN_S": _GEN[s], "TEXGEN_T": _GEN[t], "TEXGEN_R": _GEN[r], "TEXGEN_Q": _GEN[q],
              "TEX_HAS_UV": int(key.has_uv), "TEX_OWN": int(key.own),
              "TEX_DEBUG": DEBUG_VIEWS.index(key.debug), "TEX_PROJECTIVE": int(key.projective),
-             "TEX_CLAMP_S": int(key.clamp[0]), "TEX_CLAMP_T": int(key.clamp[1])}
+             "TEX_CLAMP_S": int(key.clamp[0]), "TEX_CLAMP_T": int(key.clamp[1]),
+             "TEX_ARRAY": int(key.array)}
         d["TEX_EYE"] = int(key.eye_linear or "sphere_map" in key.texgen)
         if key.combine is not None:
             frgb, falpha, srgb, orgb, salpha, oalpha = key.combine
@@ -123,10 +166,14 @@ class Texturing(Feature):
 
     def bind(self, prog, group, frame):
         node = group.texture
-        tex = frame.gpu.texture(node)
-        GL.glActiveTexture(GL.GL_TEXTURE0)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, tex.id)
         key = group.program.part("texture")
+        GL.glActiveTexture(GL.GL_TEXTURE0)
+        if key.array:
+            tex = frame.gpu.texture_array(group.textures)
+            GL.glBindTexture(GL.GL_TEXTURE_2D_ARRAY, tex.id)
+        else:
+            tex = frame.gpu.texture(node)
+            GL.glBindTexture(GL.GL_TEXTURE_2D, tex.id)
         if key.debug == "levels":
             GL.glActiveTexture(GL.GL_TEXTURE1)
             GL.glBindTexture(GL.GL_TEXTURE_2D, frame.gpu.level_tint(tex).id)

@@ -1,4 +1,7 @@
     {
+#if TEX_ARRAY
+        v_layer = i_layer;
+#endif
         vec4 tex_obj = vec4(a_position, 1.0);
 #if TEX_HAS_UV
         vec4 tc = vec4(a_uv, 0.0, 1.0);

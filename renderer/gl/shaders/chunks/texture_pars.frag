@@ -1,5 +1,16 @@
 // The texture environment (OpenGL 2.1 tables 3.22-3.24), for an RGB or RGBA texture on unit 0.
 uniform vec2 u_tex_size;        // level 0's size in texels
+#if TEX_ARRAY
+  #if TEX_PROJECTIVE || TEX_DEBUG
+    #error "a texture array batch is neither projective nor a debug view"
+  #endif
+flat in float v_layer;  // this instance's texture: a layer of the array
+  #define TEX_AT(st) vec3(st, v_layer)
+uniform sampler2DArray u_tex;
+#else
+  #define TEX_AT(st) st
+uniform sampler2D u_tex;
+#endif
 #if TEX_PROJECTIVE
 in vec4 v_texcoord;  // (s, t, r, q): divided by q per fragment
   #define TEX_ST (v_texcoord.xy / v_texcoord.w)
@@ -7,7 +18,7 @@ in vec4 v_texcoord;  // (s, t, r, q): divided by q per fragment
 #else
 in vec2 v_texcoord;  // q is 1 everywhere (no q generation, an affine texture matrix)
   #define TEX_ST v_texcoord
-  #define TEX_LOOKUP_PLAIN(sampler) texture(sampler, v_texcoord)
+  #define TEX_LOOKUP_PLAIN(sampler) texture(sampler, TEX_AT(v_texcoord))
 #endif
 #if TEX_CLAMP_S || TEX_CLAMP_T
 // GL_CLAMP: the coordinate clamped to [0, 1] (the sampler clamps to the border), to the edge
@@ -27,11 +38,10 @@ vec2 tex_clamped(vec2 st) {
   #endif
     return st;
 }
-  #define TEX_LOOKUP(sampler) textureGrad(sampler, tex_clamped(TEX_ST), dFdx(TEX_ST), dFdy(TEX_ST))
+  #define TEX_LOOKUP(sampler) textureGrad(sampler, TEX_AT(tex_clamped(TEX_ST)), dFdx(TEX_ST), dFdy(TEX_ST))
 #else
   #define TEX_LOOKUP(sampler) TEX_LOOKUP_PLAIN(sampler)
 #endif
-uniform sampler2D u_tex;
 uniform sampler2D u_tex_tint;   // debug view "levels": each mip level one solid colour
 uniform vec4 u_env_color;       // GL_TEXTURE_ENV_COLOR (Cc, Ac)
 uniform vec2 u_combine_scale;   // GL_RGB_SCALE, GL_ALPHA_SCALE
