@@ -234,10 +234,15 @@ class Recovery(QObject):
         self._side_names: dict[int, tuple[bytes, str]] = {}  # id(bytes) -> (bytes, side file)
         self._side_count = 0  # side file names are never reused: an old autosave keeps its own
         self._written: dict[str, bytes] = {}  # side files on disk -> their bytes
-        self._pool = QThreadPool()  # one writer at a time (they share what was written); no Qt
-        # parent: it lives as long as this object does in Python (discard runs from a signal)
+        self._pool = QThreadPool(self)  # one writer at a time (they share what was written)
         self._pool.setMaxThreadCount(1)
-        document.undo_stack.cleanChanged.connect(lambda clean: self.discard() if clean else None)
+        # a slot of this object, not a lambda: Qt disconnects it when this object is deleted
+        # (with its window), so a document that outlives it never calls into a deleted pool
+        document.undo_stack.cleanChanged.connect(self._clean_changed)
+
+    def _clean_changed(self, clean: bool) -> None:
+        if clean:
+            self.discard()
 
     def title(self) -> str | None:
         """The document's title while it has no file (the window sets this; None: untitled)."""

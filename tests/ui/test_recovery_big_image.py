@@ -150,3 +150,20 @@ def test_image_files_of_a_dead_process_without_an_autosave_are_cleaned(qapp, tmp
     (first.folder / "autosave-999993.json").write_text("{}")
     Recovery(Document(Scene()), 0)
     assert not lone.exists() and kept.exists()
+
+
+def test_a_document_that_outlives_its_recovery_does_not_call_into_it(qapp, tmp_path, monkeypatch):
+    """The window (and its Recovery) is deleted while the document lives on: the undo stack
+    going clean must not reach the deleted object (its thread pool is gone with it)."""
+    import shiboken6
+
+    import app.recovery as recovery
+
+    doc = Document(Scene())
+    rec = recovery.Recovery(doc, 0)
+    calls = []
+    monkeypatch.setattr(recovery, "remove_autosave", lambda path: calls.append(path))
+    shiboken6.delete(rec)
+    _modified(doc)
+    doc.undo_stack.undo()  # clean again
+    assert doc.undo_stack.isClean() and calls == []
