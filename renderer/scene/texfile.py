@@ -225,8 +225,8 @@ def check_images(textures, origin: str) -> list[str]:
             try:
                 data = cache.get(ref)
                 if data is None:
-                    shown = os.path.basename(ref) or ref  # as the decoder's messages name it
-                    real = check_readable(ref, "image", shown=shown)
+                    # the whole path: a scene may hold several "brick.png" in different folders
+                    real = check_readable(ref, "image", shown=ref)
                     data = cache[ref] = read_bytes(real, label="image file")
                 tex.attach_data(data)
             except ValueError as exc:
