@@ -259,7 +259,9 @@ def mipmap_chain(pixels: np.ndarray, filter: str = "box", *, max_size: int | Non
 
 def level_tint_colors(n: int) -> np.ndarray:
     """``n`` distinct, fully saturated RGB colours, one per mip level, for a "which level is
-    sampled" view: red, green, blue, yellow, magenta, cyan first, then hues in between.
+    sampled" view: red, green, blue, yellow, magenta, cyan first, then hues in between,
+    taken from opposite sides of the colour wheel in turn so that neighbouring levels (which
+    meet on screen) never get neighbouring hues.
 
     Returns
     -------
@@ -271,7 +273,9 @@ def level_tint_colors(n: int) -> np.ndarray:
     hues = [0, 1 / 3, 2 / 3, 1 / 6, 5 / 6, 1 / 2]
     k = 2
     while len(hues) < n:  # halve the gaps between the hues used so far
-        hues += [(2 * i + 1) / (6 * k) for i in range(3 * k)]
+        between = [(2 * i + 1) / (6 * k) for i in range(3 * k)]
+        half = len(between) // 2
+        hues += [h for pair in zip(between[:half], between[half:], strict=True) for h in pair]
         k *= 2
     out = np.array([[round(255 * ch) for ch in colorsys.hsv_to_rgb(hue, 1.0, 1.0)]
                     for hue in hues[:n]], dtype=np.uint8).reshape(n, 3)

@@ -540,6 +540,10 @@ def test_level_tint_colors_are_distinct_and_saturated():
     assert (c.max(axis=1) == 255).all() and (c.min(axis=1) == 0).all()
     d = np.abs(c[:, None, :].astype(int) - c[None, :, :]).sum(axis=2)
     assert d[~np.eye(15, dtype=bool)].min() >= 60
+    # neighbouring levels meet on screen: their colours differ in at least two channels fully
+    # (a 2048 x 2048 texture has 12 levels)
+    c12 = imaging.level_tint_colors(12).astype(int)
+    assert np.abs(np.diff(c12, axis=0)).sum(axis=1).min() >= 500
     assert imaging.level_tint_colors(0).shape == (0, 3)
     assert len({tuple(x) for x in imaging.level_tint_colors(64).tolist()}) == 64
     with pytest.raises(ValueError, match="level_tint_colors"):
