@@ -24,7 +24,9 @@ __all__ = ["FileOpsMixin", "MAX_RECENT", "example_tip"]
 
 MAX_RECENT = 8
 SCENE_FILTER = "Frustum scenes (*.json)"
-MESH_FILTER = "Meshes (" + " ".join(f"*{s}" for s in MESH_SUFFIXES) + ")"
+# (all files too: a mesh saved under another suffix is refused with the reason, as Blender
+# and the three.js editor let one try)
+MESH_FILTER = "Meshes (" + " ".join(f"*{s}" for s in MESH_SUFFIXES) + ");;All files (*)"
 
 
 def example_tip(key: str) -> str:

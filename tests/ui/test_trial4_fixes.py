@@ -263,7 +263,9 @@ def test_the_import_dialog_filter_lists_only_real_suffixes():
 
     from app.fileops import MESH_FILTER
 
-    patterns = re.fullmatch(r"Meshes \((.*)\)", MESH_FILTER).group(1).split()
+    meshes, everything = MESH_FILTER.split(";;")
+    assert everything == "All files (*)"
+    patterns = re.fullmatch(r"Meshes \((.*)\)", meshes).group(1).split()
     assert "*.stl" in patterns and "*.obj" in patterns
     assert "*.stl_ascii" not in patterns
     assert all(re.fullmatch(r"\*\.[a-z0-9]+", p) for p in patterns), patterns
