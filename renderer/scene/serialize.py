@@ -522,7 +522,7 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene", *
         scene.active_camera = node
     if textures:  # the file is accepted: read the images of the textures that are in the scene
         used = [(w, t) for w, t in textures if (t._owner if t._owner is not None else t) in scene]
-        found = check_images(used, origin)
+        found = check_images(used, origin, base_dir)
         if warnings is not None:
             warnings.extend(found)
     return scene

@@ -210,9 +210,10 @@ def attach_embedded(tex: Texture, d: dict, where) -> None:
     tex.attach_data(raw)
 
 
-def check_images(textures, origin: str) -> list[str]:
+def check_images(textures, origin: str, base_dir: Path | None = None) -> list[str]:
     """Read and decode the image of each ``(where, texture)``; one warning line for each one
-    that cannot be used (the texture then resolves to the placeholder)."""
+    that cannot be used (the texture then resolves to the placeholder).  A file is named as
+    the scene file refers to it (relative to ``base_dir``), so the line says which folder."""
     from ..geometry.files import check_readable, read_bytes
 
     warnings, cache = [], {}
@@ -225,8 +226,8 @@ def check_images(textures, origin: str) -> list[str]:
             try:
                 data = cache.get(ref)
                 if data is None:
-                    # the whole path: a scene may hold several "brick.png" in different folders
-                    real = check_readable(ref, "image", shown=ref)
+                    # as the file names it ("img/brick.png"): it may hold several "brick.png"
+                    real = check_readable(ref, "image", shown=_relative(ref, base_dir))
                     data = cache[ref] = read_bytes(real, label="image file")
                 tex.attach_data(data)
             except ValueError as exc:

@@ -125,8 +125,8 @@ def test_a_missing_or_corrupt_image_loads_with_the_placeholder_and_one_warning_e
     warnings = []
     load_scene(tmp_path / "scene.json", warnings=warnings)
     assert len(warnings) == 2 and all("does not exist" in w for w in warnings)
-    # the missing file is named with its folder: the scene may hold several "brick.png"
-    assert all(str(tmp_path / "img" / "brick.png") in w for w in warnings)
+    # the missing file is named as the scene file names it, with its folder
+    assert all("'img/brick.png'" in w for w in warnings), warnings
     assert load_scene(tmp_path / "scene.json") is not None  # callers without a list still work
     assert (tmp_path / "scene.json").read_text() == text
 
