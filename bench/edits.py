@@ -11,8 +11,11 @@ of two drawers timed frame by frame in alternation (``bench.render._interleaved`
   also prints how many instances were re-uploaded (target: none).
 * **textured S1**: S1 with a texture per cube (10 different 256 x 256 images, mipmapped with
   OpenGL's default minification filter, GL_NEAREST_MIPMAP_LINEAR, which is also a new Texture
-  node's) against plain S1.  Target: at most 1.20x.  Also printed: the same with trilinear
-  filtering (GL_LINEAR_MIPMAP_LINEAR), which samples twice as many texels.
+  node's) against plain S1.  Target: at most 1.20x.  The ten textures are alike but for their
+  pixels, so they are drawn as the layers of one texture array in one draw call.  Also
+  printed: the same with trilinear filtering (GL_LINEAR_MIPMAP_LINEAR), which samples twice as
+  many texels, and with one image on every cube (one 2-D texture: what sampling an array
+  rather than a 2-D texture costs on this GL).
 """
 
 from __future__ import annotations
@@ -134,10 +137,11 @@ def main(argv=None) -> dict:
         # textured S1 against plain S1 -----------------------------------------------------
         plain, _ = frustum_scene.build(bs, LIGHT_DIR)
         rp = Renderer()
-        for label, filt in (("textured S1", "nearest_mipmap_linear"),
-                            ("textured S1, trilinear", "linear_mipmap_linear")):
+        for label, filt, imgs in (("textured S1", "nearest_mipmap_linear", images),
+                                  ("textured S1, trilinear", "linear_mipmap_linear", images),
+                                  ("textured S1, one 2-D texture", "nearest_mipmap_linear", images[:1])):
             rt = Renderer()
-            tscene, _ = textured_s1(bs, images, filt)
+            tscene, _ = textured_s1(bs, imgs, filt)
             a, b = _interleaved(lambda i, r=rt, s=tscene: r.render(s, view, proj),
                                 lambda i: rp.render(plain, view, proj), args.frames, 5)
             out[label] = _ratio(a, b)
