@@ -25,6 +25,7 @@ import ctypes
 import numpy as np
 from OpenGL import GL
 
+from .features.texture import array_shape
 from .textures import LevelTint, TextureArray, TextureObject
 
 __all__ = ["GpuCache", "MeshBuffers", "VertexArray", "InstanceBuffer"]
@@ -199,13 +200,15 @@ class GpuCache:
             t.warnings = []
         return t
 
-    def texture_array(self, nodes) -> TextureArray:
+    def texture_array(self, nodes, shape: tuple) -> TextureArray:
         """The texture array whose layers are the images of Texture ``nodes`` (alike in size,
-        format, levels and parameters), uploaded and with its parameters current."""
-        key = tuple(n.id for n in nodes)
+        format, levels and parameters), uploaded and with its parameters current.  ``shape``
+        (``features.texture.array_shape``) is part of the key: the same textures with images of
+        another size or format, or mipmapped now, get a new array, never the old one."""
+        key = (tuple(n.id for n in nodes), shape)
         t = self.arrays.get(key)
         if t is None:
-            t = self.arrays[key] = TextureArray(len(key))
+            t = self.arrays[key] = TextureArray(len(nodes))
         t.refresh(nodes, self.max_texture_size)
         if t.warnings:
             self.warnings += t.warnings
@@ -252,7 +255,8 @@ class GpuCache:
         textures = {g.texture.id for g in live_groups if g.texture is not None and not g.textures}
         for key in [k for k in self.textures if k not in textures]:
             self._doomed_textures += self.textures.pop(key).names()
-        arrays = {tuple(t.id for t in g.textures) for g in live_groups if g.textures}
+        arrays = {(tuple(t.id for t in g.textures), array_shape(g.signature))
+                  for g in live_groups if g.textures}
         for key in [k for k in self.arrays if k not in arrays]:
             self._doomed_textures += self.arrays.pop(key).names()
         if not textures:

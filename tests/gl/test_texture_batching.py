@@ -52,6 +52,14 @@ def _scene(paths, **fields):
     return Scene(root), textures
 
 
+def _array(renderer, textures):
+    """The texture array whose layers are ``textures`` (None when there is none)."""
+    ids = tuple(t.id for t in textures)
+    found = [a for (layers, _shape), a in renderer.gpu.arrays.items() if layers == ids]
+    assert len(found) <= 1
+    return found[0] if found else None
+
+
 VARIANTS = {
     "modulate": {},
     "trilinear": {"min_filter": "linear_mipmap_linear", "scale": (3.0, 3.0)},
@@ -129,7 +137,7 @@ def test_a_new_image_of_the_same_size_uploads_one_layer_and_no_instance(draw, re
     scene, textures = _scene(paths, env_mode="replace")
     draw(scene, VIEW, PROJ)
     before = draw(scene, VIEW, PROJ)
-    arr = renderer.gpu.arrays[tuple(t.id for t in textures)]
+    arr = _array(renderer, textures)
     layers = arr.uploads
     textures[2].image = _images(tmp_path, 1, tag="other")[0]
     after = draw(scene, VIEW, PROJ)
@@ -180,13 +188,49 @@ def test_selecting_an_instance_of_a_batch_keeps_every_instance_its_texture(draw,
 def test_removed_batches_free_their_texture_arrays(draw, renderer, tmp_path):
     scene, textures = _scene(_images(tmp_path))
     draw(scene, VIEW, PROJ)
-    key = tuple(t.id for t in textures)
-    ids = [renderer.gpu.arrays[key].id]
+    ids = [_array(renderer, textures).id]
     for t in textures:
         t.parents[0].remove_child(t)
     draw(scene, VIEW, PROJ)
-    assert key not in renderer.gpu.arrays
+    assert _array(renderer, textures) is None
 
     from OpenGL import GL
 
     assert not any(GL.glIsTexture(i) for i in ids)
+
+
+@pytest.mark.parametrize("edit", [
+    lambda ts, tmp: [t.set_fields(image=p)
+                     for t, p in zip(ts, _images(tmp, size=32, tag="big"), strict=True)],
+    lambda ts, tmp: [setattr(t, "min_filter", "linear_mipmap_linear") for t in ts],
+    lambda ts, tmp: [t.set_fields(image=p)  # (other images: each texture gets another's colours)
+                     for t, p in zip(ts, _images(tmp, mode="RGBA", tag="a")[::-1], strict=True)],
+], ids=["all images of another size", "all mipmapped now", "all RGBA now"])
+def test_an_edit_to_every_texture_of_a_batch_gets_an_array_of_the_new_shape(
+        draw, renderer, tmp_path, monkeypatch, edit):
+    """The textures stay alike, so they stay one batch: its array must be made anew, not the
+    old one kept (it would show the old pixels, or no mipmaps)."""
+    paths = _images(tmp_path)
+    scene, textures = _scene(paths, min_filter="linear")
+    draw(scene, VIEW, PROJ)
+    edit(textures, tmp_path)
+    draw(scene, VIEW, PROJ)
+    img = draw(scene, VIEW, PROJ)
+    assert draw.stats.draw_calls == 1
+    monkeypatch.setattr(renderlist, "MAX_LAYERS", 1)
+    scene2, textures2 = _scene(paths, min_filter="linear")
+    edit(textures2, tmp_path)
+    assert np.abs(draw(scene2, VIEW, PROJ) - img).max() <= 1
+
+
+def test_a_uniform_edit_made_to_every_texture_of_a_batch_rebuilds_nothing(draw, renderer, tmp_path):
+    """Alike before and after (an offset scrolled on all of them): the batch reads it as a
+    uniform, as one texture would."""
+    scene, textures = _scene(_images(tmp_path))
+    before = draw(scene, VIEW, PROJ)
+    for frame in range(3):
+        for t in textures:
+            t.offset = (0.1 * (frame + 1), 0.05)
+        after = draw(scene, VIEW, PROJ)
+        assert not draw.stats.rebuilt and draw.stats.uploaded_instances == 0
+    assert (np.abs(after - before).max(axis=2) > 8).mean() > 0.002

@@ -27,10 +27,11 @@ import numpy as np
 from OpenGL import GL
 
 from ...scene.fields import fields_of
+from ..textures import MIPMAPPED
 from .base import Feature
 
 __all__ = ["TEXTURE", "TextureKey", "DEBUG_VIEWS", "projective", "stale", "signature",
-           "batchable", "MAX_LAYERS"]
+           "array_shape", "batchable", "MAX_LAYERS"]
 
 DEBUG_VIEWS = ("off", "levels", "texel_ratio")
 _ENV = {"modulate": 0, "decal": 1, "blend": 2, "replace": 3, "add": 4, "combine": 5}
@@ -90,9 +91,11 @@ def stale(group) -> bool:
     if group.__dict__.get("_sig_stamp") == stamp:
         return False
     first = signature(group.textures[0])
-    if any(signature(n) != first for n in group.textures[1:]) or first != group.signature:
-        return True
-    group._sig_stamp = stamp
+    if any(signature(n) != first for n in group.textures[1:]):
+        return True  # no longer alike
+    if array_shape(first) != array_shape(group.signature):
+        return True  # alike, but the array they were given is of another size or format
+    group._sig_stamp = stamp  # (alike still: an edit made to all of them reads as uniforms)
     return False
 
 
@@ -107,12 +110,18 @@ def batchable(key: TextureKey) -> bool:
 
 
 def signature(t) -> tuple:
-    """What textures batched into one array must share: the image's size and base format,
-    and every field but the image (wrap, filters, environment, planes, matrix, animation)."""
+    """What textures batched into one array must share: the array's shape (``array_shape``:
+    the image's size and base format, whether it is mipmapped), and every field but the image
+    (wrap, filters, environment, planes, matrix, animation)."""
     img = t.resolve()
     own = t._owner is not None
-    return (img.width, img.height, img.channels, own) + \
+    return (img.width, img.height, img.channels, t.min_filter in MIPMAPPED, own) + \
         tuple(getattr(t, f) for f in fields_of(type(t)) if f not in _PIXEL_FIELDS)
+
+
+def array_shape(sig: tuple) -> tuple:
+    """The part of a ``signature`` that sizes a texture array: width, height, channels, mipmapped."""
+    return sig[:4]
 
 
 class Texturing(Feature):
@@ -169,7 +178,7 @@ class Texturing(Feature):
         key = group.program.part("texture")
         GL.glActiveTexture(GL.GL_TEXTURE0)
         if key.array:
-            tex = frame.gpu.texture_array(group.textures)
+            tex = frame.gpu.texture_array(group.textures, array_shape(group.signature))
             GL.glBindTexture(GL.GL_TEXTURE_2D_ARRAY, tex.id)
         else:
             tex = frame.gpu.texture(node)
