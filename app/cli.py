@@ -203,7 +203,8 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
         if legend and mode in ("levels", "texel_ratio"):
             from renderer.legend import draw_legend
 
-            levels = max((t.levels for t in r.gpu.textures.values()), default=0)
+            levels = max((t.levels for t in (*r.gpu.textures.values(), *r.gpu.arrays.values())),
+                         default=0)
             img = draw_legend(img, mode, levels)
         r.release()
     write_png(img, out)

@@ -215,12 +215,13 @@ class GpuCache:
             t.warnings = []
         return t
 
-    def level_tint(self, tex: TextureObject) -> LevelTint:
-        """A texture with ``tex``'s level sizes and sampler state, each level one colour."""
-        key = (tex.width, tex.height, tex.levels)
+    def level_tint(self, tex, array: bool = False) -> LevelTint:
+        """A texture with ``tex``'s level sizes and sampler state, each level one colour (an
+        array of one layer for a texture array)."""
+        key = (tex.width, tex.height, tex.levels, array)
         t = self.tints.get(key)
         if t is None:
-            t = self.tints[key] = LevelTint(tex.width, tex.height, tex.levels)
+            t = self.tints[key] = LevelTint(tex.width, tex.height, tex.levels, array)
         t.copy_sampler(tex)
         return t
 
@@ -259,7 +260,7 @@ class GpuCache:
                   for g in live_groups if g.textures}
         for key in [k for k in self.arrays if k not in arrays]:
             self._doomed_textures += self.arrays.pop(key).names()
-        if not textures:
+        if not textures and not arrays:
             for t in self.tints.values():
                 self._doomed_textures += t.names()
             self.tints.clear()

@@ -218,22 +218,28 @@ def tint_colors(n: int) -> np.ndarray:
 
 class LevelTint(_Sampled):
     """Same level sizes as a texture, each level one solid colour: sampled with the texture's
-    coordinates and filters it shows which level OpenGL picks where (the debug view)."""
+    coordinates and filters it shows which level OpenGL picks where (the debug view).  For a
+    texture array (``array``) it is an array of one layer, which every layer's lookup reads
+    (the layer coordinate is clamped to the layers there are)."""
 
-    def __init__(self, width: int, height: int, levels: int):
+    def __init__(self, width: int, height: int, levels: int, array: bool = False):
         super().__init__()
         self.width, self.height, self.levels = width, height, levels
+        self.target = GL.GL_TEXTURE_2D_ARRAY if array else GL.GL_TEXTURE_2D
         colors = tint_colors(levels)
-        GL.glBindTexture(GL.GL_TEXTURE_2D, self.id)
+        GL.glBindTexture(self.target, self.id)
         GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 1)
         w, h = width, height
         for i in range(levels):
             px = np.empty((h, w, 3), np.uint8)
             px[:] = colors[i]
-            GL.glTexImage2D(GL.GL_TEXTURE_2D, i, GL.GL_RGB8, w, h, 0, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, px)
+            if array:
+                GL.glTexImage3D(self.target, i, GL.GL_RGB8, w, h, 1, 0, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, px)
+            else:
+                GL.glTexImage2D(self.target, i, GL.GL_RGB8, w, h, 0, GL.GL_RGB, GL.GL_UNSIGNED_BYTE, px)
             w, h = max(1, w // 2), max(1, h // 2)
-        GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, levels - 1)
+        GL.glTexParameteri(self.target, GL.GL_TEXTURE_MAX_LEVEL, levels - 1)
         GL.glPixelStorei(GL.GL_UNPACK_ALIGNMENT, 4)
 
-    def copy_sampler(self, tex: TextureObject) -> None:
+    def copy_sampler(self, tex) -> None:
         self.set_params(tex.params)

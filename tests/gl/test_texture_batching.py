@@ -234,3 +234,37 @@ def test_a_uniform_edit_made_to_every_texture_of_a_batch_rebuilds_nothing(draw, 
         after = draw(scene, VIEW, PROJ)
         assert not draw.stats.rebuilt and draw.stats.uploaded_instances == 0
     assert (np.abs(after - before).max(axis=2) > 8).mean() > 0.002
+
+
+def _render(draw, scene, debug):
+    draw.ctx.make_current()
+    st = draw.r.render(scene, VIEW, PROJ, overrides={"texture_debug": debug})
+    assert st.gl_errors == []
+    return st, draw.ctx.read()[:, :, :3].astype(np.int16)
+
+
+@pytest.mark.parametrize("debug", ["levels", "texel_ratio"])
+def test_the_debug_views_of_a_batch_equal_one_texture_per_draw(draw, renderer, tmp_path, monkeypatch, debug):
+    paths = _images(tmp_path, size=64)
+    scene, _ = _scene(paths, scale=(4.0, 4.0))
+    st, batched = _render(draw, scene, debug)
+    assert st.draw_calls == 1
+    monkeypatch.setattr(renderlist, "MAX_LAYERS", 1)
+    scene2, _ = _scene(paths, scale=(4.0, 4.0))
+    st, single = _render(draw, scene2, debug)
+    assert st.draw_calls == N
+    assert np.abs(single - batched).max() <= 1
+    if debug == "levels":  # more than one level's tint shows
+        assert len({tuple(p) for p in batched[80:120].reshape(-1, 3).tolist()}) > 20
+
+
+def test_switching_a_debug_view_keeps_the_arrays_and_instance_buffers(draw, renderer, tmp_path):
+    scene, textures = _scene(_images(tmp_path))
+    _render(draw, scene, "off")
+    arr = _array(renderer, textures)
+    layers, buffers = arr.uploads, {k: v.vbo for k, v in renderer.gpu.instances.items()}
+    for debug in ("levels", "texel_ratio", "off"):
+        st, _ = _render(draw, scene, debug)
+        assert st.rebuilt and st.uploaded_instances == 0 and st.draw_calls == 1
+        assert _array(renderer, textures) is arr and arr.uploads == layers
+    assert {k: v.vbo for k, v in renderer.gpu.instances.items() if k in buffers} == buffers

@@ -17,6 +17,8 @@ texture, the layer a per-instance attribute (``TextureKey.array``).  llvmpipe pa
 textured draw call; ten textures over 10,000 cubes are then one draw, not ten.  A later edit
 that makes the textures unlike (one texture's wrap mode, an image of another size) makes the
 group ``stale`` and the list is rebuilt; an image of the same size only re-uploads its layer.
+Not batched: eye-linear textures (their planes depend on where each node sits) and a
+projective q (``textureProj`` has no array form).
 """
 
 from __future__ import annotations
@@ -105,8 +107,9 @@ _PIXEL_FIELDS = frozenset(("name", "image", "embed"))
 
 def batchable(key: TextureKey) -> bool:
     """Whether draws with this key may share a texture array: not for a projective q
-    (``textureProj`` has no array form) nor the debug views (their tint is per texture)."""
-    return not key.projective and key.debug == "off"
+    (``textureProj`` has no array form).  The debug views batch as the textures do, so
+    switching one on or off keeps the arrays and instance buffers."""
+    return not key.projective
 
 
 def signature(t) -> tuple:
@@ -185,7 +188,8 @@ class Texturing(Feature):
             GL.glBindTexture(GL.GL_TEXTURE_2D, tex.id)
         if key.debug == "levels":
             GL.glActiveTexture(GL.GL_TEXTURE1)
-            GL.glBindTexture(GL.GL_TEXTURE_2D, frame.gpu.level_tint(tex).id)
+            tint = frame.gpu.level_tint(tex, key.array)
+            GL.glBindTexture(tint.target, tint.id)
             GL.glActiveTexture(GL.GL_TEXTURE0)
         cached = group.__dict__.get("_tex_block")
         animated = node.animated

@@ -1,15 +1,17 @@
 // The texture environment (OpenGL 2.1 tables 3.22-3.24), for an RGB or RGBA texture on unit 0.
 uniform vec2 u_tex_size;        // level 0's size in texels
 #if TEX_ARRAY
-  #if TEX_PROJECTIVE || TEX_DEBUG
-    #error "a texture array batch is neither projective nor a debug view"
+  #if TEX_PROJECTIVE
+    #error "a texture array batch is not projective"
   #endif
 flat in float v_layer;  // this instance's texture: a layer of the array
   #define TEX_AT(st) vec3(st, v_layer)
 uniform sampler2DArray u_tex;
+uniform sampler2DArray u_tex_tint;  // debug view "levels" (one layer: every lookup reads it)
 #else
   #define TEX_AT(st) st
 uniform sampler2D u_tex;
+uniform sampler2D u_tex_tint;   // debug view "levels": each mip level one solid colour
 #endif
 #if TEX_PROJECTIVE
 in vec4 v_texcoord;  // (s, t, r, q): divided by q per fragment
@@ -42,7 +44,6 @@ vec2 tex_clamped(vec2 st) {
 #else
   #define TEX_LOOKUP(sampler) TEX_LOOKUP_PLAIN(sampler)
 #endif
-uniform sampler2D u_tex_tint;   // debug view "levels": each mip level one solid colour
 uniform vec4 u_env_color;       // GL_TEXTURE_ENV_COLOR (Cc, Ac)
 uniform vec2 u_combine_scale;   // GL_RGB_SCALE, GL_ALPHA_SCALE
 
