@@ -20,6 +20,20 @@ def fields(panel):
     return next(p for p in panel.parts if isinstance(p, FieldsPanel))
 
 
+def type_into(qtbot, spin, text):
+    """Click into ``spin``, select all, type ``text``, press Enter; the text shown before Enter."""
+    from PySide6.QtCore import Qt
+
+    spin.window().activateWindow()
+    spin.setFocus()
+    qtbot.mouseClick(spin.lineEdit(), Qt.LeftButton)
+    qtbot.keyClick(spin, Qt.Key_A, Qt.ControlModifier)
+    qtbot.keyClicks(spin, text)
+    shown = spin.lineEdit().text()
+    qtbot.keyClick(spin, Qt.Key_Return)
+    return shown
+
+
 def wheel(widget, dy=120):
     """Send one wheel tick to the middle of ``widget``; returns the event (accepted or not)."""
     from PySide6.QtCore import QPoint, QPointF, Qt

@@ -53,14 +53,22 @@ def _texture(scene, name):
     raise AssertionError(name)
 
 
-def test_an_autosave_with_an_image_over_the_embedded_limit_restores(qapp, tmp_path, monkeypatch):
-    from app.recovery import Recovery, read_autosave
+def _autosaving(tmp_path, monkeypatch):
+    """A modified document of ``_scene`` with images over a small embedded limit, and its
+    Recovery: ``(recovery, document, big texture, texture whose file is gone)``."""
+    from app.recovery import Recovery
 
     monkeypatch.setattr(texfile, "MAX_EMBEDDED_IMAGE_BYTES", LIMIT)
     scene, big, gone = _scene(tmp_path)
     doc = Document(scene)
     _modified(doc)
-    rec = Recovery(doc, 0)
+    return Recovery(doc, 0), doc, big, gone
+
+
+def test_an_autosave_with_an_image_over_the_embedded_limit_restores(qapp, tmp_path, monkeypatch):
+    from app.recovery import read_autosave
+
+    rec, _doc, big, gone = _autosaving(tmp_path, monkeypatch)
     assert rec.autosave(wait=True)
     again, original = read_autosave(rec.path)
     assert original is None
@@ -75,13 +83,9 @@ def test_an_autosave_with_an_image_over_the_embedded_limit_restores(qapp, tmp_pa
 
 
 def test_side_files_are_written_once_and_dropped_when_no_longer_used(qapp, tmp_path, monkeypatch):
-    from app.recovery import Recovery, read_autosave
+    from app.recovery import read_autosave
 
-    monkeypatch.setattr(texfile, "MAX_EMBEDDED_IMAGE_BYTES", LIMIT)
-    scene, big, gone = _scene(tmp_path)
-    doc = Document(scene)
-    _modified(doc)
-    rec = Recovery(doc, 0)
+    rec, doc, big, gone = _autosaving(tmp_path, monkeypatch)
     rec.autosave(wait=True)
     sides = sorted(p for p in rec.folder.iterdir() if p != rec.path)
     assert len(sides) == 2

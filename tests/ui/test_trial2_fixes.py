@@ -6,6 +6,7 @@ import os
 import pytest
 from inspector_helpers import fields as _fields
 from inspector_helpers import show as _show
+from inspector_helpers import type_into as _type
 from PySide6.QtCore import Qt
 
 from renderer.scene import Light, Material
@@ -13,17 +14,6 @@ from renderer.scene import Light, Material
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
 
 
-
-
-def _type(qtbot, spin, text):
-    """Click into ``spin``, select all, type ``text``, press Enter."""
-    spin.setFocus()
-    qtbot.mouseClick(spin.lineEdit(), Qt.LeftButton)
-    qtbot.keyClick(spin, Qt.Key_A, Qt.ControlModifier)
-    qtbot.keyClicks(spin, text)
-    shown = spin.lineEdit().text()
-    qtbot.keyClick(spin, Qt.Key_Return)
-    return shown
 
 
 def _spot(qtbot, win):

@@ -11,6 +11,7 @@ from inspector_helpers import fields as _fields
 from inspector_helpers import node_named as _node
 from inspector_helpers import row_pos as _row_pos
 from inspector_helpers import show as _show
+from inspector_helpers import type_into as _type
 from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
 from PySide6.QtWidgets import QApplication
@@ -18,18 +19,6 @@ from PySide6.QtWidgets import QApplication
 from renderer.scene import Material, Texture
 
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
-
-
-def _type(qtbot, spin, text):
-    """Click into ``spin``, select all, type ``text``, press Enter; the text shown before Enter."""
-    spin.window().activateWindow()
-    spin.setFocus()
-    qtbot.mouseClick(spin.lineEdit(), Qt.LeftButton)
-    qtbot.keyClick(spin, Qt.Key_A, Qt.ControlModifier)
-    qtbot.keyClicks(spin, text)
-    shown = spin.lineEdit().text()
-    qtbot.keyClick(spin, Qt.Key_Return)
-    return shown
 
 
 def _raw_matrix(qtbot, win):
