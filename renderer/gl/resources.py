@@ -147,6 +147,13 @@ def _attr(loc, size, offset_floats, stride):
                              ctypes.c_void_p(offset_floats * _F))
 
 
+def _array_key(group) -> tuple:
+    """A texture array's key: its layers' Texture ids and its shape
+    (``features.texture.array_shape``), so the same textures with images of another size or
+    format, or mipmapped now, get a new array, never the old one."""
+    return (tuple(t.id for t in group.textures), array_shape(group.signature))
+
+
 class GpuCache:
     def __init__(self):
         self.meshes: dict[int, MeshBuffers] = {}
@@ -200,16 +207,14 @@ class GpuCache:
             t.warnings = []
         return t
 
-    def texture_array(self, nodes, shape: tuple) -> TextureArray:
-        """The texture array whose layers are the images of Texture ``nodes`` (alike in size,
-        format, levels and parameters), uploaded and with its parameters current.  ``shape``
-        (``features.texture.array_shape``) is part of the key: the same textures with images of
-        another size or format, or mipmapped now, get a new array, never the old one."""
-        key = (tuple(n.id for n in nodes), shape)
+    def texture_array(self, group) -> TextureArray:
+        """The texture array of a group that batches textures (``group.textures``, alike in
+        size, format, levels and parameters), uploaded and with its parameters current."""
+        key = _array_key(group)
         t = self.arrays.get(key)
         if t is None:
-            t = self.arrays[key] = TextureArray(len(nodes))
-        t.refresh(nodes, self.max_texture_size)
+            t = self.arrays[key] = TextureArray(len(group.textures))
+        t.refresh(group.textures, self.max_texture_size)
         if t.warnings:
             self.warnings += t.warnings
             t.warnings = []
@@ -256,8 +261,7 @@ class GpuCache:
         textures = {g.texture.id for g in live_groups if g.texture is not None and not g.textures}
         for key in [k for k in self.textures if k not in textures]:
             self._doomed_textures += self.textures.pop(key).names()
-        arrays = {(tuple(t.id for t in g.textures), array_shape(g.signature))
-                  for g in live_groups if g.textures}
+        arrays = {_array_key(g) for g in live_groups if g.textures}
         for key in [k for k in self.arrays if k not in arrays]:
             self._doomed_textures += self.arrays.pop(key).names()
         if not textures and not arrays:

@@ -181,7 +181,7 @@ class Texturing(Feature):
         key = group.program.part("texture")
         GL.glActiveTexture(GL.GL_TEXTURE0)
         if key.array:
-            tex = frame.gpu.texture_array(group.textures, array_shape(group.signature))
+            tex = frame.gpu.texture_array(group)
             GL.glBindTexture(GL.GL_TEXTURE_2D_ARRAY, tex.id)
         else:
             tex = frame.gpu.texture(node)
