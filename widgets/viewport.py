@@ -113,6 +113,7 @@ class Viewport(QOpenGLWidget):
         self.last_stats = None
         self.hint = self._first_run_hint()
         self.legend = TextureDebugLegend(self)  # View > Texture debug's colours explained
+        self._levels_at = (None, 0)  # (scene versions, mip_level_count then)
         self.editor = None  # the SceneEditor image drops go to (the app sets it)
         self.setAcceptDrops(True)
 
@@ -170,6 +171,15 @@ class Viewport(QOpenGLWidget):
         self.scene = scene
         self._unsub = scene.subscribe(lambda ev: self._scene_event(ev)) if scene else None
         self.reset_view()
+
+    def _drawn_levels(self) -> int:
+        """``mip_level_count`` of the scene, counted again only when the scene changed (not
+        every frame: it walks the whole graph)."""
+        sc = self.scene
+        key = (sc.serial, sc.topology_version, sc.state_version, sc.uniform_version)
+        if self._levels_at[0] != key:
+            self._levels_at = (key, mip_level_count(sc, self.renderer.gpu.max_texture_size))
+        return self._levels_at[1]
 
     def _watch_files(self) -> None:
         self.image_watch.refresh(self.scene)
@@ -261,7 +271,7 @@ class Viewport(QOpenGLWidget):
         if (self.legend.mode or "off") != self.overrides.get("texture_debug", "off"):
             QTimer.singleShot(0, self.sync_legend)  # (overrides set elsewhere: not while painting)
         if self.overrides.get("texture_debug") == "levels":  # the legend's levels: what is drawn
-            n = mip_level_count(self.scene, self.renderer.gpu.max_texture_size)
+            n = self._drawn_levels()
             if n != self.legend.levels:
                 QTimer.singleShot(0, self.legend, lambda n=n: self.legend.set_levels(n))
         stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides, selected=selected,
