@@ -92,6 +92,9 @@ def _size(text: str) -> tuple[int, int]:
 
 MAX_SAMPLES = 16
 TEXTURE_DEBUG = ("off", "levels", "texel_ratio")  # the renderer's "texture_debug" override
+# --hidden-surface: the renderer's "hidden_surface" override, or the three side by side
+HIDDEN_SURFACE = ("zbuffer", "depth-sort", "bsp", "compare")
+DEPTH_VIEW = ("off", "raw", "linear")
 
 
 def _samples(text: str) -> int:
@@ -172,12 +175,14 @@ def write_png(img, out: Path) -> None:
 
 
 def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
-                   overrides: dict | None = None, time: float = 0.0, legend: bool = True):
+                   overrides: dict | None = None, time: float = 0.0, legend: bool = True,
+                   compare: bool = False):
     """Render ``scene`` headless into the PNG ``out``.  ``samples`` above the context's
     ``GL_MAX_SAMPLES`` is lowered to it, with a note on stderr.  ``overrides`` are the
     renderer's display overrides (``Renderer.render(..., overrides=)``); with a
     ``texture_debug`` view among them the image gets that view's legend unless ``legend`` is
-    false."""
+    false.  ``compare`` draws the z-buffer, the depth sort and the BSP order side by side,
+    each pane titled (``renderer.gl.compare``)."""
     import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
     from renderer.gl import Renderer
     from renderer.view import scene_camera_matrices
@@ -197,8 +202,26 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
                 ctx.resize(w, h)
         r = Renderer()
         view, proj = scene_camera_matrices(scene, w / h)
-        stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
+        if compare:
+            from renderer.gl.compare import COMPARE_MODES, render_panes
+
+            panes = [{**(overrides or {}), "hidden_surface": m} for m in COMPARE_MODES]
+            all_stats = render_panes(r, scene, view, lambda a: scene_camera_matrices(scene, a)[1],
+                                     w, h, panes, time=time)
+            stats = all_stats[0]
+            for s in all_stats[1:]:
+                stats.draw_calls += s.draw_calls
+                stats.triangles += s.triangles
+                stats.warnings += s.warnings
+        else:
+            stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
         img = ctx.read()
+        if compare:
+            from renderer.gl.compare import COMPARE_MODES, PANE_TITLES, pane_rects
+            from renderer.legend import draw_titles
+
+            img = draw_titles(img, [(x, PANE_TITLES[m]) for (x, _, _, _), m in
+                                    zip(pane_rects(w, h, 3), COMPARE_MODES, strict=True)])
         mode = (overrides or {}).get("texture_debug")
         if legend and mode in ("levels", "texel_ratio"):
             from renderer.legend import draw_legend
@@ -226,6 +249,11 @@ def _cmd_render(argv) -> int:
                    help="with --texture-debug: leave out the legend of the colours")
     p.add_argument("--time", type=_seconds, default=0.0,
                    help="seconds into animated textures (scroll, spin); default 0")
+    p.add_argument("--hidden-surface", choices=HIDDEN_SURFACE, default="zbuffer",
+                   help="z-buffer (default), the painter's algorithm by depth sort or in BSP order "
+                        "(depth test off), or the three side by side (course 2.6, figure 2.12)")
+    p.add_argument("--depth-view", choices=DEPTH_VIEW, default="off",
+                   help="show the depth buffer instead of the colours, raw or linearised (figure 2.11)")
     args = p.parse_args(argv)
     import numpy as np
 
@@ -243,8 +271,10 @@ def _cmd_render(argv) -> int:
             if args.wireframe:
                 scene.settings.polygon_mode = "line"
             stats = render_to_file(scene, out, args.size, args.samples,
-                                   render_overrides(args.texture_debug), args.time,
-                                   legend=not args.no_legend)
+                                   render_overrides(args.texture_debug, args.hidden_surface,
+                                                    args.depth_view), args.time,
+                                   legend=not args.no_legend,
+                                   compare=args.hidden_surface == "compare")
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2
@@ -265,11 +295,22 @@ def _seconds(text: str) -> float:
     return v
 
 
-def render_overrides(texture_debug: str = "off") -> dict:
-    """The renderer's display overrides for ``frustum render``'s options ("off" adds none)."""
+def render_overrides(texture_debug: str = "off", hidden_surface: str = "zbuffer",
+                     depth_view: str = "off") -> dict:
+    """The renderer's display overrides for ``frustum render``'s options (defaults add none;
+    ``compare`` is not an override: ``render_to_file`` draws the three side by side)."""
     if texture_debug not in TEXTURE_DEBUG:
         raise ValueError(f"--texture-debug {texture_debug!r} is not one of {', '.join(TEXTURE_DEBUG)}")
-    return {} if texture_debug == "off" else {"texture_debug": texture_debug}
+    if hidden_surface not in HIDDEN_SURFACE:
+        raise ValueError(f"--hidden-surface {hidden_surface!r} is not one of {', '.join(HIDDEN_SURFACE)}")
+    if depth_view not in DEPTH_VIEW:
+        raise ValueError(f"--depth-view {depth_view!r} is not one of {', '.join(DEPTH_VIEW)}")
+    out = {} if texture_debug == "off" else {"texture_debug": texture_debug}
+    if hidden_surface not in ("zbuffer", "compare"):
+        out["hidden_surface"] = hidden_surface.replace("-", "_")
+    if depth_view != "off":
+        out["depth_view"] = depth_view
+    return out
 
 
 def _one_line(exc: BaseException) -> str:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+from . import examples_hsr as hsr
 from . import examples_texture as tx
 from . import math as fm
 from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
@@ -267,6 +268,8 @@ _VIEWING = "1.3.5 OpenGL Viewing"
 _TEXTURE = "3.2 Texture Mapping in OpenGL"
 _CTM = "1.5.7 The OpenGL Current Transformation Matrix (CTM)"
 _BETTER = "2.2.3 Making it Better: The Scene Graph with OpenGL"
+_HSR = "2.6 Hidden Surface Removal"
+_PAINTER = "2.6.1 The Painter's Algorithm and BSP"
 
 EXAMPLES = {
     "1a": Example("The RGB triangle", example_1a,
@@ -315,6 +318,11 @@ EXAMPLES = {
     "mipmap": Example("Receding checkerboards: GL_LINEAR shimmers (b), GL_LINEAR_MIPMAP_LINEAR "
                       "does not (c)", tx.example_mipmap, "3.2.1 Mipmapping", "figure 3.5",
                       "gluBuild2DMipmaps"),
+    "zbuffer": Example("A test scene and its z-buffer (View > Depth buffer)", hsr.example_zbuffer,
+                       _HSR, "figure 2.11", "glEnable(GL_DEPTH_TEST)"),
+    "cyclic-overlap": Example("Three mutually overlapping polygons: the depth sort paints them wrong, "
+                              "the BSP order and the z-buffer right (--hidden-surface compare)",
+                              hsr.example_cyclic_overlap, _PAINTER, "figure 2.12", "Painter's Algorithm"),
     "textured-model": Example("A textured model: per-vertex texture coordinates and its own texture",
                               tx.example_textured_model, _TEXTURE, "", "glTexCoord2d"),
 }

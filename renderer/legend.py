@@ -25,7 +25,7 @@ import numpy as np
 from . import imaging
 
 __all__ = ["DEBUG_MODES", "ramp_color", "RAMP_TICKS", "LegendLayout", "legend_layout",
-           "draw_legend", "BACKGROUND"]
+           "draw_legend", "draw_titles", "BACKGROUND"]
 
 DEBUG_MODES = ("levels", "texel_ratio")
 BACKGROUND = (20, 20, 20)
@@ -160,3 +160,22 @@ def draw_legend(image: np.ndarray, mode: str, levels: int) -> np.ndarray:
         out = np.dstack([out, a[:, :, 3:]])
         out[by0:by1, bx0:bx1, 3] = 255
     return np.ascontiguousarray(out)
+
+
+def draw_titles(image: np.ndarray, titles: list[tuple[int, str]]) -> np.ndarray:
+    """``image`` with each ``(x, text)`` of ``titles`` written in a dark box at the top, from
+    column ``x`` (the side-by-side panes of ``frustum render --hidden-surface compare``)."""
+    from PIL import Image, ImageDraw
+
+    a = np.ascontiguousarray(image, dtype=np.uint8)
+    font = _font()
+    im = Image.fromarray(a[:, :, :3].copy())
+    d = ImageDraw.Draw(im)
+    for x, text in titles:
+        tw = _text_width(font, text)
+        d.rectangle((x + MARGIN, MARGIN, x + MARGIN + tw + 2 * PAD, MARGIN + SW + PAD), fill=BACKGROUND)
+        d.text((x + MARGIN + PAD, MARGIN + PAD // 2), text, fill=TEXT, font=font)
+    out = np.asarray(im, dtype=np.uint8)
+    if a.shape[2] == 4:
+        out = np.concatenate([out, a[:, :, 3:]], axis=2)
+    return out

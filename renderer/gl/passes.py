@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from OpenGL import GL
 
-__all__ = ["Frame", "Pass", "MainPass"]
+__all__ = ["Frame", "Pass", "MainPass", "bind_group"]
 
 
 @dataclass
@@ -59,23 +59,32 @@ class Pass:
         raise NotImplementedError
 
 
+def bind_group(frame: Frame, g, current, depth_test: bool | None = None):
+    """Make ``g``'s program current (``current`` is the one already in use), let its features
+    bind their uniforms and set its fixed-function state (``depth_test`` beats the group's own
+    when given: the painter's algorithm draws with it off).  Returns the program."""
+    prog = frame.programs.get(g.frame_program(frame.world_space))
+    if prog is not current:
+        GL.glUseProgram(prog.id)
+        if prog.frame_set != frame.number:
+            _frame_uniforms(prog, frame)
+    for feature, _k in g.program.features():
+        feature.bind(prog, g, frame)
+    st = g.uniform_state()
+    frame.state.set(st if depth_test is None else {**st, "depth_test": depth_test})
+    return prog
+
+
 class MainPass(Pass):
     name = "main"
 
-    def run(self, frame: Frame) -> None:
+    def run(self, frame: Frame, groups=None) -> None:
+        """Draw ``groups`` (the whole render list when None) with the z-buffer."""
         stats, gpu, marks, marking = frame.stats, frame.gpu, frame.marks, frame.marking
         current = None
-        for g in frame.render_list.groups:
-            prog = frame.programs.get(g.frame_program(frame.world_space))
-            if prog is not current:
-                GL.glUseProgram(prog.id)
-                current = prog
-                if prog.frame_set != frame.number:
-                    _frame_uniforms(prog, frame)
-            for feature, _k in g.program.features():
-                feature.bind(prog, g, frame)
+        for g in frame.render_list.groups if groups is None else groups:
+            current = bind_group(frame, g, current)
             st = g.uniform_state()
-            frame.state.set(st)
             ib = gpu.instance_buffer(g)
             va = gpu.vao(g.mesh, g.program.layout)
             mb = va.mesh

@@ -23,9 +23,11 @@ from OpenGL import GL
 
 from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
+from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
 from .features.texture import stale as texture_stale
 from .outline import OutlinePass, partition
+from .painter import HIDDEN_SURFACE, PainterPass
 from .passes import Frame, MainPass
 from .program import ProgramCache
 from .renderlist import build_render_list
@@ -149,6 +151,8 @@ class Renderer:
         self._state = _StateTracker()
         self.stats = FrameStats()
         self.passes = [MainPass()]  # run in order every frame (renderer.gl.passes)
+        self._painters: dict[str, PainterPass] = {}  # hidden_surface -> the pass replacing main
+        self._depth_views = {m: DepthViewPass(m) for m in DEPTH_VIEWS[1:]}
 
     # the frame -------------------------------------------------------------------------------
     def render(
@@ -165,9 +169,12 @@ class Renderer:
 
         ``overrides`` are display settings (polygon_mode, shading, cull, depth_test, ...,
         ``texture_debug``: off, levels, texel_ratio) that beat the scene's own for this drawing
-        only.  ``selected`` (WorldCache instance indices) marks those instances in the stencil
-        buffer (1 where one is the visible surface, 0 elsewhere) for ``outline``; without it
-        the stencil is not touched.  ``time`` (seconds) drives animated uniforms such as a
+        only; two of them choose passes: ``hidden_surface`` (zbuffer, depth_sort or bsp: the
+        painter's algorithm, ``renderer.gl.painter``) and ``depth_view`` (off, raw, linear:
+        the depth buffer shown instead of the colours, ``renderer.gl.depthview``).
+        ``selected`` (WorldCache instance indices) marks those instances in the stencil buffer
+        (1 where one is the visible surface, 0 elsewhere) for ``outline``; without it the
+        stencil is not touched.  ``time`` (seconds) drives animated uniforms such as a
         texture's scroll and spin; ``FrameStats.animated`` says whether anything used it."""
         t0 = _clock()
         self._frame += 1
@@ -178,6 +185,12 @@ class Renderer:
         debug = overrides.get("texture_debug", "off")
         if debug not in DEBUG_VIEWS:
             raise ValueError(f"texture_debug must be one of {', '.join(DEBUG_VIEWS)}, got {debug!r}")
+        hsr = overrides.pop("hidden_surface", "zbuffer")
+        if hsr not in HIDDEN_SURFACE:
+            raise ValueError(f"hidden_surface must be one of {', '.join(HIDDEN_SURFACE)}, got {hsr!r}")
+        depth_view = overrides.pop("depth_view", "off")
+        if depth_view not in DEPTH_VIEWS:
+            raise ValueError(f"depth_view must be one of {', '.join(DEPTH_VIEWS)}, got {depth_view!r}")
         ov = tuple(sorted(overrides.items()))
         key = (scene.topology_version, scene.state_version, cache.rebuilds, ov)
         entry = self._lists.get(scene.serial)
@@ -214,14 +227,21 @@ class Renderer:
         frame = self._frame_context(scene, rl, view, projection, stats)
         frame.time = float(time)
         frame.marks, frame.marking = marks, marking
-        for p in self.passes:
-            p.run(frame)
+        for p in self._compose(hsr, depth_view):
+            try:
+                p.run(frame)
+            except ValueError as exc:  # a BSP too big to build while drawing: z-buffer instead
+                if not isinstance(p, PainterPass):
+                    raise
+                stats.warnings.append(str(exc))
+                self.passes[0].run(frame)
         if marking:
             GL.glDisable(GL.GL_STENCIL_TEST)
         self._state.reset()
         stats.groups = len(rl.groups)
         stats.programs = len(self.programs)
-        stats.warnings, self.gpu.warnings = self.gpu.warnings, []
+        stats.warnings += self.gpu.warnings
+        self.gpu.warnings = []
         err = GL.glGetError()
         while err != GL.GL_NO_ERROR:
             stats.gl_errors.append(int(err))
@@ -229,6 +249,24 @@ class Renderer:
         stats.cpu_ms = 1e3 * (_clock() - t0)
         self.stats = stats
         return stats
+
+    def _compose(self, hidden_surface: str, depth_view: str) -> list:
+        """This frame's passes: the main pass (or the painter's algorithm in its place), the
+        other passes, and the depth view when asked."""
+        if hidden_surface == "zbuffer":
+            if self._painters:  # no longer painting: free the painter's copies
+                self._painters.clear()
+                self.gpu.drop_painters()
+            passes = list(self.passes)
+        else:
+            painter = self._painters.get(hidden_surface)
+            if painter is None:
+                self._painters.clear()  # one painter at a time: they share the GPU copies
+                painter = self._painters[hidden_surface] = PainterPass(hidden_surface)
+            passes = [painter, *self.passes[1:]]
+        if depth_view != "off":
+            passes.append(self._depth_views[depth_view])
+        return passes
 
     def _upload(self, rl, cache, marks) -> int:
         """Upload the instance data of each group whose matrices, instances, colours or

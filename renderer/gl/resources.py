@@ -28,7 +28,7 @@ from OpenGL import GL
 from .features.texture import array_shape
 from .textures import LevelTint, TextureArray, TextureObject
 
-__all__ = ["GpuCache", "MeshBuffers", "VertexArray", "InstanceBuffer"]
+__all__ = ["GpuCache", "MeshBuffers", "VertexArray", "InstanceBuffer", "PainterBuffers"]
 
 _F = 4  # sizeof(float)
 INSTANCE_FLOATS = 29  # mat4 model + mat3 normal + vec4 colour (20 without the normal matrix)
@@ -142,6 +142,64 @@ class VertexArray:
             _attr(_LAYER, 1, base + color + 4, stride)
 
 
+class PainterBuffers:
+    """The painter's algorithm's copy of one draw group (``renderer.gl.painter``): its
+    triangles unindexed, three vertices each, in the instance's own coordinates, each vertex
+    carrying its instance's row of instance data as plain vertex attributes (divisor 0), so one
+    draw can paint triangles of many instances in any order.  ``upload`` refills the buffers."""
+
+    def __init__(self):
+        self.vbos: dict[int, int] = {}  # attribute location -> buffer (0-3: mesh, 4: instance rows)
+        self.vao = GL.glGenVertexArrays(1)
+        self.layout: tuple | None = None
+        self.count = 0
+
+    def upload(self, arrays: dict, rows: np.ndarray, layout: tuple[str, ...]) -> None:
+        """``arrays``: positions (and normals, uvs, colors when the mesh has them) per vertex;
+        ``rows``: the instance data row of each vertex (``DrawGroup.instance_data`` with normals)."""
+        GL.glBindVertexArray(self.vao)
+        names = {0: "positions", 1: "normals", 2: "uvs", 3: "colors"}
+        wanted = [0] + [loc for loc in (1, 2, 3) if any(_ATTR[a] == loc for a in layout)]
+        for loc in range(13):
+            GL.glDisableVertexAttribArray(loc)
+        for loc in wanted + [4]:
+            arr = rows if loc == 4 else arrays.get(names[loc])
+            if arr is None:
+                continue
+            arr = np.ascontiguousarray(arr, dtype=np.float32)
+            buf = self.vbos.get(loc)
+            if buf is None:
+                buf = self.vbos[loc] = int(GL.glGenBuffers(1))
+            GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
+            GL.glBufferData(GL.GL_ARRAY_BUFFER, arr.nbytes, arr, GL.GL_STATIC_DRAW)
+            if loc < 4:
+                GL.glEnableVertexAttribArray(loc)
+                GL.glVertexAttribDivisor(loc, 0)
+                GL.glVertexAttribPointer(loc, arr.shape[1], GL.GL_FLOAT, GL.GL_FALSE, 0, None)
+                continue
+            width = arr.shape[1]
+            stride = width * _F
+            for col in range(4):
+                _row_attr(4 + col, 4, col * 4, stride)
+            for col in range(3):
+                _row_attr(8 + col, 3, 16 + col * 3, stride)
+            _row_attr(11, 4, 25, stride)
+            if width > INSTANCE_FLOATS:
+                _row_attr(_LAYER, 1, 29, stride)
+        GL.glBindVertexArray(0)
+        self.layout = layout
+        self.count = len(rows)
+
+    def buffers(self) -> list[int]:
+        return list(self.vbos.values())
+
+
+def _row_attr(loc, size, offset_floats, stride):
+    GL.glEnableVertexAttribArray(loc)
+    GL.glVertexAttribDivisor(loc, 0)
+    _attr(loc, size, offset_floats, stride)
+
+
 def _attr(loc, size, offset_floats, stride):
     GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, GL.GL_FALSE, stride,
                              ctypes.c_void_p(offset_floats * _F))
@@ -167,6 +225,8 @@ class GpuCache:
         self._doomed_textures: list[int] = []
         self.targets: dict[str, object] = {}  # name -> render target (renderer.gl.targets)
         self._empty_vao = 0
+        self.painters: list[PainterBuffers] = []  # the painter's algorithm's copies of groups
+        self.painter_ebo = 0  # their per-frame order of triangles
         self._max_texture_size = 0
         self.warnings: list[str] = []  # one line per upload that had to change an image
 
@@ -237,6 +297,30 @@ class GpuCache:
             self._empty_vao = GL.glGenVertexArrays(1)
         return self._empty_vao
 
+    def painter(self, slot: int) -> PainterBuffers:
+        """The painter's buffers number ``slot`` (made on first use)."""
+        while len(self.painters) <= slot:
+            self.painters.append(PainterBuffers())
+        return self.painters[slot]
+
+    def painter_order(self, indices: np.ndarray) -> int:
+        """Upload the painter's triangle order (uint32 vertex indices); returns the buffer."""
+        if not self.painter_ebo:
+            self.painter_ebo = int(GL.glGenBuffers(1))
+        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, self.painter_ebo)
+        GL.glBufferData(GL.GL_ELEMENT_ARRAY_BUFFER, indices.nbytes, indices, GL.GL_STREAM_DRAW)
+        return self.painter_ebo
+
+    def drop_painters(self) -> None:
+        """Queue the deletion of the painter's buffers (when no frame paints any more)."""
+        for p in self.painters:
+            self._doomed_vaos.append(p.vao)
+            self._doomed_buffers += p.buffers()
+        self.painters = []
+        if self.painter_ebo:
+            self._doomed_buffers.append(self.painter_ebo)
+            self.painter_ebo = 0
+
     def target(self, name: str, width: int, height: int, make):
         """The render target ``name`` at ``width`` x ``height``: ``make(width, height)`` builds it
         (and the old one is released) when there is none yet or its size changed."""
@@ -283,6 +367,7 @@ class GpuCache:
 
     def release_all(self) -> None:
         self.collect([])
+        self.drop_painters()
         for t in self.targets.values():
             t.release()
         self.targets.clear()

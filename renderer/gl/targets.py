@@ -4,7 +4,9 @@
 ``RenderTarget(width, height, color=..., depth=...)`` has zero or more colour textures (R8,
 RGBA8, RGBA16F ...; one level, clamped, filtered as asked) and an optional depth attachment: a
 depth24/stencil8 renderbuffer (``"depth_stencil"``, what a blit of another framebuffer's depth
-and stencil needs) or a depth texture (``"depth_texture"``, what a shadow map samples).  The
+and stencil needs), the same as a texture that can be sampled (``"depth_stencil_texture"``: the
+depth-buffer view copies the frame's depth into one) or a depth texture (``"depth_texture"``,
+what a shadow map samples).  The
 outline's mask (``renderer.gl.outline``) is two of them; shadow maps, impostors and the
 mip-level view of later passes are more.
 """
@@ -12,6 +14,7 @@ mip-level view of later passes are more.
 from __future__ import annotations
 
 from OpenGL import GL
+from OpenGL.raw.GL.VERSION.GL_1_0 import glTexImage2D as _raw_tex_image_2d
 
 __all__ = ["RenderTarget", "FramebufferError"]
 
@@ -28,7 +31,7 @@ class FramebufferError(RuntimeError):
 
 class RenderTarget:
     """A framebuffer of ``width`` x ``height`` with ``color`` textures and a ``depth``
-    attachment (None, ``"depth_stencil"`` or ``"depth_texture"``)."""
+    attachment (None, ``"depth_stencil"``, ``"depth_stencil_texture"`` or ``"depth_texture"``)."""
 
     def __init__(self, width: int, height: int, color=("rgba8",), depth: str | None = None,
                  filter=GL.GL_LINEAR, label: str = "render target"):
@@ -52,6 +55,11 @@ class RenderTarget:
                 GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, 0)
                 GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT,
                                              GL.GL_RENDERBUFFER, self.depth)
+            elif depth == "depth_stencil_texture":  # a blit target whose depth can be sampled
+                self.depth = _texture(self.width, self.height, GL.GL_DEPTH24_STENCIL8,
+                                      GL.GL_DEPTH_STENCIL, GL.GL_UNSIGNED_INT_24_8, GL.GL_NEAREST)
+                GL.glFramebufferTexture2D(GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT,
+                                          GL.GL_TEXTURE_2D, self.depth, 0)
             elif depth == "depth_texture":
                 self.depth = _texture(self.width, self.height, GL.GL_DEPTH_COMPONENT24,
                                       GL.GL_DEPTH_COMPONENT, GL.GL_UNSIGNED_INT, GL.GL_NEAREST)
@@ -97,7 +105,9 @@ class RenderTarget:
 def _texture(width, height, internal, fmt, kind, filter) -> int:
     tex = int(GL.glGenTextures(1))
     GL.glBindTexture(GL.GL_TEXTURE_2D, tex)
-    GL.glTexImage2D(GL.GL_TEXTURE_2D, 0, internal, width, height, 0, fmt, kind, None)
+    # the raw entry point: PyOpenGL's wrapper has no array type for GL_UNSIGNED_INT_24_8, and
+    # no pixels are passed anyway
+    _raw_tex_image_2d(GL.GL_TEXTURE_2D, 0, internal, width, height, 0, fmt, kind, None)
     GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAX_LEVEL, 0)
     GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MIN_FILTER, filter)
     GL.glTexParameteri(GL.GL_TEXTURE_2D, GL.GL_TEXTURE_MAG_FILTER, filter)

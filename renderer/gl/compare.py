@@ -1,0 +1,44 @@
+"""Several drawings of one scene side by side in the bound framebuffer, one pane each.
+
+The course's figure 2.12 is best understood by looking at the same polygons drawn three ways:
+``render_panes`` splits the viewport into equal columns and draws the scene into each with its
+own display overrides (``hidden_surface`` zbuffer, depth_sort, bsp, ...), each pane cleared
+on its own (scissored) and seen through a projection made for its own aspect.  The CLI's
+``--hidden-surface compare`` and the viewport's compare view both call it.
+"""
+
+from __future__ import annotations
+
+from OpenGL import GL
+
+__all__ = ["render_panes", "pane_rects", "COMPARE_MODES", "PANE_TITLES"]
+
+COMPARE_MODES = ("zbuffer", "depth_sort", "bsp")
+PANE_TITLES = {"zbuffer": "z-buffer", "depth_sort": "painter: depth sort",
+               "bsp": "painter: BSP order"}
+
+
+def pane_rects(width: int, height: int, n: int) -> list[tuple[int, int, int, int]]:
+    """``n`` equal columns ``(x, y, w, h)`` (lower-left origin) covering ``width`` x ``height``."""
+    edges = [round(i * width / n) for i in range(n + 1)]
+    return [(edges[i], 0, edges[i + 1] - edges[i], height) for i in range(n)]
+
+
+def render_panes(renderer, scene, view, projection_for, width: int, height: int,
+                 panes: list[dict], x0: int = 0, y0: int = 0, **kw) -> list:
+    """Draw ``scene`` once per entry of ``panes`` (a dict of overrides each) into equal columns
+    of the ``width`` x ``height`` viewport at (x0, y0); ``projection_for(aspect)`` gives each
+    pane's projection.  Returns the panes' ``FrameStats``."""
+    stats = []
+    GL.glEnable(GL.GL_SCISSOR_TEST)
+    try:
+        for (x, y, w, h), ov in zip(pane_rects(width, height, len(panes)), panes, strict=True):
+            if w <= 0 or h <= 0:
+                continue
+            GL.glViewport(x0 + x, y0 + y, w, h)
+            GL.glScissor(x0 + x, y0 + y, w, h)
+            stats.append(renderer.render(scene, view, projection_for(w / h), overrides=ov, **kw))
+    finally:
+        GL.glDisable(GL.GL_SCISSOR_TEST)
+        GL.glViewport(x0, y0, width, height)
+    return stats
