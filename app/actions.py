@@ -190,6 +190,27 @@ def build_menus(win) -> dict:
         act.setChecked(opt is None)
         grp.addAction(act)
         a[f"texture_debug_{opt or 'off'}"] = act
+    # hidden-surface removal (the course's 2.6): the z-buffer, or the painter's algorithm
+    # (depth test off) by depth sort or in BSP order, or the three side by side (figure 2.12)
+    sub = m.addMenu("&Hidden surfaces")
+    grp = QActionGroup(win)
+    for opt, label in ((None, "&z-buffer (depth test)"), ("depth_sort", "painter: &depth sort"),
+                       ("bsp", "painter: &BSP order"), ("compare", "&compare the three side by side")):
+        act = sub.addAction(label, lambda o=opt: win.set_override("hidden_surface", o))
+        act.setCheckable(True)
+        act.setChecked(opt is None)
+        grp.addAction(act)
+        a[f"hidden_surface_{opt or 'zbuffer'}"] = act
+    # the depth buffer as an image (figure 2.11)
+    sub = m.addMenu("Depth &buffer")
+    grp = QActionGroup(win)
+    for opt, label in ((None, "off (colours)"), ("raw", "&raw window depth (0 near, 1 far)"),
+                       ("linear", "&linearised distance (near to far)")):
+        act = sub.addAction(label, lambda o=opt: win.set_override("depth_view", o))
+        act.setCheckable(True)
+        act.setChecked(opt is None)
+        grp.addAction(act)
+        a[f"depth_view_{opt or 'off'}"] = act
     a["depth"] = _act(
         win,
         m,

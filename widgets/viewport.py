@@ -20,6 +20,7 @@ from PySide6.QtWidgets import QLabel
 from renderer import math as fm
 from renderer.camera import OrbitCamera
 from renderer.errors import ContextError
+from renderer.gl.compare import COMPARE_MODES, pane_rects, render_panes
 from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 from renderer.scene.texwatch import ImageWatch
 from renderer.spatial import pick, ray_from_pixel
@@ -27,6 +28,7 @@ from renderer.view import drawn_bounds, mip_level_count
 
 from .debug_legend import TextureDebugLegend
 from .image_drop import accept_copy, dropped_file, extra_files_note, set_image_of
+from .pane_titles import PaneTitles
 
 __all__ = ["Viewport", "BINDINGS", "surface_format"]
 
@@ -88,6 +90,9 @@ class Viewport(QOpenGLWidget):
         self.show_axes = True
         self.overrides: dict = {}
         self.overlay = Overlay()
+        # more overlay scenes (a BSP's planes, bounding volumes ...): callables returning a Scene
+        # (or None), drawn unlit after the grid, without clearing, in the order registered
+        self.extra_overlays: list = []
         self.fly = False
         self._press = None
         self._last = QPoint()
@@ -113,6 +118,7 @@ class Viewport(QOpenGLWidget):
         self.last_stats = None
         self.hint = self._first_run_hint()
         self.legend = TextureDebugLegend(self)  # View > Texture debug's colours explained
+        self.pane_titles = PaneTitles(self)  # the compare view's method names
         self._levels_at = (None, 0)  # (scene versions, mip_level_count then)
         self.editor = None  # the SceneEditor image drops go to (the app sets it)
         self.setAcceptDrops(True)
@@ -148,11 +154,14 @@ class Viewport(QOpenGLWidget):
         self.legend.set_mode(mode)
         if self.legend.isVisible():
             self.legend.place()
+        self.pane_titles.set_visible(self.comparing)
 
     def resizeEvent(self, e) -> None:
         super().resizeEvent(e)
         if self.legend.isVisible():
             self.legend.place()
+        if self.comparing:
+            self.pane_titles.place()
         if self.hint is not None:
             self.hint.setFixedWidth(self._hint_width())
             self.hint.adjustSize()
@@ -224,9 +233,11 @@ class Viewport(QOpenGLWidget):
         self.camera = c
         self.look_through = None
 
-    def view_projection(self):
+    def view_projection(self, aspect: float | None = None):
+        """The view and projection the viewport draws with (``aspect``: of a pane, in the
+        side-by-side compare view; the widget's own by default)."""
         w, h = max(self.width(), 1), max(self.height(), 1)
-        aspect = w / h
+        aspect = aspect or w / h
         cam = self.look_through
         if cam is not None and self.scene is not None and cam in self.scene:
             return fm.invert(self.scene.world_matrix(cam)), cam.projection_matrix(cam.aspect or aspect)
@@ -274,13 +285,32 @@ class Viewport(QOpenGLWidget):
             n = self._drawn_levels()
             if n != self.legend.levels:
                 QTimer.singleShot(0, self.legend, lambda n=n: self.legend.set_levels(n))
-        stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides, selected=selected,
-                                     time=self.clock())
-        self.overlay.set_visible(self.show_grid, self.show_axes)
-        self.renderer.render(self.overlay.scene, view, proj, clear=False)
-        if len(selected):
-            stats.gl_errors += self.renderer.outline(HIGHLIGHT, self.overlay.bounds, proj @ view)
         from OpenGL import GL
+
+        if self.comparing:  # z-buffer | depth sort | BSP order, side by side (figure 2.12)
+            w, h = int(self.width() * self.devicePixelRatioF()), int(self.height() * self.devicePixelRatioF())
+            panes = [{**self.overrides, "hidden_surface": m} for m in COMPARE_MODES]
+            all_stats = render_panes(self.renderer, self.scene, view,
+                                     lambda a: self.view_projection(a)[1], w, h, panes,
+                                     time=self.clock())
+            stats = all_stats[0]
+            for extra in all_stats[1:]:
+                stats.draw_calls += extra.draw_calls
+                stats.triangles += extra.triangles
+                stats.gl_errors += extra.gl_errors
+                stats.warnings += extra.warnings
+        else:
+            stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides,
+                                         selected=selected, time=self.clock())
+        if not self.comparing and self.overrides.get("depth_view", "off") == "off":
+            self.overlay.set_visible(self.show_grid, self.show_axes)
+            self.renderer.render(self.overlay.scene, view, proj, clear=False)
+            for make in self.extra_overlays:
+                extra = make()
+                if extra is not None:
+                    self.renderer.render(extra, view, proj, clear=False)
+            if len(selected):
+                stats.gl_errors += self.renderer.outline(HIGHLIGHT, self.overlay.bounds, proj @ view)
 
         GL.glFinish()
         stats.cpu_ms = 1e3 * (time.perf_counter() - t0)
@@ -331,11 +361,24 @@ class Viewport(QOpenGLWidget):
         return img
 
     # picking --------------------------------------------------------------------------------
+    @property
+    def comparing(self) -> bool:
+        """True in the side-by-side view of the three hidden-surface methods."""
+        return self.overrides.get("hidden_surface") == "compare"
+
     def pick_at(self, x: float, y: float):
         if self.scene is None:
             return None
+        w, h = max(self.width(), 1), max(self.height(), 1)
+        if self.comparing:  # the pane under the cursor, with its own projection
+            for px, _, pw, _ in pane_rects(w, h, len(COMPARE_MODES)):
+                if px <= x < px + pw:
+                    view, proj = self.view_projection(pw / h)
+                    o, d = ray_from_pixel(view, proj, x - px, y, pw, h)
+                    return pick(self.scene, o, d)
+            return None
         view, proj = self.view_projection()
-        o, d = ray_from_pixel(view, proj, x, y, max(self.width(), 1), max(self.height(), 1))
+        o, d = ray_from_pixel(view, proj, x, y, w, h)
         return pick(self.scene, o, d)
 
     def _select_at(self, pos, toggle: bool) -> None:

@@ -9,8 +9,6 @@ on its own (scissored) and seen through a projection made for its own aspect.  T
 
 from __future__ import annotations
 
-from OpenGL import GL
-
 __all__ = ["render_panes", "pane_rects", "COMPARE_MODES", "PANE_TITLES"]
 
 COMPARE_MODES = ("zbuffer", "depth_sort", "bsp")
@@ -29,6 +27,8 @@ def render_panes(renderer, scene, view, projection_for, width: int, height: int,
     """Draw ``scene`` once per entry of ``panes`` (a dict of overrides each) into equal columns
     of the ``width`` x ``height`` viewport at (x0, y0); ``projection_for(aspect)`` gives each
     pane's projection.  Returns the panes' ``FrameStats``."""
+    from OpenGL import GL  # here: importing this module (for pane_rects) must not pick a GL platform
+
     stats = []
     GL.glEnable(GL.GL_SCISSOR_TEST)
     try:

@@ -1,0 +1,52 @@
+"""View > Hidden surfaces and View > Depth buffer, in the viewport (the course's 2.6)."""
+
+import numpy as np
+
+from renderer.examples_hsr import RED
+
+
+def _colour_share(img, rgb, tol=40):
+    return (np.abs(img.astype(np.int16) - np.array(rgb)).max(axis=2) < tol).mean()
+
+
+def test_depth_sort_and_compare_views_of_the_cyclic_overlap(qtbot, win, grab, tmp_path):
+    win.open_example("cyclic-overlap")
+    qtbot.waitUntil(lambda: win.viewport.last_stats is not None)
+    zbuf = grab(win)
+    win.actions["hidden_surface_depth_sort"].trigger()
+    assert win.viewport.overrides["hidden_surface"] == "depth_sort"
+    painted = grab(win)
+    # the depth sort paints one of the three crossings wrong (figure 2.12, right)
+    assert (np.abs(painted.astype(np.int16) - zbuf).max(axis=2) > 60).mean() > 0.001
+    assert win.viewport.last_stats.gl_errors == []
+    win.actions["hidden_surface_compare"].trigger()
+    both = grab(win)
+    labels = [lab for lab in win.viewport.pane_titles.labels if lab.isVisible()]
+    assert [lab.text() for lab in labels] == ["z-buffer", "painter: depth sort", "painter: BSP order"]
+    w = both.shape[1]
+    for k in range(3):  # every pane shows the three polygons
+        pane = both[:, k * w // 3:(k + 1) * w // 3]
+        assert _colour_share(pane, [int(255 * c) for c in RED[:3]]) > 0.005
+    # a click in a pane picks in that pane's own view: the middle of the red bar in pane 3
+    win.actions["hidden_surface_zbuffer"].trigger()
+    assert "hidden_surface" not in win.viewport.overrides
+    assert not any(lab.isVisible() for lab in win.viewport.pane_titles.labels)
+    again = grab(win)
+    assert (np.abs(again.astype(np.int16) - zbuf).max(axis=2) > 2).mean() < 0.001
+
+
+def test_depth_buffer_view_shows_near_dark_and_far_light(qtbot, win, grab):
+    win.open_example("zbuffer")
+    qtbot.waitUntil(lambda: win.viewport.last_stats is not None)
+    win.actions["depth_view_linear"].trigger()
+    img = grab(win).astype(np.int16)
+    assert (np.abs(img[..., 0] - img[..., 2]) <= 1).all()  # grey
+    h = img.shape[0]
+    # the floor recedes upward in the picture: its lower rows are nearer, so darker
+    assert img[int(0.9 * h), :, 0].mean() < img[int(0.55 * h), :, 0].mean()
+    win.actions["depth_view_raw"].trigger()
+    raw = grab(win).astype(np.int16)
+    assert raw[..., 0].mean() > img[..., 0].mean()  # perspective depth crowds towards 1
+    win.actions["depth_view_off"].trigger()
+    colour = grab(win).astype(np.int16)
+    assert (np.abs(colour[..., 0] - colour[..., 2]) > 20).mean() > 0.05
