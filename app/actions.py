@@ -211,6 +211,19 @@ def build_menus(win) -> dict:
         act.setChecked(opt is None)
         grp.addAction(act)
         a[f"depth_view_{opt or 'off'}"] = act
+    # -- bounding volumes (issue 10, course 2.4): the same state as the Spatial dock's "show"
+    sub = m.addMenu("Bounding &volumes")
+    grp = QActionGroup(win)
+    for opt, label in (("off", "off"), ("box", "&boxes"), ("sphere", "&spheres")):
+        act = sub.addAction(label, lambda o=opt: win.spatial.set_kind(o))
+        act.setCheckable(True)
+        act.setChecked(opt == win.spatial.volume_kind)
+        grp.addAction(act)
+        a[f"volumes_{opt}"] = act
+    win.spatial.kind_actions = {k: a[f"volumes_{k}"] for k in ("off", "box", "sphere")}
+    sub.addSeparator()
+    a["spatial_panel"] = _act(win, sub, "Spatial &panel (culling, depth, last pick)", win.show_spatial)
+    # -- end of bounding volumes
     a["depth"] = _act(
         win,
         m,

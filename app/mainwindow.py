@@ -19,6 +19,7 @@ from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
 from widgets.scene_tree import TREE_BINDINGS, SceneTree
 from widgets.selection import Selection
+from widgets.spatial_panel import SpatialPanel
 from widgets.status import StatusBar
 from widgets.view_camera import ViewCameraPanel
 from widgets.viewport import BINDINGS, Viewport
@@ -68,6 +69,13 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self._dock("View camera", self.view_camera, Qt.RightDockWidgetArea),
         ]
         self.docks[3].hide()
+        # -- the Spatial dock (issue 10, course 2.4): culling, its stats, bounding volumes, the
+        # last pick; docks[4], hidden until View > Bounding volumes > Spatial panel (or Panels)
+        self.spatial = SpatialPanel(self.viewport)
+        self.docks.append(self._dock("Spatial", self.spatial, Qt.RightDockWidgetArea))
+        self.docks[4].hide()
+        self.doc.scene_replaced.connect(self.spatial.clear)
+        # -- end of the Spatial dock
         self.ctm = CtmDialog(self.viewport, self.selection, self)
 
         self.setStatusBar(StatusBar(self))  # a long message elides, its tooltip has all of it
@@ -353,6 +361,11 @@ class MainWindow(FileOpsMixin, QMainWindow):
     def show_view_camera(self) -> None:
         self.docks[3].show()
         self.docks[3].raise_()
+
+    def show_spatial(self) -> None:
+        """View > Bounding volumes > Spatial panel: the Spatial dock, shown and raised."""
+        self.docks[4].show()
+        self.docks[4].raise_()
 
     def show_shortcuts(self) -> None:
         self.shortcuts_dialog = ShortcutsDialog(

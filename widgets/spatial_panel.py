@@ -1,0 +1,359 @@
+"""The Spatial dock (the course's 2.4): view-frustum culling, its statistics, the bounding
+volumes overlay and the last pick.
+
+- Culling: on/off and "freeze culling" (the viewport keeps the culled set of the camera at that
+  moment while the user orbits away, as OSG and Unreal do; the frozen frustum is drawn).
+- Last frame: nodes tested, culled nodes, culled geometry and triangles, what was drawn and
+  the time culling took, from the viewport's ``frame_done`` stats, shown at most ten times a
+  second (a timer picks up the newest stats; frames never wait for the labels).
+- Bounding volumes: off / boxes / spheres at a depth of the hierarchy (the scene graph's levels,
+  then the mesh BVH's levels inside big meshes), drawn by ``renderer.volume_overlay`` as one of
+  the viewport's ``extra_overlays``; rebuilt only when the depth, the kind or the scene's
+  matrices change.  View > Bounding volumes drives the same state (``set_kind``).
+- Last pick: the node, triangle, hit point, normal and distance of the last click in the
+  viewport (an event filter sees the click; the viewport's own ``pick_at`` finds the hit).
+
+The culling controls need the viewport's ``set_culling`` / ``set_freeze_culling``; where a
+build has none, they are disabled and say so.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import QCheckBox, QGroupBox, QLabel, QScrollArea, QVBoxLayout, QWidget
+
+from renderer.volume_overlay import VolumeOverlay
+
+from .inputs import Combo, IntSpin
+from .inspector import compact_form
+
+__all__ = ["SpatialPanel", "KIND_LABELS", "STAT_FIELDS"]
+
+KIND_LABELS = {"off": "off", "box": "boxes", "sphere": "spheres"}
+# (FrameStats attribute, row label, format)
+STAT_FIELDS = (
+    ("cull_tested", "nodes tested", "{:,}"),
+    ("culled_nodes", "culled nodes", "{:,}"),
+    ("culled_geometry", "culled geometry", "{:,}"),
+    ("culled_triangles", "culled triangles", "{:,}"),
+)
+REFRESH_MS = 100  # the stats labels at most ten times a second
+NO_VALUE = "\u2014"
+
+
+def _vec(v) -> str:
+    return "(" + ", ".join(f"{float(x):.3f}" for x in np.asarray(v).reshape(-1)[:3]) + ")"
+
+
+def _label() -> QLabel:
+    lab = QLabel(NO_VALUE)
+    lab.setWordWrap(True)
+    lab.setTextInteractionFlags(Qt.TextSelectableByMouse)
+    return lab
+
+
+class _ClickWatch(QObject):
+    """Sees left clicks on the viewport (press and release with less than 3 px of movement, as
+    the viewport's own click-select) and reports their position once the viewport has handled
+    them."""
+
+    def __init__(self, viewport, on_click):
+        super().__init__(viewport)
+        self._at = None  # where the left button went down, until it moves away
+        self._on_click = on_click
+        viewport.installEventFilter(self)
+
+    @staticmethod
+    def _far(a, b) -> bool:
+        return abs(a.x() - b.x()) + abs(a.y() - b.y()) >= 3
+
+    def eventFilter(self, obj, ev) -> bool:
+        t = ev.type()
+        if t == QEvent.MouseButtonPress and ev.button() == Qt.LeftButton:
+            self._at = ev.position()
+        elif t == QEvent.MouseMove and self._at is not None and self._far(ev.position(), self._at):
+            self._at = None  # a drag (orbit, pan): not a click
+        elif t == QEvent.MouseButtonRelease and ev.button() == Qt.LeftButton and self._at is not None:
+            p, at, self._at = ev.position(), self._at, None
+            if not self._far(p, at):
+                QTimer.singleShot(0, self, lambda x=p.x(), y=p.y(): self._on_click(x, y))
+        return False
+
+
+class SpatialPanel(QScrollArea):
+    """The Spatial dock's contents for ``viewport`` (see the module docstring)."""
+
+    volumes_changed = Signal(str, int)  # kind, depth
+
+    def __init__(self, viewport, source_for=None, parent=None):
+        super().__init__(parent)
+        self.vp = viewport
+        # ``source_for(scene)``: the SceneBVH whose volumes are drawn (see ``_source``)
+        self._source_for = source_for
+        self._sources: dict = {}
+        self.overlay = VolumeOverlay()
+        self.last_hit = None
+        self.kind_actions: dict = {}  # kind -> a checkable QAction (View > Bounding volumes)
+        self._stats = None
+        self._shown_stats = None
+        self.setWidgetResizable(True)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.setMinimumWidth(220)
+        body = QWidget()
+        lay = QVBoxLayout(body)
+        lay.setContentsMargins(4, 4, 4, 4)
+        lay.addWidget(self._culling_box())
+        lay.addWidget(self._stats_box())
+        lay.addWidget(self._volumes_box())
+        lay.addWidget(self._pick_box())
+        lay.addStretch(1)
+        self.setWidget(body)
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setInterval(REFRESH_MS)
+        self._timer.timeout.connect(self._show_stats)
+        viewport.frame_done.connect(self._frame)
+        viewport.extra_overlays.append(self.overlay_scene)
+        self._clicks = _ClickWatch(viewport, self._clicked)
+        self.sync_culling()
+
+    def sizeHint(self):
+        from PySide6.QtCore import QSize
+
+        return QSize(300, 520)
+
+    # building -----------------------------------------------------------------------------
+    def _culling_box(self) -> QGroupBox:
+        box = QGroupBox("View-frustum culling")
+        lay = QVBoxLayout(box)
+        lay.setContentsMargins(6, 4, 6, 4)
+        self.culling = QCheckBox("cull by the bounding volumes")
+        self.culling.setToolTip("skip every subtree whose bounding volume is outside the view frustum")
+        self.culling.toggled.connect(self._set_culling)
+        self.freeze = QCheckBox("freeze culling")
+        self.freeze.setToolTip("keep what this camera culls while you orbit away to see it "
+                               "(the frozen frustum is drawn in white)")
+        self.freeze.toggled.connect(self._set_freeze)
+        self.culling_note = QLabel()
+        self.culling_note.setWordWrap(True)
+        self.culling_note.hide()
+        for w in (self.culling, self.freeze, self.culling_note):
+            lay.addWidget(w)
+        return box
+
+    def _stats_box(self) -> QGroupBox:
+        box = QGroupBox("Last frame")
+        form = compact_form(box)
+        self.stat_labels = {}
+        for attr, text, _fmt in STAT_FIELDS:
+            self.stat_labels[attr] = _label()
+            form.addRow(text, self.stat_labels[attr])
+        self.drawn_label = _label()
+        form.addRow("drawn", self.drawn_label)
+        self.cull_ms_label = _label()
+        form.addRow("cull time", self.cull_ms_label)
+        return box
+
+    def _volumes_box(self) -> QGroupBox:
+        box = QGroupBox("Bounding volumes")
+        form = compact_form(box)
+        self.kind = Combo(7)
+        for k, text in KIND_LABELS.items():
+            self.kind.addItem(text, k)
+        self.kind.currentIndexChanged.connect(lambda _i: self._volumes_edited())
+        form.addRow("show", self.kind)
+        self.depth = IntSpin(0, 0, chars=3)
+        self.depth.valueChanged.connect(lambda _v: self._volumes_edited())
+        form.addRow("depth", self.depth)
+        self.level_label = _label()
+        form.addRow("level", self.level_label)
+        self.count_label = _label()
+        form.addRow("volumes", self.count_label)
+        return box
+
+    def _pick_box(self) -> QGroupBox:
+        box = QGroupBox("Last pick (click in the view)")
+        form = compact_form(box)
+        self.pick_labels = {}
+        for key in ("node", "triangle", "point", "normal", "distance"):
+            self.pick_labels[key] = _label()
+            form.addRow(key, self.pick_labels[key])
+        return box
+
+    # culling ------------------------------------------------------------------------------
+    def sync_culling(self) -> None:
+        """The check boxes follow the viewport (disabled where it has no culling)."""
+        vp = self.vp
+        has = hasattr(vp, "set_culling")
+        has_freeze = hasattr(vp, "set_freeze_culling")
+        for w, on in ((self.culling, bool(getattr(vp, "culling", False))),
+                      (self.freeze, getattr(vp, "frozen_viewproj", None) is not None)):
+            w.blockSignals(True)
+            w.setChecked(on)
+            w.blockSignals(False)
+        self.culling.setEnabled(has)
+        self.freeze.setEnabled(has_freeze and self.culling.isChecked())
+        missing = [n for n, ok in (("set_culling", has), ("set_freeze_culling", has_freeze)) if not ok]
+        self.culling_note.setText(f"this viewport has no {' or '.join(missing)}" if missing else "")
+        self.culling_note.setVisible(bool(missing))
+
+    def _set_culling(self, on: bool) -> None:
+        if hasattr(self.vp, "set_culling"):
+            if not on and self.freeze.isChecked():
+                self._set_freeze(False)
+            self.vp.set_culling(on)
+        self.sync_culling()
+        self.vp.update()
+
+    def _set_freeze(self, on: bool) -> None:
+        if hasattr(self.vp, "set_freeze_culling"):
+            self.vp.set_freeze_culling(on)
+        self.sync_culling()
+        self.vp.update()
+
+    # stats --------------------------------------------------------------------------------
+    def _frame(self, stats) -> None:
+        self._stats = stats
+        if not self._timer.isActive():
+            self._timer.start()
+
+    def _show_stats(self) -> None:
+        st = self._stats
+        if st is None or st is self._shown_stats or not self.isVisible():
+            return
+        self._shown_stats = st
+        for attr, _text, fmt in STAT_FIELDS:
+            v = getattr(st, attr, None)
+            self.stat_labels[attr].setText(NO_VALUE if v is None else fmt.format(v))
+        inst, tris = getattr(st, "instances", None), getattr(st, "triangles", None)
+        self.drawn_label.setText(f"{inst:,} instances, {tris:,} triangles")
+        ms = getattr(st, "cull_ms", None)
+        self.cull_ms_label.setText(NO_VALUE if ms is None else f"{ms:.2f} ms")
+
+    def showEvent(self, e) -> None:
+        super().showEvent(e)
+        self._shown_stats = None
+        self._show_stats()
+
+    # bounding volumes ------------------------------------------------------------------------
+    @property
+    def volume_kind(self) -> str:
+        return self.kind.currentData()
+
+    def set_kind(self, kind: str) -> None:
+        """Show ``kind`` ("off", "box" or "sphere") volumes (the View menu's choice)."""
+        if kind not in KIND_LABELS:
+            raise ValueError(f"bounding volumes: kind {kind!r} must be off, box or sphere")
+        self.kind.setCurrentIndex(list(KIND_LABELS).index(kind))
+
+    def set_depth(self, depth: int) -> None:
+        self.depth.setValue(int(depth))
+
+    def _volumes_edited(self) -> None:
+        self.overlay.set_view(self.volume_kind, self.depth.value())
+        self._describe_depth()
+        act = self.kind_actions.get(self.volume_kind)
+        if act is not None and not act.isChecked():
+            act.setChecked(True)
+        self.volumes_changed.emit(self.volume_kind, self.depth.value())
+        self.vp.update()
+
+    def _source(self, scene):
+        """The SceneBVH of ``scene`` (the one ``source_for`` gives, else one of the panel's own,
+        built on first use and refitted when the scene's matrices change)."""
+        if scene is None:
+            return None
+        if self._source_for is not None:
+            return self._source_for(scene)
+        from renderer.spatial.scenebvh import SceneBVH
+
+        entry = self._sources.get(scene.serial)
+        key = _scene_key(scene)
+        if entry is None or entry[0] is not scene or entry[1][:3] != key[:3]:
+            self._sources = {scene.serial: (scene, key, SceneBVH(scene))}
+        elif entry[1] != key:
+            entry[2].refit()
+            self._sources[scene.serial] = (scene, key, entry[2])
+        return self._sources[scene.serial][2]
+
+    def overlay_scene(self):
+        """The overlay Scene for this frame (the viewport's ``extra_overlays`` calls it), or
+        None when nothing is shown.  Rebuilt only when what it shows changed."""
+        scene = self.vp.scene
+        frozen = getattr(self.vp, "frozen_viewproj", None)
+        if scene is None or (self.volume_kind == "off" and frozen is None):
+            if not self.overlay.empty:
+                self.overlay.update(None, None, None)
+            return None
+        source = self._source(scene) if self.volume_kind != "off" else None
+        try:
+            if self.overlay.update(source, _scene_key(scene), frozen):
+                QTimer.singleShot(0, self, self._describe_depth)  # (not while painting)
+        except ValueError as exc:  # a degenerate scene: say so, draw nothing
+            self.count_label.setText(str(exc))
+            return None
+        return None if self.overlay.empty else self.overlay.scene
+
+    def max_depth(self) -> int:
+        """The deepest level there is: the scene graph's, then the mesh BVHs' inside it."""
+        src = self._source(self.vp.scene) if self.vp.scene is not None else None
+        return int(getattr(src, "max_depth", 0)) if src is not None else 0
+
+    def _describe_depth(self) -> None:
+        top = self.max_depth()
+        if self.depth.maximum() != top:
+            self.depth.blockSignals(True)
+            self.depth.setMaximum(top)
+            self.depth.blockSignals(False)
+            if self.overlay.depth > top:
+                self._volumes_edited()
+                return
+        src = self._source(self.vp.scene) if self.vp.scene is not None else None
+        graph = getattr(src, "graph_depth", None)
+        d = self.depth.value()
+        if graph is None:
+            text = f"{d} of {top}"
+        elif d <= graph:
+            text = f"scene graph, level {d} of {graph}"
+        else:
+            text = f"mesh BVH, level {d - graph - 1} inside the big meshes"
+        self.level_label.setText(text)
+        self.count_label.setText(NO_VALUE if self.volume_kind == "off" else f"{self.overlay.count:,}")
+
+    # picking --------------------------------------------------------------------------------
+    def _clicked(self, x: float, y: float) -> None:
+        hit = getattr(self.vp, "last_hit", None) if hasattr(self.vp, "last_hit") else self.vp.pick_at(x, y)
+        self.show_hit(hit)
+
+    def show_hit(self, hit) -> None:
+        """Show ``hit`` (a ``renderer.spatial.Hit``, or None for a miss)."""
+        self.last_hit = hit
+        lab = self.pick_labels
+        if hit is None:
+            for w in lab.values():
+                w.setText(NO_VALUE)
+            lab["node"].setText("nothing under the cursor")
+            return
+        path = " / ".join(n.name for n in hit.path[1:]) or hit.node.name
+        lab["node"].setText(path)
+        lab["node"].setToolTip(path)
+        lab["triangle"].setText(f"{hit.triangle:,}")
+        lab["point"].setText(_vec(hit.point))
+        normal = getattr(hit, "normal", None)
+        lab["normal"].setText(NO_VALUE if normal is None else _vec(normal))
+        lab["distance"].setText(f"{hit.distance:.4f}")
+
+    def clear(self) -> None:
+        """A new document: no pick, no volumes of the old scene."""
+        self._sources = {}
+        self.show_hit(None)
+        self.pick_labels["node"].setText(NO_VALUE)
+        self._describe_depth()
+
+
+def _scene_key(scene) -> tuple:
+    """What the volumes depend on: the scene, its topology and state, then its matrices."""
+    cache = scene.cache
+    cache.update()
+    return (scene.serial, scene.topology_version, scene.state_version, cache.world_version)
