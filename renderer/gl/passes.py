@@ -83,9 +83,11 @@ class MainPass(Pass):
         stats, gpu, marks, marking = frame.stats, frame.gpu, frame.marks, frame.marking
         current = None
         for g in frame.render_list.groups if groups is None else groups:
+            ib = gpu.instance_buffer(g)
+            if not ib.count:  # every instance culled
+                continue
             current = bind_group(frame, g, current)
             st = g.uniform_state()
-            ib = gpu.instance_buffer(g)
             va = gpu.vao(g.mesh, g.program.layout)
             mb = va.mesh
             GL.glBindVertexArray(va.vao)

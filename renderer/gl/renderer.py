@@ -23,6 +23,7 @@ from OpenGL import GL
 
 from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
+from .cullset import cull_orders
 from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
 from .features.texture import stale as texture_stale
@@ -47,6 +48,13 @@ class FrameStats:
     uploaded_instances: int = 0
     programs: int = 0
     cpu_ms: float = 0.0
+    # view-frustum culling (renderer.spatial.culling): bounding volumes tested, instances
+    # skipped (whole subtrees), geometry instances and triangles not drawn, the time it took
+    cull_tested: int = 0
+    culled_nodes: int = 0
+    culled_geometry: int = 0
+    culled_triangles: int = 0
+    cull_ms: float = 0.0
     animated: bool = False  # something drawn moves with ``time`` (redraw to animate)
     gl_errors: list[int] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)  # e.g. an image cut to GL_MAX_TEXTURE_SIZE
@@ -144,7 +152,8 @@ class Renderer:
         self.programs = ProgramCache()
         self.gpu = GpuCache()
         # per scene: [weak ref, list key, RenderList, world_version uploaded, selection key,
-        #             {id(group): (order, k)} of the selected instances (outline.partition)]
+        #             {id(group): (order, k)} of the selected instances (outline.partition),
+        #             the culling result the instance buffers were last filled for]
         self._lists: dict[int, list] = {}
         self._outline = None
         self._frame = 0
@@ -153,6 +162,7 @@ class Renderer:
         self.passes = [MainPass()]  # run in order every frame (renderer.gl.passes)
         self._painters: dict[str, PainterPass] = {}  # hidden_surface -> the pass replacing main
         self._depth_views = {m: DepthViewPass(m) for m in DEPTH_VIEWS[1:]}
+        self._culled: dict[int, tuple] = {}  # scene serial -> (key, CullResult)
 
     # the frame -------------------------------------------------------------------------------
     def render(
@@ -164,6 +174,7 @@ class Renderer:
         overrides: dict | None = None,
         selected: np.ndarray | None = None,
         time: float = 0.0,
+        cull_viewproj: np.ndarray | None = None,
     ) -> FrameStats:
         """Draw ``scene`` seen through ``view`` and ``projection`` into the bound framebuffer.
 
@@ -175,7 +186,11 @@ class Renderer:
         ``selected`` (WorldCache instance indices) marks those instances in the stencil buffer
         (1 where one is the visible surface, 0 elsewhere) for ``outline``; without it the
         stencil is not touched.  ``time`` (seconds) drives animated uniforms such as a
-        texture's scroll and spin; ``FrameStats.animated`` says whether anything used it."""
+        texture's scroll and spin; ``FrameStats.animated`` says whether anything used it.
+
+        Instances outside the view frustum are not drawn (``frustum_culling`` False in
+        ``overrides`` turns that off); ``cull_viewproj`` culls against another camera's
+        ``projection @ view`` instead of this one (the viewport's "freeze culling")."""
         t0 = _clock()
         self._frame += 1
         stats = FrameStats()
@@ -188,6 +203,7 @@ class Renderer:
         hsr = overrides.pop("hidden_surface", "zbuffer")
         if hsr not in HIDDEN_SURFACE:
             raise ValueError(f"hidden_surface must be one of {', '.join(HIDDEN_SURFACE)}, got {hsr!r}")
+        culling = bool(overrides.pop("frustum_culling", True))
         depth_view = overrides.pop("depth_view", "off")
         if depth_view not in DEPTH_VIEWS:
             raise ValueError(f"depth_view must be one of {', '.join(DEPTH_VIEWS)}, got {depth_view!r}")
@@ -196,7 +212,7 @@ class Renderer:
         entry = self._lists.get(scene.serial)
         if entry is None or entry[1] != key or _textures_stale(entry[2]):
             rl = build_render_list(scene, dict(ov))
-            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}]
+            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}, None]
             self._collect()
             stats.rebuilt = True
             stats.nodes_visited = rl.nodes_visited
@@ -208,8 +224,16 @@ class Renderer:
         if reorder:
             entry[4], entry[5] = sel_key, partition(rl.groups, selected) if marking else {}
         marks = entry[5]
-        if reorder or entry[3] != cache.world_version:
-            entry[3] = cache.world_version
+        drawn_key = None
+        if culling and hsr == "zbuffer":  # the painter paints everything, far to near
+            vp = np.asarray(projection, dtype=np.float64) @ np.asarray(view, dtype=np.float64) \
+                if cull_viewproj is None else np.asarray(cull_viewproj, dtype=np.float64)
+            res = self._cull(scene, vp, stats)
+            if res is not None and stats.culled_geometry:
+                marks = cull_orders(rl.groups, res.drawn, marks)
+                drawn_key = np.packbits(res.drawn).tobytes()
+        if reorder or entry[3] != cache.world_version or entry[6] != drawn_key:
+            entry[3], entry[6] = cache.world_version, drawn_key
             stats.uploaded_instances = self._upload(rl, cache, marks)
         settings = {**dict(scene.settings.overrides())}
         if clear:
@@ -250,6 +274,27 @@ class Renderer:
         self.stats = stats
         return stats
 
+    def _cull(self, scene, viewproj: np.ndarray, stats: FrameStats):
+        """The culling result for ``viewproj`` (kept while neither the camera nor the scene
+        changed, so a still frame costs nothing); its counts go into ``stats``."""
+        try:  # TODO(merge bvh): remove this guard
+            from ..spatial.culling import cull, scene_bvh
+        except ImportError:
+            return None
+
+        t0 = _clock()
+        cache = scene.cache
+        key = (scene.serial, cache.world_version, cache.rebuilds, scene.state_version, viewproj.tobytes())
+        last = self._culled.get(scene.serial)
+        if last is None or last[0] != key:
+            res = cull(scene_bvh(scene), viewproj)
+            last = self._culled[scene.serial] = (key, res)
+        res = last[1]
+        stats.cull_tested, stats.culled_nodes = res.tested, res.culled_nodes
+        stats.culled_geometry, stats.culled_triangles = res.culled_geometry, res.culled_triangles
+        stats.cull_ms = 1e3 * (_clock() - t0)
+        return res
+
     def _compose(self, hidden_surface: str, depth_view: str) -> list:
         """This frame's passes: the main pass (or the painter's algorithm in its place), the
         other passes, and the depth view when asked."""
@@ -277,7 +322,7 @@ class Renderer:
             order = marks.get(id(g), (None, 0))[0]
             stamp = (cache.world_version, g.content_key(), None if order is None else order.tobytes())
             needs_normals = "normal" in g.program.layout
-            if ib.stamp == stamp and ib.count == len(g.instances):
+            if ib.stamp == stamp and ib.count == (len(g.instances) if order is None else len(order)):
                 g.rigid = not ib.normals
                 continue
             g.rigid = not needs_normals or g.rigid_normals(cache.world)
@@ -327,6 +372,7 @@ class Renderer:
         """Free GL objects that no live scene's render list uses."""
         for serial in [k for k, e in self._lists.items() if e[0]() is None]:
             del self._lists[serial]
+            self._culled.pop(serial, None)
         self.gpu.collect([g for e in self._lists.values() for g in e[2].groups])
 
     # uniforms ----------------------------------------------------------------------------------

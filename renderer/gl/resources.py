@@ -80,6 +80,11 @@ class InstanceBuffer:
         self.uploads = 0
 
     def upload(self, data: np.ndarray, normals: bool = True, layered: bool = False) -> None:
+        if not len(data):  # every instance culled: nothing to draw, nothing to send
+            self.count, self.normals, self.layered = 0, normals, layered
+            self.width = 20 + 9 * normals + layered
+            self.uploads += 1
+            return
         GL.glBindBuffer(GL.GL_ARRAY_BUFFER, self.vbo)
         if data.nbytes > self.capacity:
             GL.glBufferData(GL.GL_ARRAY_BUFFER, data.nbytes, data, GL.GL_DYNAMIC_DRAW)
