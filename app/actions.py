@@ -201,6 +201,12 @@ def build_menus(win) -> dict:
         act.setChecked(opt is None)
         grp.addAction(act)
         a[f"hidden_surface_{opt or 'zbuffer'}"] = act
+    # view-frustum culling through the bounding-volume hierarchy (the course's 2.4)
+    a["culling"] = _act(win, m, "Frustum c&ulling", win.set_culling, checkable=True, checked=True,
+                        tip="skip what lies outside the view (whole subtrees, by their bounding volumes)")
+    a["freeze_culling"] = _act(win, m, "&Freeze culling", win.set_freeze_culling, "Shift+C",
+                               checkable=True, checked=False,
+                               tip="keep what this camera culls while you orbit away to look at it")
     # the depth buffer as an image (figure 2.11)
     sub = m.addMenu("Depth &buffer")
     grp = QActionGroup(win)

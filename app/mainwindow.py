@@ -72,8 +72,12 @@ class MainWindow(FileOpsMixin, QMainWindow):
 
         self.setStatusBar(StatusBar(self))  # a long message elides, its tooltip has all of it
         self.fps_label, self.tri_label, self.draw_label = QLabel(), QLabel(), QLabel()
+        self.cull_label = QLabel()  # view-frustum culling: what it left out
+        self.cull_label.setToolTip("View-frustum culling: geometry instances (and their triangles) "
+                                   "outside the view, not drawn (View > Frustum culling)")
         fm_ = self.fontMetrics()
-        for lab, widest in ((self.fps_label, "999.9 ms/frame"), (self.tri_label, "99,999,999 triangles"),
+        for lab, widest in ((self.cull_label, "99,999 culled"),
+                            (self.fps_label, "999.9 ms/frame"), (self.tri_label, "99,999,999 triangles"),
                             (self.draw_label, "9999 draw calls")):
             lab.setMinimumWidth(fm_.horizontalAdvance(widest) + 8)  # room for their text, no more
             self.statusBar().addPermanentWidget(lab)
@@ -189,6 +193,13 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.fps_label.setText(f"{st.cpu_ms:.1f} ms/frame")
         self.tri_label.setText(f"{st.triangles:,} triangles")
         self.draw_label.setText(f"{st.draw_calls} draw call{'' if st.draw_calls == 1 else 's'}")
+        culled = getattr(st, "culled_geometry", 0)
+        self.cull_label.setText(f"{culled:,} culled" if self.viewport.culling else "no culling")
+        self.cull_label.setToolTip(
+            f"View-frustum culling: {culled:,} geometry instances ({st.culled_triangles:,} triangles) "
+            f"outside the {'frozen ' if self.viewport.frozen_viewproj is not None else ''}view, not drawn; "
+            f"{st.cull_tested:,} bounding volumes tested, {st.culled_nodes:,} nodes skipped, "
+            f"{st.cull_ms:.2f} ms" if self.viewport.culling else "View-frustum culling is off")
 
     def status(self, text: str) -> None:
         self.statusBar().showMessage(text, 8000)
@@ -316,6 +327,19 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self.viewport.overrides[key] = value
         self.viewport.sync_legend()  # (the texture debug legend)
         self.viewport.update()
+
+    def set_culling(self, on: bool) -> None:
+        self.viewport.set_culling(on)
+        if not on and "freeze_culling" in self.actions:
+            self.actions["freeze_culling"].setChecked(False)
+        self.status("Frustum culling " + ("on" if on else "off"))
+
+    def set_freeze_culling(self, on: bool) -> None:
+        self.viewport.set_freeze_culling(on)
+        if on and "culling" in self.actions:
+            self.actions["culling"].setChecked(True)
+        self.status("Culling frozen: orbit away to see what this view leaves out" if on
+                    else "Culling follows the camera again")
 
     def toggle_ctm(self) -> None:
         if self.ctm.isVisible():

@@ -89,6 +89,8 @@ class Viewport(QOpenGLWidget):
         self.show_grid = True
         self.show_axes = True
         self.overrides: dict = {}
+        self.culling = True  # view-frustum culling (renderer.spatial.culling)
+        self.frozen_viewproj = None  # "freeze culling": the camera whose culled set is kept
         self.overlay = Overlay()
         # more overlay scenes (a BSP's planes, bounding volumes ...): callables returning a Scene
         # (or None), drawn unlit after the grid, without clearing, in the order registered
@@ -300,8 +302,9 @@ class Viewport(QOpenGLWidget):
                 stats.gl_errors += extra.gl_errors
                 stats.warnings += extra.warnings
         else:
-            stats = self.renderer.render(self.scene, view, proj, overrides=self.overrides,
-                                         selected=selected, time=self.clock())
+            stats = self.renderer.render(self.scene, view, proj, overrides=self.render_overrides(),
+                                         selected=selected, time=self.clock(),
+                                         cull_viewproj=self.frozen_viewproj)
         if not self.comparing and self.overrides.get("depth_view", "off") == "off":
             self.overlay.set_visible(self.show_grid, self.show_axes)
             self.renderer.render(self.overlay.scene, view, proj, clear=False)
@@ -361,6 +364,28 @@ class Viewport(QOpenGLWidget):
         return img
 
     # picking --------------------------------------------------------------------------------
+    def render_overrides(self) -> dict:
+        """The display overrides for the renderer, with culling on or off."""
+        return self.overrides if self.culling else {**self.overrides, "frustum_culling": False}
+
+    def set_culling(self, on: bool) -> None:
+        """View-frustum culling on or off (off also thaws a frozen culling camera)."""
+        self.culling = bool(on)
+        if not on:
+            self.frozen_viewproj = None
+        self.update()
+
+    def set_freeze_culling(self, on: bool) -> None:
+        """Keep culling against the camera as it is now while the view moves on (as OSG's and
+        Unreal's "freeze culling" do), to see from outside what it leaves out."""
+        if on:
+            view, proj = self.view_projection()
+            self.frozen_viewproj = np.asarray(proj, dtype=np.float64) @ np.asarray(view, dtype=np.float64)
+            self.culling = True
+        else:
+            self.frozen_viewproj = None
+        self.update()
+
     @property
     def comparing(self) -> bool:
         """True in the side-by-side view of the three hidden-surface methods."""
