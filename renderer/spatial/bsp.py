@@ -1,0 +1,308 @@
+"""BSP trees over a polygon soup: the course's Build_BSP_Tree and Draw_BSP_Tree (2.5.1, 2.6.1).
+
+``build_bsp(soup, strategy=...)`` returns a ``BSPTree`` of flat node arrays in preorder (a node,
+its whole front subtree, then its whole back subtree, so node ``i``'s subtree is the id range
+``[i, end[i])``):
+
+- ``plane`` ``(N, 4)``: the partition plane, ``n.x + d``, front side positive.
+- ``front``, ``back``, ``parent`` ``(N,)``: node ids, -1 for none; ``depth`` ``(N,)``, root 0.
+- ``node_offsets`` ``(N + 1,)``: node ``i``'s coincident polygons are the fragments
+  ``node_offsets[i]:node_offsets[i + 1]`` (fragments are stored grouped by node, in preorder).
+- ``polygons``: a ``PolygonSoup`` of the fragments after splitting (same attribute layout as the
+  input, attributes interpolated along split edges; ``origin`` = input polygon index,
+  ``owner`` / ``source`` copied from it, ``plane`` the input polygon's plane).
+- ``stats``: nodes, depth (levels), polygons_in, polygons_out, splits, strategy, eps, seconds.
+
+Traversal without walking nodes: Draw_BSP_Tree visits a node's far subtree, its polygons, then
+its near subtree, so in the output each node's subtree fills one contiguous range.  A node's
+range starts where its parent's does, plus (for the child drawn second) the size of the child
+drawn first and the parent's own polygons: a per-node ``delta`` that depends only on the eye's
+side of the parent.  The start of every node is the sum of ``delta`` over its ancestors, which
+for preorder ids is one ``cumsum`` of ``delta`` with ``-delta`` added at ``end[i]`` (each subtree
+is an id range).  Every fragment is then scattered to its node's start plus its rank in the
+node: a back-to-front order of 10,000 polygons is about ten numpy calls, independent of depth.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .bsp_build import STRATEGIES, build_arrays
+from .picking import ray_triangles
+from .polygons import PolygonSoup, csr_take, split_convex
+
+__all__ = ["BSPTree", "build_bsp", "STRATEGIES"]
+
+
+def build_bsp(soup: PolygonSoup, strategy: str = "first", weight: float = 0.5,
+              candidates: int = 16, eps: float | None = None, leaf_size: int = 2,
+              axis_depth: int | None = None) -> BSPTree:
+    """Build a BSP tree of ``soup`` (see ``bsp_build`` for the strategies).
+
+    ``eps`` (default ``1e-7`` of the soup's largest extent): a corner or an eye this close to a
+    plane is on it.  An empty soup gives an empty tree (no nodes; every traversal is empty).
+    """
+    if not isinstance(soup, PolygonSoup):
+        raise ValueError(f"build_bsp needs a PolygonSoup, not {type(soup).__name__}")
+    return BSPTree(build_arrays(soup, strategy, weight, candidates, eps, leaf_size, axis_depth))
+
+
+def _ro(a):
+    a = np.ascontiguousarray(a)
+    a.flags.writeable = False
+    return a
+
+
+class BSPTree:
+    """A built BSP tree (see the module docstring for the arrays)."""
+
+    def __init__(self, arrays: dict):
+        for k in ("plane", "front", "back", "parent", "depth", "end", "node_offsets"):
+            setattr(self, k, _ro(arrays[k]))
+        self.polygons: PolygonSoup = arrays["fragments"]
+        self.fragment_node = _ro(arrays["fragment_node"])
+        self.stats: dict = arrays["stats"]
+        self.eps: float = self.stats["eps"]
+        n = len(self.plane)
+        own = np.diff(self.node_offsets)
+        # subtree polygon counts: own counts summed over each preorder id range
+        c = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(own, out=c[1:])
+        self._own = own
+        self._sub = c[self.end] - c[:-1]
+        self._sub_f = np.where(self.front >= 0, self._sub[np.maximum(self.front, 0)], 0)
+        self._sub_b = np.where(self.back >= 0, self._sub[np.maximum(self.back, 0)], 0)
+        kid = np.arange(1, n)
+        p = self.parent[kid]
+        self._kid, self._kid_parent = kid, p
+        self._kid_is_front = self.front[p] == kid
+        self._local = np.arange(self.polygons.polygon_count) - self.node_offsets[self.fragment_node]
+        self._tris = None
+
+    @property
+    def node_count(self) -> int:
+        return len(self.plane)
+
+    def __len__(self) -> int:
+        return self.node_count
+
+    # traversals ----------------------------------------------------------------------------
+    def _side(self, eye) -> np.ndarray:
+        eye = np.asarray(eye, dtype=np.float64).reshape(-1)
+        if eye.shape != (3,) or not np.isfinite(eye).all():
+            raise ValueError(f"BSP eye must be a finite 3-vector, got {eye.tolist()}")
+        s = self.plane[:, :3] @ eye + self.plane[:, 3]
+        return np.where(s > self.eps, 1, np.where(s < -self.eps, -1, 0))
+
+    def back_to_front(self, eye) -> np.ndarray:
+        """Fragment indices far to near from ``eye`` (the course's Draw_BSP_Tree): in front of a
+        node's plane, its back subtree, its polygons, its front subtree; behind it, the reverse;
+        on the plane, the front subtree then the back subtree, the node's polygons (seen edge-on)
+        left out."""
+        n = self.node_count
+        side = self._side(eye)
+        if n == 0:
+            return np.zeros(0, dtype=np.int64)
+        kid, p = self._kid, self._kid_parent
+        sp = side[p]
+        delta = np.zeros(n, dtype=np.int64)
+        delta[kid] = np.where(self._kid_is_front,
+                              np.where(sp > 0, self._sub_b[p] + self._own[p], 0),
+                              np.where(sp < 0, self._sub_f[p] + self._own[p],
+                                       np.where(sp == 0, self._sub_f[p], 0)))
+        diff = delta - np.bincount(self.end, delta, minlength=n + 1)[:n].astype(np.int64)
+        start = np.cumsum(diff)
+        own_start = start + np.where(side > 0, self._sub_b,
+                                     np.where(side < 0, self._sub_f, self._sub_f + self._sub_b))
+        fn = self.fragment_node
+        out = np.empty(len(fn), dtype=np.int64)
+        out[own_start[fn] + self._local] = np.arange(len(fn))
+        skipped = side[fn[out]] == 0
+        return out[~skipped] if skipped.any() else out
+
+    def front_to_back(self, eye) -> np.ndarray:
+        """Fragment indices near to far: ``back_to_front`` reversed."""
+        return self.back_to_front(eye)[::-1].copy()
+
+    def object_order(self, eye, unique: bool = False) -> np.ndarray:
+        """Owners (``WorldCache`` instance indices) in visibility order, near to far.
+
+        ``unique=False``: the owners of the runs of the front-to-back fragment order; a run
+        ends where the owner changes or where two pieces of one split polygon follow each other,
+        so an object split by a plane is listed once per piece, as the course's D, E*, E*, C,
+        B, A.  ``unique=True``: each owner once, at its nearest place."""
+        order = self.front_to_back(eye)
+        owner = self.polygons.owner[order]
+        if unique:
+            _, first = np.unique(owner, return_index=True)
+            return owner[np.sort(first)]
+        origin = self.polygons.origin[order]
+        brk = np.r_[True, (owner[1:] != owner[:-1]) | (origin[1:] == origin[:-1])]
+        return owner[brk]
+
+    def nearest_object(self, eye):
+        """The owner of the first fragment front to back (the course's walk down the near side
+        of every plane), or None for an empty tree."""
+        order = self.front_to_back(eye)
+        return int(self.polygons.owner[order[0]]) if len(order) else None
+
+    # ray -----------------------------------------------------------------------------------
+    def triangulate(self):
+        """Fans of the fragments: ``(triangles (T, 3) into polygons.positions, tri_polygon (T,))``,
+        grouped by fragment in fragment order (cached, read-only)."""
+        if self._tris is None:
+            tris, tp = self.polygons.triangulate()
+            first = np.zeros(self.polygons.polygon_count + 1, dtype=np.int64)
+            np.cumsum(np.bincount(tp, minlength=self.polygons.polygon_count), out=first[1:])
+            self._tris = (_ro(tris), _ro(tp), _ro(first))
+        return self._tris[0], self._tris[1]
+
+    def triangle_order(self, polygon_order) -> np.ndarray:
+        """Triangle indices (into ``triangulate()``) drawing the fragments in ``polygon_order``,
+        e.g. ``tris[tree.triangle_order(tree.back_to_front(eye))]`` is a painter's index list."""
+        self.triangulate()
+        first = self._tris[2]
+        order = np.asarray(polygon_order, dtype=np.int64)
+        lens = first[1:][order] - first[:-1][order]
+        total = np.zeros(len(order) + 1, dtype=np.int64)
+        np.cumsum(lens, out=total[1:])
+        return np.arange(total[-1]) + np.repeat(first[:-1][order] - total[:-1], lens)
+
+    def ray(self, origin, direction):
+        """The nearest fragment along the ray ``origin + t * direction`` (``t > 0``) by BSP
+        traversal, near side first, stopping at the first hit: ``(t, fragment, owner)`` or None."""
+        o = np.asarray(origin, dtype=np.float64).reshape(-1)
+        d = np.asarray(direction, dtype=np.float64).reshape(-1)
+        if o.shape != (3,) or d.shape != (3,) or not (np.isfinite(o).all() and np.isfinite(d).all()):
+            raise ValueError(f"BSP ray needs finite 3-vectors, got {o.tolist()}, {d.tolist()}")
+        if not np.any(d):
+            raise ValueError("BSP ray direction is zero")
+        if self.node_count == 0:
+            return None
+        tris, tp = self.triangulate()
+        first = self._tris[2]
+        pos = self.polygons.positions
+        slack = self.eps / max(float(np.linalg.norm(d)), 1e-300)
+        stack = [(0, 0.0, np.inf, False)]
+        while stack:
+            node, t0, t1, own = stack.pop()
+            if own:  # the node's polygons, on its plane
+                a, b = first[self.node_offsets[node]], first[self.node_offsets[node + 1]]
+                if a < b:
+                    t = ray_triangles(o, d, pos[tris[a:b]])
+                    k = int(np.argmin(t))
+                    if np.isfinite(t[k]) and t0 - slack <= t[k] <= t1 + slack:
+                        f = int(tp[a + k])
+                        return float(t[k]), f, int(self.polygons.owner[f])
+                continue
+            pl = self.plane[node]
+            dist = float(pl[:3] @ o + pl[3])
+            denom = float(pl[:3] @ d)
+            near_front = dist > 0 or (dist == 0 and denom > 0)
+            near, far = ((self.front[node], self.back[node]) if near_front
+                         else (self.back[node], self.front[node]))
+            th = -dist / denom if denom != 0 else np.inf
+            if th < 0:
+                th = np.inf  # the plane is behind the origin: the ray stays on the near side
+            if th > t0 - slack:  # the far side, then the plane, then the near side (popped first)
+                if far >= 0 and th < t1:
+                    stack.append((int(far), max(th, t0), t1, False))
+                if th <= t1 + slack:
+                    stack.append((node, t0, t1, True))
+            else:  # the ray starts this segment on the far side already
+                if far >= 0:
+                    stack.append((int(far), t0, t1, False))
+                continue
+            if near >= 0:
+                stack.append((int(near), t0, min(th, t1), False))
+        return None
+
+    # views ---------------------------------------------------------------------------------
+    def partition_planes(self, lo, hi):
+        """Each node's plane clipped to the box ``lo..hi`` and to the node's cell (the half-spaces
+        of its ancestors): a list of ``(corners (k, 3), depth, node)``, nodes whose clipped plane
+        is empty left out."""
+        lo = np.asarray(lo, dtype=np.float64).reshape(3)
+        hi = np.asarray(hi, dtype=np.float64).reshape(3)
+        if not (np.isfinite(lo).all() and np.isfinite(hi).all()) or (hi < lo).any():
+            raise ValueError(f"partition_planes box must be finite with lo <= hi, got {lo}, {hi}")
+        n = self.node_count
+        if n == 0:
+            return []
+        centre, r = (lo + hi) / 2, max(float(np.linalg.norm(hi - lo)), 1e-9)
+        nrm, d = self.plane[:, :3], self.plane[:, 3]
+        c = centre - (nrm @ centre + d)[:, None] * nrm
+        helper = np.where(np.abs(nrm[:, :1]) < 0.9, [[1.0, 0, 0]], [[0, 1.0, 0]])
+        u = np.cross(nrm, helper)
+        u /= np.linalg.norm(u, axis=1)[:, None]
+        v = np.cross(nrm, u)
+        quad = np.stack([c + r * (su * u + sv * v) for su, sv in
+                         ((-1, -1), (1, -1), (1, 1), (-1, 1))], axis=1)  # (n, 4, 3)
+        pos = quad.reshape(-1, 3)
+        off = np.arange(n + 1, dtype=np.int64) * 4
+        idx = np.arange(4 * n, dtype=np.int64)
+        node = np.arange(n)
+        # constraints: every ancestor's half-space, then the six box faces
+        cur = node.copy()
+        box = [np.r_[e, -lo[k]] for k, e in enumerate(np.eye(3))]
+        box += [np.r_[-e, hi[k]] for k, e in enumerate(np.eye(3))]
+        step = 0
+        while True:
+            if step < 6:
+                pl = np.repeat(np.asarray(box[step])[None], len(node), 0)
+                alive = np.ones(len(node), dtype=bool)
+            else:
+                par = self.parent[cur]
+                alive = par >= 0
+                if not alive.any():
+                    break
+                sign = np.where(self.front[np.maximum(par, 0)] == cur, 1.0, -1.0)
+                pl = self.plane[np.maximum(par, 0)] * sign[:, None]
+                cur = np.where(alive, par, cur)
+            step += 1
+            lens = np.diff(off)
+            s = np.einsum("ij,ij->i", pos[idx], np.repeat(pl, lens, 0)[:, :3]) + np.repeat(
+                pl[:, 3], lens)
+            s[np.repeat(~alive, lens)] = 1.0
+            s[np.abs(s) <= self.eps] = 0.0
+            npos, _, (fo, fi), _ = split_convex(pos, np.zeros((len(pos), 0)), off, idx, s)
+            pos = np.concatenate([pos, npos])
+            keep = np.flatnonzero(np.diff(fo) >= 3)
+            off, idx = csr_take(fo, fi, keep)
+            node, cur = node[keep], cur[keep]
+            if not len(node):
+                return []
+        out = []
+        for k, nd in enumerate(node):
+            corners = pos[idx[off[k]:off[k + 1]]]
+            out.append((corners, int(self.depth[nd]), int(nd)))
+        return out
+
+    def children(self, i: int) -> tuple[int, int]:
+        """``(front, back)`` node ids of node ``i``, -1 for none."""
+        self._check(i)
+        return int(self.front[i]), int(self.back[i])
+
+    def node_info(self, i: int) -> dict:
+        """What a tree widget shows for node ``i``: label, plane, depth, fragments, owners,
+        children (front, back), parent and the polygon count of its subtree."""
+        self._check(i)
+        frags = np.arange(self.node_offsets[i], self.node_offsets[i + 1])
+        owners = sorted({int(x) for x in self.polygons.owner[frags]})
+        a, b, c, dd = (float(x) for x in self.plane[i])
+        label = (f"node {i}: {a:+.3g}x {b:+.3g}y {c:+.3g}z {dd:+.3g} = 0, "
+                 f"{len(frags)} polygon{'s' if len(frags) != 1 else ''}"
+                 + (f", owners {owners}" if owners else ""))
+        return dict(node=i, label=label, plane=self.plane[i].copy(), depth=int(self.depth[i]),
+                    polygons=frags, owners=owners, front=int(self.front[i]),
+                    back=int(self.back[i]), parent=int(self.parent[i]),
+                    subtree_polygons=int(self._sub[i]))
+
+    def _check(self, i):
+        if not 0 <= int(i) < self.node_count:
+            raise ValueError(f"BSP node {i!r} out of range for {self.node_count} nodes")
+
+    def __repr__(self) -> str:
+        s = self.stats
+        return (f"BSPTree({s['strategy']}: {s['nodes']} nodes, depth {s['depth']}, "
+                f"{s['polygons_in']} -> {s['polygons_out']} polygons, {s['splits']} splits)")

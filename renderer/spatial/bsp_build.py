@@ -1,0 +1,311 @@
+"""Build_BSP_Tree (the course's section 2.5.1), level-synchronous and vectorised.
+
+The course's routine takes the first polygon of a list as the partition plane, keeps the
+polygons COINCIDENT with it at the node, sends those IN_FRONT_OF / IN_BACK_OF down the front
+and back lists, splits the SPANNING ones into a front piece and a back piece, and recurses.
+Here every node of one depth is processed at once: the working polygons are kept grouped by
+their node, in list order, so the "first polygon of the list" of every node is the first of its
+group; every corner is classified against its node's plane in one product; the spanning
+polygons of the whole level are split together (``polygons.split_convex``); and the front and
+back lists of the next level are one stable sort.  No recursion, so no recursion limit, and
+the Python cost is per level, not per node.
+
+A corner whose distance to the plane is within ``eps`` is on the plane; a polygon with every
+corner on it is COINCIDENT (either facing).  The partition polygon itself is always coincident.
+
+Strategies choose each node's plane:
+
+- ``first``: the course: the first polygon of the node's list.
+- ``least_splits`` / ``balanced`` / ``mixed``: score ``candidates`` polygons spread evenly over
+  the node's list against every polygon of the list and take the lowest
+  ``weight * splits + (1 - weight) * |front - back|`` (``least_splits`` is weight 1 with ties
+  broken by balance, ``balanced`` weight 0 with ties broken by splits); a split polygon counts
+  on both sides.
+- ``axis``: an axis-aligned plane at the median of the polygons' centres along the axis where
+  they spread most (the course's figure 2.8), while a node has more than ``leaf_size`` polygons
+  and is shallower than ``axis_depth``; below that the first polygon's plane, so that every
+  leaf still orders its polygons.  Polygons on an axis plane stay at that node.
+
+Nodes are renumbered in preorder (node, front subtree, back subtree) at the end, which is what
+lets a traversal order be computed without walking the tree (see ``bsp``).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .polygons import PolygonSoup, csr_take, split_convex
+
+__all__ = ["STRATEGIES", "build_arrays"]
+
+STRATEGIES = ("first", "least_splits", "balanced", "mixed", "axis")
+EVAL_SAMPLE = 256  # polygons of a node each candidate plane is scored against
+
+
+def _group_starts(node):
+    """Starts of the runs of equal values in a grouped array, and the run lengths."""
+    starts = np.flatnonzero(np.r_[True, node[1:] != node[:-1]])
+    counts = np.diff(np.r_[starts, len(node)])
+    return starts, counts
+
+
+def _classify(pos, off, idx, planes_per_poly, eps):
+    """Per-corner signed distances (0 within eps) and per-polygon max/min."""
+    lens = np.diff(off)
+    pl = np.repeat(planes_per_poly, lens, axis=0)
+    s = np.einsum("ij,ij->i", pos[idx], pl[:, :3]) + pl[:, 3]
+    s[np.abs(s) <= eps] = 0.0
+    return s, np.maximum.reduceat(s, off[:-1]), np.minimum.reduceat(s, off[:-1])
+
+
+def _padded_corners(pos, off, idx):
+    """``(n, K, 3)`` corners of CSR polygons, short ones padded with their last corner."""
+    lens = np.diff(off)
+    k = int(lens.max())
+    cidx = off[:-1, None] + np.minimum(np.arange(k)[None, :], lens[:, None] - 1)
+    return pos[idx[cidx]]
+
+
+def _scored_planes(pos, off, idx, plane, gstart, gcount, strategy, weight, candidates, eps,
+                   sample=EVAL_SAMPLE):
+    """Index (into the working list) of the best of up to ``candidates`` polygons per group,
+    each scored against up to ``sample`` polygons of its group (both spread evenly).
+
+    Every evaluated polygon meets its group's candidate planes in one batched product
+    ``(corners, 3) @ (3, candidates)``; groups with fewer candidates repeat their last one."""
+    g = len(gstart)
+    c = int(min(candidates, gcount.max()))
+    nc = np.minimum(gcount, c)
+    j = np.arange(c)
+    cand = gstart[:, None] + (np.minimum(j[None, :], nc[:, None] - 1) * gcount[:, None]
+                              ) // nc[:, None]  # (g, c), evenly spread over each list
+    ne = np.minimum(gcount, sample)
+    estart = np.zeros(g + 1, dtype=np.int64)
+    np.cumsum(ne, out=estart[1:])
+    eg = np.repeat(np.arange(g), ne)
+    ej = np.arange(estart[-1]) - estart[:-1][eg]
+    ev = gstart[eg] + (ej * gcount[eg]) // ne[eg]
+    corners = _padded_corners(pos, off, idx)[ev]  # (e, K, 3)
+    cpl = plane[cand][eg]  # (e, c, 4)
+    s = np.matmul(corners, cpl[:, :, :3].transpose(0, 2, 1)) + cpl[:, None, :, 3]  # (e, K, c)
+    pos_n = s.max(axis=1) > eps
+    neg_n = s.min(axis=1) < -eps
+    splits = np.add.reduceat(pos_n & neg_n, estart[:-1], axis=0)  # (g, c)
+    front = np.add.reduceat(pos_n, estart[:-1], axis=0)
+    back = np.add.reduceat(neg_n, estart[:-1], axis=0)
+    imbalance = np.abs(front - back)
+    big = float(len(off))
+    if strategy == "least_splits":
+        score = splits * big + imbalance
+    elif strategy == "balanced":
+        score = imbalance * big + splits
+    else:
+        score = weight * splits + (1.0 - weight) * imbalance
+    best = np.argmin(score, axis=1)  # the first of the lowest
+    return cand[np.arange(g), best]
+
+
+def _axis_planes(pos, off, idx, gstart, gcount):
+    """Median axis-aligned plane per group, or NaN rows where the centres do not spread."""
+    lens = np.diff(off)
+    p = pos[idx]
+    poly = np.repeat(np.arange(len(lens)), lens)
+    cen = np.stack([np.bincount(poly, p[:, k], minlength=len(lens)) for k in range(3)], 1)
+    cen /= lens[:, None]
+    g = len(gstart)
+    spread = np.maximum.reduceat(cen, gstart) - np.minimum.reduceat(cen, gstart)
+    axis = np.argmax(spread, axis=1)
+    pgroup = np.repeat(np.arange(g), gcount)
+    val = cen[np.arange(len(lens)), axis[pgroup]]
+    order = np.lexsort((val, pgroup))
+    mid = val[order[gstart + gcount // 2]]
+    out = np.zeros((g, 4))
+    out[np.arange(g), axis] = 1.0
+    out[:, 3] = -mid
+    out[spread.max(axis=1) <= 0] = np.nan
+    return out
+
+
+def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16, eps=None,
+                 leaf_size=2, axis_depth=None):
+    """The tree as a dict of flat arrays (see ``bsp.BSPTree`` for their meaning)."""
+    t0 = time.perf_counter()
+    if strategy not in STRATEGIES:
+        raise ValueError(f"BSP strategy must be one of {', '.join(STRATEGIES)}, not {strategy!r}")
+    if not 0.0 <= float(weight) <= 1.0:
+        raise ValueError(f"BSP weight must be between 0 and 1, not {weight!r}")
+    if int(candidates) < 1:
+        raise ValueError(f"BSP candidates must be at least 1, not {candidates!r}")
+    n_in = soup.polygon_count
+    pos = np.array(soup.positions, dtype=np.float64)
+    attr = np.array(soup.attributes, dtype=np.float64)
+    if eps is None:
+        ext = float(np.ptp(pos, axis=0).max()) if len(pos) else 1.0
+        eps = 1e-7 * max(ext, 1e-12)
+    eps = float(eps)
+    if not eps >= 0:
+        raise ValueError(f"BSP eps must be >= 0, not {eps!r}")
+    if axis_depth is None:
+        axis_depth = int(np.ceil(np.log2(max(n_in, 2)))) + 2
+    # working set, grouped by node in list order
+    w_off, w_idx = np.array(soup.offsets), np.array(soup.indices)
+    w_origin = np.arange(n_in, dtype=np.int64)
+    w_node = np.zeros(n_in, dtype=np.int64)
+    in_plane = np.asarray(soup.plane)
+    planes, parent, depth_of, is_front = [], [], [], []  # per node, BFS ids (level order)
+    n_nodes = 1 if n_in else 0
+    parent.append(np.full(n_nodes, -1, dtype=np.int64))
+    depth_of.append(np.zeros(n_nodes, dtype=np.int64))
+    is_front.append(np.zeros(n_nodes, dtype=bool))
+    out_off, out_idx, out_origin, out_node = [], [], [], []
+    splits, level = 0, 0
+    while len(w_origin):
+        gstart, gcount = _group_starts(w_node)
+        gnode = w_node[gstart]
+        g = len(gstart)
+        pgroup = np.repeat(np.arange(g), gcount)
+        splitter = gstart.copy()  # "first"
+        gplane = in_plane[w_origin[splitter]]
+        if strategy in ("least_splits", "balanced", "mixed"):
+            if (gcount > 1).any():
+                splitter = _scored_planes(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount,
+                                          strategy, float(weight), int(candidates), eps)
+                gplane = in_plane[w_origin[splitter]]
+        elif strategy == "axis" and level < axis_depth:
+            big = gcount > leaf_size
+            if big.any():
+                sel = np.flatnonzero(big)
+                sub = np.flatnonzero(np.isin(pgroup, sel))
+                so, si = csr_take(w_off, w_idx, sub)
+                _, gc2 = _group_starts(pgroup[sub])
+                ap = _axis_planes(pos, so, si, np.r_[0, np.cumsum(gc2)[:-1]], gc2)
+                ok = ~np.isnan(ap[:, 0])
+                gplane = gplane.copy()
+                gplane[sel[ok]] = ap[ok]
+                splitter = splitter.copy()
+                splitter[sel[ok]] = -1
+        planes.append((gnode, gplane))
+        pp = gplane[pgroup]
+        s, smax, smin = _classify(pos, w_off, w_idx, pp, eps)
+        is_split = np.zeros(len(w_origin), dtype=bool)
+        is_split[splitter[splitter >= 0]] = True
+        coin = ((smax == 0) & (smin == 0)) | is_split
+        span = (smax > 0) & (smin < 0) & ~coin
+        front = (smin >= 0) & (smax > 0) & ~coin
+        back = (smax <= 0) & (smin < 0) & ~coin
+        # the node's own polygons
+        ci = np.flatnonzero(coin)
+        o, x = csr_take(w_off, w_idx, ci)
+        out_off.append(np.diff(o))
+        out_idx.append(x)
+        out_origin.append(w_origin[ci])
+        out_node.append(w_node[ci])
+        # children
+        has_f = np.bincount(pgroup, front | span, minlength=g) > 0
+        has_b = np.bincount(pgroup, back | span, minlength=g) > 0
+        nf, nb = int(has_f.sum()), int(has_b.sum())
+        f_id = np.where(has_f, n_nodes + np.cumsum(has_f) - 1, -1)
+        b_id = np.where(has_b, n_nodes + nf + np.cumsum(has_b) - 1, -1)
+        n_nodes += nf + nb
+        parent.append(np.concatenate([gnode[has_f], gnode[has_b]]))
+        is_front.append(np.r_[np.ones(nf, bool), np.zeros(nb, bool)])
+        depth_of.append(np.full(nf + nb, level + 1, dtype=np.int64))
+        # split the spanning polygons of the whole level at once
+        sp = np.flatnonzero(span)
+        parts_off, parts_idx, parts_child, parts_key, parts_origin = [], [], [], [], []
+        for mask, ids in ((front, f_id), (back, b_id)):
+            wi = np.flatnonzero(mask)
+            o, x = csr_take(w_off, w_idx, wi)
+            parts_off.append(np.diff(o))
+            parts_idx.append(x)
+            parts_child.append(ids[pgroup[wi]])
+            parts_key.append(wi)
+            parts_origin.append(w_origin[wi])
+        if len(sp):
+            so, si = csr_take(w_off, w_idx, sp)
+            sub_s = s[np.repeat(w_off[:-1][sp] - so[:-1], np.diff(so)) + np.arange(len(si))]
+            npos, nattr, (fo, fi), (bo, bi) = split_convex(pos, attr, so, si, sub_s)
+            pos = np.concatenate([pos, npos])
+            attr = np.concatenate([attr, nattr])
+            splits += len(sp)
+            for (po, pi), ids in (((fo, fi), f_id), ((bo, bi), b_id)):
+                parts_off.append(np.diff(po))
+                parts_idx.append(pi)
+                parts_child.append(ids[pgroup[sp]])
+                parts_key.append(sp)
+                parts_origin.append(w_origin[sp])
+        lens = np.concatenate(parts_off)
+        allo = np.zeros(len(lens) + 1, dtype=np.int64)
+        np.cumsum(lens, out=allo[1:])
+        alli = np.concatenate(parts_idx)
+        child = np.concatenate(parts_child)
+        order = np.lexsort((np.concatenate(parts_key), child))
+        w_off, w_idx = csr_take(allo, alli, order)
+        w_node = child[order]
+        w_origin = np.concatenate(parts_origin)[order]
+        level += 1
+    return _finish(soup, pos, attr, n_nodes, planes, parent, is_front, depth_of, out_off,
+                   out_idx, out_origin, out_node, dict(
+                       strategy=strategy, polygons_in=n_in, splits=splits, eps=eps,
+                       seconds=0.0), t0)
+
+
+def _finish(soup, pos, attr, n, planes, parent, is_front, depth_of, out_off, out_idx,
+            out_origin, out_node, stats, t0):
+    plane = np.zeros((n, 4))
+    for nodes, pl in planes:
+        plane[nodes] = pl
+    par = np.concatenate(parent) if n else np.zeros(0, np.int64)
+    isf = np.concatenate(is_front) if n else np.zeros(0, bool)
+    dep = np.concatenate(depth_of) if n else np.zeros(0, np.int64)
+    # preorder renumbering: subtree sizes bottom-up, then positions top-down (BFS ids grow
+    # with depth, so one pass each way over the ids in order is a pass over the levels)
+    size = np.ones(n, dtype=np.int64)
+    front_child = np.full(n, -1, dtype=np.int64)
+    back_child = np.full(n, -1, dtype=np.int64)
+    kid = np.arange(1, n)
+    front_child[par[kid][isf[kid]]] = kid[isf[kid]]
+    back_child[par[kid][~isf[kid]]] = kid[~isf[kid]]
+    maxd = int(dep.max()) if n else -1
+    cuts = np.searchsorted(dep, np.arange(maxd + 2))  # BFS ids are sorted by depth
+    by_depth = [np.arange(cuts[d], cuts[d + 1]) for d in range(maxd + 1)]
+    for ids in reversed(by_depth[1:]):
+        np.add.at(size, par[ids], size[ids])
+    pre = np.zeros(n, dtype=np.int64)
+    for ids in by_depth[1:]:
+        p = par[ids]
+        fsize = np.where(front_child[p] >= 0, size[np.maximum(front_child[p], 0)], 0)
+        pre[ids] = pre[p] + 1 + np.where(isf[ids], 0, fsize)
+    inv = np.empty(n, dtype=np.int64)
+    inv[pre] = np.arange(n)
+
+    def renum(a):
+        return np.where(a >= 0, pre[np.maximum(a, 0)], -1)
+
+    tree = dict(plane=plane[inv], front=renum(front_child)[inv], back=renum(back_child)[inv],
+                parent=renum(par)[inv], depth=dep[inv], end=(pre + size)[inv])
+    lens = np.concatenate(out_off) if out_off else np.zeros(0, np.int64)
+    fo = np.zeros(len(lens) + 1, dtype=np.int64)
+    np.cumsum(lens, out=fo[1:])
+    fi = np.concatenate(out_idx) if out_idx else np.zeros(0, np.int64)
+    origin = np.concatenate(out_origin) if out_origin else np.zeros(0, np.int64)
+    fnode = pre[np.concatenate(out_node)] if out_node else np.zeros(0, np.int64)
+    order = np.argsort(fnode, kind="stable")
+    fo, fi = csr_take(fo, fi, order)
+    origin, fnode = origin[order], fnode[order]
+    node_off = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(fnode, minlength=n), out=node_off[1:])
+    # drop vertices no fragment uses (split corners of pieces that were split again)
+    used = np.zeros(len(pos), dtype=bool)
+    used[fi] = True
+    remap = np.cumsum(used) - 1
+    frag = PolygonSoup.from_arrays(pos[used], fo, remap[fi], attr[used],
+                                   soup.owner[origin], soup.source[origin], origin,
+                                   soup.layout, plane=soup.plane[origin])
+    tree.update(node_offsets=node_off, fragments=frag, fragment_node=fnode)
+    stats.update(nodes=n, depth=maxd + 1, polygons_out=frag.polygon_count)
+    stats["seconds"] = time.perf_counter() - t0
+    tree["stats"] = stats
+    return tree
