@@ -73,43 +73,19 @@ class PainterModel:
         self.tri_world, self.tri_instance = tri_world, tri_instance
         self.poly_offsets = poly_offsets
         self.tree = None  # the BSP tree, for mode bsp
+        self.soup = None  # the polygons (a BSP's fragments for mode bsp)
         self.centroids = tri_world.mean(axis=1) if len(tri_world) else np.zeros((0, 3))
 
     @property
     def triangle_count(self) -> int:
         return len(self.tri_slot)
 
-    # from the render list's own meshes (depth sort) ---------------------------------------------
+    # from a polygon soup (renderer.spatial.polygons) -------------------------------------------
     @classmethod
-    def from_groups(cls, groups, world: np.ndarray) -> PainterModel:
-        slots, tslot, tlocal, tworld, tinst = [], [], [], [], []
-        for g in groups:
-            m = g.mesh
-            if m.mode != "triangles" or not m.triangle_count or not g.instances:
-                continue
-            idx = np.asarray(m.indices, dtype=np.int64)
-            t, k = len(idx), len(g.instances)
-            inst = np.asarray(g.instances, dtype=np.int64)
-            arrays = {name: np.tile(arr[idx].reshape(-1, arr.shape[1]), (k, 1))
-                      for name, arr in _mesh_arrays(m).items()}
-            rows = np.repeat(g.instance_data(world, with_normals=True), 3 * t, axis=0)
-            w = world[inst]
-            local = m.positions[idx].astype(np.float64)  # (t, 3, 3)
-            wt = np.einsum("kij,tvj->ktvi", w[:, :3, :3], local) + w[:, None, None, :3, 3]
-            s = len(slots)
-            slots.append(_Slot(g, arrays, rows))
-            tslot.append(np.full(k * t, s, dtype=np.int64))
-            tlocal.append(np.arange(k * t, dtype=np.int64))
-            tworld.append(wt.reshape(-1, 3, 3))
-            tinst.append(np.repeat(inst, t))
-        return cls(slots, *_cat(tslot, tlocal, tworld, tinst))
-
-    # from a BSP tree's fragments ------------------------------------------------------------
-    @classmethod
-    def from_tree(cls, tree, groups, world: np.ndarray) -> PainterModel:
-        """Each fragment of ``tree.polygons`` (world space) drawn by the group of the instance
-        it came from, mapped back into that instance's coordinates."""
-        soup = tree.polygons
+    def from_soup(cls, soup, groups, world: np.ndarray, tree=None) -> PainterModel:
+        """Each polygon of ``soup`` (world space; a BSP tree's fragments when ``tree`` is
+        given) drawn by the draw group of the instance it came from, mapped back into that
+        instance's coordinates; polygons of instances no group draws are left out."""
         where = {}  # instance -> (group index, row)
         tri_groups = []
         for g in groups:
@@ -118,17 +94,18 @@ class PainterModel:
                 tri_groups.append(g)
                 for row, i in enumerate(g.instances):
                     where[int(i)] = (gi, row)
-        tris, tri_poly = tree.triangulate()
+        tris, tri_poly = tree.triangulate() if tree is not None else soup.triangulate()
         tris = np.asarray(tris, dtype=np.int64).reshape(-1, 3)
         tri_poly = np.asarray(tri_poly, dtype=np.int64)
         owner = np.asarray(soup.owner, dtype=np.int64)[tri_poly]
-        keep = np.array([int(o) in where for o in owner], dtype=bool) if len(owner) else np.zeros(0, bool)
+        found = [where.get(int(o)) for o in owner]
+        keep = np.array([f is not None for f in found], dtype=bool)
         tris, tri_poly, owner = tris[keep], tri_poly[keep], owner[keep]
-        gidx = np.array([where[int(o)][0] for o in owner], dtype=np.int64)
-        rowi = np.array([where[int(o)][1] for o in owner], dtype=np.int64)
+        gidx = np.array([f[0] for f in found if f is not None], dtype=np.int64)
+        rowi = np.array([f[1] for f in found if f is not None], dtype=np.int64)
         pos = np.asarray(soup.positions, dtype=np.float64)
-        attrs = soup.attributes  # name -> (V, k) world-space vertex attributes
-        slots, slot_of = [], {}
+        attrs = {name: soup.attributes[:, a:b] for name, (a, b) in soup.layout.items()}
+        slots = []
         tslot = np.empty(len(tris), dtype=np.int64)
         tlocal = np.empty(len(tris), dtype=np.int64)
         for gi, g in enumerate(tri_groups):
@@ -138,46 +115,50 @@ class PainterModel:
             vid = tris[sel].ravel()  # (3n,)
             vinst = np.repeat(np.asarray(g.instances, dtype=np.int64)[rowi[sel]], 3)
             w = world[vinst]  # (3n, 4, 4)
-            inv = np.linalg.inv(w)
-            p = np.einsum("nij,nj->ni", inv[:, :3, :3], pos[vid]) + inv[:, :3, 3]
-            arrays = {"positions": p}
-            mesh_has = _mesh_arrays(g.mesh)
-            if "normals" in mesh_has and "normals" in attrs:
-                n = np.einsum("nji,nj->ni", w[:, :3, :3], attrs["normals"][vid])  # W^T n
+            inv = np.linalg.pinv(w)  # (a flattened instance draws nothing either way)
+            arrays = {"positions": np.einsum("nij,nj->ni", inv[:, :3, :3], pos[vid]) + inv[:, :3, 3]}
+            mesh = _mesh_arrays(g.mesh)
+            if "normals" in mesh and "normal" in attrs:
+                n = np.einsum("nji,nj->ni", w[:, :3, :3], attrs["normal"][vid])  # W^T n
                 arrays["normals"] = n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
-            for name in ("uvs", "colors"):
-                if name in mesh_has and name in attrs:
-                    arrays[name] = attrs[name][vid]
-            data = g.instance_data(world, with_normals=True)
-            rows = np.repeat(data[rowi[sel]], 3, axis=0)
-            s = slot_of[gi] = len(slots)
-            slots.append(_Slot(g, arrays, rows))
-            tslot[sel] = s
+            for name, key in (("uvs", "uv"), ("colors", "color")):
+                if name in mesh and key in attrs:
+                    arrays[name] = attrs[key][vid]
+            rows = np.repeat(g.instance_data(world, with_normals=True)[rowi[sel]], 3, axis=0)
+            tslot[sel] = len(slots)
             tlocal[sel] = np.arange(len(sel))
+            slots.append(_Slot(g, arrays, rows))
         tworld = pos[tris] if len(tris) else np.zeros((0, 3, 3))
-        # the triangles of each polygon (CSR over polygons, in triangle order)
+        # the triangles of each polygon, contiguous (CSR over the soup's polygons)
         order = np.argsort(tri_poly, kind="stable")
-        counts = np.bincount(tri_poly, minlength=len(owner) and int(soup.offsets.shape[0] - 1))
+        counts = np.bincount(tri_poly, minlength=soup.polygon_count)
         model = cls(slots, tslot[order], tlocal[order], tworld[order], owner[order],
                     np.concatenate([[0], np.cumsum(counts)]))
-        model.tree = tree
+        model.soup, model.tree = soup, tree
         return model
 
     # per frame ----------------------------------------------------------------------------
     def depth_order(self, view: np.ndarray) -> np.ndarray:
-        """Triangles far to near by the eye-space depth of their centroids (stable)."""
-        z = self.centroids @ view[2, :3] + view[2, 3]
-        return np.argsort(z, kind="stable")
+        """Triangles of the polygons sorted far to near by their centroids' eye depth
+        (``renderer.spatial.polygons.depth_sort``: whole polygons, as the course sorts)."""
+        from ..spatial.polygons import depth_sort
+
+        return self.triangles_of(depth_sort(self.soup, view))
 
     def bsp_order(self, eye: np.ndarray) -> np.ndarray:
         """Triangles in the tree's back-to-front polygon order from ``eye``."""
-        polys = np.asarray(self.tree.back_to_front(eye), dtype=np.int64)
+        return self.triangles_of(self.tree.back_to_front(eye))
+
+    def triangles_of(self, polygons) -> np.ndarray:
+        """The triangles drawing ``polygons`` in that order."""
+        polys = np.asarray(polygons, dtype=np.int64)
         lo, hi = self.poly_offsets[polys], self.poly_offsets[polys + 1]
         n = hi - lo
-        if not n.sum():
+        total = int(n.sum())
+        if not total:
             return np.zeros(0, dtype=np.int64)
         starts = np.repeat(lo - np.concatenate([[0], np.cumsum(n)[:-1]]), n)
-        return starts + np.arange(int(n.sum()))
+        return starts + np.arange(total)
 
 
 def _mesh_arrays(m) -> dict:
@@ -187,14 +168,6 @@ def _mesh_arrays(m) -> dict:
         if a is not None:
             out[name] = a
     return out
-
-
-def _cat(tslot, tlocal, tworld, tinst):
-    if not tslot:
-        z = np.zeros(0, dtype=np.int64)
-        return z, z, np.zeros((0, 3, 3)), z
-    return (np.concatenate(tslot), np.concatenate(tlocal), np.concatenate(tworld),
-            np.concatenate(tinst))
 
 
 class PainterPass(Pass):
@@ -221,20 +194,22 @@ class PainterPass(Pass):
         if self._failed is not None and self._failed[0] == key:
             raise ValueError(self._failed[1])
         if key != self._model_key or self.model is None:
+            from ..spatial.polygons import soup_from_scene
+
+            soup = soup_from_scene(frame.scene)
             if self.mode == "depth_sort":
-                self.model = PainterModel.from_groups(rl.groups, cache.world)
+                self.model = PainterModel.from_soup(soup, rl.groups, cache.world)
             else:
                 from ..spatial.bsp import build_bsp
-                from ..spatial.polygons import soup_from_scene
 
-                soup = soup_from_scene(frame.scene)
                 if soup.polygon_count > BSP_POLYGON_LIMIT:
                     self._failed = (key, (
                         f"BSP painter: the scene has {soup.polygon_count:,} polygons, more than "
                         f"the {BSP_POLYGON_LIMIT:,} a BSP can be built from while drawing; use "
                         "the z-buffer or the depth sort"))
                     raise ValueError(self._failed[1])
-                self.model = PainterModel.from_tree(build_bsp(soup), rl.groups, cache.world)
+                tree = build_bsp(soup)
+                self.model = PainterModel.from_soup(tree.polygons, rl.groups, cache.world, tree)
             self._model_key = key
             self._uploaded = None
         return self.model
