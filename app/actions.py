@@ -227,6 +227,8 @@ def build_menus(win) -> dict:
         grp.addAction(act)
         a[f"volumes_{opt}"] = act
     win.spatial.kind_actions = {k: a[f"volumes_{k}"] for k in ("off", "box", "sphere")}
+    if "culling" in a:  # the panel's check boxes and View > Frustum / Freeze culling agree
+        win.spatial.bind_culling_actions(a["culling"], a.get("freeze_culling"))
     sub.addSeparator()
     a["spatial_panel"] = _act(win, sub, "Spatial &panel (culling, depth, last pick)", win.show_spatial)
     # -- end of bounding volumes

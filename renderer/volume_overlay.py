@@ -24,22 +24,31 @@ from . import math as fm
 from .geometry import MeshData
 from .scene import Geometry, Group, RenderState, Scene
 
-__all__ = ["BOX_EDGES", "DEPTH_COLORS", "FROZEN_COLOR", "KINDS", "VolumeOverlay", "box_corners",
-           "boxes_mesh", "depth_color", "frustum_corners", "frustum_mesh", "spheres_mesh"]
+__all__ = ["BOX_EDGES", "DEPTH_COLORS", "KINDS", "VolumeOverlay", "box_corners", "contrast_color",
+           "boxes_mesh", "depth_color", "frustum_corners", "frustum_mesh", "spheres_mesh",
+           "volumes_mesh"]
 
 KINDS = ("off", "box", "sphere")
 BOX_EDGES = np.array([(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4),
                       (0, 4), (1, 5), (2, 6), (3, 7)], dtype=np.int64)
 BOX_EDGES.flags.writeable = False
 _CORNER_BITS = np.array([((c >> 2) & 1, (c >> 1) & 1, c & 1) for c in range(8)], dtype=np.int64)
-# depth 0 (the root) warm, deeper levels round the hue circle; a mesh's BVH levels continue it
+# depth 0 (the root) amber, deeper levels round the hue circle (a mesh's BVH levels go on round
+# it); mid-bright, saturated colours that read on a black and on a white background alike, and
+# none the selection's orange
 DEPTH_COLORS = np.array([
-    (1.00, 0.85, 0.20, 1.0), (0.30, 0.85, 1.00, 1.0), (1.00, 0.40, 0.70, 1.0),
-    (0.45, 1.00, 0.45, 1.0), (1.00, 0.55, 0.15, 1.0), (0.60, 0.55, 1.00, 1.0),
-    (0.20, 1.00, 0.85, 1.0), (1.00, 0.30, 0.30, 1.0),
+    (0.90, 0.62, 0.00, 1.0), (0.00, 0.55, 0.90, 1.0), (0.90, 0.20, 0.60, 1.0),
+    (0.15, 0.70, 0.15, 1.0), (0.55, 0.35, 0.95, 1.0), (0.00, 0.65, 0.60, 1.0),
+    (0.85, 0.15, 0.15, 1.0), (0.55, 0.55, 0.00, 1.0),
 ])
 DEPTH_COLORS.flags.writeable = False
-FROZEN_COLOR = (1.0, 1.0, 1.0, 1.0)
+
+
+def contrast_color(background) -> tuple:
+    """Black on a light ``background`` (RGB or RGBA), white on a dark one: the frozen frustum's
+    colour, which must read whatever the scene's clear colour is."""
+    r, g, b = (float(x) for x in tuple(background)[:3])
+    return (0.0, 0.0, 0.0, 1.0) if 0.2126 * r + 0.7152 * g + 0.0722 * b > 0.5 else (1.0, 1.0, 1.0, 1.0)
 
 
 def depth_color(depth) -> np.ndarray:
@@ -143,26 +152,22 @@ def frustum_mesh(viewproj, name="frozen frustum") -> MeshData:
     return MeshData(pts, BOX_EDGES, mode="lines", name=name)
 
 
-def _volumes_of(source, depth: int, kind: str):
-    """``(mesh or None, count)`` of the volumes ``source.volumes(depth, kind)`` returns."""
-    vols = source.volumes(depth, kind=kind)
-    depths = getattr(vols, "depth", None)
-    depths = depth if depths is None else np.asarray(depths)
-    if kind == "box":
-        corners = np.asarray(vols.corners)
-        return boxes_mesh(corners, depths), len(corners)
-    center, radius = np.asarray(vols.center), np.asarray(vols.radius)
-    return spheres_mesh(center, radius, depths), len(radius)
+def volumes_mesh(vols, depth: int) -> MeshData | None:
+    """The line mesh of ``vols`` (a ``renderer.spatial.scenebvh.Volumes``: oriented boxes
+    ``matrix @ (lo..hi)`` or spheres ``center``/``radius``), coloured for ``depth``."""
+    if vols.kind == "box":
+        return boxes_mesh(box_corners(vols.lo, vols.hi, vols.matrix), depth)
+    return spheres_mesh(vols.center, vols.radius, depth)
 
 
 class VolumeOverlay:
     """The overlay scene: the volumes at ``depth`` of kind ``kind`` (``"off"``, ``"box"`` or
     ``"sphere"``) and the frozen frustum, rebuilt only when one of them changed.
 
-    ``update(source, key, frozen)`` takes the volumes' source (anything with ``volumes(depth,
-    kind=)`` returning ``corners`` (k, 8, 3) for boxes or ``center`` (k, 3) and ``radius`` (k,)
-    for spheres, and optionally ``depth`` (k,)), a hashable ``key`` that changes whenever the
-    source's volumes do (the document's versions), and the frozen ``projection @ view`` or None.
+    ``update(source, key, frozen)`` takes the volumes' source (a ``SceneBVH``, refitted: its
+    ``volumes(depth, kind=)``), a hashable ``key`` that changes whenever the source's volumes
+    do (the document's versions), and the frozen ``projection @ view`` or None.  ``volumes``
+    keeps what was drawn (the ``Volumes``), ``count`` how many.
     """
 
     def __init__(self):
@@ -174,6 +179,7 @@ class VolumeOverlay:
         self.depth = 0
         self.count = 0  # volumes drawn
         self.rebuilds = 0
+        self.volumes = None  # the Volumes drawn (None: none asked for)
         self.mesh: MeshData | None = None  # the volumes' line mesh (None: none drawn)
         self.frozen_mesh: MeshData | None = None
         self._key = None
@@ -190,24 +196,28 @@ class VolumeOverlay:
     def empty(self) -> bool:
         return self.mesh is None and self.frozen_mesh is None
 
-    def update(self, source, key=None, frozen=None) -> bool:
-        """Rebuild if anything shown changed; returns whether it rebuilt."""
+    def update(self, source, key=None, frozen=None, background=(0.0, 0.0, 0.0)) -> bool:
+        """Rebuild if anything shown changed; returns whether it rebuilt.  The frozen frustum
+        is drawn black on a light ``background`` (the scene's clear colour), white on a dark."""
         fz = None if frozen is None else np.asarray(frozen, dtype=np.float64)
-        full = (self.kind, self.depth, id(source), key, None if fz is None else fz.tobytes())
+        color = contrast_color(background)
+        full = (self.kind, self.depth, id(source), key, None if fz is None else fz.tobytes(), color)
         if full == self._key:
             return False
         self._key = full
         self.rebuilds += 1
         for c in list(self._root.children):
             self._root.remove_child(c)
-        self.mesh, self.count = None, 0
+        self.mesh, self.count, self.volumes = None, 0, None
         if self.kind != "off" and source is not None:
-            self.mesh, self.count = _volumes_of(source, self.depth, self.kind)
+            self.volumes = source.volumes(self.depth, kind=self.kind)
+            self.count = len(self.volumes)
+            self.mesh = volumes_mesh(self.volumes, self.depth)
         self.frozen_mesh = None if fz is None else frustum_mesh(fz)
         if self.mesh is not None:
             holder = self._root.add_child(RenderState("volumes", line_width=1.5))
             holder.add_child(Geometry(mesh=self.mesh, name="volumes"))
         if self.frozen_mesh is not None:
             holder = self._root.add_child(RenderState("frozen", line_width=2.0))
-            holder.add_child(Geometry(mesh=self.frozen_mesh, name="frozen frustum", color=FROZEN_COLOR))
+            holder.add_child(Geometry(mesh=self.frozen_mesh, name="frozen frustum", color=color))
         return True

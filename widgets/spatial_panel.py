@@ -21,7 +21,15 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
-from PySide6.QtWidgets import QCheckBox, QGroupBox, QLabel, QScrollArea, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QGroupBox,
+    QLabel,
+    QScrollArea,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
 
 from renderer.volume_overlay import VolumeOverlay
 
@@ -46,10 +54,19 @@ def _vec(v) -> str:
     return "(" + ", ".join(f"{float(x):.3f}" for x in np.asarray(v).reshape(-1)[:3]) + ")"
 
 
+def breakable(text: str, longest: int = 16) -> str:
+    """``text`` with zero-width spaces inside words longer than ``longest`` characters, so a
+    word-wrapped label can wrap a long node name instead of cutting it off."""
+    return " ".join(w if len(w) <= longest else "\u200b".join(w) for w in text.split(" "))
+
+
 def _label() -> QLabel:
+    """A value label that wraps, and never widens the dock (a long name with no spaces is cut
+    at the dock's edge, its tooltip has all of it)."""
     lab = QLabel(NO_VALUE)
     lab.setWordWrap(True)
     lab.setTextInteractionFlags(Qt.TextSelectableByMouse)
+    lab.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)
     return lab
 
 
@@ -91,10 +108,12 @@ class SpatialPanel(QScrollArea):
         self.vp = viewport
         # ``source_for(scene)``: the SceneBVH whose volumes are drawn (see ``_source``)
         self._source_for = source_for
-        self._sources: dict = {}
+        self._sources: dict = {}  # scene serial -> the versions the BVH was refitted for
+        self._depths = (None, 0, 0)  # (scene versions, combined depth, scene-graph depth)
         self.overlay = VolumeOverlay()
         self.last_hit = None
         self.kind_actions: dict = {}  # kind -> a checkable QAction (View > Bounding volumes)
+        self._actions: dict = {}  # "culling" / "freeze" -> the View menu's actions, if bound
         self._stats = None
         self._shown_stats = None
         self.setWidgetResizable(True)
@@ -198,19 +217,31 @@ class SpatialPanel(QScrollArea):
         self.culling_note.setText(f"this viewport has no {' or '.join(missing)}" if missing else "")
         self.culling_note.setVisible(bool(missing))
 
-    def _set_culling(self, on: bool) -> None:
-        if hasattr(self.vp, "set_culling"):
-            if not on and self.freeze.isChecked():
-                self._set_freeze(False)
-            self.vp.set_culling(on)
+    def bind_culling_actions(self, culling, freeze=None) -> None:
+        """Drive the View menu's checkable "Frustum culling" / "Freeze culling" actions (whose
+        slots drive the viewport) instead of the viewport itself, and follow them."""
+        self._actions = {"culling": culling, "freeze": freeze}
+        for act in (culling, freeze):
+            if act is not None:
+                act.toggled.connect(self._action_toggled)
+
+    def _action_toggled(self, _on: bool) -> None:
+        self.sync_culling()
+
+    def _drive(self, which: str, on: bool, direct) -> None:
+        act = self._actions.get(which)
+        if act is not None:
+            act.setChecked(on)  # its slot sets the viewport (and the other action)
+        elif direct is not None:
+            direct(on)
         self.sync_culling()
         self.vp.update()
 
+    def _set_culling(self, on: bool) -> None:
+        self._drive("culling", on, getattr(self.vp, "set_culling", None))
+
     def _set_freeze(self, on: bool) -> None:
-        if hasattr(self.vp, "set_freeze_culling"):
-            self.vp.set_freeze_culling(on)
-        self.sync_culling()
-        self.vp.update()
+        self._drive("freeze", on, getattr(self.vp, "set_freeze_culling", None))
 
     # stats --------------------------------------------------------------------------------
     def _frame(self, stats) -> None:
@@ -223,6 +254,7 @@ class SpatialPanel(QScrollArea):
         if st is None or st is self._shown_stats or not self.isVisible():
             return
         self._shown_stats = st
+        self.sync_culling()
         for attr, _text, fmt in STAT_FIELDS:
             v = getattr(st, attr, None)
             self.stat_labels[attr].setText(NO_VALUE if v is None else fmt.format(v))
@@ -230,11 +262,20 @@ class SpatialPanel(QScrollArea):
         self.drawn_label.setText(f"{inst:,} instances, {tris:,} triangles")
         ms = getattr(st, "cull_ms", None)
         self.cull_ms_label.setText(NO_VALUE if ms is None else f"{ms:.2f} ms")
+        self._refresh_depths()
+
+    def _refresh_depths(self) -> None:
+        """The depth spin's range, again when the scene's shape changed (while the dock shows:
+        the deepest level builds the meshes' BVHs)."""
+        scene = self.vp.scene
+        if scene is not None and self.isVisible() and self._depths[0] != _scene_key(scene)[:3]:
+            self._describe_depth()
 
     def showEvent(self, e) -> None:
         super().showEvent(e)
         self._shown_stats = None
         self._show_stats()
+        self._refresh_depths()
 
     # bounding volumes ------------------------------------------------------------------------
     @property
@@ -260,22 +301,20 @@ class SpatialPanel(QScrollArea):
         self.vp.update()
 
     def _source(self, scene):
-        """The SceneBVH of ``scene`` (the one ``source_for`` gives, else one of the panel's own,
-        built on first use and refitted when the scene's matrices change)."""
+        """The scene's one ``SceneBVH`` (the one culling and picking use), refitted when the
+        scene's matrices, state or topology changed since it was last read here."""
         if scene is None:
             return None
-        if self._source_for is not None:
-            return self._source_for(scene)
-        from renderer.spatial.scenebvh import SceneBVH
-
-        entry = self._sources.get(scene.serial)
+        try:  # TODO(merge bvh): the guard goes once renderer.spatial.scenebvh is in
+            from renderer.spatial.scenebvh import scene_bvh
+        except ImportError:
+            return None
+        bvh = scene_bvh(scene)
         key = _scene_key(scene)
-        if entry is None or entry[0] is not scene or entry[1][:3] != key[:3]:
-            self._sources = {scene.serial: (scene, key, SceneBVH(scene))}
-        elif entry[1] != key:
-            entry[2].refit()
-            self._sources[scene.serial] = (scene, key, entry[2])
-        return self._sources[scene.serial][2]
+        if self._sources.get(scene.serial) != key:
+            bvh.refit()
+            self._sources = {scene.serial: key}
+        return bvh
 
     def overlay_scene(self):
         """The overlay Scene for this frame (the viewport's ``extra_overlays`` calls it), or
@@ -288,7 +327,7 @@ class SpatialPanel(QScrollArea):
             return None
         source = self._source(scene) if self.volume_kind != "off" else None
         try:
-            if self.overlay.update(source, _scene_key(scene), frozen):
+            if self.overlay.update(source, _scene_key(scene), frozen, scene.settings.clear_color):
                 QTimer.singleShot(0, self, self._describe_depth)  # (not while painting)
         except ValueError as exc:  # a degenerate scene: say so, draw nothing
             self.count_label.setText(str(exc))
@@ -296,9 +335,17 @@ class SpatialPanel(QScrollArea):
         return None if self.overlay.empty else self.overlay.scene
 
     def max_depth(self) -> int:
-        """The deepest level there is: the scene graph's, then the mesh BVHs' inside it."""
-        src = self._source(self.vp.scene) if self.vp.scene is not None else None
-        return int(getattr(src, "max_depth", 0)) if src is not None else 0
+        """The deepest level there is: the scene graph's, then the mesh BVHs' inside it (kept
+        until the scene's topology or state changes: it builds the meshes' BVHs)."""
+        scene = self.vp.scene
+        if scene is None:
+            return 0
+        key = _scene_key(scene)[:3]
+        if self._depths[0] != key:
+            src = self._source(scene)
+            graph = len(scene.cache.levels) - 1
+            self._depths = (key, graph if src is None else int(src.max_depth()), graph)
+        return self._depths[1]
 
     def _describe_depth(self) -> None:
         top = self.max_depth()
@@ -306,20 +353,21 @@ class SpatialPanel(QScrollArea):
             self.depth.blockSignals(True)
             self.depth.setMaximum(top)
             self.depth.blockSignals(False)
-            if self.overlay.depth > top:
+            if self.overlay.depth != self.depth.value():  # (clamped to the new maximum)
                 self._volumes_edited()
                 return
-        src = self._source(self.vp.scene) if self.vp.scene is not None else None
-        graph = getattr(src, "graph_depth", None)
-        d = self.depth.value()
-        if graph is None:
-            text = f"{d} of {top}"
-        elif d <= graph:
-            text = f"scene graph, level {d} of {graph}"
+        graph, d = self._depths[2], self.depth.value()
+        if d <= graph:
+            text = f"scene graph level {d} of {graph}" + (", and mesh BVH nodes" if d else "")
         else:
-            text = f"mesh BVH, level {d - graph - 1} inside the big meshes"
+            text = f"mesh BVH nodes only (the graph ends at level {graph})"
         self.level_label.setText(text)
-        self.count_label.setText(NO_VALUE if self.volume_kind == "off" else f"{self.overlay.count:,}")
+        vols = self.overlay.volumes
+        if self.volume_kind == "off" or vols is None:
+            self.count_label.setText(NO_VALUE)
+        else:
+            mesh = int(np.count_nonzero(vols.node >= 0))
+            self.count_label.setText(f"{len(vols) - mesh:,} of nodes, {mesh:,} of mesh BVH nodes")
 
     # picking --------------------------------------------------------------------------------
     def _clicked(self, x: float, y: float) -> None:
@@ -336,7 +384,7 @@ class SpatialPanel(QScrollArea):
             lab["node"].setText("nothing under the cursor")
             return
         path = " / ".join(n.name for n in hit.path[1:]) or hit.node.name
-        lab["node"].setText(path)
+        lab["node"].setText(breakable(path))
         lab["node"].setToolTip(path)
         lab["triangle"].setText(f"{hit.triangle:,}")
         lab["point"].setText(_vec(hit.point))
@@ -347,9 +395,10 @@ class SpatialPanel(QScrollArea):
     def clear(self) -> None:
         """A new document: no pick, no volumes of the old scene."""
         self._sources = {}
+        self._depths = (None, 0, 0)
         self.show_hit(None)
         self.pick_labels["node"].setText(NO_VALUE)
-        self._describe_depth()
+        self._refresh_depths()
 
 
 def _scene_key(scene) -> tuple:

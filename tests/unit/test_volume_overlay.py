@@ -3,17 +3,18 @@ lie at the radius, the frozen frustum's corners are the NDC cube's, and the over
 only when what it shows changed."""
 
 import itertools
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from renderer import math as fm
+from renderer.scene import Geometry, Group, Scene, Transform
 from renderer.volume_overlay import (
     BOX_EDGES,
     VolumeOverlay,
     box_corners,
     boxes_mesh,
+    contrast_color,
     depth_color,
     frustum_corners,
     frustum_mesh,
@@ -111,34 +112,93 @@ def test_frustum_corners_are_the_ndc_cube():
         frustum_corners(np.eye(3))
 
 
-class _Source:
-    """A stand-in volume source with fixed volumes (for the cache logic only)."""
+def _scene():
+    """Two levels of transforms over cubes, and a sphere mesh big enough for a mesh BVH."""
+    root = Group("root")
+    arm = root.add_child(Transform(translation=(2, 0, 0), rotation=(0, 30, 45),
+                                   name="arm"))
+    arm.add_child(Geometry("cube", "cube a"))
+    hand = arm.add_child(Transform(translation=(0, 1.5, 0), scale=(1, 2, 0.5), name="hand"))
+    hand.add_child(Geometry("cube", "cube b"))
+    root.add_child(Geometry("sphere", "ball", params={"slices": 40, "stacks": 20}))
+    return Scene(root)
 
-    def __init__(self):
-        self.calls = 0
 
-    def volumes(self, depth, kind="box"):
-        self.calls += 1
-        if kind == "box":
-            return SimpleNamespace(corners=box_corners(np.zeros((depth + 1, 3)), np.ones((depth + 1, 3))))
-        return SimpleNamespace(center=np.zeros((depth + 1, 3)), radius=np.ones(depth + 1))
+def scene_bvh(scene):
+    """The scene's SceneBVH, refitted (skips until renderer.spatial.scenebvh is merged)."""
+    mod = pytest.importorskip("renderer.spatial.scenebvh", reason="needs renderer.spatial.scenebvh (bvh)")
+    bvh = mod.scene_bvh(scene)
+    bvh.refit()
+    return bvh
+
+
+def _corners_brute(vols):
+    """Each box's 8 corners: ``matrix @ (x, y, z, 1)`` for every choice of lo/hi per axis."""
+    out = []
+    for m, lo, hi in zip(vols.matrix, vols.lo, vols.hi, strict=True):
+        out.append([fm.transform_point(m, [(lo, hi)[b][j] for j, b in enumerate(bits)])
+                    for bits in itertools.product((0, 1), repeat=3)])
+    return np.array(out)
+
+
+@pytest.mark.parametrize("depth", [0, 1, 2, 3, 5])
+def test_overlay_boxes_are_the_scene_bvh_volumes(depth):
+    scene = _scene()
+    bvh = scene_bvh(scene)
+    ov = VolumeOverlay()
+    ov.set_view("box", depth)
+    assert ov.update(bvh, key=1)
+    vols = bvh.volumes(depth, kind="box")
+    assert ov.count == len(vols) > 0
+    p = ov.mesh.positions.astype(np.float64).reshape(-1, 8, 3)
+    assert np.allclose(p, _corners_brute(vols), atol=1e-5)
+    assert len(ov.mesh.indices) == 12 * len(vols)
+    assert np.allclose(ov.mesh.colors, depth_color(depth))
+
+
+@pytest.mark.parametrize("depth", [0, 2, 4])
+def test_overlay_spheres_lie_at_the_scene_bvh_radii(depth):
+    scene = _scene()
+    bvh = scene_bvh(scene)
+    ov = VolumeOverlay()
+    ov.set_view("sphere", depth)
+    ov.update(bvh, key=1)
+    vols = bvh.volumes(depth, kind="sphere")
+    assert ov.count == len(vols) > 0
+    p = ov.mesh.positions.astype(np.float64).reshape(len(vols), -1, 3)
+    dist = np.linalg.norm(p - vols.center[:, None], axis=-1)
+    assert np.allclose(dist, vols.radius[:, None], rtol=1e-5, atol=1e-5)
 
 
 def test_overlay_rebuilds_only_when_what_it_shows_changes():
-    src = _Source()
+    scene = _scene()
+    bvh = scene_bvh(scene)
     ov = VolumeOverlay()
-    assert ov.update(src, key=1) and ov.empty and src.calls == 0  # off: nothing asked for
-    ov.set_view("box", 2)
-    assert ov.update(src, key=1) and ov.count == 3 and src.calls == 1
-    assert not ov.update(src, key=1) and src.calls == 1  # same frame again: no work
-    assert ov.update(src, key=2) and src.calls == 2  # the scene moved
-    ov.set_view("sphere", 2)
-    assert ov.update(src, key=2) and ov.mesh is not None and ov.count == 3
+    assert ov.update(bvh, key=1) and ov.empty and ov.volumes is None  # off: nothing asked for
+    ov.set_view("box", 1)
+    assert ov.update(bvh, key=1) and ov.count == len(bvh.volumes(1))
+    first = ov.mesh
+    assert not ov.update(bvh, key=1) and ov.mesh is first  # the same frame again: no work
+    arm = next(n for n in scene.nodes if n.name == "arm")
+    arm.translation = (5, 0, 0)
+    bvh.refit()
+    assert ov.update(bvh, key=2) and ov.mesh is not first  # the scene moved
+    assert np.allclose(ov.mesh.positions.reshape(-1, 8, 3), _corners_brute(bvh.volumes(1)), atol=1e-5)
+    ov.set_view("sphere", 1)
+    assert ov.update(bvh, key=2) and ov.volumes.kind == "sphere"
     vp = fm.perspective(45, 1, 1, 10) @ fm.look_at((0, 0, 5), (0, 0, 0), (0, 1, 0))
-    assert ov.update(src, key=2, frozen=vp) and ov.frozen_mesh is not None
-    assert not ov.update(src, key=2, frozen=vp.copy())
+    assert ov.update(bvh, key=2, frozen=vp) and ov.frozen_mesh is not None
+    assert not ov.update(bvh, key=2, frozen=vp.copy())
     assert len(ov.scene.root.children) == 2
+    ov.set_view("off", 1)
+    assert ov.update(bvh, key=2, frozen=None) and ov.empty and not ov.scene.root.children
     with pytest.raises(ValueError, match="kind"):
         ov.set_view("cone", 1)
     with pytest.raises(ValueError, match="depth"):
         ov.set_view("box", -1)
+
+
+def test_the_frozen_frustum_reads_on_any_background():
+    assert contrast_color((1, 1, 1, 1)) == (0.0, 0.0, 0.0, 1.0)
+    assert contrast_color((0, 0, 0)) == (1.0, 1.0, 1.0, 1.0)
+    assert contrast_color((0.1, 0.2, 0.4, 1)) == (1.0, 1.0, 1.0, 1.0)
