@@ -31,6 +31,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from renderer.spatial.scenebvh import scene_bvh
 from renderer.volume_overlay import VolumeOverlay
 
 from .inputs import Combo, IntSpin
@@ -116,6 +117,7 @@ class SpatialPanel(QScrollArea):
         self._actions: dict = {}  # "culling" / "freeze" -> the View menu's actions, if bound
         self._stats = None
         self._shown_stats = None
+        self.stats_updates = 0  # how often the labels were refreshed
         self.setWidgetResizable(True)
         self.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
         self.setMinimumWidth(220)
@@ -254,6 +256,7 @@ class SpatialPanel(QScrollArea):
         if st is None or st is self._shown_stats or not self.isVisible():
             return
         self._shown_stats = st
+        self.stats_updates += 1
         self.sync_culling()
         for attr, _text, fmt in STAT_FIELDS:
             v = getattr(st, attr, None)
@@ -305,10 +308,6 @@ class SpatialPanel(QScrollArea):
         scene's matrices, state or topology changed since it was last read here."""
         if scene is None:
             return None
-        try:  # TODO(merge bvh): the guard goes once renderer.spatial.scenebvh is in
-            from renderer.spatial.scenebvh import scene_bvh
-        except ImportError:
-            return None
         bvh = scene_bvh(scene)
         key = _scene_key(scene)
         if self._sources.get(scene.serial) != key:
@@ -343,8 +342,7 @@ class SpatialPanel(QScrollArea):
         key = _scene_key(scene)[:3]
         if self._depths[0] != key:
             src = self._source(scene)
-            graph = len(scene.cache.levels) - 1
-            self._depths = (key, graph if src is None else int(src.max_depth()), graph)
+            self._depths = (key, int(src.max_depth()), len(scene.cache.levels) - 1)
         return self._depths[1]
 
     def _describe_depth(self) -> None:

@@ -11,10 +11,9 @@ from PySide6.QtCore import QPoint, QRect, Qt
 from PySide6.QtWidgets import QAbstractSpinBox, QCheckBox, QComboBox, QLabel, QWidget
 
 from renderer import math as fm
-from renderer.scene import Geometry, Group, Scene, Transform
+from renderer.scene import Geometry, Group, Light, Scene, Transform
+from renderer.spatial import scenebvh
 from renderer.volume_overlay import depth_color, frustum_corners
-
-scenebvh = pytest.importorskip("renderer.spatial.scenebvh", reason="needs renderer.spatial.scenebvh (bvh)")
 
 
 def _spatial(win, qtbot):
@@ -31,6 +30,7 @@ def _cubes(n=12, step=3.0):
     """``n`` x ``n`` cubes in rows (one Transform per row, one per cube): a scene whose corner
     view culls most of it."""
     root = Group("cubes")
+    root.add_child(Light("sun", position=(1, 2, 1.5, 0)))
     for i in range(n):
         row = root.add_child(Transform(translation=(0, 0, i * step), name=f"row {i}"))
         for j in range(n):
@@ -188,6 +188,25 @@ def test_culling_and_freeze(qtbot, win):
     _paint(win)
     assert vp.frozen_viewproj is None and vp.last_stats.culled_geometry == 0  # (framed: all in)
     assert panel.overlay_scene() is None and panel.overlay.frozen_mesh is None
+
+
+def test_the_stats_update_at_most_ten_times_a_second(qtbot, win):
+    import time
+
+    panel = _spatial(win, qtbot)
+    qtbot.wait(200)
+    frames, before = 0, panel.stats_updates
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 0.8:
+        win.viewport.repaint()  # a frame: frame_done
+        frames += 1
+        qtbot.wait(5)
+    seconds = time.perf_counter() - t0
+    updates = panel.stats_updates - before
+    assert 1 <= updates <= 10 * seconds + 1, (updates, frames, seconds)
+    assert panel._shown_stats is not None
+    qtbot.wait(150)  # the last frame's stats are shown once the timer fires
+    assert panel._shown_stats is win.viewport.last_stats
 
 
 def test_a_click_shows_its_pick(qtbot, win):

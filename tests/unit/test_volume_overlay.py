@@ -9,6 +9,7 @@ import pytest
 
 from renderer import math as fm
 from renderer.scene import Geometry, Group, Scene, Transform
+from renderer.spatial.scenebvh import scene_bvh
 from renderer.volume_overlay import (
     BOX_EDGES,
     VolumeOverlay,
@@ -124,10 +125,9 @@ def _scene():
     return Scene(root)
 
 
-def scene_bvh(scene):
-    """The scene's SceneBVH, refitted (skips until renderer.spatial.scenebvh is merged)."""
-    mod = pytest.importorskip("renderer.spatial.scenebvh", reason="needs renderer.spatial.scenebvh (bvh)")
-    bvh = mod.scene_bvh(scene)
+def _bvh(scene):
+    """The scene's SceneBVH, refitted."""
+    bvh = scene_bvh(scene)
     bvh.refit()
     return bvh
 
@@ -144,7 +144,7 @@ def _corners_brute(vols):
 @pytest.mark.parametrize("depth", [0, 1, 2, 3, 5])
 def test_overlay_boxes_are_the_scene_bvh_volumes(depth):
     scene = _scene()
-    bvh = scene_bvh(scene)
+    bvh = _bvh(scene)
     ov = VolumeOverlay()
     ov.set_view("box", depth)
     assert ov.update(bvh, key=1)
@@ -159,7 +159,7 @@ def test_overlay_boxes_are_the_scene_bvh_volumes(depth):
 @pytest.mark.parametrize("depth", [0, 2, 4])
 def test_overlay_spheres_lie_at_the_scene_bvh_radii(depth):
     scene = _scene()
-    bvh = scene_bvh(scene)
+    bvh = _bvh(scene)
     ov = VolumeOverlay()
     ov.set_view("sphere", depth)
     ov.update(bvh, key=1)
@@ -172,7 +172,7 @@ def test_overlay_spheres_lie_at_the_scene_bvh_radii(depth):
 
 def test_overlay_rebuilds_only_when_what_it_shows_changes():
     scene = _scene()
-    bvh = scene_bvh(scene)
+    bvh = _bvh(scene)
     ov = VolumeOverlay()
     assert ov.update(bvh, key=1) and ov.empty and ov.volumes is None  # off: nothing asked for
     ov.set_view("box", 1)
