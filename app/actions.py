@@ -220,8 +220,13 @@ def build_menus(win) -> dict:
     # -- bounding volumes (issue 10, course 2.4): the same state as the Spatial dock's "show"
     sub = m.addMenu("Bounding &volumes")
     grp = QActionGroup(win)
+    def show_volumes(kind):
+        win.spatial.set_kind(kind)
+        if kind != "off":  # the dock has the depth to show them at
+            win.show_spatial()
+
     for opt, label in (("off", "off"), ("box", "&boxes"), ("sphere", "&spheres")):
-        act = sub.addAction(label, lambda o=opt: win.spatial.set_kind(o))
+        act = sub.addAction(label, lambda o=opt: show_volumes(o))
         act.setCheckable(True)
         act.setChecked(opt == win.spatial.volume_kind)
         grp.addAction(act)

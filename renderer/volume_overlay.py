@@ -26,7 +26,7 @@ from .scene import Geometry, Group, RenderState, Scene
 
 __all__ = ["BOX_EDGES", "DEPTH_COLORS", "KINDS", "VolumeOverlay", "box_corners", "contrast_color",
            "boxes_mesh", "depth_color", "frustum_corners", "frustum_mesh", "spheres_mesh",
-           "volumes_mesh"]
+           "volumes_mesh", "shown_volumes", "MAX_VOLUMES"]
 
 KINDS = ("off", "box", "sphere")
 BOX_EDGES = np.array([(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4),
@@ -152,12 +152,27 @@ def frustum_mesh(viewproj, name="frozen frustum") -> MeshData:
     return MeshData(pts, BOX_EDGES, mode="lines", name=name)
 
 
-def volumes_mesh(vols, depth: int) -> MeshData | None:
+MAX_VOLUMES = 20_000  # drawn at most (a mesh's deepest BVH level can have 100,000s of leaves)
+SPHERE_VERTICES = 1_000_000  # the circles of all the spheres drawn have at most this many
+
+
+def shown_volumes(count: int, limit: int = MAX_VOLUMES) -> np.ndarray:
+    """Which of ``count`` volumes are drawn: all of them, or ``limit`` spread evenly."""
+    if count <= limit:
+        return np.arange(count)
+    return np.unique(np.linspace(0, count - 1, limit).round().astype(np.int64))
+
+
+def volumes_mesh(vols, depth: int, limit: int = MAX_VOLUMES) -> tuple[MeshData | None, int]:
     """The line mesh of ``vols`` (a ``renderer.spatial.scenebvh.Volumes``: oriented boxes
-    ``matrix @ (lo..hi)`` or spheres ``center``/``radius``), coloured for ``depth``."""
+    ``matrix @ (lo..hi)`` or spheres ``center``/``radius``) coloured for ``depth``, and how many
+    it draws (at most ``limit``, spread evenly over them; circles of fewer segments when there
+    are many spheres)."""
+    pick = shown_volumes(len(vols), limit)
     if vols.kind == "box":
-        return boxes_mesh(box_corners(vols.lo, vols.hi, vols.matrix), depth)
-    return spheres_mesh(vols.center, vols.radius, depth)
+        return boxes_mesh(box_corners(vols.lo[pick], vols.hi[pick], vols.matrix[pick]), depth), len(pick)
+    segments = int(np.clip(SPHERE_VERTICES // max(3 * len(pick), 1), 8, 48))
+    return spheres_mesh(vols.center[pick], vols.radius[pick], depth, segments=segments), len(pick)
 
 
 class VolumeOverlay:
@@ -167,11 +182,13 @@ class VolumeOverlay:
     ``update(source, key, frozen)`` takes the volumes' source (a ``SceneBVH``, refitted: its
     ``volumes(depth, kind=)``), a hashable ``key`` that changes whenever the source's volumes
     do (the document's versions), and the frozen ``projection @ view`` or None.  ``volumes``
-    keeps what was drawn (the ``Volumes``), ``count`` how many.
+    keeps the ``Volumes`` at that depth, ``count`` how many of them are drawn (``limit`` at
+    most).
     """
 
-    def __init__(self):
+    def __init__(self, limit: int = MAX_VOLUMES):
         root = Group("bounding volumes")
+        self.limit = int(limit)
         self.scene = Scene(root)
         self.scene.settings.set_fields(lighting=False)
         self._root = root
@@ -211,8 +228,7 @@ class VolumeOverlay:
         self.mesh, self.count, self.volumes = None, 0, None
         if self.kind != "off" and source is not None:
             self.volumes = source.volumes(self.depth, kind=self.kind)
-            self.count = len(self.volumes)
-            self.mesh = volumes_mesh(self.volumes, self.depth)
+            self.mesh, self.count = volumes_mesh(self.volumes, self.depth, self.limit)
         self.frozen_mesh = None if fz is None else frustum_mesh(fz)
         if self.mesh is not None:
             holder = self._root.add_child(RenderState("volumes", line_width=1.5))

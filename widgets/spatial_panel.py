@@ -365,7 +365,10 @@ class SpatialPanel(QScrollArea):
             self.count_label.setText(NO_VALUE)
         else:
             mesh = int(np.count_nonzero(vols.node >= 0))
-            self.count_label.setText(f"{len(vols) - mesh:,} of nodes, {mesh:,} of mesh BVH nodes")
+            text = f"{len(vols) - mesh:,} of nodes, {mesh:,} of mesh BVH nodes"
+            if self.overlay.count < len(vols):
+                text += f" ({self.overlay.count:,} of them drawn, spread evenly)"
+            self.count_label.setText(text)
 
     # picking --------------------------------------------------------------------------------
     def _clicked(self, x: float, y: float) -> None:

@@ -74,6 +74,9 @@ def _check_overlay(win, kind, depth):
 
 
 def test_volumes_follow_the_panel_and_the_menu_on_example_6(qtbot, win):
+    assert not win.docks[4].isVisible()  # hidden at first
+    win.actions["volumes_box"].trigger()  # the menu shows the dock, for the depth
+    qtbot.waitUntil(lambda: win.spatial.isVisible(), timeout=3000)
     panel = _spatial(win, qtbot)
     top = panel.max_depth()
     assert top == scenebvh.scene_bvh(win.doc.scene).max_depth() > len(win.doc.scene.cache.levels) - 1

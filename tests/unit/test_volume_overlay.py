@@ -19,6 +19,7 @@ from renderer.volume_overlay import (
     depth_color,
     frustum_corners,
     frustum_mesh,
+    shown_volumes,
     spheres_mesh,
 )
 
@@ -202,3 +203,23 @@ def test_the_frozen_frustum_reads_on_any_background():
     assert contrast_color((1, 1, 1, 1)) == (0.0, 0.0, 0.0, 1.0)
     assert contrast_color((0, 0, 0)) == (1.0, 1.0, 1.0, 1.0)
     assert contrast_color((0.1, 0.2, 0.4, 1)) == (1.0, 1.0, 1.0, 1.0)
+
+
+def test_a_deep_mesh_level_draws_at_most_the_limit():
+    """A mesh BVH's deep levels have many nodes: at most ``limit`` are drawn, spread over all."""
+    root = Group("root")
+    root.add_child(Geometry("sphere", "ball", params={"slices": 64, "stacks": 32}))
+    bvh = _bvh(Scene(root))
+    depth = bvh.max_depth()
+    vols = bvh.volumes(depth, kind="box")
+    assert len(vols) > 50
+    ov = VolumeOverlay(limit=50)
+    ov.set_view("box", depth)
+    ov.update(bvh, key=1)
+    assert ov.count == 50 and len(ov.volumes) == len(vols)
+    p = ov.mesh.positions.reshape(-1, 8, 3)
+    assert np.allclose(p, _corners_brute(vols)[shown_volumes(len(vols), 50)], atol=1e-5)
+    assert shown_volumes(len(vols), 50)[[0, -1]].tolist() == [0, len(vols) - 1]
+    ov.set_view("sphere", depth)
+    ov.update(bvh, key=1)
+    assert ov.count == 50
