@@ -82,7 +82,7 @@ def box_corners(lo, hi, matrices=None) -> np.ndarray:
     m = _finite("box matrices", np.reshape(matrices, (-1, 4, 4)), (4, 4))
     if len(m) != len(lo):
         raise ValueError(f"box_corners: {len(m)} matrices for {len(lo)} boxes")
-    return np.einsum("kij,kpj->kpi", m[:, :3, :3], pts) + m[:, None, :3, 3]
+    return np.matmul(pts, m[:, :3, :3].transpose(0, 2, 1)) + m[:, None, :3, 3]  # (matmul: 10x einsum)
 
 
 def _lines(points, edges, colors, name) -> MeshData:
@@ -153,7 +153,7 @@ def frustum_mesh(viewproj, name="frozen frustum") -> MeshData:
 
 
 MAX_VOLUMES = 20_000  # drawn at most (a mesh's deepest BVH level can have 100,000s of leaves)
-SPHERE_VERTICES = 1_000_000  # the circles of all the spheres drawn have at most this many
+SPHERE_VERTICES = 300_000  # the circles of all the spheres drawn have at most this many (8 segments at least)
 
 
 def shown_volumes(count: int, limit: int = MAX_VOLUMES) -> np.ndarray:
