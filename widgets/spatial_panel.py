@@ -356,16 +356,16 @@ class SpatialPanel(QScrollArea):
                 return
         graph, d = self._depths[2], self.depth.value()
         if d <= graph:
-            text = f"scene graph level {d} of {graph}" + (", and mesh BVH nodes" if d else "")
+            text = f"scene graph level {d} of {graph}" + (", and the mesh BVHs above it" if d else "")
         else:
-            text = f"mesh BVH nodes only (the graph ends at level {graph})"
+            text = f"mesh BVH levels (the scene graph ends at {graph})"
         self.level_label.setText(text)
         vols = self.overlay.volumes
         if self.volume_kind == "off" or vols is None:
             self.count_label.setText(NO_VALUE)
         else:
             mesh = int(np.count_nonzero(vols.node >= 0))
-            text = f"{len(vols) - mesh:,} of nodes, {mesh:,} of mesh BVH nodes"
+            text = f"{len(vols) - mesh:,} scene nodes, {mesh:,} mesh BVH nodes"
             if self.overlay.count < len(vols):
                 text += f" ({self.overlay.count:,} of them drawn, spread evenly)"
             self.count_label.setText(text)
