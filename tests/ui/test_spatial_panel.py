@@ -23,7 +23,17 @@ def _spatial(win, qtbot):
 
 
 def _paint(win):
-    win.viewport.repaint()
+    """Draw a frame and wait for it (its stats are new)."""
+    from PySide6.QtTest import QTest
+
+    vp, before = win.viewport, win.viewport.last_stats
+    vp.repaint()
+    for _ in range(300):  # (3 s at most)
+        if vp.last_stats is not before:
+            return
+        vp.update()
+        QTest.qWait(10)
+    raise AssertionError("the viewport drew no frame")
 
 
 def _cubes(n=12, step=3.0):
