@@ -27,7 +27,12 @@ def test_depth_sort_and_compare_views_of_the_cyclic_overlap(qtbot, win, grab, tm
     for k in range(3):  # every pane shows the three polygons
         pane = both[:, k * w // 3:(k + 1) * w // 3]
         assert _colour_share(pane, [int(255 * c) for c in RED[:3]]) > 0.005
-    # a click in a pane picks in that pane's own view: the middle of the red bar in pane 3
+    # a click in a pane picks in that pane's own view: a red pixel of pane 3 is polygon A
+    ys, xs = np.nonzero(np.abs(both[:, 2 * w // 3:].astype(np.int16) - [230, 38, 25]).max(axis=2) < 40)
+    k = len(ys) // 2
+    dpr = win.viewport.devicePixelRatioF()
+    hit = win.viewport.pick_at((2 * w // 3 + xs[k]) / dpr, ys[k] / dpr)
+    assert hit is not None and hit.node.name == "Polygon A"
     win.actions["hidden_surface_zbuffer"].trigger()
     assert "hidden_surface" not in win.viewport.overrides
     assert not any(lab.isVisible() for lab in win.viewport.pane_titles.labels)
