@@ -45,11 +45,12 @@ def test_pick_equals_brute_force_on_random_scenes(seed):
     rng = np.random.default_rng(seed)
     scene, transforms = random_scene(rng, count=16)
     hits = 0
-    for step in range(3):
+    for _ in range(3):
         for o, d in scene_rays(rng, scene, 25):
             fast, slow = pick(scene, o, d), pick_brute(scene, o, d)
             assert same_hit(fast, slow)
-            assert same_hit(pick(scene, o, d, visible_only=False), pick_brute(scene, o, d, visible_only=False))
+            every = pick(scene, o, d, visible_only=False)
+            assert same_hit(every, pick_brute(scene, o, d, visible_only=False))
             if fast is not None:
                 hits += 1
                 u = np.asarray(d) / np.linalg.norm(d)
