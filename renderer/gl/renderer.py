@@ -23,6 +23,8 @@ from OpenGL import GL
 
 from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
+from ..spatial.culling import cull
+from ..spatial.scenebvh import scene_bvh
 from .cullset import cull_orders
 from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
@@ -277,17 +279,14 @@ class Renderer:
     def _cull(self, scene, viewproj: np.ndarray, stats: FrameStats):
         """The culling result for ``viewproj`` (kept while neither the camera nor the scene
         changed, so a still frame costs nothing); its counts go into ``stats``."""
-        try:  # TODO(merge bvh): remove this guard
-            from ..spatial.culling import cull, scene_bvh
-        except ImportError:
-            return None
 
         t0 = _clock()
         cache = scene.cache
         key = (scene.serial, cache.world_version, cache.rebuilds, scene.state_version, viewproj.tobytes())
         last = self._culled.get(scene.serial)
         if last is None or last[0] != key:
-            res = cull(scene_bvh(scene), viewproj)
+            bvh = scene_bvh(scene)
+            res = cull(bvh, viewproj, visible=bvh.visible())
             last = self._culled[scene.serial] = (key, res)
         res = last[1]
         stats.cull_tested, stats.culled_nodes = res.tested, res.culled_nodes
