@@ -122,7 +122,7 @@ class MeshBVH:
     """
 
     def __init__(self, positions, indices, leaf_size: int = 4, bins: int = 16, sample: int = 64,
-                 bottom: int = 64):
+                 bottom: int = 128):
         if int(leaf_size) < 1 or int(bins) < 2 or int(sample) < 2 or int(bottom) < int(leaf_size):
             raise ValueError(f"MeshBVH: leaf_size {leaf_size!r} >= 1, bins {bins!r} >= 2, sample "
                              f"{sample!r} >= 2 and bottom {bottom!r} >= leaf_size are needed")
@@ -140,6 +140,7 @@ class MeshBVH:
         scale = float(np.abs(p).max()) if p.size else 0.0
         self._eps = 1e-9 * (1.0 + scale)  # boxes are tested this much larger
         self._spheres: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._qlo = self._qhi = None
 
     # build ----------------------------------------------------------------------------------
     def _build(self, bins: int, sample: int, bottom: int) -> None:
@@ -299,11 +300,28 @@ class MeshBVH:
             return None
         best_t, best_k = t_max, -1
         front = np.zeros(1, np.int64)
-        eps, p, idx, perm = self._eps, self._p, self._idx, self.triangles
+        p, idx, perm = self._p, self._idx, self.triangles
+        if self._qlo is None:  # inflated boxes, one contiguous row per axis
+            self._qlo = np.ascontiguousarray((self.lo - self._eps).T)
+            self._qhi = np.ascontiguousarray((self.hi + self._eps).T)
+        axes = []
+        for a in range(3):
+            if abs(d[a]) < 1e-300:  # parallel to this slab: in it or not, for every t
+                axes.append((a, None, None, None))
+            else:
+                inv = 1.0 / d[a]
+                near, far = (self._qlo[a], self._qhi[a]) if inv > 0 else (self._qhi[a], self._qlo[a])
+                axes.append((a, near, far, inv))
         while front.size:
-            tmin, tmax = slab(o, d, self.lo[front] - eps, self.hi[front] + eps)
-            keep = (tmax >= np.maximum(tmin, 0.0)) & (tmin <= best_t * (1 + 1e-9) + 1e-12)
-            front = front[keep]
+            tmin = np.zeros(len(front))  # (the ray starts at t = 0)
+            tmax = np.full(len(front), best_t * (1 + 1e-9) + 1e-12)
+            for a, near, far, inv in axes:
+                if inv is None:
+                    tmax[(self._qlo[a][front] > o[a]) | (self._qhi[a][front] < o[a])] = -1.0
+                else:
+                    np.maximum(tmin, (near[front] - o[a]) * inv, out=tmin)
+                    np.minimum(tmax, (far[front] - o[a]) * inv, out=tmax)
+            front = front[tmax >= tmin]
             lf = self.left[front]
             leaves = front[lf < 0]
             if leaves.size:

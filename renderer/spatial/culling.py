@@ -70,16 +70,25 @@ class CullResult:
     drawn_triangles: int
 
 
-def _classify(planes, c, e, rad, mag, empty):
-    """OUTSIDE / INSIDE / STRADDLE for boxes (centre ``c``, half extent ``e``) or, with ``e``
-    None, spheres (centre ``c``, radius ``rad``); ``mag`` scales the rounding tolerance."""
-    n, d = planes[:, :3], planes[:, 3]
-    s = c @ n.T + d  # (k, 6) signed distance of the centre
-    r = e @ np.abs(n).T if e is not None else rad[:, None]  # the volume's reach along each normal
-    tol = _EPS * (1.0 + mag[:, None] + np.abs(d))
-    out = (s + r < -tol).any(axis=1) | empty
-    inside = (s - r >= 0).all(axis=1)
-    return np.where(out, OUTSIDE, np.where(inside, INSIDE, STRADDLE)).astype(np.int8)
+def _classify(planes, cols, empty, kind):
+    """OUTSIDE / INSIDE / STRADDLE per volume; ``cols`` are columns of ``SceneBVH.derived()``
+    (centre x y z, then half extents or radius, then a size for the rounding tolerance)."""
+    x, y, z = cols[0], cols[1], cols[2]
+    tol = _EPS * (1.0 + cols[-1] + np.abs(planes[:, 3]).max())
+    out = empty.copy()
+    inside = np.ones(len(x), bool)
+    for nx, ny, nz, d in planes:  # one plane at a time over (k,) columns: no short-axis reductions
+        s = x * nx + y * ny + z * nz + d  # signed distance of the centre
+        if kind == "box":  # a box reaches sum |n_i| e_i along the normal
+            r = cols[3] * abs(nx) + cols[4] * abs(ny) + cols[5] * abs(nz)
+        else:  # a sphere reaches its radius
+            r = cols[3]
+        out |= s + r < -tol
+        inside &= s - r >= 0
+    res = np.full(len(x), STRADDLE, np.int8)
+    res[inside] = INSIDE
+    res[out] = OUTSIDE
+    return res
 
 
 def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
@@ -114,29 +123,24 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
         if visible.shape != (n,):
             raise ValueError(f"cull: visible has shape {visible.shape}, expected ({n},)")
     dv = bvh.derived()
-    same = dv["same"]
-    if kind == "box":
-        c, e, rad, mag, empty = dv["bc"], dv["be"], None, dv["mag"], dv["empty"]
-    else:
-        c, e, rad, mag = dv["cz"], None, np.maximum(bvh._r, 0.0), dv["smag"]
-        empty = ~(bvh._r >= 0)
+    rows, empty = dv[kind], dv[kind + "_empty"]
     state = np.zeros(n, np.int8)
-    parent = cache.parent
     tested = outside = inside = 0
     for d, idx in enumerate(cache.levels):
         if d == 0:
             cand = idx
         else:
-            ps = state[parent[idx]]
-            state[idx] = np.where(ps == STRADDLE, STRADDLE * same[idx], ps)
-            cand = idx[(ps == STRADDLE) & ~same[idx]]
+            ps = state[dv["parent"][d]]
+            straddle = ps == STRADDLE
+            same = dv["same"][d]
+            state[idx] = np.where(straddle & ~same, OUTSIDE, ps)  # (the tested ones: below)
+            cand = idx[straddle & ~same]
         if visible is not None:
             state[idx[~visible[idx]]] = OUTSIDE
             cand = cand[visible[cand]]
         if not cand.size:
             continue
-        res = _classify(planes, c[cand], None if e is None else e[cand],
-                        None if rad is None else rad[cand], mag[cand], empty[cand])
+        res = _classify(planes, rows[:, cand], empty[cand], kind)
         state[cand] = res
         tested += len(cand)
         outside += int((res == OUTSIDE).sum())

@@ -12,10 +12,13 @@ subtrees have ``lo = inf``, ``hi = -inf``, ``center = 0`` and ``radius = -inf``.
 ``refit()`` follows the course: the instances whose world matrix (or mesh) changed since the
 last refit get tight volumes again, bottom-up; then each such instance whose parent is not
 itself being recomputed is checked against its parent's volume.  Still inside: the hierarchy
-is valid and the refit stops there (``stopped``); outside: the parent is recomputed from its
-children and checked against *its* parent, and so on up (``escaped``).  Parents therefore
-may be looser than tight after a refit (a child moved inwards); ``rebuild()`` recomputes
-everything tightly.  A change of topology rebuilds.
+is valid and the refit stops there (``stopped``); outside (``escaped``): the parent's volume
+grows just enough to take the child's back in (box union; the sphere keeps its centre and
+grows its radius), and the parent is checked against *its* parent, and so on up.  So a
+refit costs the moved instances plus the ancestors they escaped from, never a sweep over
+siblings.  Volumes may be looser than tight after refits (children that moved inwards, a
+sphere off its box's centre); ``rebuild()`` recomputes everything tightly.  A change of
+topology rebuilds.
 
 ``volumes(depth, kind)`` lists the volumes at one depth of the *combined* hierarchy: scene
 levels first (depth = the instance's depth in the graph), then, below each triangle-mesh
@@ -86,12 +89,25 @@ def _mesh_sphere(mesh) -> tuple[np.ndarray, float]:
 def _sigma(m3: np.ndarray) -> np.ndarray:
     """An upper bound of the largest singular value of each (k, 3, 3): the square root of
     Gershgorin's bound on ``A^T A``, exact for ``R @ diag(s)`` (every translate-rotate-scale)."""
-    b = np.matmul(np.swapaxes(m3, 1, 2), m3)
-    return np.sqrt(np.abs(b).sum(axis=2).max(axis=1)) * (1 + 1e-12)
+    a = np.abs(np.einsum("kji,kjl->kil", m3, m3)).reshape(-1, 9)
+    rows = np.maximum(np.maximum(a[:, 0] + a[:, 1] + a[:, 2], a[:, 3] + a[:, 4] + a[:, 5]),
+                      a[:, 6] + a[:, 7] + a[:, 8])
+    return np.sqrt(rows) * (1 + 1e-12)
+
+
+def _all3(b: np.ndarray) -> np.ndarray:
+    """``b.all(axis=1)`` for (k, 3) (numpy's short-axis reductions are slow)."""
+    return b[:, 0] & b[:, 1] & b[:, 2]
+
+
+def _dist(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    d = a - b
+    return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
 
 
 def _apply(m3: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return np.matmul(m3, v[:, :, None])[:, :, 0]
+    """``m3[k] @ v[k]`` for each k (explicit products: no BLAS threads)."""
+    return m3[:, :, 0] * v[:, 0:1] + m3[:, :, 1] * v[:, 1:2] + m3[:, :, 2] * v[:, 2:3]
 
 
 def _ro(a):
@@ -214,32 +230,45 @@ class SceneBVH:
         moved = int(redo.sum())
         recomputed = stopped = escaped = 0
         mark = np.zeros(n, bool)
+        check = np.zeros(n, bool)  # volume changed: is it still inside its parent's?
         parent = cache.parent
-        for d in range(len(cache.levels) - 1, -1, -1):
+        lo, hi, c, r = self._lo, self._hi, self._c, self._r
+        for d in range(len(cache.levels) - 1, 0, -1):
             idx = cache.levels[d]
             sel = idx[redo[idx]]
-            if not sel.size:
+            if sel.size:
+                self._recompute(sel, d, mark)
+                recomputed += len(sel)
+                check[sel] = True
+            chk = idx[check[idx]]
+            if not chk.size:
                 continue
-            self._recompute(sel, d, mark)
-            recomputed += len(sel)
-            if d == 0:
-                continue
-            par = parent[sel]
-            free = ~redo[par]
-            s, p = sel[free], par[free]
+            par = parent[chk]
+            free = ~redo[par]  # (a moved parent is recomputed from its children anyway)
+            s, p = chk[free], par[free]
             inside = self._inside(s, p)
             stopped += int(inside.sum())
-            escaped += int((~inside).sum())
-            redo[p[~inside]] = True
+            out_s, out_p = s[~inside], p[~inside]
+            escaped += len(out_s)
+            if out_s.size:  # the parent grows to take the child back in, then is checked itself
+                np.minimum.at(lo, out_p, lo[out_s])
+                np.maximum.at(hi, out_p, hi[out_s])
+                with np.errstate(invalid="ignore"):
+                    reach = _dist(c[out_s], c[out_p]) + r[out_s]
+                np.maximum.at(r, out_p, reach)
+                check[out_p] = True
+        if redo[0]:
+            self._recompute(cache.levels[0], 0, mark)
+            recomputed += 1
         self.version += 1
         self.stats = RefitStats(False, moved, recomputed, stopped, escaped, time.perf_counter() - t0)
         return self.stats
 
     def _inside(self, child: np.ndarray, par: np.ndarray) -> np.ndarray:
         """Does each child's box and sphere lie inside its parent's?"""
-        box = (self._lo[child] >= self._lo[par]).all(axis=1) & (self._hi[child] <= self._hi[par]).all(axis=1)
+        box = _all3(self._lo[child] >= self._lo[par]) & _all3(self._hi[child] <= self._hi[par])
         with np.errstate(invalid="ignore"):
-            reach = np.linalg.norm(self._c[child] - self._c[par], axis=1) + self._r[child]
+            reach = _dist(self._c[child], self._c[par]) + self._r[child]
             rp = self._r[par]
             sph = (self._r[child] == -np.inf) | (reach <= rp + 1e-12 * (1 + np.abs(rp)))
         return box & sph
@@ -270,31 +299,38 @@ class SceneBVH:
                 p = pc[run]
                 lo[p] = np.minimum(lo[p], np.minimum.reduceat(lo[ch], run, axis=0))
                 hi[p] = np.maximum(hi[p], np.maximum.reduceat(hi[ch], run, axis=0))
-                full = o[np.isfinite(lo[o]).all(axis=1)]
+                full = o[lo[o, 0] < np.inf]
                 c[full] = (lo[full] + hi[full]) * 0.5
                 with np.errstate(invalid="ignore"):
-                    reach = np.linalg.norm(c[ch] - c[pc], axis=1) + r[ch]
+                    reach = _dist(c[ch], c[pc]) + r[ch]
                 reach = np.where(np.isnan(reach), -np.inf, reach)
                 r[p] = np.maximum(r[p], np.maximum.reduceat(reach, run))
 
     def derived(self) -> dict:
-        """Arrays culling needs, made once per ``version``: box centre ``bc`` and half extent
-        ``be`` (0 for empty boxes), ``empty``, ``mag`` (a size for rounding tolerances) and
-        ``same`` (the instance's box and sphere equal its parent's, so the parent's verdict
-        holds for it without a test)."""
+        """Arrays culling needs, made once per ``version``: ``box`` (7, n): per instance
+        centre, half extent and a size for rounding tolerances (zeros for empty boxes);
+        ``sphere`` (5, n): centre, radius, size; the ``*_empty`` flags; and per level the
+        parents and ``same`` (the instance's box and sphere equal its parent's, so the
+        parent's verdict holds for it without a test)."""
         if self._derived_version != self.version:
             lo, hi = self._lo, self._hi
-            empty = ~(lo <= hi).all(axis=1)
+            empty = ~_all3(lo <= hi)
             lo0, hi0 = np.where(empty[:, None], 0.0, lo), np.where(empty[:, None], 0.0, hi)
             bc, be = (lo0 + hi0) * 0.5, (hi0 - lo0) * 0.5
             par = np.maximum(self.cache.parent, 0)
-            same = ((lo == lo[par]).all(axis=1) & (hi == hi[par]).all(axis=1)
-                    & (self._c == self._c[par]).all(axis=1) & (self._r == self._r[par]))
+            same = (_all3(lo == lo[par]) & _all3(hi == hi[par]) & _all3(self._c == self._c[par])
+                    & (self._r == self._r[par]))
             same[self.cache.parent < 0] = False
             cz = np.where(self._r[:, None] >= 0, self._c, 0.0)
-            self._derived = {"bc": bc, "be": be, "empty": empty, "same": same, "cz": cz,
-                             "mag": np.abs(bc).sum(axis=1) + be.sum(axis=1),
-                             "smag": np.abs(cz).sum(axis=1) + np.maximum(self._r, 0.0)}
+            rz = np.maximum(self._r, 0.0)
+            levels = self.cache.levels
+            self._derived = {
+                # per instance [centre, half extent, tolerance size] for one gather + one matmul
+                "box": np.ascontiguousarray(np.vstack([bc.T, be.T, np.abs(bc).sum(axis=1) + be.sum(axis=1)])),
+                "sphere": np.ascontiguousarray(np.vstack([cz.T, rz, np.abs(cz).sum(axis=1) + rz])),
+                "box_empty": empty, "sphere_empty": ~(self._r >= 0),
+                "parent": [self.cache.parent[idx] for idx in levels],
+                "same": [same[idx] for idx in levels]}
             self._derived_version = self.version
         return self._derived
 
