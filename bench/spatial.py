@@ -29,10 +29,20 @@ def _ms(times) -> float:
     return 1e3 * statistics.median(times)
 
 
-def _timed(f, *args):
-    t0 = time.perf_counter()
+CPU: dict[str, list] = {}  # the same timings in process CPU time (the machine may be shared)
+
+
+def _timed(f, *args, key=None):
+    c0, t0 = time.process_time(), time.perf_counter()
     r = f(*args)
-    return r, time.perf_counter() - t0
+    t1, c1 = time.perf_counter(), time.process_time()
+    if key:
+        CPU.setdefault(key, []).append(c1 - c0)
+    return r, t1 - t0
+
+
+def _cpu(key) -> str:
+    return f"CPU {_ms(CPU[key]):.2f} ms" if key in CPU else ""
 
 
 def _rays(rng, eye, radius, count):
@@ -51,7 +61,7 @@ def s2(rays: int = 200, brute: int = 5) -> dict:
     bs = BenchScene("S2")
     scene, _ = frustum_scene.build(bs, LIGHT_DIR)
     mesh = scene.root.children[1].children[0].children[0].mesh
-    _, build = _timed(MeshBVH, mesh.positions, mesh.indices)
+    _, build = _timed(MeshBVH, mesh.positions, mesh.indices, key="build")
     mesh_bvh(mesh)  # the cached one pick uses
     _, eye = bs.camera()[:2], bs.camera()[2]
     rng = np.random.default_rng(2)
@@ -59,7 +69,7 @@ def s2(rays: int = 200, brute: int = 5) -> dict:
     times, hits = [], 0
     rs = _rays(rng, eye, bs.radius, rays)
     for o, d in rs:
-        h, dt = _timed(pick, scene, o, d)
+        h, dt = _timed(pick, scene, o, d, key="s2pick")
         times.append(dt)
         hits += h is not None
     bt, same = [], 0
@@ -85,7 +95,7 @@ def s1(frames: int = 60, moves: int = 15, rays: int = 50) -> dict:
         az = math.radians(45 + 6 * f)
         e = dist * np.array([math.cos(az) * 0.87, math.sin(az) * 0.87, 0.5])
         vp = fm.perspective(45.0, WIDTH / HEIGHT, 1.0, 4 * dist) @ fm.look_at(e, (0, 0, 0), (0, 0, 1))
-        r, dt = _timed(cull, bvh, vp)
+        r, dt = _timed(cull, bvh, vp, key="cull")
         times.append(dt)
         culled.append(r.culled_geometry)
     # refit after moving 1,000 random cubes (a third far enough to escape their parent box)
@@ -101,9 +111,10 @@ def s1(frames: int = 60, moves: int = 15, rays: int = 50) -> dict:
         batch.set(m)
         t0 = time.perf_counter()
         scene.cache.update()
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         stats = bvh.refit()
         t2 = time.perf_counter()
+        CPU.setdefault("refit", []).append(time.process_time() - c1)
         rt.append(t2 - t1)
         rt_all.append(t2 - t0)
         mats[pick_] = m
@@ -111,7 +122,7 @@ def s1(frames: int = 60, moves: int = 15, rays: int = 50) -> dict:
     # picks
     pt, bt = [], []
     for o, d in _rays(rng, eye, bs.radius * 0.7, rays):
-        pt.append(_timed(pick, scene, o, d)[1])
+        pt.append(_timed(pick, scene, o, d, key="s1pick")[1])
         if len(bt) < 5:
             bt.append(_timed(pick_brute, scene, o, d)[1])
     return {"first_fit_ms": 1e3 * first, "cull_ms": _ms(times), "culled": statistics.median(culled),
@@ -122,19 +133,23 @@ def s1(frames: int = 60, moves: int = 15, rays: int = 50) -> dict:
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     a = s2()
-    print(f"spatial S2: mesh BVH build for {a['triangles']:,} triangles: {a['build_s']:.2f} s (target < 2 s)")
+    print("spatial: wall-clock medians (and in process CPU time, which a busy machine inflates less)")
+    print(f"spatial S2: mesh BVH build for {a['triangles']:,} triangles: {a['build_s']:.2f} s "
+          f"(CPU {CPU['build'][0]:.2f} s) (target < 2 s)")
     print(f"spatial S2: pick through the BVH {a['pick_ms']:.2f} ms median over {a['rays']} rays "
-          f"({a['hits']} hit) (target < 10 ms); brute force {a['brute_ms']:.0f} ms "
+          f"({a['hits']} hit; {_cpu('s2pick')}) (target < 10 ms); brute force {a['brute_ms']:.0f} ms "
           f"({a['brute_ms'] / a['pick_ms']:.0f}x slower; {a['same']}/{a['brute']} same triangle)")
     b = s1()
     st = b["stats"]
     print(f"spatial S1: cull {b['n']:,} cubes {b['cull_ms']:.2f} ms per frame, median while orbiting "
-          f"({b['culled']:.0f} cubes culled) (target < 2 ms); first fit {b['first_fit_ms']:.1f} ms")
-    print(f"spatial S1: refit after moving 1,000 cubes {b['refit_ms']:.2f} ms (target < 5 ms); "
+          f"({b['culled']:.0f} cubes culled; {_cpu('cull')}) (target < 2 ms); "
+          f"first fit {b['first_fit_ms']:.1f} ms")
+    print(f"spatial S1: refit after moving 1,000 cubes {b['refit_ms']:.2f} ms ({_cpu('refit')}) "
+          f"(target < 5 ms); "
           f"with the world-matrix refresh {b['refit_all_ms']:.2f} ms; last: {st.recomputed} recomputed, "
           f"{st.stopped} still inside their parent, {st.escaped} escaped; "
           f"tight rebuild {b['rebuild_ms']:.1f} ms")
-    print(f"spatial S1: pick {b['pick_ms']:.2f} ms; brute force {b['brute_ms']:.1f} ms "
+    print(f"spatial S1: pick {b['pick_ms']:.2f} ms ({_cpu('s1pick')}); brute force {b['brute_ms']:.1f} ms "
           f"({b['brute_ms'] / b['pick_ms']:.0f}x slower)")
 
 

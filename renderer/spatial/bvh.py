@@ -151,10 +151,13 @@ class MeshBVH:
             self.lo = self.hi = _ro(np.zeros((0, 3)))
             self.left = self.start = self.count = self.depth = self.triangles = _ro(z)
             return
-        a, b, c = p[idx[:, 0]], p[idx[:, 1]], p[idx[:, 2]]
-        tlo = np.ascontiguousarray(np.minimum(np.minimum(a, b), c).T)  # (3, n)
-        thi = np.ascontiguousarray(np.maximum(np.maximum(a, b), c).T)
-        del a, b, c
+        pt = np.ascontiguousarray(p.T)  # one row per axis: 1-D gathers are the fast ones
+        corner = [np.ascontiguousarray(idx[:, j]) for j in range(3)]
+        tlo, thi = np.empty((3, n)), np.empty((3, n))
+        for ax in range(3):
+            a, b, c = pt[ax][corner[0]], pt[ax][corner[1]], pt[ax][corner[2]]
+            np.minimum(np.minimum(a, b), c, out=tlo[ax])
+            np.maximum(np.maximum(a, b), c, out=thi[ax])
         cen = (tlo + thi) * 0.5
         cen_flat = cen.ravel()
         perm = np.arange(n, dtype=np.int64)
@@ -187,7 +190,10 @@ class MeshBVH:
         roots = np.sort(np.concatenate(roots))
         if roots.size:  # order each bottom subtree's triangles along the Morton curve
             span = np.diff(np.append(roots, n))
-            key = (np.repeat(roots, span) << 30) | _morton(cen[:, perm]).astype(np.int64)
+            rbits = max(1, int(len(roots)).bit_length())
+            bits = max(1, min(16, (62 - rbits) // 3))
+            code = _morton(cen, bits)
+            key = (np.repeat(np.arange(len(roots), dtype=np.int64), span) << (3 * bits)) | code[perm]
             perm = perm[np.argsort(key, kind="stable")]
         self.start = _ro(np.concatenate(lv_start))
         self.count = _ro(np.concatenate(lv_count))
@@ -199,10 +205,14 @@ class MeshBVH:
         lo, hi = np.empty((mcount, 3)), np.empty((mcount, 3))
         leaves = np.flatnonzero(self.left < 0)
         leaves = leaves[np.argsort(self.start[leaves])]  # they tile [0, n) in order
-        lo[leaves] = np.minimum.reduceat(tlo[:, perm], self.start[leaves], axis=1).T
-        hi[leaves] = np.maximum.reduceat(thi[:, perm], self.start[leaves], axis=1).T
+        first = self.start[leaves]
+        for ax in range(3):
+            lo[leaves, ax] = np.minimum.reduceat(tlo[ax][perm], first)
+            hi[leaves, ax] = np.maximum.reduceat(thi[ax][perm], first)
+        offsets = np.cumsum([0] + [len(x) for x in lv_start])
         for d in range(len(lv_start) - 2, -1, -1):
-            nodes = np.flatnonzero((self.depth == d) & (self.left >= 0))
+            nodes = np.arange(offsets[d], offsets[d + 1])
+            nodes = nodes[self.left[nodes] >= 0]
             ch = self.left[nodes]
             lo[nodes] = np.minimum(lo[ch], lo[ch + 1])
             hi[nodes] = np.maximum(hi[ch], hi[ch + 1])
@@ -371,19 +381,22 @@ class MeshBVH:
                 f"depth {self.max_depth})")
 
 
-def _morton(c: np.ndarray) -> np.ndarray:
-    """30-bit Morton codes of points ``c`` (3, n), quantised in their own bounding box."""
-    lo, hi = c.min(axis=1, keepdims=True), c.max(axis=1, keepdims=True)
-    q = ((c - lo) * (1023.0 / np.where(hi > lo, hi - lo, 1.0))).astype(np.int32)
-    out = np.zeros(c.shape[1], np.int32)
-    for j in range(3):
-        v = q[j]
-        v = (v | (v << 16)) & 0x030000FF
-        v = (v | (v << 8)) & 0x0300F00F
-        v = (v | (v << 4)) & 0x030C30C3
-        v = (v | (v << 2)) & 0x09249249
-        out |= v << (2 - j)
+def _spread(bits: int) -> np.ndarray:
+    """``table[v]``: the bits of ``v`` (< 2**bits) moved to every third place."""
+    v = np.arange(1 << bits, dtype=np.int64)
+    out = np.zeros_like(v)
+    for b in range(bits):
+        out |= ((v >> b) & 1) << (3 * b)
     return out
+
+
+def _morton(c: np.ndarray, bits: int) -> np.ndarray:
+    """Morton codes (``3 * bits`` bits) of points ``c`` (3, n), quantised in their bounding box."""
+    lo, hi = c.min(axis=1, keepdims=True), c.max(axis=1, keepdims=True)
+    top = (1 << bits) - 1
+    q = np.minimum(((c - lo) * (top / np.where(hi > lo, hi - lo, 1.0))).astype(np.int64), top)
+    t = _spread(bits)
+    return (t[q[0]] << 2) | (t[q[1]] << 1) | t[q[2]]
 
 
 def _area(box: np.ndarray) -> np.ndarray:
