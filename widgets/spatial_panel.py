@@ -13,8 +13,8 @@ volumes overlay and the last pick.
 - Last pick: the node, triangle, hit point, normal and distance of the last click in the
   viewport (an event filter sees the click; the viewport's own ``pick_at`` finds the hit).
 
-The culling controls need the viewport's ``set_culling`` / ``set_freeze_culling``; where a
-build has none, they are disabled and say so.
+The culling check boxes and View > Frustum culling / Freeze culling drive each other
+(``bind_culling_actions``); the actions' slots set the viewport.
 """
 
 from __future__ import annotations
@@ -104,11 +104,9 @@ class SpatialPanel(QScrollArea):
 
     volumes_changed = Signal(str, int)  # kind, depth
 
-    def __init__(self, viewport, source_for=None, parent=None):
+    def __init__(self, viewport, parent=None):
         super().__init__(parent)
         self.vp = viewport
-        # ``source_for(scene)``: the SceneBVH whose volumes are drawn (see ``_source``)
-        self._source_for = source_for
         self._sources: dict = {}  # scene serial -> the versions the BVH was refitted for
         self._depths = (None, 0, 0)  # (scene versions, combined depth, scene-graph depth)
         self.overlay = VolumeOverlay()
@@ -154,13 +152,10 @@ class SpatialPanel(QScrollArea):
         self.culling.toggled.connect(self._set_culling)
         self.freeze = QCheckBox("freeze culling")
         self.freeze.setToolTip("keep what this camera culls while you orbit away to see it "
-                               "(the frozen frustum is drawn in white)")
+                               "(the frozen camera's frustum is drawn)")
         self.freeze.toggled.connect(self._set_freeze)
-        self.culling_note = QLabel()
-        self.culling_note.setWordWrap(True)
-        self.culling_note.hide()
-        for w in (self.culling, self.freeze, self.culling_note):
-            lay.addWidget(w)
+        lay.addWidget(self.culling)
+        lay.addWidget(self.freeze)
         return box
 
     def _stats_box(self) -> QGroupBox:
@@ -204,20 +199,15 @@ class SpatialPanel(QScrollArea):
 
     # culling ------------------------------------------------------------------------------
     def sync_culling(self) -> None:
-        """The check boxes follow the viewport (disabled where it has no culling)."""
+        """The check boxes follow the viewport (freeze needs culling on)."""
         vp = self.vp
-        has = hasattr(vp, "set_culling")
-        has_freeze = hasattr(vp, "set_freeze_culling")
         for w, on in ((self.culling, bool(getattr(vp, "culling", False))),
                       (self.freeze, getattr(vp, "frozen_viewproj", None) is not None)):
             w.blockSignals(True)
             w.setChecked(on)
             w.blockSignals(False)
-        self.culling.setEnabled(has)
-        self.freeze.setEnabled(has_freeze and self.culling.isChecked())
-        missing = [n for n, ok in (("set_culling", has), ("set_freeze_culling", has_freeze)) if not ok]
-        self.culling_note.setText(f"this viewport has no {' or '.join(missing)}" if missing else "")
-        self.culling_note.setVisible(bool(missing))
+        self.culling.setEnabled(hasattr(vp, "set_culling"))
+        self.freeze.setEnabled(hasattr(vp, "set_freeze_culling") and self.culling.isChecked())
 
     def bind_culling_actions(self, culling, freeze=None) -> None:
         """Drive the View menu's checkable "Frustum culling" / "Freeze culling" actions (whose
