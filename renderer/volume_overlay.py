@@ -153,6 +153,7 @@ def frustum_mesh(viewproj, name="frozen frustum") -> MeshData:
 
 
 MAX_VOLUMES = 20_000  # drawn at most (a mesh's deepest BVH level can have 100,000s of leaves)
+THICK_LINES = 2_000  # up to this many volumes are drawn 1.5 px wide, more 1 px
 SPHERE_VERTICES = 300_000  # the circles of all the spheres drawn have at most this many (8 segments at least)
 
 
@@ -231,7 +232,10 @@ class VolumeOverlay:
             self.mesh, self.count = volumes_mesh(self.volumes, self.depth, self.limit)
         self.frozen_mesh = None if fz is None else frustum_mesh(fz)
         if self.mesh is not None:
-            holder = self._root.add_child(RenderState("volumes", line_width=1.5))
+            # a few volumes in lines thick enough to see; many in thin ones (less clutter, and
+            # Mesa's thin lines take the fast path)
+            width = 1.5 if self.count <= THICK_LINES else 1.0
+            holder = self._root.add_child(RenderState("volumes", line_width=width))
             holder.add_child(Geometry(mesh=self.mesh, name="volumes"))
         if self.frozen_mesh is not None:
             holder = self._root.add_child(RenderState("frozen", line_width=2.0))
