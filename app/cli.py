@@ -5,6 +5,8 @@
                    [--samples 0..16] [--texture-debug off|levels|texel_ratio [--no-legend]]
                    [--time SECONDS]
     frustum examples                           list the built-in course examples
+    frustum export-mesh SCENE --node NAME -o OUT.stl|obj|ply [--world]
+                                               write a geometry's mesh (a CSG node's result)
 
 ``SCENE`` is a scene file (``.json``), a mesh file trimesh reads (``.obj``, ``.stl``, ...), or a
 built-in example as ``example:KEY`` (or just ``KEY``).  Rendering needs no display: it uses a
@@ -288,8 +290,50 @@ def _cmd_examples(argv) -> int:
     return 0
 
 
+def _cmd_export_mesh(argv) -> int:
+    """``frustum export-mesh``: a geometry's mesh, or a CSG node's evaluated result, as a file."""
+    p = _Parser(prog="frustum export-mesh",
+                description="Write the mesh of a geometry node (a CSG node's result) to STL, OBJ or PLY.")
+    p.add_argument("scene", help="scene file, mesh file, or example:KEY")
+    p.add_argument("--node", required=True, help="the node's name (or id)")
+    p.add_argument("-o", "--output", required=True, help="file to write (.stl, .obj or .ply)")
+    p.add_argument("--world", action="store_true",
+                   help="in world coordinates (default: the node's own coordinates)")
+    args = p.parse_args(argv)
+    from renderer.scene.csg import export_mesh
+
+    try:
+        out = check_output(args.output)
+        scene = load_any(args.scene)
+        node = find_node(scene, args.node)
+        if node.kind != "geometry":
+            raise ValueError(f"node {args.node!r} is a {node.kind}, not a geometry or CSG node")
+        mesh = node.mesh
+        if getattr(node, "error", None):
+            raise ValueError(node.error)
+        matrix = scene.world_matrix(node) if args.world else None
+        export_mesh(mesh, out, matrix, what=f"{args.node!r}")
+    except (ValueError, OSError) as exc:
+        print(f"frustum: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    print(f"wrote {out} ({mesh.triangle_count:,} triangles)")
+    return 0
+
+
+def find_node(scene, name: str):
+    """The one node of ``scene`` named ``name`` (or with id ``name``); ValueError otherwise."""
+    found = [n for n in scene.nodes if n.name == name] or [n for n in scene.nodes if n.id == name]
+    if not found:
+        raise ValueError(f"no node named {name!r} in the scene")
+    if len(found) > 1:
+        raise ValueError(f"{len(found)} nodes are named {name!r}; give one's id ({found[0].id}, ...)")
+    return found[0]
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] == "export-mesh":
+        return _cmd_export_mesh(argv[1:])
     if argv and argv[0] == "render":
         return _cmd_render(argv[1:])
     if argv and argv[0] == "examples":
@@ -300,7 +344,7 @@ def main(argv=None) -> int:
         print(f"frustum {__version__}")
         return 0
     p = _Parser(prog="frustum", description="Explore and edit 3-D scenes.",
-                                epilog="subcommands: render, examples (frustum render --help)")
+                                epilog="subcommands: render, examples, export-mesh (frustum render --help)")
     p.add_argument("scene", nargs="?", help="scene file, mesh file or example:KEY to open")
     p.add_argument("--quit-after", type=float, metavar="SECONDS",
                    help="close the window this long after its first frame (smoke tests); prints timings")
@@ -324,7 +368,7 @@ def _gui_problem(spec) -> str | None:
 
         key = spec[len("example:"):] if spec.startswith("example:") else spec
         if not os.path.lexists(spec) and key not in EXAMPLES:
-            return (f"unknown command or file {spec!r} (commands: render, examples; or a scene "
+            return (f"unknown command or file {spec!r} (commands: render, examples, export-mesh; or a scene "
                     "file, mesh file or example:KEY)")
     if sys.platform.startswith("linux") and not os.environ.get("QT_QPA_PLATFORM") and not (
             os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):

@@ -14,6 +14,7 @@ import math
 
 from . import examples_texture as tx
 from . import math as fm
+from .examples_csg import example_csg
 from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
 
 __all__ = ["EXAMPLES", "Example", "build_example", "THETA"]
@@ -315,6 +316,9 @@ EXAMPLES = {
     "mipmap": Example("Receding checkerboards: GL_LINEAR shimmers (b), GL_LINEAR_MIPMAP_LINEAR "
                       "does not (c)", tx.example_mipmap, "3.2.1 Mipmapping", "figure 3.5",
                       "gluBuild2DMipmaps"),
+    "csg": Example("CSG tree (A - B) U (C n D): a box minus a sphere, united with a cylinder and "
+                   "a sphere's intersection", example_csg,
+                   "2.3 Constructive Solid Geometry (CSG)", "figure 2.6", "CSG tree"),
     "textured-model": Example("A textured model: per-vertex texture coordinates and its own texture",
                               tx.example_textured_model, _TEXTURE, "", "glTexCoord2d"),
 }

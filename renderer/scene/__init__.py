@@ -1,5 +1,6 @@
 """The scene graph of the course's chapter 2: nodes, state scoping, traversal, caches, files."""
 
+from .csg import CSG, CSGError
 from .fields import Field, fields_of
 from .fileio import FileWriteError
 from .geometry import Geometry
@@ -12,7 +13,7 @@ from .transform import Camera, Transform
 from .traversal import StackVisitor, Visitor, traverse
 
 __all__ = [
-    "Field", "fields_of", "Geometry", "Group", "Node", "Switch", "Scene", "SceneEvent",
+    "CSG", "CSGError", "Field", "fields_of", "Geometry", "Group", "Node", "Switch", "Scene", "SceneEvent",
     "TransformBatch", "SceneFormatError", "FileWriteError", "dumps", "load_scene", "loads", "save_scene",
     "MATERIAL_PRESETS", "STATE_DEFAULTS", "STATE_FIELDS", "Light", "Material", "RenderState",
     "Camera", "Transform", "Texture", "StackVisitor", "Visitor", "traverse",

@@ -44,6 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .csg import CSG
 from .fields import fields_of, quote
 from .fileio import FileWriteError, atomic_write_text, read_bytes_bounded
 from .geometry import Geometry
@@ -72,6 +73,7 @@ FORMAT = "frustum-scene"
 VERSION = 2
 KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light, Camera, RenderState,
                              Texture)}
+KINDS[CSG.file_kind] = CSG  # (a CSG node is drawn as a geometry; its file says "csg": see csg)
 
 
 class SceneFormatError(ValueError):
@@ -109,6 +111,12 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side
         d.update(_field_values(node))
         if node.placement == "matrix":
             d["pose"] = node.pose.reshape(-1).tolist()
+    elif isinstance(node, CSG):  # the operation and the look; the result is evaluated on load
+        d["kind"] = CSG.file_kind
+        d.update(_field_values(node))
+        d["material"] = _field_values(node.material) if node.material is not None else None
+        if node.texture is not None:
+            d["texture"] = texture_dict(node.texture, base_dir, kept=kept, side=side)
     elif isinstance(node, Geometry):
         d["color"] = list(node.color)
         if node.primitive is not None:
@@ -359,9 +367,11 @@ def _make_node(d: dict, where: str, base_dir: Path | None, textures: list | None
         raise SceneFormatError(f"{where}: 'id' must be a non-empty string, got {quote(nid)}")
     cls = KINDS[kind]
     try:
-        if kind == "geometry":
+        if kind in ("geometry", CSG.file_kind):
             mat = d.get("material")
-            if "primitive" in d:
+            if kind == CSG.file_kind:
+                node = CSG.from_values(nid, d, _SKIP_GEOMETRY)
+            elif "primitive" in d:
                 prim, params = d["primitive"], d.get("params", {})
                 if not isinstance(prim, str):
                     raise SceneFormatError(f"{where}: 'primitive' must be a name, got {quote(prim)}")
