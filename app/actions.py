@@ -7,11 +7,15 @@ from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from renderer.examples import EXAMPLES
 from renderer.geometry import PRIMITIVES
-from renderer.scene import Camera, Group, Light, Material, RenderState, Switch, Texture, Transform
+from renderer.scene import CSG, Camera, Group, Light, Material, RenderState, Switch, Texture, Transform
+from renderer.scene.csg import OPERATIONS
 
+from . import csg_jobs
 from .fileops import example_tip
 
-__all__ = ["build_menus", "NODE_FACTORIES"]
+__all__ = ["build_menus", "NODE_FACTORIES", "CSG_OPERATIONS"]
+
+CSG_OPERATIONS = OPERATIONS  # (renderer.scene.csg)
 
 NODE_FACTORIES = {
     "Group": lambda: Group("Group"),
@@ -115,6 +119,10 @@ def build_menus(win) -> dict:
     prim = add.addMenu("&Geometry")
     for name in PRIMITIVES:
         prim.addAction(name.replace("_", " "), lambda n=name: win.add_primitive(n))
+    csg = add.addMenu("&CSG")  # the course's 2.3: a Union, Intersection or Difference node
+    for op in CSG_OPERATIONS:
+        csg.addAction(op.capitalize(), lambda op=op: win.add_node(CSG(op, op.capitalize())))
+    win.csg_jobs = csg_jobs.install(win)  # big CSG results are evaluated in the background
     win.add_menu = add
     a["delete"] = _act(win, m, "&Delete", win.delete_selected, QKeySequence.Delete)
     a["duplicate"] = _act(win, m, "D&uplicate", win.duplicate_selected, "Ctrl+D")

@@ -86,6 +86,12 @@ class FieldsPanel(QWidget):
                 self.form.setRowVisible(self.controls[name], visible)
 
 
+def _is_csg(node) -> bool:
+    from renderer.scene import CSG
+
+    return isinstance(node, CSG)
+
+
 def compact_form(widget) -> QFormLayout:
     """A form that fits a narrow dock: fields grow, and a row whose field does not fit beside
     its label wraps below it (so the panel reflows instead of scrolling sideways)."""
@@ -171,7 +177,12 @@ class Inspector(QScrollArea):
         if node is None and self.scene is None:
             self._show_empty()
             return
-        self.panel = panel_for(node, self.editor, self.report, self.scene, self._view_state())
+        if _is_csg(node):  # (a CSG node is drawn as a geometry, but has its own panel)
+            from .csg_panel import CSGPanel
+
+            self.panel = CSGPanel(node, self.editor, self.report, self.scene, self._view_state())
+        else:
+            self.panel = panel_for(node, self.editor, self.report, self.scene, self._view_state())
         self.setWidget(self.panel)
 
     def _on_event(self, ev) -> None:

@@ -40,6 +40,41 @@ class _Filter(QSortFilterProxyModel):
         self.setFilterCaseSensitivity(Qt.CaseInsensitive)
         self.setFilterKeyColumn(-1)
 
+    def data(self, index, role=Qt.DisplayRole):
+        """A CSG node (drawn as a geometry) says so in the Kind column, with its operation and
+        an icon of two overlapping solids."""
+        if role in (Qt.DisplayRole, Qt.DecorationRole) and index.isValid():
+            node = self.sourceModel().node_at(self.mapToSource(index))
+            if node is not None and getattr(node, "file_kind", None) == "csg":
+                if role == Qt.DecorationRole and index.column() == 0:
+                    return _csg_icon()
+                if role == Qt.DisplayRole and index.column() == 1:
+                    return f"CSG {_CSG_SIGNS.get(node.operation, node.operation)}"
+        return super().data(index, role)
+
+
+_CSG_SIGNS = {"union": "\u222a", "intersection": "\u2229", "difference": "\u2212"}
+_ICON = []
+
+
+def _csg_icon():
+    """Two overlapping discs, their common part darker: the course's CSG Venn picture."""
+    if not _ICON:
+        from PySide6.QtGui import QColor, QIcon, QPainter, QPainterPath, QPixmap
+
+        pm = QPixmap(16, 16)
+        pm.fill(Qt.transparent)
+        p = QPainter(pm)
+        p.setRenderHint(QPainter.Antialiasing)
+        a, b = QPainterPath(), QPainterPath()
+        a.addEllipse(1, 3, 10, 10)
+        b.addEllipse(5, 3, 10, 10)
+        p.fillPath(a.united(b), QColor(222, 150, 70))
+        p.fillPath(a.intersected(b), QColor(140, 80, 30))
+        p.end()
+        _ICON.append(QIcon(pm))
+    return _ICON[0]
+
 
 class _TreeView(QTreeView):
     """Drops go to the model even onto the dragged node or below it: Qt's own view drops those

@@ -133,6 +133,11 @@ class CSG(Geometry):
         """None: the operands are not drawn, only the result (Blender hides boolean cutters)."""
         return ()
 
+    @property
+    def result(self) -> MeshData | None:
+        """The last good result, as it is (no evaluation): what a panel shows."""
+        return self._result
+
     # evaluation -----------------------------------------------------------------------------------
     def job(self) -> CSGJob:
         """The evaluation of the current inputs (nested CSG nodes are evaluated first)."""
@@ -170,9 +175,9 @@ class CSG(Geometry):
         if job.key == self._result_key:  # (back to the inputs of the result shown)
             self.error, self.pending = None, False
         elif job.key != self._error_key:
-            if host is not None and host.schedule(self, job):
-                self.pending = True
-            else:
+            self.pending = True  # (already while the host announces the job)
+            if host is None or not host.schedule(self, job):
+                self.pending = False
                 self._evaluate_now(job, host)
         return self._result if self._result is not None else _EMPTY
 
