@@ -7,7 +7,18 @@ from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from renderer.examples import EXAMPLES
 from renderer.geometry import PRIMITIVES
-from renderer.scene import CSG, Camera, Group, Light, Material, RenderState, Switch, Texture, Transform
+from renderer.scene import (
+    CSG,
+    Camera,
+    Geometry,
+    Group,
+    Light,
+    Material,
+    RenderState,
+    Switch,
+    Texture,
+    Transform,
+)
 from renderer.scene.csg import OPERATIONS
 
 from . import csg_jobs
@@ -32,6 +43,23 @@ NODE_FACTORIES = {
     "Switch": lambda: Switch("Switch"),
     "Render state": lambda: RenderState("Render state"),
 }
+
+
+def _add(win, node) -> None:
+    """Add ``node`` where the window adds nodes (``MainWindow.add_node``), except that with a
+    CSG node selected it goes under it, as one more operand: a CSG node is drawn as a
+    geometry, and nodes are otherwise added beside a geometry."""
+    current = win.selection.current_node(win.doc.scene)
+    if not isinstance(current, CSG):
+        win.add_node(node)
+        return
+    path = tuple(win.selection.current)
+    try:
+        win.doc.add_node(current, node)
+    except ValueError as exc:
+        win.status(str(exc))
+        return
+    win.selection.set([path + (node.id,)])
 
 
 def _ambient():
@@ -115,13 +143,14 @@ def build_menus(win) -> dict:
     m.addSeparator()
     add = m.addMenu("&Add")
     for name, make in NODE_FACTORIES.items():
-        add.addAction(name, lambda make=make: win.add_node(make()))
+        add.addAction(name, lambda make=make: _add(win, make()))
     prim = add.addMenu("&Geometry")
     for name in PRIMITIVES:
-        prim.addAction(name.replace("_", " "), lambda n=name: win.add_primitive(n))
+        prim.addAction(name.replace("_", " "),
+                       lambda n=name: _add(win, Geometry(n, n.replace("_", " ").capitalize())))
     csg = add.addMenu("&CSG")  # the course's 2.3: a Union, Intersection or Difference node
     for op in CSG_OPERATIONS:
-        csg.addAction(op.capitalize(), lambda op=op: win.add_node(CSG(op, op.capitalize())))
+        csg.addAction(op.capitalize(), lambda op=op: _add(win, CSG(op, op.capitalize())))
     win.csg_jobs = csg_jobs.install(win)  # big CSG results are evaluated in the background
     win.add_menu = add
     a["delete"] = _act(win, m, "&Delete", win.delete_selected, QKeySequence.Delete)

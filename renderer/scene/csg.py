@@ -36,6 +36,16 @@ import weakref
 import numpy as np
 
 from ..geometry import MeshData
+from .csg_ops import (
+    EMPTY,
+    EXPORT_SUFFIXES,
+    OPERATIONS,
+    CSGError,
+    evaluate,
+    export_mesh,
+    mesh_volume,
+    to_manifold,
+)
 from .fields import Field, choice, quote
 from .geometry import Geometry
 from .node import Node
@@ -43,16 +53,6 @@ from .transform import Camera, Transform
 
 __all__ = ["CSG", "CSGError", "CSGJob", "OPERATIONS", "EXPORT_SUFFIXES", "evaluate", "export_mesh",
            "mesh_volume", "to_manifold"]
-
-OPERATIONS = ("union", "intersection", "difference")
-MERGE_TOLERANCE = 1e-6  # vertices closer than this (relative to the mesh size) are one vertex
-SHARP_ANGLE = 50.0  # degrees: edges sharper than this keep a normal per side (box edges, rims)
-_EMPTY = MeshData(np.zeros((0, 3)), np.zeros((0, 3), np.uint32), normals=np.zeros((0, 3)),
-                  name="empty CSG result")
-
-
-class CSGError(ValueError):
-    """A CSG evaluation that cannot be done; the message is one line naming the node."""
 
 
 class CSGJob:
@@ -129,6 +129,20 @@ class CSG(Geometry):
     def set_mesh(self, mesh, source=None) -> None:
         raise ValueError(f"CSG {quote(self.name)} is evaluated from its children; it has no mesh of its own")
 
+    def copy_node(self) -> CSG:
+        """A copy of this node alone with a new id: its fields and its own material and texture
+        (copies), no children and no result (``copy.clone`` adds the copied children)."""
+        from .copy import _values, copy_texture
+        from .node import new_id
+        from .state import Material
+
+        c = CSG.from_values(new_id(), _values(self))
+        if self.material is not None:
+            c.material = Material.from_values(new_id(), _values(self.material))
+        if self.texture is not None:
+            c.texture = copy_texture(self.texture)
+        return c
+
     def children_to_draw(self) -> tuple[Node, ...]:
         """None: the operands are not drawn, only the result (Blender hides boolean cutters)."""
         return ()
@@ -171,7 +185,7 @@ class CSG(Geometry):
                 self._refuse(("refused", str(exc)), str(exc))
                 if host is not None:
                     host.report(self, self.error)
-            return self._result if self._result is not None else _EMPTY
+            return self._result if self._result is not None else EMPTY
         if job.key == self._result_key:  # (back to the inputs of the result shown)
             self.error, self.pending = None, False
         elif job.key != self._error_key:
@@ -179,7 +193,7 @@ class CSG(Geometry):
             if host is None or not host.schedule(self, job):
                 self.pending = False
                 self._evaluate_now(job, host)
-        return self._result if self._result is not None else _EMPTY
+        return self._result if self._result is not None else EMPTY
 
     def _evaluate_now(self, job: CSGJob, host=None) -> None:
         try:
@@ -290,127 +304,3 @@ def _csg_above(node: Node, scene, include_self: bool) -> list[CSG]:
             continue
         stack.extend(n.parents)
     return out
-
-
-# the pure evaluation (any thread) --------------------------------------------------------------
-def to_manifold(mesh: MeshData, matrix, label: str):
-    """A ``manifold3d.Manifold`` of ``mesh`` moved by ``matrix`` (vertices at the same place are
-    merged: primitives repeat them along seams and at flat-shaded edges), or a ``CSGError``
-    (``label`` begins the message) when it is not a closed, consistently wound solid."""
-    import manifold3d
-
-    if mesh.mode != "triangles" or mesh.triangle_count == 0:
-        raise CSGError(f"{label} is not a solid (it has no triangles)")
-    p = mesh.positions.astype(np.float64) @ matrix[:3, :3].T + matrix[:3, 3]
-    size = float(np.ptp(p, axis=0).max()) or 1.0
-    q = np.round(p / (size * MERGE_TOLERANCE)).astype(np.int64)
-    _, first, inv = np.unique(q, axis=0, return_index=True, return_inverse=True)
-    verts = p[first]
-    tris = inv.reshape(-1)[mesh.indices.astype(np.int64)]
-    tris = tris[(tris[:, 0] != tris[:, 1]) & (tris[:, 1] != tris[:, 2]) & (tris[:, 0] != tris[:, 2])]
-    if np.linalg.det(matrix[:3, :3]) < 0:
-        tris = tris[:, ::-1]  # a mirror turns the winding inside out
-    problem = _edge_problem(tris, len(verts))
-    if problem:
-        raise CSGError(f"{label} is not a closed manifold solid ({problem})")
-    m = manifold3d.Manifold(manifold3d.Mesh(np.ascontiguousarray(verts, np.float32),
-                                            np.ascontiguousarray(tris, np.uint32)))
-    if m.status() != manifold3d.Error.NoError:
-        raise CSGError(f"{label} is not a closed manifold solid ({m.status().name})")
-    if m.volume() < 0:
-        raise CSGError(f"{label} is not a closed manifold solid (it is inside out)")
-    return m
-
-
-def _edge_problem(tris: np.ndarray, n: int) -> str:
-    """Why the triangles do not close a manifold surface ('' if they do): every directed edge
-    must appear once and its reverse once."""
-    if len(tris) < 4:
-        return "fewer than four triangles"
-    e = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
-    code = e[:, 0] * n + e[:, 1]
-    undirected = np.minimum(e[:, 0], e[:, 1]) * n + np.maximum(e[:, 0], e[:, 1])
-    _, counts = np.unique(undirected, return_counts=True)
-    if (counts == 1).any():
-        return f"open edges: {int((counts == 1).sum())} edges with one triangle"
-    if (counts > 2).any():
-        return f"{int((counts > 2).sum())} edges shared by more than two triangles"
-    if len(np.unique(code)) != len(code):
-        return "triangles wound inconsistently"
-    return ""
-
-
-def evaluate(operation: str, operands: list, name: str = "CSG", progress=None) -> MeshData:
-    """The boolean ``operation`` of ``operands`` (``[(operand name, [(solid name, MeshData,
-    matrix)])]``; the solids of one operand are united): a ``MeshData`` with smooth normals
-    except at sharp edges, or a ``CSGError`` naming ``name`` and the operand.  ``progress``, if
-    given, is called with ``(fraction, text)`` as the steps go."""
-    import manifold3d
-
-    if operation not in OPERATIONS:
-        raise CSGError(f"CSG {quote(name)}: unknown operation {quote(operation)}")
-    if not operands:
-        return _EMPTY
-    total = sum(len(leaves) for _, leaves in operands) + 1
-    done, solids = 0, []
-    for _, leaves in operands:
-        parts = []
-        for leaf_name, mesh, matrix in leaves:
-            if progress is not None:
-                progress(done / total, f"reading {leaf_name}")
-            parts.append(to_manifold(mesh, matrix, f"CSG {quote(name)}: operand {quote(leaf_name)}"))
-            done += 1
-        solids.append(parts[0] if len(parts) == 1 else manifold3d.Manifold.batch_boolean(
-            parts, manifold3d.OpType.Add))
-    if progress is not None:
-        progress(done / total, f"{operation} of {len(solids)} operands")
-    op = {"union": manifold3d.OpType.Add, "intersection": manifold3d.OpType.Intersect,
-          "difference": manifold3d.OpType.Subtract}[operation]
-    result = solids[0] if len(solids) == 1 else manifold3d.Manifold.batch_boolean(solids, op)
-    if result.status() != manifold3d.Error.NoError:
-        raise CSGError(f"CSG {quote(name)}: the {operation} failed ({result.status().name})")
-    if result.is_empty():
-        return _EMPTY
-    out = result.calculate_normals(0, SHARP_ANGLE).to_mesh()
-    props = np.asarray(out.vert_properties, dtype=np.float64)
-    if progress is not None:
-        progress(1.0, "done")
-    return MeshData(props[:, :3], np.asarray(out.tri_verts), normals=props[:, 3:6],
-                    name=f"{operation} of {len(solids)}")
-
-
-def mesh_volume(mesh: MeshData) -> float:
-    """The signed volume a closed triangle mesh encloses (divergence theorem), in its own units."""
-    p = mesh.positions.astype(np.float64)[mesh.indices.astype(np.int64)]
-    return float(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum() / 6.0)
-
-
-EXPORT_SUFFIXES = (".stl", ".obj", ".ply")
-
-
-def export_mesh(mesh: MeshData, path, matrix=None, what: str = "the mesh") -> None:
-    """Write ``mesh`` (moved by ``matrix`` if given) to ``path`` as STL, OBJ or PLY (by its
-    suffix), through trimesh, atomically.  Vertices at the same place are written once, so a CSG
-    result (whose vertices are split at sharp edges for their normals) is a watertight file.
-    Every problem is one ``ValueError`` line naming the file."""
-    import os
-
-    import trimesh
-
-    from .fileio import atomic_write_bytes
-
-    path = os.fspath(path)
-    suffix = os.path.splitext(path)[1].lower()
-    if suffix not in EXPORT_SUFFIXES:
-        raise ValueError(f"cannot export to {quote(path)}: the file name must end in "
-                         f"{', '.join(EXPORT_SUFFIXES)}")
-    if mesh.mode != "triangles" or mesh.triangle_count == 0:
-        raise ValueError(f"cannot export {what} to {quote(path)}: it has no triangles")
-    p = mesh.positions.astype(np.float64)
-    if matrix is not None:
-        p = p @ np.asarray(matrix)[:3, :3].T + np.asarray(matrix)[:3, 3]
-    verts, inv = np.unique(p, axis=0, return_inverse=True)
-    faces = inv.reshape(-1)[mesh.indices.astype(np.int64)]
-    tm = trimesh.Trimesh(verts, faces, process=False)
-    data = tm.export(file_type=suffix[1:])
-    atomic_write_bytes(path, data.encode("utf-8") if isinstance(data, str) else data)

@@ -70,6 +70,17 @@ def test_add_csg_put_primitives_under_it_edit_and_export(qtbot, win, tmp_path):
     assert "body.stl" in msg and "\n" not in msg
 
 
+def test_with_a_csg_node_selected_the_add_menu_adds_an_operand_under_it(qtbot, win):
+    csg = _add_difference(qtbot, win)
+    geo = _menu_action(win.add_menu, "Geometry").menu()
+    _menu_action(geo, "cube").trigger()
+    _menu_action(_menu_action(win.add_menu, "Geometry").menu(), "sphere").trigger()  # (the cube is
+    # selected now: the sphere goes beside it, under the CSG node too)
+    assert [c.primitive for c in csg.children] == ["cube", "sphere"]
+    win.doc.undo_stack.undo()
+    assert [c.primitive for c in csg.children] == ["cube"]
+
+
 def test_moving_an_operand_in_the_app_updates_the_drawn_result(qtbot, win):
     csg = _add_difference(qtbot, win)
     t = _operands(win, csg, cutter_radius=0.5)

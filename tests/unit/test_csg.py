@@ -330,3 +330,14 @@ def test_export_refuses_a_bad_path_or_an_empty_mesh(tmp_path):
     _scene(empty)
     with pytest.raises(ValueError, match="no triangles"):
         export_mesh(empty.mesh, tmp_path / "e.stl")
+
+
+def test_copy_node_copies_the_fields_and_own_material_not_the_children():
+    from renderer.scene import Material
+
+    c = CSG("difference", "Body", color=(1, 0, 0, 1), children=[box(1.0)])
+    c.material = Material("m", diffuse=(0.1, 0.2, 0.3, 1.0))
+    d = c.copy_node()
+    assert d.id != c.id and (d.name, d.operation, d.color) == ("Body", "difference", (1, 0, 0, 1))
+    assert d.material is not c.material and d.material.diffuse == (0.1, 0.2, 0.3, 1.0)
+    assert d.children == () and d.result is None
