@@ -15,7 +15,8 @@ __all__ = ["example_csg"]
 
 
 def example_csg() -> Scene:
-    """``(A - B) U (C n D)`` of figure 2.6, lit, framed by the camera."""
+    """The CSG tree (A - B) U (C n D) of figure 2.6: a box minus a sphere, united with the
+    intersection of a cylinder and a sphere; lit, framed by the camera."""
     root = Group("Root")
     scene = Scene(root)
     scene.settings.clear_color = (0.12, 0.12, 0.14, 1.0)

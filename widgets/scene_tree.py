@@ -218,6 +218,16 @@ class SceneTree(QWidget):
         self.model.set_scene(scene)
         self.view.expandToDepth(1)
         self.fit_columns()
+        if getattr(self, "_csg_unsub", None):
+            self._csg_unsub()
+        self._csg_unsub = scene.subscribe(self._csg_event) if scene is not None else None
+
+    def _csg_event(self, ev) -> None:
+        """A CSG node's operation is shown in the Kind column (``_Filter.data``): repaint it."""
+        if ev.kind == "changed" and ev.field == "operation" and getattr(ev.node, "file_kind", None) == "csg":
+            for idx in self.model.indexes_of(ev.node):
+                kind = idx.siblingAtColumn(1)
+                self.model.dataChanged.emit(kind, kind)
 
     MIN_NAME_WIDTH = 120  # below this the Name column scrolls rather than shrinking further
 

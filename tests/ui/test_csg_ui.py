@@ -49,8 +49,10 @@ def test_add_csg_put_primitives_under_it_edit_and_export(qtbot, win, tmp_path):
     assert idx.siblingAtColumn(1).data() == "CSG \u2212"
     # change the operation in the panel: one undo step
     combo = panel.fields.controls["operation"].combo
-    combo.setCurrentIndex(combo.findText("union"))
+    with qtbot.waitSignal(win.tree.proxy.dataChanged, timeout=2000):  # the Kind column repaints
+        combo.setCurrentIndex(combo.findText("union"))
     assert csg.operation == "union"
+    assert idx.siblingAtColumn(1).data() == "CSG \u222a"
     win.viewport.update()
     qtbot.waitUntil(lambda: csg.result is not None and mesh_volume(csg.result) == pytest.approx(8.0),
                     timeout=5000)
