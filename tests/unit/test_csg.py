@@ -341,3 +341,69 @@ def test_copy_node_copies_the_fields_and_own_material_not_the_children():
     assert d.id != c.id and (d.name, d.operation, d.color) == ("Body", "difference", (1, 0, 0, 1))
     assert d.material is not c.material and d.material.diffuse == (0.1, 0.2, 0.3, 1.0)
     assert d.children == () and d.result is None
+
+
+def test_a_background_result_is_installed_only_for_the_current_inputs():
+    """What a host does with finished jobs, in the worst order: the newer job ends first."""
+    cutter = ball(0.5)
+    c = CSG("difference", "Body", children=[box(2.0), cutter])
+    s = _scene(c)
+    old_job = c.job()
+    cutter.translation = (1.0, 0.0, 0.0)
+    new_job = c.job()
+    assert new_job.key != old_job.key
+    v = s.state_version
+    assert c.finish(new_job, new_job.run())
+    assert s.state_version > v  # renderers hear of the new result
+    newest = c.result
+    assert not c.finish(old_job, old_job.run())  # stale: dropped
+    assert c.result is newest
+    assert mesh_volume(c.mesh) == pytest.approx(8.0 - mesh_volume(cutter.children[0].mesh) / 2, rel=1e-6)
+    assert c.evaluations == 1  # (the installed job; the cached result serves ``mesh``)
+    # a refusal for the current inputs is installed too, keeping the last good result
+    bad = c.add_child(Geometry("plane", "Floor"))
+    job = c.job()
+    with pytest.raises(ValueError) as err:
+        job.run()
+    assert c.finish(job, error=str(err.value))
+    assert c.error.startswith("CSG 'Body': operand 'Floor'") and c.result is newest
+    c.remove_child(bad)
+    assert c.mesh is newest and c.error is None
+
+
+class _Host:
+    """A scene's ``csg_host`` as the app's is: it takes jobs above a triangle count and hears
+    every outcome of the evaluations done in place (jobs are run by the test, in any order)."""
+
+    def __init__(self, threshold):
+        self.threshold, self.jobs, self.reports = threshold, [], []
+
+    def schedule(self, node, job):
+        if job.triangles <= self.threshold:
+            return False
+        self.jobs.append((node, job))
+        return True
+
+    def report(self, node, error):
+        self.reports.append((node.name, error))
+
+
+def test_a_host_takes_big_jobs_and_the_last_result_stays_meanwhile():
+    cutter = ball(0.5)
+    c = CSG("difference", "Body", children=[box(2.0), cutter])
+    s = _scene(c)
+    s.csg_host = host = _Host(threshold=1_000)  # the ball has 48 x 48 quads: 4,000+ triangles
+    assert c.mesh.triangle_count == 0 and c.pending and len(host.jobs) == 1
+    node, job = host.jobs.pop()
+    node.finish(job, job.run())
+    first = c.mesh
+    assert not c.pending and first.triangle_count > 0
+    cutter.translation = (1.0, 0.0, 0.0)
+    assert c.mesh is first and c.pending  # the last good result while the new one is made
+    node, job = host.jobs.pop()
+    node.finish(job, job.run())
+    assert c.mesh is not first and not c.pending
+    host.threshold = 10**9  # small again: evaluated in place, and reported
+    cutter.translation = (0.0, 0.0, 0.0)
+    _ = c.mesh
+    assert host.reports == [("Body", None)] and not host.jobs
