@@ -407,3 +407,30 @@ def test_a_host_takes_big_jobs_and_the_last_result_stays_meanwhile():
     cutter.translation = (0.0, 0.0, 0.0)
     _ = c.mesh
     assert host.reports == [("Body", None)] and not host.jobs
+
+
+def test_picking_hits_the_result_not_the_operands():
+    from renderer.spatial.picking import pick
+
+    drill = Transform(translation=(0.0, 0.0, -2.0), name="drill place")
+    drill.add_child(Geometry("cylinder", "Drill", params={"radius": 0.4, "height": 4.0, "slices": 32}))
+    c = CSG("difference", "Drilled", children=[box(2.0), drill])
+    s = _scene(c)
+    down = np.array([0.0, 0.0, -1.0])
+    assert pick(s, np.array([0.0, 0.0, 5.0]), down) is None  # through the hole
+    hit = pick(s, np.array([0.7, 0.7, 5.0]), down)
+    assert hit is not None and hit.node is c and hit.distance == pytest.approx(4.0, abs=1e-5)
+
+
+def test_own_texture_and_colour_round_trip(tmp_path):
+    from renderer.scene import Texture, load_scene, save_scene
+
+    c = CSG("intersection", "Body", color=(0.2, 0.4, 0.6, 1.0), children=[box(2.0), ball(1.2)])
+    c.texture = Texture("checks", image="builtin:checkerboard")
+    s = _scene(c)
+    save_scene(s, tmp_path / "s.json")
+    c2 = next(n for n in load_scene(tmp_path / "s.json").nodes if isinstance(n, CSG))
+    assert (c2.operation, c2.color, c2.texture.image) == ("intersection", (0.2, 0.4, 0.6, 1.0),
+                                                          "builtin:checkerboard")
+    assert c2.texture.name == "checks"
+    assert mesh_volume(c2.mesh) == pytest.approx(vol(c), rel=1e-9)
