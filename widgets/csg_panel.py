@@ -39,9 +39,10 @@ _NOTES = {
 class CSGPanel(Panel):
     def __init__(self, node, editor, report, scene, view_state=None):
         super().__init__(node, editor, report, scene, view_state)
-        self.fields = self.add(FieldsPanel(node, editor, report))
+        order = ("name", "operation", "visible", "color")  # the operation first: it is what the node is
+        self.fields = self.add(FieldsPanel(node, editor, report, fields=order))
         self.op_note = note_label()
-        self.fields.form.addRow("", self.op_note)
+        self.fields.form.insertRow(2, "", self.op_note)  # (under the operation)
         self.add(note_label("Each child is one operand (the solids under it, moved by the "
                             "transforms between); the operands are not drawn, only the result. "
                             "Hide an operand to leave it out."))
