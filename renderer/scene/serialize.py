@@ -16,6 +16,8 @@ Format (``"format": "frustum-scene"``, ``"version": 2``)::
         {"id": "...", "kind": "texture", "image": "builtin:checkerboard", "embed": false, ...},
         {"id": "...", "kind": "texture", "image": "photo.jpg", "embed": true, "data": "<base64>"},
         {"id": "...", "kind": "geometry", "mesh": {"file": "bunny.ply"}},
+        {"id": "...", "kind": "csg", "operation": "difference", "color": [1, 1, 1, 1],
+         "material": {...} | null, "children": ["<first operand>", "<cut from it>", ...]},
         {"id": "...", "kind": "geometry", "mesh": {"positions": [[x, y, z], ...],
                                                     "indices": [[i, j, k], ...]}},
         ...
@@ -29,7 +31,9 @@ scene file.  Every problem is a ``SceneFormatError`` (a ``ValueError``) whose me
 file, the node and the field.
 
 Version 2 added textures (``texture`` nodes and a geometry's own ``"texture"``; see
-``texfile``); a version-1 file is a version-2 file without them and loads unchanged.  A texture
+``texfile``); a version-1 file is a version-2 file without them and loads unchanged.  A ``csg``
+node (``scene.csg``: union, intersection or difference of its children) keeps its operation and
+look; its result is not saved but evaluated again on load.  A texture
 whose image is missing or corrupt does not refuse the file: it loads with the placeholder image
 and ``load_scene(..., warnings=[])`` collects one line per broken texture.
 """
