@@ -35,6 +35,26 @@ def _spheres(n: int):
     return Scene(root), c, t
 
 
+def _worker(repeat: int) -> None:
+    """The app's background path (``app.csg_jobs``, without Qt): a job's arrays to a spawned
+    worker process and its result back, against the same evaluation in place."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from app.csg_jobs import _plain, _work
+
+    _, c, _ = _spheres(256)
+    job = c.job()
+    t = time.perf_counter()
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        pool.submit(int).result()
+        start = (time.perf_counter() - t) * 1e3
+        trip = _ms(lambda: pool.submit(_work, job.operation, _plain(job), job.name).result(), repeat)
+    here = _ms(job.run, repeat)
+    print(f"csg: {job.triangles:,} input triangles in the worker process: {trip:.1f} ms "
+          f"(in place {here:.1f} ms; starting the worker once {start:.0f} ms)")
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(prog="python -m bench.csg")
     p.add_argument("--repeat", type=int, default=5)
@@ -62,6 +82,7 @@ def main(argv=None) -> None:
             return c.mesh
         print(f"csg: box minus a sphere of {2 * n * n:,} triangles: evaluate {_ms(first, r):.1f} ms, "
               f"cached mesh {cached:.3f} ms, one drag step {_ms(drag, r):.1f} ms")
+    _worker(r)
     root = Group("Root")
     for i in range(100):
         g = root.add_child(Group(f"g{i}"))

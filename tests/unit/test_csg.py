@@ -434,3 +434,15 @@ def test_own_texture_and_colour_round_trip(tmp_path):
                                                           "builtin:checkerboard")
     assert c2.texture.name == "checks"
     assert mesh_volume(c2.mesh) == pytest.approx(vol(c), rel=1e-9)
+
+
+def test_coplanar_faces_are_robust():
+    # two unit cubes sharing a face, and a cube minus one that shares its top face
+    u = CSG("union", children=[box(1.0), box(1.0, at=(1.0, 0, 0))])
+    d = CSG("difference", children=[box(2.0), box(1.0, at=(0, 0, 0.5))])  # a pocket from the top face
+    _scene(u, d)
+    assert vol(u) == pytest.approx(2.0, rel=1e-9)
+    assert vol(d) == pytest.approx(8.0 - 1.0, rel=1e-9)  # the pocket: z from 0 to 1, 1 x 1 across
+    m = trimesh.Trimesh(u.mesh.positions, u.mesh.indices)
+    m.merge_vertices()
+    assert m.is_watertight
