@@ -222,7 +222,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
         mesh under a shared cube would be drawn once per instance), or the root."""
         path = tuple(self.selection.current or ())
         node = self.selection.current_node(self.doc.scene)
-        if node is not None and node.kind in self._LEAVES and len(path) >= 2:
+        if node is not None and node.kind in self._LEAVES and len(path) >= 2 \
+                and getattr(node, "file_kind", None) != "csg":  # a CSG node takes its operands
             path = path[:-1]
         return path if path else (self.doc.scene.root.id,)
 

@@ -1,9 +1,11 @@
 """``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
 
-from . import edits, load, render, selection, transforms
+from . import csg, edits, load, render, selection, spatial, transforms
 
 transforms.main([])
 load.main([])
 render.main([])
 selection.main([])
 edits.main([])
+spatial.main([])
+csg.main([])

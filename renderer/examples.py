@@ -15,6 +15,7 @@ import math
 from . import examples_hsr as hsr
 from . import examples_texture as tx
 from . import math as fm
+from .examples_csg import example_csg
 from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
 
 __all__ = ["EXAMPLES", "Example", "build_example", "THETA"]
@@ -323,6 +324,9 @@ EXAMPLES = {
     "cyclic-overlap": Example("Three mutually overlapping polygons: the depth sort paints them wrong, "
                               "the BSP order and the z-buffer right (--hidden-surface compare)",
                               hsr.example_cyclic_overlap, _PAINTER, "figure 2.12", "Painter's Algorithm"),
+    "csg": Example("CSG tree (A - B) U (C n D): a box minus a sphere, united with a cylinder and "
+                   "a sphere's intersection", example_csg,
+                   "2.3 Constructive Solid Geometry (CSG)", "figure 2.6", "CSG tree"),
     "textured-model": Example("A textured model: per-vertex texture coordinates and its own texture",
                               tx.example_textured_model, _TEXTURE, "", "glTexCoord2d"),
 }

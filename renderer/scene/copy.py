@@ -73,6 +73,8 @@ def _post_order(node: Node):
 def _copy_one(n: Node) -> Node:
     if isinstance(n, Texture):
         return copy_texture(n)
+    if hasattr(n, "copy_node"):  # a CSG node (scene/csg.py): its fields and own material/texture
+        return n.copy_node()
     if isinstance(n, Geometry):
         return _copy_geometry(n)
     d = _node_dict(n, None)

@@ -28,9 +28,9 @@ def captured(monkeypatch):
     class _Stats:
         draw_calls, triangles, warnings = 1, 12, ()
 
-    def fake(scene, out, size, samples=0, overrides=None, time=0.0, legend=True):
+    def fake(scene, out, size, samples=0, overrides=None, time=0.0, legend=True, compare=False):
         calls.append({"scene": scene, "size": size, "samples": samples, "overrides": overrides,
-                      "legend": legend})
+                      "legend": legend, "compare": compare})
         return _Stats()
 
     monkeypatch.setattr(cli, "render_to_file", fake)
@@ -48,6 +48,33 @@ def test_texture_debug_is_passed_as_the_override(value, overrides, captured, tmp
     assert cli.main(args) == 0
     assert captured[-1]["overrides"] == overrides and captured[-1]["size"] == (32, 24)
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("args, overrides, compare", [
+    ((), {}, False),
+    (("--hidden-surface", "zbuffer"), {}, False),
+    (("--hidden-surface", "depth-sort"), {"hidden_surface": "depth_sort"}, False),
+    (("--hidden-surface", "bsp", "--depth-view", "linear"), {"hidden_surface": "bsp", "depth_view": "linear"},
+     False),
+    (("--hidden-surface", "compare"), {}, True),
+    (("--depth-view", "raw"), {"depth_view": "raw"}, False),
+])
+def test_hidden_surface_and_depth_view_are_passed_on(args, overrides, compare, captured, tmp_path):
+    assert cli.main(["render", "example:cyclic-overlap", "-o", str(tmp_path / "o.png"), *args]) == 0
+    assert captured[-1]["overrides"] == overrides and captured[-1]["compare"] is compare
+
+
+def test_a_bad_hidden_surface_is_one_line_naming_the_choices(tmp_path):
+    out = frustum("render", "example:1a", "-o", str(tmp_path / "o.png"), "--hidden-surface", "raytrace")
+    assert out.returncode == 2 and out.stderr.count("\n") == 1
+    assert "'raytrace'" in out.stderr and "depth-sort" in out.stderr and "bsp" in out.stderr
+
+
+def test_examples_name_the_hidden_surface_figures(tmp_path):
+    out = frustum("examples")
+    lines = {ln.split()[0]: ln for ln in out.stdout.splitlines()}
+    assert "figure 2.12" in lines["example:cyclic-overlap"]
+    assert "figure 2.11" in lines["example:zbuffer"]
 
 
 def test_a_bad_texture_debug_value_is_one_line_naming_the_choices(tmp_path):
