@@ -446,3 +446,18 @@ def test_coplanar_faces_are_robust():
     m = trimesh.Trimesh(u.mesh.positions, u.mesh.indices)
     m.merge_vertices()
     assert m.is_watertight
+
+
+def test_clone_of_a_csg_node_is_a_csg_node_with_its_operands():
+    """Edit > Duplicate / Make unique (scene.copy.clone) on a CSG node used to fail with
+    "Geometry: unknown field 'operation'"."""
+    from renderer.examples import build_example
+    from renderer.scene.copy import clone
+    from renderer.scene.csg import CSG
+
+    scene = build_example("csg")
+    top = next(n for n in scene.nodes if isinstance(n, CSG) and not any(isinstance(p, CSG) for p in n.parents))
+    c = clone(top)
+    assert isinstance(c, CSG) and c.operation == top.operation and c.id != top.id
+    assert [k.name for k in c.children] == [k.name for k in top.children]
+    assert abs(mesh_volume(c.mesh) - mesh_volume(top.mesh)) < 1e-6
