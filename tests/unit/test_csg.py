@@ -456,7 +456,8 @@ def test_clone_of_a_csg_node_is_a_csg_node_with_its_operands():
     from renderer.scene.csg import CSG
 
     scene = build_example("csg")
-    top = next(n for n in scene.nodes if isinstance(n, CSG) and not any(isinstance(p, CSG) for p in n.parents))
+    top = next(n for n in scene.nodes
+               if isinstance(n, CSG) and not any(isinstance(p, CSG) for p in n.parents))
     c = clone(top)
     assert isinstance(c, CSG) and c.operation == top.operation and c.id != top.id
     assert [k.name for k in c.children] == [k.name for k in top.children]
