@@ -14,6 +14,7 @@ from renderer import __version__
 from renderer import math as fm
 from renderer.scene import Geometry, Transform
 from renderer.view import drawn_bounds
+from widgets.bsp_panel import BSPPanel
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
@@ -68,6 +69,15 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self._dock("View camera", self.view_camera, Qt.RightDockWidgetArea),
         ]
         self.docks[3].hide()
+        # --- BSP tree dock (issue 10, part 2): a tab beside the Inspector; its overlay (planes,
+        # the hovered node) is drawn by the viewport after the grid
+        self.bsp_panel = BSPPanel(self.doc, self.selection, self.viewport, self.status)
+        self.docks.append(self._dock("BSP tree", self.bsp_panel, Qt.RightDockWidgetArea))
+        self.tabifyDockWidget(self.docks[1], self.docks[-1])
+        self.docks[1].raise_()
+        self.viewport.extra_overlays += [self.bsp_panel.overlay_planes,
+                                         self.bsp_panel.overlay_highlight]
+        # --- end of the BSP tree dock
         self.ctm = CtmDialog(self.viewport, self.selection, self)
 
         self.setStatusBar(StatusBar(self))  # a long message elides, its tooltip has all of it

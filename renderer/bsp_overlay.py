@@ -1,8 +1,9 @@
 """What the BSP tree panel draws in the viewport, as a small overlay scene (no Qt here).
 
 The viewport draws each of its ``extra_overlays`` unlit after the grid, without clearing.
-``BSPOverlay.scene_or_none`` is such a callable: it returns ``None`` while there is nothing to
-show, otherwise a ``Scene`` of line meshes:
+``BSPOverlay.planes_or_none`` and ``highlight_or_none`` are two such callables (registered in
+that order, so the highlight is drawn over the planes): each returns ``None`` while it has
+nothing to show, otherwise a ``Scene`` of line meshes:
 
 - the partition planes (``show_planes``): every node's plane clipped to the box and to the
   node's cell (``BSPTree.partition_planes``), down to ``max_depth``, each outline coloured by
@@ -20,8 +21,10 @@ the scene's box; for a subtree, the subtree's.  The planes are clipped once per 
 (a deep tree takes about a second) and cached; one node's cell is clipped on its own
 (``cell_polygon``, one small clip per ancestor), which is what a hover needs.
 
-``subtree_soup`` gives the polygons of one selected path (one instance of a shared node, not
-every place it appears), the input of a "selected subtree" build.
+``scene_soup`` gives the input of a build: the whole scene's polygons, or those of one selected
+path (one instance of a shared node, not every place it appears).  It checks first that some
+drawn triangle geometry is there: ``PolygonSoup.empty(9)`` (what ``soup_from_scene`` returns
+for nothing) raises numpy's reshape error at the time of writing.
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ from renderer.geometry import MeshData
 from renderer.scene import Geometry, Group, RenderState, Scene
 
 __all__ = ["BSPOverlay", "tree_box", "clip_convex", "cell_polygon", "plane_outlines",
-           "node_highlight", "depth_colours", "subtree_soup", "loops_lines",
+           "node_highlight", "depth_colours", "scene_soup", "loops_lines",
            "POLYGON_COLOUR", "HALFSPACE_COLOUR"]
 
 POLYGON_COLOUR = (1.0, 1.0, 0.1, 1.0)
@@ -202,21 +205,45 @@ def _arrow_lines(start, tip, normal) -> tuple[np.ndarray, np.ndarray]:
     return pos, edges
 
 
-def subtree_soup(scene, path):
-    """The polygon soup of one selected ``path`` (node ids from the root): the soup of its last
-    node, keeping only the geometry instances below that path (a shared node has other
-    instances elsewhere)."""
+def _drawn_triangles(cache, lo: int, hi: int) -> bool:
+    """Whether any drawn triangle geometry lies in instances ``lo..hi`` (checked here because
+    the engine's empty soup with attributes cannot be made yet: see the module notes)."""
+    from renderer.spatial.visibility import visibility
+
+    vis = visibility(cache)
+    for i in range(lo, hi):
+        nd = cache.nodes[i]
+        if (vis[i] and nd.kind == "geometry" and nd.mesh.mode == "triangles"
+                and nd.mesh.triangle_count > 0):
+            return True
+    return False
+
+
+def scene_soup(scene, path=None):
+    """The polygon soup a BSP is built from: the whole scene's (``path`` None), or that of one
+    selected ``path`` (node ids from the root), keeping only the geometry instances below that
+    path (a shared node has other instances elsewhere).  ``ValueError`` (one line) when nothing
+    is selected or there is no drawn polygon to build from."""
     from renderer.overlay import instance_of
     from renderer.spatial.polygons import PolygonSoup, csr_take, soup_from_scene
 
+    cache = scene.cache
+    cache.update()
+    if path is None:
+        if not _drawn_triangles(cache, 0, len(cache.nodes)):
+            raise ValueError("BSP: the scene has no polygons to build from (no visible "
+                             "triangle geometry)")
+        return soup_from_scene(scene)
     if not path:
         raise ValueError("BSP of the selected subtree: nothing is selected")
     node = scene.find(path[-1])
-    soup = soup_from_scene(scene, root=node)
-    cache = scene.cache
     i = instance_of(cache, tuple(path))
     if i is None:
         raise ValueError(f"BSP of the selected subtree: {node.name!r} is not drawn there")
+    if not _drawn_triangles(cache, i, int(cache.end[i])):
+        raise ValueError(f"BSP: the selected subtree ({node.name}) has no polygons to build "
+                         "from (no visible triangle geometry)")
+    soup = soup_from_scene(scene, root=node)
     keep = np.flatnonzero((soup.owner >= i) & (soup.owner < int(cache.end[i])))
     if len(keep) == soup.polygon_count:
         return soup
@@ -229,11 +256,15 @@ class BSPOverlay:
     """The overlay scene of one BSP tree: partition planes and a highlighted node."""
 
     def __init__(self):
-        root = Group("bsp overlay")
-        self.scene = Scene(root)
-        self.scene.settings.set_fields(lighting=False)
-        self.planes_group = root.add_child(RenderState("bsp planes", line_width=1.5))
-        self.highlight_group = root.add_child(
+        # two scenes, drawn one after the other: the highlight over the planes, whatever order
+        # the renderer sorts one scene's draws in
+        self.planes_scene = Scene(Group("bsp planes"))
+        self.highlight_scene = Scene(Group("bsp highlight"))
+        for sc in (self.planes_scene, self.highlight_scene):
+            sc.settings.set_fields(lighting=False)
+        self.planes_group = self.planes_scene.root.add_child(
+            RenderState("bsp planes", line_width=1.5))
+        self.highlight_group = self.highlight_scene.root.add_child(
             RenderState("bsp highlight", line_width=3.0, depth_test=False))
         self.tree = None
         self.box = None
@@ -271,9 +302,13 @@ class BSPOverlay:
         self.highlight = None if node is None else int(node)
         self._rebuild_highlight()
 
-    def scene_or_none(self):
-        """For ``Viewport.extra_overlays``: the scene while it shows something, else None."""
-        return self.scene if (self.planes_shown or self.highlight_shown) else None
+    def planes_or_none(self):
+        """For ``Viewport.extra_overlays``: the planes' scene while it shows some, else None."""
+        return self.planes_scene if self.planes_shown else None
+
+    def highlight_or_none(self):
+        """For ``Viewport.extra_overlays`` (after the planes): the highlighted node, or None."""
+        return self.highlight_scene if self.highlight_shown else None
 
     # geometry -------------------------------------------------------------------------------
     @staticmethod

@@ -1,0 +1,441 @@
+"""The BSP tree dock (the course's 2.5.1 and 2.6.1): build a tree from the scene's polygons,
+read its statistics, browse it, see its planes in the viewport and the orders it gives.
+
+- Build: from the whole scene or the selected subtree (the selection's current path), with a
+  partition strategy (``renderer.spatial.bsp.STRATEGIES``) and, for "mixed", its weight.  A
+  build reads the scene; it changes nothing in the document, so it is not an undo step.
+- Statistics: nodes, depth, polygons before and after splitting, splits, build time.
+- The tree: a ``QTreeWidget`` whose items are filled in when they are expanded (a tree of ten
+  thousand nodes costs one item until the user opens it).  Each item names its side ("front"
+  or "back" of its parent), its plane (normal, d) and its coincident polygons and their owners.
+  Hovering an item (or selecting it) highlights the node in the viewport: its polygons, its
+  plane clipped to its cell and an arrow to its front side (``renderer.bsp_overlay``).
+- Partition planes: every node's plane, clipped to the box and its cell, to a chosen depth.
+- From the eye: the visibility order of the objects near to far (the course's figure 2.13 walk:
+  a polygon split by a plane is listed once per piece, marked ``*`` as the course's E*), the
+  nearest object, and the object hit by the ray through the middle of the view; refreshed a
+  moment after the camera stops moving.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QEvent, Qt, QTimer, Signal
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QFormLayout,
+    QGroupBox,
+    QHeaderView,
+    QLabel,
+    QListWidget,
+    QPushButton,
+    QScrollArea,
+    QTreeWidget,
+    QTreeWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
+
+from renderer import math as fm
+from renderer.bsp_overlay import BSPOverlay, scene_soup
+from renderer.spatial.bsp import STRATEGIES, build_bsp
+
+from .busy import busy
+from .inputs import Combo, IntSpin, Spin
+
+__all__ = ["BSPPanel", "STRATEGY_LABELS", "LIST_LIMIT", "node_text", "visibility_runs"]
+
+STRATEGY_LABELS = {
+    "first": "first polygon (course)",
+    "least_splits": "least splits",
+    "balanced": "most balanced",
+    "mixed": "mixed (weight)",
+    "axis": "axis aligned",
+}
+SOURCES = ("whole scene", "selected subtree")
+LIST_LIMIT = 500  # rows of the visibility list (the rest are counted, not listed)
+NODE_ROLE = Qt.UserRole
+FILLED_ROLE = Qt.UserRole + 1
+
+
+def visibility_runs(tree, eye):
+    """``(owners, split)``: the owners of the runs of ``tree.front_to_back(eye)`` as
+    ``tree.object_order(eye)`` lists them, and for each run whether it holds a piece of a
+    polygon the build split (the course's E*)."""
+    order = tree.front_to_back(eye)
+    if len(order) == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool)
+    owner = tree.polygons.owner[order]
+    origin = tree.polygons.origin[order]
+    brk = np.r_[True, (owner[1:] != owner[:-1]) | (origin[1:] == origin[:-1])]
+    pieces = np.bincount(tree.polygons.origin, minlength=int(tree.polygons.origin.max()) + 1)
+    is_piece = (pieces[origin] > 1).astype(np.int8)
+    starts = np.flatnonzero(brk)
+    return owner[brk], np.maximum.reduceat(is_piece, starts).astype(bool)
+
+
+def node_text(tree, node: int, side: str, names: dict) -> tuple[str, str]:
+    """An item's text (short) and tooltip (all of it) for node ``node`` of ``tree``."""
+    info = tree.node_info(node)
+    # (rounding noise of a plane through the origin shows as 0, not -2.9e-09)
+    a, b, c, d = (0.0 if abs(x) < 1e-9 else float(x) for x in info["plane"])
+    k = len(info["polygons"])
+    owners = [names.get(o, f"#{o}") for o in info["owners"]]
+    shown = ", ".join(owners[:2]) + (f" +{len(owners) - 2}" if len(owners) > 2 else "")
+    text = (f"{side}: n=({a:+.2f}, {b:+.2f}, {c:+.2f}) d={d:+.3g}, "
+            f"{k} polygon{'' if k == 1 else 's'}" + (f": {shown}" if owners else ""))
+    tip = (f"node {node} ({side}), depth {info['depth']}\nplane {a:+.4g}x {b:+.4g}y {c:+.4g}z "
+           f"{d:+.4g} = 0 (front: positive side)\n{k} coincident polygon{'' if k == 1 else 's'}"
+           + (f" of {', '.join(owners)}" if owners else "")
+           + f"\n{info['subtree_polygons']} polygons in its subtree")
+    return text, tip
+
+
+def _row(form: QFormLayout, label: str, widget) -> None:
+    form.addRow(label, widget)
+
+
+def _form(box) -> QFormLayout:
+    f = QFormLayout(box)
+    f.setContentsMargins(6, 4, 6, 4)
+    f.setVerticalSpacing(3)
+    f.setRowWrapPolicy(QFormLayout.WrapLongRows)
+    f.setFieldGrowthPolicy(QFormLayout.AllNonFixedFieldsGrow)
+    f.setLabelAlignment(Qt.AlignRight | Qt.AlignVCenter)
+    return f
+
+
+class BSPPanel(QScrollArea):
+    """The BSP tree dock's widget.  ``overlay_planes`` then ``overlay_highlight`` go in
+    ``Viewport.extra_overlays``."""
+
+    built = Signal()  # a tree was built (or cleared)
+    orders_changed = Signal()  # the traversal lists were refreshed for a new eye
+
+    def __init__(self, doc, selection, viewport, report, parent=None):
+        super().__init__(parent)
+        self.doc, self.selection, self.vp, self.report = doc, selection, viewport, report
+        self.setWidgetResizable(True)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.setMinimumWidth(220)
+        self.tree = None  # the BSPTree shown
+        self.names: dict[int, str] = {}  # owner (WorldCache instance) -> label, at build time
+        self.overlay = BSPOverlay()
+        self.eye = None  # where the orders were computed from
+        self.runs = (np.zeros(0, np.int64), np.zeros(0, bool))
+        self.nearest = None  # owner
+        self.ray_hit = None  # (distance, fragment, owner) or None
+        self.stale = False
+        self._unsub = [None]  # the scene subscription's undo, in a box a closure can hold
+        box = self._unsub
+        self.destroyed.connect(lambda *_a: BSPPanel._unsubscribe(box))
+
+        body = QWidget()
+        lay = QVBoxLayout(body)
+        lay.setContentsMargins(4, 4, 4, 4)
+        lay.setSpacing(6)
+        self.setWidget(body)
+
+        build = QGroupBox("Build")
+        f = _form(build)
+        self.source = Combo(10)
+        self.source.addItems(list(SOURCES))
+        self.source.setToolTip("the polygons of every drawn geometry, or only those under the "
+                               "selected node (the tree's or the viewport's selection)")
+        _row(f, "polygons of", self.source)
+        self.strategy = Combo(10)
+        for key in STRATEGIES:
+            self.strategy.addItem(STRATEGY_LABELS.get(key, key), key)
+        self.strategy.setToolTip(
+            "how each node's partition plane is chosen: the first polygon of the list (as the "
+            "course's Build_BSP_Tree), the candidate that splits fewest polygons, the one that "
+            "balances front and back best, a weighted mix of both, or axis-aligned planes at "
+            "the median")
+        _row(f, "strategy", self.strategy)
+        self.weight = Spin(0.0, 1.0, decimals=2, step=0.05, chars=4)
+        self.weight.setValue(0.5)
+        self.weight.setToolTip("mixed: score = weight x splits + (1 - weight) x |front - back|")
+        _row(f, "weight", self.weight)
+        self.build_button = QPushButton("Build")
+        self.build_button.setToolTip("build the BSP tree (reads the scene, changes nothing)")
+        self.build_button.clicked.connect(self.build)
+        f.addRow(self.build_button)
+        self.strategy.currentIndexChanged.connect(self._strategy_changed)
+        self._strategy_changed()
+        lay.addWidget(build)
+
+        stats = QGroupBox("Statistics")
+        f = _form(stats)
+        self.stat_labels = {}
+        for key, label in (("nodes", "nodes"), ("depth", "depth"), ("polygons_in", "polygons"),
+                           ("polygons_out", "after splitting"), ("splits", "splits"),
+                           ("seconds", "build time")):
+            lab = QLabel("-")
+            lab.setTextInteractionFlags(Qt.TextSelectableByMouse)
+            self.stat_labels[key] = lab
+            _row(f, label, lab)
+        self.stale_label = QLabel()
+        self.stale_label.setWordWrap(True)
+        self.stale_label.setStyleSheet("color: #b60")
+        self.stale_label.hide()
+        f.addRow(self.stale_label)
+        lay.addWidget(stats)
+
+        tree_box = QGroupBox("Tree (hover a node to see it)")
+        tl = QVBoxLayout(tree_box)
+        tl.setContentsMargins(4, 4, 4, 4)
+        self.tree_widget = QTreeWidget()
+        self.tree_widget.setHeaderHidden(True)
+        self.tree_widget.setColumnCount(1)
+        self.tree_widget.header().setSectionResizeMode(0, QHeaderView.Stretch)
+        self.tree_widget.header().setStretchLastSection(True)
+        self.tree_widget.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.tree_widget.setTextElideMode(Qt.ElideRight)
+        self.tree_widget.setIndentation(12)
+        self.tree_widget.setUniformRowHeights(True)
+        self.tree_widget.setMouseTracking(True)
+        self.tree_widget.setMinimumHeight(160)
+        self.tree_widget.itemExpanded.connect(self._fill)
+        self.tree_widget.itemEntered.connect(lambda it, _c: self.hover_item(it))
+        self.tree_widget.currentItemChanged.connect(lambda it, _p: self.hover_item(it))
+        self.tree_widget.viewport().installEventFilter(self)
+        tl.addWidget(self.tree_widget)
+        lay.addWidget(tree_box)
+
+        planes = QGroupBox("Partition planes")
+        f = _form(planes)
+        self.show_planes = QCheckBox("show partition planes")
+        self.show_planes.setToolTip("every node's plane clipped to the polygons' box and to the "
+                                    "node's cell, coloured by depth (root red ... deepest blue)")
+        self.show_planes.toggled.connect(self._planes_changed)
+        f.addRow(self.show_planes)
+        self.max_depth = IntSpin(0, 64, chars=3)
+        self.max_depth.setValue(6)
+        self.max_depth.setToolTip("the deepest level of planes drawn (the root is depth 0)")
+        self.max_depth.valueChanged.connect(self._planes_changed)
+        _row(f, "max depth", self.max_depth)
+        lay.addWidget(planes)
+
+        eye = QGroupBox("From the eye")
+        el = QVBoxLayout(eye)
+        el.setContentsMargins(4, 4, 4, 4)
+        self.order_note = QLabel("visibility order, near to far")
+        self.order_note.setWordWrap(True)
+        el.addWidget(self.order_note)
+        self.order_list = QListWidget()
+        self.order_list.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
+        self.order_list.setTextElideMode(Qt.ElideRight)
+        self.order_list.setUniformItemSizes(True)
+        self.order_list.setMinimumHeight(110)
+        self.order_list.setToolTip("objects near to far from the eye (Draw_BSP_Tree walked front "
+                                   "to back); * marks a piece of a polygon the build split")
+        el.addWidget(self.order_list)
+        self.nearest_label = QLabel("nearest object: -")
+        self.nearest_label.setWordWrap(True)
+        self.ray_label = QLabel("centre ray: -")
+        self.ray_label.setWordWrap(True)
+        el.addWidget(self.nearest_label)
+        el.addWidget(self.ray_label)
+        lay.addWidget(eye)
+        lay.addStretch(1)
+
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setInterval(80)  # after the camera stops for a moment
+        self._timer.timeout.connect(self.update_orders)
+        viewport.view_changed.connect(self._timer.start)
+        doc.scene_replaced.connect(self._scene_replaced)
+        self._subscribe()
+
+    # the viewport --------------------------------------------------------------------------
+    def overlay_planes(self):
+        """For ``Viewport.extra_overlays``: the partition planes' scene, or None."""
+        return self.overlay.planes_or_none()
+
+    def overlay_highlight(self):
+        """For ``Viewport.extra_overlays``, after ``overlay_planes``: the hovered node, or None."""
+        return self.overlay.highlight_or_none()
+
+    def _redraw(self) -> None:
+        self.vp.update()
+
+    # scene ---------------------------------------------------------------------------------
+    def _subscribe(self) -> None:
+        if self._unsub[0] is not None:
+            self._unsub[0]()
+        self._unsub[0] = self.doc.scene.subscribe(self._scene_event)
+
+    @staticmethod
+    def _unsubscribe(box) -> None:
+        """On destruction (the document may outlive the panel): leave the scene's listeners."""
+        if box[0] is not None:
+            box[0]()
+            box[0] = None
+
+    def _scene_event(self, _ev) -> None:
+        if self.tree is not None and not self.stale:
+            self.stale = True
+            self.stale_label.setText("the scene changed since this build: Build again")
+            self.stale_label.show()
+
+    def _scene_replaced(self) -> None:
+        self._subscribe()
+        self.set_tree(None)
+
+    # build ---------------------------------------------------------------------------------
+    def _strategy_changed(self) -> None:
+        self.weight.setEnabled(self.strategy.currentData() == "mixed")
+
+    def build(self) -> bool:
+        """Build from the chosen source with the chosen strategy; False (and one line in the
+        status bar) when there is nothing to build from or the input is refused."""
+        scene = self.doc.scene
+        key = self.strategy.currentData()
+        subtree = self.source.currentText() == "selected subtree"
+        with busy():
+            try:
+                soup = scene_soup(scene, (self.selection.current or ()) if subtree else None)
+                if soup.polygon_count == 0:
+                    raise ValueError("BSP: no polygons to build from (every triangle of the "
+                                     "visible geometry has zero area)")
+                tree = build_bsp(soup, strategy=key, weight=float(self.weight.value()))
+            except ValueError as exc:
+                self.report(str(exc))
+                return False
+            self.set_tree(tree, self._names(scene, tree))
+        s = tree.stats
+        self.report(f"BSP tree ({STRATEGY_LABELS.get(key, key)}): {s['nodes']} nodes, depth "
+                    f"{s['depth']}, {s['polygons_in']} -> {s['polygons_out']} polygons")
+        return True
+
+    @staticmethod
+    def _names(scene, tree) -> dict:
+        cache = scene.cache
+        owners = sorted({int(o) for o in tree.polygons.owner})
+        raw = {o: cache.nodes[o].name if 0 <= o < len(cache.nodes) else f"#{o}" for o in owners}
+        counts: dict[str, int] = {}
+        for name in raw.values():
+            counts[name] = counts.get(name, 0) + 1
+        return {o: (n if counts[n] == 1 else f"{n} [{o}]") for o, n in raw.items()}
+
+    def set_tree(self, tree, names=None) -> None:
+        """Show ``tree`` (or nothing for None): statistics, the tree's root, the overlay and
+        the orders from the current eye."""
+        self.tree = tree
+        self.names = dict(names or {})
+        self.stale = False
+        self.stale_label.hide()
+        s = tree.stats if tree is not None else {}
+        for key, lab in self.stat_labels.items():
+            v = s.get(key)
+            if v is None:
+                lab.setText("-")
+            elif key == "seconds":
+                lab.setText(f"{1e3 * v:.1f} ms")
+            else:
+                lab.setText(f"{int(v):,}")
+        self.tree_widget.clear()
+        with busy():
+            self.overlay.set_tree(tree if tree is not None and tree.node_count else None)
+            self.overlay.set_planes(self.show_planes.isChecked(), self.max_depth.value())
+        if tree is not None and tree.node_count:
+            self.tree_widget.addTopLevelItem(self._item(0, "root"))
+        self.eye = None
+        self.update_orders()
+        self._redraw()
+        self.built.emit()
+
+    # the tree widget -----------------------------------------------------------------------
+    def _item(self, node: int, side: str) -> QTreeWidgetItem:
+        text, tip = node_text(self.tree, node, side, self.names)
+        it = QTreeWidgetItem([text])
+        it.setToolTip(0, tip)
+        it.setData(0, NODE_ROLE, int(node))
+        it.setData(0, FILLED_ROLE, False)
+        has = self.tree.front[node] >= 0 or self.tree.back[node] >= 0
+        it.setChildIndicatorPolicy(QTreeWidgetItem.ShowIndicator if has
+                                   else QTreeWidgetItem.DontShowIndicator)
+        return it
+
+    def _fill(self, item: QTreeWidgetItem) -> None:
+        """Make an item's children the first time it is expanded."""
+        if item.data(0, FILLED_ROLE) or self.tree is None:
+            return
+        item.setData(0, FILLED_ROLE, True)
+        node = int(item.data(0, NODE_ROLE))
+        for side, child in (("front", self.tree.front[node]), ("back", self.tree.back[node])):
+            if child >= 0:
+                item.addChild(self._item(int(child), side))
+
+    def item_node(self, item) -> int | None:
+        return None if item is None else int(item.data(0, NODE_ROLE))
+
+    def hover_item(self, item) -> None:
+        """Highlight ``item``'s node in the viewport (None: the selected item's, if any)."""
+        if item is None:
+            item = self.tree_widget.currentItem()
+        if self.tree is None:
+            return
+        self.overlay.set_highlight(self.item_node(item))
+        self._redraw()
+
+    def eventFilter(self, obj, ev) -> bool:
+        tw = getattr(self, "tree_widget", None)  # (QScrollArea filters events of its own too)
+        if tw is not None and obj is tw.viewport() and ev.type() == QEvent.Leave:
+            self.hover_item(None)  # back to the selected node
+        return super().eventFilter(obj, ev)
+
+    # planes --------------------------------------------------------------------------------
+    def _planes_changed(self, *_a) -> None:
+        with busy():
+            self.overlay.set_planes(self.show_planes.isChecked(), self.max_depth.value())
+        self._redraw()
+
+    # orders from the eye -------------------------------------------------------------------
+    def eye_and_forward(self):
+        """The viewport's eye and the direction through the middle of the view (world)."""
+        view, _proj = self.vp.view_projection()
+        inv = fm.invert(np.asarray(view, dtype=np.float64))
+        return inv[:3, 3].copy(), -inv[:3, 2].copy()
+
+    def update_orders(self) -> None:
+        """Visibility order, nearest object and centre-ray hit from the viewport's eye."""
+        if self.tree is None or self.tree.node_count == 0:
+            self.runs = (np.zeros(0, np.int64), np.zeros(0, bool))
+            self.nearest = self.ray_hit = None
+            self.order_list.clear()
+            self.order_note.setText("visibility order, near to far (build a tree first)")
+            self.nearest_label.setText("nearest object: -")
+            self.ray_label.setText("centre ray: -")
+            return
+        eye, fwd = self.eye_and_forward()
+        if self.eye is not None and np.array_equal(eye, self.eye[0]) and np.array_equal(
+                fwd, self.eye[1]):
+            return
+        self.eye = (eye, fwd)
+        owners, split = visibility_runs(self.tree, eye)
+        self.runs = (owners, split)
+        self.order_list.setUpdatesEnabled(False)
+        self.order_list.clear()
+        rows = [f"{k + 1}. {self.names.get(int(o), f'#{o}')}{'*' if s else ''}"
+                for k, (o, s) in enumerate(zip(owners[:LIST_LIMIT], split[:LIST_LIMIT],
+                                               strict=True))]
+        self.order_list.addItems(rows)
+        self.order_list.setUpdatesEnabled(True)
+        more = f"; the first {LIST_LIMIT} listed" if len(owners) > LIST_LIMIT else ""
+        self.order_note.setText(
+            f"visibility order, near to far, from the eye at ({eye[0]:.2f}, {eye[1]:.2f}, "
+            f"{eye[2]:.2f}): {len(owners)} run{'' if len(owners) == 1 else 's'}{more}")
+        self.nearest = self.tree.nearest_object(eye)
+        self.nearest_label.setText("nearest object: " + (
+            "-" if self.nearest is None else self.names.get(self.nearest, f"#{self.nearest}")))
+        hit = self.tree.ray(eye, fwd)
+        if hit is None:
+            self.ray_hit = None
+            self.ray_label.setText("centre ray: hits nothing")
+        else:
+            t, frag, owner = hit
+            self.ray_hit = (t * float(np.linalg.norm(fwd)), frag, owner)
+            self.ray_label.setText(f"centre ray: {self.names.get(owner, f'#{owner}')} at "
+                                   f"{self.ray_hit[0]:.3f}")
+        self.orders_changed.emit()
