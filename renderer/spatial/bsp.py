@@ -136,6 +136,8 @@ class BSPTree:
         if unique:
             _, first = np.unique(owner, return_index=True)
             return owner[np.sort(first)]
+        if not len(order):
+            return owner
         origin = self.polygons.origin[order]
         brk = np.r_[True, (owner[1:] != owner[:-1]) | (origin[1:] == origin[:-1])]
         return owner[brk]

@@ -192,7 +192,11 @@ class PolygonSoup:
             raise ValueError(f"polygon soup: corner index out of range for {len(pos)} vertices")
         n = len(off) - 1
         attr = (np.zeros((len(pos), 0)) if attributes is None
-                else np.asarray(attributes, dtype=np.float64).reshape(len(pos), -1))
+                else np.asarray(attributes, dtype=np.float64))
+        if attr.ndim != 2 or len(attr) != len(pos):
+            raise ValueError(f"polygon soup: attributes must be ({len(pos)}, k), got {attr.shape}")
+        if not np.isfinite(attr).all():
+            raise ValueError("polygon soup: attributes contain NaN or infinity")
         if plane is None:
             plane, area = newell_planes(pos, off, idx)
             scale = float(np.ptp(pos[idx], axis=0).max()) if len(idx) else 1.0
