@@ -17,14 +17,18 @@ Strategies choose each node's plane:
 
 - ``first``: the course: the first polygon of the node's list.
 - ``least_splits`` / ``balanced`` / ``mixed``: score ``candidates`` polygons spread evenly over
-  the node's list against every polygon of the list and take the lowest
+  the node's list against (up to ``EVAL_SAMPLE`` polygons spread evenly over) the list and
+  take the lowest
   ``weight * splits + (1 - weight) * |front - back|`` (``least_splits`` is weight 1 with ties
   broken by balance, ``balanced`` weight 0 with ties broken by splits); a split polygon counts
   on both sides.
-- ``axis``: an axis-aligned plane at the median of the polygons' centres along the axis where
-  they spread most (the course's figure 2.8), while a node has more than ``leaf_size`` polygons
-  and is shallower than ``axis_depth``; below that the first polygon's plane, so that every
-  leaf still orders its polygons.  Polygons on an axis plane stay at that node.
+- ``axis``: an axis-aligned plane near the median of the polygons' centres along the axis where
+  they spread most (the course's figure 2.8; the best of a few cuts between the 25th and 75th
+  percentile by the ``mixed`` score, so that it prefers gaps between objects) while a node has
+  more than ``leaf_size`` polygons, is shallower than ``axis_depth`` and the cut splits at most
+  ``AXIS_MAX_SPLITS`` of its polygons; otherwise a polygon's plane chosen as ``mixed`` does, so
+  that every leaf still orders its polygons and an axis plane does not slice one object into
+  pieces.  Polygons on an axis plane stay at that node.
 
 Nodes are renumbered in preorder (node, front subtree, back subtree) at the end, which is what
 lets a traversal order be computed without walking the tree (see ``bsp``).
@@ -42,6 +46,8 @@ __all__ = ["STRATEGIES", "build_arrays"]
 
 STRATEGIES = ("first", "least_splits", "balanced", "mixed", "axis")
 EVAL_SAMPLE = 256  # polygons of a node each candidate plane is scored against
+AXIS_POSITIONS = 9  # cuts near the median an axis plane chooses from
+AXIS_MAX_SPLITS = 0.1  # an axis cut splitting more of a node's polygons gives way to a polygon's
 
 
 def _group_starts(node):
@@ -107,24 +113,42 @@ def _scored_planes(pos, off, idx, plane, gstart, gcount, strategy, weight, candi
     return cand[np.arange(g), best]
 
 
-def _axis_planes(pos, off, idx, gstart, gcount):
-    """Median axis-aligned plane per group, or NaN rows where the centres do not spread."""
-    lens = np.diff(off)
-    p = pos[idx]
-    poly = np.repeat(np.arange(len(lens)), lens)
-    cen = np.stack([np.bincount(poly, p[:, k], minlength=len(lens)) for k in range(3)], 1)
-    cen /= lens[:, None]
+def _axis_planes(pos, off, idx, gstart, gcount, weight, eps, positions=AXIS_POSITIONS):
+    """An axis-aligned plane per group, or NaN rows where the centres do not spread.
+
+    The axis is the one along which the polygons' centres spread most; the position is the
+    best (``weight * splits + (1 - weight) * imbalance``) of ``positions`` cuts between
+    consecutive sorted centres from the 25th to the 75th percentile, so that a plane through
+    the median prefers a gap between objects to a cut through one."""
+    corners = _padded_corners(pos, off, idx)  # (n, K, 3)
+    lo, hi = corners.min(axis=1), corners.max(axis=1)
+    cen = corners.mean(axis=1)  # padding repeats corners; close enough for choosing a cut
     g = len(gstart)
+    n = len(cen)
     spread = np.maximum.reduceat(cen, gstart) - np.minimum.reduceat(cen, gstart)
     axis = np.argmax(spread, axis=1)
     pgroup = np.repeat(np.arange(g), gcount)
-    val = cen[np.arange(len(lens)), axis[pgroup]]
+    val = cen[np.arange(n), axis[pgroup]]
     order = np.lexsort((val, pgroup))
-    mid = val[order[gstart + gcount // 2]]
+    sv = val[order]
+    q = np.linspace(0.25, 0.75, positions)
+    k = np.clip(np.round(q[None, :] * gcount[:, None]).astype(np.int64), 1,
+                np.maximum(gcount[:, None] - 1, 1))
+    k = gstart[:, None] + np.minimum(k, gcount[:, None] - 1)
+    cut = (sv[np.maximum(k - 1, gstart[:, None])] + sv[k]) / 2  # (g, q): between two centres
+    c = cut[pgroup]  # (n, q)
+    plo, phi = lo[np.arange(n), axis[pgroup]][:, None], hi[np.arange(n), axis[pgroup]][:, None]
+    span = (plo < c - eps) & (phi > c + eps)
+    fr = phi > c + eps
+    bk = plo < c - eps
+    splits = np.add.reduceat(span, gstart, axis=0)
+    imbalance = np.abs(np.add.reduceat(fr, gstart, axis=0) - np.add.reduceat(bk, gstart, axis=0))
+    best = np.argmin(weight * splits + (1.0 - weight) * imbalance, axis=1)
     out = np.zeros((g, 4))
     out[np.arange(g), axis] = 1.0
-    out[:, 3] = -mid
+    out[:, 3] = -cut[np.arange(g), best]
     out[spread.max(axis=1) <= 0] = np.nan
+    out[splits[np.arange(g), best] > AXIS_MAX_SPLITS * gcount] = np.nan  # inside one object
     return out
 
 
@@ -168,19 +192,20 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         pgroup = np.repeat(np.arange(g), gcount)
         splitter = gstart.copy()  # "first"
         gplane = in_plane[w_origin[splitter]]
-        if strategy in ("least_splits", "balanced", "mixed"):
-            if (gcount > 1).any():
-                splitter = _scored_planes(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount,
-                                          strategy, float(weight), int(candidates), eps)
-                gplane = in_plane[w_origin[splitter]]
-        elif strategy == "axis" and level < axis_depth:
+        if strategy != "first" and (gcount > 1).any():
+            scored = "mixed" if strategy == "axis" else strategy  # axis: where no cut is taken
+            splitter = _scored_planes(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount,
+                                      scored, float(weight), int(candidates), eps)
+            gplane = in_plane[w_origin[splitter]]
+        if strategy == "axis" and level < axis_depth:
             big = gcount > leaf_size
             if big.any():
                 sel = np.flatnonzero(big)
                 sub = np.flatnonzero(np.isin(pgroup, sel))
                 so, si = csr_take(w_off, w_idx, sub)
                 _, gc2 = _group_starts(pgroup[sub])
-                ap = _axis_planes(pos, so, si, np.r_[0, np.cumsum(gc2)[:-1]], gc2)
+                ap = _axis_planes(pos, so, si, np.r_[0, np.cumsum(gc2)[:-1]], gc2,
+                                  float(weight), eps)
                 ok = ~np.isnan(ap[:, 0])
                 gplane = gplane.copy()
                 gplane[sel[ok]] = ap[ok]

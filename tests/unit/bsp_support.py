@@ -54,12 +54,13 @@ def random_triangles(rng, n, size=0.15, box=1.0):
     return list(c + rng.normal(0, size, (n, 3, 3)))
 
 
-def separate_triangles(rng, cells=6):
-    """One random triangle inside each cell of a ``cells**3`` grid: none intersect."""
+def separate_triangles(rng, cells=6, spread=0.45):
+    """One random triangle inside each cell of a ``cells**3`` grid (corners within ``spread``
+    of the cell's centre): none intersect."""
     g = np.stack(np.meshgrid(*[np.arange(cells)] * 3, indexing="ij"), -1).reshape(-1, 3)
     out = []
     for c in g:
-        out.append(c + 0.5 + rng.uniform(-0.45, 0.45, (3, 3)))
+        out.append(c + 0.5 + rng.uniform(-spread, spread, (3, 3)))
     return out
 
 

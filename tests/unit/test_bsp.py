@@ -157,8 +157,9 @@ def test_balanced_depth_is_near_log2():
 
 def test_axis_planes_are_axis_aligned_at_the_top():
     rng = np.random.default_rng(2)
-    soup = PolygonSoup.from_polygons(separate_triangles(rng, 4))
+    soup = PolygonSoup.from_polygons(separate_triangles(rng, 4, spread=0.3))  # gaps between
     tree = build_bsp(soup, "axis")
+    assert tree.stats["splits"] < build_bsp(soup, "first").stats["splits"]  # cuts in the gaps
     top = tree.plane[tree.depth < 3]
     assert np.all(np.sort(np.abs(top[:, :3]), axis=1)[:, :2] == 0)  # one non-zero component
     assert tree.stats["strategy"] == "axis"
