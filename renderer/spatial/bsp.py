@@ -77,7 +77,6 @@ class BSPTree:
         self._kid, self._kid_parent = kid, p
         self._kid_is_front = self.front[p] == kid
         self._local = np.arange(self.polygons.polygon_count) - self.node_offsets[self.fragment_node]
-        self._tris = None
 
     @property
     def node_count(self) -> int:
@@ -152,23 +151,16 @@ class BSPTree:
     def triangulate(self):
         """Fans of the fragments: ``(triangles (T, 3) into polygons.positions, tri_polygon (T,))``,
         grouped by fragment in fragment order (cached, read-only)."""
-        if self._tris is None:
-            tris, tp = self.polygons.triangulate()
-            first = np.zeros(self.polygons.polygon_count + 1, dtype=np.int64)
-            np.cumsum(np.bincount(tp, minlength=self.polygons.polygon_count), out=first[1:])
-            self._tris = (_ro(tris), _ro(tp), _ro(first))
-        return self._tris[0], self._tris[1]
+        return self.polygons.triangulate()
 
     def triangle_order(self, polygon_order) -> np.ndarray:
-        """Triangle indices (into ``triangulate()``) drawing the fragments in ``polygon_order``,
+        """Triangle rows (of ``triangulate()``) drawing the fragments in ``polygon_order``,
         e.g. ``tris[tree.triangle_order(tree.back_to_front(eye))]`` is a painter's index list."""
-        self.triangulate()
-        first = self._tris[2]
-        order = np.asarray(polygon_order, dtype=np.int64)
-        lens = first[1:][order] - first[:-1][order]
-        total = np.zeros(len(order) + 1, dtype=np.int64)
-        np.cumsum(lens, out=total[1:])
-        return np.arange(total[-1]) + np.repeat(first[:-1][order] - total[:-1], lens)
+        return self.polygons.triangle_order(polygon_order)
+
+    def draw_batches(self, eye):
+        """The painter's pass from ``eye``: ``polygons.draw_batches(back_to_front(eye))``."""
+        return self.polygons.draw_batches(self.back_to_front(eye))
 
     def ray(self, origin, direction):
         """The nearest fragment along the ray ``origin + t * direction`` (``t > 0``) by BSP
@@ -182,7 +174,7 @@ class BSPTree:
         if self.node_count == 0:
             return None
         tris, tp = self.triangulate()
-        first = self._tris[2]
+        first = self.polygons._fans[2]
         pos = self.polygons.positions
         slack = self.eps / max(float(np.linalg.norm(d)), 1e-300)
         stack = [(0, 0.0, np.inf, False)]

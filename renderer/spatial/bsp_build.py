@@ -163,8 +163,11 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     if int(candidates) < 1:
         raise ValueError(f"BSP candidates must be at least 1, not {candidates!r}")
     n_in = soup.polygon_count
-    pos = np.array(soup.positions, dtype=np.float64)
-    attr = np.array(soup.attributes, dtype=np.float64)
+    nv = len(soup.positions)
+    pos_buf = np.empty((max(2 * nv, 16), 3))
+    attr_buf = np.empty((len(pos_buf), soup.attributes.shape[1]))
+    pos_buf[:nv], attr_buf[:nv] = soup.positions, soup.attributes
+    pos, attr = pos_buf[:nv], attr_buf[:nv]  # views of the used part of growing buffers
     if eps is None:
         ext = float(np.ptp(pos, axis=0).max()) if len(pos) else 1.0
         eps = 1e-7 * max(ext, 1e-12)
@@ -252,8 +255,13 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
             so, si = csr_take(w_off, w_idx, sp)
             sub_s = s[np.repeat(w_off[:-1][sp] - so[:-1], np.diff(so)) + np.arange(len(si))]
             npos, nattr, (fo, fi), (bo, bi) = split_convex(pos, attr, so, si, sub_s)
-            pos = np.concatenate([pos, npos])
-            attr = np.concatenate([attr, nattr])
+            if nv + len(npos) > len(pos_buf):  # grow by doubling
+                cap = 2 * (nv + len(npos))
+                pos_buf = np.concatenate([pos_buf[:nv], np.empty((cap - nv, 3))])
+                attr_buf = np.concatenate([attr_buf[:nv], np.empty((cap - nv, attr.shape[1]))])
+            pos_buf[nv:nv + len(npos)], attr_buf[nv:nv + len(npos)] = npos, nattr
+            nv += len(npos)
+            pos, attr = pos_buf[:nv], attr_buf[:nv]
             splits += len(sp)
             for (po, pi), ids in (((fo, fi), f_id), ((bo, bi), b_id)):
                 parts_off.append(np.diff(po))

@@ -29,6 +29,7 @@ determinant) has its corner order reversed so that the winding still gives the o
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -156,7 +157,12 @@ class PolygonSoup:
                         axis=1) / np.maximum(lens, 1)[:, None]
 
     def triangulate(self):
-        """Fans: ``(triangles (T, 3) indices into positions, tri_polygon (T,))``."""
+        """Fans: ``(triangles (T, 3) indices into positions, tri_polygon (T,))``, grouped by
+        polygon in polygon order (polygon ``p``'s fan is ``(c0, ci, ci+1)`` over its corners)."""
+        return self._fans[0], self._fans[1]
+
+    @cached_property
+    def _fans(self):
         lens = np.diff(self.offsets)
         nt = np.maximum(lens - 2, 0)
         tri_polygon = np.repeat(np.arange(len(lens)), nt)
@@ -165,8 +171,30 @@ class PolygonSoup:
         k = np.arange(first[-1]) - first[:-1][tri_polygon] + 1
         base = self.offsets[:-1][tri_polygon]
         tris = np.stack([self.indices[base], self.indices[base + k], self.indices[base + k + 1]],
-                        axis=1)
-        return tris, tri_polygon
+                        axis=1).reshape(-1, 3)
+        return _ro(tris), _ro(tri_polygon), _ro(first)
+
+    def triangle_order(self, polygon_order) -> np.ndarray:
+        """Rows of ``triangulate()[0]`` that draw the polygons in ``polygon_order``."""
+        first = self._fans[2]
+        order = np.asarray(polygon_order, dtype=np.int64)
+        lens = first[1:][order] - first[:-1][order]
+        total = np.zeros(len(order) + 1, dtype=np.int64)
+        np.cumsum(lens, out=total[1:])
+        return np.arange(total[-1]) + np.repeat(first[:-1][order] - total[:-1], lens)
+
+    def draw_batches(self, polygon_order):
+        """What a painter's pass draws, in order: ``(triangles (T, 3) vertex indices into
+        positions, batch_owner (B,), batch_offsets (B + 1,))``; batch ``b`` is the triangle rows
+        ``batch_offsets[b]:batch_offsets[b + 1]``, all of owner ``batch_owner[b]``, so one draw
+        call with that owner's material and texture draws it."""
+        rows = self.triangle_order(polygon_order)
+        tris = self._fans[0][rows]
+        own = self.owner[self._fans[1][rows]]
+        if not len(own):
+            return tris, own, np.zeros(1, dtype=np.int64)
+        starts = np.flatnonzero(np.r_[True, own[1:] != own[:-1]])
+        return tris, own[starts], np.r_[starts, len(own)].astype(np.int64)
 
     @classmethod
     def from_arrays(cls, positions, offsets, indices, attributes=None, owner=None, source=None,
@@ -425,7 +453,7 @@ def _instances_soup(cache, mesh, inst, merge):
     rev = start + (np.repeat(off[1:], lens) - 1 - rev)
     p_obj = mesh.positions.astype(np.float64)
     corners = p_obj[idx]  # (C, 3)
-    wp = np.einsum("kij,cj->kci", world[:, :3, :3], corners) + world[:, None, :3, 3]
+    wp = np.matmul(corners[None], world[:, :3, :3].transpose(0, 2, 1)) + world[:, None, :3, 3]
     mirrored = det < 0
     wp[mirrored] = wp[mirrored][:, rev]
     ci = np.where(mirrored[:, None], rev[None, :], np.arange(len(idx))[None, :])  # (k, C)
@@ -438,7 +466,8 @@ def _instances_soup(cache, mesh, inst, merge):
     ok = area > 1e-14 * max(float(np.ptp(pos, axis=0).max()), 1e-30) ** 2
     if mesh.normals is not None:
         nv = mesh.normals.astype(np.float64)[idx][ci]  # (k, C, 3)
-        nw = np.einsum("kij,kcj->kci", fm.cofactor_normal_matrix(world), nv).reshape(-1, 3)
+        cof = fm.cofactor_normal_matrix(world)
+        nw = np.matmul(nv, cof.transpose(0, 2, 1)).reshape(-1, 3)
         nw /= np.maximum(np.linalg.norm(nw, axis=1), 1e-300)[:, None]
     else:
         nw = np.repeat(plane[:, :3], plen, axis=0)

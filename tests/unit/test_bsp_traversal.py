@@ -195,3 +195,21 @@ def test_partition_planes_lie_in_their_node_cell_and_the_box():
     # the root's plane clipped to the box alone: every node polygon's corner is inside it
     root = [c for c, _, nd in planes if nd == 0][0]
     assert len(root) >= 3
+
+
+def test_draw_batches_are_runs_of_one_owner_in_painter_order():
+    scene = _row_of_cubes()
+    tree = build_bsp(soup_from_scene(scene), "mixed")
+    eye = np.array([-5.0, 0.3, 0.4])
+    tris, owner, offsets = tree.draw_batches(eye)
+    order = tree.back_to_front(eye)
+    rows = tree.triangle_order(order)
+    np.testing.assert_array_equal(tris, tree.triangulate()[0][rows])
+    tp = tree.triangulate()[1][rows]
+    assert offsets[0] == 0 and offsets[-1] == len(tris)
+    for b in range(len(owner)):
+        assert set(tree.polygons.owner[tp[offsets[b]:offsets[b + 1]]]) == {owner[b]}
+    assert np.all(owner[1:] != owner[:-1])
+    # far to near: the cubes come farthest first, one batch each
+    cubes = [i for i, n in enumerate(scene.cache.nodes) if n.kind == "geometry"]
+    assert owner.tolist() == cubes[::-1]
