@@ -75,8 +75,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.docks.append(self._dock("BSP tree", self.bsp_panel, Qt.RightDockWidgetArea))
         self.tabifyDockWidget(self.docks[1], self.docks[-1])
         self.docks[1].raise_()
-        self.viewport.extra_overlays += [self.bsp_panel.overlay_planes,
-                                         self.bsp_panel.overlay_highlight]
+        self.viewport.extra_overlays += self.bsp_panel.overlays
         # --- end of the BSP tree dock
         self.ctm = CtmDialog(self.viewport, self.selection, self)
 

@@ -1,17 +1,19 @@
 """What the BSP tree panel draws in the viewport, as a small overlay scene (no Qt here).
 
 The viewport draws each of its ``extra_overlays`` unlit after the grid, without clearing.
-``BSPOverlay.planes_or_none`` and ``highlight_or_none`` are two such callables (registered in
-that order, so the highlight is drawn over the planes): each returns ``None`` while it has
-nothing to show, otherwise a ``Scene`` of line meshes:
+``BSPOverlay.planes_or_none``, ``fill_or_none`` and ``highlight_or_none`` are three such
+callables (registered in that order, so that the highlight is drawn over the planes and its
+outline over its fill, whatever order the renderer sorts one scene's draws in): each returns
+``None`` while it has nothing to show, otherwise a small ``Scene``:
 
 - the partition planes (``show_planes``): every node's plane clipped to the box and to the
   node's cell (``BSPTree.partition_planes``), down to ``max_depth``, each outline coloured by
   its node's depth (root red, through yellow and green, to blue at the deepest level shown);
   depth-tested, so the model hides the planes behind it.  Outlines only: the renderer has no
   blending yet, and an opaque fill would hide the model.
-- the highlighted node (``set_highlight``): its coincident polygons outlined in bright yellow,
-  its partition plane clipped to its cell (the half-space boundary) in cyan, and an arrow along
+- the highlighted node (``set_highlight``): its coincident polygons filled in gold and outlined
+  in bright yellow (a face of a fine mesh is small: the fill makes it findable), its partition
+  plane clipped to its cell (the half-space boundary) in cyan, and an arrow along
   the plane's normal from the middle of that outline into the node's front half-space; drawn
   with the depth test off, so that a node inside the model still shows.
 
@@ -35,10 +37,11 @@ from renderer.geometry import MeshData
 from renderer.scene import Geometry, Group, RenderState, Scene
 
 __all__ = ["BSPOverlay", "tree_box", "clip_convex", "cell_polygon", "plane_outlines",
-           "node_highlight", "depth_colours", "scene_soup", "loops_lines",
-           "POLYGON_COLOUR", "HALFSPACE_COLOUR"]
+           "node_highlight", "fans", "depth_colours", "scene_soup", "loops_lines",
+           "POLYGON_COLOUR", "FILL_COLOUR", "HALFSPACE_COLOUR"]
 
 POLYGON_COLOUR = (1.0, 1.0, 0.1, 1.0)
+FILL_COLOUR = (0.85, 0.7, 0.1, 1.0)
 HALFSPACE_COLOUR = (0.1, 0.95, 1.0, 1.0)
 PAD = 0.02  # of the box's diagonal, on every side
 
@@ -171,6 +174,21 @@ def loops_lines(loops, colours, name: str) -> MeshData | None:
                     mode="lines", name=name)
 
 
+def fans(loops, colour) -> MeshData:
+    """Convex polygons ``loops`` (each ``(k, 3)``, at least one) as one triangle mesh of fans,
+    every vertex ``colour``."""
+    pos, tris, base = [], [], 0
+    for lp in loops:
+        lp = np.asarray(lp, dtype=np.float64).reshape(-1, 3)
+        k = len(lp)
+        pos.append(lp)
+        tris += [(base, base + j, base + j + 1) for j in range(1, k - 1)]
+        base += k
+    p = np.concatenate(pos)
+    return MeshData(p, np.array(tris, dtype=np.int64).reshape(-1, 3),
+                    colors=np.repeat([colour], len(p), 0), name="bsp fill")
+
+
 def node_highlight(tree, node: int, lo, hi) -> dict:
     """What the overlay draws for node ``node``: ``polygons`` (the corners of each of its
     coincident fragments), ``cell`` (its plane clipped to its cell and the box) and ``arrow``
@@ -259,9 +277,12 @@ class BSPOverlay:
         # two scenes, drawn one after the other: the highlight over the planes, whatever order
         # the renderer sorts one scene's draws in
         self.planes_scene = Scene(Group("bsp planes"))
+        self.fill_scene = Scene(Group("bsp highlight fill"))
         self.highlight_scene = Scene(Group("bsp highlight"))
-        for sc in (self.planes_scene, self.highlight_scene):
+        for sc in (self.planes_scene, self.fill_scene, self.highlight_scene):
             sc.settings.set_fields(lighting=False)
+        self.fill_group = self.fill_scene.root.add_child(
+            RenderState("bsp fill", depth_test=False, cull="none"))
         self.planes_group = self.planes_scene.root.add_child(
             RenderState("bsp planes", line_width=1.5))
         self.highlight_group = self.highlight_scene.root.add_child(
@@ -306,6 +327,10 @@ class BSPOverlay:
         """For ``Viewport.extra_overlays``: the planes' scene while it shows some, else None."""
         return self.planes_scene if self.planes_shown else None
 
+    def fill_or_none(self):
+        """For ``Viewport.extra_overlays`` (after the planes): the node's polygons filled."""
+        return self.fill_scene if self.highlight_shown and self.highlight_shown["polygons"] else None
+
     def highlight_or_none(self):
         """For ``Viewport.extra_overlays`` (after the planes): the highlighted node, or None."""
         return self.highlight_scene if self.highlight_shown else None
@@ -332,6 +357,7 @@ class BSPOverlay:
 
     def _rebuild_highlight(self) -> None:
         self._clear(self.highlight_group)
+        self._clear(self.fill_group)
         self.highlight_shown = None
         if self.highlight is None or self.tree is None or self.box is None:
             return
@@ -342,6 +368,9 @@ class BSPOverlay:
         if len(h["cell"]):
             loops.append(h["cell"])
             cols.append(HALFSPACE_COLOUR)
+        if h["polygons"]:
+            self.fill_group.add_child(Geometry(mesh=fans(h["polygons"], FILL_COLOUR),
+                                               name="bsp fill"))
         mesh = loops_lines(loops, cols, "bsp node")
         if mesh is not None:
             self.highlight_group.add_child(Geometry(mesh=mesh, name="bsp node"))

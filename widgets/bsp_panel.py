@@ -13,8 +13,8 @@ read its statistics, browse it, see its planes in the viewport and the orders it
 - Partition planes: every node's plane, clipped to the box and its cell, to a chosen depth.
 - From the eye: the visibility order of the objects near to far (the course's figure 2.13 walk:
   a polygon split by a plane is listed once per piece, marked ``*`` as the course's E*), the
-  nearest object, and the object hit by the ray through the middle of the view; refreshed a
-  moment after the camera stops moving.
+  nearest object, and the object hit by the ray through the middle of the view; refreshed
+  80 ms after the camera moves (so at most about twelve times a second while it moves).
 """
 
 from __future__ import annotations
@@ -78,13 +78,14 @@ def node_text(tree, node: int, side: str, names: dict) -> tuple[str, str]:
     """An item's text (short) and tooltip (all of it) for node ``node`` of ``tree``."""
     info = tree.node_info(node)
     # (rounding noise of a plane through the origin shows as 0, not -2.9e-09)
-    a, b, c, d = (0.0 if abs(x) < 1e-9 else float(x) for x in info["plane"])
+    a, b, c, d = (0.0 if abs(x) < max(tree.eps, 1e-12) else float(x) for x in info["plane"])
     k = len(info["polygons"])
     owners = [names.get(o, f"#{o}") for o in info["owners"]]
     shown = ", ".join(owners[:2]) + (f" +{len(owners) - 2}" if len(owners) > 2 else "")
-    text = (f"{side}: n=({a:+.2f}, {b:+.2f}, {c:+.2f}) d={d:+.3g}, "
+    text = (f"{side}: ({a:+.2f}, {b:+.2f}, {c:+.2f}) d={d:+.3g}, "
             f"{k} polygon{'' if k == 1 else 's'}" + (f": {shown}" if owners else ""))
-    tip = (f"node {node} ({side}), depth {info['depth']}\nplane {a:+.4g}x {b:+.4g}y {c:+.4g}z "
+    tip = (f"node {node} ({side}), depth {info['depth']}\nplane n = ({a:+.4g}, {b:+.4g}, "
+           f"{c:+.4g}), d = {d:+.4g}: {a:+.4g}x {b:+.4g}y {c:+.4g}z "
            f"{d:+.4g} = 0 (front: positive side)\n{k} coincident polygon{'' if k == 1 else 's'}"
            + (f" of {', '.join(owners)}" if owners else "")
            + f"\n{info['subtree_polygons']} polygons in its subtree")
@@ -106,8 +107,7 @@ def _form(box) -> QFormLayout:
 
 
 class BSPPanel(QScrollArea):
-    """The BSP tree dock's widget.  ``overlay_planes`` then ``overlay_highlight`` go in
-    ``Viewport.extra_overlays``."""
+    """The BSP tree dock's widget; its ``overlays`` go in ``Viewport.extra_overlays``."""
 
     built = Signal()  # a tree was built (or cleared)
     orders_changed = Signal()  # the traversal lists were refreshed for a new eye
@@ -241,20 +241,19 @@ class BSPPanel(QScrollArea):
 
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
-        self._timer.setInterval(80)  # after the camera stops for a moment
+        self._timer.setInterval(80)  # at most about 12 refreshes a second while it moves
         self._timer.timeout.connect(self.update_orders)
-        viewport.view_changed.connect(self._timer.start)
+        viewport.view_changed.connect(self._view_changed)
         doc.scene_replaced.connect(self._scene_replaced)
         self._subscribe()
 
     # the viewport --------------------------------------------------------------------------
-    def overlay_planes(self):
-        """For ``Viewport.extra_overlays``: the partition planes' scene, or None."""
-        return self.overlay.planes_or_none()
-
-    def overlay_highlight(self):
-        """For ``Viewport.extra_overlays``, after ``overlay_planes``: the hovered node, or None."""
-        return self.overlay.highlight_or_none()
+    @property
+    def overlays(self) -> list:
+        """For ``Viewport.extra_overlays``, in this order: the partition planes, the hovered
+        node's fill, its outline, plane and arrow (each a callable giving a Scene or None)."""
+        ov = self.overlay
+        return [ov.planes_or_none, ov.fill_or_none, ov.highlight_or_none]
 
     def _redraw(self) -> None:
         self.vp.update()
@@ -392,6 +391,10 @@ class BSPPanel(QScrollArea):
         self._redraw()
 
     # orders from the eye -------------------------------------------------------------------
+    def _view_changed(self) -> None:
+        if self.tree is not None and not self._timer.isActive():
+            self._timer.start()
+
     def eye_and_forward(self):
         """The viewport's eye and the direction through the middle of the view (world)."""
         view, _proj = self.vp.view_projection()

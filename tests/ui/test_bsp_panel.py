@@ -88,7 +88,7 @@ def test_hover_highlights_the_nodes_polygon_and_planes_show(qtbot, win, grab):
     tree = _build(panel, "first")
     win.viewport.hint = None
     before = grab(win)
-    assert panel.overlay_highlight() is None and panel.overlay_planes() is None
+    assert panel.overlay.highlight_or_none() is None and panel.overlay.planes_or_none() is None
     tw = panel.tree_widget
     root = tw.topLevelItem(0)
     root.setExpanded(True)
@@ -99,7 +99,7 @@ def test_hover_highlights_the_nodes_polygon_and_planes_show(qtbot, win, grab):
     rect = tw.visualItemRect(item)
     qtbot.mouseMove(tw.viewport(), rect.center())
     qtbot.waitUntil(lambda: panel.overlay.highlight == node, timeout=3000)
-    scene = panel.overlay_highlight()
+    scene = panel.overlay.highlight_or_none()
     assert scene is not None
     frags = range(tree.node_offsets[node], tree.node_offsets[node + 1])
     want = np.concatenate([tree.polygons.corners(f) for f in frags])
@@ -116,7 +116,7 @@ def test_hover_highlights_the_nodes_polygon_and_planes_show(qtbot, win, grab):
     assert panel.overlay.highlight == node
     # partition planes, to a depth
     panel.show_planes.setChecked(True)
-    planes = panel.overlay_planes()
+    planes = panel.overlay.planes_or_none()
     assert planes is not None
     shown = {n for _c, _d, n in panel.overlay.planes_shown}
     assert shown == {n for _c, _d, n in tree.partition_planes(*panel.overlay.box)}
@@ -125,7 +125,7 @@ def test_hover_highlights_the_nodes_polygon_and_planes_show(qtbot, win, grab):
     panel.max_depth.setValue(0)
     assert {d for _c, d, _n in panel.overlay.planes_shown} == {0}
     panel.show_planes.setChecked(False)
-    assert panel.overlay_planes() is None
+    assert panel.overlay.planes_or_none() is None
     assert win.viewport.last_stats.gl_errors == []
 
 

@@ -112,6 +112,16 @@ def test_highlight_is_exactly_the_nodes_polygons(example):
         loops = list(h["polygons"]) + ([h["cell"]] if len(h["cell"]) else [])
         np.testing.assert_allclose(mesh.positions, np.concatenate(loops), rtol=1e-6, atol=1e-6)
         assert len(mesh.indices) == sum(len(lp) for lp in loops)
+        # the fill: fans over exactly those polygons (same area), or nothing for none
+        if h["polygons"]:
+            fill = ov.fill_group.children[0].mesh
+            p = fill.positions.astype(np.float64)[fill.indices]
+            tri_area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]),
+                                            axis=1).sum()
+            assert tri_area == pytest.approx(sum(_area(q) for q in h["polygons"]), rel=1e-5)
+            assert ov.fill_or_none() is ov.fill_scene
+        else:
+            assert ov.fill_or_none() is None
         # the arrow points into the front half-space
         start, tip = h["arrow"]
         pl = tree.plane[node]
