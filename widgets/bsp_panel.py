@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
     QHeaderView,
     QLabel,
     QListWidget,
+    QListWidgetItem,
     QPushButton,
     QScrollArea,
     QTreeWidget,
@@ -120,6 +121,7 @@ class BSPPanel(QScrollArea):
         self.setMinimumWidth(220)
         self.tree = None  # the BSPTree shown
         self.names: dict[int, str] = {}  # owner (WorldCache instance) -> label, at build time
+        self.paths: dict[int, tuple] = {}  # owner -> its path of node ids, at build time
         self.overlay = BSPOverlay()
         self.eye = None  # where the orders were computed from
         self.runs = (np.zeros(0, np.int64), np.zeros(0, bool))
@@ -228,7 +230,9 @@ class BSPPanel(QScrollArea):
         self.order_list.setUniformItemSizes(True)
         self.order_list.setMinimumHeight(110)
         self.order_list.setToolTip("objects near to far from the eye (Draw_BSP_Tree walked front "
-                                   "to back); * marks a piece of a polygon the build split")
+                                   "to back); * marks a piece of a polygon the build split; "
+                                   "click a row to select its object")
+        self.order_list.itemClicked.connect(self._select_row)
         el.addWidget(self.order_list)
         self.nearest_label = QLabel("nearest object: -")
         self.nearest_label.setWordWrap(True)
@@ -301,7 +305,10 @@ class BSPPanel(QScrollArea):
             except ValueError as exc:
                 self.report(str(exc))
                 return False
-            self.set_tree(tree, self._names(scene, tree))
+            cache = scene.cache
+            paths = {int(o): tuple(n.id for n in cache.path(int(o)))
+                     for o in np.unique(tree.polygons.owner) if 0 <= o < len(cache.nodes)}
+            self.set_tree(tree, self._names(scene, tree), paths)
         s = tree.stats
         self.report(f"BSP tree ({STRATEGY_LABELS.get(key, key)}): {s['nodes']} nodes, depth "
                     f"{s['depth']}, {s['polygons_in']} -> {s['polygons_out']} polygons")
@@ -317,11 +324,13 @@ class BSPPanel(QScrollArea):
             counts[name] = counts.get(name, 0) + 1
         return {o: (n if counts[n] == 1 else f"{n} [{o}]") for o, n in raw.items()}
 
-    def set_tree(self, tree, names=None) -> None:
+    def set_tree(self, tree, names=None, paths=None) -> None:
         """Show ``tree`` (or nothing for None): statistics, the tree's root, the overlay and
-        the orders from the current eye."""
+        the orders from the current eye.  ``names`` and ``paths`` map owners to labels and
+        to paths of node ids."""
         self.tree = tree
         self.names = dict(names or {})
+        self.paths = dict(paths or {})
         self.stale = False
         self.stale_label.hide()
         s = tree.stats if tree is not None else {}
@@ -401,6 +410,20 @@ class BSPPanel(QScrollArea):
         inv = fm.invert(np.asarray(view, dtype=np.float64))
         return inv[:3, 3].copy(), -inv[:3, 2].copy()
 
+    def _select_row(self, item) -> None:
+        """A row of the visibility list selects its object (unless the scene changed since
+        the build: the owner's path may be gone)."""
+        path = self.paths.get(int(item.data(NODE_ROLE)))
+        if path is None or self.stale:
+            self.report("the scene changed since this BSP was built: Build again to select "
+                        "from its list")
+            return
+        try:
+            self.doc.scene.find(path[-1])
+        except ValueError:
+            return
+        self.selection.set([path])
+
     def update_orders(self) -> None:
         """Visibility order, nearest object and centre-ray hit from the viewport's eye."""
         if self.tree is None or self.tree.node_count == 0:
@@ -420,10 +443,10 @@ class BSPPanel(QScrollArea):
         self.runs = (owners, split)
         self.order_list.setUpdatesEnabled(False)
         self.order_list.clear()
-        rows = [f"{k + 1}. {self.names.get(int(o), f'#{o}')}{'*' if s else ''}"
-                for k, (o, s) in enumerate(zip(owners[:LIST_LIMIT], split[:LIST_LIMIT],
-                                               strict=True))]
-        self.order_list.addItems(rows)
+        for k, (o, s) in enumerate(zip(owners[:LIST_LIMIT], split[:LIST_LIMIT], strict=True)):
+            it = QListWidgetItem(f"{k + 1}. {self.names.get(int(o), f'#{o}')}{'*' if s else ''}")
+            it.setData(NODE_ROLE, int(o))
+            self.order_list.addItem(it)
         self.order_list.setUpdatesEnabled(True)
         more = f"; the first {LIST_LIMIT} listed" if len(owners) > LIST_LIMIT else ""
         self.order_note.setText(

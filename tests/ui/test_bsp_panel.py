@@ -156,6 +156,13 @@ def test_orders_from_the_eye_follow_the_camera(qtbot, win):
         return rows
 
     first = check()
+    # a row selects its object (the scene tree follows the shared selection)
+    row = panel.order_list.item(0)
+    rect = panel.order_list.visualItemRect(row)
+    qtbot.mouseClick(panel.order_list.viewport(), Qt.LeftButton, pos=rect.center())
+    owner = int(panel.runs[0][0])
+    assert win.selection.current == tuple(n.id for n in win.doc.scene.cache.path(owner))
+    assert win.selection.current_node(win.doc.scene).name == panel.names[owner]
     # orbit: the list follows (throttled: a moment after the view changes)
     vp = win.viewport
     c = vp.rect().center()
