@@ -54,6 +54,7 @@ STRATEGY_LABELS = {
     "axis": "axis aligned",
 }
 SOURCES = ("whole scene", "selected subtree")
+DIRECTIONS = ("near to far", "far to near (painter)")
 LIST_LIMIT = 500  # rows of the visibility list (the rest are counted, not listed)
 NODE_ROLE = Qt.UserRole
 FILLED_ROLE = Qt.UserRole + 1
@@ -221,6 +222,17 @@ class BSPPanel(QScrollArea):
         eye = QGroupBox("From the eye")
         el = QVBoxLayout(eye)
         el.setContentsMargins(4, 4, 4, 4)
+        ef = QFormLayout()
+        ef.setContentsMargins(0, 0, 0, 0)
+        ef.setRowWrapPolicy(QFormLayout.WrapLongRows)
+        ef.setFieldGrowthPolicy(QFormLayout.AllNonFixedFieldsGrow)
+        self.direction = Combo(10)
+        self.direction.addItems(list(DIRECTIONS))
+        self.direction.setToolTip("near to far: the visibility order (the course's figure 2.13 "
+                                  "walk); far to near: the order Draw_BSP_Tree paints in")
+        self.direction.currentIndexChanged.connect(self._direction_changed)
+        ef.addRow("order", self.direction)
+        el.addLayout(ef)
         self.order_note = QLabel("visibility order, near to far")
         self.order_note.setWordWrap(True)
         el.addWidget(self.order_note)
@@ -410,6 +422,10 @@ class BSPPanel(QScrollArea):
         inv = fm.invert(np.asarray(view, dtype=np.float64))
         return inv[:3, 3].copy(), -inv[:3, 2].copy()
 
+    def _direction_changed(self) -> None:
+        self.eye = None  # list again
+        self.update_orders()
+
     def _select_row(self, item) -> None:
         """A row of the visibility list selects its object (unless the scene changed since
         the build: the owner's path may be gone)."""
@@ -440,7 +456,10 @@ class BSPPanel(QScrollArea):
             return
         self.eye = (eye, fwd)
         owners, split = visibility_runs(self.tree, eye)
-        self.runs = (owners, split)
+        self.runs = (owners, split)  # near to far, whichever way the list shows them
+        far_first = self.direction.currentIndex() == 1
+        if far_first:  # the runs of back_to_front are those of front_to_back, reversed
+            owners, split = owners[::-1], split[::-1]
         self.order_list.setUpdatesEnabled(False)
         self.order_list.clear()
         for k, (o, s) in enumerate(zip(owners[:LIST_LIMIT], split[:LIST_LIMIT], strict=True)):
@@ -450,7 +469,8 @@ class BSPPanel(QScrollArea):
         self.order_list.setUpdatesEnabled(True)
         more = f"; the first {LIST_LIMIT} listed" if len(owners) > LIST_LIMIT else ""
         self.order_note.setText(
-            f"visibility order, near to far, from the eye at ({eye[0]:.2f}, {eye[1]:.2f}, "
+            f"{'painter order, far to near' if far_first else 'visibility order, near to far'}"
+            f", from the eye at ({eye[0]:.2f}, {eye[1]:.2f}, "
             f"{eye[2]:.2f}): {len(owners)} run{'' if len(owners) == 1 else 's'}{more}")
         self.nearest = self.tree.nearest_object(eye)
         self.nearest_label.setText("nearest object: " + (

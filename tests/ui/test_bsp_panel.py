@@ -156,6 +156,16 @@ def test_orders_from_the_eye_follow_the_camera(qtbot, win):
         return rows
 
     first = check()
+    # far to near: Draw_BSP_Tree's painter order, the same runs reversed
+    panel.direction.setCurrentIndex(1)
+    eye = panel.eye[0]
+    far = [panel.order_list.item(k).text().split(". ", 1)[1].rstrip("*")
+           for k in range(panel.order_list.count())]
+    assert far == [panel.names[o] for o in tree.object_order(eye)[::-1]]
+    btf = tree.back_to_front(eye)
+    assert panel.names[int(tree.polygons.owner[btf[0]])] == far[0]
+    assert "far to near" in panel.order_note.text()
+    panel.direction.setCurrentIndex(0)
     # a row selects its object (the scene tree follows the shared selection)
     row = panel.order_list.item(0)
     rect = panel.order_list.visualItemRect(row)
