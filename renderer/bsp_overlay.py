@@ -23,6 +23,10 @@ the scene's box; for a subtree, the subtree's.  The planes are clipped once per 
 (a deep tree takes about a second) and cached; one node's cell is clipped on its own
 (``cell_polygon``, one small clip per ancestor), which is what a hover needs.
 
+``visibility_runs`` and ``node_text`` are what the panel lists: the runs of the front-to-back
+order as ``BSPTree.object_order`` gives them, with the split pieces marked; a node's one-line
+label and its tooltip.
+
 ``scene_soup`` gives the input of a build: the whole scene's polygons, or those of one selected
 path (one instance of a shared node, not every place it appears).  It checks first that some
 drawn triangle geometry is there: ``PolygonSoup.empty(9)`` (what ``soup_from_scene`` returns
@@ -38,7 +42,8 @@ from renderer.scene import Geometry, Group, RenderState, Scene
 
 __all__ = ["BSPOverlay", "tree_box", "clip_convex", "cell_polygon", "plane_outlines",
            "node_highlight", "fans", "depth_colours", "scene_soup", "loops_lines",
-           "POLYGON_COLOUR", "FILL_COLOUR", "HALFSPACE_COLOUR"]
+           "visibility_runs", "node_text", "POLYGON_COLOUR", "FILL_COLOUR",
+           "HALFSPACE_COLOUR"]
 
 POLYGON_COLOUR = (1.0, 1.0, 0.1, 1.0)
 FILL_COLOUR = (0.85, 0.7, 0.1, 1.0)
@@ -268,6 +273,42 @@ def scene_soup(scene, path=None):
     off, idx = csr_take(soup.offsets, soup.indices, keep)
     return PolygonSoup.from_arrays(soup.positions, off, idx, soup.attributes, soup.owner[keep],
                                    soup.source[keep], None, soup.layout, soup.plane[keep])
+
+
+# what the panel lists (no Qt, so tested without a window) ----------------------------------
+def visibility_runs(tree, eye):
+    """``(owners, split)``: the owners of the runs of ``tree.front_to_back(eye)`` as
+    ``tree.object_order(eye)`` lists them, and for each run whether it holds a piece of a
+    polygon the build split (the course's E*)."""
+    order = tree.front_to_back(eye)
+    if len(order) == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool)
+    owner = tree.polygons.owner[order]
+    origin = tree.polygons.origin[order]
+    brk = np.r_[True, (owner[1:] != owner[:-1]) | (origin[1:] == origin[:-1])]
+    pieces = np.bincount(tree.polygons.origin, minlength=int(tree.polygons.origin.max()) + 1)
+    is_piece = (pieces[origin] > 1).astype(np.int8)
+    starts = np.flatnonzero(brk)
+    return owner[brk], np.maximum.reduceat(is_piece, starts).astype(bool)
+
+
+def node_text(tree, node: int, side: str, names: dict) -> tuple[str, str]:
+    """An item's text (short) and tooltip (all of it) for node ``node`` of ``tree``."""
+    info = tree.node_info(node)
+    # (rounding noise of a plane through the origin shows as 0, not -2.9e-09)
+    a, b, c, d = (0.0 if abs(x) < max(tree.eps, 1e-12) else float(x) for x in info["plane"])
+    k = len(info["polygons"])
+    owners = [names.get(o, f"#{o}") for o in info["owners"]]
+    shown = ", ".join(owners[:2]) + (f" +{len(owners) - 2}" if len(owners) > 2 else "")
+    text = (f"{side}: ({a:+.2f}, {b:+.2f}, {c:+.2f}) d={d:+.3g}, "
+            f"{k} polygon{'' if k == 1 else 's'}" + (f": {shown}" if owners else ""))
+    tip = (f"node {node} ({side}), depth {info['depth']}\nplane n = ({a:+.4g}, {b:+.4g}, "
+           f"{c:+.4g}), d = {d:+.4g}: {a:+.4g}x {b:+.4g}y {c:+.4g}z "
+           f"{d:+.4g} = 0 (front: positive side)\n{k} coincident polygon{'' if k == 1 else 's'}"
+           + (f" of {', '.join(owners)}" if owners else "")
+           + f"\n{info['subtree_polygons']} polygons in its subtree")
+    return text, tip
+
 
 
 class BSPOverlay:

@@ -38,13 +38,13 @@ from PySide6.QtWidgets import (
 )
 
 from renderer import math as fm
-from renderer.bsp_overlay import BSPOverlay, scene_soup
+from renderer.bsp_overlay import BSPOverlay, node_text, scene_soup, visibility_runs
 from renderer.spatial.bsp import STRATEGIES, build_bsp
 
 from .busy import busy
 from .inputs import Combo, IntSpin, Spin
 
-__all__ = ["BSPPanel", "STRATEGY_LABELS", "LIST_LIMIT", "node_text", "visibility_runs"]
+__all__ = ["BSPPanel", "STRATEGY_LABELS", "LIST_LIMIT"]
 
 STRATEGY_LABELS = {
     "first": "first polygon (course)",
@@ -58,40 +58,6 @@ DIRECTIONS = ("near to far", "far to near (painter)")
 LIST_LIMIT = 500  # rows of the visibility list (the rest are counted, not listed)
 NODE_ROLE = Qt.UserRole
 FILLED_ROLE = Qt.UserRole + 1
-
-
-def visibility_runs(tree, eye):
-    """``(owners, split)``: the owners of the runs of ``tree.front_to_back(eye)`` as
-    ``tree.object_order(eye)`` lists them, and for each run whether it holds a piece of a
-    polygon the build split (the course's E*)."""
-    order = tree.front_to_back(eye)
-    if len(order) == 0:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=bool)
-    owner = tree.polygons.owner[order]
-    origin = tree.polygons.origin[order]
-    brk = np.r_[True, (owner[1:] != owner[:-1]) | (origin[1:] == origin[:-1])]
-    pieces = np.bincount(tree.polygons.origin, minlength=int(tree.polygons.origin.max()) + 1)
-    is_piece = (pieces[origin] > 1).astype(np.int8)
-    starts = np.flatnonzero(brk)
-    return owner[brk], np.maximum.reduceat(is_piece, starts).astype(bool)
-
-
-def node_text(tree, node: int, side: str, names: dict) -> tuple[str, str]:
-    """An item's text (short) and tooltip (all of it) for node ``node`` of ``tree``."""
-    info = tree.node_info(node)
-    # (rounding noise of a plane through the origin shows as 0, not -2.9e-09)
-    a, b, c, d = (0.0 if abs(x) < max(tree.eps, 1e-12) else float(x) for x in info["plane"])
-    k = len(info["polygons"])
-    owners = [names.get(o, f"#{o}") for o in info["owners"]]
-    shown = ", ".join(owners[:2]) + (f" +{len(owners) - 2}" if len(owners) > 2 else "")
-    text = (f"{side}: ({a:+.2f}, {b:+.2f}, {c:+.2f}) d={d:+.3g}, "
-            f"{k} polygon{'' if k == 1 else 's'}" + (f": {shown}" if owners else ""))
-    tip = (f"node {node} ({side}), depth {info['depth']}\nplane n = ({a:+.4g}, {b:+.4g}, "
-           f"{c:+.4g}), d = {d:+.4g}: {a:+.4g}x {b:+.4g}y {c:+.4g}z "
-           f"{d:+.4g} = 0 (front: positive side)\n{k} coincident polygon{'' if k == 1 else 's'}"
-           + (f" of {', '.join(owners)}" if owners else "")
-           + f"\n{info['subtree_polygons']} polygons in its subtree")
-    return text, tip
 
 
 def _row(form: QFormLayout, label: str, widget) -> None:

@@ -1,6 +1,7 @@
 """The BSP panel's overlay geometry (renderer.bsp_overlay): partition-plane outlines lie on
 their planes, inside the box and inside their node's cell; a node's highlight is exactly its
-polygons; one node's cell clipped on its own equals the engine's clip of every plane."""
+polygons; one node's cell clipped on its own equals the engine's clip of every plane; the
+panel's visibility runs are the tree's object order with the split pieces (E*) marked."""
 
 import numpy as np
 import pytest
@@ -12,9 +13,11 @@ from renderer.bsp_overlay import (
     clip_convex,
     depth_colours,
     node_highlight,
+    node_text,
     plane_outlines,
     scene_soup,
     tree_box,
+    visibility_runs,
 )
 from renderer.examples import build_example
 from renderer.scene import Geometry, Group, Scene, Transform
@@ -188,3 +191,45 @@ def test_scene_soup_keeps_only_the_selected_instance():
     a.visible = False
     with pytest.raises(ValueError, match="the scene has no polygons"):
         scene_soup(scene)
+
+
+@pytest.mark.parametrize("strategy", ["first", "balanced"])
+def test_visibility_runs_are_the_object_order_with_split_pieces_marked(strategy):
+    tree = build_bsp(_random_soup(4, 30), strategy=strategy)
+    rng = np.random.default_rng(5)
+    origin = tree.polygons.origin
+    for _ in range(6):
+        eye = rng.uniform(-8, 8, 3)
+        owners, split = visibility_runs(tree, eye)
+        np.testing.assert_array_equal(owners, tree.object_order(eye))
+        # brute force: walk the front-to-back fragments, a new run where the owner changes or
+        # two pieces of one polygon meet; a run is starred when it holds a piece of a split one
+        runs = []
+        prev = None
+        for f in tree.front_to_back(eye):
+            o, g = int(tree.polygons.owner[f]), int(origin[f])
+            if prev is None or o != prev[0] or g == prev[1]:
+                runs.append([o, False])
+            runs[-1][1] |= int((origin == g).sum()) > 1
+            prev = (o, g)
+        assert [r[0] for r in runs] == owners.tolist()
+        assert [r[1] for r in runs] == split.tolist()
+    if tree.stats["splits"]:  # every fragment is listed from a point on no plane
+        assert split.any()
+
+
+def test_node_text_names_side_plane_polygons_and_owners():
+    scene = build_example("cyclic-overlap")
+    tree = build_bsp(soup_from_scene(scene), strategy="first")
+    names = {o: scene.cache.nodes[o].name for o in np.unique(tree.polygons.owner)}
+    for node in range(tree.node_count):
+        text, tip = node_text(tree, node, "front", names)
+        info = tree.node_info(node)
+        assert text.startswith("front: (")
+        k = len(info["polygons"])
+        assert f"{k} polygon" in text and f"{k} coincident polygon" in tip
+        for o in info["owners"]:
+            assert names[o] in tip
+        assert f"depth {tree.depth[node]}" in tip
+        a = float(tree.plane[node, 0])
+        assert f"{0.0 if abs(a) < tree.eps else a:+.2f}" in text
