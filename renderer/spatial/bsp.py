@@ -176,46 +176,69 @@ class BSPTree:
         tris, tp = self.triangulate()
         first = self.polygons._fans[2]
         pos = self.polygons.positions
+        plane, front, back, lo, hi, offs = self._ray_tables()
+        ox, oy, oz = (float(x) for x in o)
+        dx, dy, dz = (float(x) for x in d)
         slack = self.eps / max(float(np.linalg.norm(d)), 1e-300)
-        stack = [(0, 0.0, np.inf, False)]
+        box = self.eps
+        stack = [(0, 0.0, float("inf"), -1.0)]
         while stack:
-            node, t0, t1, own = stack.pop()
-            if own:  # the node's polygons, on its plane
-                a, b = first[self.node_offsets[node]], first[self.node_offsets[node + 1]]
-                if a < b:
-                    t = ray_triangles(o, d, pos[tris[a:b]])
-                    k = int(np.argmin(t))
-                    if np.isfinite(t[k]) and t0 - slack <= t[k] <= t1 + slack:
-                        f = int(tp[a + k])
-                        return float(t[k]), f, int(self.polygons.owner[f])
+            node, t0, t1, th = stack.pop()
+            if th >= 0:  # the node's polygons, on its plane, which the ray meets at th
+                px, py, pz = ox + th * dx, oy + th * dy, oz + th * dz
+                bl, bh = lo[node], hi[node]
+                if not (bl[0] - box <= px <= bh[0] + box and bl[1] - box <= py <= bh[1] + box
+                        and bl[2] - box <= pz <= bh[2] + box):
+                    continue  # misses every polygon of the node
+                a, b = first[offs[node]], first[offs[node + 1]]
+                t = ray_triangles(o, d, pos[tris[a:b]])
+                k = int(np.argmin(t))
+                if np.isfinite(t[k]) and t0 - slack <= t[k] <= t1 + slack:
+                    f = int(tp[a + k])
+                    return float(t[k]), f, int(self.polygons.owner[f])
                 continue
-            pl = self.plane[node]
-            dist = float(pl[:3] @ o + pl[3])
-            denom = float(pl[:3] @ d)
+            a_, b_, c_, e_ = plane[node]
+            dist = a_ * ox + b_ * oy + c_ * oz + e_
+            denom = a_ * dx + b_ * dy + c_ * dz
             near_front = dist > 0 or (dist == 0 and denom > 0)
-            near, far = ((self.front[node], self.back[node]) if near_front
-                         else (self.back[node], self.front[node]))
-            th = -dist / denom if denom != 0 else np.inf
+            near, far = (front[node], back[node]) if near_front else (back[node], front[node])
+            th = -dist / denom if denom != 0 else float("inf")
             if th < 0:
-                th = np.inf  # the plane is behind the origin: the ray stays on the near side
+                th = float("inf")  # the plane is behind the origin: the ray stays on the near side
             if th > t0 - slack:  # the far side, then the plane, then the near side (popped first)
                 if far >= 0 and th < t1:
-                    stack.append((int(far), max(th, t0), t1, False))
-                if th <= t1 + slack:
-                    stack.append((node, t0, t1, True))
+                    stack.append((far, max(th, t0), t1, -1.0))
+                if th <= t1 + slack and offs[node + 1] > offs[node]:
+                    stack.append((node, t0, t1, th))
             else:  # the ray starts this segment on the far side already
                 if far >= 0:
-                    stack.append((int(far), t0, t1, False))
+                    stack.append((far, t0, t1, -1.0))
                 continue
             if near >= 0:
-                stack.append((int(near), t0, min(th, t1), False))
+                stack.append((near, t0, min(th, t1), -1.0))
         return None
 
+    def _ray_tables(self):
+        """Python lists for the ray walk: planes, children, each node's polygons' box, offsets."""
+        if getattr(self, "_ray", None) is None:
+            frag = self.polygons
+            corner = np.repeat(self.fragment_node, np.diff(frag.offsets))
+            p = frag.positions[frag.indices]
+            n = self.node_count
+            lo = np.full((n, 3), np.inf)
+            hi = np.full((n, 3), -np.inf)
+            np.minimum.at(lo, corner, p)
+            np.maximum.at(hi, corner, p)
+            self._ray = (self.plane.tolist(), self.front.tolist(), self.back.tolist(),
+                         lo.tolist(), hi.tolist(), self.node_offsets.tolist())
+        return self._ray
+
     # views ---------------------------------------------------------------------------------
-    def partition_planes(self, lo, hi):
+    def partition_planes(self, lo, hi, max_depth: int | None = None):
         """Each node's plane clipped to the box ``lo..hi`` and to the node's cell (the half-spaces
-        of its ancestors): a list of ``(corners (k, 3), depth, node)``, nodes whose clipped plane
-        is empty left out."""
+        of its ancestors): a list of ``(corners (k, 3), depth, node)`` in node order, nodes
+        whose clipped plane is empty left out; only nodes up to ``max_depth`` (root 0) if given.
+        Computed for all nodes at once, one clip per ancestor level (cache it per tree)."""
         lo = np.asarray(lo, dtype=np.float64).reshape(3)
         hi = np.asarray(hi, dtype=np.float64).reshape(3)
         if not (np.isfinite(lo).all() and np.isfinite(hi).all()) or (hi < lo).any():
@@ -223,8 +246,11 @@ class BSPTree:
         n = self.node_count
         if n == 0:
             return []
+        node = np.arange(n) if max_depth is None else np.flatnonzero(self.depth <= max_depth)
+        if not len(node):
+            return []
         centre, r = (lo + hi) / 2, max(float(np.linalg.norm(hi - lo)), 1e-9)
-        nrm, d = self.plane[:, :3], self.plane[:, 3]
+        nrm, d = self.plane[node, :3], self.plane[node, 3]
         c = centre - (nrm @ centre + d)[:, None] * nrm
         helper = np.where(np.abs(nrm[:, :1]) < 0.9, [[1.0, 0, 0]], [[0, 1.0, 0]])
         u = np.cross(nrm, helper)
@@ -233,9 +259,8 @@ class BSPTree:
         quad = np.stack([c + r * (su * u + sv * v) for su, sv in
                          ((-1, -1), (1, -1), (1, 1), (-1, 1))], axis=1)  # (n, 4, 3)
         pos = quad.reshape(-1, 3)
-        off = np.arange(n + 1, dtype=np.int64) * 4
-        idx = np.arange(4 * n, dtype=np.int64)
-        node = np.arange(n)
+        off = np.arange(len(node) + 1, dtype=np.int64) * 4
+        idx = np.arange(4 * len(node), dtype=np.int64)
         # constraints: every ancestor's half-space, then the six box faces
         cur = node.copy()
         box = [np.r_[e, -lo[k]] for k, e in enumerate(np.eye(3))]
@@ -260,17 +285,15 @@ class BSPTree:
             s[np.repeat(~alive, lens)] = 1.0
             s[np.abs(s) <= self.eps] = 0.0
             npos, _, (fo, fi), _ = split_convex(pos, np.zeros((len(pos), 0)), off, idx, s)
-            pos = np.concatenate([pos, npos])
             keep = np.flatnonzero(np.diff(fo) >= 3)
             off, idx = csr_take(fo, fi, keep)
+            pos = np.concatenate([pos, npos])[idx]  # one row per corner: no garbage piles up
+            idx = np.arange(len(idx), dtype=np.int64)
             node, cur = node[keep], cur[keep]
             if not len(node):
                 return []
-        out = []
-        for k, nd in enumerate(node):
-            corners = pos[idx[off[k]:off[k + 1]]]
-            out.append((corners, int(self.depth[nd]), int(nd)))
-        return out
+        corners = np.split(pos[idx], off[1:-1])
+        return list(zip(corners, self.depth[node].tolist(), node.tolist(), strict=True))
 
     def children(self, i: int) -> tuple[int, int]:
         """``(front, back)`` node ids of node ``i``, -1 for none."""

@@ -242,15 +242,12 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         depth_of.append(np.full(nf + nb, level + 1, dtype=np.int64))
         # split the spanning polygons of the whole level at once
         sp = np.flatnonzero(span)
-        parts_off, parts_idx, parts_child, parts_key, parts_origin = [], [], [], [], []
-        for mask, ids in ((front, f_id), (back, b_id)):
-            wi = np.flatnonzero(mask)
-            o, x = csr_take(w_off, w_idx, wi)
-            parts_off.append(np.diff(o))
-            parts_idx.append(x)
-            parts_child.append(ids[pgroup[wi]])
-            parts_key.append(wi)
-            parts_origin.append(w_origin[wi])
+        nw = len(w_origin)
+        whole_f, whole_b = np.flatnonzero(front), np.flatnonzero(back)
+        entry = [whole_f, whole_b]  # rows of the combined CSR: the working list, then pieces
+        child = [f_id[pgroup[whole_f]], b_id[pgroup[whole_b]]]
+        key = [whole_f, whole_b]
+        offs, idxs = [w_off], [w_idx]
         if len(sp):
             so, si = csr_take(w_off, w_idx, sp)
             sub_s = s[np.repeat(w_off[:-1][sp] - so[:-1], np.diff(so)) + np.arange(len(si))]
@@ -263,21 +260,19 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
             nv += len(npos)
             pos, attr = pos_buf[:nv], attr_buf[:nv]
             splits += len(sp)
-            for (po, pi), ids in (((fo, fi), f_id), ((bo, bi), b_id)):
-                parts_off.append(np.diff(po))
-                parts_idx.append(pi)
-                parts_child.append(ids[pgroup[sp]])
-                parts_key.append(sp)
-                parts_origin.append(w_origin[sp])
-        lens = np.concatenate(parts_off)
-        allo = np.zeros(len(lens) + 1, dtype=np.int64)
-        np.cumsum(lens, out=allo[1:])
-        alli = np.concatenate(parts_idx)
-        child = np.concatenate(parts_child)
-        order = np.lexsort((np.concatenate(parts_key), child))
-        w_off, w_idx = csr_take(allo, alli, order)
+            m = len(w_idx)
+            offs += [fo[1:] + m, bo[1:] + m + len(fi)]
+            idxs += [fi, bi]
+            entry += [nw + np.arange(len(sp)), nw + len(sp) + np.arange(len(sp))]
+            child += [f_id[pgroup[sp]], b_id[pgroup[sp]]]
+            key += [sp, sp]
+        all_off, all_idx = np.concatenate(offs), np.concatenate(idxs)
+        all_origin = np.concatenate([w_origin, w_origin[sp], w_origin[sp]])
+        entry, child, key = np.concatenate(entry), np.concatenate(child), np.concatenate(key)
+        order = np.argsort(child * (nw + 1) + key, kind="stable")  # by child, in list order
+        w_off, w_idx = csr_take(all_off, all_idx, entry[order])
         w_node = child[order]
-        w_origin = np.concatenate(parts_origin)[order]
+        w_origin = all_origin[entry[order]]
         level += 1
     return _finish(soup, pos, attr, n_nodes, planes, parent, is_front, depth_of, out_off,
                    out_idx, out_origin, out_node, dict(

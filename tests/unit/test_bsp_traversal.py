@@ -213,3 +213,14 @@ def test_draw_batches_are_runs_of_one_owner_in_painter_order():
     # far to near: the cubes come farthest first, one batch each
     cubes = [i for i, n in enumerate(scene.cache.nodes) if n.kind == "geometry"]
     assert owner.tolist() == cubes[::-1]
+
+
+def test_partition_planes_to_a_depth():
+    tree = build_bsp(CASES["separate"][0], "balanced")
+    lo, hi = np.zeros(3), np.full(3, 4.0)
+    full = {nd: (c, d) for c, d, nd in tree.partition_planes(lo, hi)}
+    top = tree.partition_planes(lo, hi, max_depth=2)
+    assert top and all(d <= 2 for _, d, _ in top)
+    assert {nd for _, _, nd in top} == {nd for nd, (_, d) in full.items() if d <= 2}
+    for c, _, nd in top:
+        np.testing.assert_allclose(c, full[nd][0])
