@@ -331,7 +331,8 @@ def _finish(soup, pos, attr, n, planes, parent, is_front, depth_of, out_off, out
     remap = np.cumsum(used) - 1
     frag = PolygonSoup.from_arrays(pos[used], fo, remap[fi], attr[used],
                                    soup.owner[origin], soup.source[origin], origin,
-                                   soup.layout, plane=soup.plane[origin])
+                                   soup.layout, plane=soup.plane[origin],
+                                   scene_key=soup.scene_key)
     tree.update(node_offsets=node_off, fragments=frag, fragment_node=fnode)
     stats.update(nodes=n, depth=maxd + 1, polygons_out=frag.polygon_count)
     stats["seconds"] = time.perf_counter() - t0

@@ -36,7 +36,7 @@ import numpy as np
 from .. import math as fm
 from .visibility import visibility
 
-__all__ = ["PolygonSoup", "soup_from_scene", "depth_sort", "SCENE_LAYOUT", "csr_take",
+__all__ = ["PolygonSoup", "soup_from_scene", "scene_key_of", "depth_sort", "SCENE_LAYOUT", "csr_take",
            "newell_planes", "split_convex"]
 
 SCENE_LAYOUT = {"normal": (0, 3), "uv": (3, 5), "color": (5, 9)}
@@ -133,6 +133,7 @@ class PolygonSoup:
     source: np.ndarray
     origin: np.ndarray
     layout: dict = field(default_factory=dict)
+    scene_key: tuple | None = None  # soup_from_scene: what it was built from (see there)
 
     @property
     def polygon_count(self) -> int:
@@ -198,7 +199,7 @@ class PolygonSoup:
 
     @classmethod
     def from_arrays(cls, positions, offsets, indices, attributes=None, owner=None, source=None,
-                    origin=None, layout=None, plane=None) -> PolygonSoup:
+                    origin=None, layout=None, plane=None, scene_key=None) -> PolygonSoup:
         """Validate and wrap CSR polygons; planes by Newell's method unless given.
 
         Raises ``ValueError`` for a non-finite vertex, a polygon of fewer than 3 corners, an
@@ -236,7 +237,8 @@ class PolygonSoup:
         return cls(_ro(pos), _ro(attr), _ro(off), _ro(idx), _ro(np.asarray(plane, np.float64)),
                    _ro(np.full(n, -1, np.int64) if owner is None else np.asarray(owner, np.int64)),
                    _ro(ar if source is None else np.asarray(source, np.int64)),
-                   _ro(ar if origin is None else np.asarray(origin, np.int64)), dict(layout or {}))
+                   _ro(ar if origin is None else np.asarray(origin, np.int64)), dict(layout or {}),
+                   scene_key)
 
     @classmethod
     def from_polygons(cls, polygons, owner=None, attributes=None) -> PolygonSoup:
@@ -399,9 +401,15 @@ def _merge_group(pos, attr, tris, n, scale):
 def soup_from_scene(scene, root=None, visible_only: bool = True,
                     merge_coplanar: bool = True) -> PolygonSoup:
     """Every drawn triangle-mode geometry instance under ``root`` (None: the whole scene) as
-    world-space convex polygons (``layout`` = ``SCENE_LAYOUT``)."""
+    world-space convex polygons (``layout`` = ``SCENE_LAYOUT``).
+
+    ``owner`` holds ``scene.cache`` instance indices, valid while the scene's topology stays;
+    ``scene_key`` is ``(scene.serial, topology_version, cache.world_version, state_version)``
+    at build time: when it differs from ``scene_key_of(scene)`` the soup (and a BSP tree of it)
+    is stale."""
     cache = scene.cache
     cache.update()
+    key = scene_key_of(scene)
     n = len(cache.nodes)
     chosen = np.zeros(n, dtype=bool)
     if root is None:
@@ -426,14 +434,21 @@ def soup_from_scene(scene, root=None, visible_only: bool = True,
         if c is not None:
             chunks.append(c)
     if not chunks:
-        return PolygonSoup.empty(9, SCENE_LAYOUT)
+        return PolygonSoup.from_arrays(np.zeros((0, 3)), [0], [], np.zeros((0, 9)),
+                                       layout=SCENE_LAYOUT, scene_key=key)
     chunks.sort(key=lambda c: c[4][0])  # by owner: preorder of the scene
     pos, attr, lens, plane, owner, source = (np.concatenate([c[k] for c in chunks])
                                              for k in range(6))
     off = np.zeros(len(lens) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])
     return PolygonSoup.from_arrays(pos, off, np.arange(off[-1]), attr, owner, source,
-                                   layout=SCENE_LAYOUT, plane=plane)
+                                   layout=SCENE_LAYOUT, plane=plane, scene_key=key)
+
+
+def scene_key_of(scene) -> tuple:
+    """What a soup of ``scene`` depends on: serial, topology, world matrices, drawn state."""
+    scene.cache.update()
+    return (scene.serial, scene.topology_version, scene.cache.world_version, scene.state_version)
 
 
 def _instances_soup(cache, mesh, inst, merge):

@@ -145,3 +145,19 @@ def test_soup_arrays_are_read_only():
     with pytest.raises(ValueError, match="attributes"):
         PolygonSoup.from_arrays([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 3], [0, 1, 2],
                                 attributes=np.zeros((2, 3)))
+
+
+def test_scene_key_says_when_a_soup_is_stale():
+    from renderer.spatial.polygons import scene_key_of
+
+    root = Group("root")
+    t = root.add_child(Transform(translation=(0, 0, 0)))
+    t.add_child(Geometry("cube"))
+    scene = Scene(root)
+    soup = soup_from_scene(scene)
+    assert soup.scene_key == scene_key_of(scene)
+    t.translation = (1, 0, 0)
+    assert soup.scene_key != scene_key_of(scene)
+    moved = soup_from_scene(scene)
+    assert moved.scene_key == scene_key_of(scene)
+    assert np.allclose(moved.centroids().mean(axis=0), [1, 0, 0])
