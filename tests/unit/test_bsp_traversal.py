@@ -224,3 +224,26 @@ def test_partition_planes_to_a_depth():
     assert {nd for _, _, nd in top} == {nd for nd, (_, d) in full.items() if d <= 2}
     for c, _, nd in top:
         np.testing.assert_allclose(c, full[nd][0])
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_nothing_lies_in_front_of_the_nearest_object(name):
+    soup, r = CASES[name]
+    owned = PolygonSoup.from_arrays(soup.positions, soup.offsets, soup.indices,
+                                    owner=np.arange(soup.polygon_count) + 100)
+    tree = build_bsp(owned, "first")
+    rng = np.random.default_rng(21)
+    for _ in range(4):
+        eye = rng.uniform(-r, r, 3) + (2.0 if name == "separate" else 0.0)
+        first = int(tree.front_to_back(eye)[0])
+        assert tree.nearest_object(eye) == tree.polygons.owner[first]
+        # rays from the eye to points of that first fragment hit nothing before it
+        tris, tp = tree.triangulate()
+        mine = tris[tp == first]
+        w = rng.dirichlet((1, 1, 1), 30)
+        k = rng.integers(0, len(mine), 30)
+        pts = np.einsum("ki,kij->kj", w, tree.polygons.positions[mine[k]])
+        for p in pts:
+            d = (p - eye) / np.linalg.norm(p - eye)
+            t = hits(tree.polygons, eye, d)
+            assert t.min() >= np.linalg.norm(p - eye) - 1e-9
