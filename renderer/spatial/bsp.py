@@ -141,6 +141,21 @@ class BSPTree:
         brk = np.r_[True, (owner[1:] != owner[:-1]) | (origin[1:] == origin[:-1])]
         return owner[brk]
 
+    def eye_path(self, eye) -> list[tuple[int, int]]:
+        """The course's walk of figure 2.13(d): from the root down the eye's side of every plane,
+        ``[(node, side), ...]`` with side +1 (in front: go to ``front``), -1 (behind: ``back``)
+        or 0 (on the plane: ``front``, as Draw_BSP_Tree draws it first), ending at the node
+        that has no child on that side."""
+        if self.node_count == 0:
+            return []
+        side = self._side(eye)
+        out, node = [], 0
+        while node >= 0:
+            sd = int(side[node])
+            out.append((node, sd))
+            node = int(self.back[node] if sd < 0 else self.front[node])
+        return out
+
     def nearest_object(self, eye):
         """The owner of the first fragment front to back (the course's walk down the near side
         of every plane), or None for an empty tree."""

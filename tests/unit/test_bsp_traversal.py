@@ -247,3 +247,17 @@ def test_nothing_lies_in_front_of_the_nearest_object(name):
             d = (p - eye) / np.linalg.norm(p - eye)
             t = hits(tree.polygons, eye, d)
             assert t.min() >= np.linalg.norm(p - eye) - 1e-9
+
+
+def test_eye_path_follows_the_eye_down_the_tree():
+    tree = build_bsp(CASES["intersecting"][0], "balanced")
+    eye = np.array([0.3, -0.2, 0.9])
+    path = tree.eye_path(eye)
+    assert path[0][0] == 0
+    for (node, side), (nxt, _) in zip(path[:-1], path[1:], strict=True):
+        s = tree.plane[node, :3] @ eye + tree.plane[node, 3]
+        assert np.sign(s) == side
+        assert nxt == (tree.front[node] if side >= 0 else tree.back[node])
+    last, side = path[-1]
+    assert (tree.front[last] if side >= 0 else tree.back[last]) == -1
+    assert tree.eye_path(eye) and build_bsp(PolygonSoup.empty()).eye_path(eye) == []
