@@ -11,7 +11,14 @@ its whole front subtree, then its whole back subtree, so node ``i``'s subtree is
 - ``polygons``: a ``PolygonSoup`` of the fragments after splitting (same attribute layout as the
   input, attributes interpolated along split edges; ``origin`` = input polygon index,
   ``owner`` / ``source`` copied from it, ``plane`` the input polygon's plane).
+- ``fragment_node`` ``(F,)``: the node each fragment belongs to (sorted).
 - ``stats``: nodes, depth (levels), polygons_in, polygons_out, splits, strategy, eps, seconds.
+
+Queries from an eye: ``back_to_front`` / ``front_to_back`` (fragment indices), ``object_order``
+and ``nearest_object`` (owners), ``eye_path`` (the walk of figure 2.13(d)), ``ray`` (nearest
+fragment along a ray), ``draw_batches`` (the painter's triangle list in runs of one owner, for
+GL); for the views: ``partition_planes`` (each plane clipped to a box and its cell),
+``node_info`` and ``children`` (a tree widget).
 
 Traversal without walking nodes: Draw_BSP_Tree visits a node's far subtree, its polygons, then
 its near subtree, so in the output each node's subtree fills one contiguous range.  A node's
@@ -39,8 +46,13 @@ def build_bsp(soup: PolygonSoup, strategy: str = "first", weight: float = 0.5,
               axis_depth: int | None = None) -> BSPTree:
     """Build a BSP tree of ``soup`` (see ``bsp_build`` for the strategies).
 
+    ``strategy``: first | least_splits | balanced | mixed | axis; ``weight`` (0..1): mixed's
+    ``weight * splits + (1 - weight) * imbalance``; ``candidates``: polygons scored per node;
     ``eps`` (default ``1e-7`` of the soup's largest extent): a corner or an eye this close to a
-    plane is on it.  An empty soup gives an empty tree (no nodes; every traversal is empty).
+    plane is on it; ``leaf_size`` / ``axis_depth``: where ``axis`` stops using axis planes.
+    Polygons must be convex (as the course assumes; ``soup_from_scene`` gives convex ones).
+    An empty soup gives an empty tree (no nodes; every traversal is empty).  Bad parameters
+    raise ``ValueError``.
     """
     if not isinstance(soup, PolygonSoup):
         raise ValueError(f"build_bsp needs a PolygonSoup, not {type(soup).__name__}")
