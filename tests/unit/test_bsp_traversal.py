@@ -213,3 +213,51 @@ def test_draw_batches_are_runs_of_one_owner_in_painter_order():
     # far to near: the cubes come farthest first, one batch each
     cubes = [i for i, n in enumerate(scene.cache.nodes) if n.kind == "geometry"]
     assert owner.tolist() == cubes[::-1]
+
+
+def test_partition_planes_to_a_depth():
+    tree = build_bsp(CASES["separate"][0], "balanced")
+    lo, hi = np.zeros(3), np.full(3, 4.0)
+    full = {nd: (c, d) for c, d, nd in tree.partition_planes(lo, hi)}
+    top = tree.partition_planes(lo, hi, max_depth=2)
+    assert top and all(d <= 2 for _, d, _ in top)
+    assert {nd for _, _, nd in top} == {nd for nd, (_, d) in full.items() if d <= 2}
+    for c, _, nd in top:
+        np.testing.assert_allclose(c, full[nd][0])
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_nothing_lies_in_front_of_the_nearest_object(name):
+    soup, r = CASES[name]
+    owned = PolygonSoup.from_arrays(soup.positions, soup.offsets, soup.indices,
+                                    owner=np.arange(soup.polygon_count) + 100)
+    tree = build_bsp(owned, "first")
+    rng = np.random.default_rng(21)
+    for _ in range(4):
+        eye = rng.uniform(-r, r, 3) + (2.0 if name == "separate" else 0.0)
+        first = int(tree.front_to_back(eye)[0])
+        assert tree.nearest_object(eye) == tree.polygons.owner[first]
+        # rays from the eye to points of that first fragment hit nothing before it
+        tris, tp = tree.triangulate()
+        mine = tris[tp == first]
+        w = rng.dirichlet((1, 1, 1), 30)
+        k = rng.integers(0, len(mine), 30)
+        pts = np.einsum("ki,kij->kj", w, tree.polygons.positions[mine[k]])
+        for p in pts:
+            d = (p - eye) / np.linalg.norm(p - eye)
+            t = hits(tree.polygons, eye, d)
+            assert t.min() >= np.linalg.norm(p - eye) - 1e-9
+
+
+def test_eye_path_follows_the_eye_down_the_tree():
+    tree = build_bsp(CASES["intersecting"][0], "balanced")
+    eye = np.array([0.3, -0.2, 0.9])
+    path = tree.eye_path(eye)
+    assert path[0][0] == 0
+    for (node, side), (nxt, _) in zip(path[:-1], path[1:], strict=True):
+        s = tree.plane[node, :3] @ eye + tree.plane[node, 3]
+        assert np.sign(s) == side
+        assert nxt == (tree.front[node] if side >= 0 else tree.back[node])
+    last, side = path[-1]
+    assert (tree.front[last] if side >= 0 else tree.back[last]) == -1
+    assert tree.eye_path(eye) and build_bsp(PolygonSoup.empty()).eye_path(eye) == []
