@@ -14,7 +14,8 @@ read its statistics, browse it, see its planes in the viewport and the orders it
 - From the eye: the visibility order of the objects near to far (the course's figure 2.13 walk:
   a polygon split by a plane is listed once per piece, marked ``*`` as the course's E*), the
   nearest object, and the object hit by the ray through the middle of the view; refreshed
-  80 ms after the camera moves (so at most about twelve times a second while it moves).
+  80 ms after the camera moves (so at most about twelve times a second while it moves).  "Find
+  the eye's cell" opens the tree down the eye's side of every plane (figure 2.13(d)).
 """
 
 from __future__ import annotations
@@ -218,6 +219,11 @@ class BSPPanel(QScrollArea):
         self.ray_label.setWordWrap(True)
         el.addWidget(self.nearest_label)
         el.addWidget(self.ray_label)
+        self.eye_button = QPushButton("Find the eye's cell in the tree")
+        self.eye_button.setToolTip("the course's walk of figure 2.13(d): down the eye's side of "
+                                   "every plane, to the leaf whose cell holds the eye")
+        self.eye_button.clicked.connect(self.reveal_eye)
+        el.addWidget(self.eye_button)
         lay.addWidget(eye)
         lay.addStretch(1)
 
@@ -352,6 +358,25 @@ class BSPPanel(QScrollArea):
         for side, child in (("front", self.tree.front[node]), ("back", self.tree.back[node])):
             if child >= 0:
                 item.addChild(self._item(int(child), side))
+
+    def reveal_eye(self) -> None:
+        """Open the tree along ``BSPTree.eye_path`` from the viewport's eye and select the last
+        node on it (so the viewport shows that node and its cell)."""
+        if self.tree is None or self.tree.node_count == 0:
+            self.report("build a BSP tree first")
+            return
+        eye, _fwd = self.eye_and_forward()
+        path = self.tree.eye_path(eye)
+        item = self.tree_widget.topLevelItem(0)
+        for node, _side in path[1:]:
+            item.setExpanded(True)  # (fills its children)
+            item = next(item.child(k) for k in range(item.childCount())
+                        if self.item_node(item.child(k)) == node)
+        self.tree_widget.setCurrentItem(item)
+        self.tree_widget.scrollToItem(item)
+        sides = "".join({1: "F", -1: "B", 0: "0"}[sd] for _n, sd in path)
+        self.report(f"the eye is in the cell of node {path[-1][0]} (depth {len(path) - 1}; "
+                    f"its side of each plane from the root: {sides})")
 
     def item_node(self, item) -> int | None:
         return None if item is None else int(item.data(0, NODE_ROLE))

@@ -182,6 +182,18 @@ def test_orders_from_the_eye_follow_the_camera(qtbot, win):
             qtbot.mouseMove(vp, c + QPoint(40 * k, 0))
         qtbot.mouseRelease(vp, Qt.LeftButton, pos=c + QPoint(320, 0))
     second = check()
+    # the eye's cell: the tree opens down the eye's side of every plane (figure 2.13(d))
+    panel.eye_button.click()
+    path = tree.eye_path(panel.eye_and_forward()[0])
+    item = panel.tree_widget.currentItem()
+    assert panel.item_node(item) == path[-1][0]
+    chain = []
+    while item is not None:
+        chain.append(panel.item_node(item))
+        item = item.parent()
+    assert chain[::-1] == [n for n, _s in path]
+    assert panel.overlay.highlight == path[-1][0]
+    assert f"node {path[-1][0]}" in win.statusBar().currentMessage()
     assert len(first) >= 3 and len(second) >= 3
     # look straight at the middle of polygon A from its front: the centre ray hits it
     a = next(o for o, n in panel.names.items() if n == "Polygon A")
