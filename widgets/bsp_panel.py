@@ -300,13 +300,26 @@ class BSPPanel(QScrollArea):
 
     @staticmethod
     def _names(scene, tree) -> dict:
+        """A label per owner: the node's name; where names repeat (a shared mesh), the parent's
+        name before it ("T3 / Cube"), and where that repeats too, the instance index."""
         cache = scene.cache
         owners = sorted({int(o) for o in tree.polygons.owner})
-        raw = {o: cache.nodes[o].name if 0 <= o < len(cache.nodes) else f"#{o}" for o in owners}
-        counts: dict[str, int] = {}
-        for name in raw.values():
-            counts[name] = counts.get(name, 0) + 1
-        return {o: (n if counts[n] == 1 else f"{n} [{o}]") for o, n in raw.items()}
+
+        def label(o, with_parent):
+            if not 0 <= o < len(cache.nodes):
+                return f"#{o}"
+            path = cache.path(o)
+            name = path[-1].name
+            return f"{path[-2].name} / {name}" if with_parent and len(path) > 1 else name
+
+        out = {o: label(o, False) for o in owners}
+        for step in (1, 2):
+            counts: dict[str, int] = {}
+            for name in out.values():
+                counts[name] = counts.get(name, 0) + 1
+            out = {o: n if counts[n] == 1 else (label(o, True) if step == 1 else f"{n} [{o}]")
+                   for o, n in out.items()}
+        return out
 
     def set_tree(self, tree, names=None, paths=None) -> None:
         """Show ``tree`` (or nothing for None): statistics, the tree's root, the overlay and

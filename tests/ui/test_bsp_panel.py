@@ -276,3 +276,21 @@ def test_bsp_panel_fits(qtbot, win, size):
     # ranges and steps as the controls promise
     assert (panel.weight.minimum(), panel.weight.maximum(), panel.weight.singleStep()) == (0, 1, 0.05)
     assert (panel.max_depth.minimum(), panel.max_depth.maximum()) == (0, 64)
+
+
+def test_shared_mesh_instances_are_told_apart_by_their_parents(qtbot, win):
+    from renderer import math as fm
+    from renderer.scene import Geometry, Group, Scene, Transform
+
+    cube = Geometry("cube", "Cube")
+    root = Group("root")
+    for name, x in (("A", -2.0), ("B", 2.0)):
+        t = root.add_child(Transform(fm.translate(x, 0, 0), name=name))
+        t.add_child(cube)
+    win.doc.set_scene(Scene(root))
+    qtbot.waitUntil(lambda: win.viewport.last_stats is not None)
+    panel = win.bsp_panel
+    assert panel.tree is None  # a new scene drops the old tree
+    tree = _build(panel, "least_splits")
+    assert sorted(panel.names.values()) == ["A / Cube", "B / Cube"]
+    assert tree.stats["polygons_in"] == 12  # six quads per cube, merged from the triangles
