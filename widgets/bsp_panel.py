@@ -259,7 +259,15 @@ class BSPPanel(QScrollArea):
             box[0]()
             box[0] = None
 
-    def _scene_event(self, _ev) -> None:
+    # edits that cannot move, add, remove, show or hide a polygon
+    _HARMLESS_KINDS = ("camera", "light", "material", "texture")
+
+    def _scene_event(self, ev) -> None:
+        if ev.kind.startswith("about_to") or ev.field in ("name", "active_camera"):
+            return
+        node_kind = getattr(ev.node, "kind", None)
+        if ev.kind == "changed" and node_kind in self._HARMLESS_KINDS and ev.field != "visible":
+            return
         if self.tree is not None and not self.stale:
             self.stale = True
             self.stale_label.setText("the scene changed since this build: Build again")

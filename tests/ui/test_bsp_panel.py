@@ -229,7 +229,11 @@ def test_example_6_lazy_tree_subtree_and_errors(qtbot, win):
     win.selection.set([tuple(nd.id for nd in cache.path(geo))])
     sub = _build(panel, "balanced")
     assert sub is not tree and set(np.unique(sub.polygons.owner)) == {geo}
-    # an edit after the build says so
+    # renaming or moving the light changes no polygon; hiding one does, and the panel says so
+    light = next(nd for nd in win.doc.scene.nodes if nd.kind == "light")
+    win.doc.set_fields(light, {"name": "Lamp"}, "Rename")
+    win.doc.set_fields(light, {"position": (1.0, 2.0, 3.0, 1.0)}, "Move the light")
+    assert not panel.stale_label.isVisibleTo(panel)
     node = cache.nodes[geo]
     win.doc.set_fields(node, {"visible": False}, "Hide")
     assert panel.stale_label.isVisibleTo(panel)
