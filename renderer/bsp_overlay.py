@@ -19,9 +19,10 @@ outline over its fill, whatever order the renderer sorts one scene's draws in): 
 
 The box is the polygons' own box (``tree_box``), padded so that a plane lying on a face of the
 box (a polygon on the scene's outside) is still cut to a polygon.  For the whole scene that is
-the scene's box; for a subtree, the subtree's.  The planes are clipped once per tree and box
-(a deep tree takes about a second) and cached; one node's cell is clipped on its own
-(``cell_polygon``, one small clip per ancestor), which is what a hover needs.
+the scene's box; for a subtree, the subtree's.  The planes are clipped per tree and box to the
+depth shown (all of a deep tree takes about a second) and cached, so a shallower depth is a
+filter; one node's cell is clipped on its own (``cell_polygon``, one small clip per ancestor),
+which is what a hover needs.
 
 ``visibility_runs`` and ``node_text`` are what the panel lists: the runs of the front-to-back
 order as ``BSPTree.object_order`` gives them, with the split pieces marked; a node's one-line
@@ -29,8 +30,7 @@ label and its tooltip.
 
 ``scene_soup`` gives the input of a build: the whole scene's polygons, or those of one selected
 path (one instance of a shared node, not every place it appears).  It checks first that some
-drawn triangle geometry is there: ``PolygonSoup.empty(9)`` (what ``soup_from_scene`` returns
-for nothing) raises numpy's reshape error at the time of writing.
+drawn triangle geometry is there, so that the refusal names what has none.
 """
 
 from __future__ import annotations
@@ -127,19 +127,18 @@ def cell_polygon(tree, node: int, lo, hi) -> np.ndarray:
 
 def plane_outlines(tree, lo, hi, max_depth: int | None = None, cache: dict | None = None):
     """``[(corners, depth, node), ...]``: ``tree.partition_planes(lo, hi)`` down to
-    ``max_depth`` (all levels for None).  ``cache`` (a dict) keeps the full clip between calls
-    for the same tree and box."""
+    ``max_depth`` (all levels for None).  ``cache`` (a dict) keeps the clip between calls for
+    the same tree and box: a request no deeper than one already clipped is a filter of it."""
     key = (id(tree), tuple(np.round(np.ravel([lo, hi]), 12)))
-    if cache is not None and cache.get("key") == key:
+    deep = np.inf if max_depth is None else int(max_depth)
+    if cache is not None and cache.get("key") == key and cache["depth"] >= deep:
         planes = cache["planes"]
     else:
-        planes = tree.partition_planes(lo, hi)
+        planes = tree.partition_planes(lo, hi, max_depth=max_depth)
         if cache is not None:
             cache.clear()
-            cache.update(key=key, planes=planes, tree=tree)
-    if max_depth is None:
-        return list(planes)
-    return [p for p in planes if p[1] <= max_depth]
+            cache.update(key=key, planes=planes, tree=tree, depth=deep)
+    return [p for p in planes if p[1] <= deep]
 
 
 def depth_colours(depths, max_depth: int) -> np.ndarray:
@@ -229,8 +228,7 @@ def _arrow_lines(start, tip, normal) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _drawn_triangles(cache, lo: int, hi: int) -> bool:
-    """Whether any drawn triangle geometry lies in instances ``lo..hi`` (checked here because
-    the engine's empty soup with attributes cannot be made yet: see the module notes)."""
+    """Whether any drawn triangle geometry lies in instances ``lo..hi``."""
     from renderer.spatial.visibility import visibility
 
     vis = visibility(cache)

@@ -233,3 +233,16 @@ def test_node_text_names_side_plane_polygons_and_owners():
         assert f"depth {tree.depth[node]}" in tip
         a = float(tree.plane[node, 0])
         assert f"{0.0 if abs(a) < tree.eps else a:+.2f}" in text
+
+
+def test_plane_cache_filters_shallower_and_clips_deeper():
+    tree = build_bsp(_random_soup(6), strategy="first")
+    lo, hi = tree_box(tree)
+    cache = {}
+    two = plane_outlines(tree, lo, hi, 2, cache)
+    assert cache["depth"] == 2
+    assert [n for _c, _d, n in two] == [n for _c, d, n in tree.partition_planes(lo, hi) if d <= 2]
+    assert plane_outlines(tree, lo, hi, 1, cache) == [p for p in two if p[1] <= 1]
+    assert cache["depth"] == 2  # (a filter of what was clipped)
+    every = plane_outlines(tree, lo, hi, None, cache)
+    assert len(every) == len(tree.partition_planes(lo, hi)) > len(two)
