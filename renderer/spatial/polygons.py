@@ -29,13 +29,14 @@ determinant) has its corner order reversed so that the winding still gives the o
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from .. import math as fm
 from .visibility import visibility
 
-__all__ = ["PolygonSoup", "soup_from_scene", "depth_sort", "SCENE_LAYOUT", "csr_take",
+__all__ = ["PolygonSoup", "soup_from_scene", "scene_key_of", "depth_sort", "SCENE_LAYOUT", "csr_take",
            "newell_planes", "split_convex"]
 
 SCENE_LAYOUT = {"normal": (0, 3), "uv": (3, 5), "color": (5, 9)}
@@ -132,6 +133,7 @@ class PolygonSoup:
     source: np.ndarray
     origin: np.ndarray
     layout: dict = field(default_factory=dict)
+    scene_key: tuple | None = None  # soup_from_scene: what it was built from (see there)
 
     @property
     def polygon_count(self) -> int:
@@ -156,7 +158,12 @@ class PolygonSoup:
                         axis=1) / np.maximum(lens, 1)[:, None]
 
     def triangulate(self):
-        """Fans: ``(triangles (T, 3) indices into positions, tri_polygon (T,))``."""
+        """Fans: ``(triangles (T, 3) indices into positions, tri_polygon (T,))``, grouped by
+        polygon in polygon order (polygon ``p``'s fan is ``(c0, ci, ci+1)`` over its corners)."""
+        return self._fans[0], self._fans[1]
+
+    @cached_property
+    def _fans(self):
         lens = np.diff(self.offsets)
         nt = np.maximum(lens - 2, 0)
         tri_polygon = np.repeat(np.arange(len(lens)), nt)
@@ -165,12 +172,34 @@ class PolygonSoup:
         k = np.arange(first[-1]) - first[:-1][tri_polygon] + 1
         base = self.offsets[:-1][tri_polygon]
         tris = np.stack([self.indices[base], self.indices[base + k], self.indices[base + k + 1]],
-                        axis=1)
-        return tris, tri_polygon
+                        axis=1).reshape(-1, 3)
+        return _ro(tris), _ro(tri_polygon), _ro(first)
+
+    def triangle_order(self, polygon_order) -> np.ndarray:
+        """Rows of ``triangulate()[0]`` that draw the polygons in ``polygon_order``."""
+        first = self._fans[2]
+        order = np.asarray(polygon_order, dtype=np.int64)
+        lens = first[1:][order] - first[:-1][order]
+        total = np.zeros(len(order) + 1, dtype=np.int64)
+        np.cumsum(lens, out=total[1:])
+        return np.arange(total[-1]) + np.repeat(first[:-1][order] - total[:-1], lens)
+
+    def draw_batches(self, polygon_order):
+        """What a painter's pass draws, in order: ``(triangles (T, 3) vertex indices into
+        positions, batch_owner (B,), batch_offsets (B + 1,))``; batch ``b`` is the triangle rows
+        ``batch_offsets[b]:batch_offsets[b + 1]``, all of owner ``batch_owner[b]``, so one draw
+        call with that owner's material and texture draws it."""
+        rows = self.triangle_order(polygon_order)
+        tris = self._fans[0][rows]
+        own = self.owner[self._fans[1][rows]]
+        if not len(own):
+            return tris, own, np.zeros(1, dtype=np.int64)
+        starts = np.flatnonzero(np.r_[True, own[1:] != own[:-1]])
+        return tris, own[starts], np.r_[starts, len(own)].astype(np.int64)
 
     @classmethod
     def from_arrays(cls, positions, offsets, indices, attributes=None, owner=None, source=None,
-                    origin=None, layout=None, plane=None) -> PolygonSoup:
+                    origin=None, layout=None, plane=None, scene_key=None) -> PolygonSoup:
         """Validate and wrap CSR polygons; planes by Newell's method unless given.
 
         Raises ``ValueError`` for a non-finite vertex, a polygon of fewer than 3 corners, an
@@ -192,7 +221,11 @@ class PolygonSoup:
             raise ValueError(f"polygon soup: corner index out of range for {len(pos)} vertices")
         n = len(off) - 1
         attr = (np.zeros((len(pos), 0)) if attributes is None
-                else np.asarray(attributes, dtype=np.float64).reshape(len(pos), -1))
+                else np.asarray(attributes, dtype=np.float64))
+        if attr.ndim != 2 or len(attr) != len(pos):
+            raise ValueError(f"polygon soup: attributes must be ({len(pos)}, k), got {attr.shape}")
+        if not np.isfinite(attr).all():
+            raise ValueError("polygon soup: attributes contain NaN or infinity")
         if plane is None:
             plane, area = newell_planes(pos, off, idx)
             scale = float(np.ptp(pos[idx], axis=0).max()) if len(idx) else 1.0
@@ -204,7 +237,8 @@ class PolygonSoup:
         return cls(_ro(pos), _ro(attr), _ro(off), _ro(idx), _ro(np.asarray(plane, np.float64)),
                    _ro(np.full(n, -1, np.int64) if owner is None else np.asarray(owner, np.int64)),
                    _ro(ar if source is None else np.asarray(source, np.int64)),
-                   _ro(ar if origin is None else np.asarray(origin, np.int64)), dict(layout or {}))
+                   _ro(ar if origin is None else np.asarray(origin, np.int64)), dict(layout or {}),
+                   scene_key)
 
     @classmethod
     def from_polygons(cls, polygons, owner=None, attributes=None) -> PolygonSoup:
@@ -367,9 +401,15 @@ def _merge_group(pos, attr, tris, n, scale):
 def soup_from_scene(scene, root=None, visible_only: bool = True,
                     merge_coplanar: bool = True) -> PolygonSoup:
     """Every drawn triangle-mode geometry instance under ``root`` (None: the whole scene) as
-    world-space convex polygons (``layout`` = ``SCENE_LAYOUT``)."""
+    world-space convex polygons (``layout`` = ``SCENE_LAYOUT``).
+
+    ``owner`` holds ``scene.cache`` instance indices, valid while the scene's topology stays;
+    ``scene_key`` is ``(scene.serial, topology_version, cache.world_version, state_version)``
+    at build time: when it differs from ``scene_key_of(scene)`` the soup (and a BSP tree of it)
+    is stale."""
     cache = scene.cache
     cache.update()
+    key = scene_key_of(scene)
     n = len(cache.nodes)
     chosen = np.zeros(n, dtype=bool)
     if root is None:
@@ -394,14 +434,21 @@ def soup_from_scene(scene, root=None, visible_only: bool = True,
         if c is not None:
             chunks.append(c)
     if not chunks:
-        return PolygonSoup.empty(9, SCENE_LAYOUT)
+        return PolygonSoup.from_arrays(np.zeros((0, 3)), [0], [], np.zeros((0, 9)),
+                                       layout=SCENE_LAYOUT, scene_key=key)
     chunks.sort(key=lambda c: c[4][0])  # by owner: preorder of the scene
     pos, attr, lens, plane, owner, source = (np.concatenate([c[k] for c in chunks])
                                              for k in range(6))
     off = np.zeros(len(lens) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])
     return PolygonSoup.from_arrays(pos, off, np.arange(off[-1]), attr, owner, source,
-                                   layout=SCENE_LAYOUT, plane=plane)
+                                   layout=SCENE_LAYOUT, plane=plane, scene_key=key)
+
+
+def scene_key_of(scene) -> tuple:
+    """What a soup of ``scene`` depends on: serial, topology, world matrices, drawn state."""
+    scene.cache.update()
+    return (scene.serial, scene.topology_version, scene.cache.world_version, scene.state_version)
 
 
 def _instances_soup(cache, mesh, inst, merge):
@@ -421,7 +468,7 @@ def _instances_soup(cache, mesh, inst, merge):
     rev = start + (np.repeat(off[1:], lens) - 1 - rev)
     p_obj = mesh.positions.astype(np.float64)
     corners = p_obj[idx]  # (C, 3)
-    wp = np.einsum("kij,cj->kci", world[:, :3, :3], corners) + world[:, None, :3, 3]
+    wp = np.matmul(corners[None], world[:, :3, :3].transpose(0, 2, 1)) + world[:, None, :3, 3]
     mirrored = det < 0
     wp[mirrored] = wp[mirrored][:, rev]
     ci = np.where(mirrored[:, None], rev[None, :], np.arange(len(idx))[None, :])  # (k, C)
@@ -434,7 +481,8 @@ def _instances_soup(cache, mesh, inst, merge):
     ok = area > 1e-14 * max(float(np.ptp(pos, axis=0).max()), 1e-30) ** 2
     if mesh.normals is not None:
         nv = mesh.normals.astype(np.float64)[idx][ci]  # (k, C, 3)
-        nw = np.einsum("kij,kcj->kci", fm.cofactor_normal_matrix(world), nv).reshape(-1, 3)
+        cof = fm.cofactor_normal_matrix(world)
+        nw = np.matmul(nv, cof.transpose(0, 2, 1)).reshape(-1, 3)
         nw /= np.maximum(np.linalg.norm(nw, axis=1), 1e-300)[:, None]
     else:
         nw = np.repeat(plane[:, :3], plen, axis=0)
