@@ -14,6 +14,7 @@ from renderer import __version__
 from renderer import math as fm
 from renderer.scene import Geometry, Transform
 from renderer.view import drawn_bounds
+from widgets.bsp_panel import BSPPanel
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
@@ -69,11 +70,23 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self._dock("View camera", self.view_camera, Qt.RightDockWidgetArea),
         ]
         self.docks[3].hide()
+        # --- BSP tree dock (issue 10, part 2): a tab beside the Inspector; its overlay (planes,
+        # the hovered node) is drawn by the viewport after the grid
+        self.bsp_panel = BSPPanel(self.doc, self.selection, self.viewport, self.status)
+        self.docks.append(self._dock("BSP tree", self.bsp_panel, Qt.RightDockWidgetArea))
+        self.tabifyDockWidget(self.docks[1], self.docks[-1])
+        self.docks[1].raise_()
+        self.viewport.extra_overlays += self.bsp_panel.overlays
+        # --- end of the BSP tree dock
         # -- the Spatial dock (issue 10, course 2.4): culling, its stats, bounding volumes, the
-        # last pick; docks[4], hidden until View > Bounding volumes > Spatial panel (or Panels)
+        # last pick; a tab beside the Inspector, hidden until View > Bounding volumes > Spatial
+        # panel (or View > Panels)
         self.spatial = SpatialPanel(self.viewport)
-        self.docks.append(self._dock("Spatial", self.spatial, Qt.RightDockWidgetArea))
-        self.docks[4].hide()
+        self.spatial_dock = self._dock("Spatial", self.spatial, Qt.RightDockWidgetArea)
+        self.docks.append(self.spatial_dock)
+        self.tabifyDockWidget(self.docks[1], self.spatial_dock)
+        self.spatial_dock.hide()
+        self.docks[1].raise_()
         self.doc.scene_replaced.connect(self.spatial.clear)
         # -- end of the Spatial dock
         self.ctm = CtmDialog(self.viewport, self.selection, self)
@@ -230,7 +243,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
         mesh under a shared cube would be drawn once per instance), or the root."""
         path = tuple(self.selection.current or ())
         node = self.selection.current_node(self.doc.scene)
-        if node is not None and node.kind in self._LEAVES and len(path) >= 2:
+        if node is not None and node.kind in self._LEAVES and len(path) >= 2 \
+                and getattr(node, "file_kind", None) != "csg":  # a CSG node takes its operands
             path = path[:-1]
         return path if path else (self.doc.scene.root.id,)
 
@@ -388,8 +402,8 @@ class MainWindow(FileOpsMixin, QMainWindow):
 
     def show_spatial(self) -> None:
         """View > Bounding volumes > Spatial panel: the Spatial dock, shown and raised."""
-        self.docks[4].show()
-        self.docks[4].raise_()
+        self.spatial_dock.show()
+        self.spatial_dock.raise_()
 
     def show_shortcuts(self) -> None:
         self.shortcuts_dialog = ShortcutsDialog(

@@ -25,7 +25,7 @@ SHARED_MARK = "\u00d7"
 KIND_LABELS = {
     "group": "Group", "transform": "Transform", "geometry": "Geometry", "material": "Material",
     "light": "Light", "camera": "Camera", "switch": "Switch", "render_state": "Render state",
-    "texture": "Texture",
+    "texture": "Texture", "csg": "CSG",
 }
 
 
@@ -190,7 +190,8 @@ class SceneModel(QAbstractItemModel):
         shared = len(node.parents) > 1
         if role == Qt.DisplayRole:
             if index.column() == 1:
-                return KIND_LABELS.get(node.kind, node.kind)
+                kind = getattr(node, "file_kind", node.kind)  # a CSG node draws as a geometry
+                return KIND_LABELS.get(kind, kind)
             return f"{node.name}  {SHARED_MARK}{len(node.parents)}" if shared else node.name
         if role == Qt.EditRole and index.column() == 0:
             return node.name
@@ -198,7 +199,8 @@ class SceneModel(QAbstractItemModel):
             return Qt.Checked if node.visible else Qt.Unchecked
         if role == Qt.ToolTipRole:
             extra = f"; shared by {len(node.parents)} parents" if shared else ""
-            return f"{KIND_LABELS.get(node.kind, node.kind)} '{node.name}' (id {node.id}){extra}"
+            kind = getattr(node, "file_kind", node.kind)
+            return f"{KIND_LABELS.get(kind, kind)} '{node.name}' (id {node.id}){extra}"
         if role == Qt.FontRole and shared:
             from PySide6.QtGui import QFont
 
