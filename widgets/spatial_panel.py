@@ -346,7 +346,7 @@ class SpatialPanel(QScrollArea):
                 return
         graph, d = self._depths[2], self.depth.value()
         if d <= graph:
-            text = f"scene graph level {d} of {graph}" + (", and the mesh BVHs above it" if d else "")
+            text = f"scene graph level {d} of {graph}" + (" (meshes higher up: their BVH nodes)" if d else "")
         else:
             text = f"mesh BVH levels (the scene graph ends at {graph})"
         self.level_label.setText(text)
