@@ -40,12 +40,13 @@ from .inspector import compact_form
 __all__ = ["SpatialPanel", "KIND_LABELS", "STAT_FIELDS"]
 
 KIND_LABELS = {"off": "off", "box": "boxes", "sphere": "spheres"}
-# (FrameStats attribute, row label, format)
+# (FrameStats attribute, row label, format, tooltip)
 STAT_FIELDS = (
-    ("cull_tested", "nodes tested", "{:,}"),
-    ("culled_nodes", "culled nodes", "{:,}"),
-    ("culled_geometry", "culled geometry", "{:,}"),
-    ("culled_triangles", "culled triangles", "{:,}"),
+    ("cull_tested", "nodes tested", "{:,}", "bounding volumes tested against the frustum's planes"),
+    ("culled_nodes", "culled nodes", "{:,}",
+     "nodes left out: each volume found outside, with every node below it (never tested)"),
+    ("culled_geometry", "culled geometry", "{:,}", "geometry instances outside the frustum, not drawn"),
+    ("culled_triangles", "culled triangles", "{:,}", "the triangles of the culled geometry"),
 )
 REFRESH_MS = 100  # the stats labels at most ten times a second
 NO_VALUE = "\u2014"
@@ -162,8 +163,9 @@ class SpatialPanel(QScrollArea):
         box = QGroupBox("Last frame")
         form = compact_form(box)
         self.stat_labels = {}
-        for attr, text, _fmt in STAT_FIELDS:
+        for attr, text, _fmt, tip in STAT_FIELDS:
             self.stat_labels[attr] = _label()
+            self.stat_labels[attr].setToolTip(tip)
             form.addRow(text, self.stat_labels[attr])
         self.drawn_label = _label()
         form.addRow("drawn", self.drawn_label)
@@ -248,7 +250,7 @@ class SpatialPanel(QScrollArea):
         self._shown_stats = st
         self.stats_updates += 1
         self.sync_culling()
-        for attr, _text, fmt in STAT_FIELDS:
+        for attr, _text, fmt, _tip in STAT_FIELDS:
             v = getattr(st, attr, None)
             self.stat_labels[attr].setText(NO_VALUE if v is None else fmt.format(v))
         inst, tris = getattr(st, "instances", None), getattr(st, "triangles", None)
