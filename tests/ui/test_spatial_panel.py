@@ -252,37 +252,57 @@ def test_a_click_shows_its_pick(qtbot, win):
     assert panel.pick_labels["node"].text() == "nothing under the cursor"
 
 
-@pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
+def _check_fits(qtbot, win, panel):
+    """No horizontal scrolling; every control inside the dock, every text in its widget."""
+    qtbot.wait(30)
+    assert panel.horizontalScrollBar().maximum() == 0
+    vw = panel.viewport().width()
+    body = panel.widget()
+    assert body.width() <= vw
+    for w in body.findChildren(QWidget):
+        kinds = QAbstractSpinBox | QComboBox | QCheckBox | QLabel
+        if not isinstance(w, kinds) or not w.isVisibleTo(body):
+            continue
+        left = w.mapTo(panel.viewport(), w.rect().topLeft()).x()
+        right = w.mapTo(panel.viewport(), w.rect().topRight()).x()
+        assert left >= 0 and right < vw, f"{type(w).__name__} {w.text() if hasattr(w, 'text') else ''!r}"
+        if not (isinstance(w, QLabel | QCheckBox) and w.text()):
+            continue
+        if isinstance(w, QLabel) and w.wordWrap():  # wrapped, no line wider than the label
+            need = w.fontMetrics().boundingRect(QRect(0, 0, w.width(), 10000), Qt.TextWordWrap,
+                                                w.text()).width()
+        else:
+            need = w.fontMetrics().horizontalAdvance(w.text())
+        assert need <= w.width() + 2, f"{w.text()!r} needs {need} px of {w.width()}"
+
+
+def _long_pick(win, panel):
+    hit = win.viewport.pick_at(win.viewport.width() // 2, win.viewport.height() // 2)
+    assert hit is not None
+    hit.node.name = "a_very_long_geometry_name_without_any_spaces_in_it_at_all_" * 2
+    panel.show_hit(hit)
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 700), (1600, 1000)])
 def test_the_dock_fits(qtbot, win, size):
     """Nothing cut off, no horizontal scrolling, also with a long pick shown."""
     win.resize(*size)
     win.reset_layout()
     win.resize(*size)
     panel = _spatial(win, qtbot)
-    qtbot.wait(50)
-    hit = win.viewport.pick_at(win.viewport.width() // 2, win.viewport.height() // 2)
-    if hit is not None:
-        hit.node.name = "a_very_long_geometry_name_without_any_spaces_in_it_at_all_" * 2
-        panel.show_hit(hit)
+    _long_pick(win, panel)
     for kind in ("box", "sphere"):
         panel.set_kind(kind)
-        qtbot.wait(30)
-        assert panel.horizontalScrollBar().maximum() == 0
-        vw = panel.viewport().width()
-        body = panel.widget()
-        assert body.width() <= vw
-        for w in body.findChildren(QWidget):
-            kinds = QAbstractSpinBox | QComboBox | QCheckBox | QLabel
-            if not isinstance(w, kinds) or not w.isVisibleTo(body):
-                continue
-            left = w.mapTo(panel.viewport(), w.rect().topLeft()).x()
-            right = w.mapTo(panel.viewport(), w.rect().topRight()).x()
-            assert left >= 0 and right < vw, f"{type(w).__name__} {w.text() if hasattr(w, 'text') else ''!r}"
-            if not (isinstance(w, QLabel | QCheckBox) and w.text()):
-                continue
-            if isinstance(w, QLabel) and w.wordWrap():  # wrapped, no line wider than the label
-                need = w.fontMetrics().boundingRect(QRect(0, 0, w.width(), 10000), Qt.TextWordWrap,
-                                                    w.text()).width()
-            else:
-                need = w.fontMetrics().horizontalAdvance(w.text())
-            assert need <= w.width() + 2, f"{w.text()!r} needs {need} px of {w.width()}"
+        _check_fits(qtbot, win, panel)
+
+
+def test_the_dock_reflows_when_narrowed(qtbot, win):
+    win.resize(1280, 800)
+    panel = _spatial(win, qtbot)
+    win.resizeDocks([win.spatial_dock], [1], Qt.Horizontal)  # as narrow as it goes
+    qtbot.wait(50)
+    assert win.spatial_dock.width() < 300
+    _long_pick(win, panel)
+    panel.set_kind("box")
+    panel.set_depth(2)
+    _check_fits(qtbot, win, panel)
