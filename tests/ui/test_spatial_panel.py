@@ -142,7 +142,9 @@ def test_bigger_scene_levels_and_overlay_rebuilds(qtbot, win):
     rebuilds = panel.overlay.rebuilds
     for _ in range(3):
         _paint(win)
-    assert panel.overlay.rebuilds == rebuilds  # still frames: no rebuild
+    win.viewport.camera.orbit(40, 10)  # the view moves, the volumes do not
+    _paint(win)
+    assert panel.overlay.rebuilds == rebuilds  # still frames and orbiting: no rebuild
     row = next(n for n in win.doc.scene.nodes if n.name == "row 3")
     win.doc.set_fields(row, {"translation": (0.0, 5.0, 9.0)}, "move row 3")
     _check_overlay(win, "box", 4)
