@@ -63,8 +63,8 @@ def breakable(text: str, longest: int = 16) -> str:
 
 
 def _label() -> QLabel:
-    """A value label that wraps, and never widens the dock (a long name with no spaces is cut
-    at the dock's edge, its tooltip has all of it)."""
+    """A value label that wraps and never widens the dock (``breakable`` lets a long name with
+    no spaces wrap too)."""
     lab = QLabel(NO_VALUE)
     lab.setWordWrap(True)
     lab.setTextInteractionFlags(Qt.TextSelectableByMouse)
@@ -375,6 +375,7 @@ class SpatialPanel(QScrollArea):
             for w in lab.values():
                 w.setText(NO_VALUE)
             lab["node"].setText("nothing under the cursor")
+            lab["node"].setToolTip("")
             return
         path = " / ".join(n.name for n in hit.path[1:]) or hit.node.name
         lab["node"].setText(breakable(path))
