@@ -325,74 +325,80 @@ def _merge(mesh, pos, tris, good, unit, scale):
 
 def _merge_group(pos, attr, tris, n, scale):
     """Greedy merge of coplanar triangles across shared edges while the loop stays convex and
-    every attribute stays affine over it.  Yields ``(loop, first triangle)``."""
+    every attribute stays affine over it.  Yields ``(loop, first triangle)``.
+
+    Merging two convex polygons along an edge ``(a, b)`` can only break convexity at ``a`` and
+    ``b``, so only those two turns are checked; a merge only widens angles, so an edge that
+    failed once never needs another try: each polygon grows from a work list of its new edges.
+    The attributes' affine map of a polygon is fitted once, on its first triangle, and only the
+    new corners are checked against it."""
     tol = 1e-6 * scale
-    u = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
-    u /= np.linalg.norm(u)
-    v = np.cross(n, u)
-    uv = {}
+    nx, ny, nz = (float(x) for x in n)
+    hx, hy, hz = (1.0, 0.0, 0.0) if abs(nx) < 0.9 else (0.0, 1.0, 0.0)
+    u = np.array([ny * hz - nz * hy, nz * hx - nx * hz, nx * hy - ny * hx])
+    u /= np.sqrt(u @ u)
+    v = np.array([ny * u[2] - nz * u[1], nz * u[0] - nx * u[2], nx * u[1] - ny * u[0]])
+    flat = tris.reshape(-1)
+    xy = np.stack([pos[flat] @ u, pos[flat] @ v], axis=1).tolist()
+    pts = dict(zip(flat.tolist(), map(tuple, xy), strict=True))
+    has_attr = attr.shape[1] > 0
+    ref = 1e-4 * (1.0 + (float(np.abs(attr[flat]).max()) if has_attr else 0.0))
 
-    def plane_xy(i):
-        if i not in uv:
-            uv[i] = (float(pos[i] @ u), float(pos[i] @ v))
-        return uv[i]
-
-    def convex(loop):
-        if len(set(loop)) != len(loop):
+    def turn_ok(i0, i1, i2):
+        ax, ay = pts[i0]
+        bx, by = pts[i1]
+        cx, cy = pts[i2]
+        e0x, e0y, e1x, e1y = bx - ax, by - ay, cx - bx, cy - by
+        cr = e0x * e1y - e0y * e1x
+        if cr < -tol * (abs(e0x) + abs(e0y) + abs(e1x) + abs(e1y)):
             return False
-        k = len(loop)
-        pts = [plane_xy(i) for i in loop]
-        for j in range(k):
-            ax, ay = pts[j - 1]
-            bx, by = pts[j]
-            cx, cy = pts[(j + 1) % k]
-            e0 = (bx - ax, by - ay)
-            e1 = (cx - bx, cy - by)
-            cr = e0[0] * e1[1] - e0[1] * e1[0]
-            if cr < -tol * (abs(e0[0]) + abs(e0[1]) + abs(e1[0]) + abs(e1[1])):
-                return False
-            if abs(cr) <= tol * tol and e0[0] * e1[0] + e0[1] * e1[1] <= 0:
-                return False
-        return True
+        return not (abs(cr) <= tol * tol and e0x * e1x + e0y * e1y <= 0)
 
-    def affine(loop, new):
-        if attr.shape[1] == 0:
-            return True
-        m = np.array([[*plane_xy(i), 1.0] for i in loop])
-        coef = np.linalg.lstsq(m, attr[loop], rcond=None)[0]
-        q = np.array([[*plane_xy(i), 1.0] for i in new])
-        ref = 1e-4 * (1.0 + np.abs(attr[loop]).max())
-        return bool(np.abs(q @ coef - attr[new]).max() <= ref)
-
-    loops = {j: [int(x) for x in tr] for j, tr in enumerate(tris)}
+    loops = {j: tr for j, tr in enumerate(tris.tolist())}
     edge = {}
     for j, lp in loops.items():
-        for k in range(3):
-            edge[(lp[k], lp[(k + 1) % 3])] = j
-    for j in range(len(tris)):
+        edge[(lp[0], lp[1])] = edge[(lp[1], lp[2])] = edge[(lp[2], lp[0])] = j
+    for j in range(len(loops)):
         if j not in loops:
             continue
-        grown = True
-        while grown:
-            grown = False
+        lp = loops[j]
+        coef = None
+        if has_attr:
+            m = np.array([[*pts[i], 1.0] for i in lp])
+            if abs(np.linalg.det(m)) <= 1e-300:
+                continue
+            coef = np.linalg.solve(m, attr[lp])
+        work = [(lp[0], lp[1]), (lp[1], lp[2]), (lp[2], lp[0])]
+        while work:
+            a, b = work.pop()
+            q = edge.get((b, a))
+            if q is None or q == j or q not in loops or edge.get((a, b)) != j:
+                continue
             lp = loops[j]
-            for k in range(len(lp)):
-                a, b = lp[k], lp[(k + 1) % len(lp)]
-                q = edge.get((b, a))
-                if q is None or q == j or q not in loops:
+            size = len(lp)
+            k = lp.index(a)
+            if lp[(k + 1) % size] != b:
+                continue
+            ql = loops[q]
+            lq = len(ql)
+            r = ql.index(a)  # ql runs ..., b, a, rest...
+            if not (turn_ok(lp[k - 1], a, ql[(r + 1) % lq])
+                    and turn_ok(ql[(r - 2) % lq], b, lp[(k + 2) % size])):
+                continue
+            rest = ql[r + 1:] + ql[:r - 1] if r >= 1 else ql[1:-1]
+            if not set(rest).isdisjoint(lp):
+                continue
+            if has_attr:
+                qxy = np.array([[*pts[i], 1.0] for i in rest])
+                if np.abs(qxy @ coef - attr[rest]).max() > ref:
                     continue
-                ql = loops[q]
-                r = ql.index(a)
-                rest = [ql[(r + 1 + i) % len(ql)] for i in range(len(ql) - 2)]  # a ... b interior
-                cand = lp[k + 1:] + lp[:k + 1] + rest
-                if not convex(cand) or not affine(lp, rest):
-                    continue
-                loops[j] = cand
-                del loops[q]
-                for i in range(len(ql)):
-                    edge[(ql[i], ql[(i + 1) % len(ql)])] = j
-                grown = True
-                break
+            loops[j] = lp[k + 1:] + lp[:k + 1] + rest
+            del loops[q]
+            chain = [a, *rest, b]
+            for i in range(lq):
+                edge[(ql[i], ql[(i + 1) % lq])] = j
+            del edge[(a, b)], edge[(b, a)]
+            work.extend(zip(chain[:-1], chain[1:], strict=True))
     for j, lp in loops.items():
         yield lp, j
 

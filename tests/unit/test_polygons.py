@@ -161,3 +161,41 @@ def test_scene_key_says_when_a_soup_is_stale():
     moved = soup_from_scene(scene)
     assert moved.scene_key == scene_key_of(scene)
     assert np.allclose(moved.centroids().mean(axis=0), [1, 0, 0])
+
+
+def _convex(corners, normal):
+    k = len(corners)
+    for j in range(k):
+        e0 = corners[j] - corners[j - 1]
+        e1 = corners[(j + 1) % k] - corners[j]
+        if np.cross(e0, e1) @ normal < -1e-9:
+            return False
+    return True
+
+
+def test_merged_polygons_are_convex_and_keep_their_attributes_affine():
+    # an L of three unit squares (its union is not convex) and a grid plane with uvs
+    pts = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0], [1, 1, 0], [2, 1, 0],
+                    [0, 2, 0], [1, 2, 0]], float)
+    quads = [(0, 1, 4, 3), (1, 2, 5, 4), (3, 4, 7, 6)]
+    tris = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    colours = np.c_[np.random.default_rng(0).uniform(0, 1, (8, 3)), np.ones(8)]
+    ell = MeshData(pts, tris, colors=colours)
+    root = Group("root")
+    root.add_child(Geometry(mesh=ell))
+    root.add_child(Transform(translation=(0, 0, 5))).add_child(Geometry("plane"))
+    soup = soup_from_scene(Scene(root))
+    ell_polys = soup.owner == soup.owner.min()
+    # random colours are not affine over two squares: each square stays (or splits) alone
+    assert ell_polys.sum() >= 3 and soup.areas()[ell_polys].sum() == pytest.approx(3.0)
+    for p in range(soup.polygon_count):
+        c = soup.corners(p)
+        assert _convex(c, soup.plane[p, :3])
+        ix = soup.indices[soup.offsets[p]:soup.offsets[p + 1]]
+        m = np.c_[c, np.ones(len(c))]
+        fit = np.linalg.lstsq(m, soup.attributes[ix], rcond=None)[0]
+        np.testing.assert_allclose(m @ fit, soup.attributes[ix], atol=1e-5)
+    same = MeshData(pts, tris)  # no attributes: the L merges into convex pieces only
+    s2 = soup_from_scene(Scene(Group("r", children=[Geometry(mesh=same)])))
+    assert 2 <= s2.polygon_count < 6 and s2.areas().sum() == pytest.approx(3.0)
+    assert all(_convex(s2.corners(p), s2.plane[p, :3]) for p in range(s2.polygon_count))
