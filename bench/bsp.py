@@ -7,7 +7,7 @@ one another, so every strategy has to split).  For each soup and strategy: the b
 of 3; target < 1 s for "first" and "mixed"), the tree's stats, and the median time of
 ``back_to_front(eye)`` over F frames of an eye orbiting the soup (target < 5 ms); for the
 record, the median ``ray`` from 50 of those eyes towards the centre and one
-``partition_planes`` of the soup's box.
+``partition_planes`` of the soup's box to depth 10.
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ def _eyes(soup: PolygonSoup, frames: int):
 def run(name: str, soup: PolygonSoup, strategies, frames: int) -> None:
     print(f"\n{name}: {soup.polygon_count} polygons")
     print(f"  {'strategy':13s} {'build s':>8s} {'nodes':>7s} {'depth':>6s} {'splits':>7s} "
-          f"{'out':>7s} {'order ms':>9s} {'ray ms':>7s} {'planes ms':>9s}")
+          f"{'out':>7s} {'order ms':>9s} {'ray ms':>7s} {'planes<=10 ms':>13s}")
     for st in strategies:
         best, tree = np.inf, None
         for _ in range(3):
@@ -75,13 +75,13 @@ def run(name: str, soup: PolygonSoup, strategies, frames: int) -> None:
             tree.ray(eye, centre - eye)
             rays.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
-        tree.partition_planes(soup.positions.min(axis=0), soup.positions.max(axis=0))
+        tree.partition_planes(soup.positions.min(axis=0), soup.positions.max(axis=0), max_depth=10)
         planes_ms = (time.perf_counter() - t0) * 1e3
         s = tree.stats
         flag = "" if best < BUILD_TARGET_S and ms < ORDER_TARGET_MS else "  (over target)"
         print(f"  {st:13s} {best:8.3f} {s['nodes']:7d} {s['depth']:6d} {s['splits']:7d} "
               f"{s['polygons_out']:7d} {ms:9.2f} {statistics.median(rays) * 1e3:7.2f} "
-              f"{planes_ms:9.1f}{flag}")
+              f"{planes_ms:13.1f}{flag}")
 
 
 def main(argv=None) -> None:

@@ -265,7 +265,9 @@ class BSPTree:
         """Each node's plane clipped to the box ``lo..hi`` and to the node's cell (the half-spaces
         of its ancestors): a list of ``(corners (k, 3), depth, node)`` in node order, nodes
         whose clipped plane is empty left out; only nodes up to ``max_depth`` (root 0) if given.
-        Computed for all nodes at once, one clip per ancestor level (cache it per tree)."""
+        Computed for all nodes at once, one clip per ancestor level: the cost grows with the sum
+        of the nodes' depths (a degenerate 150,000-node tree of depth 287 takes tens of seconds;
+        to depth 10, milliseconds), so pass ``max_depth`` for deep trees and cache the result."""
         lo = np.asarray(lo, dtype=np.float64).reshape(3)
         hi = np.asarray(hi, dtype=np.float64).reshape(3)
         if not (np.isfinite(lo).all() and np.isfinite(hi).all()) or (hi < lo).any():
@@ -288,28 +290,37 @@ class BSPTree:
         pos = quad.reshape(-1, 3)
         off = np.arange(len(node) + 1, dtype=np.int64) * 4
         idx = np.arange(4 * len(node), dtype=np.int64)
-        # constraints: every ancestor's half-space, then the six box faces
+        # constraints: the six box faces, then every ancestor's half-space; a polygon whose
+        # walk reached the root is set aside, so the cost is the sum of the nodes' depths
         cur = node.copy()
         box = [np.r_[e, -lo[k]] for k, e in enumerate(np.eye(3))]
         box += [np.r_[-e, hi[k]] for k, e in enumerate(np.eye(3))]
+        done_pos, done_len, done_node = [], [], []
         step = 0
-        while True:
+        while len(node):
             if step < 6:
                 pl = np.repeat(np.asarray(box[step])[None], len(node), 0)
-                alive = np.ones(len(node), dtype=bool)
             else:
                 par = self.parent[cur]
-                alive = par >= 0
-                if not alive.any():
-                    break
-                sign = np.where(self.front[np.maximum(par, 0)] == cur, 1.0, -1.0)
-                pl = self.plane[np.maximum(par, 0)] * sign[:, None]
-                cur = np.where(alive, par, cur)
+                top = par < 0
+                if top.any():  # finished: clipped by every ancestor
+                    fin = np.flatnonzero(top)
+                    o, x = csr_take(off, idx, fin)
+                    done_pos.append(pos[x])
+                    done_len.append(np.diff(o))
+                    done_node.append(node[fin])
+                    rest = np.flatnonzero(~top)
+                    off, idx = csr_take(off, idx, rest)
+                    node, cur, par = node[rest], cur[rest], par[rest]
+                    if not len(node):
+                        break
+                sign = np.where(self.front[par] == cur, 1.0, -1.0)
+                pl = self.plane[par] * sign[:, None]
+                cur = par
             step += 1
             lens = np.diff(off)
             s = np.einsum("ij,ij->i", pos[idx], np.repeat(pl, lens, 0)[:, :3]) + np.repeat(
                 pl[:, 3], lens)
-            s[np.repeat(~alive, lens)] = 1.0
             s[np.abs(s) <= self.eps] = 0.0
             npos, _, (fo, fi), _ = split_convex(pos, np.zeros((len(pos), 0)), off, idx, s)
             keep = np.flatnonzero(np.diff(fo) >= 3)
@@ -317,10 +328,17 @@ class BSPTree:
             pos = np.concatenate([pos, npos])[idx]  # one row per corner: no garbage piles up
             idx = np.arange(len(idx), dtype=np.int64)
             node, cur = node[keep], cur[keep]
-            if not len(node):
-                return []
-        corners = np.split(pos[idx], off[1:-1])
-        return list(zip(corners, self.depth[node].tolist(), node.tolist(), strict=True))
+        if not done_node:
+            return []
+        nodes = np.concatenate(done_node)
+        order = np.argsort(nodes, kind="stable")
+        lens = np.concatenate(done_len)
+        starts = np.zeros(len(lens) + 1, dtype=np.int64)
+        np.cumsum(lens, out=starts[1:])
+        allpos = np.concatenate(done_pos)
+        corners = [allpos[starts[k]:starts[k + 1]] for k in order]
+        nodes = nodes[order]
+        return list(zip(corners, self.depth[nodes].tolist(), nodes.tolist(), strict=True))
 
     def children(self, i: int) -> tuple[int, int]:
         """``(front, back)`` node ids of node ``i``, -1 for none."""
