@@ -4,10 +4,13 @@ Layout (all flat numpy arrays, read-only):
 
 - ``positions`` ``(V, 3)`` float64, world coordinates.
 - ``attributes`` ``(V, k)`` float64, per-vertex values interpolated linearly wherever a polygon
-  is split.  ``soup_from_scene`` always gives ``k = 9`` with ``layout`` = ``{"normal": (0, 3),
-  "uv": (3, 5), "color": (5, 9)}``: the world normal (unit, through the cofactor normal matrix;
-  the polygon's face normal where the mesh has none), the texture coordinate (0, 0 where the
-  mesh has none) and the RGBA vertex colour (the node's ``color`` where the mesh has none).
+  is split.  ``soup_from_scene`` always gives ``k = 12`` with ``layout`` = ``SCENE_LAYOUT`` =
+  ``{"normal": (0, 3), "uv": (3, 5), "color": (5, 9), "object": (9, 12)}`` (column ranges):
+  the world normal (unit at the mesh's vertices, through the cofactor normal matrix; the
+  polygon's face normal where the mesh has none; not renormalised where a split interpolates
+  it), the texture coordinate ((0, 0) where the mesh has none), the RGBA vertex colour (the
+  node's ``color`` where the mesh has none) and the position in the mesh's own coordinates
+  (for object-linear texgen; ``positions`` are ``world_matrix @ object``).
 - ``offsets`` ``(P + 1,)`` int64 and ``indices`` ``(offsets[-1],)`` int64: polygon ``p``'s
   corners, in order, are ``positions[indices[offsets[p]:offsets[p + 1]]]`` (CSR).
 - ``plane`` ``(P, 4)``: unit normal and ``d`` with ``n.x + d = 0`` on the polygon; the front
@@ -39,7 +42,7 @@ from .visibility import visibility
 __all__ = ["PolygonSoup", "soup_from_scene", "scene_key_of", "depth_sort", "SCENE_LAYOUT", "csr_take",
            "newell_planes", "split_convex"]
 
-SCENE_LAYOUT = {"normal": (0, 3), "uv": (3, 5), "color": (5, 9)}
+SCENE_LAYOUT = {"normal": (0, 3), "uv": (3, 5), "color": (5, 9), "object": (9, 12)}
 
 
 def _ro(a):
@@ -440,7 +443,7 @@ def soup_from_scene(scene, root=None, visible_only: bool = True,
         if c is not None:
             chunks.append(c)
     if not chunks:
-        return PolygonSoup.from_arrays(np.zeros((0, 3)), [0], [], np.zeros((0, 9)),
+        return PolygonSoup.from_arrays(np.zeros((0, 3)), [0], [], np.zeros((0, 12)),
                                        layout=SCENE_LAYOUT, scene_key=key)
     chunks.sort(key=lambda c: c[4][0])  # by owner: preorder of the scene
     pos, attr, lens, plane, owner, source = (np.concatenate([c[k] for c in chunks])
@@ -500,7 +503,8 @@ def _instances_soup(cache, mesh, inst, merge):
         col = mesh.colors.astype(np.float64)[idx][ci].reshape(-1, 4)
     else:
         col = np.repeat(np.array([cache.nodes[i].color for i in inst], np.float64), c, axis=0)
-    attr = np.hstack([nw, uvs, col])
+    obj = p_obj[idx][ci].reshape(-1, 3)  # the mesh's own coordinates, for object-linear texgen
+    attr = np.hstack([nw, uvs, col, obj])
     owner = np.repeat(inst, len(lens))
     source = np.tile(src, k)
     if not ok.all():  # a flattening instance: drop its zero-area polygons

@@ -199,3 +199,21 @@ def test_merged_polygons_are_convex_and_keep_their_attributes_affine():
     s2 = soup_from_scene(Scene(Group("r", children=[Geometry(mesh=same)])))
     assert 2 <= s2.polygon_count < 6 and s2.areas().sum() == pytest.approx(3.0)
     assert all(_convex(s2.corners(p), s2.plane[p, :3]) for p in range(s2.polygon_count))
+
+
+def test_object_coordinates_map_to_the_world_positions():
+    root = Group("root")
+    t = root.add_child(Transform(translation=(1, 2, 3), rotation=(10, 40, 0), scale=(2, 1, 1)))
+    t.add_child(Geometry("icosahedron"))
+    m = root.add_child(Transform(scale=(1, -1, 1)))
+    m.add_child(Geometry("color_cube"))
+    scene = Scene(root)
+    soup = soup_from_scene(scene)
+    assert soup.attributes.shape[1] == 12
+    obj = soup.attributes[:, slice(*SCENE_LAYOUT["object"])]
+    vert_owner = np.repeat(soup.owner, np.diff(soup.offsets))[np.argsort(soup.indices)]
+    for inst in set(soup.owner.tolist()):
+        w = scene.cache.world[inst]
+        sel = vert_owner == inst
+        np.testing.assert_allclose(obj[sel] @ w[:3, :3].T + w[:3, 3], soup.positions[sel],
+                                   atol=1e-9)
