@@ -261,3 +261,31 @@ def test_eye_path_follows_the_eye_down_the_tree():
     last, side = path[-1]
     assert (tree.front[last] if side >= 0 else tree.back[last]) == -1
     assert tree.eye_path(eye) and build_bsp(PolygonSoup.empty()).eye_path(eye) == []
+
+
+@pytest.mark.parametrize("strategy", ["first", "mixed", "axis"])
+def test_a_scene_of_interpenetrating_cubes(strategy):
+    rng = np.random.default_rng(4)
+    root = Group("root")
+    for k in range(18):  # cubes 0.8 apart: neighbours cut into one another
+        t = root.add_child(Transform(translation=tuple(rng.uniform(0, 2.4, 3)),
+                                     rotation=tuple(rng.uniform(-40, 40, 3))))
+        t.add_child(Geometry("color_cube" if k % 2 else "cube"))
+    scene = Scene(root)
+    soup = soup_from_scene(scene)
+    assert soup.polygon_count == 18 * 6
+    tree = build_bsp(soup, strategy)
+    assert tree.stats["splits"] > 0
+    for eye in ([-3.0, 1.0, 0.5], [5.0, 4.0, -2.0], [1.2, 1.1, 1.3]):  # the last is inside
+        eye = np.array(eye)
+        order = tree.back_to_front(eye)
+        dirs = rays_at(tree.polygons, eye, 80, rng)
+        assert order_violations(tree.polygons, order, eye, dirs) == []
+    # fragments keep their mesh's attributes, interpolated: a colour cube's colour is its
+    # object position + 0.5 at every fragment corner, split or not
+    frag = tree.polygons
+    corner_owner = np.repeat(frag.owner, np.diff(frag.offsets))
+    cc = np.array([scene.cache.nodes[o].primitive == "color_cube" for o in corner_owner])
+    colour, obj = frag.attributes[frag.indices, 5:8], frag.attributes[frag.indices, 9:12]
+    assert cc.any()
+    np.testing.assert_allclose(colour[cc], obj[cc] + 0.5, atol=1e-9)
