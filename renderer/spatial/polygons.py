@@ -445,13 +445,14 @@ def soup_from_scene(scene, root=None, visible_only: bool = True,
     if not chunks:
         return PolygonSoup.from_arrays(np.zeros((0, 3)), [0], [], np.zeros((0, 12)),
                                        layout=SCENE_LAYOUT, scene_key=key)
-    chunks.sort(key=lambda c: c[4][0])  # by owner: preorder of the scene
     pos, attr, lens, plane, owner, source = (np.concatenate([c[k] for c in chunks])
                                              for k in range(6))
     off = np.zeros(len(lens) + 1, dtype=np.int64)
     np.cumsum(lens, out=off[1:])
-    return PolygonSoup.from_arrays(pos, off, np.arange(off[-1]), attr, owner, source,
-                                   layout=SCENE_LAYOUT, plane=plane, scene_key=key)
+    order = np.argsort(owner, kind="stable")  # the scene's preorder, each mesh's own order
+    off, idx = csr_take(off, np.arange(off[-1]), order)
+    return PolygonSoup.from_arrays(pos, off, idx, attr, owner[order], source[order],
+                                   layout=SCENE_LAYOUT, plane=plane[order], scene_key=key)
 
 
 def scene_key_of(scene) -> tuple:

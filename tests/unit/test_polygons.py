@@ -217,3 +217,16 @@ def test_object_coordinates_map_to_the_world_positions():
         sel = vert_owner == inst
         np.testing.assert_allclose(obj[sel] @ w[:3, :3].T + w[:3, 3], soup.positions[sel],
                                    atol=1e-9)
+
+
+def test_polygons_come_in_the_scene_preorder():
+    root = Group("root")
+    for k in range(4):  # two meshes, interleaved in the scene
+        root.add_child(Transform(translation=(3 * k, 0, 0))).add_child(
+            Geometry("cube" if k % 2 else "icosahedron"))
+    soup = soup_from_scene(Scene(root))
+    assert np.all(np.diff(soup.owner) >= 0)
+    assert np.array_equal(np.unique(soup.owner), np.sort(np.unique(soup.owner)))
+    for p in range(soup.polygon_count):  # planes still belong to their polygons
+        c = soup.corners(p)
+        assert np.abs(c @ soup.plane[p, :3] + soup.plane[p, 3]).max() < 1e-9
