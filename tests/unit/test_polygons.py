@@ -226,7 +226,6 @@ def test_polygons_come_in_the_scene_preorder():
             Geometry("cube" if k % 2 else "icosahedron"))
     soup = soup_from_scene(Scene(root))
     assert np.all(np.diff(soup.owner) >= 0)
-    assert np.array_equal(np.unique(soup.owner), np.sort(np.unique(soup.owner)))
     for p in range(soup.polygon_count):  # planes still belong to their polygons
         c = soup.corners(p)
         assert np.abs(c @ soup.plane[p, :3] + soup.plane[p, 3]).max() < 1e-9
