@@ -191,7 +191,8 @@ class BSPTree:
 
     def ray(self, origin, direction):
         """The nearest fragment along the ray ``origin + t * direction`` (``t > 0``) by BSP
-        traversal, near side first, stopping at the first hit: ``(t, fragment, owner)`` or None."""
+        traversal, near side first, stopping at the first hit: ``(t, fragment, owner)`` or None
+        (``t`` in units of ``direction``: the world distance for a unit direction)."""
         o = np.asarray(origin, dtype=np.float64).reshape(-1)
         d = np.asarray(direction, dtype=np.float64).reshape(-1)
         if o.shape != (3,) or d.shape != (3,) or not (np.isfinite(o).all() and np.isfinite(d).all()):
