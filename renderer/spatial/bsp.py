@@ -262,10 +262,11 @@ class BSPTree:
         return self._ray
 
     # views ---------------------------------------------------------------------------------
-    def partition_planes(self, lo, hi, max_depth: int | None = None):
+    def partition_planes(self, lo, hi, max_depth: int | None = None, nodes=None):
         """Each node's plane clipped to the box ``lo..hi`` and to the node's cell (the half-spaces
         of its ancestors): a list of ``(corners (k, 3), depth, node)`` in node order, nodes
-        whose clipped plane is empty left out; only nodes up to ``max_depth`` (root 0) if given.
+        whose clipped plane is empty left out; only nodes up to ``max_depth`` (root 0) and only
+        ``nodes`` (ids, e.g. the one a tree widget hovers) if given.
         Computed for all nodes at once, one clip per ancestor level: the cost grows with the sum
         of the nodes' depths (a degenerate 150,000-node tree of depth 287 takes tens of seconds;
         to depth 10, milliseconds), so pass ``max_depth`` for deep trees and cache the result."""
@@ -277,6 +278,11 @@ class BSPTree:
         if n == 0:
             return []
         node = np.arange(n) if max_depth is None else np.flatnonzero(self.depth <= max_depth)
+        if nodes is not None:
+            want = np.unique(np.asarray(nodes, dtype=np.int64).reshape(-1))
+            if len(want) and (want.min() < 0 or want.max() >= n):
+                raise ValueError(f"partition_planes: node ids must be in 0..{n - 1}")
+            node = np.intersect1d(node, want)
         if not len(node):
             return []
         centre, r = (lo + hi) / 2, max(float(np.linalg.norm(hi - lo)), 1e-9)

@@ -224,6 +224,13 @@ def test_partition_planes_to_a_depth():
     assert {nd for _, _, nd in top} == {nd for nd, (_, d) in full.items() if d <= 2}
     for c, _, nd in top:
         np.testing.assert_allclose(c, full[nd][0])
+    some = [nd for nd in list(full)[::7]]
+    picked = tree.partition_planes(lo, hi, nodes=some)
+    assert [nd for _, _, nd in picked] == sorted(some)
+    for c, _, nd in picked:
+        np.testing.assert_allclose(c, full[nd][0])
+    with pytest.raises(ValueError, match="node ids"):
+        tree.partition_planes(lo, hi, nodes=[tree.node_count])
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
