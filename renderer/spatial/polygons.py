@@ -27,6 +27,11 @@ that the fan triangulation of a polygon draws exactly what the mesh's triangles 
 merge is done once per mesh in its own coordinates (planarity, convexity and affinity survive
 an affine world matrix) and cached by the mesh's ``id``.  A mirrored instance (negative
 determinant) has its corner order reversed so that the winding still gives the outside.
+Polygons are listed by owner in the scene's preorder, each mesh's in its own order (the BSP's
+"first polygon" strategy depends on that order); ``scene_key`` says when the soup is stale.
+
+For drawing: ``triangulate()`` (fans), ``triangle_order(order)`` and ``draw_batches(order)``
+(the painter's triangle list for any polygon order, in runs of one owner).
 """
 
 from __future__ import annotations
