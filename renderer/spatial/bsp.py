@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .bsp_build import STRATEGIES, build_arrays
+from .bsp_build import MAX_POLYGONS, STRATEGIES, build_arrays
 from .picking import ray_triangles
 from .polygons import PolygonSoup, csr_take, split_convex
 
@@ -43,20 +43,22 @@ __all__ = ["BSPTree", "build_bsp", "STRATEGIES"]
 
 def build_bsp(soup: PolygonSoup, strategy: str = "first", weight: float = 0.5,
               candidates: int = 16, eps: float | None = None, leaf_size: int = 2,
-              axis_depth: int | None = None) -> BSPTree:
+              axis_depth: int | None = None, max_polygons: int = MAX_POLYGONS) -> BSPTree:
     """Build a BSP tree of ``soup`` (see ``bsp_build`` for the strategies).
 
     ``strategy``: first | least_splits | balanced | mixed | axis; ``weight`` (0..1): mixed's
     ``weight * splits + (1 - weight) * imbalance``; ``candidates``: polygons scored per node;
     ``eps`` (default ``1e-7`` of the soup's largest extent): a corner or an eye this close to a
     plane is on it; ``leaf_size`` / ``axis_depth``: where ``axis`` stops using axis planes.
-    Polygons must be convex (as the course assumes; ``soup_from_scene`` gives convex ones).
+    ``max_polygons``: a build whose fragments pass it stops with a ``ValueError`` naming the
+    strategy.  Polygons must be convex (as the course assumes; ``soup_from_scene`` gives convex ones).
     An empty soup gives an empty tree (no nodes; every traversal is empty).  Bad parameters
     raise ``ValueError``.
     """
     if not isinstance(soup, PolygonSoup):
         raise ValueError(f"build_bsp needs a PolygonSoup, not {type(soup).__name__}")
-    return BSPTree(build_arrays(soup, strategy, weight, candidates, eps, leaf_size, axis_depth))
+    return BSPTree(build_arrays(soup, strategy, weight, candidates, eps, leaf_size, axis_depth,
+                                max_polygons))
 
 
 def _ro(a):

@@ -46,6 +46,7 @@ __all__ = ["STRATEGIES", "build_arrays"]
 
 STRATEGIES = ("first", "least_splits", "balanced", "mixed", "axis")
 EVAL_SAMPLE = 256  # polygons of a node each candidate plane is scored against
+MAX_POLYGONS = 4_000_000  # fragments at most: past this a build is refused, not run for minutes
 AXIS_POSITIONS = 9  # cuts near the median an axis plane chooses from
 AXIS_MAX_SPLITS = 0.1  # an axis cut splitting more of a node's polygons gives way to a polygon's
 
@@ -153,8 +154,11 @@ def _axis_planes(pos, off, idx, gstart, gcount, weight, eps, positions=AXIS_POSI
 
 
 def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16, eps=None,
-                 leaf_size=2, axis_depth=None):
-    """The tree as a dict of flat arrays (see ``bsp.BSPTree`` for their meaning)."""
+                 leaf_size=2, axis_depth=None, max_polygons=MAX_POLYGONS):
+    """The tree as a dict of flat arrays (see ``bsp.BSPTree`` for their meaning).
+
+    Raises ``ValueError`` when the fragments would pass ``max_polygons`` (a strategy that
+    splits too much for this soup), before the memory and the minutes run out."""
     t0 = time.perf_counter()
     if strategy not in STRATEGIES:
         raise ValueError(f"BSP strategy must be one of {', '.join(STRATEGIES)}, not {strategy!r}")
@@ -274,6 +278,11 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         w_node = child[order]
         w_origin = all_origin[entry[order]]
         level += 1
+        if splits + n_in > max_polygons:
+            raise ValueError(
+                f"BSP ({strategy}) of {n_in} polygons passed {max_polygons} fragments after "
+                f"{splits} splits at depth {level}; a strategy with fewer splits (least_splits, "
+                f"mixed) suits this scene")
     return _finish(soup, pos, attr, n_nodes, planes, parent, is_front, depth_of, out_off,
                    out_idx, out_origin, out_node, dict(
                        strategy=strategy, polygons_in=n_in, splits=splits, eps=eps,

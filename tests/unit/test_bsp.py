@@ -212,6 +212,13 @@ def test_bad_input():
         tree.back_to_front([0, np.nan, 0])
 
 
+def test_a_build_that_splits_past_the_limit_is_refused():
+    soup = SOUPS["intersecting"]
+    with pytest.raises(ValueError, match="first.*passed 200 fragments"):
+        build_bsp(soup, "first", max_polygons=200)
+    assert build_bsp(soup, "first", max_polygons=10_000).stats["polygons_out"] <= 10_000
+
+
 def test_empty_soup_gives_an_empty_tree():
     tree = build_bsp(PolygonSoup.empty())
     assert tree.node_count == 0 and tree.stats["nodes"] == 0 and tree.stats["depth"] == 0
