@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .bsp_build import STRATEGIES, build_arrays
+from .bsp_build import MAX_POLYGONS, STRATEGIES, build_arrays
 from .picking import ray_triangles
 from .polygons import PolygonSoup, csr_take, split_convex
 
@@ -43,20 +43,22 @@ __all__ = ["BSPTree", "build_bsp", "STRATEGIES"]
 
 def build_bsp(soup: PolygonSoup, strategy: str = "first", weight: float = 0.5,
               candidates: int = 16, eps: float | None = None, leaf_size: int = 2,
-              axis_depth: int | None = None) -> BSPTree:
+              axis_depth: int | None = None, max_polygons: int = MAX_POLYGONS) -> BSPTree:
     """Build a BSP tree of ``soup`` (see ``bsp_build`` for the strategies).
 
     ``strategy``: first | least_splits | balanced | mixed | axis; ``weight`` (0..1): mixed's
     ``weight * splits + (1 - weight) * imbalance``; ``candidates``: polygons scored per node;
     ``eps`` (default ``1e-7`` of the soup's largest extent): a corner or an eye this close to a
     plane is on it; ``leaf_size`` / ``axis_depth``: where ``axis`` stops using axis planes.
-    Polygons must be convex (as the course assumes; ``soup_from_scene`` gives convex ones).
+    ``max_polygons``: a build whose fragments pass it stops with a ``ValueError`` naming the
+    strategy.  Polygons must be convex (as the course assumes; ``soup_from_scene`` gives convex ones).
     An empty soup gives an empty tree (no nodes; every traversal is empty).  Bad parameters
     raise ``ValueError``.
     """
     if not isinstance(soup, PolygonSoup):
         raise ValueError(f"build_bsp needs a PolygonSoup, not {type(soup).__name__}")
-    return BSPTree(build_arrays(soup, strategy, weight, candidates, eps, leaf_size, axis_depth))
+    return BSPTree(build_arrays(soup, strategy, weight, candidates, eps, leaf_size, axis_depth,
+                                max_polygons))
 
 
 def _ro(a):
@@ -191,7 +193,8 @@ class BSPTree:
 
     def ray(self, origin, direction):
         """The nearest fragment along the ray ``origin + t * direction`` (``t > 0``) by BSP
-        traversal, near side first, stopping at the first hit: ``(t, fragment, owner)`` or None."""
+        traversal, near side first, stopping at the first hit: ``(t, fragment, owner)`` or None
+        (``t`` in units of ``direction``: the world distance for a unit direction)."""
         o = np.asarray(origin, dtype=np.float64).reshape(-1)
         d = np.asarray(direction, dtype=np.float64).reshape(-1)
         if o.shape != (3,) or d.shape != (3,) or not (np.isfinite(o).all() and np.isfinite(d).all()):
@@ -261,11 +264,14 @@ class BSPTree:
         return self._ray
 
     # views ---------------------------------------------------------------------------------
-    def partition_planes(self, lo, hi, max_depth: int | None = None):
+    def partition_planes(self, lo, hi, max_depth: int | None = None, nodes=None):
         """Each node's plane clipped to the box ``lo..hi`` and to the node's cell (the half-spaces
         of its ancestors): a list of ``(corners (k, 3), depth, node)`` in node order, nodes
-        whose clipped plane is empty left out; only nodes up to ``max_depth`` (root 0) if given.
-        Computed for all nodes at once, one clip per ancestor level (cache it per tree)."""
+        whose clipped plane is empty left out; only nodes up to ``max_depth`` (root 0) and only
+        ``nodes`` (ids, e.g. the one a tree widget hovers) if given.
+        Computed for all nodes at once, one clip per ancestor level: the cost grows with the sum
+        of the nodes' depths (a degenerate 150,000-node tree of depth 287 takes tens of seconds;
+        to depth 10, milliseconds), so pass ``max_depth`` for deep trees and cache the result."""
         lo = np.asarray(lo, dtype=np.float64).reshape(3)
         hi = np.asarray(hi, dtype=np.float64).reshape(3)
         if not (np.isfinite(lo).all() and np.isfinite(hi).all()) or (hi < lo).any():
@@ -274,6 +280,11 @@ class BSPTree:
         if n == 0:
             return []
         node = np.arange(n) if max_depth is None else np.flatnonzero(self.depth <= max_depth)
+        if nodes is not None:
+            want = np.unique(np.asarray(nodes, dtype=np.int64).reshape(-1))
+            if len(want) and (want.min() < 0 or want.max() >= n):
+                raise ValueError(f"partition_planes: node ids must be in 0..{n - 1}")
+            node = np.intersect1d(node, want)
         if not len(node):
             return []
         centre, r = (lo + hi) / 2, max(float(np.linalg.norm(hi - lo)), 1e-9)
@@ -288,28 +299,37 @@ class BSPTree:
         pos = quad.reshape(-1, 3)
         off = np.arange(len(node) + 1, dtype=np.int64) * 4
         idx = np.arange(4 * len(node), dtype=np.int64)
-        # constraints: every ancestor's half-space, then the six box faces
+        # constraints: the six box faces, then every ancestor's half-space; a polygon whose
+        # walk reached the root is set aside, so the cost is the sum of the nodes' depths
         cur = node.copy()
         box = [np.r_[e, -lo[k]] for k, e in enumerate(np.eye(3))]
         box += [np.r_[-e, hi[k]] for k, e in enumerate(np.eye(3))]
+        done_pos, done_len, done_node = [], [], []
         step = 0
-        while True:
+        while len(node):
             if step < 6:
                 pl = np.repeat(np.asarray(box[step])[None], len(node), 0)
-                alive = np.ones(len(node), dtype=bool)
             else:
                 par = self.parent[cur]
-                alive = par >= 0
-                if not alive.any():
-                    break
-                sign = np.where(self.front[np.maximum(par, 0)] == cur, 1.0, -1.0)
-                pl = self.plane[np.maximum(par, 0)] * sign[:, None]
-                cur = np.where(alive, par, cur)
+                top = par < 0
+                if top.any():  # finished: clipped by every ancestor
+                    fin = np.flatnonzero(top)
+                    o, x = csr_take(off, idx, fin)
+                    done_pos.append(pos[x])
+                    done_len.append(np.diff(o))
+                    done_node.append(node[fin])
+                    rest = np.flatnonzero(~top)
+                    off, idx = csr_take(off, idx, rest)
+                    node, cur, par = node[rest], cur[rest], par[rest]
+                    if not len(node):
+                        break
+                sign = np.where(self.front[par] == cur, 1.0, -1.0)
+                pl = self.plane[par] * sign[:, None]
+                cur = par
             step += 1
             lens = np.diff(off)
             s = np.einsum("ij,ij->i", pos[idx], np.repeat(pl, lens, 0)[:, :3]) + np.repeat(
                 pl[:, 3], lens)
-            s[np.repeat(~alive, lens)] = 1.0
             s[np.abs(s) <= self.eps] = 0.0
             npos, _, (fo, fi), _ = split_convex(pos, np.zeros((len(pos), 0)), off, idx, s)
             keep = np.flatnonzero(np.diff(fo) >= 3)
@@ -317,10 +337,17 @@ class BSPTree:
             pos = np.concatenate([pos, npos])[idx]  # one row per corner: no garbage piles up
             idx = np.arange(len(idx), dtype=np.int64)
             node, cur = node[keep], cur[keep]
-            if not len(node):
-                return []
-        corners = np.split(pos[idx], off[1:-1])
-        return list(zip(corners, self.depth[node].tolist(), node.tolist(), strict=True))
+        if not done_node:
+            return []
+        nodes = np.concatenate(done_node)
+        order = np.argsort(nodes, kind="stable")
+        lens = np.concatenate(done_len)
+        starts = np.zeros(len(lens) + 1, dtype=np.int64)
+        np.cumsum(lens, out=starts[1:])
+        allpos = np.concatenate(done_pos)
+        corners = [allpos[starts[k]:starts[k + 1]] for k in order]
+        nodes = nodes[order]
+        return list(zip(corners, self.depth[nodes].tolist(), nodes.tolist(), strict=True))
 
     def children(self, i: int) -> tuple[int, int]:
         """``(front, back)`` node ids of node ``i``, -1 for none."""
