@@ -1,6 +1,6 @@
 """``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
 
-from . import csg, edits, load, render, selection, spatial, transforms
+from . import bsp, csg, edits, load, render, selection, spatial, transforms
 
 transforms.main([])
 load.main([])
@@ -9,3 +9,4 @@ selection.main([])
 edits.main([])
 spatial.main([])
 csg.main([])
+bsp.main([])

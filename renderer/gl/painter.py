@@ -38,6 +38,9 @@ __all__ = ["PainterPass", "PainterModel", "HIDDEN_SURFACE", "BSP_POLYGON_LIMIT",
 
 HIDDEN_SURFACE = ("zbuffer", "depth_sort", "bsp")
 BSP_POLYGON_LIMIT = 50_000  # a BSP of more polygons than this takes too long to build in a frame
+# the strategy the painter's BSP is built with: few splits and a shallow tree (the course's first
+# polygon splits S1's cubes 14 times over; the BSP dock builds with any strategy to compare)
+PAINT_STRATEGY = "mixed"
 
 
 def eye_point(view: np.ndarray, projection: np.ndarray) -> np.ndarray:
@@ -115,8 +118,12 @@ class PainterModel:
             vid = tris[sel].ravel()  # (3n,)
             vinst = np.repeat(np.asarray(g.instances, dtype=np.int64)[rowi[sel]], 3)
             w = world[vinst]  # (3n, 4, 4)
-            inv = np.linalg.pinv(w)  # (a flattened instance draws nothing either way)
-            arrays = {"positions": np.einsum("nij,nj->ni", inv[:, :3, :3], pos[vid]) + inv[:, :3, 3]}
+            if "object" in attrs:  # the mesh-space position, interpolated where split
+                local = attrs["object"][vid]
+            else:
+                inv = np.linalg.pinv(w)  # (a flattened instance draws nothing either way)
+                local = np.einsum("nij,nj->ni", inv[:, :3, :3], pos[vid]) + inv[:, :3, 3]
+            arrays = {"positions": local}
             mesh = _mesh_arrays(g.mesh)
             if "normals" in mesh and "normal" in attrs:
                 n = np.einsum("nji,nj->ni", w[:, :3, :3], attrs["normal"][vid])  # W^T n
@@ -208,7 +215,7 @@ class PainterPass(Pass):
                         f"the {BSP_POLYGON_LIMIT:,} a BSP can be built from while drawing; use "
                         "the z-buffer or the depth sort"))
                     raise ValueError(self._failed[1])
-                tree = build_bsp(soup)
+                tree = build_bsp(soup, strategy=PAINT_STRATEGY)
                 self.model = PainterModel.from_soup(tree.polygons, rl.groups, cache.world, tree)
             self._model_key = key
             self._uploaded = None

@@ -64,24 +64,9 @@ def separate_triangles(rng, cells=6, spread=0.45):
     return out
 
 
-def cyclic_bars(slope=0.3, width=0.3, extend=0.6):
-    """The course's figure 2.12 (right): three long quads, each over one and under the next.
-    The bars lie along the sides of a triangle around the z axis and climb along their length,
-    so at each corner bar i (at its high end) lies over bar i + 1 (at its low end)."""
-    ang = np.radians(90 + 120 * np.arange(3))
-    v = np.stack([np.cos(ang), np.sin(ang), np.zeros(3)], 1)
-    bars = []
-    for i in range(3):
-        a, b = v[i], v[(i + 1) % 3]
-        side = np.linalg.norm(b - a)
-        u = (b - a) / side
-        nrm = np.cross([0, 0, 1.0], u)
-        m = (a + b) / 2
-        half = side / 2 + extend
-        corners = []
-        for t, s in ((-half, -1), (half, -1), (half, 1), (-half, 1)):
-            p = m + t * u + s * nrm * width / 2
-            p[2] = slope * t
-            corners.append(p)
-        bars.append(np.array(corners))
-    return bars
+def cyclic_bars():
+    """The course's figure 2.12 (right): three long quads, each over one and under the next (the
+    bars of the cyclic-overlap example)."""
+    from renderer.examples_hsr import cyclic_bars as bars
+
+    return bars()
