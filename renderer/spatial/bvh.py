@@ -3,11 +3,14 @@
 Build: binned SAH (Wald 2007: bin the centroids along the axis of largest centroid extent,
 sweep the bins, split where ``area(left) * n(left) + area(right) * n(right)`` is least), done
 *level-synchronously*: every node of one level is split in the same handful of numpy calls, so
-a 1.3 M triangle mesh takes ~20 rounds of vectorised work instead of a million Python steps.
-The bin statistics of a big node come from an evenly strided sample of at most ``sample`` of
-its triangles (the partition itself uses every triangle, and every box is exact).  A node whose
-centroids coincide, or whose SAH split would leave a side empty, is halved by index.  Leaves
-hold at most ``leaf_size`` triangles.
+a 1.3 M triangle mesh takes a dozen rounds of vectorised work instead of a million Python
+steps.  The bin statistics of a big node come from an evenly strided sample of at most
+``sample`` of its triangles (the partition itself moves every triangle, stably, and every box
+is exact).  A node whose centroids coincide, or whose SAH split would leave a side empty, is
+halved by index.  As in hybrid builders (HLBVH), SAH stops at subtrees of at most ``bottom``
+triangles: those are sorted once along a Morton curve (one global argsort) and halved by
+index down to leaves of at most ``leaf_size`` triangles, which costs no per-triangle work per
+level.  Build time for S2 (1.3 M triangles) is about 1 s of CPU; see ``bench.spatial``.
 
 Layout: flat arrays, nodes numbered level by level, the two children of an inner node next to
 each other (``right == left + 1``); node ``i`` owns ``triangles[start[i]:start[i] + count[i]]``.
@@ -119,10 +122,23 @@ class MeshBVH:
         The triangle permutation (indices into ``indices``).
     build_seconds : float
         How long the build took.
+
+    Parameters
+    ----------
+    positions : (V, 3) array_like
+    indices : (n, 3) array_like of int
+    leaf_size : int
+        Most triangles in a leaf.
+    bins : int
+        SAH bins per split (fewer for small nodes).
+    sample : int
+        Most triangles of one node whose centroids feed its SAH bins.
+    bottom : int
+        Subtrees of at most this many triangles are built in Morton order instead of by SAH.
     """
 
     def __init__(self, positions, indices, leaf_size: int = 4, bins: int = 16, sample: int = 64,
-                 bottom: int = 128):
+                 bottom: int = 256):
         if int(leaf_size) < 1 or int(bins) < 2 or int(sample) < 2 or int(bottom) < int(leaf_size):
             raise ValueError(f"MeshBVH: leaf_size {leaf_size!r} >= 1, bins {bins!r} >= 2, sample "
                              f"{sample!r} >= 2 and bottom {bottom!r} >= leaf_size are needed")

@@ -94,14 +94,16 @@ def test_structure_encloses_triangles():
 
 
 def test_sah_separates_two_clusters():
-    """Two far-apart clusters: the root's split puts each cluster in its own child."""
+    """Two far-apart clusters of 150 and 50 triangles: the root's SAH split puts each cluster in
+    its own child (halving by count could not)."""
     rng = np.random.default_rng(3)
-    a, b = soup(rng, 100, 0.5, 0.1), soup(rng, 100, 0.5, 0.1)
+    a, b = soup(rng, 150, 0.5, 0.1), soup(rng, 50, 0.5, 0.1)
     pos = np.vstack([a.positions, b.positions + np.float32([50, 0, 0])])
     mesh = MeshData(pos, np.arange(len(pos)).reshape(-1, 3))
-    bvh = MeshBVH(mesh.positions, mesh.indices)
+    bvh = MeshBVH(mesh.positions, mesh.indices, bottom=4)
     left = bvh.left[0]
     assert bvh.hi[left, 0] < 10 and bvh.lo[left + 1, 0] > 40
+    assert bvh.count[left] == 150 and bvh.count[left + 1] == 50
 
 
 def test_degenerate_meshes():

@@ -81,7 +81,8 @@ def test_cull_never_drops_a_visible_object(seed):
     rng = np.random.default_rng(seed)
     scene, _ = random_scene(rng, count=18)
     bvh = scene_bvh(scene)
-    bvh.refit()
+    with np.errstate(all="raise"):
+        bvh.refit()
     cache = scene.cache
     geo = np.flatnonzero(bvh.geometry)
     vis = bvh.visible()
