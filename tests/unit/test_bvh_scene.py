@@ -156,3 +156,25 @@ def test_volumes_at_depth_continue_into_mesh_bvhs():
         bvh.volumes(0, "cone")
     with pytest.raises(ValueError, match="depth"):
         bvh.volumes(-1)
+
+
+def test_the_caches_do_not_keep_scenes_or_meshes_alive():
+    import gc
+    import weakref
+
+    from renderer.spatial import bvh as bvh_module
+    from renderer.spatial import scenebvh
+
+    gc.collect()
+    before = (len(scenebvh._bvhs), len(bvh_module._cache))
+    root = Group("root")
+    root.add_child(Transform(fm.translate(1, 2, 3))).add_child(Geometry("sphere", params={"radius": 0.37}))
+    scene = Scene(root)
+    scene_bvh(scene).refit()
+    mesh = root.children[0].children[0].mesh
+    mesh_bvh(mesh)
+    ref_scene, ref_mesh = weakref.ref(scene), weakref.ref(mesh)
+    del scene, root, mesh
+    gc.collect()
+    assert ref_scene() is None and ref_mesh() is None
+    assert len(scenebvh._bvhs) == before[0] and len(bvh_module._cache) == before[1]
