@@ -273,26 +273,22 @@ class MeshBVH:
         best = np.argmin(cost, axis=1)
         good = ok & np.isfinite(cost[ar, best])
         split = ca + (best + 1) * np.where(ok, ea, 0.0) / nb
-        # partition every triangle of the nodes, stably: a running count of the "rights" gives
-        # each triangle its place (lefts first, then rights, both in their old order)
+        # partition every triangle of the nodes, stably: each node's lefts, then its rights,
+        # both in their old order (two compressions written to sorted destinations)
         pos = ranges(st, ct)
         t = perm[pos]
         right = cen_flat[np.repeat(axis * n, ct) + t] >= np.repeat(split, ct)
         cr = np.cumsum(right)
         abeg = np.cumsum(ct) - ct
-        before = cr[abeg] - right[abeg]
-        nleft = ct - (cr[abeg + ct - 1] - before)
+        nleft = ct - (cr[abeg + ct - 1] - cr[abeg] + right[abeg])
         bad = ~good | (nleft == 0) | (nleft == ct)
         if bad.any():  # coincident centroids, or a side left empty: halve by index
             half = ct // 2
             nleft = np.where(bad, half, nleft)
             sel = np.repeat(bad, ct)
             right[sel] = (pos - np.repeat(st, ct))[sel] >= np.repeat(half, ct)[sel]
-            cr = np.cumsum(right)
-            before = cr[abeg] - right[abeg]
-        newpos = np.where(right, cr + np.repeat(st + nleft - 1 - before, ct),
-                          pos - cr + np.repeat(before, ct))
-        perm[newpos] = t
+        perm[ranges(st, nleft)] = t[~right]
+        perm[ranges(st + nleft, ct - nleft)] = t[right]
         return nleft
 
     # queries --------------------------------------------------------------------------------
