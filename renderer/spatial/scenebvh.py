@@ -163,6 +163,9 @@ class SceneBVH:
         ids[geo] = [m.id for m in meshes]
         old = getattr(self, "_mesh_ids", None)
         changed = (ids != old) if old is not None and len(old) == n else np.ones(n, bool)
+        self._state = self.scene.state_version
+        if old is not None and len(old) == n and not changed.any():
+            return changed  # (a state edit that left every mesh as it was)
         self._mesh_ids, self._geo, self._meshes = ids, geo, meshes
         self._isgeo = np.zeros(n, bool)
         self._isgeo[geo] = True
@@ -181,7 +184,6 @@ class SceneBVH:
             self._mc[geo] = [s[0] for s in sph]
             self._mr[geo] = [s[1] for s in sph]
         self._me = (self._mhi - self._mlo) * 0.5
-        self._state = self.scene.state_version
         return changed & self._isgeo
 
     # fitting --------------------------------------------------------------------------------
