@@ -68,6 +68,8 @@ class CullResult:
     culled_triangles: int  # their triangles
     drawn_geometry: int
     drawn_triangles: int
+    flattening: int = 0  # ``cache.rebuilds`` when culled: a kept (frozen) result is stale once
+    # the scene's topology changes (the instance numbering changes with it)
 
 
 def _classify(planes, cols, empty, kind):
@@ -152,4 +154,4 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
     geo, tris = bvh._isgeo, bvh._tris
     return CullResult(drawn, kind, tested, int(culled.sum()), outside, inside,
                       int((culled & geo).sum()), int(tris[culled].sum()),
-                      int((drawn & geo).sum()), int(tris[drawn].sum()))
+                      int((drawn & geo).sum()), int(tris[drawn].sum()), cache.rebuilds)

@@ -143,4 +143,7 @@ def test_moved_objects_are_culled_where_they_are_now():
     t.matrix = fm.translate(0, 40, 0)
     assert not cull(scene, vp).drawn[i]
     t.matrix = fm.translate(0, 0.5, 0)
-    assert cull(scene, vp).drawn[i]
+    kept = cull(scene, vp)
+    assert kept.drawn[i] and kept.flattening == scene.cache.rebuilds
+    root.add_child(Geometry("cube"))
+    assert cull(scene, vp).flattening != kept.flattening  # a frozen result would be stale
