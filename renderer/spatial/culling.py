@@ -125,28 +125,32 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
         if visible.shape != (n,):
             raise ValueError(f"cull: visible has shape {visible.shape}, expected ({n},)")
     dv = bvh.derived()
-    rows, empty = dv[kind], dv[kind + "_empty"]
+    lrows, lempty = dv[kind + "_levels"], dv[kind + "_empty_levels"]
     state = np.zeros(n, np.int8)
     tested = outside = inside = 0
     for d, idx in enumerate(cache.levels):
         if d == 0:
-            cand = idx
+            test = np.ones(len(idx), bool)
         else:
             ps = state[dv["parent"][d]]
-            straddle = ps == STRADDLE
-            same = dv["same"][d]
-            state[idx] = np.where(straddle & ~same, OUTSIDE, ps)  # (the tested ones: below)
-            cand = idx[straddle & ~same]
+            test = (ps == STRADDLE) & ~dv["same"][d]
+            state[idx] = np.where(test, OUTSIDE, ps)  # inherited verdicts; the tested: below
         if visible is not None:
-            state[idx[~visible[idx]]] = OUTSIDE
-            cand = cand[visible[cand]]
-        if not cand.size:
-            continue
-        res = _classify(planes, rows[:, cand], empty[cand], kind)
+            shown = visible[idx]
+            state[idx[~shown]] = OUTSIDE
+            test &= shown
+        if test.all():
+            cand, cols, empty = idx, lrows[d], lempty[d]
+        else:
+            sel = np.flatnonzero(test)
+            if not sel.size:
+                continue
+            cand, cols, empty = idx[sel], lrows[d][:, sel], lempty[d][sel]
+        res = _classify(planes, cols, empty, kind)
         state[cand] = res
         tested += len(cand)
-        outside += int((res == OUTSIDE).sum())
-        inside += int((res == INSIDE).sum())
+        outside += int(np.count_nonzero(res == OUTSIDE))
+        inside += int(np.count_nonzero(res == INSIDE))
     drawn = state > 0
     drawn.flags.writeable = False
     live = visible if visible is not None else np.ones(n, bool)

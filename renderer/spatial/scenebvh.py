@@ -311,7 +311,8 @@ class SceneBVH:
     def derived(self) -> dict:
         """Arrays culling needs, made once per ``version``: ``box`` (7, n): per instance
         centre, half extent and a size for rounding tolerances (zeros for empty boxes);
-        ``sphere`` (5, n): centre, radius, size; the ``*_empty`` flags; and per level the
+        ``sphere`` (5, n): centre, radius, size; the ``*_empty`` flags; all of these again
+        per level (``*_levels``); and per level the
         parents and ``same`` (the instance's box and sphere equal its parent's, so the
         parent's verdict holds for it without a test)."""
         if self._derived_version != self.version:
@@ -333,6 +334,11 @@ class SceneBVH:
                 "box_empty": empty, "sphere_empty": ~(self._r >= 0),
                 "parent": [self.cache.parent[idx] for idx in levels],
                 "same": [same[idx] for idx in levels]}
+            for kind in ("box", "sphere"):  # the same, level by level (no gather per frame)
+                self._derived[kind + "_levels"] = [np.ascontiguousarray(self._derived[kind][:, idx])
+                                                   for idx in levels]
+                self._derived[kind + "_empty_levels"] = [self._derived[kind + "_empty"][idx]
+                                                         for idx in levels]
             self._derived_version = self.version
         return self._derived
 
