@@ -8,7 +8,8 @@ world coordinates when ``M = projection @ view``.
 
 ``cull`` walks the scene BVH a level at a time.  Each tested volume is *outside* (wholly
 behind one plane: its subtree is skipped), *inside* (in front of all six: its subtree is drawn
-with no more tests) or *intersecting* (its children are tested next).  Volumes that merely
+with no more tests) or *intersecting* (its children are tested next); a child whose volume
+equals its parent's (a Transform's lone Geometry) takes the parent's verdict untested.  Volumes that merely
 straddle planes near a corner are kept, so culling is conservative: it never drops anything
 whose volume meets the frustum (a small tolerance keeps what touches a plane).  Empty
 subtrees (infinite bounds) count as outside without arithmetic on their infinities.

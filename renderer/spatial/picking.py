@@ -75,7 +75,8 @@ def _local_ray(w, origin, direction):
     return inv, fm.transform_point(inv, origin), fm.transform_vector(inv, direction)
 
 
-def _hit(cache, i, w, inv, o, d, t, k, origin, direction) -> tuple[float, np.ndarray]:
+def _hit(w, o, d, t, origin, direction) -> tuple[float, np.ndarray]:
+    """World distance and point of local ray parameter ``t`` (the same formula for both picks)."""
     pw = fm.transform_point(w, o + t * d)
     return float(np.dot(pw - origin, direction)), pw
 
@@ -130,7 +131,7 @@ def pick(scene, origin, direction, visible_only: bool = True) -> Hit | None:
             o, d, np.inf if best is None else best[0] * (1 + 1e-9) + 1e-12)
         if r is None:
             continue
-        dist, pw = _hit(cache, i, w, inv, o, d, r[0], r[1], origin, direction)
+        dist, pw = _hit(w, o, d, r[0], origin, direction)
         if best is None or (dist, i) < (best[0], best[1]):
             best = (dist, i, r[1], pw, inv)
     if best is None:
@@ -165,7 +166,7 @@ def pick_brute(scene, origin, direction, visible_only: bool = True) -> Hit | Non
         k = int(np.argmin(t))
         if not np.isfinite(t[k]):
             continue
-        dist, pw = _hit(cache, i, w, inv, o, d, t[k], k, origin, direction)
+        dist, pw = _hit(w, o, d, t[k], origin, direction)
         if best is None or dist < best[0]:
             best = (dist, i, k, pw, inv)
     if best is None:

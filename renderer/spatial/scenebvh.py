@@ -145,12 +145,18 @@ class SceneBVH:
         return self.scene.cache
 
     # read-only views ------------------------------------------------------------------------
-    lo = property(lambda self: _ro(self._lo), doc="(n, 3) box minimum per instance")
-    hi = property(lambda self: _ro(self._hi), doc="(n, 3) box maximum per instance")
-    center = property(lambda self: _ro(self._c), doc="(n, 3) sphere centre per instance")
-    radius = property(lambda self: _ro(self._r), doc="(n,) sphere radius (-inf: empty)")
-    geometry = property(lambda self: _ro(self._isgeo), doc="(n,) bool: a Geometry instance")
-    triangles = property(lambda self: _ro(self._tris), doc="(n,) triangles of each instance")
+    def _fitted(self, name):
+        if self._key is None:
+            self.rebuild()
+        return _ro(getattr(self, name))
+
+    # (as of the last refit; the first read fits)
+    lo = property(lambda self: self._fitted("_lo"), doc="(n, 3) box minimum per instance")
+    hi = property(lambda self: self._fitted("_hi"), doc="(n, 3) box maximum per instance")
+    center = property(lambda self: self._fitted("_c"), doc="(n, 3) sphere centre per instance")
+    radius = property(lambda self: self._fitted("_r"), doc="(n,) sphere radius (-inf: empty)")
+    geometry = property(lambda self: self._fitted("_isgeo"), doc="(n,) bool: a Geometry instance")
+    triangles = property(lambda self: self._fitted("_tris"), doc="(n,) triangles of each instance")
 
     # geometry facts -------------------------------------------------------------------------
     def _refresh_geometry(self) -> np.ndarray:
