@@ -159,3 +159,23 @@ def test_mesh_bvh_is_cached_per_mesh_and_rebuilt_when_its_arrays_change():
     mesh.positions = moved
     b = mesh_bvh(mesh)
     assert b is not a and np.allclose(b.lo[0], a.lo[0] + 10)
+
+
+@pytest.mark.parametrize("case", ["far", "flat"])
+def test_far_from_the_origin_and_coplanar_meshes(case):
+    rng = np.random.default_rng(11)
+    base = soup(rng, 300, 1.0, 0.2)
+    pos = base.positions.astype(np.float64)
+    if case == "far":
+        pos = pos + 1e5
+    else:
+        pos[:, 2] = 0.0  # every triangle in one plane: zero-thickness boxes
+    mesh = MeshData(pos, base.indices)
+    bvh = MeshBVH(mesh.positions, mesh.indices, bottom=16)
+    hits = 0
+    for o, d in rays_at(rng, MeshData(pos - pos.mean(axis=0), base.indices), 80):
+        o = o + pos.mean(axis=0)
+        want = brute(mesh, o, d)
+        assert bvh.ray(o, d) == want
+        hits += want is not None
+    assert hits > 5
