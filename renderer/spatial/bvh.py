@@ -3,11 +3,14 @@
 Build: binned SAH (Wald 2007: bin the centroids along the axis of largest centroid extent,
 sweep the bins, split where ``area(left) * n(left) + area(right) * n(right)`` is least), done
 *level-synchronously*: every node of one level is split in the same handful of numpy calls, so
-a 1.3 M triangle mesh takes ~20 rounds of vectorised work instead of a million Python steps.
-The bin statistics of a big node come from an evenly strided sample of at most ``sample`` of
-its triangles (the partition itself uses every triangle, and every box is exact).  A node whose
-centroids coincide, or whose SAH split would leave a side empty, is halved by index.  Leaves
-hold at most ``leaf_size`` triangles.
+a 1.3 M triangle mesh takes a dozen rounds of vectorised work instead of a million Python
+steps.  The bin statistics of a big node come from an evenly strided sample of at most
+``sample`` of its triangles (the partition itself moves every triangle, stably, and every box
+is exact).  A node whose centroids coincide, or whose SAH split would leave a side empty, is
+halved by index.  As in hybrid builders (HLBVH), SAH stops at subtrees of at most ``bottom``
+triangles: those are sorted once along a Morton curve (one global argsort) and halved by
+index down to leaves of at most ``leaf_size`` triangles, which costs no per-triangle work per
+level.  Build time for S2 (1.3 M triangles) is about 1 s of CPU; see ``bench.spatial``.
 
 Layout: flat arrays, nodes numbered level by level, the two children of an inner node next to
 each other (``right == left + 1``); node ``i`` owns ``triangles[start[i]:start[i] + count[i]]``.
@@ -119,10 +122,23 @@ class MeshBVH:
         The triangle permutation (indices into ``indices``).
     build_seconds : float
         How long the build took.
+
+    Parameters
+    ----------
+    positions : (V, 3) array_like
+    indices : (n, 3) array_like of int
+    leaf_size : int
+        Most triangles in a leaf.
+    bins : int
+        SAH bins per split (fewer for small nodes).
+    sample : int
+        Most triangles of one node whose centroids feed its SAH bins.
+    bottom : int
+        Subtrees of at most this many triangles are built in Morton order instead of by SAH.
     """
 
     def __init__(self, positions, indices, leaf_size: int = 4, bins: int = 16, sample: int = 64,
-                 bottom: int = 64):
+                 bottom: int = 256):
         if int(leaf_size) < 1 or int(bins) < 2 or int(sample) < 2 or int(bottom) < int(leaf_size):
             raise ValueError(f"MeshBVH: leaf_size {leaf_size!r} >= 1, bins {bins!r} >= 2, sample "
                              f"{sample!r} >= 2 and bottom {bottom!r} >= leaf_size are needed")
@@ -140,6 +156,7 @@ class MeshBVH:
         scale = float(np.abs(p).max()) if p.size else 0.0
         self._eps = 1e-9 * (1.0 + scale)  # boxes are tested this much larger
         self._spheres: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._qlo = self._qhi = None
 
     # build ----------------------------------------------------------------------------------
     def _build(self, bins: int, sample: int, bottom: int) -> None:
@@ -150,10 +167,13 @@ class MeshBVH:
             self.lo = self.hi = _ro(np.zeros((0, 3)))
             self.left = self.start = self.count = self.depth = self.triangles = _ro(z)
             return
-        a, b, c = p[idx[:, 0]], p[idx[:, 1]], p[idx[:, 2]]
-        tlo = np.ascontiguousarray(np.minimum(np.minimum(a, b), c).T)  # (3, n)
-        thi = np.ascontiguousarray(np.maximum(np.maximum(a, b), c).T)
-        del a, b, c
+        pt = np.ascontiguousarray(p.T)  # one row per axis: 1-D gathers are the fast ones
+        corner = [np.ascontiguousarray(idx[:, j]) for j in range(3)]
+        tlo, thi = np.empty((3, n)), np.empty((3, n))
+        for ax in range(3):
+            a, b, c = pt[ax][corner[0]], pt[ax][corner[1]], pt[ax][corner[2]]
+            np.minimum(np.minimum(a, b), c, out=tlo[ax])
+            np.maximum(np.maximum(a, b), c, out=thi[ax])
         cen = (tlo + thi) * 0.5
         cen_flat = cen.ravel()
         perm = np.arange(n, dtype=np.int64)
@@ -186,7 +206,10 @@ class MeshBVH:
         roots = np.sort(np.concatenate(roots))
         if roots.size:  # order each bottom subtree's triangles along the Morton curve
             span = np.diff(np.append(roots, n))
-            key = (np.repeat(roots, span) << 30) | _morton(cen[:, perm]).astype(np.int64)
+            rbits = max(1, int(len(roots)).bit_length())
+            bits = max(1, min(16, (62 - rbits) // 3))
+            code = _morton(cen, bits)
+            key = (np.repeat(np.arange(len(roots), dtype=np.int64), span) << (3 * bits)) | code[perm]
             perm = perm[np.argsort(key, kind="stable")]
         self.start = _ro(np.concatenate(lv_start))
         self.count = _ro(np.concatenate(lv_count))
@@ -198,10 +221,14 @@ class MeshBVH:
         lo, hi = np.empty((mcount, 3)), np.empty((mcount, 3))
         leaves = np.flatnonzero(self.left < 0)
         leaves = leaves[np.argsort(self.start[leaves])]  # they tile [0, n) in order
-        lo[leaves] = np.minimum.reduceat(tlo[:, perm], self.start[leaves], axis=1).T
-        hi[leaves] = np.maximum.reduceat(thi[:, perm], self.start[leaves], axis=1).T
+        first = self.start[leaves]
+        for ax in range(3):
+            lo[leaves, ax] = np.minimum.reduceat(tlo[ax][perm], first)
+            hi[leaves, ax] = np.maximum.reduceat(thi[ax][perm], first)
+        offsets = np.cumsum([0] + [len(x) for x in lv_start])
         for d in range(len(lv_start) - 2, -1, -1):
-            nodes = np.flatnonzero((self.depth == d) & (self.left >= 0))
+            nodes = np.arange(offsets[d], offsets[d + 1])
+            nodes = nodes[self.left[nodes] >= 0]
             ch = self.left[nodes]
             lo[nodes] = np.minimum(lo[ch], lo[ch + 1])
             hi[nodes] = np.maximum(hi[ch], hi[ch + 1])
@@ -246,26 +273,22 @@ class MeshBVH:
         best = np.argmin(cost, axis=1)
         good = ok & np.isfinite(cost[ar, best])
         split = ca + (best + 1) * np.where(ok, ea, 0.0) / nb
-        # partition every triangle of the nodes, stably: a running count of the "rights" gives
-        # each triangle its place (lefts first, then rights, both in their old order)
+        # partition every triangle of the nodes, stably: each node's lefts, then its rights,
+        # both in their old order (two compressions written to sorted destinations)
         pos = ranges(st, ct)
         t = perm[pos]
         right = cen_flat[np.repeat(axis * n, ct) + t] >= np.repeat(split, ct)
         cr = np.cumsum(right)
         abeg = np.cumsum(ct) - ct
-        before = cr[abeg] - right[abeg]
-        nleft = ct - (cr[abeg + ct - 1] - before)
+        nleft = ct - (cr[abeg + ct - 1] - cr[abeg] + right[abeg])
         bad = ~good | (nleft == 0) | (nleft == ct)
         if bad.any():  # coincident centroids, or a side left empty: halve by index
             half = ct // 2
             nleft = np.where(bad, half, nleft)
             sel = np.repeat(bad, ct)
             right[sel] = (pos - np.repeat(st, ct))[sel] >= np.repeat(half, ct)[sel]
-            cr = np.cumsum(right)
-            before = cr[abeg] - right[abeg]
-        newpos = np.where(right, cr + np.repeat(st + nleft - 1 - before, ct),
-                          pos - cr + np.repeat(before, ct))
-        perm[newpos] = t
+        perm[ranges(st, nleft)] = t[~right]
+        perm[ranges(st + nleft, ct - nleft)] = t[right]
         return nleft
 
     # queries --------------------------------------------------------------------------------
@@ -299,11 +322,28 @@ class MeshBVH:
             return None
         best_t, best_k = t_max, -1
         front = np.zeros(1, np.int64)
-        eps, p, idx, perm = self._eps, self._p, self._idx, self.triangles
+        p, idx, perm = self._p, self._idx, self.triangles
+        if self._qlo is None:  # inflated boxes, one contiguous row per axis
+            self._qlo = np.ascontiguousarray((self.lo - self._eps).T)
+            self._qhi = np.ascontiguousarray((self.hi + self._eps).T)
+        axes = []
+        for a in range(3):
+            if abs(d[a]) < 1e-300:  # parallel to this slab: in it or not, for every t
+                axes.append((a, None, None, None))
+            else:
+                inv = 1.0 / d[a]
+                near, far = (self._qlo[a], self._qhi[a]) if inv > 0 else (self._qhi[a], self._qlo[a])
+                axes.append((a, near, far, inv))
         while front.size:
-            tmin, tmax = slab(o, d, self.lo[front] - eps, self.hi[front] + eps)
-            keep = (tmax >= np.maximum(tmin, 0.0)) & (tmin <= best_t * (1 + 1e-9) + 1e-12)
-            front = front[keep]
+            tmin = np.zeros(len(front))  # (the ray starts at t = 0)
+            tmax = np.full(len(front), best_t * (1 + 1e-9) + 1e-12)
+            for a, near, far, inv in axes:
+                if inv is None:
+                    tmax[(self._qlo[a][front] > o[a]) | (self._qhi[a][front] < o[a])] = -1.0
+                else:
+                    np.maximum(tmin, (near[front] - o[a]) * inv, out=tmin)
+                    np.minimum(tmax, (far[front] - o[a]) * inv, out=tmax)
+            front = front[tmax >= tmin]
             lf = self.left[front]
             leaves = front[lf < 0]
             if leaves.size:
@@ -353,19 +393,22 @@ class MeshBVH:
                 f"depth {self.max_depth})")
 
 
-def _morton(c: np.ndarray) -> np.ndarray:
-    """30-bit Morton codes of points ``c`` (3, n), quantised in their own bounding box."""
-    lo, hi = c.min(axis=1, keepdims=True), c.max(axis=1, keepdims=True)
-    q = ((c - lo) * (1023.0 / np.where(hi > lo, hi - lo, 1.0))).astype(np.int32)
-    out = np.zeros(c.shape[1], np.int32)
-    for j in range(3):
-        v = q[j]
-        v = (v | (v << 16)) & 0x030000FF
-        v = (v | (v << 8)) & 0x0300F00F
-        v = (v | (v << 4)) & 0x030C30C3
-        v = (v | (v << 2)) & 0x09249249
-        out |= v << (2 - j)
+def _spread(bits: int) -> np.ndarray:
+    """``table[v]``: the bits of ``v`` (< 2**bits) moved to every third place."""
+    v = np.arange(1 << bits, dtype=np.int64)
+    out = np.zeros_like(v)
+    for b in range(bits):
+        out |= ((v >> b) & 1) << (3 * b)
     return out
+
+
+def _morton(c: np.ndarray, bits: int) -> np.ndarray:
+    """Morton codes (``3 * bits`` bits) of points ``c`` (3, n), quantised in their bounding box."""
+    lo, hi = c.min(axis=1, keepdims=True), c.max(axis=1, keepdims=True)
+    top = (1 << bits) - 1
+    q = np.minimum(((c - lo) * (top / np.where(hi > lo, hi - lo, 1.0))).astype(np.int64), top)
+    t = _spread(bits)
+    return (t[q[0]] << 2) | (t[q[1]] << 1) | t[q[2]]
 
 
 def _area(box: np.ndarray) -> np.ndarray:

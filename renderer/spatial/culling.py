@@ -8,7 +8,8 @@ world coordinates when ``M = projection @ view``.
 
 ``cull`` walks the scene BVH a level at a time.  Each tested volume is *outside* (wholly
 behind one plane: its subtree is skipped), *inside* (in front of all six: its subtree is drawn
-with no more tests) or *intersecting* (its children are tested next).  Volumes that merely
+with no more tests) or *intersecting* (its children are tested next); a child whose volume
+equals its parent's (a Transform's lone Geometry) takes the parent's verdict untested.  Volumes that merely
 straddle planes near a corner are kept, so culling is conservative: it never drops anything
 whose volume meets the frustum (a small tolerance keeps what touches a plane).  Empty
 subtrees (infinite bounds) count as outside without arithmetic on their infinities.
@@ -68,18 +69,29 @@ class CullResult:
     culled_triangles: int  # their triangles
     drawn_geometry: int
     drawn_triangles: int
+    flattening: int = 0  # ``cache.rebuilds`` when culled: a kept (frozen) result is stale once
+    # the scene's topology changes (the instance numbering changes with it)
 
 
-def _classify(planes, c, e, rad, mag, empty):
-    """OUTSIDE / INSIDE / STRADDLE for boxes (centre ``c``, half extent ``e``) or, with ``e``
-    None, spheres (centre ``c``, radius ``rad``); ``mag`` scales the rounding tolerance."""
-    n, d = planes[:, :3], planes[:, 3]
-    s = c @ n.T + d  # (k, 6) signed distance of the centre
-    r = e @ np.abs(n).T if e is not None else rad[:, None]  # the volume's reach along each normal
-    tol = _EPS * (1.0 + mag[:, None] + np.abs(d))
-    out = (s + r < -tol).any(axis=1) | empty
-    inside = (s - r >= 0).all(axis=1)
-    return np.where(out, OUTSIDE, np.where(inside, INSIDE, STRADDLE)).astype(np.int8)
+def _classify(planes, cols, empty, kind):
+    """OUTSIDE / INSIDE / STRADDLE per volume; ``cols`` are columns of ``SceneBVH.derived()``
+    (centre x y z, then half extents or radius, then a size for the rounding tolerance)."""
+    x, y, z = cols[0], cols[1], cols[2]
+    tol = _EPS * (1.0 + cols[-1] + np.abs(planes[:, 3]).max())
+    out = empty.copy()
+    inside = np.ones(len(x), bool)
+    for nx, ny, nz, d in planes:  # one plane at a time over (k,) columns: no short-axis reductions
+        s = x * nx + y * ny + z * nz + d  # signed distance of the centre
+        if kind == "box":  # a box reaches sum |n_i| e_i along the normal
+            r = cols[3] * abs(nx) + cols[4] * abs(ny) + cols[5] * abs(nz)
+        else:  # a sphere reaches its radius
+            r = cols[3]
+        out |= s + r < -tol
+        inside &= s - r >= 0
+    res = np.full(len(x), STRADDLE, np.int8)
+    res[inside] = INSIDE
+    res[out] = OUTSIDE
+    return res
 
 
 def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
@@ -114,33 +126,32 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
         if visible.shape != (n,):
             raise ValueError(f"cull: visible has shape {visible.shape}, expected ({n},)")
     dv = bvh.derived()
-    same = dv["same"]
-    if kind == "box":
-        c, e, rad, mag, empty = dv["bc"], dv["be"], None, dv["mag"], dv["empty"]
-    else:
-        c, e, rad, mag = dv["cz"], None, np.maximum(bvh._r, 0.0), dv["smag"]
-        empty = ~(bvh._r >= 0)
+    lrows, lempty = dv[kind + "_levels"], dv[kind + "_empty_levels"]
     state = np.zeros(n, np.int8)
-    parent = cache.parent
     tested = outside = inside = 0
     for d, idx in enumerate(cache.levels):
         if d == 0:
-            cand = idx
+            test = np.ones(len(idx), bool)
         else:
-            ps = state[parent[idx]]
-            state[idx] = np.where(ps == STRADDLE, STRADDLE * same[idx], ps)
-            cand = idx[(ps == STRADDLE) & ~same[idx]]
+            ps = state[dv["parent"][d]]
+            test = (ps == STRADDLE) & ~dv["same"][d]
+            state[idx] = np.where(test, OUTSIDE, ps)  # inherited verdicts; the tested: below
         if visible is not None:
-            state[idx[~visible[idx]]] = OUTSIDE
-            cand = cand[visible[cand]]
-        if not cand.size:
-            continue
-        res = _classify(planes, c[cand], None if e is None else e[cand],
-                        None if rad is None else rad[cand], mag[cand], empty[cand])
+            shown = visible[idx]
+            state[idx[~shown]] = OUTSIDE
+            test &= shown
+        if test.all():
+            cand, cols, empty = idx, lrows[d], lempty[d]
+        else:
+            sel = np.flatnonzero(test)
+            if not sel.size:
+                continue
+            cand, cols, empty = idx[sel], lrows[d][:, sel], lempty[d][sel]
+        res = _classify(planes, cols, empty, kind)
         state[cand] = res
         tested += len(cand)
-        outside += int((res == OUTSIDE).sum())
-        inside += int((res == INSIDE).sum())
+        outside += int(np.count_nonzero(res == OUTSIDE))
+        inside += int(np.count_nonzero(res == INSIDE))
     drawn = state > 0
     drawn.flags.writeable = False
     live = visible if visible is not None else np.ones(n, bool)
@@ -148,4 +159,4 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
     geo, tris = bvh._isgeo, bvh._tris
     return CullResult(drawn, kind, tested, int(culled.sum()), outside, inside,
                       int((culled & geo).sum()), int(tris[culled].sum()),
-                      int((drawn & geo).sum()), int(tris[drawn].sum()))
+                      int((drawn & geo).sum()), int(tris[drawn].sum()), cache.rebuilds)

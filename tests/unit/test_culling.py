@@ -81,7 +81,8 @@ def test_cull_never_drops_a_visible_object(seed):
     rng = np.random.default_rng(seed)
     scene, _ = random_scene(rng, count=18)
     bvh = scene_bvh(scene)
-    bvh.refit()
+    with np.errstate(all="raise"):
+        bvh.refit()
     cache = scene.cache
     geo = np.flatnonzero(bvh.geometry)
     vis = bvh.visible()
@@ -142,4 +143,7 @@ def test_moved_objects_are_culled_where_they_are_now():
     t.matrix = fm.translate(0, 40, 0)
     assert not cull(scene, vp).drawn[i]
     t.matrix = fm.translate(0, 0.5, 0)
-    assert cull(scene, vp).drawn[i]
+    kept = cull(scene, vp)
+    assert kept.drawn[i] and kept.flattening == scene.cache.rebuilds
+    root.add_child(Geometry("cube"))
+    assert cull(scene, vp).flattening != kept.flattening  # a frozen result would be stale
