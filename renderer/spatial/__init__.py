@@ -11,12 +11,14 @@
 """
 
 from .bsp import STRATEGIES, BSPTree, build_bsp
+from .bvh import MeshBVH, mesh_bvh
 from .culling import CullResult, cull, frustum_planes
-from .picking import Hit, pick, ray_from_pixel
+from .picking import Hit, pick, pick_brute, ray_from_pixel
 from .polygons import SCENE_LAYOUT, PolygonSoup, depth_sort, scene_key_of, soup_from_scene
-from .scenebvh import SceneBVH, scene_bvh
+from .scenebvh import RefitStats, SceneBVH, Volumes, scene_bvh
 from .visibility import visibility
 
 __all__ = ["Hit", "pick", "ray_from_pixel", "visibility", "BSPTree", "build_bsp", "STRATEGIES",
            "PolygonSoup", "soup_from_scene", "depth_sort", "scene_key_of", "SCENE_LAYOUT",
-           "CullResult", "cull", "frustum_planes", "SceneBVH", "scene_bvh"]
+           "CullResult", "cull", "frustum_planes", "SceneBVH", "scene_bvh", "MeshBVH", "mesh_bvh",
+           "RefitStats", "Volumes", "pick_brute"]
