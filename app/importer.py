@@ -32,6 +32,13 @@ class _Worker(QObject):
             reason = " ".join(str(exc).split()) or type(exc).__name__  # one line for the status bar
             self.failed.emit(f"cannot read mesh {self.path!r}: {reason}")
         else:
+            if model.mesh.mode == "triangles" and model.mesh.triangle_count > 50_000:
+                # the picking BVH of a big mesh is built here too (S2's 1.3 M triangles take
+                # about a second), not on the first click; the GUI thread sees the mesh only
+                # once it is done
+                from renderer.spatial import mesh_bvh
+
+                mesh_bvh(model.mesh)
             self.done.emit(model, self.path)
 
 
