@@ -145,12 +145,18 @@ class SceneBVH:
         return self.scene.cache
 
     # read-only views ------------------------------------------------------------------------
-    lo = property(lambda self: _ro(self._lo), doc="(n, 3) box minimum per instance")
-    hi = property(lambda self: _ro(self._hi), doc="(n, 3) box maximum per instance")
-    center = property(lambda self: _ro(self._c), doc="(n, 3) sphere centre per instance")
-    radius = property(lambda self: _ro(self._r), doc="(n,) sphere radius (-inf: empty)")
-    geometry = property(lambda self: _ro(self._isgeo), doc="(n,) bool: a Geometry instance")
-    triangles = property(lambda self: _ro(self._tris), doc="(n,) triangles of each instance")
+    def _fitted(self, name):
+        if self._key is None:
+            self.rebuild()
+        return _ro(getattr(self, name))
+
+    # (as of the last refit; the first read fits)
+    lo = property(lambda self: self._fitted("_lo"), doc="(n, 3) box minimum per instance")
+    hi = property(lambda self: self._fitted("_hi"), doc="(n, 3) box maximum per instance")
+    center = property(lambda self: self._fitted("_c"), doc="(n, 3) sphere centre per instance")
+    radius = property(lambda self: self._fitted("_r"), doc="(n,) sphere radius (-inf: empty)")
+    geometry = property(lambda self: self._fitted("_isgeo"), doc="(n,) bool: a Geometry instance")
+    triangles = property(lambda self: self._fitted("_tris"), doc="(n,) triangles of each instance")
 
     # geometry facts -------------------------------------------------------------------------
     def _refresh_geometry(self) -> np.ndarray:
@@ -163,6 +169,9 @@ class SceneBVH:
         ids[geo] = [m.id for m in meshes]
         old = getattr(self, "_mesh_ids", None)
         changed = (ids != old) if old is not None and len(old) == n else np.ones(n, bool)
+        self._state = self.scene.state_version
+        if old is not None and len(old) == n and not changed.any():
+            return changed  # (a state edit that left every mesh as it was)
         self._mesh_ids, self._geo, self._meshes = ids, geo, meshes
         self._isgeo = np.zeros(n, bool)
         self._isgeo[geo] = True
@@ -181,7 +190,6 @@ class SceneBVH:
             self._mc[geo] = [s[0] for s in sph]
             self._mr[geo] = [s[1] for s in sph]
         self._me = (self._mhi - self._mlo) * 0.5
-        self._state = self.scene.state_version
         return changed & self._isgeo
 
     # fitting --------------------------------------------------------------------------------
@@ -309,7 +317,8 @@ class SceneBVH:
     def derived(self) -> dict:
         """Arrays culling needs, made once per ``version``: ``box`` (7, n): per instance
         centre, half extent and a size for rounding tolerances (zeros for empty boxes);
-        ``sphere`` (5, n): centre, radius, size; the ``*_empty`` flags; and per level the
+        ``sphere`` (5, n): centre, radius, size; the ``*_empty`` flags; all of these again
+        per level (``*_levels``); and per level the
         parents and ``same`` (the instance's box and sphere equal its parent's, so the
         parent's verdict holds for it without a test)."""
         if self._derived_version != self.version:
@@ -331,6 +340,11 @@ class SceneBVH:
                 "box_empty": empty, "sphere_empty": ~(self._r >= 0),
                 "parent": [self.cache.parent[idx] for idx in levels],
                 "same": [same[idx] for idx in levels]}
+            for kind in ("box", "sphere"):  # the same, level by level (no gather per frame)
+                self._derived[kind + "_levels"] = [np.ascontiguousarray(self._derived[kind][:, idx])
+                                                   for idx in levels]
+                self._derived[kind + "_empty_levels"] = [self._derived[kind + "_empty"][idx]
+                                                         for idx in levels]
             self._derived_version = self.version
         return self._derived
 
