@@ -63,6 +63,10 @@ class DrawGroup:
     textures: tuple = ()
     layers: list[int] = field(default_factory=list)
     signature: tuple = ()
+    # the scene's settings node and the display overrides: ``base_state`` is made from them
+    # when the list is built, ``uniform_state`` re-reads the settings' uniform-only values
+    settings_node: object = None
+    display: dict = field(default_factory=dict)
 
     @property
     def material(self) -> tuple:
@@ -72,13 +76,17 @@ class DrawGroup:
 
     def uniform_state(self) -> dict:
         """The resolved state with the uniform-only values as they are now."""
-        stamp = tuple(n.version for n in self.state_nodes)
+        s = self.settings_node
+        stamp = (-1 if s is None else s.version,) + tuple(n.version for n in self.state_nodes)
         c = self.__dict__.get("_ust")
         if c is None or c[0] != stamp:
             st = dict(self.base_state)
+            if s is not None:  # a uniform-only scene setting edited since the build
+                st.update(s.overrides())
             for n in self.state_nodes:
                 st.update(n.overrides())
             st.update(self.state)
+            st.update(self.display)
             c = self._ust = (stamp, st)
         return c[1]
 
@@ -229,7 +237,8 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
             g = groups.get(key)
             if g is None:
                 g = groups[key] = DrawGroup(mesh, mat, fst, rs_nodes, base_state,
-                                            lights if lit else (), prog, tnode, ti, key)
+                                            lights if lit else (), prog, tnode, ti, key,
+                                            settings_node=scene.settings, display=state_overrides)
             g.instances.append(i)
             g.colors.append(node.color)
             g.node_ids.append(node.id)
@@ -273,7 +282,8 @@ def _batch_textures(groups: dict) -> list[DrawGroup]:
             m = DrawGroup(first.mesh, first.material_node, first.state, first.state_nodes,
                           first.base_state, first.lights, program, textures[0], -1,
                           bkey[:6] + (program, tuple(t.id for t in textures), -1),
-                          textures=textures, signature=bkey[7])
+                          textures=textures, signature=bkey[7], settings_node=first.settings_node,
+                          display=first.display)
             for layer, g in enumerate(part):
                 m.instances += g.instances
                 m.colors += g.colors
