@@ -6,11 +6,20 @@ selection outline when asked (``renderer.gl.outline``); a shadow-map, impostor, 
 picking pass is one more ``Pass`` whose ``run`` draws into a render target
 (``renderer.gl.targets``), not a branch inside ``Renderer.render``.
 
-``MainPass`` draws the render list into the bound framebuffer: per group it picks the program
-for the group's key and this frame (rigid view, rigid normals), lets each of the key's features
-``bind`` its uniforms, sets the fixed-function state that differs, aims the mesh's VAO at the
-group's instance buffer and draws instanced (twice when some instances are selected: the
-selected ones write stencil 1).
+``MainPass`` draws the opaque groups of the render list into the bound framebuffer: per group
+it picks the program for the group's key and this frame (rigid view, rigid normals), lets each
+of the key's features ``bind`` its uniforms, sets the fixed-function state that differs, aims
+the mesh's VAO at the group's instance buffer and draws instanced (twice when some instances
+are selected: the selected ones write stencil 1).
+
+``TransparentPass`` then draws the groups with blending on, back to front by object
+(``renderlist.back_to_front``: each instance at the eye-space depth of its bounding-box
+centre, farthest first, across all of them).  Each such group's instance buffer is filled in
+that order, so the draws are runs of consecutive instances (one instanced call per run; a run
+ends where the next farther instance belongs to another group, or where the selection
+changes); the buffer is re-uploaded only when the order or the instances changed, so a
+camera that does not move (or moves without changing the order) uploads nothing.  The
+renderer's own upload leaves these groups to this pass.
 """
 
 from __future__ import annotations
@@ -20,7 +29,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from OpenGL import GL
 
-__all__ = ["Frame", "Pass", "MainPass"]
+from .renderlist import back_to_front
+
+__all__ = ["Frame", "Pass", "MainPass", "TransparentPass"]
 
 
 @dataclass
@@ -63,29 +74,10 @@ class MainPass(Pass):
     name = "main"
 
     def run(self, frame: Frame) -> None:
-        stats, gpu, marks, marking = frame.stats, frame.gpu, frame.marks, frame.marking
+        stats, marks, marking = frame.stats, frame.marks, frame.marking
         current = None
-        for g in frame.render_list.groups:
-            prog = frame.programs.get(g.frame_program(frame.world_space))
-            if prog is not current:
-                GL.glUseProgram(prog.id)
-                current = prog
-                if prog.frame_set != frame.number:
-                    _frame_uniforms(prog, frame)
-            for feature, _k in g.program.features():
-                feature.bind(prog, g, frame)
-            st = g.uniform_state()
-            frame.state.set(st)
-            ib = gpu.instance_buffer(g)
-            va = gpu.vao(g.mesh, g.program.layout)
-            mb = va.mesh
-            GL.glBindVertexArray(va.vao)
-            if st["polygon_mode"] == "line" and mb.edge_ebo:
-                GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.edge_ebo)
-                prim, count = GL.GL_LINES, mb.edge_count
-            else:
-                GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.ebo)
-                prim, count = mb.prim, mb.count
+        for g in frame.render_list.opaque:
+            current, ib, va, prim, count = _setup(frame, g, current)
             k = marks.get(id(g), (None, 0))[1] if marking else 0
             if k:  # the selected instances (uploaded first): stencil 1
                 va.point(ib, 0)
@@ -102,6 +94,93 @@ class MainPass(Pass):
             stats.triangles += g.mesh.triangle_count * ib.count
         GL.glBindVertexArray(0)
         GL.glUseProgram(0)
+
+
+class TransparentPass(Pass):
+    """The groups with blending on, after the opaque ones, farthest instance first."""
+
+    name = "transparent"
+
+    def run(self, frame: Frame) -> None:
+        groups = frame.render_list.transparent
+        if not groups:
+            return
+        stats, cache = frame.stats, frame.cache
+        flags = [_selected(g, frame.marks) for g in groups] if frame.marking else None
+        orders, runs = back_to_front(groups, cache.world, frame.view, cache.world_version, flags)
+        for g, order in zip(groups, orders, strict=True):
+            stats.uploaded_instances += _upload_in_order(frame, g, order)
+        current, drawn = None, None
+        for gi, first, n, flag in runs:
+            g = groups[gi]
+            if g is not drawn:
+                current, ib, va, prim, count = _setup(frame, g, current)
+                drawn = g
+            if frame.marking:
+                GL.glStencilFunc(GL.GL_ALWAYS, int(flag), 0xFF)
+            va.point(ib, first)
+            GL.glDrawElementsInstanced(prim, count, GL.GL_UNSIGNED_INT, None, n)
+            stats.draw_calls += 1
+        for g in groups:
+            stats.instances += len(g.instances)
+            stats.triangles += g.mesh.triangle_count * len(g.instances)
+        GL.glBindVertexArray(0)
+        GL.glUseProgram(0)
+
+
+def _selected(g, marks) -> np.ndarray:
+    """A bool per instance of ``g`` (in ``g.instances`` order): selected or not (from the
+    selection's ``outline.partition``: its order puts the ``k`` selected ones first)."""
+    out = np.zeros(len(g.instances), dtype=bool)
+    order, k = marks.get(id(g), (None, 0))
+    if k:
+        if order is None:
+            out[:] = True
+        else:
+            out[order[:k]] = True
+    return out
+
+
+def _upload_in_order(frame: Frame, g, order: np.ndarray) -> int:
+    """Fill ``g``'s instance buffer in ``order`` unless it already holds exactly that; returns
+    how many instances were uploaded."""
+    cache = frame.cache
+    ib = frame.gpu.instance_buffer(g)
+    stamp = (cache.world_version, g.content_key(), order.tobytes())
+    if ib.stamp == stamp and ib.count == len(g.instances):
+        g.rigid = not ib.normals
+        return 0
+    g.rigid = "normal" not in g.program.layout or g.rigid_normals(cache.world)
+    data = g.instance_data(cache.world, with_normals=not g.rigid)
+    ib.upload(data[order], normals=not g.rigid, layered=bool(g.textures))
+    ib.stamp = stamp
+    return len(g.instances)
+
+
+def _setup(frame: Frame, g, current):
+    """Make ``g`` drawable: its program (frame uniforms set once per frame), its features'
+    uniforms, its fixed-function state, its VAO and index buffer.  Returns
+    ``(program, instance buffer, vertex array, primitive, index count)``."""
+    prog = frame.programs.get(g.frame_program(frame.world_space))
+    if prog is not current:
+        GL.glUseProgram(prog.id)
+        if prog.frame_set != frame.number:
+            _frame_uniforms(prog, frame)
+    for feature, _k in g.program.features():
+        feature.bind(prog, g, frame)
+    st = g.uniform_state()
+    frame.state.set(st)
+    ib = frame.gpu.instance_buffer(g)
+    va = frame.gpu.vao(g.mesh, g.program.layout)
+    mb = va.mesh
+    GL.glBindVertexArray(va.vao)
+    if st["polygon_mode"] == "line" and mb.edge_ebo:
+        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.edge_ebo)
+        prim, count = GL.GL_LINES, mb.edge_count
+    else:
+        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.ebo)
+        prim, count = mb.prim, mb.count
+    return prog, ib, va, prim, count
 
 
 def _frame_uniforms(prog, frame: Frame) -> None:

@@ -27,7 +27,7 @@ from .features.texture import DEBUG_VIEWS
 from .features.texture import stale as texture_stale
 from .glstate import StateTracker
 from .outline import OutlinePass, partition
-from .passes import Frame, MainPass
+from .passes import Frame, MainPass, TransparentPass
 from .program import ProgramCache
 from .renderlist import build_render_list
 from .resources import GpuCache
@@ -104,7 +104,7 @@ class Renderer:
         self._frame = 0
         self._state = StateTracker()
         self.stats = FrameStats()
-        self.passes = [MainPass()]  # run in order every frame (renderer.gl.passes)
+        self.passes = [MainPass(), TransparentPass()]  # run in order every frame (renderer.gl.passes)
 
     # the frame -------------------------------------------------------------------------------
     def render(
@@ -190,7 +190,7 @@ class Renderer:
         """Upload the instance data of each group whose matrices, instances, colours or
         selection order changed since its buffer was last filled; returns how many instances."""
         n = 0
-        for g in rl.groups:
+        for g in rl.opaque:  # (the transparent pass fills its groups' buffers back to front)
             ib = self.gpu.instance_buffer(g)
             order = marks.get(id(g), (None, 0))[0]
             stamp = (cache.world_version, g.content_key(), None if order is None else order.tobytes())

@@ -15,6 +15,12 @@ list is rebuilt only when the scene's topology or a feature field changes; a cha
 only refreshes each group's instance data (``instance_data``), and a uniform-only field
 (``Node.uniform_field``: a material colour, a fog density) changes nothing here at all: the
 groups hold the nodes and read those values when they are drawn.
+
+A group whose resolved state has ``blend`` on is transparent (``DrawGroup.transparent``;
+``RenderList.opaque`` and ``RenderList.transparent`` split the list): it is drawn after every
+opaque group, its instances in the back-to-front order ``back_to_front`` gives each frame (the
+eye-space depth of each instance's bounding-box centre, farthest first, across all the
+transparent groups), so that what is behind is blended first, as the painter paints.
 """
 
 from __future__ import annotations
@@ -30,7 +36,8 @@ from .features import BuildContext, ProgramKey, program_key
 from .features.lighting import MAX_LIGHTS
 from .features.texture import MAX_LAYERS, batchable, signature
 
-__all__ = ["DrawGroup", "RenderList", "build_render_list", "MAX_LIGHTS", "ProgramKey"]
+__all__ = ["DrawGroup", "RenderList", "build_render_list", "back_to_front", "MAX_LIGHTS",
+           "ProgramKey"]
 
 _GL_DEFAULT_MATERIAL = Material.opengl_default().values()
 _FEATURE_STATE = tuple(k for k in STATE_FIELDS if k not in UNIFORM_STATE_FIELDS)
@@ -67,6 +74,12 @@ class DrawGroup:
     # when the list is built, ``uniform_state`` re-reads the settings' uniform-only values
     settings_node: object = None
     display: dict = field(default_factory=dict)
+
+    @property
+    def transparent(self) -> bool:
+        """Blending is on in the group's resolved state: it is drawn after the opaque groups,
+        its instances back to front (``renderer.gl.passes.TransparentPass``)."""
+        return bool(dict(self.state).get("blend", False))
 
     @property
     def material(self) -> tuple:
@@ -121,6 +134,18 @@ class DrawGroup:
             self._layers = np.asarray(self.layers, dtype=np.float32)
         return self._idx
 
+    def centres(self, world: np.ndarray, stamp=None) -> np.ndarray:
+        """``(k, 3)`` world position of each instance's bounding-box centre (the mesh's box
+        centre through the instance's matrix), cached while ``stamp`` (the world version)
+        stays the same."""
+        c = self.__dict__.get("_centres")
+        if c is None or stamp is None or c[0] != stamp or len(c[1]) != len(self.instances):
+            w = world[self._index()]
+            local = np.append(np.asarray(self.mesh.aabb, dtype=np.float64).mean(axis=0), 1.0)
+            h = w @ local  # (k, 4)
+            c = self._centres = (stamp, h[:, :3] / h[:, 3:4])
+        return c[1]
+
     def content_key(self) -> bytes:
         """What the instance data is made of besides the matrices (instances and colours)."""
         c = self.__dict__.get("_content")
@@ -155,10 +180,14 @@ class DrawGroup:
 
 @dataclass
 class RenderList:
-    groups: list[DrawGroup]
+    groups: list[DrawGroup]  # every group, opaque and transparent
     lights: list[int]  # every enabled light instance in the scene
     nodes_visited: int
     lights_dropped: int = 0  # lights beyond MAX_LIGHTS for some geometry
+
+    def __post_init__(self):
+        self.opaque = [g for g in self.groups if not g.transparent]
+        self.transparent = [g for g in self.groups if g.transparent]
 
 
 def _light_scopes(cache, visible: np.ndarray):
@@ -296,3 +325,37 @@ def _batch_textures(groups: dict) -> list[DrawGroup]:
 def _array_program(key: ProgramKey) -> ProgramKey:
     parts = tuple((n, replace(k, array=True)) if n == "texture" else (n, k) for n, k in key.parts)
     return replace(key, parts=parts)
+
+
+def back_to_front(groups, world, view, stamp=None, flags=None):
+    """The draw order of the transparent ``groups`` seen through ``view``: farthest first.
+
+    Every instance is an object at its bounding-box centre (``DrawGroup.centres``), sorted by
+    its eye-space z (most negative, the farthest, first; ties keep the groups' and the
+    instances' order).  Returns ``(orders, runs)``: per group, its instance positions
+    (indices into ``group.instances``) in that order, which is how its instance buffer is to
+    be filled; and the draws, ``(group index, first, count, flag)`` each a run of consecutive
+    buffer entries of one group, in the global order.  ``flags`` (per group, a bool per
+    instance, e.g. selected or not) cuts runs where the flag changes."""
+    view = np.asarray(view, dtype=np.float64)
+    zs = [g.centres(world, stamp) @ view[2, :3] + view[2, 3] for g in groups]
+    counts = np.array([len(z) for z in zs], dtype=np.int64)
+    if counts.sum() == 0:
+        return [np.zeros(0, np.int64) for _ in groups], []
+    gid = np.repeat(np.arange(len(groups)), counts)
+    loc = np.concatenate([np.arange(n) for n in counts])
+    seq = np.lexsort((loc, gid, np.concatenate(zs)))
+    gs, ls = gid[seq], loc[seq]
+    by_group = np.argsort(gs, kind="stable")
+    starts = np.concatenate(([0], np.cumsum(counts)[:-1]))
+    orders = np.split(ls[by_group], np.cumsum(counts)[:-1])
+    rank = np.empty(len(seq), dtype=np.int64)
+    rank[by_group] = np.arange(len(seq)) - np.repeat(starts, counts)
+    flag = np.zeros(len(seq), dtype=bool)
+    if flags is not None:
+        flag = np.concatenate([np.asarray(f, dtype=bool) for f in flags])[starts[gs] + ls]
+    cut = np.flatnonzero((np.diff(gs) != 0) | (np.diff(flag) != 0)) + 1
+    first = np.concatenate(([0], cut))
+    size = np.diff(np.concatenate((first, [len(seq)])))
+    runs = [(int(gs[i]), int(rank[i]), int(n), bool(flag[i])) for i, n in zip(first, size, strict=True)]
+    return orders, runs

@@ -22,7 +22,7 @@ from .fields import Field, boolean, choice, number, optional, rgba, vec
 from .node import Node
 
 __all__ = ["Material", "Light", "RenderState", "STATE_DEFAULTS", "MATERIAL_PRESETS",
-           "UNIFORM_STATE_FIELDS"]
+           "UNIFORM_STATE_FIELDS", "BLEND_FACTORS", "ALPHA_FUNCS", "BLEND_PRESETS"]
 
 
 class Material(Node):
@@ -168,6 +168,14 @@ _POLY = choice("fill", "line", "point")
 _SHADE = choice("flat", "gouraud", "phong")
 _CULL = choice("none", "back", "front", "front_and_back")
 _FOG = choice("off", "linear", "exp", "exp2")
+# glBlendFunc's factors, in snake_case; GL_SRC_ALPHA_SATURATE is a source factor only (as in
+# OpenGL 2.1 and 3.3 core)
+BLEND_FACTORS = ("zero", "one", "src_color", "one_minus_src_color", "dst_color",
+                 "one_minus_dst_color", "src_alpha", "one_minus_src_alpha", "dst_alpha",
+                 "one_minus_dst_alpha", "constant_color", "one_minus_constant_color",
+                 "constant_alpha", "one_minus_constant_alpha", "src_alpha_saturate")
+# glAlphaFunc's comparisons; "always" (OpenGL's default) is the test off
+ALPHA_FUNCS = ("always", "never", "less", "equal", "lequal", "greater", "notequal", "gequal")
 
 # name -> (scene default, validator)
 STATE_FIELDS = {
@@ -189,11 +197,37 @@ STATE_FIELDS = {
     "clear_color": ((0.0, 0.0, 0.0, 1.0), rgba),
     "point_size": (1.0, number(0.0, 64.0, lo_open=True)),
     "line_width": (1.0, number(0.0, 64.0, lo_open=True)),
+    # blending and the per-fragment tests, with OpenGL's defaults (glBlendFunc(GL_ONE,
+    # GL_ZERO), glBlendColor(0, 0, 0, 0), glAlphaFunc(GL_ALWAYS, 0), glDepthMask(GL_TRUE))
+    "blend": (False, boolean),
+    "blend_src": ("one", choice(*BLEND_FACTORS)),
+    "blend_dst": ("zero", choice(*BLEND_FACTORS[:-1])),
+    "blend_color": ((0.0, 0.0, 0.0, 0.0), rgba),
+    "alpha_test": ("always", choice(*ALPHA_FUNCS)),
+    "alpha_ref": (0.0, number(0.0, 1.0)),
+    "depth_write": (True, boolean),
 }
 STATE_DEFAULTS = {k: v[0] for k, v in STATE_FIELDS.items()}
-# the RenderState fields that only set uniforms or GL state; the others change the program
+# the RenderState fields that only set uniforms or GL state; the others change the program or
+# the render list.  Of the blending fields, ``blend`` rebuilds the list (it decides whether a
+# draw is opaque or transparent, drawn after the opaque ones, back to front) and
+# ``alpha_test`` changes the program (the comparison is compiled in); the factors, the blend
+# colour, the alpha reference and the depth mask are GL state or a uniform, set per draw.
 UNIFORM_STATE_FIELDS = frozenset(("global_ambient", "fog_color", "fog_density", "fog_start",
-                                  "fog_end", "clear_color", "point_size", "line_width", "name"))
+                                  "fog_end", "clear_color", "point_size", "line_width", "name",
+                                  "blend_src", "blend_dst", "blend_color", "alpha_ref",
+                                  "depth_write"))
+
+
+# (blend_src, blend_dst) of the usual glBlendFunc settings, as a panel offers them
+BLEND_PRESETS = {
+    "translucent (src alpha, 1 - src alpha)": ("src_alpha", "one_minus_src_alpha"),
+    "additive (one, one)": ("one", "one"),
+    "additive by alpha (src alpha, one)": ("src_alpha", "one"),
+    "multiply (dst color, zero)": ("dst_color", "zero"),
+    "premultiplied (one, 1 - src alpha)": ("one", "one_minus_src_alpha"),
+    "replace (one, zero)": ("one", "zero"),
+}
 
 
 class RenderState(Node):
@@ -202,6 +236,13 @@ class RenderState(Node):
     ``lighting`` set to False draws the subtree with its colours only, as with
     ``glDisable(GL_LIGHTING)``; with lighting on and no light in scope, only emission and
     global ambient light it, as in OpenGL.
+
+    ``blend`` on makes the subtree's geometry transparent: drawn after every opaque draw,
+    farthest first (by the eye-space depth of each instance's bounding-box centre), with
+    ``glBlendFunc(blend_src, blend_dst)``; the alpha is OpenGL's (the diffuse alpha when lit,
+    the colour's or vertex colour's when not, then the texture environment's).
+    ``alpha_test`` discards fragments whose alpha fails the comparison with ``alpha_ref``
+    (``glAlphaFunc``); ``depth_write`` False is ``glDepthMask(GL_FALSE)``.
     """
 
     kind = "render_state"

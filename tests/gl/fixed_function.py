@@ -12,6 +12,14 @@ its image, sets the parameters, the environment and texgen (eye planes at the mo
 there) and loads the texture matrix; its post-visit pops, reloads the outer texture matrix and
 deletes the texture.  So the nearest Texture wins, and a geometry's own texture (applied the same
 way around its draw, at its own modelview) beats them all.
+
+Blending, the alpha test and the depth mask are OpenGL's own (glBlendFunc, glBlendColor,
+glAlphaFunc, glDepthMask), pushed and popped with the rest of a RenderState.  Drawn as the course
+and OpenGL's guides say translucent scenes are drawn: first every geometry whose state has
+blending off, then those with blending on one at a time, farthest first, each at the eye-space
+z of its bounding-box centre taken from GL's own modelview matrix when it is met (a whole
+traversal per translucent draw, drawing only that path, so each gets its state from the
+push/pop walk as any draw does).  ``sort_transparent=False`` draws everything in tree order.
 """
 
 from __future__ import annotations
@@ -23,6 +31,21 @@ from renderer.imaging import mipmap_chain
 from renderer.scene import STATE_DEFAULTS, Material, Visitor, traverse
 
 _GL_DEFAULT = Material.opengl_default()
+
+
+_FACTORS = {
+    "zero": GL.GL_ZERO, "one": GL.GL_ONE, "src_color": GL.GL_SRC_COLOR,
+    "one_minus_src_color": GL.GL_ONE_MINUS_SRC_COLOR, "dst_color": GL.GL_DST_COLOR,
+    "one_minus_dst_color": GL.GL_ONE_MINUS_DST_COLOR, "src_alpha": GL.GL_SRC_ALPHA,
+    "one_minus_src_alpha": GL.GL_ONE_MINUS_SRC_ALPHA, "dst_alpha": GL.GL_DST_ALPHA,
+    "one_minus_dst_alpha": GL.GL_ONE_MINUS_DST_ALPHA, "constant_color": GL.GL_CONSTANT_COLOR,
+    "one_minus_constant_color": GL.GL_ONE_MINUS_CONSTANT_COLOR,
+    "constant_alpha": GL.GL_CONSTANT_ALPHA, "one_minus_constant_alpha": GL.GL_ONE_MINUS_CONSTANT_ALPHA,
+    "src_alpha_saturate": GL.GL_SRC_ALPHA_SATURATE,
+}
+_ALPHA_FUNC = {"never": GL.GL_NEVER, "less": GL.GL_LESS, "equal": GL.GL_EQUAL,
+               "lequal": GL.GL_LEQUAL, "greater": GL.GL_GREATER, "notequal": GL.GL_NOTEQUAL,
+               "gequal": GL.GL_GEQUAL, "always": GL.GL_ALWAYS}
 
 
 def _apply_state(st: dict) -> None:
@@ -55,6 +78,15 @@ def _apply_state(st: dict) -> None:
         GL.glFogf(GL.GL_FOG_DENSITY, st["fog_density"])
         GL.glFogf(GL.GL_FOG_START, st["fog_start"])
         GL.glFogf(GL.GL_FOG_END, st["fog_end"])
+    (GL.glEnable if st["blend"] else GL.glDisable)(GL.GL_BLEND)
+    GL.glBlendFunc(_FACTORS[st["blend_src"]], _FACTORS[st["blend_dst"]])
+    GL.glBlendColor(*st["blend_color"])
+    if st["alpha_test"] == "always":
+        GL.glDisable(GL.GL_ALPHA_TEST)
+    else:
+        GL.glEnable(GL.GL_ALPHA_TEST)
+        GL.glAlphaFunc(_ALPHA_FUNC[st["alpha_test"]], st["alpha_ref"])
+    GL.glDepthMask(GL.GL_TRUE if st["depth_write"] else GL.GL_FALSE)
 
 
 def _material(values) -> None:
@@ -227,9 +259,27 @@ class TextureStack:
 
 
 class _Draw(Visitor):
-    def __init__(self, state):
+    """One traversal: ``only`` None draws the geometry with blending off and lists the rest in
+    ``transparent`` as (eye z of the box centre, path ids); a path's ids draw that one only."""
+
+    def __init__(self, state, only=None):
         self.state = [state]
+        self.materials = [_GL_DEFAULT.values()]
         self.textures = TextureStack()
+        self.only = only
+        self.transparent: list[tuple[float, tuple]] = []
+
+    def _wanted(self, node, path) -> bool:
+        if self.only is not None:
+            return tuple(n.id for n in path) == self.only
+        if self.state[-1]["blend"] and self.only is None and self.collect:
+            mv = np.asarray(GL.glGetDoublev(GL.GL_MODELVIEW_MATRIX), dtype=np.float64).T
+            eye = mv @ np.append(np.asarray(node.mesh.aabb).mean(axis=0), 1.0)
+            self.transparent.append((eye[2] / eye[3], tuple(n.id for n in path)))
+            return False
+        return True
+
+    collect = True  # False: draw in tree order, translucent or not
 
     def pre(self, node, path):
         if hasattr(node, "_slot"):
@@ -238,6 +288,7 @@ class _Draw(Visitor):
         if node.kind == "material":
             GL.glPushAttrib(GL.GL_LIGHTING_BIT)
             _material(node.values())
+            self.materials.append(node.values())
         elif node.kind == "render_state":
             GL.glPushAttrib(GL.GL_ALL_ATTRIB_BITS)
             st = {**self.state[-1], **node.overrides()}
@@ -246,17 +297,20 @@ class _Draw(Visitor):
         elif node.kind == "texture":
             self.textures.push(node)
         elif node.kind == "geometry":
+            if not self._wanted(node, path):
+                return True
             own = node.material is not None
-            if own:
-                GL.glPushAttrib(GL.GL_LIGHTING_BIT)
-                _material(node.material.values())
+            GL.glPushAttrib(GL.GL_LIGHTING_BIT)
+            # the material in scope, set again: Mesa's glPopAttrib(GL_LIGHTING_BIT) restores
+            # the material it saved but not what the next draw reads (a sibling's material
+            # leaks to a geometry after it, seen with a blended material then a texture)
+            _material(node.material.values() if own else self.materials[-1])
             if node.texture is not None:
                 self.textures.push(node.texture)
             _draw_mesh(node.mesh, node.color, self.state[-1]["polygon_mode"] == "line")
             if node.texture is not None:
                 self.textures.pop()
-            if own:
-                GL.glPopAttrib()
+            GL.glPopAttrib()
         return True
 
     def post(self, node, path):
@@ -266,6 +320,8 @@ class _Draw(Visitor):
             GL.glPopAttrib()
             if node.kind == "render_state":
                 self.state.pop()
+            else:
+                self.materials.pop()
         if hasattr(node, "_slot"):
             GL.glPopMatrix()
 
@@ -287,10 +343,13 @@ def _reset() -> None:
         GL.glDisable(cap)
 
 
-def draw_fixed_function(scene, view, projection) -> None:
-    """Draw ``scene`` with legacy GL into the bound framebuffer (compat context current)."""
+def draw_fixed_function(scene, view, projection, sort_transparent: bool = True) -> None:
+    """Draw ``scene`` with legacy GL into the bound framebuffer (compat context current):
+    opaque geometry first, then the translucent (blending on) farthest first, or with
+    ``sort_transparent=False`` everything in tree order."""
     _reset()
     st = {**STATE_DEFAULTS, **scene.settings.overrides()}
+    GL.glDepthMask(GL.GL_TRUE)
     GL.glClearColor(*st["clear_color"])
     GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
     GL.glDepthFunc(GL.GL_LEQUAL)
@@ -319,7 +378,14 @@ def draw_fixed_function(scene, view, projection) -> None:
         GL.glEnable(li)
     GL.glLoadMatrixd(np.ascontiguousarray(np.asarray(view, dtype=np.float64).T))
     drawer = _Draw(st)
+    drawer.collect = sort_transparent
     traverse(scene.root, drawer, drawn_only=True)
     assert drawer.textures.depth == 0
+    for _z, ids in sorted(drawer.transparent, key=lambda t: t[0]):  # stable: ties in tree order
+        GL.glLoadMatrixd(np.ascontiguousarray(np.asarray(view, dtype=np.float64).T))
+        _apply_state(st)
+        one = _Draw(st, only=ids)
+        traverse(scene.root, one, drawn_only=True)
+        assert one.textures.depth == 0
     GL.glFinish()
     assert GL.glGetError() == GL.GL_NO_ERROR

@@ -126,7 +126,7 @@ def test_two_scenes_sharing_a_mesh_draw_their_own_instances(draw):
 
 def test_program_key_is_the_features_keys_and_the_skeleton_gets_their_chunks():
     tex = Texture("t", texgen_s="sphere_map", texgen_t="sphere_map")
-    state = {**RenderState.defaults().overrides(), "fog_mode": "linear"}
+    state = {**RenderState.defaults().overrides(), "fog_mode": "linear", "alpha_test": "greater"}
     g = Geometry("color_cube")
     ctx = BuildContext(state, g.mesh, (Light(),), None, tex, {})
     key = program_key(ctx)
@@ -137,8 +137,8 @@ def test_program_key_is_the_features_keys_and_the_skeleton_gets_their_chunks():
     frag = compose("scene.frag", key.chunks())
     assert "GL_SPHERE_MAP" in vert and "light_model" in vert
     assert not any(line.strip().startswith("#pragma frustum") for line in (vert + frag).splitlines())
-    assert "GL_MODULATE" in frag and "u_fog" in frag
-    off = {**state, "fog_mode": "off", "lighting": False}
+    assert "GL_MODULATE" in frag and "u_fog" in frag and "u_alpha_ref" in frag
+    off = {**state, "fog_mode": "off", "lighting": False, "alpha_test": "always"}
     plain = program_key(BuildContext(off, g.mesh, (), None, None, {}))
     assert [n for n, _ in plain.parts] == ["core", "vertex_color"]
     assert "light_model" not in compose("scene.vert", plain.chunks())

@@ -1,7 +1,7 @@
 """Shader features: each one a small module, composed into one skeleton shader.
 
-A feature (lighting, fog, vertex colour, texturing; later bump maps, shadows, billboards) is an
-object with
+A feature (lighting, fog, vertex colour, texturing, the alpha test; later bump maps, shadows,
+billboards) is an object with
 
 * ``name`` and ``chunks``: GLSL files (in ``shaders/chunks``) included at the named points of
   the skeleton shaders ``scene.vert``/``scene.frag`` (``#pragma frustum POINT`` lines), the way
@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cached_property
 
+from .alpha import ALPHA
 from .core import CORE
 from .fog import FOG
 from .lighting import LIGHTING
@@ -35,8 +36,8 @@ from .vertex_color import VERTEX_COLOR
 __all__ = ["FEATURES", "ProgramKey", "BuildContext", "program_key"]
 
 # in the order their chunks are included at each point (lighting before texturing before fog,
-# as in the fixed-function pipeline)
-FEATURES = (CORE, VERTEX_COLOR, LIGHTING, TEXTURE, FOG)
+# then the alpha test, as in the fixed-function pipeline)
+FEATURES = (CORE, VERTEX_COLOR, LIGHTING, TEXTURE, FOG, ALPHA)
 _BY_NAME = {f.name: f for f in FEATURES}
 _DEFAULTS = {k: v for f in FEATURES for k, v in f.DEFAULTS.items()}
 
