@@ -226,7 +226,7 @@ BLEND_PRESETS = {
     "additive by alpha (src alpha, one)": ("src_alpha", "one"),
     "multiply (dst color, zero)": ("dst_color", "zero"),
     "premultiplied (one, 1 - src alpha)": ("one", "one_minus_src_alpha"),
-    "replace (one, zero)": ("one", "zero"),
+    "off (one, zero)": ("one", "zero"),
 }
 
 

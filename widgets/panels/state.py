@@ -1,6 +1,8 @@
 """The RenderState panel (each field set or inherited) and, with ``node=None``, the scene
 settings.  Where the View menu overrides a field (shading, polygon mode, culling, depth test)
 for display, the row says so: the scene keeps its own value, the viewport shows the override.
+Below the blend factors a "blend preset" menu sets blending and both factors in one step
+(``renderer.scene.state.BLEND_PRESETS``: translucent, additive, ...; "off" turns blending off).
 """
 
 from __future__ import annotations
@@ -8,9 +10,10 @@ from __future__ import annotations
 from PySide6.QtWidgets import QHBoxLayout, QWidget
 
 from renderer.scene import STATE_FIELDS
-from renderer.scene.state import STATE_DEFAULTS
+from renderer.scene.state import BLEND_PRESETS, STATE_DEFAULTS
 
 from ..controls import BoolEdit, control_for
+from ..inputs import Combo
 from ..inspector import FieldsPanel, compact_form
 from .base import Panel, note_label
 
@@ -60,6 +63,8 @@ class StatePanel(Panel):
             h.addWidget(ctl, 1)
             form.addRow(name.replace("_", " "), holder)
             self.rows[name] = (over, ctl)
+            if name == "blend_dst":
+                form.addRow("blend preset", self._blend_presets())
             if name in VIEW_MENU:
                 note = note_label()
                 note.setStyleSheet("color: #a04000; font-size: 90%;")
@@ -74,6 +79,28 @@ class StatePanel(Panel):
             self.add(box, "Scene settings", "saved with the scene; a Render state node overrides "
                      "them for its subtree")
         self.finish()
+
+    def _blend_presets(self) -> Combo:
+        combo = self.blend_preset = Combo(6)
+        combo.addItem("choose...")
+        for label in BLEND_PRESETS:
+            combo.addItem(label)
+        combo.setToolTip("set blend and glBlendFunc's two factors together")
+        combo.activated.connect(self._preset)
+        return combo
+
+    def _preset(self, index: int) -> None:
+        self.blend_preset.setCurrentIndex(0)
+        if index <= 0:
+            return
+        label = list(BLEND_PRESETS)[index - 1]
+        src, dst = BLEND_PRESETS[label]
+        values = {"blend": (src, dst) != ("one", "zero"), "blend_src": src, "blend_dst": dst}
+        if self.node is None:
+            self.guard(lambda: self.editor.set_settings(values))
+        else:
+            text = f"Set {self.node.name} blending: {label.split(' (')[0]}"
+            self.guard(lambda: self.editor.set_fields(self.node, values, text))
 
     def _set(self, name, value, key):
         if self.node is None:
