@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+from . import examples_blend as bl
 from . import examples_texture as tx
 from . import math as fm
 from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
@@ -317,6 +318,8 @@ EXAMPLES = {
                       "gluBuild2DMipmaps"),
     "textured-model": Example("A textured model: per-vertex texture coordinates and its own texture",
                               tx.example_textured_model, _TEXTURE, "", "glTexCoord2d"),
+    "blend": Example("Translucent spheres, a glass pane and a cut-out: glBlendFunc, back to front",
+                     bl.example_blend, "2.6.1 The Painter's Algorithm and BSP", "", "glColor4f"),
 }
 
 

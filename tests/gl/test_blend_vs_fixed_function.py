@@ -255,3 +255,18 @@ def test_translucent_with_depth_writes_off_and_opaque_in_front(draw, draw_legacy
     _at(root, (0.0, -0.6, 1.2), Geometry("cube", "block", params={"size": 0.7}))
     _compare(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ))
     _compare(draw(scene, BEHIND, PROJ), draw_legacy(scene, BEHIND, PROJ))
+
+
+def test_the_blend_example_matches_fixed_function(draw, draw_legacy):
+    from renderer.examples import build_example
+
+    scene = build_example("blend")
+    _compare(draw(scene), draw_legacy(scene))
+    reversed_scene = build_example("blend")
+    g2 = next(n for n in reversed_scene.nodes if n.kind == "render_state" and n.blend)
+    kids = list(g2.children)
+    for k in kids:
+        g2.remove_child(k)
+    for k in reversed(kids):
+        g2.add_child(k)
+    assert np.array_equal(draw(reversed_scene), draw(scene))  # the tree order does not matter
