@@ -143,16 +143,22 @@ def _selected(g, marks) -> np.ndarray:
 
 def _upload_in_order(frame: Frame, g, order: np.ndarray) -> int:
     """Fill ``g``'s instance buffer in ``order`` unless it already holds exactly that; returns
-    how many instances were uploaded."""
+    how many instances were uploaded.  The instance data in tree order (and whether the
+    instances are rigid) is kept while the matrices and instances stay the same, so a new
+    order alone (the camera moved) is a permutation and an upload."""
     cache = frame.cache
     ib = frame.gpu.instance_buffer(g)
-    stamp = (cache.world_version, g.content_key(), order.tobytes())
+    made = (cache.world_version, g.content_key())
+    stamp = made + (order.tobytes(),)
     if ib.stamp == stamp and ib.count == len(g.instances):
         g.rigid = not ib.normals
         return 0
-    g.rigid = "normal" not in g.program.layout or g.rigid_normals(cache.world)
-    data = g.instance_data(cache.world, with_normals=not g.rigid)
-    ib.upload(data[order], normals=not g.rigid, layered=bool(g.textures))
+    c = g.__dict__.get("_unsorted")
+    if c is None or c[0] != made:
+        rigid = "normal" not in g.program.layout or g.rigid_normals(cache.world)
+        c = g._unsorted = (made, rigid, g.instance_data(cache.world, with_normals=not rigid))
+    g.rigid = c[1]
+    ib.upload(c[2][order], normals=not g.rigid, layered=bool(g.textures))
     ib.stamp = stamp
     return len(g.instances)
 
