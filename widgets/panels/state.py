@@ -24,6 +24,21 @@ VIEW_MENU = {"polygon_mode": "Polygon mode", "shading": "Shading", "cull": "Cull
              "depth_test": "Depth test"}
 
 
+# what the blending rows do, on their controls' tooltips
+TIPS = {
+    "blend": "on: the subtree is transparent, drawn after the opaque objects, farthest first; "
+             "its alpha is the material's diffuse alpha when lit, the colour's when not, times "
+             "the texture's (as OpenGL)",
+    "blend_src": "glBlendFunc's source factor (what the fragment's colour is multiplied by)",
+    "blend_dst": "glBlendFunc's destination factor (what the colour already there is multiplied by)",
+    "blend_color": "glBlendColor: the constant the constant_* factors read",
+    "alpha_test": "glAlphaFunc: fragments whose alpha fails 'alpha FUNC reference' are discarded "
+                  "(always: the test is off)",
+    "alpha_ref": "glAlphaFunc's reference, 0 to 1",
+    "depth_write": "glDepthMask: off, the subtree is depth-tested but leaves the depth buffer as it was",
+}
+
+
 def _shown(v) -> str:
     if isinstance(v, bool):
         return "on" if v else "off"
@@ -60,6 +75,8 @@ class StatePanel(Panel):
                 h.addWidget(over)
             ctl = control_for(check, optional=node is not None, name=name)
             ctl.edited.connect(lambda v, k, n=name: self._set(n, v, k))
+            if name in TIPS:
+                ctl.setToolTip(TIPS[name])
             h.addWidget(ctl, 1)
             form.addRow(name.replace("_", " "), holder)
             self.rows[name] = (over, ctl)
