@@ -24,16 +24,31 @@ def _glass(win):
     return rs
 
 
+def _grab(win):
+    """The viewport's colour buffer as the window shows it: RGB, its alpha ignored.  (Qt marks
+    the grab premultiplied; a blended pixel's alpha is below its colour, so converting the image
+    would divide by alpha and wrap; the pixels are reinterpreted instead.)"""
+    from PySide6.QtGui import QImage
+
+    win.viewport.repaint()
+    img = win.viewport.grabFramebuffer().convertToFormat(QImage.Format_ARGB32_Premultiplied)
+    raw = QImage(img.constBits(), img.width(), img.height(), img.bytesPerLine(), QImage.Format_RGB32)
+    rgb = raw.convertToFormat(QImage.Format_RGB888)
+    h, w = rgb.height(), rgb.width()
+    return np.frombuffer(rgb.constBits(), np.uint8).reshape(h, rgb.bytesPerLine())[:, :w * 3].reshape(
+        h, w, 3).copy()
+
+
 def _changed(a, b):
     return (np.abs(a.astype(int) - b.astype(int)).max(axis=2) > 12).mean()
 
 
-def test_blend_set_in_the_inspector_and_undone(qtbot, win, grab):
+def test_blend_set_in_the_inspector_and_undone(qtbot, win):
     rs = _glass(win)
     qtbot.wait(20)
     panel = win.inspector.panel
     assert panel.node is rs
-    opaque = grab(win)
+    opaque = _grab(win)
     blend_box = panel.rows["blend"][1].check
     assert rs.blend is None
     blend_box.click()  # (inherit) -> on
@@ -42,14 +57,20 @@ def test_blend_set_in_the_inspector_and_undone(qtbot, win, grab):
     stack = win.doc.undo_stack
     assert "Glass state" in stack.text(stack.count() - 1)
     # on with OpenGL's factors (one, zero) the ball still looks opaque: it is drawn last, though
-    assert _changed(grab(win), opaque) < 0.002
+    assert _changed(_grab(win), opaque) < 0.002
     panel.blend_preset.activated.emit(_preset("translucent (src alpha, 1 - src alpha)"))
     qtbot.wait(20)
     assert (rs.blend_src, rs.blend_dst) == ("src_alpha", "one_minus_src_alpha")
     assert panel.rows["blend_src"][1].combo.currentText() == "src alpha"  # the rows refreshed
     assert "blending: translucent" in stack.text(stack.count() - 1)
-    see_through = grab(win)
+    see_through = _grab(win)
     assert _changed(see_through, opaque) > 0.02
+    o, t = opaque.astype(int), see_through.astype(int)
+    red = (o[..., 0] > o[..., 1] + 60) & (o[..., 0] > o[..., 2] + 60)  # the opaque red ball
+    assert red.mean() > 0.02
+    dominance = lambda im: (im[..., 0] - im[..., 1:].max(axis=2))[red].mean()  # noqa: E731
+    assert dominance(t) < 0.7 * dominance(o)  # 30% red over what is behind: far less red
+    assert (np.abs(t - o).max(axis=2)[~red] > 12).mean() < 0.01  # only the ball changed
     stack.undo()  # the preset, one step
     qtbot.wait(20)
     assert (rs.blend, rs.blend_src, rs.blend_dst) == (True, None, None)
@@ -57,11 +78,11 @@ def test_blend_set_in_the_inspector_and_undone(qtbot, win, grab):
     qtbot.wait(20)
     assert rs.blend is None
     assert win.inspector.panel.rows["blend"][1].check.checkState().name == "PartiallyChecked"
-    assert _changed(grab(win), opaque) < 0.002
+    assert _changed(_grab(win), opaque) < 0.002
     stack.redo()
     stack.redo()
     qtbot.wait(20)
-    assert _changed(grab(win), see_through) < 0.002
+    assert _changed(_grab(win), see_through) < 0.002
 
 
 def test_scene_settings_offer_the_blend_fields_and_presets(qtbot, win):
