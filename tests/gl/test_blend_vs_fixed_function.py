@@ -270,3 +270,25 @@ def test_the_blend_example_matches_fixed_function(draw, draw_legacy):
     for k in reversed(kids):
         g2.add_child(k)
     assert np.array_equal(draw(reversed_scene), draw(scene))  # the tree order does not matter
+
+
+@pytest.mark.parametrize("shading", ["gouraud", "flat"])
+def test_vertex_alpha_blends(draw, draw_legacy, shading):
+    scene, _ = _alpha_ramp_quad(**TRANSLUCENT)
+    scene.settings.shading = shading
+    _compare(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ))
+
+
+@pytest.mark.parametrize("shading", ["gouraud", "flat"])
+def test_colour_material_takes_the_colours_alpha(draw, draw_legacy, shading):
+    """With GL_COLOR_MATERIAL (ambient and diffuse) the diffuse alpha is the colour's."""
+    scene, root = _scene(lighting=True)
+    scene.settings.shading = shading
+    _at(root, (-0.6, 0.2, -1.5), Geometry("cube", "box", params={"size": 1.6}))
+    rs = root.add_child(RenderState("glass", color_material=True, two_sided=True, **TRANSLUCENT))
+    _at(rs, (0.5, 0.0, 0.0), _ball((0.9, 0.4, 0.1, 0.35)))
+    _at(rs, (-0.7, -0.6, 1.0), _ball((0.2, 0.4, 0.9, 0.6), radius=0.6))
+    ours = draw(scene, VIEW, PROJ)
+    _compare(ours, draw_legacy(scene, VIEW, PROJ))
+    rs.blend = False
+    assert (np.abs(draw(scene, VIEW, PROJ) - ours).max(axis=2) > 10).mean() > 0.02
