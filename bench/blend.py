@@ -3,7 +3,9 @@
 ``python -m bench.blend [S1 S3] [--frames N]``.  The translucent variant puts the bench's
 RenderState on ``blend`` (src alpha, 1 - src alpha) and gives every cube alpha 0.5, so all
 10,000 (S1) or 1,000 (S3) instances are one transparent draw group sorted back to front each
-frame (``renderer.gl.passes.TransparentPass``).  Three camera cases:
+frame (``renderer.gl.passes.TransparentPass``); "two interleaved groups" makes every other
+cube another mesh, so the back-to-front order alternates between two groups (a draw call per
+run of one group: the worst case).  Camera cases:
 
 * still: the camera does not move (the order is made each frame, nothing is uploaded);
 * orbit: the camera turns 2 degrees about the scene each frame (the order changes: the
@@ -33,14 +35,16 @@ from . import frustum_scene
 from .scenes import HEIGHT, LIGHT_DIR, WIDTH, BenchScene
 
 
-def _scene(bs, translucent: bool):
+def _scene(bs, translucent: bool, mixed: bool = False):
     scene, transforms = frustum_scene.build(bs, LIGHT_DIR)
     if translucent:
         state = next(n for n in scene.nodes if n.kind == "render_state")
         state.set_fields(blend=True, blend_src="src_alpha", blend_dst="one_minus_src_alpha")
-        for n in scene.nodes:
-            if n.kind == "geometry":
-                n.color = (*n.color[:3], 0.5)
+        geos = [n for n in scene.nodes if n.kind == "geometry"]
+        for i, n in enumerate(geos):
+            n.color = (*n.color[:3], 0.5)
+            if mixed and i % 2:  # another mesh: a second group, interleaved in depth
+                n.set_params(size=0.999)
     return scene, transforms
 
 
@@ -55,18 +59,20 @@ def _orbit(bs, frame: int):
 class _Variant:
     """One (scene, camera) case with its own scene and ``Renderer``; a call draws frame ``i``."""
 
-    def __init__(self, bs, translucent: bool, moving: bool):
+    def __init__(self, bs, translucent: bool, moving: bool, mixed: bool = False):
         self.bs, self.moving = bs, moving
-        self.scene, transforms = _scene(bs, translucent)
+        self.scene, transforms = _scene(bs, translucent, mixed)
         self.batch = self.scene.transform_batch(transforms) if bs.animated else None
         self.r = Renderer()
-        self.uploads = []
+        self.uploads, self.draws = [], []
 
     def __call__(self, i: int) -> None:
         if self.batch is not None:
             self.batch.set(self.bs.matrices_at(i))
         view, proj = _orbit(self.bs, i) if self.moving else self.bs.camera()[:2]
-        self.uploads.append(self.r.render(self.scene, view, proj).uploaded_instances)
+        st = self.r.render(self.scene, view, proj)
+        self.uploads.append(st.uploaded_instances)
+        self.draws.append(st.draw_calls)
 
 
 def _interleaved(fns, frames: int, warmup: int = 3) -> list[float]:
@@ -92,11 +98,12 @@ def _interleaved(fns, frames: int, warmup: int = 3) -> list[float]:
 def run_scene(key: str, frames: int) -> dict:
     bs = BenchScene(key)
     out = {"scene": key, "instances": bs.n}
-    cases = {(name, cam): _Variant(bs, name == "translucent", cam == "orbit")
-             for name in ("opaque", "translucent") for cam in ("still", "orbit")}
+    cases = {(name, cam): _Variant(bs, name != "opaque", cam == "orbit", name == "mixed")
+             for name in ("opaque", "translucent", "mixed") for cam in ("still", "orbit")}
     for (name, cam), ms in zip(cases, _interleaved(list(cases.values()), frames), strict=True):
         out[f"{name}_{cam}_ms"] = ms
         out[f"{name}_{cam}_uploads"] = statistics.median(cases[name, cam].uploads[-frames:])
+        out[f"{name}_{cam}_draws"] = statistics.median(cases[name, cam].draws[-frames:])
     scene = cases["translucent", "orbit"].scene
     rl = build_render_list(scene)
     cpu = []
@@ -127,7 +134,8 @@ def main(argv=None) -> list[dict]:
               f"{res['translucent_still_ms']:.1f} still ({res['translucent_still_uploads']:,.0f} "
               f"instances uploaded/frame), {res['translucent_orbit_ms']:.1f} orbiting "
               f"({res['translucent_orbit_uploads']:,.0f} uploaded); back-to-front order alone "
-              f"{res['order_ms']:.2f} ms")
+              f"{res['order_ms']:.2f} ms; two interleaved groups {res['mixed_still_ms']:.1f} still, "
+              f"{res['mixed_orbit_ms']:.1f} orbiting ({res['mixed_still_draws']:,.0f} draw calls)")
     ctx.release()
     return out
 

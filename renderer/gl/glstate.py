@@ -62,8 +62,8 @@ class StateTracker:
             GL.glPointSize(st["point_size"])
         if c.get("line_width") != st["line_width"]:
             GL.glLineWidth(min(st["line_width"], self.max_line_width))
-        blend = st.get("blend", False)
-        if c.get("blend", False) != blend:
+        blend = st.get("blend", False)  # (after reset, unknown: set once whatever GL was left with)
+        if c.get("blend") != blend:
             (GL.glEnable if blend else GL.glDisable)(GL.GL_BLEND)
         if blend:
             func = (st["blend_src"], st["blend_dst"])
@@ -72,7 +72,7 @@ class StateTracker:
             if c.get("blend_color") != st["blend_color"]:
                 GL.glBlendColor(*st["blend_color"])
         depth_write = st.get("depth_write", True)
-        if c.get("depth_write", True) != depth_write:
+        if c.get("depth_write") != depth_write:
             GL.glDepthMask(GL.GL_TRUE if depth_write else GL.GL_FALSE)
         if not blend:  # the factors and colour stay as GL has them: remember those
             st = {**st, **{k: c.get(k) for k in ("blend_src", "blend_dst", "blend_color")}}

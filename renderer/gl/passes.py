@@ -19,7 +19,12 @@ that order, so the draws are runs of consecutive instances (one instanced call p
 ends where the next farther instance belongs to another group, or where the selection
 changes); the buffer is re-uploaded only when the order or the instances changed, so a
 camera that does not move (or moves without changing the order) uploads nothing.  The
-renderer's own upload leaves these groups to this pass.
+renderer's own upload leaves these groups to this pass.  Where groups interleave in depth a
+group is drawn in many runs: going back to a group rebinds its uniforms only when its program
+(or, for a texture, the texture unit) served a group with other uniform inputs since (another
+material, state, lights or texture: ``_inputs``), and a run starts at its
+first instance with ``glDrawElementsInstancedBaseInstance`` where the context has it (OpenGL
+4.2; llvmpipe's 4.5 does), else by re-pointing the instance attributes (3.3).
 """
 
 from __future__ import annotations
@@ -100,32 +105,66 @@ class TransparentPass(Pass):
     """The groups with blending on, after the opaque ones, farthest instance first."""
 
     name = "transparent"
+    base_instance = None  # glDrawElementsInstancedBaseInstance usable (found on the first run)
 
     def run(self, frame: Frame) -> None:
         groups = frame.render_list.transparent
         if not groups:
             return
+        if self.base_instance is None:
+            self.base_instance = _has_base_instance()
         stats, cache = frame.stats, frame.cache
         flags = [_selected(g, frame.marks) for g in groups] if frame.marking else None
         orders, runs = back_to_front(groups, cache.world, frame.view, cache.world_version, flags)
         for g, order in zip(groups, orders, strict=True):
             stats.uploaded_instances += _upload_in_order(frame, g, order)
-        current, drawn = None, None
+        current, drawn, holds, textured = None, None, {}, None
+        base = self.base_instance
         for gi, first, n, flag in runs:
             g = groups[gi]
             if g is not drawn:
-                current, ib, va, prim, count = _setup(frame, g, current)
+                prog = frame.programs.get(g.frame_program(frame.world_space))
+                inputs = _inputs(g)
+                bind = holds.get(prog.id) != inputs or (g.texture is not None and textured != inputs)
+                current, ib, va, prim, count = _setup(frame, g, current, bind)
+                holds[prog.id] = inputs
+                textured = inputs if g.texture is not None else textured
                 drawn = g
+                if base:
+                    va.point(ib, 0)
             if frame.marking:
                 GL.glStencilFunc(GL.GL_ALWAYS, int(flag), 0xFF)
-            va.point(ib, first)
-            GL.glDrawElementsInstanced(prim, count, GL.GL_UNSIGNED_INT, None, n)
+            if base:
+                GL.glDrawElementsInstancedBaseInstance(prim, count, GL.GL_UNSIGNED_INT, None, n, first)
+            else:
+                va.point(ib, first)
+                GL.glDrawElementsInstanced(prim, count, GL.GL_UNSIGNED_INT, None, n)
             stats.draw_calls += 1
         for g in groups:
             stats.instances += len(g.instances)
             stats.triangles += g.mesh.triangle_count * len(g.instances)
         GL.glBindVertexArray(0)
         GL.glUseProgram(0)
+
+
+def _inputs(g) -> tuple:
+    """What the features' ``bind`` of ``g`` reads (besides the frame): two groups of one program
+    with equal inputs set the same uniforms and textures."""
+    c = g.__dict__.get("_inputs")
+    if c is None:
+        c = g._inputs = (id(g.material_node), tuple(map(id, g.state_nodes)), g.state, g.lights,
+                         id(g.texture), tuple(map(id, g.textures)), g.texture_instance,
+                         id(g.settings_node), tuple(sorted(g.display.items())))
+    return c
+
+
+def _has_base_instance() -> bool:
+    """The context draws instanced from a base instance (OpenGL 4.2 or ARB_base_instance)."""
+    try:
+        version = (int(GL.glGetIntegerv(GL.GL_MAJOR_VERSION)), int(GL.glGetIntegerv(GL.GL_MINOR_VERSION)))
+        return version >= (4, 2) and bool(GL.glDrawElementsInstancedBaseInstance)
+    except Exception:  # (an old context, or PyOpenGL without the entry point)
+        return False
 
 
 def _selected(g, marks) -> np.ndarray:
@@ -163,17 +202,19 @@ def _upload_in_order(frame: Frame, g, order: np.ndarray) -> int:
     return len(g.instances)
 
 
-def _setup(frame: Frame, g, current):
+def _setup(frame: Frame, g, current, bind: bool = True):
     """Make ``g`` drawable: its program (frame uniforms set once per frame), its features'
-    uniforms, its fixed-function state, its VAO and index buffer.  Returns
-    ``(program, instance buffer, vertex array, primitive, index count)``."""
+    uniforms (unless ``bind`` is False: the program still holds ``g``'s), its fixed-function
+    state, its VAO and index buffer.  Returns ``(program, instance buffer, vertex array,
+    primitive, index count)``."""
     prog = frame.programs.get(g.frame_program(frame.world_space))
     if prog is not current:
         GL.glUseProgram(prog.id)
         if prog.frame_set != frame.number:
             _frame_uniforms(prog, frame)
-    for feature, _k in g.program.features():
-        feature.bind(prog, g, frame)
+    if bind:
+        for feature, _k in g.program.features():
+            feature.bind(prog, g, frame)
     st = g.uniform_state()
     frame.state.set(st)
     ib = frame.gpu.instance_buffer(g)

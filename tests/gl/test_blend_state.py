@@ -105,3 +105,34 @@ def test_selected_transparent_instances_are_outlined(core_gl, renderer, draw):
     assert xs.mean() > 110  # round the right-hand ball (x = +0.9), not the left one
     same = ~ring
     assert (np.abs(img - plain).max(axis=2)[same] <= 1).mean() > 0.999  # nothing else changed
+
+
+def test_runs_draw_alike_with_and_without_base_instance(draw, draw_legacy, renderer):
+    """Three groups interleaved in depth (many runs): OpenGL 4.2's base instance and 3.3's
+    re-pointed attributes give the same pixels, and going back to a group draws it right."""
+    root = Group("root")
+    scene = Scene(root)
+    scene.settings.lighting = False
+    rs = root.add_child(RenderState("glass", blend=True, blend_src="src_alpha",
+                                    blend_dst="one_minus_src_alpha"))
+    kinds = [("sphere", {"slices": 12, "stacks": 8}), ("cube", {}), ("icosahedron", {})]
+    for i in range(24):
+        prim, params = kinds[i % 3]
+        rs.add_child(Transform(translation=((i % 5) * 0.4 - 0.8, (i % 4) * 0.3 - 0.5, 2.0 - i * 0.2))
+                     ).add_child(Geometry(prim, params={**params}, color=((i * 37 % 10) / 10, 0.5,
+                                                                          (i % 3) / 2, 0.4)))
+    (tp,) = [p for p in renderer.passes if p.name == "transparent"]
+    assert tp.base_instance in (None, True, False)
+    saved = tp.base_instance
+    try:
+        tp.base_instance = False
+        old = draw(scene, VIEW, PROJ)
+        assert draw.stats.draw_calls >= 20  # the order alternates between the groups
+        tp.base_instance = None  # found again: what the context has
+        new = draw(scene, VIEW, PROJ)
+    finally:
+        tp.base_instance = saved
+    assert np.array_equal(old, new)
+    from test_vs_fixed_function import _compare
+
+    _compare(new, draw_legacy(scene, VIEW, PROJ))
