@@ -37,7 +37,8 @@ RENDERER_LAYERS = (
     # the GL backend and the headless context it runs in | the Qt-free parts of the viewport and
     # the CLI (view fitting, orbit camera, overlay geometry, the example scenes, the texture
     # debug legend drawn into a CLI image), which need no GL
-    (("gl", "offscreen"), ("view", "camera", "overlay", "examples", "examples_texture", "legend")),
+    (("gl", "offscreen"), ("view", "camera", "overlay", "examples", "examples_texture", "examples_blend",
+                           "legend")),
 )
 
 # (importing module prefix, imported module prefix): why it is allowed
