@@ -292,3 +292,14 @@ def test_colour_material_takes_the_colours_alpha(draw, draw_legacy, shading):
     _compare(ours, draw_legacy(scene, VIEW, PROJ))
     rs.blend = False
     assert (np.abs(draw(scene, VIEW, PROJ) - ours).max(axis=2) > 10).mean() > 0.02
+
+
+@pytest.mark.parametrize("view", [VIEW, BEHIND], ids=["front", "behind"])
+def test_orthographic_and_a_scaled_view_sort_by_eye_z_too(draw, draw_legacy, view):
+    """An orthographic projection, and a view with a non-uniform scale in it (not rigid: lighting
+    in eye space), order by eye z as the perspective case does."""
+    scene = _pair(True, one_group=False)
+    ortho = fm.ortho(-3, 3, -3, 3, 1, 20)
+    _compare(draw(scene, view, ortho), draw_legacy(scene, view, ortho))
+    squashed = fm.scale(1.2, 0.8, 1.0) @ view
+    _compare(draw(scene, squashed, PROJ), draw_legacy(scene, squashed, PROJ))
