@@ -29,9 +29,10 @@ from .cullset import cull_orders
 from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
 from .features.texture import stale as texture_stale
+from .glstate import StateTracker
 from .outline import OutlinePass, partition
 from .painter import HIDDEN_SURFACE, PainterPass
-from .passes import Frame, MainPass
+from .passes import Frame, MainPass, TransparentPass
 from .program import ProgramCache
 from .renderlist import build_render_list
 from .resources import GpuCache
@@ -84,51 +85,6 @@ def check_context() -> str:
     return version
 
 
-_CULL = {"back": GL.GL_BACK, "front": GL.GL_FRONT, "front_and_back": GL.GL_FRONT_AND_BACK}
-_POLY = {"fill": GL.GL_FILL, "line": GL.GL_LINE, "point": GL.GL_POINT}
-
-
-class _StateTracker:
-    """Fixed-function state with redundant calls filtered out.
-
-    Line widths above 1 are clamped to what the context allows: a forward-compatible core
-    context (what Qt asks for by default) accepts only 1.0."""
-
-    def __init__(self):
-        self.cur: dict = {}
-        flags = int(GL.glGetIntegerv(GL.GL_CONTEXT_FLAGS))
-        if flags & GL.GL_CONTEXT_FLAG_FORWARD_COMPATIBLE_BIT:
-            self.max_line_width = 1.0
-        else:
-            rng = np.asarray(GL.glGetFloatv(GL.GL_ALIASED_LINE_WIDTH_RANGE)).ravel()
-            self.max_line_width = float(rng[-1])
-
-    def set(self, st: dict) -> None:
-        c = self.cur
-        if c.get("cull") != st["cull"]:
-            if st["cull"] == "none":
-                GL.glDisable(GL.GL_CULL_FACE)
-            else:
-                GL.glEnable(GL.GL_CULL_FACE)
-                GL.glCullFace(_CULL[st["cull"]])
-        if c.get("depth_test") != st["depth_test"]:
-            (GL.glEnable if st["depth_test"] else GL.glDisable)(GL.GL_DEPTH_TEST)
-        if c.get("polygon_mode") != st["polygon_mode"]:
-            GL.glPolygonMode(GL.GL_FRONT_AND_BACK, _POLY[st["polygon_mode"]])
-        if c.get("point_size") != st["point_size"]:
-            GL.glPointSize(st["point_size"])
-        if c.get("line_width") != st["line_width"]:
-            GL.glLineWidth(min(st["line_width"], self.max_line_width))
-        self.cur = st
-
-    def reset(self) -> None:
-        GL.glDisable(GL.GL_CULL_FACE)
-        GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
-        GL.glPointSize(1.0)
-        GL.glLineWidth(1.0)
-        self.cur = {}
-
-
 def _is_rigid(m: np.ndarray) -> bool:
     """A rotation plus a translation: lighting in world space then equals OpenGL's eye space."""
     r = m[:3, :3]
@@ -159,9 +115,9 @@ class Renderer:
         self._lists: dict[int, list] = {}
         self._outline = None
         self._frame = 0
-        self._state = _StateTracker()
+        self._state = StateTracker()
         self.stats = FrameStats()
-        self.passes = [MainPass()]  # run in order every frame (renderer.gl.passes)
+        self.passes = [MainPass(), TransparentPass()]  # run in order every frame (renderer.gl.passes)
         self._painters: dict[str, PainterPass] = {}  # hidden_surface -> the pass replacing main
         self._depth_views = {m: DepthViewPass(m) for m in DEPTH_VIEWS[1:]}
         self._culled: dict[int, tuple] = {}  # scene serial -> (key, CullResult)
@@ -232,7 +188,7 @@ class Renderer:
                 if cull_viewproj is None else np.asarray(cull_viewproj, dtype=np.float64)
             res = self._cull(scene, vp, stats)
             if res is not None and stats.culled_geometry:
-                marks = cull_orders(rl.groups, res.drawn, marks)
+                marks = cull_orders(rl.opaque, res.drawn, marks)  # (the transparent pass draws all)
                 drawn_key = np.packbits(res.drawn).tobytes()
         if reorder or entry[3] != cache.world_version or entry[6] != drawn_key:
             entry[3], entry[6] = cache.world_version, drawn_key
@@ -307,7 +263,8 @@ class Renderer:
             if painter is None:
                 self._painters.clear()  # one painter at a time: they share the GPU copies
                 painter = self._painters[hidden_surface] = PainterPass(hidden_surface)
-            passes = [painter, *self.passes[1:]]
+            # the painter paints opaque and translucent polygons alike, far to near
+            passes = [painter, *(p for p in self.passes if not isinstance(p, (MainPass, TransparentPass)))]
         if depth_view != "off":
             passes.append(self._depth_views[depth_view])
         return passes
@@ -316,7 +273,7 @@ class Renderer:
         """Upload the instance data of each group whose matrices, instances, colours or
         selection order changed since its buffer was last filled; returns how many instances."""
         n = 0
-        for g in rl.groups:
+        for g in rl.opaque:  # (the transparent pass fills its groups' buffers back to front)
             ib = self.gpu.instance_buffer(g)
             order = marks.get(id(g), (None, 0))[0]
             stamp = (cache.world_version, g.content_key(), None if order is None else order.tobytes())

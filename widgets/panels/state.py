@@ -1,6 +1,8 @@
 """The RenderState panel (each field set or inherited) and, with ``node=None``, the scene
 settings.  Where the View menu overrides a field (shading, polygon mode, culling, depth test)
 for display, the row says so: the scene keeps its own value, the viewport shows the override.
+Below the blend factors a "blend preset" menu sets blending and both factors in one step
+(``renderer.scene.state.BLEND_PRESETS``: translucent, additive, ...; "off" turns blending off).
 """
 
 from __future__ import annotations
@@ -8,9 +10,10 @@ from __future__ import annotations
 from PySide6.QtWidgets import QHBoxLayout, QWidget
 
 from renderer.scene import STATE_FIELDS
-from renderer.scene.state import STATE_DEFAULTS
+from renderer.scene.state import BLEND_PRESETS, STATE_DEFAULTS
 
 from ..controls import BoolEdit, control_for
+from ..inputs import Combo
 from ..inspector import FieldsPanel, compact_form
 from .base import Panel, note_label
 
@@ -19,6 +22,21 @@ __all__ = ["StatePanel", "VIEW_MENU"]
 # render-state fields the View menu can override, and the menu that does it
 VIEW_MENU = {"polygon_mode": "Polygon mode", "shading": "Shading", "cull": "Culling",
              "depth_test": "Depth test"}
+
+
+# what the blending rows do, on their controls' tooltips
+TIPS = {
+    "blend": "on: the subtree is transparent, drawn after the opaque objects, farthest first; "
+             "its alpha is the material's diffuse alpha when lit, the colour's when not, times "
+             "the texture's (as OpenGL)",
+    "blend_src": "glBlendFunc's source factor (what the fragment's colour is multiplied by)",
+    "blend_dst": "glBlendFunc's destination factor (what the colour already there is multiplied by)",
+    "blend_color": "glBlendColor: the constant the constant_* factors read",
+    "alpha_test": "glAlphaFunc: fragments whose alpha fails 'alpha FUNC reference' are discarded "
+                  "(always: the test is off)",
+    "alpha_ref": "glAlphaFunc's reference, 0 to 1",
+    "depth_write": "glDepthMask: off, the subtree is depth-tested but leaves the depth buffer as it was",
+}
 
 
 def _shown(v) -> str:
@@ -57,9 +75,13 @@ class StatePanel(Panel):
                 h.addWidget(over)
             ctl = control_for(check, optional=node is not None, name=name)
             ctl.edited.connect(lambda v, k, n=name: self._set(n, v, k))
+            if name in TIPS:
+                ctl.setToolTip(TIPS[name])
             h.addWidget(ctl, 1)
             form.addRow(name.replace("_", " "), holder)
             self.rows[name] = (over, ctl)
+            if name == "blend_dst":
+                form.addRow("blend preset", self._blend_presets())
             if name in VIEW_MENU:
                 note = note_label()
                 note.setStyleSheet("color: #a04000; font-size: 90%;")
@@ -74,6 +96,28 @@ class StatePanel(Panel):
             self.add(box, "Scene settings", "saved with the scene; a Render state node overrides "
                      "them for its subtree")
         self.finish()
+
+    def _blend_presets(self) -> Combo:
+        combo = self.blend_preset = Combo(6)
+        combo.addItem("choose...")
+        for label in BLEND_PRESETS:
+            combo.addItem(label)
+        combo.setToolTip("set blend and glBlendFunc's two factors together")
+        combo.activated.connect(self._preset)
+        return combo
+
+    def _preset(self, index: int) -> None:
+        self.blend_preset.setCurrentIndex(0)
+        if index <= 0:
+            return
+        label = list(BLEND_PRESETS)[index - 1]
+        src, dst = BLEND_PRESETS[label]
+        values = {"blend": (src, dst) != ("one", "zero"), "blend_src": src, "blend_dst": dst}
+        if self.node is None:
+            self.guard(lambda: self.editor.set_settings(values))
+        else:
+            text = f"Set {self.node.name} blending: {label.split(' (')[0]}"
+            self.guard(lambda: self.editor.set_fields(self.node, values, text))
 
     def _set(self, name, value, key):
         if self.node is None:
