@@ -1,6 +1,6 @@
 """``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
 
-from . import bsp, csg, edits, load, render, selection, spatial, transforms
+from . import blend, bsp, csg, edits, load, render, selection, spatial, transforms
 
 transforms.main([])
 load.main([])
@@ -10,3 +10,4 @@ edits.main([])
 spatial.main([])
 csg.main([])
 bsp.main([])
+blend.main([])

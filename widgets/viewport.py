@@ -59,6 +59,18 @@ HINT_TEXT = (
 )
 
 
+def opaque_image(img):
+    """The colour buffer as the window shows it: RGB, its alpha ignored.  Qt takes a
+    framebuffer's pixels as premultiplied; where blending left a pixel's alpha below its
+    colour, converting or saving the image would divide by that alpha (washed out, see-through
+    screenshots)."""
+    from PySide6.QtGui import QImage
+
+    img = img.convertToFormat(QImage.Format_ARGB32_Premultiplied)
+    raw = QImage(img.constBits(), img.width(), img.height(), img.bytesPerLine(), QImage.Format_RGB32)
+    return raw.convertToFormat(QImage.Format_RGB888)  # (a copy: raw borrows img's memory)
+
+
 def surface_format() -> QSurfaceFormat:
     fmt = QSurfaceFormat()
     fmt.setVersion(3, 3)
@@ -356,7 +368,7 @@ class Viewport(QOpenGLWidget):
                     self.camera.projection_matrix(width / height, self.scene.bounds()),
                 )
             self.renderer.render(self.scene, view, proj, overrides=self.overrides, time=self.clock())
-            img = fbo.toImage()
+            img = opaque_image(fbo.toImage())
             fbo.release()
         finally:
             self.doneCurrent()

@@ -60,9 +60,10 @@ def win(qtbot, monkeypatch):
 
 def frame(win):
     """The viewport's current image as an (h, w, 3) uint8 array."""
+    from widgets.viewport import opaque_image
+
     win.viewport.repaint()
-    img = win.viewport.grabFramebuffer().convertToFormat(
-        __import__("PySide6.QtGui", fromlist=["QImage"]).QImage.Format_RGB888)
+    img = opaque_image(win.viewport.grabFramebuffer())  # (alpha ignored, as on screen)
     w, h = img.width(), img.height()
     raw = np.frombuffer(img.constBits(), np.uint8).reshape(h, img.bytesPerLine())
     return raw[:, : w * 3].reshape(h, w, 3).copy()  # copy: the QImage's memory goes with it

@@ -55,3 +55,22 @@ def test_depth_buffer_view_shows_near_dark_and_far_light(qtbot, win, grab):
     win.actions["depth_view_off"].trigger()
     colour = grab(win).astype(np.int16)
     assert (np.abs(colour[..., 0] - colour[..., 2]) > 20).mean() > 0.05
+
+
+def test_a_screenshot_of_translucent_objects_is_what_the_window_shows(qtbot, win, tmp_path):
+    """Saved screenshots of blended pixels came out see-through and washed out: Qt took the
+    framebuffer's alpha as premultiplied and divided by it."""
+    from PIL import Image
+
+    from app.cli import render_to_file
+    from renderer.examples import build_example
+
+    win.open_example("blend")
+    qtbot.waitUntil(lambda: win.viewport.last_stats is not None)
+    shot = tmp_path / "shot.png"
+    assert win.viewport.screenshot(320, 240).save(str(shot))
+    got = np.asarray(Image.open(shot).convert("RGBA")).astype(np.int16)
+    assert (got[..., 3] == 255).all()
+    render_to_file(build_example("blend"), tmp_path / "cli.png", (320, 240))
+    want = np.asarray(Image.open(tmp_path / "cli.png").convert("RGB")).astype(np.int16)
+    assert (np.abs(got[..., :3] - want).max(axis=2) > 8).mean() < 0.01
