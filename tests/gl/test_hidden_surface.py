@@ -161,3 +161,35 @@ def test_lines_are_painted_first_and_polygons_over_them(shoot):
     mid = SIZE // 2
     assert z[mid, mid, 1] > 200  # the z-buffer shows the line in front
     assert p[mid - 1:mid + 2, mid, 1].max() < 50 and p[mid, mid, 0] > 200
+
+
+def test_intersecting_translucent_polygons_blend_right_only_in_bsp_order(shoot):
+    """Two translucent quads crossing along the y axis: each is in front on one side.  Sorting
+    whole objects gets one side wrong; the BSP splits them and paints each half in order."""
+    from renderer.scene import RenderState
+
+    root = Group("Root")
+    s = Scene(root)
+    s.settings.lighting = False
+    s.settings.clear_color = (1.0, 1.0, 1.0, 1.0)
+    rs = root.add_child(RenderState("glass", blend=True, blend_src="src_alpha",
+                                    blend_dst="one_minus_src_alpha"))
+    red, blue = (1.0, 0.0, 0.0, 0.5), (0.0, 0.0, 1.0, 0.5)
+    for angle, col, name in ((30.0, red, "A"), (-30.0, blue, "B")):
+        t = rs.add_child(Transform(fm.rotate(angle, 0, 1, 0) @ fm.rotate(90, 1, 0, 0), name=name))
+        t.add_child(Geometry("plane", name, params={"width": 2.0, "depth": 2.0, "divisions": 1}, color=col))
+    view = fm.look_at((0, 0, 5), (0, 0, 0), (0, 1, 0))
+    proj = fm.ortho(-1.5, 1.5, -1.5, 1.5, 1, 10)
+
+    def over(c, dst):
+        return 0.5 * np.array(c[:3]) + 0.5 * dst
+
+    white = np.ones(3)
+    left_want = 255 * over(red, over(blue, white))  # x < 0: A (red) is in front
+    right_want = 255 * over(blue, over(red, white))
+    y, xl, xr = SIZE // 2, SIZE // 2 - 25, SIZE // 2 + 25
+    bsp = shoot(s, view, proj, hidden_surface="bsp")
+    assert np.abs(bsp[y, xl] - left_want).max() <= 2 and np.abs(bsp[y, xr] - right_want).max() <= 2
+    z = shoot(s, view, proj)  # object order: one of the two sides is blended the wrong way round
+    wrong = [np.abs(z[y, xl] - left_want).max() > 20, np.abs(z[y, xr] - right_want).max() > 20]
+    assert sum(wrong) == 1
