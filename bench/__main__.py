@@ -1,6 +1,6 @@
 """``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
 
-from . import blend, bsp, csg, edits, load, render, selection, spatial, transforms
+from . import blend, bsp, csg, edits, load, render, selection, spatial, transforms, volume_overlay
 
 transforms.main([])
 load.main([])
@@ -11,3 +11,4 @@ spatial.main([])
 csg.main([])
 bsp.main([])
 blend.main([])
+volume_overlay.main([])

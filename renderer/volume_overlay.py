@@ -228,7 +228,10 @@ class VolumeOverlay:
             self._root.remove_child(c)
         self.mesh, self.count, self.volumes = None, 0, None
         if self.kind != "off" and source is not None:
-            self.volumes = source.volumes(self.depth, kind=self.kind)
+            # the drawn instances only: not hidden subtrees, a Switch's other children or a
+            # CSG node's operands
+            mask = source.visible() if hasattr(source, "visible") else None
+            self.volumes = source.volumes(self.depth, kind=self.kind, mask=mask)
             self.mesh, self.count = volumes_mesh(self.volumes, self.depth, self.limit)
         self.frozen_mesh = None if fz is None else frustum_mesh(fz)
         if self.mesh is not None:

@@ -130,6 +130,7 @@ class Viewport(QOpenGLWidget):
         self._watch_timer.timeout.connect(self._watch_files)
         self._watch_timer.start()
         self.last_stats = None
+        self.last_hit = None  # the Hit of the last click-select (None: a miss)
         self.hint = self._first_run_hint()
         self.legend = TextureDebugLegend(self)  # View > Texture debug's colours explained
         self.pane_titles = PaneTitles(self)  # the compare view's method names
@@ -419,7 +420,7 @@ class Viewport(QOpenGLWidget):
         return pick(self.scene, o, d)
 
     def _select_at(self, pos, toggle: bool) -> None:
-        hit = self.pick_at(pos.x(), pos.y())
+        hit = self.last_hit = self.pick_at(pos.x(), pos.y())
         path = tuple(n.id for n in hit.path) if hit else None
         if toggle and path is not None:
             paths = self.selection.paths

@@ -223,3 +223,22 @@ def test_a_deep_mesh_level_draws_at_most_the_limit():
     ov.set_view("sphere", depth)
     ov.update(bvh, key=1)
     assert ov.count == 50
+
+
+def test_hidden_instances_have_no_volume_drawn():
+    """Volumes of what is not drawn (a hidden subtree, a CSG node's operands) used to show."""
+    from renderer.scene import Geometry, Group, Scene, Transform
+
+    root = Group("Root")
+    s = Scene(root)
+    for i in range(3):
+        t = root.add_child(Transform(fm.translate(3.0 * i, 0, 0), name=f"T{i}"))
+        t.add_child(Geometry("cube", f"Cube{i}"))
+    hidden = root.children[1]
+    hidden.visible = False
+    bvh = _bvh(s)
+    ov = VolumeOverlay()
+    ov.set_view("box", 2)
+    ov.update(bvh, key=1)
+    shown = {s.cache.nodes[i].name for i in ov.volumes.instance}
+    assert "Cube1" not in shown and {"Cube0", "Cube2"} <= shown
