@@ -107,6 +107,19 @@ def keys_of(action) -> str:
     return ", ".join(k.toString() for k in action.shortcuts() if pressable(k))
 
 
+def _choices(win, menu, actions, title, key, default, options) -> None:
+    """A submenu of exclusive choices for display override ``key`` (None: the default, no
+    override); each action is ``actions[f"{key}_{value or default}"]``."""
+    sub = menu.addMenu(title)
+    grp = QActionGroup(win)
+    for opt, label in options:
+        act = sub.addAction(label, lambda o=opt: win.set_override(key, o))
+        act.setCheckable(True)
+        act.setChecked(opt is None)
+        grp.addAction(act)
+        actions[f"{key}_{opt or default}"] = act
+
+
 def build_menus(win) -> dict:
     mb = win.menuBar()
     a = {}
@@ -218,26 +231,14 @@ def build_menus(win) -> dict:
             grp.addAction(act)
     # the texture debug views (renderer/gl/features/texture.py): which mip level is sampled
     # where (each level tinted its own colour), and texels per pixel (blue magnified, red minified)
-    sub = m.addMenu("&Texture debug")
-    grp = QActionGroup(win)
-    for opt, label in ((None, "off"), ("levels", "mip &levels (each level its own colour)"),
-                       ("texel_ratio", "&texels per pixel (blue < 1 < red)")):
-        act = sub.addAction(label, lambda o=opt: win.set_override("texture_debug", o))
-        act.setCheckable(True)
-        act.setChecked(opt is None)
-        grp.addAction(act)
-        a[f"texture_debug_{opt or 'off'}"] = act
+    _choices(win, m, a, "&Texture debug", "texture_debug", "off",
+             ((None, "off"), ("levels", "mip &levels (each level its own colour)"),
+              ("texel_ratio", "&texels per pixel (blue < 1 < red)")))
     # hidden-surface removal (the course's 2.6): the z-buffer, or the painter's algorithm
     # (depth test off) by depth sort or in BSP order, or the three side by side (figure 2.12)
-    sub = m.addMenu("&Hidden surfaces")
-    grp = QActionGroup(win)
-    for opt, label in ((None, "&z-buffer (depth test)"), ("depth_sort", "painter: &depth sort"),
-                       ("bsp", "painter: &BSP order"), ("compare", "&compare the three side by side")):
-        act = sub.addAction(label, lambda o=opt: win.set_override("hidden_surface", o))
-        act.setCheckable(True)
-        act.setChecked(opt is None)
-        grp.addAction(act)
-        a[f"hidden_surface_{opt or 'zbuffer'}"] = act
+    _choices(win, m, a, "&Hidden surfaces", "hidden_surface", "zbuffer",
+             ((None, "&z-buffer (depth test)"), ("depth_sort", "painter: &depth sort"),
+              ("bsp", "painter: &BSP order"), ("compare", "&compare the three side by side")))
     # view-frustum culling through the bounding-volume hierarchy (the course's 2.4)
     a["culling"] = _act(win, m, "Frustum c&ulling", win.set_culling, checkable=True, checked=True,
                         tip="skip what lies outside the view (whole subtrees, by their bounding volumes)")
@@ -245,15 +246,9 @@ def build_menus(win) -> dict:
                                checkable=True, checked=False,
                                tip="keep what this camera culls while you orbit away to look at it")
     # the depth buffer as an image (figure 2.11)
-    sub = m.addMenu("Depth &buffer")
-    grp = QActionGroup(win)
-    for opt, label in ((None, "off (colours)"), ("raw", "&raw window depth (0 near, 1 far)"),
-                       ("linear", "&linearised distance (near to far)")):
-        act = sub.addAction(label, lambda o=opt: win.set_override("depth_view", o))
-        act.setCheckable(True)
-        act.setChecked(opt is None)
-        grp.addAction(act)
-        a[f"depth_view_{opt or 'off'}"] = act
+    _choices(win, m, a, "Depth &buffer", "depth_view", "off",
+             ((None, "off (colours)"), ("raw", "&raw window depth (0 near, 1 far)"),
+              ("linear", "&linearised distance (near to far)")))
     # -- bounding volumes (issue 10, course 2.4): the same state as the Spatial dock's "show"
     sub = m.addMenu("Bounding &volumes")
     grp = QActionGroup(win)
