@@ -17,6 +17,7 @@ hiddenimports = (
     + ["OpenGL.GL", "OpenGL.GL.shaders", "PySide6.QtOpenGL", "PySide6.QtOpenGLWidgets"]
     # what trimesh imports lazily, inside its loaders, for the formats the import dialog offers
     + collect_submodules("collada") + collect_submodules("networkx")
+    + collect_submodules("manifold3d")  # CSG booleans
     + ["lxml.etree", "charset_normalizer"]
 )
 datas = (

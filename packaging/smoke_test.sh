@@ -20,6 +20,13 @@ for s in dae 3mf; do "$BIN" render "$PREFIX/box.$s" -o "$PREFIX/box-$s.png" --si
 # labels), an image file through Pillow's decoders, the mip-level debug view
 "$BIN" render example:textured-model -o "$PREFIX/vase.png" --size 96x96
 "$BIN" render example:mipmap -o "$PREFIX/mip.png" --size 96x96 --texture-debug levels
+# the course's 2.3-2.6 in the bundle: CSG through manifold3d (and its export), the BSP painter
+# and the depth view side by side, blending
+"$BIN" export-mesh example:csg --node "(A - B) U (C n D)" -o "$PREFIX/csg.stl"
+test -s "$PREFIX/csg.stl"
+"$BIN" render example:cyclic-overlap -o "$PREFIX/hsr.png" --size 240x80 --hidden-surface compare
+"$BIN" render example:zbuffer -o "$PREFIX/depth.png" --size 96x96 --depth-view linear
+"$BIN" render example:blend -o "$PREFIX/blend.png" --size 96x96
 .venv/bin/python -c "import sys; from PIL import Image; Image.new('RGB', (8, 8), (200, 30, 30)).save(sys.argv[1] + '/red.jpg')" "$PREFIX"
 cat > "$PREFIX/tex.json" <<JSON
 {"format": "frustum-scene", "version": 2, "root": "r", "nodes": [
