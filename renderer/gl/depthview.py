@@ -78,11 +78,22 @@ class DepthViewPass(Pass):
         vx, vy, vw, vh = (int(v) for v in np.asarray(GL.glGetIntegerv(GL.GL_VIEWPORT)).ravel())
         if vw <= 0 or vh <= 0:
             return
-        target = frame.gpu.target("depth_view", vw, vh, _target)
+        # a target covering the viewport's rectangle at its own place (the same rectangle on
+        # both sides of the blit, as a multisampled source requires), grown but never shrunk,
+        # so the panes of the compare view share one
+        old = frame.gpu.targets.get("depth_view")
+        w, h = vx + vw, vy + vh
+        if old is not None:
+            w, h = max(w, old.width), max(h, old.height)
+        target = frame.gpu.target("depth_view", w, h, _target)
+        scissor = bool(GL.glIsEnabled(GL.GL_SCISSOR_TEST))
+        GL.glDisable(GL.GL_SCISSOR_TEST)  # (a blit is scissored too: the compare view's panes)
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, fbo)
         GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, target.fbo)
-        GL.glBlitFramebuffer(vx, vy, vx + vw, vy + vh, 0, 0, vw, vh,
+        GL.glBlitFramebuffer(vx, vy, vx + vw, vy + vh, vx, vy, vx + vw, vy + vh,
                              GL.GL_DEPTH_BUFFER_BIT | GL.GL_STENCIL_BUFFER_BIT, GL.GL_NEAREST)
+        if scissor:
+            GL.glEnable(GL.GL_SCISSOR_TEST)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, fbo)
         GL.glViewport(vx, vy, vw, vh)
         prog = frame.programs.get(_DepthKey(), "outline.vert", "depth_view.frag")
@@ -100,7 +111,6 @@ class DepthViewPass(Pass):
         GL.glUniform1i(prog.loc("u_linear"), int(self.mode == "linear"))
         GL.glUniform1i(prog.loc("u_perspective"), int(persp))
         GL.glUniform4f(prog.loc("u_proj"), float(p[2, 2]), float(p[2, 3]), n, f)
-        GL.glUniform2i(prog.loc("u_origin"), vx, vy)
         GL.glBindVertexArray(frame.gpu.empty_vao())
         GL.glDrawArrays(GL.GL_TRIANGLES, 0, 3)
         GL.glBindVertexArray(0)

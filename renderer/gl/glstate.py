@@ -85,4 +85,6 @@ class StateTracker:
         GL.glLineWidth(1.0)
         GL.glDisable(GL.GL_BLEND)
         GL.glDepthMask(GL.GL_TRUE)
+        GL.glEnable(GL.GL_DEPTH_TEST)  # (a scene drawn with it off leaves it on for what follows)
+        GL.glDepthFunc(GL.GL_LEQUAL)
         self.cur = {}

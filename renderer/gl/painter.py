@@ -26,32 +26,40 @@ points are painted first (the painter has no depth to test them against).
 from __future__ import annotations
 
 import ctypes
+import itertools
 from dataclasses import dataclass
+from time import perf_counter
 
 import numpy as np
 from OpenGL import GL
 
 from .. import math as fm
-from .passes import Frame, MainPass, Pass, bind_group
+from .passes import Frame, MainPass, Pass, bind_group, group_inputs
 
 __all__ = ["PainterPass", "PainterModel", "HIDDEN_SURFACE", "BSP_POLYGON_LIMIT", "eye_point"]
 
 HIDDEN_SURFACE = ("zbuffer", "depth_sort", "bsp")
+_painter_ids = itertools.count(1)
 BSP_POLYGON_LIMIT = 50_000  # a BSP of more polygons than this takes too long to build in a frame
 # the strategy the painter's BSP is built with: few splits and a shallow tree (the course's first
 # polygon splits S1's cubes 14 times over; the BSP dock builds with any strategy to compare)
 PAINT_STRATEGY = "mixed"
 
 
-def eye_point(view: np.ndarray, projection: np.ndarray) -> np.ndarray:
+def eye_point(view: np.ndarray, projection: np.ndarray, scene=None) -> np.ndarray:
     """The eye in world coordinates; for an orthographic projection a point far behind the
-    view plane on the view axis (every ray is parallel, the order depends on the direction)."""
+    view plane on the view axis (every ray is parallel, the order depends on the direction
+    only), far beyond the scene's bounds."""
     inv = fm.invert(np.asarray(view, dtype=np.float64))
     eye = inv[:3, 3].copy()
     p = np.asarray(projection, dtype=np.float64)
     if abs(p[3, 3]) > 1e-12 or abs(p[3, 2]) < 1e-12:  # orthographic
         back = inv[:3, 2] / np.linalg.norm(inv[:3, 2])  # the eye's +z axis in world
-        eye = eye + back * 1e7
+        reach = 1.0
+        b = scene.bounds() if scene is not None else None
+        if b is not None and np.all(np.isfinite(b)):
+            reach = float(np.linalg.norm(b[1] - b[0]) + np.linalg.norm(np.mean(b, axis=0) - eye))
+        eye = eye + back * 1e6 * max(reach, 1.0)
     return eye
 
 
@@ -89,23 +97,28 @@ class PainterModel:
         """Each polygon of ``soup`` (world space; a BSP tree's fragments when ``tree`` is
         given) drawn by the draw group of the instance it came from, mapped back into that
         instance's coordinates; polygons of instances no group draws are left out."""
-        where = {}  # instance -> (group index, row)
+        n_inst = len(world)
+        group_of = np.full(n_inst, -1, dtype=np.int64)  # instance -> triangle group index
+        row_of = np.zeros(n_inst, dtype=np.int64)  # instance -> its row in that group
         tri_groups = []
         for g in groups:
             if g.mesh.mode == "triangles" and g.mesh.triangle_count and g.instances:
-                gi = len(tri_groups)
+                inst = np.asarray(g.instances, dtype=np.int64)
+                group_of[inst] = len(tri_groups)
+                row_of[inst] = np.arange(len(inst))
                 tri_groups.append(g)
-                for row, i in enumerate(g.instances):
-                    where[int(i)] = (gi, row)
         tris, tri_poly = tree.triangulate() if tree is not None else soup.triangulate()
         tris = np.asarray(tris, dtype=np.int64).reshape(-1, 3)
         tri_poly = np.asarray(tri_poly, dtype=np.int64)
         owner = np.asarray(soup.owner, dtype=np.int64)[tri_poly]
-        found = [where.get(int(o)) for o in owner]
-        keep = np.array([f is not None for f in found], dtype=bool)
+        ok = (owner >= 0) & (owner < n_inst)
+        keep = ok & (group_of[np.where(ok, owner, 0)] >= 0)
         tris, tri_poly, owner = tris[keep], tri_poly[keep], owner[keep]
-        gidx = np.array([f[0] for f in found if f is not None], dtype=np.int64)
-        rowi = np.array([f[1] for f in found if f is not None], dtype=np.int64)
+        gidx, rowi = group_of[owner], row_of[owner]
+        # the soup turned mirrored instances' corners round (its planes face outwards); the
+        # GPU draws them through the mirroring matrix, as the main pass does, so turn them back
+        mirrored = np.linalg.det(world[owner][:, :3, :3]) < 0
+        tris[mirrored] = tris[mirrored][:, [0, 2, 1]]
         pos = np.asarray(soup.positions, dtype=np.float64)
         attrs = {name: soup.attributes[:, a:b] for name, (a, b) in soup.layout.items()}
         slots = []
@@ -194,10 +207,12 @@ class PainterPass(Pass):
         self.last_order = np.zeros(0, dtype=np.int64)
         self.main = MainPass()
         self._failed = None  # (model key, message) of a model that could not be built
+        self.slot_key = next(_painter_ids)  # its buffers in the GPU cache: (slot_key, slot)
+        self.last_used = 0.0  # perf_counter() of the last frame it painted
 
     def model_for(self, frame: Frame) -> PainterModel:
         rl, cache = frame.render_list, frame.cache
-        key = (id(rl), cache.world_version, frame.scene.state_version)
+        key = (frame.scene.serial, rl.serial, cache.world_version, frame.scene.state_version)
         if self._failed is not None and self._failed[0] == key:
             raise ValueError(self._failed[1])
         if key != self._model_key or self.model is None:
@@ -222,8 +237,9 @@ class PainterPass(Pass):
         return self.model
 
     def run(self, frame: Frame) -> None:
+        self.last_used = perf_counter()
         model = self.model_for(frame)
-        # lines and points first: the painter has nothing to depth-test them against
+        # lines and points first: the painter has nothing to order them against
         flat = [g for g in frame.render_list.groups if g.mesh.mode != "triangles"]
         if flat:
             self.main.run(frame, flat)
@@ -232,12 +248,13 @@ class PainterPass(Pass):
         gpu = frame.gpu
         if self._uploaded != self._model_key:
             for s, slot in enumerate(model.slots):
-                gpu.painter(s).upload(slot.arrays, slot.rows, slot.group.program.layout)
+                gpu.painter((self.slot_key, s)).upload(slot.arrays, slot.rows, slot.group.program.layout)
+            gpu.drop_painters(self.slot_key, keep=len(model.slots))
             self._uploaded = self._model_key
         if self.mode == "depth_sort":
             order = model.depth_order(frame.view)
         else:
-            order = model.bsp_order(eye_point(frame.view, frame.projection))
+            order = model.bsp_order(eye_point(frame.view, frame.projection, frame.scene))
         self.last_order = order
         if not len(order):
             return
@@ -250,20 +267,29 @@ class PainterPass(Pass):
         local = model.tri_local[order]
         indices = (local[:, None] * 3 + np.arange(3)).astype(np.uint32).ravel()
         ebo = gpu.painter_order(indices)
-        current = None
+        # the depth test on but always passing: the order alone decides what shows, and the last
+        # fragment painted at a pixel (the one seen) leaves its depth for the overlays drawn
+        # afterwards and for the depth view
+        GL.glDepthFunc(GL.GL_ALWAYS)
+        current, holds, textured = None, {}, None
         stats = frame.stats
         for a, b in zip(starts, ends, strict=True):
             s = int(tri_slot[a])
             g = model.slots[s].group
-            current = bind_group(frame, g, current, depth_test=False)
-            pb = gpu.painter(s)
-            GL.glBindVertexArray(pb.vao)
+            prog = frame.programs.get(g.frame_program(frame.world_space))
+            inputs = group_inputs(g)  # a run of a group already bound sets nothing again
+            bind = holds.get(prog.id) != inputs or (g.texture is not None and textured != inputs)
+            current = bind_group(frame, g, current, bind, depth_test=True)
+            holds[prog.id] = inputs
+            textured = inputs if g.texture is not None else textured
+            GL.glBindVertexArray(gpu.painter((self.slot_key, s)).vao)
             GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, ebo)
             if frame.marking:
                 GL.glStencilFunc(GL.GL_ALWAYS, int(tri_sel[a]), 0xFF)
             GL.glDrawElements(GL.GL_TRIANGLES, int(3 * (b - a)), GL.GL_UNSIGNED_INT,
                               ctypes.c_void_p(int(3 * a * 4)))
             stats.draw_calls += 1
+        GL.glDepthFunc(GL.GL_LEQUAL)
         stats.triangles += len(order)
         stats.instances += sum(len(s.group.instances) for s in model.slots)
         GL.glBindVertexArray(0)

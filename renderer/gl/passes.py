@@ -22,7 +22,7 @@ camera that does not move (or moves without changing the order) uploads nothing.
 renderer's own upload leaves these groups to this pass.  Where groups interleave in depth a
 group is drawn in many runs: going back to a group rebinds its uniforms only when its program
 (or, for a texture, the texture unit) served a group with other uniform inputs since (another
-material, state, lights or texture: ``_inputs``), and a run starts at its
+material, state, lights or texture: ``group_inputs``), and a run starts at its
 first instance with ``glDrawElementsInstancedBaseInstance`` where the context has it (OpenGL
 4.2; llvmpipe's 4.5 does), else by re-pointing the instance attributes (3.3).
 """
@@ -36,7 +36,7 @@ from OpenGL import GL
 
 from .renderlist import back_to_front
 
-__all__ = ["Frame", "Pass", "MainPass", "TransparentPass", "bind_group"]
+__all__ = ["Frame", "Pass", "MainPass", "TransparentPass", "bind_group", "group_inputs"]
 
 
 @dataclass
@@ -127,7 +127,7 @@ class TransparentPass(Pass):
             g = groups[gi]
             if g is not drawn:
                 prog = frame.programs.get(g.frame_program(frame.world_space))
-                inputs = _inputs(g)
+                inputs = group_inputs(g)
                 bind = holds.get(prog.id) != inputs or (g.texture is not None and textured != inputs)
                 current, ib, va, prim, count = _setup(frame, g, current, bind)
                 holds[prog.id] = inputs
@@ -150,7 +150,7 @@ class TransparentPass(Pass):
         GL.glUseProgram(0)
 
 
-def _inputs(g) -> tuple:
+def group_inputs(g) -> tuple:
     """What the features' ``bind`` of ``g`` reads (besides the frame): two groups of one program
     with equal inputs set the same uniforms and textures."""
     c = g.__dict__.get("_inputs")

@@ -39,6 +39,8 @@ from .resources import GpuCache
 
 __all__ = ["Renderer", "FrameStats", "check_context"]
 
+PAINTER_IDLE = 10.0  # seconds a painter's copies of a scene are kept once it stopped painting
+
 
 @dataclass
 class FrameStats:
@@ -118,7 +120,9 @@ class Renderer:
         self._state = StateTracker()
         self.stats = FrameStats()
         self.passes = [MainPass(), TransparentPass()]  # run in order every frame (renderer.gl.passes)
-        self._painters: dict[str, PainterPass] = {}  # hidden_surface -> the pass replacing main
+        # (scene serial, hidden_surface) -> the pass replacing main; one not used for
+        # PAINTER_IDLE seconds is freed (its copies of the scene can be large)
+        self._painters: dict[tuple, PainterPass] = {}
         self._depth_views = {m: DepthViewPass(m) for m in DEPTH_VIEWS[1:]}
         self._culled: dict[int, tuple] = {}  # scene serial -> (key, CullResult)
 
@@ -188,11 +192,13 @@ class Renderer:
                 if cull_viewproj is None else np.asarray(cull_viewproj, dtype=np.float64)
             res = self._cull(scene, vp, stats)
             if res is not None and stats.culled_geometry:
-                marks = cull_orders(rl.opaque, res.drawn, marks)  # (the transparent pass draws all)
+                # (the transparent pass draws all its instances; their selection marks stay)
+                marks = {**marks, **cull_orders(rl.opaque, res.drawn, marks)}
                 drawn_key = np.packbits(res.drawn).tobytes()
-        if reorder or entry[3] != cache.world_version or entry[6] != drawn_key:
-            entry[3], entry[6] = cache.world_version, drawn_key
-            stats.uploaded_instances = self._upload(rl, cache, marks)
+        painting = hsr != "zbuffer"
+        if reorder or entry[3] != cache.world_version or entry[6] != (drawn_key, painting):
+            entry[3], entry[6] = cache.world_version, (drawn_key, painting)
+            stats.uploaded_instances = self._upload(rl, cache, marks, painting)
         settings = {**dict(scene.settings.overrides())}
         if clear:
             cc = settings.get("clear_color", (0.0, 0.0, 0.0, 1.0))
@@ -209,14 +215,15 @@ class Renderer:
         frame = self._frame_context(scene, rl, view, projection, stats)
         frame.time = float(time)
         frame.marks, frame.marking = marks, marking
-        for p in self._compose(hsr, depth_view):
+        for p in self._compose(scene, hsr, depth_view):
             try:
                 p.run(frame)
             except ValueError as exc:  # a BSP too big to build while drawing: z-buffer instead
                 if not isinstance(p, PainterPass):
                     raise
                 stats.warnings.append(str(exc))
-                self.passes[0].run(frame)
+                for q in self.passes:  # the main and transparent passes
+                    q.run(frame)
         if marking:
             GL.glDisable(GL.GL_STENCIL_TEST)
         self._state.reset()
@@ -250,30 +257,35 @@ class Renderer:
         stats.cull_ms = 1e3 * (_clock() - t0)
         return res
 
-    def _compose(self, hidden_surface: str, depth_view: str) -> list:
-        """This frame's passes: the main pass (or the painter's algorithm in its place), the
-        other passes, and the depth view when asked."""
+    def _compose(self, scene, hidden_surface: str, depth_view: str) -> list:
+        """This frame's passes: the main and transparent passes (or the painter's algorithm in
+        their place), and the depth view when asked."""
+        now = _clock()
+        for key in [k for k, p in self._painters.items() if now - p.last_used > PAINTER_IDLE]:
+            self.gpu.drop_painters(self._painters.pop(key).slot_key)
         if hidden_surface == "zbuffer":
-            if self._painters:  # no longer painting: free the painter's copies
-                self._painters.clear()
-                self.gpu.drop_painters()
             passes = list(self.passes)
         else:
-            painter = self._painters.get(hidden_surface)
+            key = (scene.serial, hidden_surface)
+            painter = self._painters.get(key)
             if painter is None:
-                self._painters.clear()  # one painter at a time: they share the GPU copies
-                painter = self._painters[hidden_surface] = PainterPass(hidden_surface)
+                painter = self._painters[key] = PainterPass(hidden_surface)
+            painter.last_used = now
             # the painter paints opaque and translucent polygons alike, far to near
             passes = [painter, *(p for p in self.passes if not isinstance(p, (MainPass, TransparentPass)))]
         if depth_view != "off":
             passes.append(self._depth_views[depth_view])
         return passes
 
-    def _upload(self, rl, cache, marks) -> int:
+    def _upload(self, rl, cache, marks, painting: bool = False) -> int:
         """Upload the instance data of each group whose matrices, instances, colours or
-        selection order changed since its buffer was last filled; returns how many instances."""
+        selection order changed since its buffer was last filled; returns how many instances.
+        (The transparent pass fills its groups' buffers back to front; the painter draws
+        translucent lines and points from these buffers, so they are filled here then.)"""
         n = 0
-        for g in rl.opaque:  # (the transparent pass fills its groups' buffers back to front)
+        groups = rl.opaque + [g for g in rl.transparent if g.mesh.mode != "triangles"] if painting \
+            else rl.opaque
+        for g in groups:
             ib = self.gpu.instance_buffer(g)
             order = marks.get(id(g), (None, 0))[0]
             stamp = (cache.world_version, g.content_key(), None if order is None else order.tobytes())

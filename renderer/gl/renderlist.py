@@ -25,6 +25,7 @@ transparent groups), so that what is behind is blended first, as the painter pai
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -178,6 +179,9 @@ class DrawGroup:
         return out
 
 
+_list_serials = itertools.count(1)
+
+
 @dataclass
 class RenderList:
     groups: list[DrawGroup]  # every group, opaque and transparent
@@ -186,6 +190,7 @@ class RenderList:
     lights_dropped: int = 0  # lights beyond MAX_LIGHTS for some geometry
 
     def __post_init__(self):
+        self.serial = next(_list_serials)  # never reused (an id() may be, after collection)
         self.opaque = [g for g in self.groups if not g.transparent]
         self.transparent = [g for g in self.groups if g.transparent]
 

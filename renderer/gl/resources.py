@@ -230,7 +230,7 @@ class GpuCache:
         self._doomed_textures: list[int] = []
         self.targets: dict[str, object] = {}  # name -> render target (renderer.gl.targets)
         self._empty_vao = 0
-        self.painters: list[PainterBuffers] = []  # the painter's algorithm's copies of groups
+        self.painters: dict[tuple, PainterBuffers] = {}  # (painter, slot) -> copy of a group
         self.painter_ebo = 0  # their per-frame order of triangles
         self._max_texture_size = 0
         self.warnings: list[str] = []  # one line per upload that had to change an image
@@ -302,11 +302,12 @@ class GpuCache:
             self._empty_vao = GL.glGenVertexArrays(1)
         return self._empty_vao
 
-    def painter(self, slot: int) -> PainterBuffers:
-        """The painter's buffers number ``slot`` (made on first use)."""
-        while len(self.painters) <= slot:
-            self.painters.append(PainterBuffers())
-        return self.painters[slot]
+    def painter(self, key: tuple) -> PainterBuffers:
+        """The painter's buffers ``key`` = (painter, slot) (made on first use)."""
+        p = self.painters.get(key)
+        if p is None:
+            p = self.painters[key] = PainterBuffers()
+        return p
 
     def painter_order(self, indices: np.ndarray) -> int:
         """Upload the painter's triangle order (uint32 vertex indices); returns the buffer."""
@@ -316,13 +317,14 @@ class GpuCache:
         GL.glBufferData(GL.GL_ELEMENT_ARRAY_BUFFER, indices.nbytes, indices, GL.GL_STREAM_DRAW)
         return self.painter_ebo
 
-    def drop_painters(self) -> None:
-        """Queue the deletion of the painter's buffers (when no frame paints any more)."""
-        for p in self.painters:
+    def drop_painters(self, painter=None, keep: int = 0) -> None:
+        """Queue the deletion of painter ``painter``'s buffers from slot ``keep`` on (all of
+        every painter's, and the order buffer, when ``painter`` is None)."""
+        for key in [k for k in self.painters if painter is None or (k[0] == painter and k[1] >= keep)]:
+            p = self.painters.pop(key)
             self._doomed_vaos.append(p.vao)
             self._doomed_buffers += p.buffers()
-        self.painters = []
-        if self.painter_ebo:
+        if painter is None and self.painter_ebo:
             self._doomed_buffers.append(self.painter_ebo)
             self.painter_ebo = 0
 

@@ -5,11 +5,10 @@ uniform sampler2D u_depth;
 uniform int u_linear;       // 0 raw, 1 linear
 uniform int u_perspective;  // the projection's kind, for linearising
 uniform vec4 u_proj;        // (P[2][2], P[2][3], near, far)
-uniform ivec2 u_origin;     // the viewport's lower-left corner in the framebuffer
 out vec4 frag_color;
 
 void main() {
-    float d = texelFetch(u_depth, ivec2(gl_FragCoord.xy) - u_origin, 0).r;
+    float d = texelFetch(u_depth, ivec2(gl_FragCoord.xy), 0).r;  // (copied at the same place)
     float v = d;
     if (u_linear == 1 && d < 1.0) {
         float ndc = 2.0 * d - 1.0;
