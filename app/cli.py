@@ -205,16 +205,11 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
         r = Renderer()
         view, proj = scene_camera_matrices(scene, w / h)
         if compare:
-            from renderer.gl.compare import COMPARE_MODES, render_panes
+            from renderer.gl.compare import COMPARE_MODES, combine_stats, render_panes
 
             panes = [{**(overrides or {}), "hidden_surface": m} for m in COMPARE_MODES]
-            all_stats = render_panes(r, scene, view, lambda a: scene_camera_matrices(scene, a)[1],
-                                     w, h, panes, time=time)
-            stats = all_stats[0]
-            for s in all_stats[1:]:
-                stats.draw_calls += s.draw_calls
-                stats.triangles += s.triangles
-                stats.warnings += s.warnings
+            stats = combine_stats(render_panes(r, scene, view, lambda a: scene_camera_matrices(scene, a)[1],
+                                               w, h, panes, time=time))
         else:
             stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
         img = ctx.read()

@@ -20,7 +20,7 @@ from PySide6.QtWidgets import QLabel
 from renderer import math as fm
 from renderer.camera import OrbitCamera
 from renderer.errors import ContextError
-from renderer.gl.compare import COMPARE_MODES, pane_rects, render_panes
+from renderer.gl.compare import COMPARE_MODES, combine_stats, pane_rects, render_panes
 from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 from renderer.scene.texwatch import ImageWatch
 from renderer.spatial import pick, ray_from_pixel
@@ -304,16 +304,9 @@ class Viewport(QOpenGLWidget):
 
         if self.comparing:  # z-buffer | depth sort | BSP order, side by side (figure 2.12)
             w, h = int(self.width() * self.devicePixelRatioF()), int(self.height() * self.devicePixelRatioF())
-            panes = [{**self.overrides, "hidden_surface": m} for m in COMPARE_MODES]
-            all_stats = render_panes(self.renderer, self.scene, view,
-                                     lambda a: self.view_projection(a)[1], w, h, panes,
-                                     time=self.clock())
-            stats = all_stats[0]
-            for extra in all_stats[1:]:
-                stats.draw_calls += extra.draw_calls
-                stats.triangles += extra.triangles
-                stats.gl_errors += extra.gl_errors
-                stats.warnings += extra.warnings
+            stats = combine_stats(render_panes(
+                self.renderer, self.scene, view, lambda a: self.view_projection(a)[1], w, h,
+                self.pane_overrides(), time=self.clock(), cull_viewproj=self.frozen_viewproj))
         else:
             stats = self.renderer.render(self.scene, view, proj, overrides=self.render_overrides(),
                                          selected=selected, time=self.clock(),
@@ -349,6 +342,7 @@ class Viewport(QOpenGLWidget):
         if self.renderer is None:
             raise ValueError(self.error or "the viewport has no OpenGL context yet")
         self.makeCurrent()
+        fbo = None
         try:
             fmt = QOpenGLFramebufferObjectFormat()
             fmt.setAttachment(QOpenGLFramebufferObject.CombinedDepthStencil)
@@ -359,24 +353,35 @@ class Viewport(QOpenGLWidget):
             GL.glViewport(0, 0, width, height)
             cam = self.look_through
             if cam is not None and cam in self.scene:
-                view, proj = (
-                    fm.invert(self.scene.world_matrix(cam)),
-                    cam.projection_matrix(cam.aspect or width / height),
-                )
+                view = fm.invert(self.scene.world_matrix(cam))
+
+                def proj_for(aspect):
+                    return cam.projection_matrix(cam.aspect or aspect)
             else:
-                view, proj = (
-                    self.camera.view_matrix(),
-                    self.camera.projection_matrix(width / height, self.scene.bounds()),
-                )
-            self.renderer.render(self.scene, view, proj, overrides=self.overrides, time=self.clock())
+                view = self.camera.view_matrix()
+
+                def proj_for(aspect):
+                    return self.camera.projection_matrix(aspect, self.scene.bounds())
+            if self.comparing:  # the three panes, as the window shows them
+                render_panes(self.renderer, self.scene, view, proj_for, width, height,
+                             self.pane_overrides(), time=self.clock(), cull_viewproj=self.frozen_viewproj)
+            else:
+                self.renderer.render(self.scene, view, proj_for(width / height),
+                                     overrides=self.render_overrides(), time=self.clock(),
+                                     cull_viewproj=self.frozen_viewproj)
             img = opaque_image(fbo.toImage())
-            fbo.release()
         finally:
+            if fbo is not None:
+                fbo.release()
             self.doneCurrent()
         self.update()
         return img
 
     # picking --------------------------------------------------------------------------------
+    def pane_overrides(self) -> list[dict]:
+        """The compare view's panes: the display overrides with each hidden-surface method."""
+        return [{**self.render_overrides(), "hidden_surface": m} for m in COMPARE_MODES]
+
     def render_overrides(self) -> dict:
         """The display overrides for the renderer, with culling on or off."""
         return self.overrides if self.culling else {**self.overrides, "frustum_culling": False}

@@ -9,7 +9,7 @@ on its own (scissored) and seen through a projection made for its own aspect.  T
 
 from __future__ import annotations
 
-__all__ = ["render_panes", "pane_rects", "COMPARE_MODES", "PANE_TITLES"]
+__all__ = ["render_panes", "pane_rects", "combine_stats", "COMPARE_MODES", "PANE_TITLES"]
 
 COMPARE_MODES = ("zbuffer", "depth_sort", "bsp")
 PANE_TITLES = {"zbuffer": "z-buffer", "depth_sort": "painter: depth sort",
@@ -42,3 +42,16 @@ def render_panes(renderer, scene, view, projection_for, width: int, height: int,
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glViewport(x0, y0, width, height)
     return stats
+
+
+def combine_stats(stats: list):
+    """One ``FrameStats`` for a frame of panes: the first pane's, with every pane's draw calls,
+    triangles, instances, culling counts, GL errors and warnings added up."""
+    out = stats[0]
+    for extra in stats[1:]:
+        for name in ("draw_calls", "triangles", "instances", "culled_geometry", "culled_triangles",
+                     "culled_nodes", "cull_tested"):
+            setattr(out, name, getattr(out, name) + getattr(extra, name))
+        out.gl_errors += extra.gl_errors
+        out.warnings += [w for w in extra.warnings if w not in out.warnings]
+    return out

@@ -74,3 +74,28 @@ def test_a_screenshot_of_translucent_objects_is_what_the_window_shows(qtbot, win
     render_to_file(build_example("blend"), tmp_path / "cli.png", (320, 240))
     want = np.asarray(Image.open(tmp_path / "cli.png").convert("RGB")).astype(np.int16)
     assert (np.abs(got[..., :3] - want).max(axis=2) > 8).mean() < 0.01
+
+
+def test_a_screenshot_of_the_compare_view_has_the_three_panes(qtbot, win):
+    """Save screenshot while comparing raised "hidden_surface must be one of ..."."""
+    win.open_example("cyclic-overlap")
+    win.actions["hidden_surface_compare"].trigger()
+    img = win.viewport.screenshot(600, 200)
+    assert (img.width(), img.height()) == (600, 200)
+    px = np.frombuffer(img.constBits(), np.uint8).reshape(200, img.bytesPerLine())[:, :600 * 3]
+    px = px.reshape(200, 600, 3).astype(np.int16)
+    for k in range(3):
+        assert _colour_share(px[:, 200 * k:200 * (k + 1)], [int(255 * c) for c in RED[:3]]) > 0.005
+
+
+def test_the_compare_view_follows_the_culling_toggle(qtbot, win, grab):
+    win.open_example("6")
+    vp = win.viewport
+    vp.camera.look_from(np.array([0.0, 0.0, 3.0]), np.array([-30.0, 0.0, 3.0]))  # away from most
+    vp.look_through = None
+    win.actions["hidden_surface_compare"].trigger()
+    grab(win)
+    assert vp.last_stats.culled_geometry > 0
+    win.actions["culling"].trigger()  # off
+    grab(win)
+    assert vp.last_stats.culled_geometry == 0
