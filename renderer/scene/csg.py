@@ -171,6 +171,10 @@ class CSG(Geometry):
                 parts.append((child._id, leaf._id, mesh.id, m.tobytes()))
             if leaves:
                 operands.append((child.name, leaves))
+            elif self.operation == "difference" and child is self._children[0]:
+                # the solid cut from is left out (hidden): nothing is left to cut, the result
+                # is empty (not the cutters on their own)
+                return CSGJob(tuple(parts) + (("no base",),), self.name, self.operation, [])
         return CSGJob(tuple(parts), self.name, self.operation, operands)
 
     @property

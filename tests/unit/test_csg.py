@@ -462,3 +462,17 @@ def test_clone_of_a_csg_node_is_a_csg_node_with_its_operands():
     assert isinstance(c, CSG) and c.operation == top.operation and c.id != top.id
     assert [k.name for k in c.children] == [k.name for k in top.children]
     assert abs(mesh_volume(c.mesh) - mesh_volume(top.mesh)) < 1e-6
+
+
+def test_a_difference_whose_first_operand_is_hidden_is_empty():
+    """Hiding the solid cut from used to make the cutters the result."""
+    root = Group("Root")
+    s = Scene(root)
+    d = root.add_child(CSG("difference", "D"))
+    a = d.add_child(Geometry("cube", "A", params={"size": 2.0}))
+    d.add_child(Geometry("sphere", "B", params={"radius": 0.8}))
+    assert mesh_volume(d.mesh) > 5.5  # 8 - 4/3 pi 0.8^3
+    a.visible = False
+    assert d.mesh.triangle_count == 0 and d in s
+    a.visible = True
+    assert mesh_volume(d.mesh) > 5.5  # 8 - 4/3 pi 0.8^3
