@@ -208,8 +208,7 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
             from renderer.gl.compare import COMPARE_MODES, combine_stats, render_panes
 
             panes = [{**(overrides or {}), "hidden_surface": m} for m in COMPARE_MODES]
-            stats = combine_stats(render_panes(r, scene, view, lambda a: scene_camera_matrices(scene, a)[1],
-                                               w, h, panes, time=time))
+            stats = combine_stats(render_panes(r, scene, view, proj, w, h, panes, time=time))
         else:
             stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
         img = ctx.read()

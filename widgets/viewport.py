@@ -20,7 +20,7 @@ from PySide6.QtWidgets import QLabel
 from renderer import math as fm
 from renderer.camera import OrbitCamera
 from renderer.errors import ContextError
-from renderer.gl.compare import COMPARE_MODES, combine_stats, pane_rects, render_panes
+from renderer.gl.compare import COMPARE_MODES, combine_stats, pane_projection, pane_rects, render_panes
 from renderer.overlay import AXES_BOUNDS, GRID_BOUNDS, HIGHLIGHT, Overlay
 from renderer.scene.texwatch import ImageWatch
 from renderer.spatial import pick, ray_from_pixel
@@ -305,7 +305,7 @@ class Viewport(QOpenGLWidget):
         if self.comparing:  # z-buffer | depth sort | BSP order, side by side (figure 2.12)
             w, h = int(self.width() * self.devicePixelRatioF()), int(self.height() * self.devicePixelRatioF())
             stats = combine_stats(render_panes(
-                self.renderer, self.scene, view, lambda a: self.view_projection(a)[1], w, h,
+                self.renderer, self.scene, view, proj, w, h,
                 self.pane_overrides(), time=self.clock(), cull_viewproj=self.frozen_viewproj))
         else:
             stats = self.renderer.render(self.scene, view, proj, overrides=self.render_overrides(),
@@ -363,7 +363,7 @@ class Viewport(QOpenGLWidget):
                 def proj_for(aspect):
                     return self.camera.projection_matrix(aspect, self.scene.bounds())
             if self.comparing:  # the three panes, as the window shows them
-                render_panes(self.renderer, self.scene, view, proj_for, width, height,
+                render_panes(self.renderer, self.scene, view, proj_for(width / height), width, height,
                              self.pane_overrides(), time=self.clock(), cull_viewproj=self.frozen_viewproj)
             else:
                 self.renderer.render(self.scene, view, proj_for(width / height),
@@ -416,7 +416,8 @@ class Viewport(QOpenGLWidget):
         if self.comparing:  # the pane under the cursor, with its own projection
             for px, _, pw, _ in pane_rects(w, h, len(COMPARE_MODES)):
                 if px <= x < px + pw:
-                    view, proj = self.view_projection(pw / h)
+                    view, proj = self.view_projection()
+                    proj = pane_projection(proj, w / h, pw / h)
                     o, d = ray_from_pixel(view, proj, x - px, y, pw, h)
                     return pick(self.scene, o, d)
             return None

@@ -3,17 +3,18 @@
 The course's figure 2.12 is best understood by looking at the same polygons drawn three ways:
 ``render_panes`` splits the viewport into equal columns and draws the scene into each with its
 own display overrides (``hidden_surface`` zbuffer, depth_sort, bsp, ...), each pane cleared
-on its own (scissored) and seen through a projection made for its own aspect.  The CLI's
+on its own (scissored) and seen through the whole view's projection letterboxed into the pane, so
+each pane shows everything the single view shows.  The CLI's
 ``--hidden-surface compare`` and the viewport's compare view both call it.
 """
 
 from __future__ import annotations
 
-__all__ = ["render_panes", "pane_rects", "combine_stats", "COMPARE_MODES", "PANE_TITLES"]
+__all__ = ["render_panes", "pane_rects", "pane_projection", "combine_stats", "COMPARE_MODES",
+           "PANE_TITLES"]
 
 COMPARE_MODES = ("zbuffer", "depth_sort", "bsp")
-PANE_TITLES = {"zbuffer": "z-buffer", "depth_sort": "painter: depth sort",
-               "bsp": "painter: BSP order"}
+PANE_TITLES = {"zbuffer": "z-buffer", "depth_sort": "depth sort", "bsp": "BSP order"}
 
 
 def pane_rects(width: int, height: int, n: int) -> list[tuple[int, int, int, int]]:
@@ -22,11 +23,25 @@ def pane_rects(width: int, height: int, n: int) -> list[tuple[int, int, int, int
     return [(edges[i], 0, edges[i + 1] - edges[i], height) for i in range(n)]
 
 
-def render_panes(renderer, scene, view, projection_for, width: int, height: int,
+def pane_projection(projection, aspect: float, pane_aspect: float):
+    """The view's ``projection`` (made for ``aspect``) letterboxed into a pane of
+    ``pane_aspect``: the pane shows all that the whole view showed, the extra room above and
+    below (or beside) it, so a tall narrow pane does not crop the scene to its middle."""
+    import numpy as np
+
+    sx, sy = 1.0, 1.0
+    if pane_aspect < aspect:  # narrower: keep the width, show more height
+        sy = pane_aspect / aspect
+    else:  # wider: keep the height, show more width
+        sx = aspect / pane_aspect
+    return np.diag([sx, sy, 1.0, 1.0]) @ np.asarray(projection, dtype=np.float64)
+
+
+def render_panes(renderer, scene, view, projection, width: int, height: int,
                  panes: list[dict], x0: int = 0, y0: int = 0, **kw) -> list:
     """Draw ``scene`` once per entry of ``panes`` (a dict of overrides each) into equal columns
-    of the ``width`` x ``height`` viewport at (x0, y0); ``projection_for(aspect)`` gives each
-    pane's projection.  Returns the panes' ``FrameStats``."""
+    of the ``width`` x ``height`` viewport at (x0, y0); ``projection`` is the whole view's,
+    letterboxed into each pane (``pane_projection``).  Returns the panes' ``FrameStats``."""
     from OpenGL import GL  # here: importing this module (for pane_rects) must not pick a GL platform
 
     stats = []
@@ -37,7 +52,8 @@ def render_panes(renderer, scene, view, projection_for, width: int, height: int,
                 continue
             GL.glViewport(x0 + x, y0 + y, w, h)
             GL.glScissor(x0 + x, y0 + y, w, h)
-            stats.append(renderer.render(scene, view, projection_for(w / h), overrides=ov, **kw))
+            proj = pane_projection(projection, width / max(height, 1), w / h)
+            stats.append(renderer.render(scene, view, proj, overrides=ov, **kw))
     finally:
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glViewport(x0, y0, width, height)

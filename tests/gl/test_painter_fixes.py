@@ -66,9 +66,10 @@ def test_panes_keep_their_painters(ctx, renderer):
     scene = build_example("cyclic-overlap")
     view, _ = scene_camera_matrices(scene, 1.0)
     panes = [{"hidden_surface": m} for m in ("zbuffer", "depth_sort", "bsp")]
-    render_panes(renderer, scene, view, lambda a: scene_camera_matrices(scene, a)[1], SIZE, SIZE, panes)
+    proj = scene_camera_matrices(scene, 1.0)[1]
+    render_panes(renderer, scene, view, proj, SIZE, SIZE, panes)
     models = {m: renderer._painters[(scene.serial, m)].model for m in ("depth_sort", "bsp")}
-    render_panes(renderer, scene, view, lambda a: scene_camera_matrices(scene, a)[1], SIZE, SIZE, panes)
+    render_panes(renderer, scene, view, proj, SIZE, SIZE, panes)
     assert all(renderer._painters[(scene.serial, m)].model is models[m] for m in models)
 
 
@@ -92,7 +93,7 @@ def test_the_depth_view_of_each_pane_is_its_own(ctx, renderer):
              {"depth_view": "raw"}]
     w = 3 * SIZE
     ctx.resize(w, SIZE)
-    render_panes(renderer, scene, VIEW, lambda a: fm.perspective(45.0, a, 1.0, 20.0), w, SIZE, panes)
+    render_panes(renderer, scene, VIEW, fm.perspective(45.0, 3.0, 1.0, 20.0), w, SIZE, panes)
     img = _read(ctx)
     for k in range(3):
         pane = img[:, k * SIZE:(k + 1) * SIZE, 0]

@@ -22,7 +22,7 @@ def test_depth_sort_and_compare_views_of_the_cyclic_overlap(qtbot, win, grab, tm
     win.actions["hidden_surface_compare"].trigger()
     both = grab(win)
     labels = [lab for lab in win.viewport.pane_titles.labels if lab.isVisible()]
-    assert [lab.text() for lab in labels] == ["z-buffer", "painter: depth sort", "painter: BSP order"]
+    assert [lab.text() for lab in labels] == ["z-buffer", "depth sort", "BSP order"]
     w = both.shape[1]
     for k in range(3):  # every pane shows the three polygons
         pane = both[:, k * w // 3:(k + 1) * w // 3]
