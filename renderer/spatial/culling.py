@@ -17,6 +17,7 @@ subtrees (infinite bounds) count as outside without arithmetic on their infiniti
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +28,7 @@ __all__ = ["frustum_planes", "cull", "CullResult"]
 
 _EPS = 1e-9
 OUTSIDE, INSIDE, STRADDLE = 0, 1, 2
+_ROWS, _SIGNS = np.array([0, 0, 1, 1, 2, 2]), np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])[:, None]
 
 
 def frustum_planes(viewproj) -> np.ndarray:
@@ -41,12 +43,13 @@ def frustum_planes(viewproj) -> np.ndarray:
         raise ValueError(f"frustum_planes: expected a 4x4 matrix, got shape {m.shape}")
     if not np.isfinite(m).all():
         raise ValueError("frustum_planes: the matrix contains NaN or infinity")
-    r = m
-    planes = np.array([r[3] + r[0], r[3] - r[0], r[3] + r[1], r[3] - r[1], r[3] + r[2], r[3] - r[2]])
-    norm = np.linalg.norm(planes[:, :3], axis=1)
-    if (norm < 1e-300).any() or not np.isfinite(norm).all():
+    planes = _SIGNS * m.take(_ROWS, 0)  # row3 + row0, row3 - row0, ... row3 - row2
+    planes += m[3]
+    n3 = planes[:, :3]
+    norm = np.sqrt((n3 * n3) @ _ONES3)
+    if not (norm >= 1e-300).all() or not np.isfinite(norm).all():
         names = np.array(["left", "right", "bottom", "top", "near", "far"])
-        raise ValueError(f"frustum_planes: degenerate {', '.join(names[norm < 1e-300])} plane")
+        raise ValueError(f"frustum_planes: degenerate {', '.join(names[~(norm >= 1e-300)])} plane")
     return planes / norm[:, None]
 
 
@@ -73,25 +76,107 @@ class CullResult:
     # the scene's topology changes (the instance numbering changes with it)
 
 
-def _classify(planes, cols, empty, kind):
-    """OUTSIDE / INSIDE / STRADDLE per volume; ``cols`` are columns of ``SceneBVH.derived()``
-    (centre x y z, then half extents or radius, then a size for the rounding tolerance)."""
-    x, y, z = cols[0], cols[1], cols[2]
-    tol = _EPS * (1.0 + cols[-1] + np.abs(planes[:, 3]).max())
-    out = empty.copy()
-    inside = np.ones(len(x), bool)
-    for nx, ny, nz, d in planes:  # one plane at a time over (k,) columns: no short-axis reductions
-        s = x * nx + y * ny + z * nz + d  # signed distance of the centre
-        if kind == "box":  # a box reaches sum |n_i| e_i along the normal
-            r = cols[3] * abs(nx) + cols[4] * abs(ny) + cols[5] * abs(nz)
-        else:  # a sphere reaches its radius
-            r = cols[3]
-        out |= s + r < -tol
-        inside &= s - r >= 0
-    res = np.full(len(x), STRADDLE, np.int8)
-    res[inside] = INSIDE
+def _plane_rows(planes: np.ndarray, kind: str):
+    """``(mat, offset, slack)``: ``mat @ row`` (12,) gives each plane's largest signed distance
+    over a volume (rows 0-5), then its smallest (6-11), less ``offset``; a box's row is
+    ``[lo, hi]`` (the corner furthest along the normal takes ``hi`` where the normal is
+    positive, ``lo`` where it is not), a sphere's ``[centre, radius]``.  ``slack`` is the
+    size-independent part of the rounding tolerance."""
+    nrm = planes[:, :3]
+    if kind == "box":
+        mat = np.empty((12, 6))
+        np.minimum(nrm, 0.0, out=mat[:6, :3])
+        np.maximum(nrm, 0.0, out=mat[:6, 3:])
+        mat[6:, :3], mat[6:, 3:] = mat[:6, 3:], mat[:6, :3]
+    else:
+        mat = np.empty((12, 4))
+        mat[:6, :3] = mat[6:, :3] = nrm
+        mat[:6, 3], mat[6:, 3] = 1.0, -1.0
+    d = planes[:, 3]
+    return mat, np.concatenate([d, d])[:, None], _EPS * (1.0 + float(np.abs(d).max()))
+
+
+def _rows(bvh, kind: str, inst: np.ndarray):
+    """``(rows, size, empty)`` for instances ``inst``: one row per volume (``[lo, hi]`` or
+    ``[centre, radius]``; zeros for empty volumes, flagged in ``empty``), and each volume's
+    size (``|centre| + half extent`` summed over the axes) for the rounding tolerance."""
+    if kind == "box":
+        rows = bvh._box.take(inst, 0)
+        empty = ~(rows[:, 0] <= rows[:, 3])
+        if empty.any():
+            rows[empty] = 0.0
+        a = np.abs(rows)
+        return rows, np.maximum(a[:, :3], a[:, 3:]) @ _ONES3, empty
+    r = bvh.radius.take(inst)
+    empty = ~(r >= 0)
+    rows = np.concatenate([bvh.center.take(inst, 0), r[:, None]], axis=1)
+    if empty.any():
+        rows[empty] = 0.0
+    return rows, np.abs(rows) @ _ONES4, empty
+
+
+def _same(bvh, kind: str, inst: np.ndarray, par: np.ndarray) -> np.ndarray:
+    """Is each instance's volume its parent's (so the parent's verdict holds for it)?"""
+    b = np.ones((len(inst), 8), bool)  # the comparisons, padded to 8 bytes a row
+    if kind == "box":
+        np.equal(bvh._box.take(inst, 0), bvh._box.take(par, 0), out=b[:, :6])
+    else:
+        c, r = bvh.center, bvh.radius
+        np.equal(c.take(inst, 0), c.take(par, 0), out=b[:, :3])
+        np.equal(r.take(inst), r.take(par), out=b[:, 3])
+    return b.view(np.uint64)[:, 0] == _ALL_TRUE
+
+
+_ALL_TRUE = np.ones(8, bool).view(np.uint64)[0]
+_ONES3, _ONES4 = np.ones(3), np.ones(4)
+
+
+def _classify(plane_rows, rows, size, empty) -> np.ndarray:
+    """OUTSIDE / INSIDE / STRADDLE per volume (the rows of ``_rows``)."""
+    mat, offset, slack = plane_rows
+    p = mat @ rows.T  # (12, k): each plane's largest, then smallest, distance over each volume
+    p += offset
+    tol = size * -_EPS
+    tol -= slack
+    out = (p[:6] < tol).any(axis=0)  # wholly behind one plane
+    out |= empty
+    res = 2 - (p[6:] >= 0).all(axis=0).view(np.int8)  # in front of all six: INSIDE
     res[out] = OUTSIDE
     return res
+
+
+class _Levels:
+    """Per scene BVH: each level's parents and lone children (an only child may have its
+    parent's very volume), per flattening; and the whole level's volume rows and ``same``
+    flags, per volume version, made when most of a level is tested."""
+
+    def __init__(self):
+        self.flat = self.version = None
+        self.parents: list = []
+        self.lone: list = []
+        self.rows: dict = {}
+
+    def refresh(self, cache, version) -> None:
+        if self.flat != cache.rebuilds:
+            self.flat, self.parents = cache.rebuilds, [cache.parent.take(idx) for idx in cache.levels]
+            kids = np.bincount(cache.parent[1:], minlength=len(cache.nodes))
+            self.lone = [np.zeros(1, bool)] + [kids.take(p) == 1 for p in self.parents[1:]]
+        if self.version != version:
+            self.version, self.rows = version, {}
+
+    def same(self, bvh, kind, d, sel=None) -> np.ndarray:
+        """``same`` for the level's instances at ``sel`` (all of them if None)."""
+        idx, par, lone = bvh.cache.levels[d], self.parents[d], self.lone[d]
+        if sel is not None:
+            idx, par, lone = idx.take(sel), par.take(sel), lone.take(sel)
+        out = np.zeros(len(idx), bool)
+        li = np.flatnonzero(lone)
+        if li.size:
+            out[li] = _same(bvh, kind, idx.take(li), par.take(li))
+        return out
+
+
+_levels: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
@@ -121,42 +206,67 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
     bvh.refit()
     cache = bvh.cache
     n = len(cache.nodes)
+    hidden = None
     if visible is not None:
         visible = np.asarray(visible, bool)
         if visible.shape != (n,):
             raise ValueError(f"cull: visible has shape {visible.shape}, expected ({n},)")
-    dv = bvh.derived()
-    lrows, lempty = dv[kind + "_levels"], dv[kind + "_empty_levels"]
+        if not visible.all():
+            hidden = ~visible
+    if kind == "sphere":
+        bvh._fit_spheres()  # (bumps the version when they were stale)
+    lv = _levels.get(bvh)
+    if lv is None:
+        lv = _levels[bvh] = _Levels()
+    lv.refresh(cache, bvh.version)
+    mat = _plane_rows(planes, kind)
     state = np.zeros(n, np.int8)
     tested = outside = inside = 0
     for d, idx in enumerate(cache.levels):
-        if d == 0:
-            test = np.ones(len(idx), bool)
+        if d:
+            ps = state.take(lv.parents[d])
+            state[idx] = ps  # inherited verdicts; the tested: below
+            test = ps == STRADDLE
         else:
-            ps = state[dv["parent"][d]]
-            test = (ps == STRADDLE) & ~dv["same"][d]
-            state[idx] = np.where(test, OUTSIDE, ps)  # inherited verdicts; the tested: below
-        if visible is not None:
-            shown = visible[idx]
-            state[idx[~shown]] = OUTSIDE
-            test &= shown
-        if test.all():
-            cand, cols, empty = idx, lrows[d], lempty[d]
+            test = np.ones(len(idx), bool)
+        if hidden is not None:
+            h = hidden.take(idx)
+            state[idx[h]] = OUTSIDE
+            test &= ~h
+        count = int(np.count_nonzero(test))
+        if not count:
+            continue
+        whole = lv.rows.get((kind, d))
+        if whole is None and 2 * count >= len(idx):  # most of the level: its rows, kept
+            whole = lv.rows[(kind, d)] = (*_rows(bvh, kind, idx), lv.same(bvh, kind, d))
+        if whole is not None:
+            test &= ~whole[3]
+            if test.all():
+                cand, (vol, size, empty) = idx, whole[:3]
+            else:
+                sel = np.flatnonzero(test)
+                if not sel.size:
+                    continue
+                cand = idx.take(sel)
+                vol, size, empty = whole[0].take(sel, 0), whole[1].take(sel), whole[2].take(sel)
         else:
             sel = np.flatnonzero(test)
+            sel = sel[~lv.same(bvh, kind, d, sel)]
             if not sel.size:
                 continue
-            cand, cols, empty = idx[sel], lrows[d][:, sel], lempty[d][sel]
-        res = _classify(planes, cols, empty, kind)
+            cand = idx.take(sel)
+            vol, size, empty = _rows(bvh, kind, cand)
+        res = _classify(mat, vol, size, empty)
         state[cand] = res
         tested += len(cand)
         outside += int(np.count_nonzero(res == OUTSIDE))
         inside += int(np.count_nonzero(res == INSIDE))
     drawn = state > 0
     drawn.flags.writeable = False
-    live = visible if visible is not None else np.ones(n, bool)
-    culled = live & ~drawn
+    culled = ~drawn if visible is None else visible & ~drawn
     geo, tris = bvh._isgeo, bvh._tris
-    return CullResult(drawn, kind, tested, int(culled.sum()), outside, inside,
-                      int((culled & geo).sum()), int(tris[culled].sum()),
-                      int((drawn & geo).sum()), int(tris[drawn].sum()), cache.rebuilds)
+    cg = culled & geo
+    dg = drawn & geo
+    return CullResult(drawn, kind, tested, int(np.count_nonzero(culled)), outside, inside,
+                      int(np.count_nonzero(cg)), int(tris[cg].sum()),
+                      int(np.count_nonzero(dg)), int(tris[dg].sum()), cache.rebuilds)

@@ -110,6 +110,9 @@ def _apply(m3: np.ndarray, v: np.ndarray) -> np.ndarray:
     return m3[:, :, 0] * v[:, 0:1] + m3[:, :, 1] * v[:, 1:2] + m3[:, :, 2] * v[:, 2:3]
 
 
+_ALL_TRUE = np.ones(8, bool).view(np.uint64)[0]
+
+
 def _ro(a):
     v = a.view()
     v.flags.writeable = False
@@ -129,9 +132,9 @@ class SceneBVH:
         self._state = None
         self._stamps = None
         self._vis_key = self._vis = None
+        self._sdirty = None  # instances whose spheres are stale (None: none)
         self.stats = RefitStats(True, 0, 0, 0, 0, 0.0)
         self.version = 0  # bumped whenever any volume changed
-        self._derived_version = -1
 
     @property
     def scene(self):
@@ -148,6 +151,8 @@ class SceneBVH:
     def _fitted(self, name):
         if self._key is None:
             self.rebuild()
+        if name in ("_c", "_r"):
+            self._fit_spheres()
         return _ro(getattr(self, name))
 
     # (as of the last refit; the first read fits)
@@ -179,32 +184,34 @@ class SceneBVH:
         self._tris[geo] = [m.triangle_count for m in meshes]
         self._tri_mesh = np.zeros(n, bool)
         self._tri_mesh[geo] = [m.mode == "triangles" for m in meshes]
-        self._mlo = np.zeros((n, 3))
-        self._mhi = np.zeros((n, 3))
-        self._mc = np.zeros((n, 3))
-        self._mr = np.zeros(n)
+        mlo, mhi = np.zeros((n, 3)), np.zeros((n, 3))
+        self._mc, self._mr = np.zeros((n, 3)), np.zeros(n)
         if len(geo):
-            self._mlo[geo] = [m.aabb[0] for m in meshes]
-            self._mhi[geo] = [m.aabb[1] for m in meshes]
+            mlo[geo] = [m.aabb[0] for m in meshes]
+            mhi[geo] = [m.aabb[1] for m in meshes]
             sph = [_mesh_sphere(m) for m in meshes]
             self._mc[geo] = [s[0] for s in sph]
             self._mr[geo] = [s[1] for s in sph]
-        self._me = (self._mhi - self._mlo) * 0.5
+        # the mesh box as [centre, 1] and [half extent, 0]: one product with the 4x4 world matrix
+        self._mc1 = np.hstack([(mlo + mhi) * 0.5, np.ones((n, 1))])
+        self._me0 = np.hstack([(mhi - mlo) * 0.5, np.zeros((n, 1))])
         return changed & self._isgeo
 
     # fitting --------------------------------------------------------------------------------
     def rebuild(self) -> RefitStats:
-        """Recompute every volume tightly."""
+        """Recompute every box tightly (and every sphere, when next asked for)."""
         t0 = time.perf_counter()
         cache = self.cache
         cache.update()
         self._refresh_geometry()
         n = len(cache.nodes)
-        self._lo, self._hi = np.empty((n, 3)), np.empty((n, 3))
-        self._c, self._r = np.empty((n, 3)), np.empty(n)
-        mark = np.zeros(n, bool)
-        for d in range(len(cache.levels) - 1, -1, -1):
-            self._recompute(cache.levels[d], d, mark)
+        self._box = np.empty((n, 6))  # [lo | hi] per instance (one gather for culling)
+        self._lo, self._hi = self._box[:, :3], self._box[:, 3:]
+        self._lo[:], self._hi[:] = np.inf, -np.inf
+        self._c, self._r = np.zeros((n, 3)), np.full(n, -np.inf)
+        everything = np.ones(n, bool)
+        self._climb(everything, "box")  # (every parent is recomputed too: no containment checks)
+        self._sdirty = everything
         self._key = (cache.rebuilds, self.scene.topology_version)
         self._stamps = cache.stamps
         self.version += 1
@@ -212,8 +219,9 @@ class SceneBVH:
         return self.stats
 
     def refit(self) -> RefitStats:
-        """Bring the volumes up to date, touching only what moved and the ancestors it
-        escaped from (see the module docstring); returns (and keeps in ``stats``) what it did."""
+        """Bring the boxes up to date, touching only what moved and the ancestors it
+        escaped from (see the module docstring); returns (and keeps in ``stats``) what it did.
+        The spheres follow the same way when they are next read."""
         t0 = time.perf_counter()
         cache = self.cache
         cache.update()
@@ -230,123 +238,164 @@ class SceneBVH:
             self.stats = RefitStats(False, 0, 0, 0, 0, time.perf_counter() - t0)
             return self.stats
         n = len(cache.nodes)
-        roots = np.flatnonzero(own)
-        diff = np.zeros(n + 1, np.int64)
-        np.add.at(diff, roots, 1)
-        np.add.at(diff, cache.end[roots], -1)
-        redo = np.cumsum(diff[:n]) > 0  # the moved subtrees
-        moved = int(redo.sum())
-        recomputed = stopped = escaped = 0
-        mark = np.zeros(n, bool)
-        check = np.zeros(n, bool)  # volume changed: is it still inside its parent's?
-        parent = cache.parent
-        lo, hi, c, r = self._lo, self._hi, self._c, self._r
-        for d in range(len(cache.levels) - 1, 0, -1):
-            idx = cache.levels[d]
-            sel = idx[redo[idx]]
-            if sel.size:
-                self._recompute(sel, d, mark)
-                recomputed += len(sel)
-                check[sel] = True
-            chk = idx[check[idx]]
-            if not chk.size:
-                continue
-            par = parent[chk]
-            free = ~redo[par]  # (a moved parent is recomputed from its children anyway)
-            s, p = chk[free], par[free]
-            inside = self._inside(s, p)
-            stopped += int(inside.sum())
-            out_s, out_p = s[~inside], p[~inside]
-            escaped += len(out_s)
-            if out_s.size:  # the parent grows to take the child back in, then is checked itself
-                np.minimum.at(lo, out_p, lo[out_s])
-                np.maximum.at(hi, out_p, hi[out_s])
-                with np.errstate(invalid="ignore"):
-                    reach = _dist(c[out_s], c[out_p]) + r[out_s]
-                np.maximum.at(r, out_p, reach)
-                check[out_p] = True
-        if redo[0]:
-            self._recompute(cache.levels[0], 0, mark)
-            recomputed += 1
+        roots = np.flatnonzero(own)  # -> the moved subtrees [root, end[root])
+        diff = np.bincount(roots, minlength=n + 1) - np.bincount(cache.end.take(roots), minlength=n + 1)
+        redo = np.cumsum(diff[:n]) > 0
+        self._sdirty = redo if self._sdirty is None else self._sdirty | redo
+        recomputed, stopped, escaped = self._climb(redo, "box")
         self.version += 1
-        self.stats = RefitStats(False, moved, recomputed, stopped, escaped, time.perf_counter() - t0)
+        self.stats = RefitStats(False, int(np.count_nonzero(redo)), recomputed, stopped, escaped,
+                                time.perf_counter() - t0)
         return self.stats
 
-    def _inside(self, child: np.ndarray, par: np.ndarray) -> np.ndarray:
-        """Does each child's box and sphere lie inside its parent's?"""
-        box = _all3(self._lo[child] >= self._lo[par]) & _all3(self._hi[child] <= self._hi[par])
+    def _fit_spheres(self) -> None:
+        """Bring the spheres up to date (the refit's climb over what moved since they last were)."""
+        if self._sdirty is not None:
+            dirty, self._sdirty = self._sdirty, None
+            self._climb(dirty, "sphere")
+            self.version += 1
+
+    def _climb(self, redo: np.ndarray, kind: str) -> tuple[int, int, int]:
+        """The refit of one kind of volume: ``redo`` (closed under subtrees) is recomputed
+        bottom-up; every changed volume whose parent is not in ``redo`` is checked against the
+        parent's, and an escape grows the parent, which is checked in turn.  Returns
+        (recomputed, stopped, escaped)."""
+        cache = self.cache
+        parent, levels = cache.parent, cache.levels
+        recomputed = stopped = escaped = 0
+        below = grown = None  # recomputed at the level below; parents grown by escapes from it
+        for d in range(len(levels) - 1, -1, -1):
+            idx = levels[d]
+            sel = idx.compress(redo.take(idx))
+            if sel.size:
+                ch = below[redo.take(parent.take(below))] if below is not None and below.size else below
+                self._recompute(kind, sel, ch)
+                recomputed += len(sel)
+            below = sel
+            chk = sel if grown is None else np.union1d(sel, grown)
+            grown = None
+            if d == 0 or not chk.size:
+                continue
+            par = parent.take(chk)
+            free = ~redo.take(par)  # (a recomputed parent is made from its children anyway)
+            if not free.all():
+                chk, par = chk[free], par[free]
+                if not chk.size:
+                    continue
+            inside = self._inside(kind, chk, par)
+            held = int(np.count_nonzero(inside))
+            stopped += held
+            if held < len(chk):  # the parent grows to take the child back in, then is checked
+                out_s, out_p = chk[~inside], par[~inside]
+                escaped += len(out_s)
+                self._grow(kind, out_s, out_p)
+                grown = np.unique(out_p)
+        return recomputed, stopped, escaped
+
+    def _inside(self, kind: str, child: np.ndarray, par: np.ndarray) -> np.ndarray:
+        """Does each child's volume lie inside its parent's?"""
+        if kind == "box":
+            cb, pb = self._box.take(child, 0), self._box.take(par, 0)
+            b = np.ones((len(child), 8), bool)  # six comparisons and two Trues per row ...
+            np.greater_equal(cb[:, :3], pb[:, :3], out=b[:, :3])
+            np.less_equal(cb[:, 3:], pb[:, 3:], out=b[:, 3:6])
+            return b.view(np.uint64)[:, 0] == _ALL_TRUE  # ... all true: one 8-byte compare
+        c, r = self._c, self._r
+        rc, rp = r.take(child), r.take(par)
+        with np.errstate(invalid="ignore"):
+            reach = _dist(c.take(child, 0), c.take(par, 0)) + rc
+            return (rc == -np.inf) | (reach <= rp + 1e-12 * (1 + np.abs(rp)))
+
+    def _grow(self, kind: str, child: np.ndarray, par: np.ndarray) -> None:
+        """Grow each parent just enough to hold the child (box union; the sphere keeps its
+        centre and grows its radius)."""
+        if kind == "box":
+            np.minimum.at(self._lo, par, self._lo[child])
+            np.maximum.at(self._hi, par, self._hi[child])
+            return
         with np.errstate(invalid="ignore"):
             reach = _dist(self._c[child], self._c[par]) + self._r[child]
-            rp = self._r[par]
-            sph = (self._r[child] == -np.inf) | (reach <= rp + 1e-12 * (1 + np.abs(rp)))
-        return box & sph
+        np.maximum.at(self._r, par, reach)
 
-    def _recompute(self, sel: np.ndarray, d: int, mark: np.ndarray) -> None:
-        """Tight volumes for instances ``sel`` (all at depth ``d``) from their own mesh and
-        their children's current volumes."""
+    def _world_boxes(self, g: np.ndarray) -> np.ndarray:
+        """``(k, 6)`` world AABBs ``[lo, hi]`` of geometry instances ``g``: ``|M3| @ half
+        extent`` around ``M @ centre`` (Arvo), as two matrix-vector products when they all
+        share one mesh."""
+        w = self.cache.world.take(g, axis=0)
+        mid = self._mesh_ids.take(g)
+        if mid[0] == mid[-1] and (mid == mid[0]).all():
+            rows = w.reshape(-1, 4)  # (4k, 4): every row of every world matrix
+            wc = (rows @ self._mc1[g[0]]).reshape(-1, 4)[:, :3]
+            we = (np.abs(rows, out=rows) @ self._me0[g[0]]).reshape(-1, 4)[:, :3]
+        else:
+            wc = np.einsum("kij,kj->ki", w[:, :3, :], self._mc1.take(g, 0))
+            we = np.einsum("kij,kj->ki", np.abs(w[:, :3, :3]), self._me0.take(g, 0)[:, :3])
+        out = np.empty((len(g), 6))
+        np.subtract(wc, we, out=out[:, :3])
+        np.add(wc, we, out=out[:, 3:])
+        return out
+
+    def _recompute(self, kind: str, sel: np.ndarray, ch) -> None:
+        """Tight volumes of kind ``kind`` for instances ``sel`` (one depth, sorted) from their
+        own mesh and the current volumes of ``ch``: their children (the next depth, sorted)."""
         cache = self.cache
-        lo, hi, c, r = self._lo, self._hi, self._c, self._r
-        g = sel[self._isgeo[sel]]
-        o = sel[~self._isgeo[sel]]
-        lo[o], hi[o], c[o], r[o] = np.inf, -np.inf, 0.0, -np.inf
-        if g.size:
-            w = cache.world[g]
-            a = w[:, :3, :3]
-            wc = _apply(a, self._mc[g]) + w[:, :3, 3]  # the box centre is the sphere centre
-            we = _apply(np.abs(a), self._me[g])
-            lo[g], hi[g], c[g] = wc - we, wc + we, wc
-            r[g] = self._mr[g] * _sigma(a)
-        if d + 1 < len(cache.levels):
-            below = cache.levels[d + 1]
-            mark[sel] = True
-            ch = below[mark[cache.parent[below]]]
-            mark[sel] = False
-            if ch.size:  # (sorted, so each parent's children are one run)
-                pc = cache.parent[ch]
+        k = len(sel)
+        isg = self._isgeo.take(sel)
+        anyg = bool(isg.any())
+        gi = None if not anyg or isg.all() else np.flatnonzero(isg)
+        g = None if not anyg else sel if gi is None else sel.take(gi)
+        lone, pos, run, pc = True, slice(None), None, None
+        if ch is not None and ch.size:
+            pc = cache.parent.take(ch)
+            if not (len(ch) == k and np.array_equal(pc, sel)):  # (not one child each, in order)
+                lone = False  # (sorted, so each parent's children are one run)
                 run = np.flatnonzero(np.r_[True, pc[1:] != pc[:-1]])
-                p = pc[run]
-                lo[p] = np.minimum(lo[p], np.minimum.reduceat(lo[ch], run, axis=0))
-                hi[p] = np.maximum(hi[p], np.maximum.reduceat(hi[ch], run, axis=0))
-                full = o[lo[o, 0] < np.inf]
-                c[full] = (lo[full] + hi[full]) * 0.5
-                with np.errstate(invalid="ignore"):
-                    reach = _dist(c[ch], c[pc]) + r[ch]
-                reach = np.where(np.isnan(reach), -np.inf, reach)
-                r[p] = np.maximum(r[p], np.maximum.reduceat(reach, run))
-
-    def derived(self) -> dict:
-        """Arrays culling needs, made once per ``version``: ``box`` (7, n): per instance
-        centre, half extent and a size for rounding tolerances (zeros for empty boxes);
-        ``sphere`` (5, n): centre, radius, size; the ``*_empty`` flags; all of these again
-        per level (``*_levels``); and per level the
-        parents and ``same`` (the instance's box and sphere equal its parent's, so the
-        parent's verdict holds for it without a test)."""
-        if self._derived_version != self.version:
-            lo, hi = self._lo, self._hi
-            empty = ~_all3(lo <= hi)
-            lo0, hi0 = np.where(empty[:, None], 0.0, lo), np.where(empty[:, None], 0.0, hi)
-            bc, be = (lo0 + hi0) * 0.5, (hi0 - lo0) * 0.5
-            par = np.maximum(self.cache.parent, 0)
-            same = (_all3(lo == lo[par]) & _all3(hi == hi[par]) & _all3(self._c == self._c[par])
-                    & (self._r == self._r[par]))
-            same[self.cache.parent < 0] = False
-            cz = np.where(self._r[:, None] >= 0, self._c, 0.0)
-            rz = np.maximum(self._r, 0.0)
-            levels = self.cache.levels
-            self._derived = {
-                # per instance [centre, half extent, tolerance size] for one gather + one matmul
-                "box": np.ascontiguousarray(np.vstack([bc.T, be.T, np.abs(bc).sum(axis=1) + be.sum(axis=1)])),
-                "sphere": np.ascontiguousarray(np.vstack([cz.T, rz, np.abs(cz).sum(axis=1) + rz])),
-                "box_empty": empty, "sphere_empty": ~(self._r >= 0),
-                "parent": [self.cache.parent[idx] for idx in levels],
-                "same": [same[idx] for idx in levels]}
-            for kind in ("box", "sphere"):  # the same, level by level (no gather per frame)
-                self._derived[kind + "_levels"] = [np.ascontiguousarray(self._derived[kind][:, idx])
-                                                   for idx in levels]
-                self._derived[kind + "_empty_levels"] = [self._derived[kind + "_empty"][idx]
-                                                         for idx in levels]
-            self._derived_version = self.version
-        return self._derived
+                pos = np.searchsorted(sel, pc.take(run))
+        if kind == "box":
+            if anyg and gi is None:
+                box = self._world_boxes(g)
+            else:
+                box = np.empty((k, 6))
+                box[:, :3], box[:, 3:] = np.inf, -np.inf
+                if anyg:
+                    box[gi] = self._world_boxes(g)
+            if pc is not None:
+                cb = self._box.take(ch, 0)
+                if run is not None:
+                    cb = np.concatenate([np.minimum.reduceat(cb[:, :3], run, axis=0),
+                                         np.maximum.reduceat(cb[:, 3:], run, axis=0)], axis=1)
+                if lone and not anyg:
+                    box = cb
+                else:
+                    t = box[pos]
+                    np.minimum(t[:, :3], cb[:, :3], out=t[:, :3])
+                    np.maximum(t[:, 3:], cb[:, 3:], out=t[:, 3:])
+                    box[pos] = t
+            self._box[sel] = box
+            return
+        box = self._box.take(sel, 0)  # (current)
+        c = np.zeros((k, 3))  # centred on the box, if any
+        full = np.flatnonzero(box[:, 0] <= box[:, 3])
+        if full.size:
+            c[full] = (box[full, :3] + box[full, 3:]) * 0.5
+        r = np.full(k, -np.inf)
+        if anyg:
+            w = cache.world.take(g, axis=0)
+            m3 = w[:, :3, :3]
+            cg = _apply(m3, self._mc.take(g, 0)) + w[:, :3, 3]
+            rg = self._mr.take(g) * _sigma(m3)
+            if gi is None:
+                c, r = cg, rg
+            else:
+                c[gi], r[gi] = cg, rg
+        if pc is not None:
+            with np.errstate(invalid="ignore"):
+                reach = _dist(self._c.take(ch, 0), c[np.searchsorted(sel, pc)]) + self._r.take(ch)
+            reach = np.where(np.isnan(reach), -np.inf, reach)
+            if run is not None:
+                reach = np.maximum.reduceat(reach, run)
+            r[pos] = np.maximum(r[pos], reach)
+        self._c[sel], self._r[sel] = c, r
 
     # queries --------------------------------------------------------------------------------
     def visible(self) -> np.ndarray:
@@ -398,9 +447,12 @@ class SceneBVH:
         n = len(cache.nodes)
         keep = np.ones(n, bool) if mask is None else np.asarray(mask, bool).reshape(n)
         inst, node, mats, los, his, cs, rs = [], [], [], [], [], [], []
+        if kind == "sphere":
+            self._fit_spheres()
         if depth < len(cache.levels):
             idx = cache.levels[depth]
-            idx = idx[keep[idx] & (self._r[idx] > -np.inf)]
+            full = self._lo[idx, 0] <= self._hi[idx, 0] if kind == "box" else self._r[idx] > -np.inf
+            idx = idx[keep[idx] & full]
             inst.append(idx)
             node.append(np.full(len(idx), -1, np.int64))
             mats.append(np.broadcast_to(np.eye(4), (len(idx), 4, 4)))
