@@ -77,42 +77,50 @@ class CullResult:
 
 
 def _plane_rows(planes: np.ndarray, kind: str):
-    """``(mat, offset, slack)``: ``mat @ row`` (12,) gives each plane's largest signed distance
-    over a volume (rows 0-5), then its smallest (6-11), less ``offset``; a box's row is
-    ``[lo, hi]`` (the corner furthest along the normal takes ``hi`` where the normal is
-    positive, ``lo`` where it is not), a sphere's ``[centre, radius]``.  ``slack`` is the
-    size-independent part of the rounding tolerance."""
-    nrm = planes[:, :3]
+    """``(mat, offset)``, and the same as lists: ``mat @ row + offset`` (12,) gives each
+    plane's largest signed distance over a volume plus the rounding tolerance (rows 0-5: the
+    volume is wholly behind a plane where one is negative), then its smallest (rows 6-11:
+    inside where all are >= 0).  A box's row is ``[lo, hi, size]`` (the corner furthest along
+    the normal takes ``hi`` where the normal is positive, ``lo`` where it is not), a sphere's
+    ``[centre, radius, size]``."""
+    nrm, d = planes[:, :3], planes[:, 3]
+    m = 6 if kind == "box" else 4
+    mat = np.zeros((12, m + 1))
     if kind == "box":
-        mat = np.empty((12, 6))
         np.minimum(nrm, 0.0, out=mat[:6, :3])
-        np.maximum(nrm, 0.0, out=mat[:6, 3:])
-        mat[6:, :3], mat[6:, 3:] = mat[:6, 3:], mat[:6, :3]
+        np.maximum(nrm, 0.0, out=mat[:6, 3:6])
+        mat[6:, :3], mat[6:, 3:6] = mat[:6, 3:6], mat[:6, :3]
     else:
-        mat = np.empty((12, 4))
         mat[:6, :3] = mat[6:, :3] = nrm
         mat[:6, 3], mat[6:, 3] = 1.0, -1.0
-    d = planes[:, 3]
-    return mat, np.concatenate([d, d])[:, None], _EPS * (1.0 + float(np.abs(d).max()))
+    mat[:6, m] = _EPS  # the tolerance grows with the volume's size ...
+    offset = np.concatenate([d + _EPS * (1.0 + float(np.abs(d).max())), d])  # ... and the planes'
+    return mat, offset[:, None], mat.tolist(), offset.tolist()
 
 
 def _rows(bvh, kind: str, inst: np.ndarray):
-    """``(rows, size, empty)`` for instances ``inst``: one row per volume (``[lo, hi]`` or
-    ``[centre, radius]``; zeros for empty volumes, flagged in ``empty``), and each volume's
-    size (``|centre| + half extent`` summed over the axes) for the rounding tolerance."""
+    """``(rows, empty)`` for instances ``inst``: one row per volume, ``[lo, hi, size]`` or
+    ``[centre, radius, size]`` with ``size`` the sum over the axes of ``|centre| + half
+    extent`` (for the rounding tolerance); empty volumes are rows of zeros, flagged in
+    ``empty`` (None when there are none)."""
     if kind == "box":
-        rows = bvh._box.take(inst, 0)
-        empty = ~(rows[:, 0] <= rows[:, 3])
+        rows = np.empty((len(inst), 7))
+        vol = rows[:, :6]
+        bvh._box.take(inst, 0, out=vol)
+        empty = ~(vol[:, 0] <= vol[:, 3])
+        a = np.abs(vol)
+        rows[:, 6] = np.maximum(a[:, :3], a[:, 3:]) @ _ONES3
+    else:
+        r = bvh.radius.take(inst)
+        empty = ~(r >= 0)
+        rows = np.concatenate([bvh.center.take(inst, 0), r[:, None], np.zeros((len(inst), 1))], axis=1)
         if empty.any():
             rows[empty] = 0.0
-        a = np.abs(rows)
-        return rows, np.maximum(a[:, :3], a[:, 3:]) @ _ONES3, empty
-    r = bvh.radius.take(inst)
-    empty = ~(r >= 0)
-    rows = np.concatenate([bvh.center.take(inst, 0), r[:, None]], axis=1)
-    if empty.any():
-        rows[empty] = 0.0
-    return rows, np.abs(rows) @ _ONES4, empty
+        rows[:, 4] = np.abs(rows[:, :4]) @ _ONES4
+    if not empty.any():
+        return rows, None
+    rows[empty] = 0.0
+    return rows, empty
 
 
 def _same(bvh, kind: str, inst: np.ndarray, par: np.ndarray) -> np.ndarray:
@@ -131,41 +139,70 @@ _ALL_TRUE = np.ones(8, bool).view(np.uint64)[0]
 _ONES3, _ONES4 = np.ones(3), np.ones(4)
 
 
-def _classify(plane_rows, rows, size, empty) -> np.ndarray:
+def _classify(plane_rows, rows, empty) -> np.ndarray:
     """OUTSIDE / INSIDE / STRADDLE per volume (the rows of ``_rows``)."""
-    mat, offset, slack = plane_rows
-    p = mat @ rows.T  # (12, k): each plane's largest, then smallest, distance over each volume
+    mat, offset, mat_list, offset_list = plane_rows
+    if len(rows) <= _FEW:  # the same sums in floats: numpy's cost per call would dominate
+        return np.array([OUTSIDE if empty is not None and empty[j] else _verdict(mat_list, offset_list, r)
+                         for j, r in enumerate(rows.tolist())], np.int8)
+    p = mat @ rows.T  # (12, k)
     p += offset
-    tol = size * -_EPS
-    tol -= slack
-    out = (p[:6] < tol).any(axis=0)  # wholly behind one plane
-    out |= empty
+    out = (p[:6] < 0).any(axis=0)  # wholly behind one plane
+    if empty is not None:
+        out |= empty
     res = 2 - (p[6:] >= 0).all(axis=0).view(np.int8)  # in front of all six: INSIDE
     res[out] = OUTSIDE
     return res
 
 
+_FEW = 4
+
+
+def _verdict(mat, offset, row) -> int:
+    """``_classify`` for one volume (``mat``, ``offset`` as lists)."""
+    p = [sum(m * v for m, v in zip(mr, row, strict=True)) + o for mr, o in zip(mat, offset, strict=True)]
+    if min(p[:6]) < 0:
+        return OUTSIDE
+    return INSIDE if min(p[6:]) >= 0 else STRADDLE
+
+
 class _Levels:
-    """Per scene BVH: each level's parents and lone children (an only child may have its
-    parent's very volume), per flattening; and the whole level's volume rows and ``same``
-    flags, per volume version, made when most of a level is tested."""
+    """Per scene BVH: each level's parents and lone children (only an only child can have
+    its parent's very volume), per flattening; and whole levels' volume rows and ``same``
+    flags, kept until a volume at that level (or, for ``same``, the level above) changes."""
 
     def __init__(self):
-        self.flat = self.version = None
+        self.flat = None
         self.parents: list = []
         self.lone: list = []
         self.rows: dict = {}
 
-    def refresh(self, cache, version) -> None:
+    def refresh(self, cache) -> None:
         if self.flat != cache.rebuilds:
             self.flat, self.parents = cache.rebuilds, [cache.parent.take(idx) for idx in cache.levels]
             kids = np.bincount(cache.parent[1:], minlength=len(cache.nodes))
             self.lone = [np.zeros(1, bool)] + [kids.take(p) == 1 for p in self.parents[1:]]
-        if self.version != version:
-            self.version, self.rows = version, {}
+            self.rows = {}
 
-    def same(self, bvh, kind, d, sel=None) -> np.ndarray:
-        """``same`` for the level's instances at ``sel`` (all of them if None)."""
+    def whole(self, bvh, kind, d):
+        """``(rows, empty, same)`` of the whole level ``d`` (``same`` None when none is)."""
+        stamp = (bvh._lvver[d], bvh._lvver[d - 1] if d else -1)
+        got = self.rows.get((kind, d))
+        if got is None or got[0] != stamp:
+            same = self.same(bvh, kind, d)
+            got = self.rows[(kind, d)] = (stamp, *_rows(bvh, kind, bvh.cache.levels[d]),
+                                          same if same is not None and same.any() else None)
+        return got[1:]
+
+    def fresh(self, bvh, kind, d) -> bool:
+        got = self.rows.get((kind, d))
+        return got is not None and got[0] == (bvh._lvver[d], bvh._lvver[d - 1] if d else -1)
+
+    def same(self, bvh, kind, d, sel=None):
+        """``same`` for the level's instances at ``sel`` (all of them if None); None when no
+        instance there is an only child."""
+        if not d or not self.lone[d].any():
+            return None
         idx, par, lone = bvh.cache.levels[d], self.parents[d], self.lone[d]
         if sel is not None:
             idx, par, lone = idx.take(sel), par.take(sel), lone.take(sel)
@@ -218,7 +255,7 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
     lv = _levels.get(bvh)
     if lv is None:
         lv = _levels[bvh] = _Levels()
-    lv.refresh(cache, bvh.version)
+    lv.refresh(cache)
     mat = _plane_rows(planes, kind)
     state = np.zeros(n, np.int8)
     tested = outside = inside = 0
@@ -236,27 +273,29 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
         count = int(np.count_nonzero(test))
         if not count:
             continue
-        whole = lv.rows.get((kind, d))
-        if whole is None and 2 * count >= len(idx):  # most of the level: its rows, kept
-            whole = lv.rows[(kind, d)] = (*_rows(bvh, kind, idx), lv.same(bvh, kind, d))
-        if whole is not None:
-            test &= ~whole[3]
-            if test.all():
-                cand, (vol, size, empty) = idx, whole[:3]
+        if 2 * count >= len(idx) or lv.fresh(bvh, kind, d):  # most of the level: its rows, kept
+            vol, empty, same = lv.whole(bvh, kind, d)
+            if same is not None:
+                test &= ~same
+                count = int(np.count_nonzero(test))
+            if count == len(idx):
+                cand = idx
             else:
-                sel = np.flatnonzero(test)
-                if not sel.size:
+                if not count:
                     continue
-                cand = idx.take(sel)
-                vol, size, empty = whole[0].take(sel, 0), whole[1].take(sel), whole[2].take(sel)
+                sel = np.flatnonzero(test)
+                cand, vol = idx.take(sel), vol.take(sel, 0)
+                empty = None if empty is None else empty.take(sel)
         else:
             sel = np.flatnonzero(test)
-            sel = sel[~lv.same(bvh, kind, d, sel)]
-            if not sel.size:
-                continue
+            same = lv.same(bvh, kind, d, sel)
+            if same is not None:
+                sel = sel[~same]
+                if not sel.size:
+                    continue
             cand = idx.take(sel)
-            vol, size, empty = _rows(bvh, kind, cand)
-        res = _classify(mat, vol, size, empty)
+            vol, empty = _rows(bvh, kind, cand)
+        res = _classify(mat, vol, empty)
         state[cand] = res
         tested += len(cand)
         outside += int(np.count_nonzero(res == OUTSIDE))

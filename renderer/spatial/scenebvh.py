@@ -135,6 +135,7 @@ class SceneBVH:
         self._sdirty = None  # instances whose spheres are stale (None: none)
         self.stats = RefitStats(True, 0, 0, 0, 0, 0.0)
         self.version = 0  # bumped whenever any volume changed
+        self._lvver: list = []  # per depth: the version its volumes last changed at
 
     @property
     def scene(self):
@@ -210,11 +211,11 @@ class SceneBVH:
         self._lo[:], self._hi[:] = np.inf, -np.inf
         self._c, self._r = np.zeros((n, 3)), np.full(n, -np.inf)
         everything = np.ones(n, bool)
+        self._lvver = [0] * len(cache.levels)
         self._climb(everything, "box")  # (every parent is recomputed too: no containment checks)
         self._sdirty = everything
         self._key = (cache.rebuilds, self.scene.topology_version)
         self._stamps = cache.stamps
-        self.version += 1
         self.stats = RefitStats(True, n, n, 0, 0, time.perf_counter() - t0)
         return self.stats
 
@@ -243,7 +244,6 @@ class SceneBVH:
         redo = np.cumsum(diff[:n]) > 0
         self._sdirty = redo if self._sdirty is None else self._sdirty | redo
         recomputed, stopped, escaped = self._climb(redo, "box")
-        self.version += 1
         self.stats = RefitStats(False, int(np.count_nonzero(redo)), recomputed, stopped, escaped,
                                 time.perf_counter() - t0)
         return self.stats
@@ -253,13 +253,14 @@ class SceneBVH:
         if self._sdirty is not None:
             dirty, self._sdirty = self._sdirty, None
             self._climb(dirty, "sphere")
-            self.version += 1
 
     def _climb(self, redo: np.ndarray, kind: str) -> tuple[int, int, int]:
         """The refit of one kind of volume: ``redo`` (closed under subtrees) is recomputed
         bottom-up; every changed volume whose parent is not in ``redo`` is checked against the
         parent's, and an escape grows the parent, which is checked in turn.  Returns
-        (recomputed, stopped, escaped)."""
+        (recomputed, stopped, escaped).  Bumps ``version``, and ``_lvver[d]`` to it for each
+        depth ``d`` where a volume changed."""
+        self.version += 1
         cache = self.cache
         parent, levels = cache.parent, cache.levels
         recomputed = stopped = escaped = 0
@@ -271,6 +272,7 @@ class SceneBVH:
                 ch = below[redo.take(parent.take(below))] if below is not None and below.size else below
                 self._recompute(kind, sel, ch)
                 recomputed += len(sel)
+                self._lvver[d] = self.version
             below = sel
             chk = sel if grown is None else np.union1d(sel, grown)
             grown = None
@@ -289,6 +291,7 @@ class SceneBVH:
                 out_s, out_p = chk[~inside], par[~inside]
                 escaped += len(out_s)
                 self._grow(kind, out_s, out_p)
+                self._lvver[d - 1] = self.version
                 grown = np.unique(out_p)
         return recomputed, stopped, escaped
 
