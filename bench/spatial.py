@@ -3,7 +3,9 @@
 S2 (one icosphere of 1.31 M triangles): the mesh BVH build, and a pick (median over random
 rays from around the camera that hit the sphere) through the BVH against brute-force
 Moller-Trumbore.  S1 (10,000 cubes): frustum culling per frame (median while the camera
-orbits), the refit after moving 1,000 random cubes, and a pick.  Each line prints its target.
+orbits), the refit after moving 1,000 random cubes, and a pick.  S3 (1,000 cubes, every one
+moving every frame): the refit and cull the renderer does per frame.  Each line prints its
+target.
 """
 
 from __future__ import annotations
@@ -130,6 +132,36 @@ def s1(frames: int = 60, moves: int = 15, rays: int = 50) -> dict:
             "rebuild_ms": 1e3 * rebuild, "pick_ms": _ms(pt), "brute_ms": _ms(bt)}
 
 
+def s3(frames: int = 150, warm: int = 20) -> dict:
+    """Refit + cull per frame (as the renderer calls it) with all 1,000 cubes moving."""
+    bs = BenchScene("S3")
+    scene, transforms = frustum_scene.build(bs, LIGHT_DIR)
+    batch = scene.transform_batch(transforms)
+    view, proj, _ = bs.camera()
+    vp = proj @ view
+    bvh = scene_bvh(scene)
+    mats = [bs.matrices_at(i) for i in range(frames)]
+    rt, ct, tt, res, stats = [], [], [], None, None
+
+
+    for i in range(frames):
+        batch.set(mats[i])
+        scene.cache.update()  # (the world matrices: the renderer's, not the BVH's)
+        c0, t0 = time.process_time(), time.perf_counter()
+        st = bvh.refit()
+        t1 = time.perf_counter()
+        res = cull(bvh, vp, visible=bvh.visible())
+        t2, c2 = time.perf_counter(), time.process_time()
+        if i >= warm:
+            rt.append(t1 - t0)
+            ct.append(t2 - t1)
+            tt.append(t2 - t0)
+            CPU.setdefault("s3", []).append(c2 - c0)
+            stats = st
+    return {"ms": _ms(tt), "refit_ms": _ms(rt), "cull_ms": _ms(ct), "stats": stats, "res": res,
+            "n": len(transforms)}
+
+
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     a = s2()
@@ -149,6 +181,12 @@ def main(argv=None) -> None:
           f"with the world-matrix refresh {b['refit_all_ms']:.2f} ms; last: {st.recomputed} recomputed, "
           f"{st.stopped} still inside their parent, {st.escaped} escaped; "
           f"tight rebuild {b['rebuild_ms']:.1f} ms")
+    c = s3()
+    st, res = c["stats"], c["res"]
+    print(f"spatial S3: refit + cull per frame with all {c['n']:,} cubes moving {c['ms']:.2f} ms "
+          f"({_cpu('s3')}) (target < 1 ms): refit {c['refit_ms']:.2f} ms ({st.recomputed} recomputed, "
+          f"{st.stopped} still inside their parent, {st.escaped} escaped), cull {c['cull_ms']:.2f} ms "
+          f"({res.tested} tests, {res.culled_geometry} cubes culled)")
     print(f"spatial S1: pick {b['pick_ms']:.2f} ms ({_cpu('s1pick')}); brute force {b['brute_ms']:.1f} ms "
           f"({b['brute_ms'] / b['pick_ms']:.0f}x slower)")
 

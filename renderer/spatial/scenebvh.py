@@ -111,6 +111,8 @@ def _apply(m3: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 _ALL_TRUE = np.ones(8, bool).view(np.uint64)[0]
+_SIGN = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0])
+_ROW = np.dtype((np.void, 48))  # one [lo, hi] row as one item: row scatters run as 1-D ones
 
 
 def _ro(a):
@@ -297,11 +299,13 @@ class SceneBVH:
 
     def _inside(self, kind: str, child: np.ndarray, par: np.ndarray) -> np.ndarray:
         """Does each child's volume lie inside its parent's?"""
-        if kind == "box":
-            cb, pb = self._box.take(child, 0), self._box.take(par, 0)
+        if kind == "box":  # [lo, -hi] of the child >= the parent's, all six
+            cb = self._box.take(child, 0)
+            cb *= _SIGN
+            pb = self._box[par[0]] * _SIGN if par[0] == par[-1] and (par == par[0]).all() \
+                else self._box.take(par, 0) * _SIGN  # (one parent: compare with its row)
             b = np.ones((len(child), 8), bool)  # six comparisons and two Trues per row ...
-            np.greater_equal(cb[:, :3], pb[:, :3], out=b[:, :3])
-            np.less_equal(cb[:, 3:], pb[:, 3:], out=b[:, 3:6])
+            np.greater_equal(cb, pb, out=b[:, :6])
             return b.view(np.uint64)[:, 0] == _ALL_TRUE  # ... all true: one 8-byte compare
         c, r = self._c, self._r
         rc, rp = r.take(child), r.take(par)
@@ -328,15 +332,14 @@ class SceneBVH:
         mid = self._mesh_ids.take(g)
         if mid[0] == mid[-1] and (mid == mid[0]).all():
             rows = w.reshape(-1, 4)  # (4k, 4): every row of every world matrix
-            wc = (rows @ self._mc1[g[0]]).reshape(-1, 4)[:, :3]
-            we = (np.abs(rows, out=rows) @ self._me0[g[0]]).reshape(-1, 4)[:, :3]
+            wc = (rows @ self._mc1[g[0]]).reshape(-1, 4)  # (the fourth entries: 1 and 0)
+            we = (np.abs(rows, out=rows) @ self._me0[g[0]]).reshape(-1, 4)
         else:
-            wc = np.einsum("kij,kj->ki", w[:, :3, :], self._mc1.take(g, 0))
-            we = np.einsum("kij,kj->ki", np.abs(w[:, :3, :3]), self._me0.take(g, 0)[:, :3])
-        out = np.empty((len(g), 6))
-        np.subtract(wc, we, out=out[:, :3])
-        np.add(wc, we, out=out[:, 3:])
-        return out
+            wc = np.einsum("kij,kj->ki", w, self._mc1.take(g, 0))
+            we = np.einsum("kij,kj->ki", np.abs(w), self._me0.take(g, 0))
+        lo = wc - we
+        wc += we
+        return np.concatenate([lo[:, :3], wc[:, :3]], axis=1)
 
     def _recompute(self, kind: str, sel: np.ndarray, ch) -> None:
         """Tight volumes of kind ``kind`` for instances ``sel`` (one depth, sorted) from their
@@ -374,7 +377,7 @@ class SceneBVH:
                     np.minimum(t[:, :3], cb[:, :3], out=t[:, :3])
                     np.maximum(t[:, 3:], cb[:, 3:], out=t[:, 3:])
                     box[pos] = t
-            self._box[sel] = box
+            self._box.view(_ROW).reshape(-1)[sel] = box.view(_ROW).reshape(-1)  # (rows at once)
             return
         box = self._box.take(sel, 0)  # (current)
         c = np.zeros((k, 3))  # centred on the box, if any
