@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .scenebvh import SceneBVH, scene_bvh
+from .scenebvh import _BLOCK, SceneBVH, matmul_blocked, scene_bvh
 
 __all__ = ["frustum_planes", "cull", "CullResult"]
 
@@ -109,14 +109,14 @@ def _rows(bvh, kind: str, inst: np.ndarray):
         bvh._box.take(inst, 0, out=vol)
         empty = ~(vol[:, 0] <= vol[:, 3])
         a = np.abs(vol)
-        rows[:, 6] = np.maximum(a[:, :3], a[:, 3:]) @ _ONES3
+        rows[:, 6] = matmul_blocked(np.maximum(a[:, :3], a[:, 3:]), _ONES3)
     else:
         r = bvh.radius.take(inst)
         empty = ~(r >= 0)
         rows = np.concatenate([bvh.center.take(inst, 0), r[:, None], np.zeros((len(inst), 1))], axis=1)
         if empty.any():
             rows[empty] = 0.0
-        rows[:, 4] = np.abs(rows[:, :4]) @ _ONES4
+        rows[:, 4] = matmul_blocked(np.abs(rows[:, :4]), _ONES4)
     if not empty.any():
         return rows, None
     rows[empty] = 0.0
@@ -145,7 +145,13 @@ def _classify(plane_rows, rows, empty) -> np.ndarray:
     if len(rows) <= _FEW:  # the same sums in floats: numpy's cost per call would dominate
         return np.array([OUTSIDE if empty is not None and empty[j] else _verdict(mat_list, offset_list, r)
                          for j, r in enumerate(rows.tolist())], np.int8)
-    p = mat @ rows.T  # (12, k)
+    k = len(rows)
+    if k <= _BLOCK:
+        p = mat @ rows.T  # (12, k)
+    else:  # (in blocks OpenBLAS keeps on this thread; see ``matmul_blocked``)
+        p = np.empty((12, k))
+        for s in range(0, k, _BLOCK):
+            np.matmul(mat, rows[s:s + _BLOCK].T, out=p[:, s:s + _BLOCK])
     p += offset
     out = (p[:6] < 0).any(axis=0)  # wholly behind one plane
     if empty is not None:

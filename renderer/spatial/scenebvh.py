@@ -115,6 +115,21 @@ _SIGN = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0])
 _ROW = np.dtype((np.void, 48))  # one [lo, hi] row as one item: row scatters run as 1-D ones
 
 
+_BLOCK = 2048
+
+
+def matmul_blocked(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b`` for a tall ``a`` (m, n) and a small ``b`` (n,) or (n, p), in blocks of at most
+    2,048 rows: OpenBLAS runs products that small on the calling thread, and its threads
+    (on a machine whose cores are busy) cost far more than they save here."""
+    if len(a) <= _BLOCK:
+        return a @ b
+    out = np.empty((len(a),) + b.shape[1:])
+    for s in range(0, len(a), _BLOCK):
+        np.matmul(a[s:s + _BLOCK], b, out=out[s:s + _BLOCK])
+    return out
+
+
 def _ro(a):
     v = a.view()
     v.flags.writeable = False
@@ -332,8 +347,8 @@ class SceneBVH:
         mid = self._mesh_ids.take(g)
         if mid[0] == mid[-1] and (mid == mid[0]).all():
             rows = w.reshape(-1, 4)  # (4k, 4): every row of every world matrix
-            wc = (rows @ self._mc1[g[0]]).reshape(-1, 4)  # (the fourth entries: 1 and 0)
-            we = (np.abs(rows, out=rows) @ self._me0[g[0]]).reshape(-1, 4)
+            wc = matmul_blocked(rows, self._mc1[g[0]]).reshape(-1, 4)  # (fourth entries: 1, 0)
+            we = matmul_blocked(np.abs(rows, out=rows), self._me0[g[0]]).reshape(-1, 4)
         else:
             wc = np.einsum("kij,kj->ki", w, self._mc1.take(g, 0))
             we = np.einsum("kij,kj->ki", np.abs(w), self._me0.take(g, 0))
