@@ -9,10 +9,18 @@ world coordinates when ``M = projection @ view``.
 ``cull`` walks the scene BVH a level at a time.  Each tested volume is *outside* (wholly
 behind one plane: its subtree is skipped), *inside* (in front of all six: its subtree is drawn
 with no more tests) or *intersecting* (its children are tested next); a child whose volume
-equals its parent's (a Transform's lone Geometry) takes the parent's verdict untested.  Volumes that merely
-straddle planes near a corner are kept, so culling is conservative: it never drops anything
-whose volume meets the frustum (a small tolerance keeps what touches a plane).  Empty
-subtrees (infinite bounds) count as outside without arithmetic on their infinities.
+equals its parent's (an only child, such as a Transform's lone Geometry) takes the parent's
+verdict untested.  Volumes that merely straddle planes near a corner are kept, so culling is
+conservative: it never drops anything whose volume meets the frustum (a small tolerance keeps
+what touches a plane).  Empty subtrees (infinite bounds) count as outside without arithmetic
+on their infinities.
+
+One level's tests are one matrix product: a box ``[lo, hi]`` times the planes' rows gives,
+per plane, the distance of the corner furthest along the normal (``hi`` where the normal is
+positive, ``lo`` where it is not) and of the nearest one.  The rows of a level that is tested
+mostly whole are kept until a volume of that level changes (while the camera orbits a still
+scene nothing is gathered again); the refit only fits boxes, so box culling of a moving scene
+never pays for spheres.
 """
 
 from __future__ import annotations

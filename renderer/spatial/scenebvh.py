@@ -2,23 +2,26 @@
 
 One volume pair per *instance* of the ``WorldCache`` (a path through the DAG), enclosing its
 whole subtree in world coordinates: an axis-aligned box ``lo``/``hi`` and a sphere
-``center``/``radius``.  A geometry instance's box is its mesh box carried into the world (the
-corners' AABB), its sphere the mesh's bounding sphere moved by the world matrix and grown by
-its largest singular value; a parent's box is the union of its children's, its sphere is
-centred on its box and just encloses its children's spheres.  So every child volume lies
-inside its parent's (boxes and spheres), which is what culling and picking rely on.  Empty
-subtrees have ``lo = inf``, ``hi = -inf``, ``center = 0`` and ``radius = -inf``.
+``center``/``radius``.  A geometry instance's box is its mesh box carried into the world
+(``|M3| @ half extent`` around ``M @ centre``, Arvo's exact AABB of the carried box), its
+sphere the mesh's bounding sphere moved by the world matrix and grown by its largest singular
+value; a parent's box is the union of its children's, its sphere is centred on its box and
+just encloses its children's spheres.  So every child volume lies inside its parent's (boxes
+and spheres), which is what culling and picking rely on.  Empty subtrees have ``lo = inf``,
+``hi = -inf``, ``center = 0`` and ``radius = -inf``.
 
 ``refit()`` follows the course: the instances whose world matrix (or mesh) changed since the
-last refit get tight volumes again, bottom-up; then each such instance whose parent is not
-itself being recomputed is checked against its parent's volume.  Still inside: the hierarchy
-is valid and the refit stops there (``stopped``); outside (``escaped``): the parent's volume
-grows just enough to take the child's back in (box union; the sphere keeps its centre and
-grows its radius), and the parent is checked against *its* parent, and so on up.  So a
-refit costs the moved instances plus the ancestors they escaped from, never a sweep over
-siblings.  Volumes may be looser than tight after refits (children that moved inwards, a
-sphere off its box's centre); ``rebuild()`` recomputes everything tightly.  A change of
-topology rebuilds.
+last refit get tight boxes again, bottom-up; then each such instance whose parent is not
+itself being recomputed is checked against its parent's box.  Still inside: the hierarchy is
+valid and the refit stops there (``stopped``); outside (``escaped``): the parent's box grows
+just enough to take the child's back in, and the parent is checked against *its* parent, and
+so on up.  So a refit costs the moved instances plus the ancestors they escaped from, never a
+sweep over siblings.  The spheres follow the same climb (an escaping sphere grows the
+parent's radius about its centre), deferred until someone reads them (``center``,
+``radius``, sphere culling or volumes), over everything that moved since: box culling, every
+frame, pays for boxes only.  Volumes may be looser than tight after refits (children that
+moved inwards, a sphere off its box's centre); ``rebuild()`` recomputes everything tightly.
+A change of topology rebuilds.
 
 ``volumes(depth, kind)`` lists the volumes at one depth of the *combined* hierarchy: scene
 levels first (depth = the instance's depth in the graph), then, below each triangle-mesh
@@ -45,8 +48,8 @@ class RefitStats:
     full: bool  # everything was recomputed tightly (first use, topology change, rebuild())
     moved: int  # instances whose world matrix or mesh changed
     recomputed: int  # instances whose volumes were recomputed
-    stopped: int  # recomputed instances found still inside their parent: the refit stopped
-    escaped: int  # recomputed instances outside their parent: the parent was recomputed
+    stopped: int  # changed boxes found still inside their parent's: the refit stopped there
+    escaped: int  # changed boxes outside their parent's: the parent's grew (and was checked)
     seconds: float
 
 
@@ -95,11 +98,6 @@ def _sigma(m3: np.ndarray) -> np.ndarray:
     return np.sqrt(rows) * (1 + 1e-12)
 
 
-def _all3(b: np.ndarray) -> np.ndarray:
-    """``b.all(axis=1)`` for (k, 3) (numpy's short-axis reductions are slow)."""
-    return b[:, 0] & b[:, 1] & b[:, 2]
-
-
 def _dist(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     d = a - b
     return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
@@ -113,8 +111,6 @@ def _apply(m3: np.ndarray, v: np.ndarray) -> np.ndarray:
 _ALL_TRUE = np.ones(8, bool).view(np.uint64)[0]
 _SIGN = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0])
 _ROW = np.dtype((np.void, 48))  # one [lo, hi] row as one item: row scatters run as 1-D ones
-
-
 _BLOCK = 2048
 
 
