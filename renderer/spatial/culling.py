@@ -218,6 +218,16 @@ class _Levels:
         if not d or not self.lone[d].any():
             return None
         idx, par, lone = bvh.cache.levels[d], self.parents[d], self.lone[d]
+        if sel is not None and len(sel) <= _FEW:  # (a few: compared as lists)
+            if kind == "box":
+                def vol(i):
+                    return bvh._box[i].tolist()
+            else:
+                c, r = bvh.center, bvh.radius
+
+                def vol(i):
+                    return (c[i].tolist(), float(r[i]))
+            return np.array([bool(lone[j]) and vol(idx[j]) == vol(par[j]) for j in sel.tolist()], bool)
         if sel is not None:
             idx, par, lone = idx.take(sel), par.take(sel), lone.take(sel)
         out = np.zeros(len(idx), bool)

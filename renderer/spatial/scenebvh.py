@@ -192,6 +192,7 @@ class SceneBVH:
         if old is not None and len(old) == n and not changed.any():
             return changed  # (a state edit that left every mesh as it was)
         self._mesh_ids, self._geo, self._meshes = ids, geo, meshes
+        self._one_mesh = len({m.id for m in meshes}) == 1
         self._isgeo = np.zeros(n, bool)
         self._isgeo[geo] = True
         self._tris = np.zeros(n, np.int64)
@@ -340,8 +341,8 @@ class SceneBVH:
         extent`` around ``M @ centre`` (Arvo), as two matrix-vector products when they all
         share one mesh."""
         w = self.cache.world.take(g, axis=0)
-        mid = self._mesh_ids.take(g)
-        if mid[0] == mid[-1] and (mid == mid[0]).all():
+        mid = None if self._one_mesh else self._mesh_ids.take(g)
+        if mid is None or (mid[0] == mid[-1] and (mid == mid[0]).all()):
             rows = w.reshape(-1, 4)  # (4k, 4): every row of every world matrix
             wc = matmul_blocked(rows, self._mc1[g[0]]).reshape(-1, 4)  # (fourth entries: 1, 0)
             we = matmul_blocked(np.abs(rows, out=rows), self._me0[g[0]]).reshape(-1, 4)
