@@ -85,12 +85,12 @@ class CullResult:
 
 
 def _plane_rows(planes: np.ndarray, kind: str):
-    """``(mat, offset)``, and the same as lists: ``mat @ row + offset`` (12,) gives each
-    plane's largest signed distance over a volume plus the rounding tolerance (rows 0-5: the
-    volume is wholly behind a plane where one is negative), then its smallest (rows 6-11:
-    inside where all are >= 0).  A box's row is ``[lo, hi, size]`` (the corner furthest along
-    the normal takes ``hi`` where the normal is positive, ``lo`` where it is not), a sphere's
-    ``[centre, radius, size]``."""
+    """``(mat, offset, terms)``: ``mat @ row + offset`` (12,) gives each plane's largest
+    signed distance over a volume plus the rounding tolerance (rows 0-5: the volume is wholly
+    behind a plane where one is negative), then its smallest (rows 6-11: inside where all are
+    >= 0); ``terms`` are the same as lists for ``_verdict``.  A box's row is ``[lo, hi,
+    size]`` (the corner furthest along the normal takes ``hi`` where the normal is positive,
+    ``lo`` where it is not), a sphere's ``[centre, radius, size]``."""
     nrm, d = planes[:, :3], planes[:, 3]
     m = 6 if kind == "box" else 4
     mat = np.zeros((12, m + 1))
@@ -103,7 +103,9 @@ def _plane_rows(planes: np.ndarray, kind: str):
         mat[:6, 3], mat[6:, 3] = 1.0, -1.0
     mat[:6, m] = _EPS  # the tolerance grows with the volume's size ...
     offset = np.concatenate([d + _EPS * (1.0 + float(np.abs(d).max())), d])  # ... and the planes'
-    return mat, offset[:, None], mat.tolist(), offset.tolist()
+    terms = [([j for j, c in enumerate(mr) if c], [c for c in mr if c], o)
+             for mr, o in zip(mat.tolist(), offset.tolist(), strict=True)]
+    return mat, offset[:, None], terms
 
 
 def _rows(bvh, kind: str, inst: np.ndarray):
@@ -149,9 +151,9 @@ _ONES3, _ONES4 = np.ones(3), np.ones(4)
 
 def _classify(plane_rows, rows, empty) -> np.ndarray:
     """OUTSIDE / INSIDE / STRADDLE per volume (the rows of ``_rows``)."""
-    mat, offset, mat_list, offset_list = plane_rows
+    mat, offset, terms = plane_rows
     if len(rows) <= _FEW:  # the same sums in floats: numpy's cost per call would dominate
-        return np.array([OUTSIDE if empty is not None and empty[j] else _verdict(mat_list, offset_list, r)
+        return np.array([OUTSIDE if empty is not None and empty[j] else _verdict(terms, r)
                          for j, r in enumerate(rows.tolist())], np.int8)
     k = len(rows)
     if k <= _BLOCK:
@@ -172,12 +174,15 @@ def _classify(plane_rows, rows, empty) -> np.ndarray:
 _FEW = 4
 
 
-def _verdict(mat, offset, row) -> int:
-    """``_classify`` for one volume (``mat``, ``offset`` as lists)."""
-    p = [sum(m * v for m, v in zip(mr, row, strict=True)) + o for mr, o in zip(mat, offset, strict=True)]
-    if min(p[:6]) < 0:
-        return OUTSIDE
-    return INSIDE if min(p[6:]) >= 0 else STRADDLE
+def _verdict(terms, row) -> int:
+    """``_classify`` for one volume: ``terms`` per row of ``mat`` its non-zero columns, their
+    coefficients and the offset."""
+    for k, (cols, coef, o) in enumerate(terms):
+        for j, c in zip(cols, coef, strict=True):
+            o += c * row[j]
+        if o < 0:  # (rows 0-5 come first: behind a plane; then: not in front of all six)
+            return OUTSIDE if k < 6 else STRADDLE
+    return INSIDE
 
 
 class _Levels:
