@@ -9,8 +9,8 @@ world coordinates when ``M = projection @ view``.
 ``cull`` walks the scene BVH a level at a time.  Each tested volume is *outside* (wholly
 behind one plane: its subtree is skipped), *inside* (in front of all six: its subtree is drawn
 with no more tests) or *intersecting* (its children are tested next); a child whose volume
-equals its parent's (an only child, such as a Transform's lone Geometry) takes the parent's
-verdict untested.  Volumes that merely straddle planes near a corner are kept, so culling is
+equals its parent's (a Transform's lone Geometry, say) takes the parent's verdict
+untested.  Volumes that merely straddle planes near a corner are kept, so culling is
 conservative: it never drops anything whose volume meets the frustum (a small tolerance keeps
 what touches a plane).  Empty subtrees (infinite bounds) count as outside without arithmetic
 on their infinities.
@@ -186,21 +186,18 @@ def _verdict(terms, row) -> int:
 
 
 class _Levels:
-    """Per scene BVH: each level's parents and lone children (only an only child can have
-    its parent's very volume), per flattening; and whole levels' volume rows and ``same``
-    flags, kept until a volume at that level (or, for ``same``, the level above) changes."""
+    """Per scene BVH: each level's parents, per flattening; and whole levels' volume rows and
+    ``same`` flags, kept until a volume at that level (or, for ``same``, the level above)
+    changes."""
 
     def __init__(self):
         self.flat = None
         self.parents: list = []
-        self.lone: list = []
         self.rows: dict = {}
 
     def refresh(self, cache) -> None:
         if self.flat != cache.rebuilds:
             self.flat, self.parents = cache.rebuilds, [cache.parent.take(idx) for idx in cache.levels]
-            kids = np.bincount(cache.parent[1:], minlength=len(cache.nodes))
-            self.lone = [np.zeros(1, bool)] + [kids.take(p) == 1 for p in self.parents[1:]]
             self.rows = {}
 
     def whole(self, bvh, kind, d):
@@ -218,28 +215,24 @@ class _Levels:
         return got is not None and got[0] == (bvh._lvver[d], bvh._lvver[d - 1] if d else -1)
 
     def same(self, bvh, kind, d, sel=None):
-        """``same`` for the level's instances at ``sel`` (all of them if None); None when no
-        instance there is an only child."""
-        if not d or not self.lone[d].any():
+        """``same`` for the level's instances at ``sel`` (all of them if None); None at the
+        root."""
+        if not d:
             return None
-        idx, par, lone = bvh.cache.levels[d], self.parents[d], self.lone[d]
-        if sel is not None and len(sel) <= _FEW:  # (a few: compared as lists)
-            if kind == "box":
-                def vol(i):
-                    return bvh._box[i].tolist()
-            else:
-                c, r = bvh.center, bvh.radius
+        idx, par = bvh.cache.levels[d], self.parents[d]
+        if sel is None:
+            return _same(bvh, kind, idx, par)
+        if len(sel) > _FEW:
+            return _same(bvh, kind, idx.take(sel), par.take(sel))
+        if kind == "box":  # (a few: compared as lists)
+            def vol(i):
+                return bvh._box[i].tolist()
+        else:
+            c, r = bvh.center, bvh.radius
 
-                def vol(i):
-                    return (c[i].tolist(), float(r[i]))
-            return np.array([bool(lone[j]) and vol(idx[j]) == vol(par[j]) for j in sel.tolist()], bool)
-        if sel is not None:
-            idx, par, lone = idx.take(sel), par.take(sel), lone.take(sel)
-        out = np.zeros(len(idx), bool)
-        li = np.flatnonzero(lone)
-        if li.size:
-            out[li] = _same(bvh, kind, idx.take(li), par.take(li))
-        return out
+            def vol(i):
+                return (c[i].tolist(), float(r[i]))
+        return np.array([vol(idx[j]) == vol(par[j]) for j in sel.tolist()], bool)
 
 
 _levels: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
