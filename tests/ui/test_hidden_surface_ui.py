@@ -84,8 +84,8 @@ def test_a_screenshot_of_the_compare_view_has_the_three_panes(qtbot, win):
     assert (img.width(), img.height()) == (600, 200)
     px = np.frombuffer(img.constBits(), np.uint8).reshape(200, img.bytesPerLine())[:, :600 * 3]
     px = px.reshape(200, 600, 3).astype(np.int16)
-    for k in range(3):
-        assert _colour_share(px[:, 200 * k:200 * (k + 1)], [int(255 * c) for c in RED[:3]]) > 0.005
+    for k in range(3):  # (each pane shows the whole 3:1 view, letterboxed: the bars are small)
+        assert _colour_share(px[:, 200 * k:200 * (k + 1)], [int(255 * c) for c in RED[:3]]) > 0.001
 
 
 def test_the_compare_view_follows_the_culling_toggle(qtbot, win, grab):
