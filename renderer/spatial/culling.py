@@ -73,7 +73,8 @@ class CullResult:
     drawn: np.ndarray
     kind: str  # "box" or "sphere"
     tested: int  # volume-vs-frustum tests done
-    culled_nodes: int  # instances dropped by the frustum (subtree roots and everything below)
+    culled_nodes: int  # instances with something to bound dropped by the frustum (subtree roots
+    #                    and everything below); cameras, lights, empty groups do not count
     culled_subtrees: int  # tests that found a volume outside (each skipped a whole subtree)
     inside_subtrees: int  # tests that found a volume wholly inside (no tests below it)
     culled_geometry: int  # geometry instances dropped by the frustum
@@ -326,6 +327,8 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
     drawn.flags.writeable = False
     culled = ~drawn if visible is None else visible & ~drawn
     geo, tris = bvh._isgeo, bvh._tris
+    # (a camera, a light, an empty group bound nothing: left out, but not "culled")
+    culled &= bvh.lo[:, 0] <= bvh.hi[:, 0]
     cg = culled & geo
     dg = drawn & geo
     return CullResult(drawn, kind, tested, int(np.count_nonzero(culled)), outside, inside,

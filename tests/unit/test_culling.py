@@ -104,8 +104,9 @@ def test_cull_never_drops_a_visible_object(seed):
         # stats
         assert box.culled_geometry + box.drawn_geometry == len(geo)
         assert box.culled_triangles == bvh.triangles[geo][~box.drawn[geo]].sum()
-        assert box.culled_nodes == (~box.drawn).sum()
-        assert shown.culled_nodes == (vis & ~shown.drawn).sum() and shown.tested <= box.tested
+        bounded = bvh.lo[:, 0] <= bvh.hi[:, 0]  # (cameras, lights, empty groups are not culled)
+        assert box.culled_nodes == (~box.drawn & bounded).sum()
+        assert shown.culled_nodes == (vis & ~shown.drawn & bounded).sum() and shown.tested <= box.tested
         assert not box.drawn.flags.writeable
         culled_some += box.culled_geometry
     assert culled_some > 0
@@ -147,3 +148,25 @@ def test_moved_objects_are_culled_where_they_are_now():
     assert kept.drawn[i] and kept.flattening == scene.cache.rebuilds
     root.add_child(Geometry("cube"))
     assert cull(scene, vp).flattening != kept.flattening  # a frozen result would be stale
+
+
+def test_cameras_lights_and_empty_groups_are_not_counted_as_culled():
+    """The Spatial dock said "culled nodes 1" with nothing culled: the camera (no bounds)."""
+    from renderer import math as fm
+    from renderer.scene import Camera, Geometry, Group, Light, Scene
+    from renderer.spatial.culling import cull
+    from renderer.spatial.scenebvh import scene_bvh
+
+    root = Group("Root")
+    s = Scene(root)
+    root.add_child(Camera("Camera"))
+    root.add_child(Light("Light"))
+    root.add_child(Group("Empty"))
+    root.add_child(Geometry("cube", "Cube"))
+    s.cache.update()
+    vp = fm.perspective(45.0, 1.0, 1.0, 20.0) @ fm.look_at((0, 0, 5), (0, 0, 0), (0, 1, 0))
+    r = cull(scene_bvh(s), vp)
+    assert r.culled_geometry == 0 and r.culled_nodes == 0
+    away = fm.perspective(45.0, 1.0, 1.0, 20.0) @ fm.look_at((0, 0, 5), (0, 0, 10), (0, 1, 0))
+    r = cull(scene_bvh(s), away)
+    assert r.culled_geometry == 1 and r.culled_nodes == 2  # the root and the cube, not the others
