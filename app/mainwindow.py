@@ -33,6 +33,13 @@ from .recovery import Recovery
 __all__ = ["MainWindow"]
 
 
+def fit_size(want, available):
+    """``want`` (a QSize) no larger than ``available`` (a QSize, or None: no limit)."""
+    if available is None or available.isEmpty():
+        return want
+    return want.boundedTo(available)
+
+
 class MainWindow(FileOpsMixin, QMainWindow):
     def __init__(self, document: Document | None = None):
         super().__init__()
@@ -129,8 +136,17 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.addDockWidget(area, d)
         return d
 
+    def default_size(self):
+        """1280 x 800, or the screen's available area when that is smaller (a 1024 x 700 screen
+        without a window manager would otherwise show the window cut off)."""
+        from PySide6.QtCore import QSize
+        from PySide6.QtGui import QGuiApplication
+
+        screen = self.screen() or QGuiApplication.primaryScreen()
+        return fit_size(QSize(1280, 800), screen.availableGeometry().size() if screen else None)
+
     def _restore_layout(self) -> None:
-        self.resize(1280, 800)
+        self.resize(self.default_size())
         self._default_state = self.saveState()
         s = QSettings()
         geo, state = s.value("window/geometry"), s.value("window/state")
@@ -157,7 +173,7 @@ class MainWindow(FileOpsMixin, QMainWindow):
             self.restoreState(self._default_state)
             for d in self.docks[:3]:
                 d.show()
-            self.resize(1280, 800)
+            self.resize(self.default_size())
             self._default_dock_sizes()
 
     def closeEvent(self, e) -> None:

@@ -343,3 +343,20 @@ def test_close_with_unsaved_changes_prompts(qtbot, win):
     assert not win.close() and win.isVisible()
     win.ask_save_changes = lambda: "discard"
     assert win.close()
+
+
+def test_the_default_size_fits_a_small_screen():
+    """On a 1024x700 screen the window opened at 1280x800, its right side and status bar off
+    screen (no window manager to shrink it)."""
+    from PySide6.QtCore import QSize
+
+    from app.mainwindow import fit_size
+
+    assert fit_size(QSize(1280, 800), QSize(1024, 700)) == QSize(1024, 700)
+    assert fit_size(QSize(1280, 800), QSize(1920, 1080)) == QSize(1280, 800)
+    assert fit_size(QSize(1280, 800), None) == QSize(1280, 800)
+
+
+def test_the_window_opens_within_the_screen(win):
+    avail = win.screen().availableGeometry().size()
+    assert win.default_size().width() <= avail.width() and win.default_size().height() <= avail.height()
