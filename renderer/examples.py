@@ -323,7 +323,7 @@ EXAMPLES = {
     "zbuffer": Example("A test scene and its z-buffer (View > Depth buffer)", hsr.example_zbuffer,
                        _HSR, "figure 2.11", "glEnable(GL_DEPTH_TEST)"),
     "cyclic-overlap": Example("Three mutually overlapping polygons: the depth sort paints them wrong, "
-                              "the BSP order and the z-buffer right (--hidden-surface compare)",
+                              "the BSP order and the z-buffer right",
                               hsr.example_cyclic_overlap, _PAINTER, "figure 2.12", "Painter's Algorithm"),
     "csg": Example("CSG tree (A - B) U (C n D): a box minus a sphere, united with a cylinder and "
                    "a sphere's intersection", example_csg,
