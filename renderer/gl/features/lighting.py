@@ -70,6 +70,20 @@ class Lighting(Feature):
         return ("normal",)
 
     def bind(self, prog, group, frame):
+        c = group.__dict__.get("_lighting_bind")
+        if c is None or c[0] != frame.number:  # (the painter binds a group many times a frame)
+            c = group._lighting_bind = (frame.number, *self._values(group, frame))
+        _, base, ga, shininess, block = c
+        GL.glUniform4f(prog.loc("u_base"), *base)
+        GL.glUniform4f(prog.loc("u_global_ambient"), *ga)
+        GL.glUniform1f(prog.loc("u_shininess"), shininess)
+        if block is not None:
+            GL.glUniform4fv(prog.loc("u_lights"), len(block), block)
+
+    @staticmethod
+    def _values(group, frame):
+        """This frame's uniforms of ``group``: the base colour, the global ambient, the
+        shininess and the lights' rows (their colours times the material's)."""
         a, d, s, e, shininess = group.material
         ga = group.uniform_state()["global_ambient"]
         key = group.program.part("lighting")
@@ -77,9 +91,7 @@ class Lighting(Feature):
             base = (e[0], e[1], e[2], 1.0)
         else:
             base = tuple(e[i] + a[i] * ga[i] for i in range(3)) + (d[3],)
-        GL.glUniform4f(prog.loc("u_base"), *base)
-        GL.glUniform4f(prog.loc("u_global_ambient"), *ga)
-        GL.glUniform1f(prog.loc("u_shininess"), shininess)
+        block = None
         if group.lights:
             block = np.concatenate([frame.eye_lights[li] for li in group.lights])
             n = len(group.lights)
@@ -88,7 +100,7 @@ class Lighting(Feature):
                 rows[:, 1, :3] *= np.asarray(a[:3], np.float32)
                 rows[:, 2, :3] *= np.asarray(d[:3], np.float32)
             rows[:, 3, :3] *= np.asarray(s[:3], np.float32)
-            GL.glUniform4fv(prog.loc("u_lights"), len(block), block)
+        return base, ga, shininess, block
 
 
 LIGHTING = Lighting()
