@@ -40,7 +40,7 @@ __all__ = ["PainterPass", "PainterModel", "HIDDEN_SURFACE", "BSP_POLYGON_LIMIT",
 
 HIDDEN_SURFACE = ("zbuffer", "depth_sort", "bsp")
 _painter_ids = itertools.count(1)
-BSP_POLYGON_LIMIT = 50_000  # a BSP of more polygons than this takes too long to build in a frame
+BSP_POLYGON_LIMIT = 20_000  # a BSP of more polygons than this takes too long to build in a frame
 # the strategy the painter's BSP is built with: few splits and a shallow tree (the course's first
 # polygon splits S1's cubes 14 times over; the BSP dock builds with any strategy to compare)
 PAINT_STRATEGY = "mixed"
