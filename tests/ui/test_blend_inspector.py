@@ -105,3 +105,17 @@ def _preset(label):
     from renderer.scene.state import BLEND_PRESETS
 
     return 1 + list(BLEND_PRESETS).index(label)
+
+
+def test_the_preset_box_shows_the_preset_the_factors_match(qtbot, win):
+    """It always read "choose...", even for src alpha / one minus src alpha."""
+    rs = _glass(win)
+    qtbot.wait(20)
+    panel = win.inspector.panel
+    assert panel.node is rs and panel.blend_preset.currentText() == "off (one, zero)"
+    win.doc.edit(rs, lambda n: n.set_fields(blend=True, blend_src="src_alpha",
+                                            blend_dst="one_minus_src_alpha"), "glass")
+    qtbot.waitUntil(lambda: win.inspector.panel.blend_preset.currentText().startswith("translucent"),
+                    timeout=3000)
+    win.doc.edit(rs, lambda n: n.set_fields(blend_dst="dst_alpha"), "odd")
+    qtbot.waitUntil(lambda: win.inspector.panel.blend_preset.currentText() == "custom", timeout=3000)

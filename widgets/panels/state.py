@@ -99,16 +99,32 @@ class StatePanel(Panel):
 
     def _blend_presets(self) -> Combo:
         combo = self.blend_preset = Combo(6)
-        combo.addItem("choose...")
+        combo.addItem("custom")  # (the factors match no preset)
         for label in BLEND_PRESETS:
             combo.addItem(label)
         combo.setToolTip("set blend and glBlendFunc's two factors together")
         combo.activated.connect(self._preset)
         return combo
 
+    def _sync_preset(self) -> None:
+        """Show the preset the blending fields match ("custom" when none does)."""
+        if getattr(self, "blend_preset", None) is None:
+            return
+
+        def value(name):
+            v = getattr(self.target, name)
+            return STATE_DEFAULTS[name] if v is None else v
+
+        pair = ("one", "zero") if not value("blend") else (value("blend_src"), value("blend_dst"))
+        labels = list(BLEND_PRESETS)
+        match = next((i + 1 for i, lab in enumerate(labels) if BLEND_PRESETS[lab] == pair), 0)
+        self.blend_preset.blockSignals(True)
+        self.blend_preset.setCurrentIndex(match)
+        self.blend_preset.blockSignals(False)
+
     def _preset(self, index: int) -> None:
-        self.blend_preset.setCurrentIndex(0)
         if index <= 0:
+            self._sync_preset()
             return
         label = list(BLEND_PRESETS)[index - 1]
         src, dst = BLEND_PRESETS[label]
@@ -138,6 +154,7 @@ class StatePanel(Panel):
                 ctl.set_value(v)
         self._last_overrides = None
         self.refresh_overrides()
+        self._sync_preset()
 
     def refresh_overrides(self) -> None:
         """Show which fields the View menu currently overrides in the viewport."""
