@@ -40,6 +40,7 @@ import time
 
 import numpy as np
 
+from . import bsp_chain
 from .polygons import PolygonSoup, csr_take, split_convex
 
 __all__ = ["STRATEGIES", "build_arrays"]
@@ -48,6 +49,7 @@ STRATEGIES = ("first", "least_splits", "balanced", "mixed", "axis")
 EVAL_SAMPLE = 256  # polygons of a node each candidate plane is scored against
 MAX_POLYGONS = 4_000_000  # fragments at most: past this a build is refused, not run for minutes
 AXIS_POSITIONS = 9  # cuts near the median an axis plane chooses from
+SPINE_GROUPS = 8  # ``first``: spines are looked for on levels of at most this many nodes
 AXIS_MAX_SPLITS = 0.1  # an axis cut splitting more of a node's polygons gives way to a polygon's
 
 
@@ -185,17 +187,122 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     w_origin = np.arange(n_in, dtype=np.int64)
     w_node = np.zeros(n_in, dtype=np.int64)
     in_plane = np.asarray(soup.plane)
-    planes, parent, depth_of, is_front = [], [], [], []  # per node, BFS ids (level order)
+    w_tried = np.full(n_in, np.iinfo(np.int64).max, dtype=np.int64)  # a chain failed at size
+    planes, parent, depth_of, is_front = [], [], [], []  # per node, in creation order
     n_nodes = 1 if n_in else 0
+    node_depth = np.zeros(max(n_in, 16), dtype=np.int64)  # growing: depth, chain candidate
+    chainy = np.ones(len(node_depth), dtype=bool)
     parent.append(np.full(n_nodes, -1, dtype=np.int64))
     depth_of.append(np.zeros(n_nodes, dtype=np.int64))
     is_front.append(np.zeros(n_nodes, dtype=bool))
     out_off, out_idx, out_origin, out_node = [], [], [], []
     splits, level = 0, 0
+    chains = spines = 0
     while len(w_origin):
         gstart, gcount = _group_starts(w_node)
         gnode = w_node[gstart]
+        try_chain = (chainy[gnode] & (gcount >= bsp_chain.CHAIN_MIN) & (strategy != "first")
+                     & (gcount <= bsp_chain.CHAIN_MAX) & (2 * gcount <= w_tried[gstart]))
+        if strategy == "axis":
+            try_chain &= node_depth[gnode] >= axis_depth
+        if try_chain.any():
+            ch = _chains(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount, gnode,
+                         np.flatnonzero(try_chain), strategy, float(weight), int(candidates),
+                         eps, n_nodes, node_depth)
+            if ch is not None:
+                keep, rest_node, tried, new_nodes, recs, ci, cnode = ch
+                node_depth = _grown(node_depth, n_nodes + new_nodes)
+                chainy = _grown(chainy, n_nodes + new_nodes)
+                for nodes, pl, par, dep in recs:  # new ids: par + 1's nodes, in id order
+                    planes.append((nodes, pl))
+                    parent.append(par)
+                    is_front.append(np.zeros(len(par), bool))
+                    depth_of.append(dep)
+                    new = np.arange(n_nodes, n_nodes + len(par))
+                    node_depth[new] = dep
+                    chainy[new] = False  # a remainder: its first plane has a polygon in front
+                    n_nodes += len(par)
+                o, x = csr_take(w_off, w_idx, ci)
+                out_off.append(np.diff(o))
+                out_idx.append(x)
+                out_origin.append(w_origin[ci])
+                out_node.append(cnode)
+                chains += new_nodes
+                w_node = np.where(rest_node >= 0, rest_node, w_node)
+                w_tried = np.minimum(w_tried, tried)
+                w_off, w_idx = csr_take(w_off, w_idx, keep)
+                w_node, w_origin, w_tried = w_node[keep], w_origin[keep], w_tried[keep]
+                if not len(w_origin):
+                    break
+                gstart, gcount = _group_starts(w_node)
+                gnode = w_node[gstart]
+        if strategy == "first" and len(gstart) <= SPINE_GROUPS:
+            for gi in np.flatnonzero(gcount >= 4 * bsp_chain.SPINE_MIN):
+                rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
+                so, si = csr_take(w_off, w_idx, rows)
+                res = bsp_chain.spine(pos, attr, so, si, in_plane[w_origin[rows]], eps)
+                if res is None:
+                    continue
+                chosen, npos, nattr, (i_off, i_idx, key, kind, at) = res
+                if nv + len(npos) > len(pos_buf):  # grow by doubling
+                    cap = 2 * (nv + len(npos))
+                    pos_buf = np.concatenate([pos_buf[:nv], np.empty((cap - nv, 3))])
+                    attr_buf = np.concatenate([attr_buf[:nv],
+                                               np.empty((cap - nv, attr.shape[1]))])
+                pos_buf[nv:nv + len(npos)], attr_buf[nv:nv + len(npos)] = npos, nattr
+                nv += len(npos)
+                pos, attr = pos_buf[:nv], attr_buf[:nv]
+                splits += int((kind == -1).sum())
+                m = len(chosen)
+                d0 = node_depth[gnode[gi]]
+                has_front = np.bincount(at[kind == 1], minlength=m) > 0
+                nfr = int(has_front.sum())
+                rest = bool((kind == 2).any())
+                made = m - 1 + nfr + rest
+                spine_id = np.r_[gnode[gi], n_nodes + np.arange(m - 1)]
+                front_id = np.where(has_front, n_nodes + m - 1 + np.cumsum(has_front) - 1, -1)
+                rest_id = n_nodes + m - 1 + nfr
+                node_depth = _grown(node_depth, n_nodes + made)
+                chainy = _grown(chainy, n_nodes + made)
+                planes.append((spine_id, in_plane[w_origin[rows[chosen]]]))
+                new_par = np.r_[spine_id[:-1], spine_id[has_front], spine_id[-1:][:int(rest)]]
+                new_dep = np.r_[d0 + np.arange(1, m), d0 + 1 + np.flatnonzero(has_front),
+                                [d0 + m] * int(rest)].astype(np.int64)
+                parent.append(new_par)
+                is_front.append(np.r_[np.zeros(m - 1, bool), np.ones(nfr, bool),
+                                      np.zeros(int(rest), bool)])
+                depth_of.append(new_dep)
+                node_depth[n_nodes:n_nodes + made] = new_dep
+                chainy[n_nodes:n_nodes + made] = False
+                n_nodes += made
+                ci = np.flatnonzero(kind == 0)
+                o, x = csr_take(i_off, i_idx, ci)
+                out_off.append(np.diff(o))
+                out_idx.append(x)
+                out_origin.append(w_origin[rows[key[ci]]])
+                out_node.append(spine_id[at[ci]])
+                moved = np.flatnonzero(kind > 0)
+                dest = np.where(kind[moved] == 1, front_id[at[moved]], rest_id)
+                moved = moved[np.lexsort((key[moved], dest))]
+                dest = np.where(kind[moved] == 1, front_id[at[moved]], rest_id)
+                mo, mi = csr_take(i_off, i_idx, moved)
+                others = np.flatnonzero(w_node != gnode[gi])
+                oo, oi = csr_take(w_off, w_idx, others)
+                w_off = np.r_[oo, mo[1:] + oo[-1]]
+                w_idx = np.r_[oi, mi]
+                w_node = np.r_[w_node[others], dest]
+                w_origin = np.r_[w_origin[others], w_origin[rows[key[moved]]]]
+                w_tried = np.r_[w_tried[others], w_tried[rows[key[moved]]]]
+                spines += m
+                if not len(w_origin):
+                    break
+                gstart, gcount = _group_starts(w_node)  # (the loop's groups are stale now:
+                gnode = w_node[gstart]  # it takes one spine per level)
+                break
+            if not len(w_origin):
+                break
         g = len(gstart)
+        gdepth = node_depth[gnode]
         pgroup = np.repeat(np.arange(g), gcount)
         splitter = gstart.copy()  # "first"
         gplane = in_plane[w_origin[splitter]]
@@ -204,8 +311,8 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
             splitter = _scored_planes(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount,
                                       scored, float(weight), int(candidates), eps)
             gplane = in_plane[w_origin[splitter]]
-        if strategy == "axis" and level < axis_depth:
-            big = gcount > leaf_size
+        if strategy == "axis" and (gdepth < axis_depth).any():
+            big = (gcount > leaf_size) & (gdepth < axis_depth)
             if big.any():
                 sel = np.flatnonzero(big)
                 sub = np.flatnonzero(np.isin(pgroup, sel))
@@ -240,10 +347,16 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         nf, nb = int(has_f.sum()), int(has_b.sum())
         f_id = np.where(has_f, n_nodes + np.cumsum(has_f) - 1, -1)
         b_id = np.where(has_b, n_nodes + nf + np.cumsum(has_b) - 1, -1)
+        node_depth = _grown(node_depth, n_nodes + nf + nb)
+        chainy = _grown(chainy, n_nodes + nf + nb)
+        kid_depth = np.concatenate([gdepth[has_f], gdepth[has_b]]) + 1
+        node_depth[n_nodes:n_nodes + nf + nb] = kid_depth
+        chainy[n_nodes:n_nodes + nf] = False  # a back child of a node with nothing in front
+        chainy[n_nodes + nf:n_nodes + nf + nb] = ~has_f[has_b]
         n_nodes += nf + nb
         parent.append(np.concatenate([gnode[has_f], gnode[has_b]]))
         is_front.append(np.r_[np.ones(nf, bool), np.zeros(nb, bool)])
-        depth_of.append(np.full(nf + nb, level + 1, dtype=np.int64))
+        depth_of.append(kid_depth)
         # split the spanning polygons of the whole level at once
         sp = np.flatnonzero(span)
         nw = len(w_origin)
@@ -277,6 +390,7 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         w_off, w_idx = csr_take(all_off, all_idx, entry[order])
         w_node = child[order]
         w_origin = all_origin[entry[order]]
+        w_tried = np.concatenate([w_tried, w_tried[sp], w_tried[sp]])[entry[order]]
         level += 1
         if splits + n_in > max_polygons:
             raise ValueError(
@@ -286,7 +400,63 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     return _finish(soup, pos, attr, n_nodes, planes, parent, is_front, depth_of, out_off,
                    out_idx, out_origin, out_node, dict(
                        strategy=strategy, polygons_in=n_in, splits=splits, eps=eps,
-                       seconds=0.0), t0)
+                       levels=level, chain_nodes=chains, spine_nodes=spines, seconds=0.0), t0)
+
+
+def _grown(a, n):
+    """``a`` with room for ``n`` entries (doubling; new entries zero / False)."""
+    if n <= len(a):
+        return a
+    return np.concatenate([a, np.zeros(max(n, 2 * len(a)) - len(a), dtype=a.dtype)])
+
+
+def _chains(pos, off, idx, plane, gstart, gcount, gnode, groups, strategy, weight,
+            candidates, eps, n_nodes, node_depth):
+    """Build the chains of ``groups`` (see ``bsp_chain``) in one step.
+
+    Returns None when no chain starts, else ``(keep, rest_node, tried, new_nodes, records,
+    coincident, coincident_node)``: the working rows still to build, the node each row moves to
+    (-1 for its own), the list size a chain stopped early at, the nodes made, and per chain
+    ``(nodes, planes, parents, depths)``: the chain's nodes (the first is the group's own) and
+    their planes, then the parent and the depth of each node made (ids in order)."""
+    big = float(len(off))
+    n = len(off) - 1
+    keep = np.ones(n, dtype=bool)
+    rest_node = np.full(n, -1, dtype=np.int64)
+    tried = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
+    recs, coin, coin_node = [], [], []
+    made = 0
+    for gi in groups:
+        rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
+        so, si = csr_take(off, idx, rows)
+        pl = plane[rows]
+        if bsp_chain.first_has_front(pos, so, si, pl, strategy, weight, candidates,
+                                     EVAL_SAMPLE, big, eps):
+            continue
+        steps, rest = bsp_chain.chain(pos, so, si, pl, strategy, weight, candidates,
+                                      EVAL_SAMPLE, big, eps)
+        if not steps:
+            continue
+        m = len(steps) + (1 if len(rest) else 0)  # chain nodes, then the remainder's node
+        nodes = np.r_[gnode[gi], n_nodes + made + np.arange(m - 1)]
+        made += m - 1
+        split_at = np.array([s for s, _ in steps])
+        d0 = node_depth[gnode[gi]]
+        recs.append((nodes[:len(steps)], plane[rows[split_at]], nodes[:-1],
+                     d0 + np.arange(1, m)))
+        for i, (_, c) in enumerate(steps):
+            coin.append(rows[c])
+            coin_node.append(np.full(len(c), nodes[i], dtype=np.int64))
+        keep[rows] = False
+        if len(rest):
+            keep[rows[rest]] = True
+            rest_node[rows[rest]] = nodes[-1]
+            if len(steps) < len(rows) // 4:
+                tried[rows[rest]] = len(rows)
+    if not recs:
+        return None
+    return (np.flatnonzero(keep), rest_node, tried, made, recs,
+            np.concatenate(coin), np.concatenate(coin_node))
 
 
 def _finish(soup, pos, attr, n, planes, parent, is_front, depth_of, out_off, out_idx,
@@ -306,8 +476,9 @@ def _finish(soup, pos, attr, n, planes, parent, is_front, depth_of, out_off, out
     front_child[par[kid][isf[kid]]] = kid[isf[kid]]
     back_child[par[kid][~isf[kid]]] = kid[~isf[kid]]
     maxd = int(dep.max()) if n else -1
-    cuts = np.searchsorted(dep, np.arange(maxd + 2))  # BFS ids are sorted by depth
-    by_depth = [np.arange(cuts[d], cuts[d + 1]) for d in range(maxd + 1)]
+    by_dep = np.argsort(dep, kind="stable")  # chains made ids out of depth order
+    cuts = np.searchsorted(dep[by_dep], np.arange(maxd + 2))
+    by_depth = [by_dep[cuts[d]:cuts[d + 1]] for d in range(maxd + 1)]
     for ids in reversed(by_depth[1:]):
         np.add.at(size, par[ids], size[ids])
     pre = np.zeros(n, dtype=np.int64)

@@ -1,0 +1,122 @@
+"""bsp_build's one-step chains (``bsp_chain``): scenes of closed convex objects build the same
+valid tree as the level-by-level builder, in few levels.
+
+A convex object's faces each have all the others behind their plane, so the course's routine
+makes a chain of back children as deep as the object has faces (coplanar faces sharing a node).
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))  # the brute-force helpers next to this file
+from bsp_support import order_violations, rays_at  # noqa: E402
+
+from renderer.spatial import bsp_chain
+from renderer.spatial.bsp import build_bsp
+from renderer.spatial.polygons import PolygonSoup
+
+ARRAYS = ("plane", "front", "back", "parent", "depth", "end", "node_offsets", "fragment_node")
+
+
+def uv_sphere(lat=12, lon=16, centre=(0, 0, 0), r=1.0, triangles=False):
+    """A closed convex UV sphere: planar quads (two triangles each if ``triangles``) and
+    triangles at the poles, facing out."""
+    th = np.linspace(0, np.pi, lat + 1)
+    ph = np.linspace(0, 2 * np.pi, lon, endpoint=False)
+    p = np.stack([np.sin(th)[:, None] * np.cos(ph), np.sin(th)[:, None] * np.sin(ph),
+                  np.cos(th)[:, None] * np.ones_like(ph)], -1) * r + np.asarray(centre)
+    polys = []
+    for i in range(lat):
+        for j in range(lon):
+            j1 = (j + 1) % lon
+            a, b, c, d = p[i, j], p[i + 1, j], p[i + 1, j1], p[i, j1]
+            if i == 0:
+                polys.append([a, b, c])
+            elif i == lat - 1:
+                polys.append([a, b, d])
+            elif triangles:
+                polys += [[a, b, c], [a, c, d]]
+            else:
+                polys.append([a, b, c, d])
+    return polys
+
+
+def _ancestor_violation(tree):
+    frag = tree.polygons
+    corners_of = np.repeat(np.arange(frag.polygon_count), np.diff(frag.offsets))
+    p = frag.positions[frag.indices]
+    cur = tree.fragment_node[corners_of].copy()
+    worst = 0.0
+    while True:
+        par = tree.parent[cur]
+        up = par >= 0
+        if not up.any():
+            return worst
+        pl = tree.plane[par[up]]
+        s = np.einsum("ij,ij->i", p[up], pl[:, :3]) + pl[:, 3]
+        in_front = tree.front[par[up]] == cur[up]
+        worst = max(worst, float(np.max(np.where(in_front, -s, s), initial=0.0)))
+        cur = np.where(up, par, cur)
+
+
+def _spheres():
+    rng = np.random.default_rng(3)
+    polys = []
+    for c in rng.uniform(-3, 3, (6, 3)):
+        polys += uv_sphere(10, 14, c, float(rng.uniform(0.6, 1.4)), triangles=True)
+    return PolygonSoup.from_polygons(polys)
+
+
+SPHERES = _spheres()
+
+
+def _level_by_level(monkeypatch, soup, strategy):
+    with monkeypatch.context() as m:
+        m.setattr(bsp_chain, "CHAIN_MIN", 10 ** 9)
+        m.setattr(bsp_chain, "SPINE_MIN", 10 ** 9)
+        return build_bsp(soup, strategy)
+
+
+@pytest.mark.parametrize("strategy", ["first", "mixed", "least_splits", "balanced"])
+def test_chains_build_the_level_by_level_tree(monkeypatch, strategy):
+    tree = build_bsp(SPHERES, strategy)
+    assert tree.stats["chain_nodes"] + tree.stats["spine_nodes"] > 0  # the one-step path ran
+    slow = _level_by_level(monkeypatch, SPHERES, strategy)
+    assert slow.stats["chain_nodes"] == slow.stats["spine_nodes"] == 0
+    assert slow.stats["levels"] == slow.stats["depth"]  # one level per depth without chains
+    for a in ARRAYS:
+        np.testing.assert_array_equal(getattr(tree, a), getattr(slow, a), err_msg=a)
+    np.testing.assert_array_equal(tree.polygons.origin, slow.polygons.origin)
+    np.testing.assert_allclose(tree.polygons.positions[tree.polygons.indices],
+                               slow.polygons.positions[slow.polygons.indices])
+
+
+@pytest.mark.parametrize("strategy", ["first", "mixed"])
+def test_a_chain_heavy_scene_is_a_valid_bsp(strategy):
+    tree = build_bsp(SPHERES, strategy)
+    assert _ancestor_violation(tree) <= 1e-9
+    area = np.bincount(tree.polygons.origin, tree.polygons.areas(),
+                       minlength=SPHERES.polygon_count)
+    np.testing.assert_allclose(area, SPHERES.areas(), rtol=1e-9)
+    rng = np.random.default_rng(11)
+    for eye in ([9.0, 1.0, 2.0], [-1.0, -8.0, 0.5], [0.2, 0.1, 0.3]):
+        eye = np.asarray(eye)
+        dirs = rays_at(tree.polygons, eye, 25, rng)
+        assert not order_violations(tree.polygons, tree.back_to_front(eye), eye, dirs)
+
+
+@pytest.mark.parametrize("strategy", ["first", "least_splits", "balanced", "mixed"])
+@pytest.mark.parametrize("triangles", [False, True])
+def test_one_convex_object_is_one_chain_of_its_planes(strategy, triangles):
+    polys = uv_sphere(12, 16, triangles=triangles)
+    soup = PolygonSoup.from_polygons(polys)
+    tree = build_bsp(soup, strategy)
+    planes = 12 * 16  # one per quad (its two triangles share it) and per pole triangle
+    assert tree.node_count == planes and tree.stats["depth"] == planes
+    assert (tree.front == -1).all() and tree.stats["splits"] == 0
+    np.testing.assert_array_equal(tree.back[:-1], np.arange(1, planes))
+    assert np.bincount(tree.fragment_node).max() == (2 if triangles else 1)
+    assert tree.stats["levels"] <= 2  # the whole chain in one step
