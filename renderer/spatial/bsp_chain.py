@@ -50,7 +50,7 @@ def side_tables(pos, off, idx, planes, eps):
     ft = corners.transpose(2, 1, 0).reshape(3, -1).copy()  # corner-major: (3, K * k)
     for a in range(0, r, step):
         pl = planes[a:a + step]
-        s = (pl[:, :3] @ ft + pl[:, 3:]).reshape(len(pl), kk, k)
+        s = (np.einsum("ij,jk->ik", pl[:, :3], ft) + pl[:, 3:]).reshape(len(pl), kk, k)
         hi, lo = s[:, 0].copy(), s[:, 0].copy()
         for c in range(1, kk):  # elementwise over the few corners: faster than a reduce
             np.maximum(hi, s[:, c], out=hi)
@@ -136,14 +136,16 @@ def chain(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps)
     list (arrays, in list order; node ``i + 1`` is node ``i``'s back child) and ``rest`` the
     positions of the back list of the last step where the chain stops (empty when the list
     ran out)."""
-    front, back = side_tables(pos, off, idx, planes, eps)
     k = len(planes)
-    eye = np.eye(k, dtype=bool)
-    if not (front & ~eye).any() and not front.diagonal().any() and (back | eye).all():
-        # one convex object, no two polygons in one plane: every strategy takes the first of
-        # the list (it is its own first sample, so its back count is the lowest), node by node
-        ar = np.arange(k)
-        return [(int(i), ar[i:i + 1]) for i in range(k)], ar[:0]
+    pairs = _convex_pairs(pos, off, idx, planes, eps)
+    if pairs is not None:  # nothing in front of any plane: a convex set
+        if not len(pairs[0]):
+            # no two polygons in one plane: every strategy takes the first of the list (it is
+            # its own first sample, so its back count is the lowest), node by node
+            ar = np.arange(k)
+            return [(int(i), ar[i:i + 1]) for i in range(k)], ar[:0]
+        return _convex_chain(k, pairs, strategy, weight, candidates, sample), np.arange(0)
+    front, back = side_tables(pos, off, idx, planes, eps)
     steps = []
     cur = np.arange(k)
     while len(cur):
@@ -158,6 +160,84 @@ def chain(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps)
         steps.append((int(sp), cur[coin]))
         cur = cur[~coin]
     return steps, cur
+
+
+def _convex_pairs(pos, off, idx, planes, eps):
+    """None if a corner of the list is in front of one of its planes (more than eps); else the
+    ``(plane, polygon)`` pairs, plane != polygon, of polygons with every corner on the plane
+    (coincident: with nothing in front, every other polygon is behind).  One product of the
+    planes with the list's distinct vertices, the corners on a plane found sparsely."""
+    pts, inv = np.unique(pos[idx[off[0]:off[-1]]], axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    verts = pts  # distinct corner positions (one mesh's faces share them)
+    p = pts.T.copy()
+    k = len(planes)
+    step = max(1, CELLS // max(len(verts), 1))
+    on_pl, on_v = [], []
+    for a in range(0, k, step):
+        pl = planes[a:a + step]
+        s = np.einsum("ij,jk->ik", pl[:, :3], p) + pl[:, 3:]  # (matmul is slower at 3)
+        if (s > eps).any():
+            return None
+        r, v = np.nonzero(s >= -eps)
+        on_pl.append(r + a)
+        on_v.append(v)
+    on_pl, on_v = np.concatenate(on_pl), np.concatenate(on_v)
+    # corners of each vertex (CSR), then per (plane, polygon) the corners on the plane
+    lens = np.diff(off)
+    corner_poly = np.repeat(np.arange(k), lens)
+    by_v = np.argsort(inv, kind="stable")
+    v_start = np.searchsorted(inv[by_v], np.arange(len(verts) + 1))
+    per = v_start[on_v + 1] - v_start[on_v]
+    pl_rep = np.repeat(on_pl, per)
+    c_rep = by_v[np.repeat(v_start[on_v], per) + np.arange(per.sum())
+                 - np.repeat(np.cumsum(per) - per, per)]
+    code = pl_rep * k + corner_poly[c_rep]
+    u, cnt = np.unique(code, return_counts=True)
+    pl_u, po_u = u // k, u % k
+    full = (cnt == lens[po_u]) & (pl_u != po_u)
+    return pl_u[full], po_u[full]
+
+
+def _convex_chain(k, pairs, strategy, weight, candidates, sample):
+    """``chain``'s steps for a list with nothing in front of any of its planes: coincident
+    (not behind) pairs are the only thing the scores see, each candidate's score falls with
+    the samples on its plane (``back = samples - coincident``), so the partner lists are all
+    that is kept."""
+    r = np.r_[np.arange(k), pairs[0]]
+    c = np.r_[np.arange(k), pairs[1]]
+    o = np.lexsort((c, r))
+    r, c = r[o], c[o]
+    cnt = np.bincount(r, minlength=k)
+    width = int(cnt.max())
+    part = np.full((k, width), k, dtype=np.int64)  # k: a slot that is never alive
+    part[r, np.arange(len(r)) - np.repeat(np.cumsum(cnt) - cnt, cnt)] = c
+    alive = np.ones(k + 1, dtype=bool)
+    alive[k] = False
+    mark = np.zeros(k + 1, dtype=bool)
+    steps = []
+    plain = strategy == "first" or (strategy == "mixed" and weight >= 1.0)
+    while True:
+        cur = np.flatnonzero(alive)
+        n = len(cur)
+        if not n:
+            return steps
+        if plain or n == 1:
+            p = 0
+        else:
+            nc, ne = min(n, candidates), min(n, sample)
+            cj = (np.arange(nc) * n) // nc
+            if ne == n:
+                on = alive[part[cur[cj]]].sum(axis=1)
+            else:
+                mark[:] = False
+                mark[cur[(np.arange(ne) * n) // ne]] = True
+                on = mark[part[cur[cj]]].sum(axis=1)
+            p = int(cj[np.argmax(on)])  # the first of the most on its plane: the lowest score
+        sp = cur[p]
+        coin = part[sp][alive[part[sp]]]
+        alive[coin] = False
+        steps.append((int(sp), np.sort(coin)))
 
 
 def _classes(pos, off, idx, planes, eps):
