@@ -201,22 +201,23 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     while len(w_origin):
         gstart, gcount = _group_starts(w_node)
         gnode = w_node[gstart]
-        try_chain = (chainy[gnode] & (gcount >= bsp_chain.CHAIN_MIN) & (strategy != "first")
-                     & (gcount <= bsp_chain.CHAIN_MAX) & (2 * gcount <= w_tried[gstart]))
+        try_chain = ((chainy[gnode] | (len(gstart) <= SPINE_GROUPS)) & (strategy != "first")
+                     & (gcount >= bsp_chain.CHAIN_MIN) & (gcount <= bsp_chain.CHAIN_MAX)
+                     & (2 * gcount <= w_tried[gstart]))
         if strategy == "axis":
             try_chain &= node_depth[gnode] >= axis_depth
         if try_chain.any():
             ch = _chains(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount, gnode,
-                         np.flatnonzero(try_chain), strategy, float(weight), int(candidates),
-                         eps, n_nodes, node_depth)
+                         np.flatnonzero(try_chain), chainy[gnode], strategy, float(weight),
+                         int(candidates), eps, n_nodes, node_depth)
             if ch is not None:
                 keep, rest_node, tried, new_nodes, recs, ci, cnode = ch
                 node_depth = _grown(node_depth, n_nodes + new_nodes)
                 chainy = _grown(chainy, n_nodes + new_nodes)
-                for nodes, pl, par, dep in recs:  # new ids: par + 1's nodes, in id order
+                for nodes, pl, par, dep, isf in recs:  # the new ids in order
                     planes.append((nodes, pl))
                     parent.append(par)
-                    is_front.append(np.zeros(len(par), bool))
+                    is_front.append(isf)
                     depth_of.append(dep)
                     new = np.arange(n_nodes, n_nodes + len(par))
                     node_depth[new] = dep
@@ -230,6 +231,7 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                 chains += new_nodes
                 w_node = np.where(rest_node >= 0, rest_node, w_node)
                 w_tried = np.minimum(w_tried, tried)
+                keep = keep[np.argsort(w_node[keep], kind="stable")]  # grouped by node again
                 w_off, w_idx = csr_take(w_off, w_idx, keep)
                 w_node, w_origin, w_tried = w_node[keep], w_origin[keep], w_tried[keep]
                 if not len(w_origin):
@@ -410,15 +412,17 @@ def _grown(a, n):
     return np.concatenate([a, np.zeros(max(n, 2 * len(a)) - len(a), dtype=a.dtype)])
 
 
-def _chains(pos, off, idx, plane, gstart, gcount, gnode, groups, strategy, weight,
+def _chains(pos, off, idx, plane, gstart, gcount, gnode, groups, chainy, strategy, weight,
             candidates, eps, n_nodes, node_depth):
     """Build the chains of ``groups`` (see ``bsp_chain``) in one step.
 
     Returns None when no chain starts, else ``(keep, rest_node, tried, new_nodes, records,
     coincident, coincident_node)``: the working rows still to build, the node each row moves to
     (-1 for its own), the list size a chain stopped early at, the nodes made, and per chain
-    ``(nodes, planes, parents, depths)``: the chain's nodes (the first is the group's own) and
-    their planes, then the parent and the depth of each node made (ids in order)."""
+    ``(nodes, planes, parents, depths, is_front)``: the chain's nodes (the first is the group's
+    own) and their planes, then the parent, depth and side of each node made (ids in order).
+    ``chainy``: per group, whether its parent had nothing in front (else only a spine with
+    front lists is looked for)."""
     big = float(len(off))
     n = len(off) - 1
     keep = np.ones(n, dtype=bool)
@@ -431,7 +435,7 @@ def _chains(pos, off, idx, plane, gstart, gcount, gnode, groups, strategy, weigh
         so, si = csr_take(off, idx, rows)
         pl = plane[rows]
         if bsp_chain.first_has_front(pos, so, si, pl, strategy, weight, candidates,
-                                     EVAL_SAMPLE, big, eps):
+                                     EVAL_SAMPLE, big, eps, fronts=not chainy[gi]):
             continue
         steps, rest = bsp_chain.chain(pos, so, si, pl, strategy, weight, candidates,
                                       EVAL_SAMPLE, big, eps)
@@ -439,15 +443,23 @@ def _chains(pos, off, idx, plane, gstart, gcount, gnode, groups, strategy, weigh
             continue
         m = len(steps) + (1 if len(rest) else 0)  # chain nodes, then the remainder's node
         nodes = np.r_[gnode[gi], n_nodes + made + np.arange(m - 1)]
-        made += m - 1
-        split_at = np.array([s for s, _ in steps])
+        has_f = np.array([len(f) > 0 for _, _, f in steps])
+        nf = int(has_f.sum())
+        f_id = n_nodes + made + m - 1 + np.arange(nf)
+        made += m - 1 + nf
+        split_at = np.array([s for s, _, _ in steps])
         d0 = node_depth[gnode[gi]]
-        recs.append((nodes[:len(steps)], plane[rows[split_at]], nodes[:-1],
-                     d0 + np.arange(1, m)))
-        for i, (_, c) in enumerate(steps):
+        recs.append((nodes[:len(steps)], plane[rows[split_at]],
+                     np.r_[nodes[:-1], nodes[:len(steps)][has_f]],
+                     np.r_[d0 + np.arange(1, m), d0 + 1 + np.flatnonzero(has_f)],
+                     np.r_[np.zeros(m - 1, bool), np.ones(nf, bool)]))
+        keep[rows] = False
+        for i, (_, c, _) in enumerate(steps):
             coin.append(rows[c])
             coin_node.append(np.full(len(c), nodes[i], dtype=np.int64))
-        keep[rows] = False
+        for j, (_, _, f) in zip(f_id, [st for st in steps if len(st[2])], strict=True):
+            keep[rows[f]] = True
+            rest_node[rows[f]] = j
         if len(rest):
             keep[rows[rest]] = True
             rest_node[rows[rest]] = nodes[-1]

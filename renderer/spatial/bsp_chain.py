@@ -110,10 +110,11 @@ def _score(f, b, strategy, weight, big):
     return weight * splits + (1.0 - weight) * imbalance
 
 
-def first_has_front(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps):
+def first_has_front(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps,
+                    fronts=False):
     """Whether the builder's partition polygon for this list has a polygon in front of its
-    plane or spanning it (then no chain starts here): one row of the tables (or the scored
-    candidates' rows against the samples)."""
+    plane or spanning it (then no chain starts here; with ``fronts``, only spanning counts):
+    one row of the tables (or the scored candidates' rows against the samples)."""
     n = len(off) - 1
     if strategy == "first":
         rows = np.array([0])
@@ -125,17 +126,19 @@ def first_has_front(pos, off, idx, planes, strategy, weight, candidates, sample,
         so, si = csr_take(off, idx, ev)
         f, b = side_tables(pos, so, si, planes[cj], eps)  # candidates x samples, as _pick
         rows = np.array([cj[np.argmin(_score(f, b, strategy, weight, big))]])
-    f, _ = side_tables(pos, off, idx, planes[rows], eps)
+    f, b = side_tables(pos, off, idx, planes[rows], eps)
     f[0, rows[0]] = False  # the partition polygon itself is coincident
+    if fronts:
+        return bool((f & b).any())
     return bool(f.any())
 
 
 def chain(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps):
-    """Replay the builder on one node's list of ``k`` polygons while its nodes have nothing in
-    front: ``(steps, rest)``, ``steps`` a list of ``(partition, coincident)`` positions in the
-    list (arrays, in list order; node ``i + 1`` is node ``i``'s back child) and ``rest`` the
-    positions of the back list of the last step where the chain stops (empty when the list
-    ran out)."""
+    """Replay the builder on one node's list of ``k`` polygons while its nodes split nothing:
+    ``(steps, rest)``, ``steps`` a list of ``(partition, coincident, front)`` positions in the
+    list (arrays, in list order; node ``i + 1`` is node ``i``'s back child, ``front`` its front
+    list, left to the builder) and ``rest`` the positions of the back list of the last step
+    where the chain stops (empty when the list ran out)."""
     k = len(planes)
     pairs = _convex_pairs(pos, off, idx, planes, eps)
     if pairs is not None:  # nothing in front of any plane: a convex set
@@ -143,7 +146,7 @@ def chain(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps)
             # no two polygons in one plane: every strategy takes the first of the list (it is
             # its own first sample, so its back count is the lowest), node by node
             ar = np.arange(k)
-            return [(int(i), ar[i:i + 1]) for i in range(k)], ar[:0]
+            return [(int(i), ar[i:i + 1], ar[:0]) for i in range(k)], ar[:0]
         return _convex_chain(k, pairs, strategy, weight, candidates, sample), np.arange(0)
     front, back = side_tables(pos, off, idx, planes, eps)
     steps = []
@@ -151,14 +154,13 @@ def chain(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps)
     while len(cur):
         p = _pick(front, back, cur, strategy, weight, candidates, sample, big)
         sp = cur[p]
-        row_f = front[sp, cur]
-        row_f[p] = False
-        if row_f.any():
+        row_f, row_b = front[sp, cur], back[sp, cur]
+        row_f[p] = row_b[p] = False
+        if (row_f & row_b).any():  # a split: left to the builder
             return steps, cur
-        coin = ~back[sp, cur]
-        coin[p] = True
-        steps.append((int(sp), cur[coin]))
-        cur = cur[~coin]
+        coin = ~(row_f | row_b)
+        steps.append((int(sp), cur[coin], cur[row_f]))
+        cur = cur[row_b]
     return steps, cur
 
 
@@ -237,7 +239,7 @@ def _convex_chain(k, pairs, strategy, weight, candidates, sample):
         sp = cur[p]
         coin = part[sp][alive[part[sp]]]
         alive[coin] = False
-        steps.append((int(sp), np.sort(coin)))
+        steps.append((int(sp), np.sort(coin), coin[:0]))
 
 
 def _classes(pos, off, idx, planes, eps):
