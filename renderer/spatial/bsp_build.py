@@ -49,7 +49,7 @@ STRATEGIES = ("first", "least_splits", "balanced", "mixed", "axis")
 EVAL_SAMPLE = 256  # polygons of a node each candidate plane is scored against
 MAX_POLYGONS = 4_000_000  # fragments at most: past this a build is refused, not run for minutes
 AXIS_POSITIONS = 9  # cuts near the median an axis plane chooses from
-SPINE_GROUPS = 8  # ``first``: spines are looked for on levels of at most this many nodes
+SPINE_GROUPS = 64  # ``first``: spines are looked for on levels of at most this many nodes
 AXIS_MAX_SPLITS = 0.1  # an axis cut splitting more of a node's polygons gives way to a polygon's
 
 

@@ -41,7 +41,11 @@ def _padded(pos, off, idx):
 def side_tables(pos, off, idx, planes, eps):
     """``(r, k)`` booleans: polygon ``j`` has a corner in front of plane ``i`` (more than eps),
     and one behind it."""
-    corners = _padded(pos, off, idx)  # (k, K, 3)
+    return _corner_tables(_padded(pos, off, idx), planes, eps)
+
+
+def _corner_tables(corners, planes, eps):
+    """``side_tables`` of padded corners ``(k, K, 3)``."""
     k, kk = corners.shape[:2]
     r = len(planes)
     front = np.empty((r, k), dtype=bool)
@@ -68,11 +72,12 @@ def _first_hits(pos, off, idx, planes, start, eps):
     first = np.full(n, -1, dtype=np.int64)
     cls = np.full(n, 4, dtype=np.int64)
     todo = np.arange(n)
-    a, step = int(start.min()) if n else 0, 16
+    a, step = int(start.min()) if n else 0, 32
+    corners = _padded(pos, off, idx) if n else None
     while len(todo) and a < len(planes):
         b = min(a + step, len(planes))
-        so, si = csr_take(off, idx, todo)
-        cl = _classes(pos, so, si, planes[a:b], eps)  # (b - a, todo)
+        f, bk = _corner_tables(corners[todo], planes[a:b], eps)
+        cl = np.where(f & bk, 3, np.where(f, 1, np.where(bk, 0, 2)))  # (b - a, todo)
         cl[(np.arange(a, b)[:, None] < start[todo][None, :])] = 0
         hit = cl != 0
         any_ = hit.any(axis=0)
@@ -270,6 +275,7 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
     k = len(planes)
     m = min(k, walk)
     so, si = csr_take(off, idx, np.arange(m))
+    walk_corners = _padded(pos, so, si)
     block, block_at = None, -1
     alive = np.ones(m, dtype=bool)
     kind = np.full(k, 2, dtype=np.int64)
@@ -282,7 +288,8 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
             continue
         if block is None or j >= block_at + len(block):  # the next rows of the table, lazily
             block_at = j
-            block = _classes(pos, so, si, planes[j:min(j + 64, m)], eps)
+            f, bk = _corner_tables(walk_corners, planes[j:min(j + 64, m)], eps)
+            block = np.where(f & bk, 3, np.where(f, 1, np.where(bk, 0, 2)))
         chosen.append(j)
         kind[j], at[j] = 0, len(chosen) - 1
         c = block[j - block_at, j + 1:stop]
