@@ -49,7 +49,9 @@ STRATEGIES = ("first", "least_splits", "balanced", "mixed", "axis")
 EVAL_SAMPLE = 256  # polygons of a node each candidate plane is scored against
 MAX_POLYGONS = 4_000_000  # fragments at most: past this a build is refused, not run for minutes
 AXIS_POSITIONS = 9  # cuts near the median an axis plane chooses from
-SPINE_GROUPS = 64  # ``first``: spines are looked for on levels of at most this many nodes
+SPINE_GROUPS = 64  # spines are looked for on levels of at most this many nodes,
+CHAIN_TRIES = 16  # in at most this many of the largest lists of a level,
+CHAIN_AFTER = 6  # and only past log2(polygons) + this many levels (a balanced tree is done)
 AXIS_MAX_SPLITS = 0.1  # an axis cut splitting more of a node's polygons gives way to a polygon's
 
 
@@ -187,7 +189,8 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     w_origin = np.arange(n_in, dtype=np.int64)
     w_node = np.zeros(n_in, dtype=np.int64)
     in_plane = np.asarray(soup.plane)
-    w_tried = np.full(n_in, np.iinfo(np.int64).max, dtype=np.int64)  # a chain failed at size
+    w_tried = (None if strategy == "first" else  # the list size a chain stopped early at
+               np.full(n_in, np.iinfo(np.int64).max, dtype=np.int64))
     planes, parent, depth_of, is_front = [], [], [], []  # per node, in creation order
     n_nodes = 1 if n_in else 0
     node_depth = np.zeros(max(n_in, 16), dtype=np.int64)  # growing: depth, chain candidate
@@ -198,18 +201,24 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     out_off, out_idx, out_origin, out_node = [], [], [], []
     splits, level = 0, 0
     chains = spines = 0
+    chain_after = int(np.ceil(np.log2(max(n_in, 2)))) + CHAIN_AFTER
     while len(w_origin):
         gstart, gcount = _group_starts(w_node)
         gnode = w_node[gstart]
-        try_chain = ((chainy[gnode] | (len(gstart) <= SPINE_GROUPS)) & (strategy != "first")
-                     & (gcount >= bsp_chain.CHAIN_MIN) & (gcount <= bsp_chain.CHAIN_MAX)
-                     & (2 * gcount <= w_tried[gstart]))
-        if strategy == "axis":
-            try_chain &= node_depth[gnode] >= axis_depth
-        if try_chain.any():
-            ch = _chains(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount, gnode,
-                         np.flatnonzero(try_chain), chainy[gnode], strategy, float(weight),
-                         int(candidates), eps, n_nodes, node_depth)
+        deep = level >= chain_after
+        try_chain = None
+        if strategy != "first" and deep:
+            try_chain = ((chainy[gnode] | (len(gstart) <= SPINE_GROUPS))
+                         & (gcount >= bsp_chain.CHAIN_MIN) & (gcount <= bsp_chain.CHAIN_MAX)
+                         & (2 * gcount <= w_tried[gstart]))
+            if strategy == "axis":
+                try_chain &= node_depth[gnode] >= axis_depth
+        if try_chain is not None and try_chain.any():
+            tries = np.flatnonzero(try_chain)
+            tries = np.sort(tries[np.argsort(-gcount[tries], kind="stable")[:CHAIN_TRIES]])
+            ch = _chains(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount, gnode, tries,
+                         chainy[gnode], strategy, float(weight), int(candidates), eps, n_nodes,
+                         node_depth)
             if ch is not None:
                 keep, rest_node, tried, new_nodes, recs, ci, cnode = ch
                 node_depth = _grown(node_depth, n_nodes + new_nodes)
@@ -238,7 +247,7 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                     break
                 gstart, gcount = _group_starts(w_node)
                 gnode = w_node[gstart]
-        if strategy == "first" and len(gstart) <= SPINE_GROUPS:
+        if strategy == "first" and deep and len(gstart) <= SPINE_GROUPS:
             for gi in np.flatnonzero(gcount >= 4 * bsp_chain.SPINE_MIN):
                 rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
                 so, si = csr_take(w_off, w_idx, rows)
@@ -294,7 +303,6 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                 w_idx = np.r_[oi, mi]
                 w_node = np.r_[w_node[others], dest]
                 w_origin = np.r_[w_origin[others], w_origin[rows[key[moved]]]]
-                w_tried = np.r_[w_tried[others], w_tried[rows[key[moved]]]]
                 spines += m
                 if not len(w_origin):
                     break
@@ -392,7 +400,8 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         w_off, w_idx = csr_take(all_off, all_idx, entry[order])
         w_node = child[order]
         w_origin = all_origin[entry[order]]
-        w_tried = np.concatenate([w_tried, w_tried[sp], w_tried[sp]])[entry[order]]
+        if w_tried is not None:
+            w_tried = np.concatenate([w_tried, w_tried[sp], w_tried[sp]])[entry[order]]
         level += 1
         if splits + n_in > max_polygons:
             raise ValueError(

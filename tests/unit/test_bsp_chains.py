@@ -14,7 +14,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))  # the brute-force helpers next to this file
 from bsp_support import order_violations, rays_at  # noqa: E402
 
-from renderer.spatial import bsp_chain
+from renderer.spatial import bsp_build, bsp_chain
 from renderer.spatial.bsp import build_bsp
 from renderer.spatial.polygons import PolygonSoup
 
@@ -119,4 +119,6 @@ def test_one_convex_object_is_one_chain_of_its_planes(strategy, triangles):
     assert (tree.front == -1).all() and tree.stats["splits"] == 0
     np.testing.assert_array_equal(tree.back[:-1], np.arange(1, planes))
     assert np.bincount(tree.fragment_node).max() == (2 if triangles else 1)
-    assert tree.stats["levels"] <= 2  # the whole chain in one step
+    # level by level until a balanced tree would be done, then the rest of the chain at once
+    after = int(np.ceil(np.log2(soup.polygon_count))) + bsp_build.CHAIN_AFTER
+    assert tree.stats["levels"] <= after + 1 < planes
