@@ -281,6 +281,7 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
     kind = np.full(k, 2, dtype=np.int64)
     at = np.zeros(k, dtype=np.int64)
     chosen, stop = [], m
+    left = np.zeros(m, dtype=np.int64)  # the class where a polygon left the spine
     for j in range(m):
         if j >= stop:
             break
@@ -290,18 +291,21 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
             block_at = j
             f, bk = _corner_tables(walk_corners, planes[j:min(j + 64, m)], eps)
             block = np.where(f & bk, 3, np.where(f, 1, np.where(bk, 0, 2)))
+            moves = block != 0
+        r = j - block_at
+        g = np.flatnonzero(moves[r, j + 1:stop] & alive[j + 1:stop])
+        at[j] = len(chosen)
         chosen.append(j)
-        kind[j], at[j] = 0, len(chosen) - 1
-        c = block[j - block_at, j + 1:stop]
-        a = alive[j + 1:stop]
-        span = np.flatnonzero(a & (c == 3))
-        if len(span):
-            stop = j + 1 + int(span[0])
-        gone = np.flatnonzero(a & (c != 0))
-        gone = gone[gone + j + 1 < stop]
-        alive[j + 1 + gone] = False
-        kind[j + 1 + gone] = np.where(c[gone] == 2, 0, 1)
-        at[j + 1 + gone] = len(chosen) - 1
+        if len(g):
+            cg = block[r, j + 1 + g]
+            s3 = np.flatnonzero(cg == 3)
+            if len(s3):  # a split before the next partition: the spine ends there
+                stop = j + 1 + int(g[s3[0]])
+                g, cg = g[:s3[0]], cg[:s3[0]]
+            alive[j + 1 + g] = False
+            at[j + 1 + g] = len(chosen) - 1
+            left[j + 1 + g] = cg
+    kind[:stop] = np.where(left[:stop] == 1, 1, 0)
     if len(chosen) < SPINE_MIN:
         return None
     chosen = np.array(chosen)
