@@ -40,7 +40,7 @@ import time
 
 import numpy as np
 
-from . import bsp_chain
+from . import bsp_chain, bsp_spine
 from .polygons import PolygonSoup, csr_take, split_convex
 
 __all__ = ["STRATEGIES", "build_arrays"]
@@ -216,9 +216,9 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         if try_chain is not None and try_chain.any():
             tries = np.flatnonzero(try_chain)
             tries = np.sort(tries[np.argsort(-gcount[tries], kind="stable")[:CHAIN_TRIES]])
-            ch = _chains(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount, gnode, tries,
-                         chainy[gnode], strategy, float(weight), int(candidates), eps, n_nodes,
-                         node_depth)
+            ch = bsp_chain.chains(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount, gnode,
+                                  tries, chainy[gnode], strategy, float(weight),
+                                  int(candidates), eps, n_nodes, node_depth, EVAL_SAMPLE)
             if ch is not None:
                 keep, rest_node, tried, new_nodes, recs, ci, cnode = ch
                 node_depth = _grown(node_depth, n_nodes + new_nodes)
@@ -248,10 +248,10 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                 gstart, gcount = _group_starts(w_node)
                 gnode = w_node[gstart]
         if strategy == "first" and deep and len(gstart) <= SPINE_GROUPS:
-            for gi in np.flatnonzero(gcount >= 4 * bsp_chain.SPINE_MIN):
+            for gi in np.flatnonzero(gcount >= 4 * bsp_spine.SPINE_MIN):
                 rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
                 so, si = csr_take(w_off, w_idx, rows)
-                res = bsp_chain.spine(pos, attr, so, si, in_plane[w_origin[rows]], eps)
+                res = bsp_spine.spine(pos, attr, so, si, in_plane[w_origin[rows]], eps)
                 if res is None:
                     continue
                 chosen, npos, nattr, (i_off, i_idx, key, kind, at) = res
@@ -419,65 +419,6 @@ def _grown(a, n):
     if n <= len(a):
         return a
     return np.concatenate([a, np.zeros(max(n, 2 * len(a)) - len(a), dtype=a.dtype)])
-
-
-def _chains(pos, off, idx, plane, gstart, gcount, gnode, groups, chainy, strategy, weight,
-            candidates, eps, n_nodes, node_depth):
-    """Build the chains of ``groups`` (see ``bsp_chain``) in one step.
-
-    Returns None when no chain starts, else ``(keep, rest_node, tried, new_nodes, records,
-    coincident, coincident_node)``: the working rows still to build, the node each row moves to
-    (-1 for its own), the list size a chain stopped early at, the nodes made, and per chain
-    ``(nodes, planes, parents, depths, is_front)``: the chain's nodes (the first is the group's
-    own) and their planes, then the parent, depth and side of each node made (ids in order).
-    ``chainy``: per group, whether its parent had nothing in front (else only a spine with
-    front lists is looked for)."""
-    big = float(len(off))
-    n = len(off) - 1
-    keep = np.ones(n, dtype=bool)
-    rest_node = np.full(n, -1, dtype=np.int64)
-    tried = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
-    recs, coin, coin_node = [], [], []
-    made = 0
-    for gi in groups:
-        rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
-        so, si = csr_take(off, idx, rows)
-        pl = plane[rows]
-        if bsp_chain.first_has_front(pos, so, si, pl, strategy, weight, candidates,
-                                     EVAL_SAMPLE, big, eps, fronts=not chainy[gi]):
-            continue
-        steps, rest = bsp_chain.chain(pos, so, si, pl, strategy, weight, candidates,
-                                      EVAL_SAMPLE, big, eps)
-        if not steps:
-            continue
-        m = len(steps) + (1 if len(rest) else 0)  # chain nodes, then the remainder's node
-        nodes = np.r_[gnode[gi], n_nodes + made + np.arange(m - 1)]
-        has_f = np.array([len(f) > 0 for _, _, f in steps])
-        nf = int(has_f.sum())
-        f_id = n_nodes + made + m - 1 + np.arange(nf)
-        made += m - 1 + nf
-        split_at = np.array([s for s, _, _ in steps])
-        d0 = node_depth[gnode[gi]]
-        recs.append((nodes[:len(steps)], plane[rows[split_at]],
-                     np.r_[nodes[:-1], nodes[:len(steps)][has_f]],
-                     np.r_[d0 + np.arange(1, m), d0 + 1 + np.flatnonzero(has_f)],
-                     np.r_[np.zeros(m - 1, bool), np.ones(nf, bool)]))
-        keep[rows] = False
-        for i, (_, c, _) in enumerate(steps):
-            coin.append(rows[c])
-            coin_node.append(np.full(len(c), nodes[i], dtype=np.int64))
-        for j, (_, _, f) in zip(f_id, [st for st in steps if len(st[2])], strict=True):
-            keep[rows[f]] = True
-            rest_node[rows[f]] = j
-        if len(rest):
-            keep[rows[rest]] = True
-            rest_node[rows[rest]] = nodes[-1]
-            if len(steps) < len(rows) // 4:
-                tried[rows[rest]] = len(rows)
-    if not recs:
-        return None
-    return (np.flatnonzero(keep), rest_node, tried, made, recs,
-            np.concatenate(coin), np.concatenate(coin_node))
 
 
 def _finish(soup, pos, attr, n, planes, parent, is_front, depth_of, out_off, out_idx,

@@ -20,14 +20,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .polygons import csr_take, split_convex
+from .polygons import csr_take
 
-__all__ = ["CHAIN_MAX", "CHAIN_MIN", "chain", "first_has_front", "spine"]
+__all__ = ["CHAIN_MAX", "CHAIN_MIN", "chain", "chains", "first_has_front", "side_tables"]
 
 CHAIN_MIN = 8  # lists shorter than this are left to the builder's levels
 CHAIN_MAX = 4096  # nor longer (the k x k tables): past this a list is split by levels first
-SPINE_MIN = 4  # a spine shorter than this is left to the builder's levels
-SPINE_WALK = 1024  # list positions a spine is looked for in (an m x m table)
 CELLS = 1 << 22  # corner-plane products per chunk of the tables
 
 
@@ -62,32 +60,6 @@ def _corner_tables(corners, planes, eps):
         front[a:a + step] = hi > eps
         back[a:a + step] = lo < -eps
     return front, back
-
-
-def _first_hits(pos, off, idx, planes, start, eps):
-    """For each polygon, the first plane from ``start`` on that does not have it behind
-    (-1 for none) and its class there; planes in growing chunks, the resolved polygons
-    leaving the search."""
-    n = len(off) - 1
-    first = np.full(n, -1, dtype=np.int64)
-    cls = np.full(n, 4, dtype=np.int64)
-    todo = np.arange(n)
-    a, step = int(start.min()) if n else 0, 32
-    corners = _padded(pos, off, idx) if n else None
-    while len(todo) and a < len(planes):
-        b = min(a + step, len(planes))
-        f, bk = _corner_tables(corners[todo], planes[a:b], eps)
-        cl = np.where(f & bk, 3, np.where(f, 1, np.where(bk, 0, 2)))  # (b - a, todo)
-        cl[(np.arange(a, b)[:, None] < start[todo][None, :])] = 0
-        hit = cl != 0
-        any_ = hit.any(axis=0)
-        h = hit.argmax(axis=0)
-        got = np.flatnonzero(any_)
-        first[todo[got]] = a + h[got]
-        cls[todo[got]] = cl[h[got], got]
-        todo = todo[~any_]
-        a, step = b, 2 * step
-    return first, cls
 
 
 def _pick(front, back, cur, strategy, weight, candidates, sample, big):
@@ -247,102 +219,59 @@ def _convex_chain(k, pairs, strategy, weight, candidates, sample):
         steps.append((int(sp), np.sort(coin), coin[:0]))
 
 
-def _classes(pos, off, idx, planes, eps):
-    """``(r, k)`` classes of polygon ``j`` against plane ``i``: 0 behind, 1 in front,
-    2 coincident, 3 spanning (the builder's rule)."""
-    f, b = side_tables(pos, off, idx, planes, eps)
-    return np.where(f & b, 3, np.where(f, 1, np.where(b, 0, 2)))
+def chains(pos, off, idx, plane, gstart, gcount, gnode, groups, chainy, strategy, weight,
+           candidates, eps, n_nodes, node_depth, sample):
+    """Build the chains of ``groups`` of the builder's working list in one step.
 
-
-def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
-    """The course's ``first`` strategy down one node's back side while it lasts, in one step.
-
-    The node's list (``k`` polygons in list order, planes ``planes``) takes its first polygon as
-    the partition; the next node's partition is the first polygon behind it, and so on: a
-    *spine* of nodes, each the back child of the one before, while no polygon of the list
-    before the next partition spans a spine plane (its back piece would come first there).
-    Every other polygon travels down the spine until a plane has it in front (it goes to that
-    node's front list), on the plane (it stays there) or across (it is split: the front piece
-    goes to the front list, the back piece travels on); whatever passes the last plane is that
-    node's back list.
-
-    Returns None when the spine would be shorter than ``SPINE_MIN``; else ``(spine, npos,
-    nattr, items)``: the spine's partition positions in the list; the new split vertices
-    (numbered from ``len(pos)``); and the items ``(off, idx, key, kind, at)`` in CSR, the
-    list's polygons and then the pieces, ``key`` the list position each comes from, ``kind``
-    0 coincident at spine node ``at``, 1 front list of node ``at``, 2 the last node's back list,
-    -1 split (a piece of it is an item)."""
-    k = len(planes)
-    m = min(k, walk)
-    so, si = csr_take(off, idx, np.arange(m))
-    walk_corners = _padded(pos, so, si)
-    block, block_at = None, -1
-    alive = np.ones(m, dtype=bool)
-    kind = np.full(k, 2, dtype=np.int64)
-    at = np.zeros(k, dtype=np.int64)
-    chosen, stop = [], m
-    left = np.zeros(m, dtype=np.int64)  # the class where a polygon left the spine
-    for j in range(m):
-        if j >= stop:
-            break
-        if not alive[j]:
+    Returns None when no chain starts, else ``(keep, rest_node, tried, new_nodes, records,
+    coincident, coincident_node)``: the working rows still to build, the node each row moves to
+    (-1 for its own), the list size a chain stopped early at, the nodes made, and per chain
+    ``(nodes, planes, parents, depths, is_front)``: the chain's nodes (the first is the group's
+    own) and their planes, then the parent, depth and side of each node made (ids in order).
+    ``chainy``: per group, whether its parent had nothing in front (else only a spine with
+    front lists is looked for)."""
+    big = float(len(off))
+    n = len(off) - 1
+    keep = np.ones(n, dtype=bool)
+    rest_node = np.full(n, -1, dtype=np.int64)
+    tried = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
+    recs, coin, coin_node = [], [], []
+    made = 0
+    for gi in groups:
+        rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
+        so, si = csr_take(off, idx, rows)
+        pl = plane[rows]
+        if first_has_front(pos, so, si, pl, strategy, weight, candidates, sample, big,
+                           eps, fronts=not chainy[gi]):
             continue
-        if block is None or j >= block_at + len(block):  # the next rows of the table, lazily
-            block_at = j
-            f, bk = _corner_tables(walk_corners, planes[j:min(j + 64, m)], eps)
-            block = np.where(f & bk, 3, np.where(f, 1, np.where(bk, 0, 2)))
-            moves = block != 0
-        r = j - block_at
-        g = np.flatnonzero(moves[r, j + 1:stop] & alive[j + 1:stop])
-        at[j] = len(chosen)
-        chosen.append(j)
-        if len(g):
-            cg = block[r, j + 1 + g]
-            s3 = np.flatnonzero(cg == 3)
-            if len(s3):  # a split before the next partition: the spine ends there
-                stop = j + 1 + int(g[s3[0]])
-                g, cg = g[:s3[0]], cg[:s3[0]]
-            alive[j + 1 + g] = False
-            at[j + 1 + g] = len(chosen) - 1
-            left[j + 1 + g] = cg
-    kind[:stop] = np.where(left[:stop] == 1, 1, 0)
-    if len(chosen) < SPINE_MIN:
+        steps, rest = chain(pos, so, si, pl, strategy, weight, candidates, sample, big, eps)
+        if not steps:
+            continue
+        m = len(steps) + (1 if len(rest) else 0)  # chain nodes, then the remainder's node
+        nodes = np.r_[gnode[gi], n_nodes + made + np.arange(m - 1)]
+        has_f = np.array([len(f) > 0 for _, _, f in steps])
+        nf = int(has_f.sum())
+        f_id = n_nodes + made + m - 1 + np.arange(nf)
+        made += m - 1 + nf
+        split_at = np.array([s for s, _, _ in steps])
+        d0 = node_depth[gnode[gi]]
+        recs.append((nodes[:len(steps)], plane[rows[split_at]],
+                     np.r_[nodes[:-1], nodes[:len(steps)][has_f]],
+                     np.r_[d0 + np.arange(1, m), d0 + 1 + np.flatnonzero(has_f)],
+                     np.r_[np.zeros(m - 1, bool), np.ones(nf, bool)]))
+        keep[rows] = False
+        for i, (_, c, _) in enumerate(steps):
+            coin.append(rows[c])
+            coin_node.append(np.full(len(c), nodes[i], dtype=np.int64))
+        for j, (_, _, f) in zip(f_id, [st for st in steps if len(st[2])], strict=True):
+            keep[rows[f]] = True
+            rest_node[rows[f]] = j
+        if len(rest):
+            keep[rows[rest]] = True
+            rest_node[rows[rest]] = nodes[-1]
+            if len(steps) < len(rows) // 4:
+                tried[rows[rest]] = len(rows)
+    if not recs:
         return None
-    chosen = np.array(chosen)
-    spl = planes[chosen]
-    kind[stop:] = 2
-    # travellers: the list from ``stop`` on, then their back pieces, down the spine
-    key = np.arange(k)
-    lens_l, idx_l = [np.diff(off)], [idx[off[0]:off[-1]]]
-    t_item = np.arange(stop, k)
-    t_off, t_idx = csr_take(off, idx, t_item)
-    t_from = np.zeros(len(t_item), dtype=np.int64)  # the first spine node still to meet
-    allpos, allattr = pos, attr
-    while len(t_item):
-        first, c = _first_hits(allpos, t_off, t_idx, spl, t_from, eps)
-        first = np.maximum(first, 0)
-        kind[t_item] = np.select([c == 0, c == 1, c == 2, c == 3], [0, 1, 0, -1], 2)
-        at[t_item] = first
-        sp = np.flatnonzero(c == 3)
-        if not len(sp):
-            break
-        so, si = csr_take(t_off, t_idx, sp)
-        pl = np.repeat(spl[first[sp]], np.diff(so), axis=0)
-        s = np.einsum("ij,ij->i", allpos[si], pl[:, :3]) + pl[:, 3]
-        s[np.abs(s) <= eps] = 0.0
-        q, qa, (fo, fi), (bo, bi) = split_convex(allpos, allattr, so, si, s)
-        allpos, allattr = np.concatenate([allpos, q]), np.concatenate([allattr, qa])
-        nsp, n_items = len(sp), len(kind)
-        lens_l += [np.diff(fo), np.diff(bo)]
-        idx_l += [fi, bi]
-        key = np.r_[key, key[t_item[sp]], key[t_item[sp]]]
-        kind = np.r_[kind, np.ones(nsp, np.int64), np.full(nsp, 2, np.int64)]
-        at = np.r_[at, first[sp], np.zeros(nsp, np.int64)]
-        t_item = n_items + nsp + np.arange(nsp)  # the back pieces travel on
-        t_from = first[sp] + 1
-        t_off, t_idx = bo, bi
-    lens = np.concatenate(lens_l)
-    i_off = np.zeros(len(lens) + 1, dtype=np.int64)
-    np.cumsum(lens, out=i_off[1:])
-    return chosen, allpos[len(pos):], allattr[len(pos):], (i_off, np.concatenate(idx_l), key,
-                                                           kind, at)
+    return (np.flatnonzero(keep), rest_node, tried, made, recs,
+            np.concatenate(coin), np.concatenate(coin_node))

@@ -14,7 +14,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))  # the brute-force helpers next to this file
 from bsp_support import order_violations, rays_at  # noqa: E402
 
-from renderer.spatial import bsp_build, bsp_chain
+from renderer.spatial import bsp_build, bsp_chain, bsp_spine
 from renderer.spatial.bsp import build_bsp
 from renderer.spatial.polygons import PolygonSoup
 
@@ -76,7 +76,7 @@ SPHERES = _spheres()
 def _level_by_level(monkeypatch, soup, strategy):
     with monkeypatch.context() as m:
         m.setattr(bsp_chain, "CHAIN_MIN", 10 ** 9)
-        m.setattr(bsp_chain, "SPINE_MIN", 10 ** 9)
+        m.setattr(bsp_spine, "SPINE_MIN", 10 ** 9)
         return build_bsp(soup, strategy)
 
 
