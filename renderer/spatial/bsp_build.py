@@ -30,6 +30,15 @@ Strategies choose each node's plane:
   that every leaf still orders its polygons and an axis plane does not slice one object into
   pieces.  Polygons on an axis plane stay at that node.
 
+Closed convex objects make chains (and, with ``first``, spines) as deep as the object has faces,
+one node per level, where the fixed cost per level would add up to seconds.  Past
+``log2(polygons) + CHAIN_AFTER`` levels (a balanced tree is done by then), on levels of few
+nodes, the builder hands such lists to ``bsp_chain.chains`` (scored strategies: the builder's
+choices replayed on a table of the list against its own planes, until a partition would split)
+and ``bsp_spine.spine`` (``first``: the spine's partitions walked down at once, the other
+polygons sent down it and split where they cross): the same nodes, several levels in one step.
+So node depths differ within one step; each node keeps its own.
+
 Nodes are renumbered in preorder (node, front subtree, back subtree) at the end, which is what
 lets a traversal order be computed without walking the tree (see ``bsp``).
 """
@@ -254,55 +263,32 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                 res = bsp_spine.spine(pos, attr, so, si, in_plane[w_origin[rows]], eps)
                 if res is None:
                     continue
-                chosen, npos, nattr, (i_off, i_idx, key, kind, at) = res
-                if nv + len(npos) > len(pos_buf):  # grow by doubling
-                    cap = 2 * (nv + len(npos))
-                    pos_buf = np.concatenate([pos_buf[:nv], np.empty((cap - nv, 3))])
-                    attr_buf = np.concatenate([attr_buf[:nv],
-                                               np.empty((cap - nv, attr.shape[1]))])
-                pos_buf[nv:nv + len(npos)], attr_buf[nv:nv + len(npos)] = npos, nattr
-                nv += len(npos)
+                chosen, npos, nattr, (_, _, _, kind, _) = res
+                pos_buf, attr_buf, nv = _appended(pos_buf, attr_buf, nv, npos, nattr)
                 pos, attr = pos_buf[:nv], attr_buf[:nv]
                 splits += int((kind == -1).sum())
-                m = len(chosen)
-                d0 = node_depth[gnode[gi]]
-                has_front = np.bincount(at[kind == 1], minlength=m) > 0
-                nfr = int(has_front.sum())
-                rest = bool((kind == 2).any())
-                made = m - 1 + nfr + rest
-                spine_id = np.r_[gnode[gi], n_nodes + np.arange(m - 1)]
-                front_id = np.where(has_front, n_nodes + m - 1 + np.cumsum(has_front) - 1, -1)
-                rest_id = n_nodes + m - 1 + nfr
+                sn = bsp_spine.spine_nodes(res[0], res[3], gnode[gi], node_depth[gnode[gi]],
+                                           n_nodes, w_origin[rows], in_plane[w_origin[rows]])
+                made, m = len(sn["parent"]), len(chosen)
                 node_depth = _grown(node_depth, n_nodes + made)
                 chainy = _grown(chainy, n_nodes + made)
-                planes.append((spine_id, in_plane[w_origin[rows[chosen]]]))
-                new_par = np.r_[spine_id[:-1], spine_id[has_front], spine_id[-1:][:int(rest)]]
-                new_dep = np.r_[d0 + np.arange(1, m), d0 + 1 + np.flatnonzero(has_front),
-                                [d0 + m] * int(rest)].astype(np.int64)
-                parent.append(new_par)
-                is_front.append(np.r_[np.zeros(m - 1, bool), np.ones(nfr, bool),
-                                      np.zeros(int(rest), bool)])
-                depth_of.append(new_dep)
-                node_depth[n_nodes:n_nodes + made] = new_dep
+                planes.append(sn["planes"])
+                parent.append(sn["parent"])
+                is_front.append(sn["is_front"])
+                depth_of.append(sn["depth"])
+                node_depth[n_nodes:n_nodes + made] = sn["depth"]
                 chainy[n_nodes:n_nodes + made] = False
                 n_nodes += made
-                ci = np.flatnonzero(kind == 0)
-                o, x = csr_take(i_off, i_idx, ci)
-                out_off.append(np.diff(o))
-                out_idx.append(x)
-                out_origin.append(w_origin[rows[key[ci]]])
-                out_node.append(spine_id[at[ci]])
-                moved = np.flatnonzero(kind > 0)
-                dest = np.where(kind[moved] == 1, front_id[at[moved]], rest_id)
-                moved = moved[np.lexsort((key[moved], dest))]
-                dest = np.where(kind[moved] == 1, front_id[at[moved]], rest_id)
-                mo, mi = csr_take(i_off, i_idx, moved)
+                for a, x in zip((out_off, out_idx, out_origin, out_node), sn["coincident"],
+                                strict=True):
+                    a.append(x)
+                mo, mi, dest, morigin = sn["moved"]
                 others = np.flatnonzero(w_node != gnode[gi])
                 oo, oi = csr_take(w_off, w_idx, others)
                 w_off = np.r_[oo, mo[1:] + oo[-1]]
                 w_idx = np.r_[oi, mi]
                 w_node = np.r_[w_node[others], dest]
-                w_origin = np.r_[w_origin[others], w_origin[rows[key[moved]]]]
+                w_origin = np.r_[w_origin[others], morigin]
                 spines += m
                 if not len(w_origin):
                     break
@@ -379,12 +365,7 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
             so, si = csr_take(w_off, w_idx, sp)
             sub_s = s[np.repeat(w_off[:-1][sp] - so[:-1], np.diff(so)) + np.arange(len(si))]
             npos, nattr, (fo, fi), (bo, bi) = split_convex(pos, attr, so, si, sub_s)
-            if nv + len(npos) > len(pos_buf):  # grow by doubling
-                cap = 2 * (nv + len(npos))
-                pos_buf = np.concatenate([pos_buf[:nv], np.empty((cap - nv, 3))])
-                attr_buf = np.concatenate([attr_buf[:nv], np.empty((cap - nv, attr.shape[1]))])
-            pos_buf[nv:nv + len(npos)], attr_buf[nv:nv + len(npos)] = npos, nattr
-            nv += len(npos)
+            pos_buf, attr_buf, nv = _appended(pos_buf, attr_buf, nv, npos, nattr)
             pos, attr = pos_buf[:nv], attr_buf[:nv]
             splits += len(sp)
             m = len(w_idx)
@@ -412,6 +393,17 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                    out_idx, out_origin, out_node, dict(
                        strategy=strategy, polygons_in=n_in, splits=splits, eps=eps,
                        levels=level, chain_nodes=chains, spine_nodes=spines, seconds=0.0), t0)
+
+
+def _appended(pos_buf, attr_buf, nv, npos, nattr):
+    """The vertex buffers with ``npos`` / ``nattr`` written after their ``nv`` used rows
+    (grown by doubling), and the new used count."""
+    if nv + len(npos) > len(pos_buf):
+        cap = 2 * (nv + len(npos))
+        pos_buf = np.concatenate([pos_buf[:nv], np.empty((cap - nv, 3))])
+        attr_buf = np.concatenate([attr_buf[:nv], np.empty((cap - nv, attr_buf.shape[1]))])
+    pos_buf[nv:nv + len(npos)], attr_buf[nv:nv + len(npos)] = npos, nattr
+    return pos_buf, attr_buf, nv + len(npos)
 
 
 def _grown(a, n):

@@ -15,7 +15,7 @@ import numpy as np
 from .bsp_chain import _corner_tables, _padded, side_tables
 from .polygons import csr_take, split_convex
 
-__all__ = ["SPINE_MIN", "SPINE_WALK", "spine"]
+__all__ = ["SPINE_MIN", "SPINE_WALK", "spine", "spine_nodes"]
 
 SPINE_MIN = 4  # a spine shorter than this is left to the builder's levels
 SPINE_WALK = 1024  # list positions a spine is looked for in (rows of the table in blocks)
@@ -146,3 +146,35 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
     np.cumsum(lens, out=i_off[1:])
     return chosen, allpos[len(pos):], allattr[len(pos):], (i_off, np.concatenate(idx_l), key,
                                                            kind, at)
+
+
+def spine_nodes(chosen, items, node, depth, n_nodes, origin, planes):
+    """The builder's records for one ``spine`` result of the list of ``node`` (at ``depth``;
+    new nodes numbered from ``n_nodes``; ``origin`` / ``planes`` per list position): a dict of
+    ``planes`` (nodes, their planes), per node made ``parent``, ``depth``, ``is_front`` (the
+    spine's back children, then the front lists' nodes, then the last back list's), the
+    ``coincident`` fragments (offsets' lengths, indices, origin, node) and the ``moved``
+    polygons (offsets, indices, node, origin; grouped by node in list order)."""
+    i_off, i_idx, key, kind, at = items
+    m = len(chosen)
+    has_front = np.bincount(at[kind == 1], minlength=m) > 0
+    nfr = int(has_front.sum())
+    rest = int((kind == 2).any())
+    spine_id = np.r_[node, n_nodes + np.arange(m - 1)]
+    front_id = np.where(has_front, n_nodes + m - 1 + np.cumsum(has_front) - 1, -1)
+    rest_id = n_nodes + m - 1 + nfr
+    ci = np.flatnonzero(kind == 0)
+    o, x = csr_take(i_off, i_idx, ci)
+    moved = np.flatnonzero(kind > 0)
+    dest = np.where(kind[moved] == 1, front_id[at[moved]], rest_id)
+    order = np.lexsort((key[moved], dest))
+    moved, dest = moved[order], dest[order]
+    mo, mi = csr_take(i_off, i_idx, moved)
+    return dict(
+        planes=(spine_id, planes[chosen]),
+        parent=np.r_[spine_id[:-1], spine_id[has_front], spine_id[-1:][:rest]],
+        depth=np.r_[depth + np.arange(1, m), depth + 1 + np.flatnonzero(has_front),
+                    [depth + m] * rest].astype(np.int64),
+        is_front=np.r_[np.zeros(m - 1, bool), np.ones(nfr, bool), np.zeros(rest, bool)],
+        coincident=(np.diff(o), x, origin[key[ci]], spine_id[at[ci]]),
+        moved=(mo, mi, dest, origin[key[moved]]))
