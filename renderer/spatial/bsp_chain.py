@@ -195,7 +195,7 @@ def _convex_chain(k, pairs, strategy, weight, candidates, sample):
     alive[k] = False
     mark = np.zeros(k + 1, dtype=bool)
     steps = []
-    plain = strategy == "first" or (strategy == "mixed" and weight >= 1.0)
+    plain = strategy == "first" or (strategy in ("mixed", "axis") and weight >= 1.0)
     while True:
         cur = np.flatnonzero(alive)
         n = len(cur)

@@ -73,18 +73,20 @@ def _spheres():
 SPHERES = _spheres()
 
 
-def _level_by_level(monkeypatch, soup, strategy):
+def _level_by_level(monkeypatch, soup, strategy, weight):
     with monkeypatch.context() as m:
         m.setattr(bsp_chain, "CHAIN_MIN", 10 ** 9)
         m.setattr(bsp_spine, "SPINE_MIN", 10 ** 9)
-        return build_bsp(soup, strategy)
+        return build_bsp(soup, strategy, weight=weight)
 
 
-@pytest.mark.parametrize("strategy", ["first", "mixed", "least_splits", "balanced"])
-def test_chains_build_the_level_by_level_tree(monkeypatch, strategy):
-    tree = build_bsp(SPHERES, strategy)
+@pytest.mark.parametrize(("strategy", "weight"), [
+    ("first", 0.5), ("mixed", 0.5), ("mixed", 1.0), ("mixed", 0.0), ("least_splits", 0.5),
+    ("balanced", 0.5), ("axis", 0.5), ("axis", 1.0)])
+def test_chains_build_the_level_by_level_tree(monkeypatch, strategy, weight):
+    tree = build_bsp(SPHERES, strategy, weight=weight)
     assert tree.stats["chain_nodes"] + tree.stats["spine_nodes"] > 0  # the one-step path ran
-    slow = _level_by_level(monkeypatch, SPHERES, strategy)
+    slow = _level_by_level(monkeypatch, SPHERES, strategy, weight)
     assert slow.stats["chain_nodes"] == slow.stats["spine_nodes"] == 0
     assert slow.stats["levels"] == slow.stats["depth"]  # one level per depth without chains
     for a in ARRAYS:
