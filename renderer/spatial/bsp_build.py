@@ -204,6 +204,7 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     n_nodes = 1 if n_in else 0
     node_depth = np.zeros(max(n_in, 16), dtype=np.int64)  # growing: depth, chain candidate
     chainy = np.ones(len(node_depth), dtype=bool)
+    spine_tried = np.zeros(len(node_depth), dtype=np.int64)  # a spine failed at size (0: none)
     parent.append(np.full(n_nodes, -1, dtype=np.int64))
     depth_of.append(np.zeros(n_nodes, dtype=np.int64))
     is_front.append(np.zeros(n_nodes, dtype=bool))
@@ -257,11 +258,14 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                 gstart, gcount = _group_starts(w_node)
                 gnode = w_node[gstart]
         if strategy == "first" and deep and len(gstart) <= SPINE_GROUPS:
-            for gi in np.flatnonzero(gcount >= 4 * bsp_spine.SPINE_MIN):
+            st = spine_tried[gnode]
+            ok = (gcount >= 4 * bsp_spine.SPINE_MIN) & ((st == 0) | (2 * gcount <= st))
+            for gi in np.flatnonzero(ok)[np.argsort(-gcount[ok], kind="stable")][:CHAIN_TRIES]:
                 rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
                 so, si = csr_take(w_off, w_idx, rows)
                 res = bsp_spine.spine(pos, attr, so, si, in_plane[w_origin[rows]], eps)
-                if res is None:
+                if res is None:  # its subtrees wait till their lists halve
+                    spine_tried[gnode[gi]] = gcount[gi]
                     continue
                 chosen, npos, nattr, (_, _, _, kind, _) = res
                 pos_buf, attr_buf, nv = _appended(pos_buf, attr_buf, nv, npos, nattr)
@@ -272,6 +276,7 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
                 made, m = len(sn["parent"]), len(chosen)
                 node_depth = _grown(node_depth, n_nodes + made)
                 chainy = _grown(chainy, n_nodes + made)
+                spine_tried = _grown(spine_tried, n_nodes + made)
                 planes.append(sn["planes"])
                 parent.append(sn["parent"])
                 is_front.append(sn["is_front"])
@@ -345,9 +350,12 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         b_id = np.where(has_b, n_nodes + nf + np.cumsum(has_b) - 1, -1)
         node_depth = _grown(node_depth, n_nodes + nf + nb)
         chainy = _grown(chainy, n_nodes + nf + nb)
+        spine_tried = _grown(spine_tried, n_nodes + nf + nb)
+        spine_tried[n_nodes:n_nodes + nf + nb] = np.r_[spine_tried[gnode[has_f]],
+                                                       spine_tried[gnode[has_b]]]
         kid_depth = np.concatenate([gdepth[has_f], gdepth[has_b]]) + 1
         node_depth[n_nodes:n_nodes + nf + nb] = kid_depth
-        chainy[n_nodes:n_nodes + nf] = False  # a back child of a node with nothing in front
+        chainy[n_nodes:n_nodes + nf] = ~has_b[has_f]  # a child of a node with one side only
         chainy[n_nodes + nf:n_nodes + nf + nb] = ~has_f[has_b]
         n_nodes += nf + nb
         parent.append(np.concatenate([gnode[has_f], gnode[has_b]]))

@@ -112,19 +112,23 @@ def first_has_front(pos, off, idx, planes, strategy, weight, candidates, sample,
 
 def chain(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps):
     """Replay the builder on one node's list of ``k`` polygons while its nodes split nothing:
-    ``(steps, rest)``, ``steps`` a list of ``(partition, coincident, front)`` positions in the
-    list (arrays, in list order; node ``i + 1`` is node ``i``'s back child, ``front`` its front
-    list, left to the builder) and ``rest`` the positions of the back list of the last step
+    ``(steps, rest)``, ``steps`` a list of ``(partition, coincident, front, link_front)``
+    positions in the list (arrays, in list order; node ``i + 1`` is node ``i``'s back child,
+    ``front`` its front list, left to the builder; or, ``link_front``, with nothing behind,
+    node ``i + 1`` is its front child) and ``rest`` the positions of the back list of the last step
     where the chain stops (empty when the list ran out)."""
     k = len(planes)
-    pairs = _convex_pairs(pos, off, idx, planes, eps)
-    if pairs is not None:  # nothing in front of any plane: a convex set
+    for link_front in (False, True):  # nothing in front of any plane, or nothing behind
+        pairs = _convex_pairs(pos, off, idx, -planes if link_front else planes, eps)
+        if pairs is None:
+            continue
         if not len(pairs[0]):
             # no two polygons in one plane: every strategy takes the first of the list (it is
             # its own first sample, so its back count is the lowest), node by node
             ar = np.arange(k)
-            return [(int(i), ar[i:i + 1], ar[:0]) for i in range(k)], ar[:0]
-        return _convex_chain(k, pairs, strategy, weight, candidates, sample), np.arange(0)
+            return [(int(i), ar[i:i + 1], ar[:0], link_front) for i in range(k)], ar[:0]
+        steps = _convex_chain(k, pairs, strategy, weight, candidates, sample)
+        return [(s, co, f, link_front) for s, co, f in steps], np.arange(0)
     front, back = side_tables(pos, off, idx, planes, eps)
     steps = []
     cur = np.arange(k)
@@ -136,8 +140,12 @@ def chain(pos, off, idx, planes, strategy, weight, candidates, sample, big, eps)
         if (row_f & row_b).any():  # a split: left to the builder
             return steps, cur
         coin = ~(row_f | row_b)
-        steps.append((int(sp), cur[coin], cur[row_f]))
-        cur = cur[row_b]
+        if row_b.any():  # on down the back side, what is in front a list of its own
+            steps.append((int(sp), cur[coin], cur[row_f], False))
+            cur = cur[row_b]
+        else:  # nothing behind: on down the front side
+            steps.append((int(sp), cur[coin], cur[:0], True))
+            cur = cur[row_f]
     return steps, cur
 
 
@@ -242,28 +250,30 @@ def chains(pos, off, idx, plane, gstart, gcount, gnode, groups, chainy, strategy
         so, si = csr_take(off, idx, rows)
         pl = plane[rows]
         if first_has_front(pos, so, si, pl, strategy, weight, candidates, sample, big,
-                           eps, fronts=not chainy[gi]):
+                           eps, fronts=True):
             continue
         steps, rest = chain(pos, so, si, pl, strategy, weight, candidates, sample, big, eps)
         if not steps:
             continue
         m = len(steps) + (1 if len(rest) else 0)  # chain nodes, then the remainder's node
         nodes = np.r_[gnode[gi], n_nodes + made + np.arange(m - 1)]
-        has_f = np.array([len(f) > 0 for _, _, f in steps])
+        has_f = np.array([len(st[2]) > 0 for st in steps])
+        link = np.array([st[3] for st in steps], dtype=bool)
         nf = int(has_f.sum())
         f_id = n_nodes + made + m - 1 + np.arange(nf)
         made += m - 1 + nf
-        split_at = np.array([s for s, _, _ in steps])
+        split_at = np.array([st[0] for st in steps])
         d0 = node_depth[gnode[gi]]
         recs.append((nodes[:len(steps)], plane[rows[split_at]],
                      np.r_[nodes[:-1], nodes[:len(steps)][has_f]],
                      np.r_[d0 + np.arange(1, m), d0 + 1 + np.flatnonzero(has_f)],
-                     np.r_[np.zeros(m - 1, bool), np.ones(nf, bool)]))
+                     np.r_[link[:m - 1], np.ones(nf, bool)]))
         keep[rows] = False
-        for i, (_, c, _) in enumerate(steps):
+        for i, st in enumerate(steps):
+            c = st[1]
             coin.append(rows[c])
             coin_node.append(np.full(len(c), nodes[i], dtype=np.int64))
-        for j, (_, _, f) in zip(f_id, [st for st in steps if len(st[2])], strict=True):
+        for j, f in zip(f_id, [st[2] for st in steps if len(st[2])], strict=True):
             keep[rows[f]] = True
             rest_node[rows[f]] = j
         if len(rest):
@@ -271,6 +281,8 @@ def chains(pos, off, idx, plane, gstart, gcount, gnode, groups, chainy, strategy
             rest_node[rows[rest]] = nodes[-1]
             if len(steps) < len(rows) // 4:
                 tried[rows[rest]] = len(rows)
+        if len(steps) < CHAIN_MIN // 2:  # hardly a chain: its lists wait till they halve
+            tried[rows[keep[rows]]] = len(rows)
     if not recs:
         return None
     return (np.flatnonzero(keep), rest_node, tried, made, recs,

@@ -73,6 +73,8 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
     0 coincident at spine node ``at``, 1 front list of node ``at``, 2 the last node's back list,
     -1 split (a piece of it is an item)."""
     k = len(planes)
+    if walk > 64 and k > 64 and spine(pos, attr, off, idx, planes, eps, 64) is None:
+        return None  # no spine in the first 64 polygons: not worth the table of 1024
     m = min(k, walk)
     so, si = csr_take(off, idx, np.arange(m))
     walk_corners = _padded(pos, so, si)

@@ -70,7 +70,19 @@ def _spheres():
     return PolygonSoup.from_polygons(polys)
 
 
+def _shells():
+    """Spheres seen from inside (faces facing in: every face has the others in front), and
+    one seen from outside: front chains."""
+    rng = np.random.default_rng(5)
+    polys = []
+    for i, c in enumerate(rng.uniform(-3, 3, (4, 3))):
+        s = uv_sphere(9, 12, c, float(rng.uniform(0.6, 1.4)), triangles=True)
+        polys += s if i == 0 else [p[::-1] for p in s]
+    return PolygonSoup.from_polygons(polys)
+
+
 SPHERES = _spheres()
+SHELLS = _shells()
 
 
 def _level_by_level(monkeypatch, soup, strategy, weight):
@@ -80,13 +92,15 @@ def _level_by_level(monkeypatch, soup, strategy, weight):
         return build_bsp(soup, strategy, weight=weight)
 
 
+@pytest.mark.parametrize("scene", ["spheres", "shells"])
 @pytest.mark.parametrize(("strategy", "weight"), [
     ("first", 0.5), ("mixed", 0.5), ("mixed", 1.0), ("mixed", 0.0), ("least_splits", 0.5),
     ("balanced", 0.5), ("axis", 0.5), ("axis", 1.0)])
-def test_chains_build_the_level_by_level_tree(monkeypatch, strategy, weight):
-    tree = build_bsp(SPHERES, strategy, weight=weight)
+def test_chains_build_the_level_by_level_tree(monkeypatch, strategy, weight, scene):
+    soup = SPHERES if scene == "spheres" else SHELLS
+    tree = build_bsp(soup, strategy, weight=weight)
     assert tree.stats["chain_nodes"] + tree.stats["spine_nodes"] > 0  # the one-step path ran
-    slow = _level_by_level(monkeypatch, SPHERES, strategy, weight)
+    slow = _level_by_level(monkeypatch, soup, strategy, weight)
     assert slow.stats["chain_nodes"] == slow.stats["spine_nodes"] == 0
     assert slow.stats["levels"] == slow.stats["depth"]  # one level per depth without chains
     for a in ARRAYS:
