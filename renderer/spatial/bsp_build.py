@@ -348,17 +348,19 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         nf, nb = int(has_f.sum()), int(has_b.sum())
         f_id = np.where(has_f, n_nodes + np.cumsum(has_f) - 1, -1)
         b_id = np.where(has_b, n_nodes + nf + np.cumsum(has_b) - 1, -1)
-        node_depth = _grown(node_depth, n_nodes + nf + nb)
-        chainy = _grown(chainy, n_nodes + nf + nb)
-        spine_tried = _grown(spine_tried, n_nodes + nf + nb)
-        spine_tried[n_nodes:n_nodes + nf + nb] = np.r_[spine_tried[gnode[has_f]],
-                                                       spine_tried[gnode[has_b]]]
-        kid_depth = np.concatenate([gdepth[has_f], gdepth[has_b]]) + 1
-        node_depth[n_nodes:n_nodes + nf + nb] = kid_depth
-        chainy[n_nodes:n_nodes + nf] = ~has_b[has_f]  # a child of a node with one side only
-        chainy[n_nodes + nf:n_nodes + nf + nb] = ~has_f[has_b]
-        n_nodes += nf + nb
-        parent.append(np.concatenate([gnode[has_f], gnode[has_b]]))
+        end = n_nodes + nf + nb
+        node_depth = _grown(node_depth, end)
+        kids = np.concatenate([gnode[has_f], gnode[has_b]])  # their parents
+        kid_depth = node_depth[kids] + 1
+        node_depth[n_nodes:end] = kid_depth
+        if strategy == "first":
+            spine_tried = _grown(spine_tried, end)
+            spine_tried[n_nodes:end] = spine_tried[kids]
+        else:
+            chainy = _grown(chainy, end)
+            chainy[n_nodes:end] = np.r_[~has_b[has_f], ~has_f[has_b]]  # one-sided parents
+        n_nodes = end
+        parent.append(kids)
         is_front.append(np.r_[np.ones(nf, bool), np.zeros(nb, bool)])
         depth_of.append(kid_depth)
         # split the spanning polygons of the whole level at once

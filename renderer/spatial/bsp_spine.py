@@ -54,7 +54,7 @@ def _classes(pos, off, idx, planes, eps):
     return np.where(f & b, 3, np.where(f, 1, np.where(b, 0, 2)))
 
 
-def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
+def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK, probe=False):
     """The course's ``first`` strategy down one node's back side while it lasts, in one step.
 
     The node's list (``k`` polygons in list order, planes ``planes``) takes its first polygon as
@@ -66,14 +66,16 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
     goes to the front list, the back piece travels on); whatever passes the last plane is that
     node's back list.
 
-    Returns None when the spine would be shorter than ``SPINE_MIN``; else ``(spine, npos,
+    A list longer than 64 is probed first (``probe``: the walk over its first 64 polygons
+    only, True if that finds a spine).  Returns None when the spine would be shorter than
+    ``SPINE_MIN``; else ``(spine, npos,
     nattr, items)``: the spine's partition positions in the list; the new split vertices
     (numbered from ``len(pos)``); and the items ``(off, idx, key, kind, at)`` in CSR, the
     list's polygons and then the pieces, ``key`` the list position each comes from, ``kind``
     0 coincident at spine node ``at``, 1 front list of node ``at``, 2 the last node's back list,
     -1 split (a piece of it is an item)."""
     k = len(planes)
-    if walk > 64 and k > 64 and spine(pos, attr, off, idx, planes, eps, 64) is None:
+    if walk > 64 and k > 64 and not spine(pos, attr, off, idx, planes, eps, 64, probe=True):
         return None  # no spine in the first 64 polygons: not worth the table of 1024
     m = min(k, walk)
     so, si = csr_take(off, idx, np.arange(m))
@@ -110,6 +112,8 @@ def spine(pos, attr, off, idx, planes, eps, walk=SPINE_WALK):
     kind[:stop] = np.where(left[:stop] == 1, 1, 0)
     if len(chosen) < SPINE_MIN:
         return None
+    if probe:  # only whether the walk finds a spine
+        return True
     chosen = np.array(chosen)
     spl = planes[chosen]
     kind[stop:] = 2
