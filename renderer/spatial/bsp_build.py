@@ -30,6 +30,15 @@ Strategies choose each node's plane:
   that every leaf still orders its polygons and an axis plane does not slice one object into
   pieces.  Polygons on an axis plane stay at that node.
 
+Closed convex objects make chains (and, with ``first``, spines) as deep as the object has faces,
+one node per level, where the fixed cost per level would add up to seconds.  Past
+``log2(polygons) + CHAIN_AFTER`` levels (a balanced tree is done by then), on levels of few
+nodes, the builder hands such lists to ``bsp_chain.chains`` (scored strategies: the builder's
+choices replayed on a table of the list against its own planes, until a partition would split)
+and ``bsp_spine.spine`` (``first``: the spine's partitions walked down at once, the other
+polygons sent down it and split where they cross): the same nodes, several levels in one step.
+So node depths differ within one step; each node keeps its own.
+
 Nodes are renumbered in preorder (node, front subtree, back subtree) at the end, which is what
 lets a traversal order be computed without walking the tree (see ``bsp``).
 """
@@ -40,6 +49,7 @@ import time
 
 import numpy as np
 
+from . import bsp_chain, bsp_spine
 from .polygons import PolygonSoup, csr_take, split_convex
 
 __all__ = ["STRATEGIES", "build_arrays"]
@@ -48,6 +58,9 @@ STRATEGIES = ("first", "least_splits", "balanced", "mixed", "axis")
 EVAL_SAMPLE = 256  # polygons of a node each candidate plane is scored against
 MAX_POLYGONS = 4_000_000  # fragments at most: past this a build is refused, not run for minutes
 AXIS_POSITIONS = 9  # cuts near the median an axis plane chooses from
+SPINE_GROUPS = 64  # spines are looked for on levels of at most this many nodes,
+CHAIN_TRIES = 16  # in at most this many of the largest lists of a level,
+CHAIN_AFTER = 6  # and only past log2(polygons) + this many levels (a balanced tree is done)
 AXIS_MAX_SPLITS = 0.1  # an axis cut splitting more of a node's polygons gives way to a polygon's
 
 
@@ -185,17 +198,112 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     w_origin = np.arange(n_in, dtype=np.int64)
     w_node = np.zeros(n_in, dtype=np.int64)
     in_plane = np.asarray(soup.plane)
-    planes, parent, depth_of, is_front = [], [], [], []  # per node, BFS ids (level order)
+    w_tried = (None if strategy == "first" else  # the list size a chain stopped early at
+               np.full(n_in, np.iinfo(np.int64).max, dtype=np.int64))
+    planes, parent, depth_of, is_front = [], [], [], []  # per node, in creation order
     n_nodes = 1 if n_in else 0
+    node_depth = np.zeros(max(n_in, 16), dtype=np.int64)  # growing: depth, chain candidate
+    chainy = np.ones(len(node_depth), dtype=bool)
+    spine_tried = np.zeros(len(node_depth), dtype=np.int64)  # a spine failed at size (0: none)
     parent.append(np.full(n_nodes, -1, dtype=np.int64))
     depth_of.append(np.zeros(n_nodes, dtype=np.int64))
     is_front.append(np.zeros(n_nodes, dtype=bool))
     out_off, out_idx, out_origin, out_node = [], [], [], []
     splits, level = 0, 0
+    chains = spines = 0
+    chain_after = int(np.ceil(np.log2(max(n_in, 2)))) + CHAIN_AFTER
     while len(w_origin):
         gstart, gcount = _group_starts(w_node)
         gnode = w_node[gstart]
+        deep = level >= chain_after
+        try_chain = None
+        if strategy != "first" and deep:
+            try_chain = ((chainy[gnode] | (len(gstart) <= SPINE_GROUPS))
+                         & (gcount >= bsp_chain.CHAIN_MIN) & (gcount <= bsp_chain.CHAIN_MAX)
+                         & (2 * gcount <= w_tried[gstart]))
+            if strategy == "axis":
+                try_chain &= node_depth[gnode] >= axis_depth
+        if try_chain is not None and try_chain.any():
+            tries = np.flatnonzero(try_chain)
+            tries = np.sort(tries[np.argsort(-gcount[tries], kind="stable")[:CHAIN_TRIES]])
+            ch = bsp_chain.chains(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount, gnode,
+                                  tries, chainy[gnode], strategy, float(weight),
+                                  int(candidates), eps, n_nodes, node_depth, EVAL_SAMPLE)
+            if ch is not None:
+                keep, rest_node, tried, new_nodes, recs, ci, cnode = ch
+                node_depth = _grown(node_depth, n_nodes + new_nodes)
+                chainy = _grown(chainy, n_nodes + new_nodes)
+                for nodes, pl, par, dep, isf in recs:  # the new ids in order
+                    planes.append((nodes, pl))
+                    parent.append(par)
+                    is_front.append(isf)
+                    depth_of.append(dep)
+                    new = np.arange(n_nodes, n_nodes + len(par))
+                    node_depth[new] = dep
+                    chainy[new] = False  # a remainder: its first plane has a polygon in front
+                    n_nodes += len(par)
+                o, x = csr_take(w_off, w_idx, ci)
+                out_off.append(np.diff(o))
+                out_idx.append(x)
+                out_origin.append(w_origin[ci])
+                out_node.append(cnode)
+                chains += new_nodes
+                w_node = np.where(rest_node >= 0, rest_node, w_node)
+                w_tried = np.minimum(w_tried, tried)
+                keep = keep[np.argsort(w_node[keep], kind="stable")]  # grouped by node again
+                w_off, w_idx = csr_take(w_off, w_idx, keep)
+                w_node, w_origin, w_tried = w_node[keep], w_origin[keep], w_tried[keep]
+                if not len(w_origin):
+                    break
+                gstart, gcount = _group_starts(w_node)
+                gnode = w_node[gstart]
+        if strategy == "first" and deep and len(gstart) <= SPINE_GROUPS:
+            st = spine_tried[gnode]
+            ok = (gcount >= 4 * bsp_spine.SPINE_MIN) & ((st == 0) | (2 * gcount <= st))
+            for gi in np.flatnonzero(ok)[np.argsort(-gcount[ok], kind="stable")][:CHAIN_TRIES]:
+                rows = np.arange(gstart[gi], gstart[gi] + gcount[gi])
+                so, si = csr_take(w_off, w_idx, rows)
+                res = bsp_spine.spine(pos, attr, so, si, in_plane[w_origin[rows]], eps)
+                if res is None:  # its subtrees wait till their lists halve
+                    spine_tried[gnode[gi]] = gcount[gi]
+                    continue
+                chosen, npos, nattr, (_, _, _, kind, _) = res
+                pos_buf, attr_buf, nv = _appended(pos_buf, attr_buf, nv, npos, nattr)
+                pos, attr = pos_buf[:nv], attr_buf[:nv]
+                splits += int((kind == -1).sum())
+                sn = bsp_spine.spine_nodes(res[0], res[3], gnode[gi], node_depth[gnode[gi]],
+                                           n_nodes, w_origin[rows], in_plane[w_origin[rows]])
+                made, m = len(sn["parent"]), len(chosen)
+                node_depth = _grown(node_depth, n_nodes + made)
+                chainy = _grown(chainy, n_nodes + made)
+                spine_tried = _grown(spine_tried, n_nodes + made)
+                planes.append(sn["planes"])
+                parent.append(sn["parent"])
+                is_front.append(sn["is_front"])
+                depth_of.append(sn["depth"])
+                node_depth[n_nodes:n_nodes + made] = sn["depth"]
+                chainy[n_nodes:n_nodes + made] = False
+                n_nodes += made
+                for a, x in zip((out_off, out_idx, out_origin, out_node), sn["coincident"],
+                                strict=True):
+                    a.append(x)
+                mo, mi, dest, morigin = sn["moved"]
+                others = np.flatnonzero(w_node != gnode[gi])
+                oo, oi = csr_take(w_off, w_idx, others)
+                w_off = np.r_[oo, mo[1:] + oo[-1]]
+                w_idx = np.r_[oi, mi]
+                w_node = np.r_[w_node[others], dest]
+                w_origin = np.r_[w_origin[others], morigin]
+                spines += m
+                if not len(w_origin):
+                    break
+                gstart, gcount = _group_starts(w_node)  # (the loop's groups are stale now:
+                gnode = w_node[gstart]  # it takes one spine per level)
+                break
+            if not len(w_origin):
+                break
         g = len(gstart)
+        gdepth = node_depth[gnode]
         pgroup = np.repeat(np.arange(g), gcount)
         splitter = gstart.copy()  # "first"
         gplane = in_plane[w_origin[splitter]]
@@ -204,8 +312,8 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
             splitter = _scored_planes(pos, w_off, w_idx, in_plane[w_origin], gstart, gcount,
                                       scored, float(weight), int(candidates), eps)
             gplane = in_plane[w_origin[splitter]]
-        if strategy == "axis" and level < axis_depth:
-            big = gcount > leaf_size
+        if strategy == "axis" and (gdepth < axis_depth).any():
+            big = (gcount > leaf_size) & (gdepth < axis_depth)
             if big.any():
                 sel = np.flatnonzero(big)
                 sub = np.flatnonzero(np.isin(pgroup, sel))
@@ -240,10 +348,21 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         nf, nb = int(has_f.sum()), int(has_b.sum())
         f_id = np.where(has_f, n_nodes + np.cumsum(has_f) - 1, -1)
         b_id = np.where(has_b, n_nodes + nf + np.cumsum(has_b) - 1, -1)
-        n_nodes += nf + nb
-        parent.append(np.concatenate([gnode[has_f], gnode[has_b]]))
+        end = n_nodes + nf + nb
+        node_depth = _grown(node_depth, end)
+        kids = np.concatenate([gnode[has_f], gnode[has_b]])  # their parents
+        kid_depth = node_depth[kids] + 1
+        node_depth[n_nodes:end] = kid_depth
+        if strategy == "first":
+            spine_tried = _grown(spine_tried, end)
+            spine_tried[n_nodes:end] = spine_tried[kids]
+        else:
+            chainy = _grown(chainy, end)
+            chainy[n_nodes:end] = np.r_[~has_b[has_f], ~has_f[has_b]]  # one-sided parents
+        n_nodes = end
+        parent.append(kids)
         is_front.append(np.r_[np.ones(nf, bool), np.zeros(nb, bool)])
-        depth_of.append(np.full(nf + nb, level + 1, dtype=np.int64))
+        depth_of.append(kid_depth)
         # split the spanning polygons of the whole level at once
         sp = np.flatnonzero(span)
         nw = len(w_origin)
@@ -256,12 +375,7 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
             so, si = csr_take(w_off, w_idx, sp)
             sub_s = s[np.repeat(w_off[:-1][sp] - so[:-1], np.diff(so)) + np.arange(len(si))]
             npos, nattr, (fo, fi), (bo, bi) = split_convex(pos, attr, so, si, sub_s)
-            if nv + len(npos) > len(pos_buf):  # grow by doubling
-                cap = 2 * (nv + len(npos))
-                pos_buf = np.concatenate([pos_buf[:nv], np.empty((cap - nv, 3))])
-                attr_buf = np.concatenate([attr_buf[:nv], np.empty((cap - nv, attr.shape[1]))])
-            pos_buf[nv:nv + len(npos)], attr_buf[nv:nv + len(npos)] = npos, nattr
-            nv += len(npos)
+            pos_buf, attr_buf, nv = _appended(pos_buf, attr_buf, nv, npos, nattr)
             pos, attr = pos_buf[:nv], attr_buf[:nv]
             splits += len(sp)
             m = len(w_idx)
@@ -277,6 +391,8 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
         w_off, w_idx = csr_take(all_off, all_idx, entry[order])
         w_node = child[order]
         w_origin = all_origin[entry[order]]
+        if w_tried is not None:
+            w_tried = np.concatenate([w_tried, w_tried[sp], w_tried[sp]])[entry[order]]
         level += 1
         if splits + n_in > max_polygons:
             raise ValueError(
@@ -286,7 +402,25 @@ def build_arrays(soup: PolygonSoup, strategy="first", weight=0.5, candidates=16,
     return _finish(soup, pos, attr, n_nodes, planes, parent, is_front, depth_of, out_off,
                    out_idx, out_origin, out_node, dict(
                        strategy=strategy, polygons_in=n_in, splits=splits, eps=eps,
-                       seconds=0.0), t0)
+                       levels=level, chain_nodes=chains, spine_nodes=spines, seconds=0.0), t0)
+
+
+def _appended(pos_buf, attr_buf, nv, npos, nattr):
+    """The vertex buffers with ``npos`` / ``nattr`` written after their ``nv`` used rows
+    (grown by doubling), and the new used count."""
+    if nv + len(npos) > len(pos_buf):
+        cap = 2 * (nv + len(npos))
+        pos_buf = np.concatenate([pos_buf[:nv], np.empty((cap - nv, 3))])
+        attr_buf = np.concatenate([attr_buf[:nv], np.empty((cap - nv, attr_buf.shape[1]))])
+    pos_buf[nv:nv + len(npos)], attr_buf[nv:nv + len(npos)] = npos, nattr
+    return pos_buf, attr_buf, nv + len(npos)
+
+
+def _grown(a, n):
+    """``a`` with room for ``n`` entries (doubling; new entries zero / False)."""
+    if n <= len(a):
+        return a
+    return np.concatenate([a, np.zeros(max(n, 2 * len(a)) - len(a), dtype=a.dtype)])
 
 
 def _finish(soup, pos, attr, n, planes, parent, is_front, depth_of, out_off, out_idx,
@@ -306,8 +440,9 @@ def _finish(soup, pos, attr, n, planes, parent, is_front, depth_of, out_off, out
     front_child[par[kid][isf[kid]]] = kid[isf[kid]]
     back_child[par[kid][~isf[kid]]] = kid[~isf[kid]]
     maxd = int(dep.max()) if n else -1
-    cuts = np.searchsorted(dep, np.arange(maxd + 2))  # BFS ids are sorted by depth
-    by_depth = [np.arange(cuts[d], cuts[d + 1]) for d in range(maxd + 1)]
+    by_dep = np.argsort(dep, kind="stable")  # chains made ids out of depth order
+    cuts = np.searchsorted(dep[by_dep], np.arange(maxd + 2))
+    by_depth = [by_dep[cuts[d]:cuts[d + 1]] for d in range(maxd + 1)]
     for ids in reversed(by_depth[1:]):
         np.add.at(size, par[ids], size[ids])
     pre = np.zeros(n, dtype=np.int64)
