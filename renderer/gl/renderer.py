@@ -249,7 +249,11 @@ class Renderer:
         last = self._culled.get(scene.serial)
         if last is None or last[0] != key:
             bvh = scene_bvh(scene)
-            res = cull(bvh, viewproj, visible=bvh.visible())
+            try:
+                res = cull(bvh, viewproj, visible=bvh.visible())
+            except ValueError as exc:  # a degenerate projection: draw everything, say why
+                stats.warnings.append(f"frustum culling skipped: {exc}")
+                return None
             last = self._culled[scene.serial] = (key, res)
         res = last[1]
         stats.cull_tested, stats.culled_nodes = res.tested, res.culled_nodes

@@ -120,3 +120,14 @@ def test_moving_a_node_into_view_draws_it(shoot):
     t.matrix = fm.translate(0, 0, 0)
     img = shoot(s, view, proj)
     assert shoot.stats.culled_geometry == 0 and img[SIZE // 2, SIZE // 2, 0] == 255
+
+
+def test_a_degenerate_projection_skips_culling_with_a_warning(shoot):
+    """frustum_planes refuses a projection with no extent; the frame is drawn unculled."""
+    scene = _field(7, n=20)
+    view = fm.look_at((0, 0, 30), (0, 0, 0), (0, 1, 0))
+    flat = np.zeros((4, 4))
+    flat[3, 3] = 1.0  # every point projects to the centre: no plane has a direction
+    shoot(scene, view, flat)
+    assert shoot.stats.culled_geometry == 0
+    assert any("frustum culling skipped" in w for w in shoot.stats.warnings)
