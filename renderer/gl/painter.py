@@ -193,9 +193,10 @@ def _mesh_arrays(m) -> dict:
 class PainterPass(Pass):
     """Paint the render list far to near with the depth test off (``mode``: depth_sort or bsp).
 
-    ``model_for(frame)`` builds (and keeps, until the list or a matrix changes) the painter's
-    copy of the scene; ``build_tree`` (bsp) is ``renderer.spatial.bsp``'s builder over the
-    scene's polygon soup.  ``last_order`` is the triangle order of the last frame, for tests."""
+    ``model_for(frame)`` builds (and keeps, until the render list, a matrix or a feature field
+    changes) the painter's copy of the scene: its polygon soup (``renderer.spatial.polygons``)
+    and, for bsp, a BSP tree of it (``renderer.spatial.bsp``, strategy ``PAINT_STRATEGY``).
+    ``last_order`` is the triangle order of the last frame, for tests."""
 
     def __init__(self, mode: str):
         if mode not in HIDDEN_SURFACE[1:]:
