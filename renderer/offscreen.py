@@ -11,7 +11,8 @@ the tests use as the reference the course's programs ran on.
 
 PyOpenGL picks its platform when ``OpenGL.GL`` is first imported; ``renderer`` asks for EGL on
 Linux before that can happen, and a context refuses to start (with a ContextError saying so)
-if PyOpenGL was loaded for another platform.
+if PyOpenGL was loaded for a platform without EGL (PyOpenGL 3's GLX platform; PyOpenGL 4's
+Linux platform serves GLX and EGL both, choosing by the current context).
 """
 
 from __future__ import annotations
@@ -69,7 +70,7 @@ class OffscreenContext:
 
     def __init__(self, width: int = 640, height: int = 480, profile: str = "core", samples: int = 0):
         plat = getattr(sys.modules.get("OpenGL.platform"), "PLATFORM", None)
-        if plat is not None and "EGL" not in type(plat).__name__:
+        if plat is not None and getattr(type(plat), "EGL", None) is None:
             raise ContextError(
                 f"PyOpenGL was loaded for {type(plat).__name__} before the offscreen context was "
                 "asked for; set PYOPENGL_PLATFORM=egl (or import renderer before OpenGL.GL)"

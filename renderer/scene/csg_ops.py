@@ -53,10 +53,16 @@ def to_manifold(mesh: MeshData, matrix, label: str):
         tris = tris[:, ::-1]  # a mirror turns the winding inside out
     if len(tris) < 4:
         raise CSGError(f"{label} is not a closed manifold solid (fewer than four triangles)")
-    m = manifold3d.Manifold(manifold3d.Mesh(np.ascontiguousarray(verts, np.float32),
-                                            np.ascontiguousarray(tris, np.uint32)))
-    if m.status() != manifold3d.Error.NoError:  # (only then is it worth saying exactly why)
-        why = _edge_problem(tris, len(verts)) or m.status().name
+    # manifold3d 2 and 3 give a Manifold with a bad status(); 4 raises ManifoldError
+    refused = getattr(manifold3d, "ManifoldError", ())
+    try:
+        m = manifold3d.Manifold(manifold3d.Mesh(np.ascontiguousarray(verts, np.float32),
+                                                np.ascontiguousarray(tris, np.uint32)))
+        status = "" if m.status() == manifold3d.Error.NoError else m.status().name
+    except refused as exc:
+        status = str(exc) or type(exc).__name__
+    if status:  # (only then is it worth saying exactly why)
+        why = _edge_problem(tris, len(verts)) or status
         raise CSGError(f"{label} is not a closed manifold solid ({why})")
     if m.volume() < 0:
         raise CSGError(f"{label} is not a closed manifold solid (it is inside out)")
@@ -97,6 +103,16 @@ def _edge_problem(tris: np.ndarray, n: int) -> str:
     return ""
 
 
+def _with_normals(result):
+    """``result`` with vertex normals in property channels 3-5, split at edges sharper than
+    ``SHARP_ANGLE``.  manifold3d 2 and 3 take the first channel and the angle; 4 always writes
+    channels 3-5 and takes the angle alone."""
+    try:
+        return result.calculate_normals(0, SHARP_ANGLE)
+    except TypeError:
+        return result.calculate_normals(SHARP_ANGLE)
+
+
 def evaluate(operation: str, operands: list, name: str = "CSG", progress=None) -> MeshData:
     """The boolean ``operation`` of ``operands`` (``[(operand name, [(solid name, MeshData,
     matrix)])]``; the solids of one operand are united): a ``MeshData`` with smooth normals
@@ -123,12 +139,16 @@ def evaluate(operation: str, operands: list, name: str = "CSG", progress=None) -
         progress(done / total, f"{operation} of {len(solids)} operands")
     op = {"union": manifold3d.OpType.Add, "intersection": manifold3d.OpType.Intersect,
           "difference": manifold3d.OpType.Subtract}[operation]
-    result = solids[0] if len(solids) == 1 else manifold3d.Manifold.batch_boolean(solids, op)
-    if result.status() != manifold3d.Error.NoError:
-        raise CSGError(f"CSG {quote(name)}: the {operation} failed ({result.status().name})")
+    try:
+        result = solids[0] if len(solids) == 1 else manifold3d.Manifold.batch_boolean(solids, op)
+        status = "" if result.status() == manifold3d.Error.NoError else result.status().name
+    except getattr(manifold3d, "ManifoldError", ()) as exc:  # (manifold3d 4 raises)
+        status = str(exc) or type(exc).__name__
+    if status:
+        raise CSGError(f"CSG {quote(name)}: the {operation} failed ({status})")
     if result.is_empty():
         return EMPTY
-    out = result.calculate_normals(0, SHARP_ANGLE).to_mesh()
+    out = _with_normals(result).to_mesh()
     props = np.asarray(out.vert_properties, dtype=np.float64)
     if progress is not None:
         progress(1.0, "done")
