@@ -70,3 +70,23 @@ def cyclic_bars():
     from renderer.examples_hsr import cyclic_bars as bars
 
     return bars()
+
+
+def ancestor_violation(tree) -> float:
+    """How far a fragment corner lies on the wrong side of an ancestor's plane (a corner of the
+    front subtree behind it, or of the back subtree in front of it): 0 in a correct tree."""
+    frag = tree.polygons
+    corners_of = np.repeat(np.arange(frag.polygon_count), np.diff(frag.offsets))
+    p = frag.positions[frag.indices]
+    cur = tree.fragment_node[corners_of].copy()
+    worst = 0.0
+    while True:
+        par = tree.parent[cur]
+        up = par >= 0
+        if not up.any():
+            return worst
+        pl = tree.plane[par[up]]
+        s = np.einsum("ij,ij->i", p[up], pl[:, :3]) + pl[:, 3]
+        in_front = tree.front[par[up]] == cur[up]
+        worst = max(worst, float(np.max(np.where(in_front, -s, s), initial=0.0)))
+        cur = np.where(up, par, cur)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))  # the brute-force helpers next to this file
-from bsp_support import cyclic_bars, random_triangles, separate_triangles  # noqa: E402
+from bsp_support import ancestor_violation, cyclic_bars, random_triangles, separate_triangles  # noqa: E402
 
 from renderer.spatial.bsp import STRATEGIES, build_bsp
 from renderer.spatial.polygons import PolygonSoup
@@ -30,30 +30,11 @@ def _soups():
 SOUPS = _soups()
 
 
-def _ancestor_violations(tree, tol=1e-7):
-    """Fragment corners on the wrong side of an ancestor's plane (front subtree in front...)."""
-    frag = tree.polygons
-    corners_of = np.repeat(np.arange(frag.polygon_count), np.diff(frag.offsets))
-    p = frag.positions[frag.indices]
-    cur = tree.fragment_node[corners_of].copy()
-    worst = 0.0
-    while True:
-        par = tree.parent[cur]
-        up = par >= 0
-        if not up.any():
-            return worst
-        pl = tree.plane[par[up]]
-        s = np.einsum("ij,ij->i", p[up], pl[:, :3]) + pl[:, 3]
-        in_front = tree.front[par[up]] == cur[up]
-        worst = max(worst, float(np.max(np.where(in_front, -s, s), initial=0.0)))
-        cur = np.where(up, par, cur)
-
-
 @pytest.mark.parametrize("strategy", STRATEGIES)
 @pytest.mark.parametrize("name", sorted(SOUPS))
 def test_fragments_lie_on_their_side_of_every_ancestor(name, strategy):
     tree = build_bsp(SOUPS[name], strategy)
-    assert _ancestor_violations(tree) <= 1e-9 * 10
+    assert ancestor_violation(tree) <= 1e-9 * 10
     # coincident polygons lie on their node's plane
     pl = tree.plane[tree.fragment_node]
     cp = np.repeat(np.arange(tree.polygons.polygon_count), np.diff(tree.polygons.offsets))

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))  # the brute-force helpers next to this file
-from bsp_support import order_violations, rays_at  # noqa: E402
+from bsp_support import ancestor_violation, order_violations, rays_at  # noqa: E402
 
 from renderer.spatial import bsp_build, bsp_chain, bsp_spine
 from renderer.spatial.bsp import build_bsp
@@ -42,24 +42,6 @@ def uv_sphere(lat=12, lon=16, centre=(0, 0, 0), r=1.0, triangles=False):
             else:
                 polys.append([a, b, c, d])
     return polys
-
-
-def _ancestor_violation(tree):
-    frag = tree.polygons
-    corners_of = np.repeat(np.arange(frag.polygon_count), np.diff(frag.offsets))
-    p = frag.positions[frag.indices]
-    cur = tree.fragment_node[corners_of].copy()
-    worst = 0.0
-    while True:
-        par = tree.parent[cur]
-        up = par >= 0
-        if not up.any():
-            return worst
-        pl = tree.plane[par[up]]
-        s = np.einsum("ij,ij->i", p[up], pl[:, :3]) + pl[:, 3]
-        in_front = tree.front[par[up]] == cur[up]
-        worst = max(worst, float(np.max(np.where(in_front, -s, s), initial=0.0)))
-        cur = np.where(up, par, cur)
 
 
 def _spheres():
@@ -113,7 +95,7 @@ def test_chains_build_the_level_by_level_tree(monkeypatch, strategy, weight, sce
 @pytest.mark.parametrize("strategy", ["first", "mixed"])
 def test_a_chain_heavy_scene_is_a_valid_bsp(strategy):
     tree = build_bsp(SPHERES, strategy)
-    assert _ancestor_violation(tree) <= 1e-9
+    assert ancestor_violation(tree) <= 1e-9
     area = np.bincount(tree.polygons.origin, tree.polygons.areas(),
                        minlength=SPHERES.polygon_count)
     np.testing.assert_allclose(area, SPHERES.areas(), rtol=1e-9)
