@@ -162,18 +162,12 @@ def _look_at_a_corner(win):
 
 def test_culling_and_freeze(qtbot, win):
     vp = win.viewport
-    missing = [n for n in ("set_culling", "set_freeze_culling", "frozen_viewproj", "culling")
-               if not hasattr(vp, n)]
-    if missing:
-        pytest.skip(f"the viewport has no {', '.join(missing)} yet")
     win.doc.set_scene(_cubes())
     panel = _spatial(win, qtbot)
     assert panel.culling.isEnabled() and panel.culling.isChecked() == vp.culling
     _look_at_a_corner(win)
     _paint(win)
     st = vp.last_stats
-    if not hasattr(st, "culled_geometry"):
-        pytest.skip("FrameStats has no culled_geometry yet")
     assert st.culled_geometry > 0 and st.culled_triangles == 12 * st.culled_geometry
     qtbot.waitUntil(lambda: panel.stat_labels["culled_geometry"].text() == f"{st.culled_geometry:,}",
                     timeout=2000)
