@@ -10,6 +10,10 @@ switching keeps the size of what is at the target) and frustum (``left, right, b
 at the near plane, like glFrustum).  Near and far are fitted to the scene's bounds unless
 ``auto_clip`` is off.  The course's keys: arrows move the view (its xOffset/yOffset), ``a`` and
 ``s`` narrow and widen the field of view by one degree, a right click resets.
+
+``extra_projection`` holds further calls on the projection stack after the camera's own, in GL
+order (``glTranslatef(0.5, 0.5, 0)``: P = base T, as the course's Example 1d does), the same as
+a scene camera's field of that name; ``projection_calls`` lists the whole sequence.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from renderer import math as fm
+from renderer.math import glcalls
 from renderer.view import drawn_bounds, fitted_near_far
 
 __all__ = ["OrbitCamera", "PRESETS", "drawn_bounds"]  # drawn_bounds: from renderer.view
@@ -44,6 +49,7 @@ class OrbitCamera:
     far: float = 100.0
     frustum: tuple = (-0.5, 0.5, -0.5, 0.5)  # l, r, b, t at the near plane (frustum mode)
     flying: bool = False
+    extra_projection: str = ""  # GL calls after the base projection (see set_extra_projection)
     version: int = 0  # bumped on every change, so views know to redraw
 
     # placement --------------------------------------------------------------------------
@@ -70,15 +76,39 @@ class OrbitCamera:
         right, up, back = self.basis()
         return fm.look_at(self.eye, self.target, up)
 
+    def projection_calls(self, aspect: float, bounds=None) -> list:
+        """The GL calls that build ``projection_matrix(aspect, bounds)``: ``glMatrixMode(
+        GL_PROJECTION); glLoadIdentity();`` the base projection (near and far as fitted), then
+        ``extra_projection``."""
+        near, far = self.clip_planes(bounds)
+        h = self.distance * math.tan(math.radians(self.fovy) / 2)
+        box = (-h * aspect, h * aspect, -h, h) if self.projection == "orthographic" else self.frustum
+        base = glcalls.base_projection_calls(self.projection, self.fovy, aspect, box, near, far)
+        return base + list(glcalls.parse_calls(self.extra_projection, "view camera extra projection"))
+
     def projection_matrix(self, aspect: float, bounds=None) -> np.ndarray:
         near, far = self.clip_planes(bounds)
         if self.projection == "perspective":
-            return fm.perspective(self.fovy, aspect, near, far)
-        if self.projection == "orthographic":
+            p = fm.perspective(self.fovy, aspect, near, far)
+        elif self.projection == "orthographic":
             h = self.distance * math.tan(math.radians(self.fovy) / 2)
-            return fm.ortho(-h * aspect, h * aspect, -h, h, near, far)
-        l, r, b, t = self.frustum
-        return fm.frustum(l, r, b, t, near, far)
+            p = fm.ortho(-h * aspect, h * aspect, -h, h, near, far)
+        else:
+            l, r, b, t = self.frustum
+            p = fm.frustum(l, r, b, t, near, far)
+        if self.extra_projection:
+            p = glcalls.replay(glcalls.parse_calls(self.extra_projection), p)
+        return p
+
+    def set_extra_projection(self, calls) -> None:
+        """Calls made on the projection after the base one (text, a 4x4 matrix, or ""/None for
+        none); bad input is a one-line ``ValueError`` and changes nothing."""
+        text = glcalls.canonical_calls(calls, "view camera extra projection")
+        p = glcalls.replay(glcalls.parse_calls(text), fm.perspective(45.0, 1.0, 1.0, 10.0))
+        if not fm.is_invertible(p):
+            raise ValueError(f"view camera extra projection: {text[:60]!r} makes the projection singular")
+        self.extra_projection = text
+        self._touch()
 
     def clip_planes(self, bounds=None) -> tuple[float, float]:
         if not self.auto_clip:

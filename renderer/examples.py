@@ -85,11 +85,12 @@ def example_1d_ortho() -> Scene:
 
 
 def example_1d_translate() -> Scene:
-    """Example 1d (figure 1.16b): the ortho view followed by glTranslatef(0.5, 0.5, 0) on the
-    projection matrix; the same image as translating the modelview, which is how it is built."""
+    """Example 1d (figure 1.16b) as the course writes it: glOrtho(-1, 2, -1.5, 1.5, -1, 1) then
+    glTranslatef(0.5, 0.5, 0), both on the projection stack, so GL_PROJECTION_MATRIX = Ortho T
+    (the camera's extra projection call); the modelview stays the identity."""
     return _wire_sphere_scene(dict(projection="orthographic", left=-1, right=2, bottom=-1.5, top=1.5,
-                                   near=-1, far=1, eye=(0, 0, 0), center=(0, 0, -1)),
-                              Transform(translation=(0.5, 0.5, 0.0), name="glTranslatef(0.5, 0.5, 0)"))
+                                   near=-1, far=1, eye=(0, 0, 0), center=(0, 0, -1),
+                                   extra_projection="glTranslatef(0.5, 0.5, 0)"))
 
 
 def example_1d_perspective() -> Scene:

@@ -7,7 +7,11 @@ applied first.  The default ``"TRHS"`` scales, then shears, then rotates, then t
 which is also what ``math.decompose`` factors a matrix into.
 
 Cameras are placed by ``look_at`` (eye, center, up) or by a pose matrix; their local matrix is
-the camera-to-parent pose, so a node under a camera (a head-light) moves with it.
+the camera-to-parent pose, so a node under a camera (a head-light) moves with it.  A camera's
+projection is the GL call sequence ``projection_calls`` gives: its own (``glLoadIdentity();
+gluPerspective`` / ``glOrtho`` / ``glFrustum``) followed by ``extra_projection``, further calls
+on the projection stack in GL order (the course's Example 1d: ``glOrtho(...); glTranslatef(0.5,
+0.5, 0)``, so P = Ortho T), replayed as OpenGL would (``renderer.math.glcalls``).
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import math as fm
+from ..math import glcalls
 from .fields import Field, Label, choice, number, optional, vec
 from .node import Node
 from .pool import POOL
@@ -226,6 +231,10 @@ class Camera(_Posed):
     eye = Field((0.0, 0.0, 3.0), vec(3))
     center = Field((0.0, 0.0, 0.0), vec(3))
     up = Field((0.0, 1.0, 0.0), vec(3))
+    extra_projection = Field("", glcalls.canonical_calls,
+                             "GL calls on the projection after the camera's own, in GL order "
+                             "(each post-multiplies), separated by ';': glTranslatef, glRotatef, "
+                             "glScalef, glMultMatrixf (16 numbers, column-major), glLoadMatrixf, ...")
 
     def __init__(self, name: str | None = None, pose=None, **kw):
         super().__init__(name, **kw)
@@ -264,11 +273,29 @@ class Camera(_Posed):
         self._write(a)
         self._changed("pose")
 
+    def projection_calls(self, aspect: float | None = None) -> list:
+        """The GL calls that build this camera's ``GL_PROJECTION_MATRIX`` for a viewport of
+        ``aspect`` (used when ``self.aspect`` is None): ``glMatrixMode(GL_PROJECTION);
+        glLoadIdentity();`` its own projection, then the ``extra_projection`` calls."""
+        a = self.aspect or aspect or 1.0
+        base = glcalls.base_projection_calls(
+            self.projection, self.fovy, a, (self.left, self.right, self.bottom, self.top),
+            self.near, self.far)
+        return base + list(glcalls.parse_calls(self.extra_projection, Label(self, "extra_projection")))
+
     def projection_matrix(self, aspect: float | None = None) -> np.ndarray:
         """The projection for a viewport of ``aspect`` (used when ``self.aspect`` is None)."""
         a = self.aspect or aspect or 1.0
         if self.projection == "perspective":
-            return fm.perspective(self.fovy, a, self.near, self.far)
-        if self.projection == "orthographic":
-            return fm.ortho(self.left, self.right, self.bottom, self.top, self.near, self.far)
-        return fm.frustum(self.left, self.right, self.bottom, self.top, self.near, self.far)
+            p = fm.perspective(self.fovy, a, self.near, self.far)
+        elif self.projection == "orthographic":
+            p = fm.ortho(self.left, self.right, self.bottom, self.top, self.near, self.far)
+        else:
+            p = fm.frustum(self.left, self.right, self.bottom, self.top, self.near, self.far)
+        extra = self.__dict__.get("_f_extra_projection")
+        if extra:
+            p = glcalls.replay(glcalls.parse_calls(extra, Label(self, "extra_projection")), p)
+            if not fm.is_invertible(p):
+                raise ValueError(f"{Label(self, 'extra_projection')}: {extra[:60]!r} makes the "
+                                 "projection singular (nothing could be drawn)")
+        return p

@@ -1,4 +1,13 @@
-"""The Camera panel: the projection's own parameters only, and "look through this camera"."""
+"""The Camera panel: the projection's own parameters, the extra projection calls, and "look
+through this camera".
+
+``extra projection`` is a line of GL calls made on the projection stack after the camera's own
+(``glTranslatef(0.5, 0.5, 0)``, as the course's Example 1d does: P = Ortho T); like every field
+it is edited as one undo step, and text that does not parse (or makes the projection singular)
+is refused in one line with the camera unchanged.  The note under the fields spells out the whole
+call sequence that builds GL_PROJECTION_MATRIX, so the effect of moving a call between the
+projection and the modelview can be tried live (F1 shows the matrices).
+"""
 
 from __future__ import annotations
 
@@ -22,6 +31,9 @@ class CameraPanel(Panel):
         aspect = self.fields.controls.get("aspect")
         if aspect is not None:
             aspect.setToolTip("width / height; at the lowest value (auto) it follows the viewport")
+        extra = self.fields.controls.get("extra_projection")
+        if extra is not None:
+            extra.line.setPlaceholderText("e.g. glTranslatef(0.5, 0.5, 0)")
         self.note = note_label()
         self.add(self.note)
         self.look = QPushButton(LOOK)
@@ -68,10 +80,14 @@ class CameraPanel(Panel):
         self.fields.show_rows(PERSPECTIVE, persp)
         self.fields.show_rows(BOX, not persp)
         self.fields.show_rows(LOOK_AT, cam.placement == "look_at")
-        if persp:
-            a = "follows the viewport" if cam.aspect is None else f"{cam.aspect:g}"
-            self.note.setText(f"gluPerspective(fovy, aspect, near, far); aspect {a}")
-        else:
-            fn = "glOrtho" if cam.projection == "orthographic" else "glFrustum"
-            self.note.setText(f"{fn}(left, right, bottom, top, near, far)")
+        self.note.setText(projection_note(cam))
         self.refresh_look()
+
+
+def projection_note(cam) -> str:
+    """The GL calls that build ``cam``'s projection, one a line (the aspect named when it
+    follows the viewport)."""
+    calls = [c.text for c in cam.projection_calls(cam.aspect or 1.0)]
+    if cam.projection == "perspective" and cam.aspect is None:
+        calls[2] = calls[2].replace(", 1, ", ", w/h, ", 1) + "  (aspect follows the viewport)"
+    return "GL_PROJECTION_MATRIX is built by:\n" + ";\n".join(calls) + ";"
