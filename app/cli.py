@@ -7,6 +7,8 @@
     frustum examples                           list the built-in course examples
     frustum export-mesh SCENE --node NAME -o OUT.stl|obj|ply [--world]
                                                write a geometry's mesh (a CSG node's result)
+    frustum ctm SCENE [--node NAME] [--aspect W/H] [--vertex N]
+                                               print the F1 inspector's report (app/cli_ctm.py)
 
 ``SCENE`` is a scene file (``.json``), a mesh file trimesh reads (``.obj``, ``.stl``, ...), or a
 built-in example as ``example:KEY`` (or just ``KEY``).  Rendering needs no display: it uses a
@@ -373,13 +375,17 @@ def main(argv=None) -> int:
         return _cmd_render(argv[1:])
     if argv and argv[0] == "examples":
         return _cmd_examples(argv[1:])
+    if argv and argv[0] == "ctm":  # the F1 report (issue 11 item 3)
+        from app.cli_ctm import cmd_ctm
+
+        return cmd_ctm(argv[1:])
     if argv and argv[0] in ("-V", "--version"):
         from renderer import __version__
 
         print(f"frustum {__version__}")
         return 0
     p = _Parser(prog="frustum", description="Explore and edit 3-D scenes.",
-                                epilog="subcommands: render, examples, export-mesh (frustum render --help)")
+                epilog="subcommands: render, examples, export-mesh, ctm (frustum render --help)")
     p.add_argument("scene", nargs="?", help="scene file, mesh file or example:KEY to open")
     p.add_argument("--quit-after", type=float, metavar="SECONDS",
                    help="close the window this long after its first frame (smoke tests); prints timings")

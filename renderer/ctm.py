@@ -132,6 +132,10 @@ def format_matrix(m, indent: str = "  ") -> str:
     return "\n".join(indent + " ".join(f"{v:10.4f}" for v in row) for row in np.asarray(m))
 
 
+def _rounded(v, n=4) -> list:
+    return (np.round(v, n) + 0.0).tolist()  # (+ 0.0: no "-0.0")
+
+
 def decomposition_of(m) -> dict | None:
     """``M = T R H S`` of ``m`` for reading: translation, rotation as an angle about an axis,
     Euler XYZ angles, scale and shear (rounded); None when ``m`` is not an invertible affine."""
@@ -142,17 +146,12 @@ def decomposition_of(m) -> dict | None:
     angle, axis = d.axis_angle()
     if angle > 180.0:  # the same rotation, read the short way round
         angle, axis = 360.0 - angle, -axis
-    if abs(angle) < 1e-9:
-        axis = np.zeros(3)
-    def r(v, n=4):
-        return (np.round(v, n) + 0.0).tolist()  # (+ 0.0: no "-0.0")
-
     return {
-        "translation": r(d.translation),
-        "rotation": f"{angle:.3f} deg about {r(axis)}",
-        "euler XYZ": r(d.euler("XYZ"), 3),
-        "scale": r(d.scale),
-        "shear": r(d.shear),
+        "translation": _rounded(d.translation),
+        "rotation": f"{angle:.3f} deg about {_rounded(axis)}" if abs(angle) >= 5e-4 else "none (0 deg)",
+        "euler XYZ": _rounded(d.euler("XYZ"), 3),
+        "scale": _rounded(d.scale),
+        "shear": _rounded(d.shear),
     }
 
 

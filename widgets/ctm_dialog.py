@@ -47,8 +47,8 @@ def _both(m) -> str:
 def _decomp(title, d) -> str:
     if not d:
         return f"<p><b>{html.escape(title)}</b>: not an invertible affine matrix</p>"
-    return (f"<b>{html.escape(title)}</b><ul>"
-            + "".join(f"<li>{k}: {html.escape(str(v))}</li>" for k, v in d.items()) + "</ul>")
+    return (f"<p><b>{html.escape(title)}</b><br>"
+            + "<br>".join(f"&nbsp;&nbsp;{k}: {html.escape(str(v))}" for k, v in d.items()) + "</p>")
 
 
 def _lines(lines) -> str:

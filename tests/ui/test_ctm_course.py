@@ -52,7 +52,7 @@ def test_f1_on_example_3b_reads_45_degrees_about_y_and_the_course_note(qtbot, wi
     text = dlg.view.toPlainText()
     # the node's own matrix decomposes as the course's 45 degrees about y ...
     assert "decomposition of M (the node's local matrix)" in text
-    assert "rotation: 45.000 deg about [0.0, 1.0, 0.0]" in text
+    assert "rotation: 45.000 deg about [0.0, 1.0, 0.0]" in text.replace("\xa0", " ")
     assert "translation: [-2.0355, 0.0, 2.0858]" in text
     # ... while the modelview (with the tilted view) is about 50 degrees about a tilted axis
     assert dlg.report.decomposition["rotation"].startswith("49.99")
