@@ -79,7 +79,9 @@ class CtmReport:
         out = [f"CTM at {self.node_name}", ""]
         if self.projection_calls:
             out += ["Projection, as the GL calls that build it:",
-                    "  " + ";\n  ".join(self.projection_calls) + ";", ""]
+                    "  " + ";\n  ".join(self.projection_calls) + ";",
+                    f"  (replayed: max difference {self.projection_agreement:.3g} from GL_PROJECTION_MATRIX)",
+                    ""]
         out += _both("GL_PROJECTION_MATRIX", self.projection)
         out += [f"Node's own matrix M ({'; '.join(self.local_calls) or 'none: identity'})"]
         out += _both(None, self.local, indent="  ")

@@ -163,8 +163,10 @@ P = (1.5, 2.5, 3.5)
 def example_3b() -> Scene:
     """Example 3b: rotate 45 degrees about y at the fixed point P = (1.5, 2.5, 3.5), C = T(P) R T(-P).
 
-    OpenGL's matrix has translation (-2.0355, 0, 2.0858); the course's print-out differs because
-    its listing calls glRotatef(0, 45, 0, 1), with angle and axis swapped."""
+    OpenGL's matrix has translation (-2.0355, 0, 2.0858); the course prints (-2.74, 0, -7.21),
+    which no order of the listing's factors gives, and its listing calls glRotatef(0, 45, 0, 1)
+    (angle and axis swapped: as written, the identity).  F1 on the C node says so in a note
+    (``renderer.ctm.course_note``)."""
     root = Group("Root")
     s = _scene(root, lighting=False, cull="back")
     _camera(root, s, fovy=45, near=1, far=50, eye=(1.5, 6.0, 12.0), center=P)
@@ -281,7 +283,8 @@ EXAMPLES = {
                   "1.3.1 OpenGL Primitives and Attributes", "figure 1.9c", "Example1c"),
     "1d-ortho": Example("glOrtho(-1, 2, -1.5, 1.5, -1, 1)", example_1d_ortho,
                         _VIEWING, "figure 1.16a", "Example1d"),
-    "1d-translate": Example("glOrtho then glTranslatef(0.5, 0.5, 0)", example_1d_translate,
+    "1d-translate": Example("glOrtho then glTranslatef(0.5, 0.5, 0), both on GL_PROJECTION",
+                            example_1d_translate,
                             _VIEWING, "figure 1.16b", "Example1d"),
     "1d-perspective": Example("gluPerspective(60, 1, 2, 10) and gluLookAt", example_1d_perspective,
                               _VIEWING, "figure 1.16", "Example1d"),

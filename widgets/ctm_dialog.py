@@ -126,6 +126,9 @@ class CtmDialog(QDialog):
         if r.projection_calls:
             parts.append("<b>Projection</b>, as the GL calls that build it:<pre>"
                          + html.escape(";\n".join(r.projection_calls) + ";") + "</pre>")
+            agree = r.projection_agreement is not None and r.projection_agreement < 1e-9
+            parts.append(f"<p>replayed on a MatrixStack: {'agree' if agree else 'DIFFER'} with "
+                         f"GL_PROJECTION_MATRIX (max difference {r.projection_agreement:.3g})</p>")
         parts += [
             "<b>GL_PROJECTION_MATRIX</b>",
             _both(r.projection),
