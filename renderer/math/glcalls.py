@@ -169,7 +169,7 @@ def canonical_calls(value, label) -> str:
     if not isinstance(value, str):
         try:
             a = np.asarray(value, dtype=np.float64)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             a = None
         if a is None or a.shape not in ((4, 4), (16,)):
             raise ValueError(f"{label}: expected GL calls as text or a 4x4 matrix, got "
