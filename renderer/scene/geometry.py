@@ -13,7 +13,8 @@ from __future__ import annotations
 import os
 
 from ..geometry import MeshData, build, validate_params
-from .fields import Field, rgba
+from ..geometry.normals import COURSE_PRIMITIVES, METHODS, shown
+from .fields import Field, boolean, choice, number, rgba
 from .node import Node
 from .state import Material
 from .texture import Texture
@@ -21,9 +22,21 @@ from .texture import Texture
 __all__ = ["Geometry"]
 
 
+NORMALS = ("auto", "as built") + METHODS  # Geometry.normals: see renderer.geometry.normals
+
+
 class Geometry(Node):
     kind = "geometry"
     color = Field((1.0, 1.0, 1.0, 1.0), rgba, "the current colour where there are no vertex colours")
+    # the normals drawn (renderer.geometry.normals): "as built" keeps the mesh's own, the
+    # methods recompute them; "auto" is the course's averaged normals (equation 1.80) for its
+    # own sphere and "as built" for everything else
+    normals = Field("auto", choice(*NORMALS),
+                    "vertex normals: as built, or recomputed (average is the course's equation "
+                    "1.80; area/angle weighted; face = flat); auto: 1.80 for the course sphere")
+    crease_angle = Field(180.0, number(0.0, 180.0),
+                         "degrees: faces meeting at a sharper angle keep separate normals (180: all smooth)")
+    flip_normals = Field(False, boolean, "turn the surface inside out: normals negated, winding reversed")
 
     def __init__(self, primitive: str | None = None, name: str | None = None, *, params=None,
                  mesh: MeshData | None = None, source: str | None = None,
@@ -106,9 +119,32 @@ class Geometry(Node):
 
     @property
     def mesh(self) -> MeshData:
+        """The mesh drawn: ``base_mesh`` with the normals settings applied."""
+        base = self.base_mesh
+        method = self.normals_method
+        if method is None and not self.flip_normals:
+            return base
+        key = (base.id, method, self.crease_angle, self.flip_normals)
+        c = self.__dict__.get("_shown_mesh")
+        if c is None or c[0] != key:
+            c = self.__dict__["_shown_mesh"] = (key, shown(base, method, self.crease_angle,
+                                                           self.flip_normals))
+        return c[1]
+
+    @property
+    def base_mesh(self) -> MeshData:
+        """The primitive as built or the mesh as imported (what a scene file saves)."""
         if self._mesh is None:
             self._mesh = build(self._primitive, **self._params)
         return self._mesh
+
+    @property
+    def normals_method(self) -> str | None:
+        """The method ``normals`` asks for (None: the mesh's own normals)."""
+        m = self.normals
+        if m == "auto":
+            return "average" if self._primitive in COURSE_PRIMITIVES else None
+        return None if m == "as built" else m
 
     # material -------------------------------------------------------------------------------
     @property

@@ -102,6 +102,12 @@ def _field_values(node: Node, skip=()) -> dict:
     return out
 
 
+def _normals_settings(node) -> dict:
+    """A geometry's normals fields (renderer.geometry.normals) where they are not the defaults."""
+    return {k: _jsonable(getattr(node, k)) for k in ("normals", "crease_angle", "flip_normals")
+            if getattr(node, k) != fields_of(Geometry)[k].default}
+
+
 def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side=None) -> dict:
     own = node.__dict__
     d = {"id": node._id, "kind": node.kind, "name": own.get("_f_name", "Node"),
@@ -123,6 +129,7 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side
             d["texture"] = texture_dict(node.texture, base_dir, kept=kept, side=side)
     elif isinstance(node, Geometry):
         d["color"] = list(node.color)
+        d.update(_normals_settings(node))
         if node.primitive is not None:
             d.update(primitive=node.primitive, params=node.params)
         elif node.source is not None:
@@ -134,7 +141,7 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side
                     pass
             d["mesh"] = {"file": src.as_posix()}
         else:
-            m = node.mesh
+            m = node.base_mesh  # (the normals settings are fields, applied on load)
             mesh = {"mode": m.mode, "positions": m.positions.tolist(), "indices": m.indices.tolist()}
             for k in ("normals", "uvs", "colors", "edges"):
                 if getattr(m, k) is not None:
