@@ -157,7 +157,8 @@ def group_inputs(g) -> tuple:
     if c is None:
         c = g._inputs = (id(g.material_node), tuple(map(id, g.state_nodes)), g.state, g.lights,
                          id(g.texture), tuple(map(id, g.textures)), g.texture_instance,
-                         id(g.settings_node), tuple(sorted(g.display.items())))
+                         id(g.settings_node), tuple(sorted(g.display.items())),
+                         id(g.back_material_node))
     return c
 
 

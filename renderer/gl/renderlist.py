@@ -41,6 +41,7 @@ __all__ = ["DrawGroup", "RenderList", "build_render_list", "back_to_front", "MAX
            "ProgramKey"]
 
 _GL_DEFAULT_MATERIAL = Material.opengl_default().values()
+SAME = "same"  # DrawGroup.back_material_node: the back material is the front one
 _FEATURE_STATE = tuple(k for k in STATE_FIELDS if k not in UNIFORM_STATE_FIELDS)
 
 
@@ -75,6 +76,9 @@ class DrawGroup:
     # when the list is built, ``uniform_state`` re-reads the settings' uniform-only values
     settings_node: object = None
     display: dict = field(default_factory=dict)
+    # the back material (glMaterial(GL_BACK)): a Material node, None for OpenGL's default, or
+    # SAME when it is the front one (read for back faces with two-sided lighting only)
+    back_material_node: object = "same"
 
     @property
     def transparent(self) -> bool:
@@ -86,6 +90,14 @@ class DrawGroup:
     def material(self) -> tuple:
         """(ambient, diffuse, specular, emission, shininess) as they are now."""
         m = self.material_node
+        return m.values() if m is not None else _GL_DEFAULT_MATERIAL
+
+    @property
+    def back_material(self) -> tuple:
+        """The back material's (ambient, diffuse, specular, emission, shininess) as they are now."""
+        m = self.back_material_node
+        if m == SAME:
+            return self.material
         return m.values() if m is not None else _GL_DEFAULT_MATERIAL
 
     def uniform_state(self) -> dict:
@@ -225,9 +237,9 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
     base_state = dict(STATE_DEFAULTS)
     base_state.update(scene.settings.overrides())
     base_state.update(state_overrides)
-    # scope stack entries: (end, state dict, feature state tuple, RenderState nodes, material,
-    #                       (texture, its instance))
-    stack: list[tuple] = [(n, base_state, _feature_tuple(base_state), (), None, (None, -1))]
+    # scope stack entries: (end, state dict, feature state tuple, RenderState nodes,
+    #                       (front material, back material), (texture, its instance))
+    stack: list[tuple] = [(n, base_state, _feature_tuple(base_state), (), (None, None), (None, -1))]
     groups: dict[tuple, DrawGroup] = {}
     visited = dropped = 0
     for i in range(n):
@@ -246,12 +258,12 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
             stack.append((int(end[i]), new, _feature_tuple(new) if ov else fst,  # value set later
                           rs_nodes + (node,), material, tex))  # needs no rebuild)
         elif kind == "material":
-            stack.append((int(end[i]), state, fst, rs_nodes, node, tex))
+            stack.append((int(end[i]), state, fst, rs_nodes, node.applied(*material), tex))
         elif kind == "texture":
             stack.append((int(end[i]), state, fst, rs_nodes, material, (node, i)))
         elif kind == "geometry":
             mesh = node.mesh
-            mat = node.material if node.material is not None else material
+            mat, back = node.material.applied(*material) if node.material is not None else material
             tnode, ti = (node.texture, i) if node.texture is not None else tex
             lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)
             if len(lights) > MAX_LIGHTS:
@@ -265,14 +277,20 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
                 tnode, ti = None, -1
             elif not tkey.eye_linear:
                 ti = -1  # only eye planes depend on where the texture node sits
-            key = (scene.serial, mesh.id, mat.id if mat is not None else None, fst,
+            mat_id = mat.id if mat is not None else None
+            if back is mat:
+                back = SAME
+            else:  # (a back material of its own: a group of its own)
+                mat_id = (mat_id, back.id if back is not None else None)
+            key = (scene.serial, mesh.id, mat_id, fst,
                    tuple(r.id for r in rs_nodes), lights if lit else (), prog,
                    tnode.id if tnode is not None else None, ti)
             g = groups.get(key)
             if g is None:
                 g = groups[key] = DrawGroup(mesh, mat, fst, rs_nodes, base_state,
                                             lights if lit else (), prog, tnode, ti, key,
-                                            settings_node=scene.settings, display=state_overrides)
+                                            settings_node=scene.settings, display=state_overrides,
+                                            back_material_node=back)
             g.instances.append(i)
             g.colors.append(node.color)
             g.node_ids.append(node.id)
@@ -317,7 +335,7 @@ def _batch_textures(groups: dict) -> list[DrawGroup]:
                           first.base_state, first.lights, program, textures[0], -1,
                           bkey[:6] + (program, tuple(t.id for t in textures), -1),
                           textures=textures, signature=bkey[7], settings_node=first.settings_node,
-                          display=first.display)
+                          display=first.display, back_material_node=first.back_material_node)
             for layer, g in enumerate(part):
                 m.instances += g.instances
                 m.colors += g.colors

@@ -21,12 +21,22 @@ from __future__ import annotations
 from .fields import Field, boolean, choice, number, optional, rgba, vec
 from .node import Node
 
-__all__ = ["Material", "Light", "RenderState", "STATE_DEFAULTS", "MATERIAL_PRESETS",
+__all__ = ["Material", "FACES", "Light", "RenderState", "STATE_DEFAULTS", "MATERIAL_PRESETS",
            "UNIFORM_STATE_FIELDS", "BLEND_FACTORS", "ALPHA_FUNCS", "BLEND_PRESETS"]
 
 
+FACES = ("front_and_back", "front", "back")  # Material.face, as glMaterial's GL_FRONT ...
+
+
 class Material(Node):
-    """Surface reflectances for the lighting equation (``glMaterial`` for front and back)."""
+    """Surface reflectances for the lighting equation: ``glMaterial(face, ...)``.
+
+    ``face`` says which materials in scope it sets, as ``glMaterial``'s first argument does:
+    ``"front_and_back"`` (the default) both, ``"front"`` only the front one (the course's
+    ``Material::render`` calls ``glMaterialfv(GL_FRONT, ...)``), ``"back"`` only the back one.
+    The back material is used only for back faces with two-sided lighting on
+    (``GL_LIGHT_MODEL_TWO_SIDE``: the ``two_sided`` setting); otherwise every face is lit with
+    the front material, as in OpenGL."""
 
     kind = "material"
     ambient = Field((0.11, 0.06, 0.11, 1.0), rgba)
@@ -34,6 +44,11 @@ class Material(Node):
     specular = Field((0.33, 0.33, 0.52, 1.0), rgba)
     emission = Field((0.0, 0.0, 0.0, 0.0), rgba)
     shininess = Field(10.0, number(0.0, 128.0), "specular exponent, 0 to 128 as in OpenGL")
+    # glMaterial's face: which of the front and back materials in scope this one replaces;
+    # the back material lights back faces when two-sided lighting is on (and nothing otherwise)
+    face = Field("front_and_back", choice(*FACES),
+                 "glMaterial's face: front, back or front_and_back (the back material lights "
+                 "back faces when two-sided lighting is on)")
 
     @classmethod
     def opengl_default(cls, name: str = "OpenGL default") -> Material:
@@ -51,8 +66,14 @@ class Material(Node):
 
     @classmethod
     def uniform_field(cls, field: str) -> bool:
-        """Every reflectance is a uniform: editing one never rebuilds a render list."""
-        return field != "visible"
+        """Every reflectance is a uniform: editing one never rebuilds a render list (the face
+        changes which materials are in scope: that does)."""
+        return field not in ("visible", "face")
+
+    def applied(self, front, back) -> tuple:
+        """The (front, back) materials in scope below this one, given those above it
+        (``front``/``back``: Material nodes, or None for OpenGL's default)."""
+        return (self if self.face != "back" else front, self if self.face != "front" else back)
 
     def _changed(self, what: str) -> None:
         super()._changed(what)

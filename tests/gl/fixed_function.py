@@ -89,11 +89,22 @@ def _apply_state(st: dict) -> None:
     GL.glDepthMask(GL.GL_TRUE if st["depth_write"] else GL.GL_FALSE)
 
 
-def _material(values) -> None:
+_FACE = {"front_and_back": GL.GL_FRONT_AND_BACK, "front": GL.GL_FRONT, "back": GL.GL_BACK}
+
+
+def _material(values, face: str = "front_and_back") -> None:
     a, d, s, e, sh = values
+    f = _FACE[face]
     for pname, v in ((GL.GL_AMBIENT, a), (GL.GL_DIFFUSE, d), (GL.GL_SPECULAR, s), (GL.GL_EMISSION, e)):
-        GL.glMaterialfv(GL.GL_FRONT_AND_BACK, pname, v)
-    GL.glMaterialf(GL.GL_FRONT_AND_BACK, GL.GL_SHININESS, sh)
+        GL.glMaterialfv(f, pname, v)
+    GL.glMaterialf(f, GL.GL_SHININESS, sh)
+
+
+def _faces(pair, node) -> tuple:
+    """The (front, back) material values after Material ``node`` (glMaterial(node.face))."""
+    front, back = pair
+    v = node.values()
+    return (v if node.face != "back" else front, v if node.face != "front" else back)
 
 
 def _draw_mesh(mesh, color, line_mode: bool) -> None:
@@ -264,7 +275,7 @@ class _Draw(Visitor):
 
     def __init__(self, state, only=None):
         self.state = [state]
-        self.materials = [_GL_DEFAULT.values()]
+        self.materials = [(_GL_DEFAULT.values(), _GL_DEFAULT.values())]  # (front, back)
         self.textures = TextureStack()
         self.only = only
         self.transparent: list[tuple[float, tuple]] = []
@@ -287,8 +298,8 @@ class _Draw(Visitor):
             GL.glMultMatrixd(np.ascontiguousarray(node.local_matrix.T))
         if node.kind == "material":
             GL.glPushAttrib(GL.GL_LIGHTING_BIT)
-            _material(node.values())
-            self.materials.append(node.values())
+            _material(node.values(), node.face)
+            self.materials.append(_faces(self.materials[-1], node))
         elif node.kind == "render_state":
             GL.glPushAttrib(GL.GL_ALL_ATTRIB_BITS)
             st = {**self.state[-1], **node.overrides()}
@@ -304,7 +315,9 @@ class _Draw(Visitor):
             # the material in scope, set again: Mesa's glPopAttrib(GL_LIGHTING_BIT) restores
             # the material it saved but not what the next draw reads (a sibling's material
             # leaks to a geometry after it, seen with a blended material then a texture)
-            _material(node.material.values() if own else self.materials[-1])
+            front, back = _faces(self.materials[-1], node.material) if own else self.materials[-1]
+            _material(front, "front")
+            _material(back, "back")
             if node.texture is not None:
                 self.textures.push(node.texture)
             _draw_mesh(node.mesh, node.color, self.state[-1]["polygon_mode"] == "line")

@@ -19,15 +19,45 @@ uniform vec3 u_eye_dir;  // the infinite viewer's direction (0, 0, 1) in the lig
   #if NUM_LIGHTS > 0
 uniform vec4 u_lights[7 * NUM_LIGHTS];
   #endif
+  #if TWO_SIDED
+// the back material (glMaterial(GL_BACK)): its base, shininess and, per light, the rows
+// a_cm * a_cli, d_cm * d_cli, s_cm * s_cli with the back material's reflectances
+uniform vec4 u_back_base;
+uniform float u_back_shininess;
+    #if NUM_LIGHTS > 0
+uniform vec4 u_back_lights[3 * NUM_LIGHTS];
+    #endif
+  #endif
 
-vec4 light_model(vec3 P, vec3 n, vec4 color) {
-    vec3 c = u_base.rgb;
+// row r (1 ambient, 2 diffuse, 3 specular) of light k for the front or (two-sided) the back
+vec3 light_row(int k, int r, bool back) {
+  #if TWO_SIDED && NUM_LIGHTS > 0
+    if (back) return u_back_lights[3 * k + r - 1].rgb;
+  #endif
+  #if NUM_LIGHTS > 0
+    return u_lights[7 * k + r].rgb;
+  #else
+    return vec3(0.0);
+  #endif
+}
+
+// the colour of the front (back false) or, with two-sided lighting, the back (back true,
+// n already reversed) material
+vec4 light_model(vec3 P, vec3 n, vec4 color, bool back) {
+  #if TWO_SIDED
+    vec4 base = back ? u_back_base : u_base;
+    float shininess = back ? u_back_shininess : u_shininess;
+  #else
+    vec4 base = u_base;
+    float shininess = u_shininess;
+  #endif
+    vec3 c = base.rgb;
   #if COLOR_MATERIAL
     vec3 amb = u_global_ambient.rgb;  // sums of the light reaching the surface, times the
     vec3 dif = vec3(0.0);             // colour (GL_AMBIENT_AND_DIFFUSE) at the end
     float alpha = color.a;
   #else
-    float alpha = u_base.a;
+    float alpha = base.a;
   #endif
   #if NUM_LIGHTS > 0
   #if LOCAL_VIEWER
@@ -72,16 +102,16 @@ vec4 light_model(vec3 P, vec3 n, vec4 color) {
     #endif
             float s = max(dot(n, H), 0.0);
   #endif
-            float f = u_shininess == 0.0 ? 1.0 : pow(s, u_shininess);
-            spec = f * u_lights[7 * k + 3].rgb;
+            float f = shininess == 0.0 ? 1.0 : pow(s, shininess);
+            spec = f * light_row(k, 3, back);
         }
         float w = att * sp;
   #if COLOR_MATERIAL
-        amb += w * u_lights[7 * k + 1].rgb;
-        dif += (w * ndl) * u_lights[7 * k + 2].rgb;
+        amb += w * light_row(k, 1, back);
+        dif += (w * ndl) * light_row(k, 2, back);
         c += w * spec;
   #else
-        c += w * (u_lights[7 * k + 1].rgb + ndl * u_lights[7 * k + 2].rgb + spec);
+        c += w * (light_row(k, 1, back) + ndl * light_row(k, 2, back) + spec);
   #endif
     }
   #endif
