@@ -21,7 +21,7 @@ from renderer.scene import (
 )
 from renderer.scene.csg import OPERATIONS
 
-from . import csg_jobs
+from . import csg_jobs, normals_menu
 from .fileops import example_tip
 
 __all__ = ["build_menus", "NODE_FACTORIES", "CSG_OPERATIONS"]
@@ -178,6 +178,7 @@ def build_menus(win) -> dict:
     )
     a["unique"] = _act(win, m, "Make uni&que", win.make_unique_selected, "Ctrl+U")
     a["rename"] = _act(win, m, "Re&name", win.tree.edit_current, "F2")
+    normals_menu.add_edit_menu(win, m, a, _act)  # recompute / flip normals (course 1.6)
     # View ------------------------------------------------------------------------------------
     m = mb.addMenu("&View")
     vp = win.viewport
@@ -269,6 +270,7 @@ def build_menus(win) -> dict:
     sub.addSeparator()
     a["spatial_panel"] = _act(win, sub, "Spatial &panel (culling, depth, last pick)", win.show_spatial)
     # -- end of bounding volumes
+    normals_menu.add_view_menu(win, m, a)  # normals as lines (course 1.6)
     a["depth"] = _act(
         win,
         m,

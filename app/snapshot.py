@@ -15,7 +15,7 @@ from renderer.scene import Camera, Geometry, Texture, Transform, fields_of
 
 __all__ = ["capture", "restore"]
 
-_MAT_FIELDS = ("ambient", "diffuse", "specular", "emission", "shininess")
+_MAT_FIELDS = ("ambient", "diffuse", "specular", "emission", "shininess", "face")
 
 
 def capture(node) -> dict:

@@ -21,7 +21,9 @@ from ..ranges import int_param_range, param_range
 from .base import Panel, note_label
 from .texture import TexturePanel
 
-__all__ = ["GeometryPanel", "MaterialPanel", "effective_state"]
+__all__ = ["GeometryPanel", "MaterialPanel", "effective_state", "NORMALS_FIELDS"]
+
+NORMALS_FIELDS = ("normals", "crease_angle", "flip_normals")
 
 
 def effective_state(scene, node, names=("lighting", "color_material")) -> dict:
@@ -52,12 +54,18 @@ class GeometryPanel(Panel):
     def __init__(self, *a):
         super().__init__(*a)
         g = self.node
-        self.fields = self.add(FieldsPanel(g, self.editor, self.report))
+        self.fields = self.add(FieldsPanel(g, self.editor, self.report, skip=NORMALS_FIELDS))
         self.color_note = note_label()
         self.fields.form.addRow("", self.color_note)
         self.info = QLabel()
         self.info.setWordWrap(True)
         self.add(self.info)
+        # the normals drawn (course 1.6: equation 1.80, weights, crease, flip); Edit > Normals
+        # does the same for a whole selection
+        self.normals = self.add(FieldsPanel(g, self.editor, self.report, fields=NORMALS_FIELDS),
+                                "Normals")
+        self.normals_note = note_label()
+        self.normals.form.addRow("", self.normals_note)
         self.source = None
         if g.source:
             self.source = QLineEdit(str(g.source))
@@ -131,11 +139,27 @@ class GeometryPanel(Panel):
                     "the colour. This is the glColor used with lighting off or colour material on.")
         return "drawn: " + ("colour material is on" if st["lighting"] else "lighting is off")
 
+    def _normals_note(self) -> str:
+        g = self.node
+        method = g.normals_method
+        text = {None: "the mesh's own normals", "average": "equation 1.80: the mean of the faces' "
+                "normals at each vertex", "area": "weighted by the faces' areas",
+                "angle": "weighted by the faces' corner angles", "face": "one normal per face (flat)"}
+        out = ("auto: " if g.normals == "auto" else "") + text[method]
+        if method not in (None, "face") and g.crease_angle < 180:
+            out += f"; sharp where faces meet at more than {g.crease_angle:g} degrees"
+        if g.flip_normals:
+            out += "; flipped (inside out)"
+        if g.base_mesh.mode == "triangles" and g.base_mesh.normals is None and method is None:
+            out += " (none: lighting is off for it)"
+        return out
+
     def refresh(self):
         super().refresh()
         g = self.node
         m = g.mesh
         self.info.setText(f"{m.vertex_count:,} vertices, {m.triangle_count:,} triangles")
+        self.normals_note.setText(self._normals_note())
         self.color_note.setText(self._color_note())
         if self.source is not None and self.source.text() != str(g.source):
             self.source.setText(str(g.source))
@@ -232,8 +256,24 @@ class MaterialPanel(Panel):
         self.presets.activated.connect(self._preset)
         h.addWidget(self.presets, 1)
         self.add(row)
-        self.add(FieldsPanel(m, self.editor, self.report))
+        self.fields = self.add(FieldsPanel(m, self.editor, self.report))
+        self.face_note = note_label()
+        self.fields.form.addRow("", self.face_note)
         self.finish()
+
+    def _face_note(self) -> str:
+        """What ``face`` does here: a back material is drawn only with two-sided lighting."""
+        m = self.node
+        target = m._owner if m._owner is not None else m
+        two = effective_state(self.scene, target, ("two_sided",))["two_sided"] if self.scene else False
+        if m.face == "front_and_back":
+            side = "front and back faces"
+        else:
+            side = f"{m.face} faces only (glMaterial(GL_{m.face.upper()}))"
+        if m.face != "front" and not two:
+            return (f"{side}; back faces are lit with the front material while two-sided "
+                    "lighting is off (render state: two sided)")
+        return side + ("; two-sided lighting is on" if two else "")
 
     def _preset(self, i):
         name = self.presets.itemText(i)
@@ -254,3 +294,4 @@ class MaterialPanel(Panel):
         super().refresh()
         with QSignalBlocker(self.presets):
             self.presets.setCurrentText(matching_preset(self.node))
+        self.face_note.setText(self._face_note())
