@@ -178,13 +178,14 @@ def write_png(img, out: Path) -> None:
 
 def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
                    overrides: dict | None = None, time: float = 0.0, legend: bool = True,
-                   compare: bool = False):
+                   compare: bool = False, overlays=()):
     """Render ``scene`` headless into the PNG ``out``.  ``samples`` above the context's
     ``GL_MAX_SAMPLES`` is lowered to it, with a note on stderr.  ``overrides`` are the
     renderer's display overrides (``Renderer.render(..., overrides=)``); with a
     ``texture_debug`` view among them the image gets that view's legend unless ``legend`` is
     false.  ``compare`` draws the z-buffer, the depth sort and the BSP order side by side,
-    each pane titled (``renderer.gl.compare``)."""
+    each pane titled (``renderer.gl.compare``).  ``overlays`` are Scenes drawn over the
+    image (not over the compare panes) with the scene's camera: the normals' lines."""
     import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
     from renderer.gl import Renderer
     from renderer.view import scene_camera_matrices
@@ -211,6 +212,8 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
             stats = combine_stats(render_panes(r, scene, view, proj, w, h, panes, time=time))
         else:
             stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
+            for extra in overlays:
+                r.render(extra, view, proj, clear=False)
         img = ctx.read()
         if compare:
             from renderer.gl.compare import COMPARE_MODES, PANE_TITLES, pane_rects
@@ -250,6 +253,13 @@ def _cmd_render(argv) -> int:
                         "(depth test off), or the three side by side (course 2.6, figure 2.12)")
     p.add_argument("--depth-view", choices=DEPTH_VIEW, default="off",
                    help="show the depth buffer instead of the colours, raw or linearised (figure 2.11)")
+    # -- normals (course 1.6; issue 11 item 6)
+    p.add_argument("--normals", choices=("vertex", "face"),
+                   help="draw the vertex or face normals as short lines over the image")
+    p.add_argument("--normals-length", type=float, default=0.05,
+                   help="their length as a share of the scene's bounding radius (default 0.05)")
+    p.add_argument("--recompute-normals", choices=("average", "area", "angle", "face", "as built"),
+                   help="recompute every geometry's vertex normals (average: the course's equation 1.80)")
     args = p.parse_args(argv)
     import numpy as np
 
@@ -266,11 +276,12 @@ def _cmd_render(argv) -> int:
                 scene.settings.shading = args.shading
             if args.wireframe:
                 scene.settings.polygon_mode = "line"
+            overlays = _normals_options(scene, args)
             stats = render_to_file(scene, out, args.size, args.samples,
                                    render_overrides(args.texture_debug, args.hidden_surface,
                                                     args.depth_view), args.time,
                                    legend=not args.no_legend,
-                                   compare=args.hidden_surface == "compare")
+                                   compare=args.hidden_surface == "compare", overlays=overlays)
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2
@@ -279,6 +290,29 @@ def _cmd_render(argv) -> int:
     print(f"wrote {out} ({args.size[0]}x{args.size[1]}, {stats.draw_calls} draw calls, "
           f"{stats.triangles:,} triangles)")
     return 0
+
+
+def _normals_options(scene, args) -> list:
+    """Apply ``--recompute-normals``; the overlay Scenes ``--normals`` asks for."""
+    from renderer.scene import CSG, Geometry
+
+    if args.recompute_normals:
+        for n in scene.nodes:
+            if isinstance(n, Geometry) and not isinstance(n, CSG):
+                n.normals = args.recompute_normals
+    if not args.normals:
+        return []
+    from renderer.normals_overlay import NormalsOverlay
+
+    f = args.normals_length
+    if not (math.isfinite(f) and 0 < f <= 1):
+        raise ValueError(f"--normals-length {f!r} must be in (0, 1] (a share of the scene's size)")
+    sphere = scene.bounding_sphere()
+    radius = float(sphere[1]) if sphere is not None and sphere[1] > 0 else 1.0
+    ov = NormalsOverlay()
+    ov.set_view(args.normals, f * radius)
+    ov.update(scene)
+    return [] if ov.empty else [ov.scene]
 
 
 def _seconds(text: str) -> float:
