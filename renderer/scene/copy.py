@@ -87,7 +87,7 @@ def _copy_geometry(n: Geometry) -> Geometry:
     if n.primitive is not None:
         c = Geometry.from_values(new_id(), _values(n), primitive=n.primitive, params=n.params)
     else:
-        c = Geometry.from_values(new_id(), _values(n), mesh=n.mesh, source=n.source)
+        c = Geometry.from_values(new_id(), _values(n), mesh=n.base_mesh, source=n.source)
     if n.material is not None:
         c.material = Material.from_values(new_id(), _values(n.material))
     if n.texture is not None:

@@ -109,3 +109,12 @@ def test_a_back_material_colour_edit_is_drawn_without_a_rebuild(draw, draw_legac
     assert not draw.stats.rebuilt
     assert (np.abs(after - before).max(axis=2) > 20).mean() > 0.03
     _compare(after, draw_legacy(scene, VIEW, PROJ))
+
+
+def test_phong_lights_back_faces_with_the_back_material(draw, draw_legacy):
+    """Per fragment the same numbers: the box's faces are flat and the light and viewer are at
+    infinity, so Phong shading equals fixed-function Gouraud shading here."""
+    scene, *_ = _scene(shading="phong")
+    ours = draw(scene, VIEW, PROJ)
+    scene.settings.shading = "gouraud"
+    _compare(ours, draw_legacy(scene, VIEW, PROJ))

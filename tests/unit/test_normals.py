@@ -237,3 +237,14 @@ def test_normals_settings_are_saved_and_loaded_for_primitives_and_inline_meshes(
     assert np.allclose(b2.mesh.normals, b.mesh.normals) and np.allclose(a2.mesh.normals, a.mesh.normals)
     assert c2.normals == "auto"
     assert '"normals"' not in dumps(Scene(Group("r", children=[Geometry("cube")])))
+
+
+def test_a_copy_of_a_flipped_mesh_geometry_draws_the_same_mesh():
+    from renderer.scene.copy import clone
+
+    g = Geometry(mesh=MeshData(FOLD_POS, FOLD_TRIS, normals=[(0, 0, 1)] * 6), name="fold",
+                 flip_normals=True, normals="face")
+    c = clone(g)
+    assert c.flip_normals and c.normals == "face"
+    assert c.base_mesh is g.base_mesh  # (flipped once, not twice)
+    assert np.array_equal(c.mesh.indices, g.mesh.indices) and np.allclose(c.mesh.normals, g.mesh.normals)
