@@ -23,6 +23,7 @@ __all__ = ["Geometry"]
 
 
 NORMALS = ("auto", "as built") + METHODS  # Geometry.normals: see renderer.geometry.normals
+_NORMALS_FIELDS = ("normals", "crease_angle", "flip_normals")
 
 
 class Geometry(Node):
@@ -119,17 +120,22 @@ class Geometry(Node):
 
     @property
     def mesh(self) -> MeshData:
-        """The mesh drawn: ``base_mesh`` with the normals settings applied."""
+        """The mesh drawn: ``base_mesh`` with the normals settings applied (cached until the
+        base mesh or a normals field changes: this is asked for per instance)."""
+        c = self.__dict__.get("_shown_mesh")
+        if c is not None and c[0] is self._mesh:
+            return c[1]
         base = self.base_mesh
         method = self.normals_method
-        if method is None and not self.flip_normals:
-            return base
-        key = (base.id, method, self.crease_angle, self.flip_normals)
-        c = self.__dict__.get("_shown_mesh")
-        if c is None or c[0] != key:
-            c = self.__dict__["_shown_mesh"] = (key, shown(base, method, self.crease_angle,
-                                                           self.flip_normals))
-        return c[1]
+        out = base if method is None and not self.flip_normals else \
+            shown(base, method, self.crease_angle, self.flip_normals)
+        self.__dict__["_shown_mesh"] = (base, out)
+        return out
+
+    def _changed(self, what: str) -> None:
+        if what in _NORMALS_FIELDS:
+            self.__dict__.pop("_shown_mesh", None)
+        super()._changed(what)
 
     @property
     def base_mesh(self) -> MeshData:
