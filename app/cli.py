@@ -281,7 +281,8 @@ def _cmd_render(argv) -> int:
                                    render_overrides(args.texture_debug, args.hidden_surface,
                                                     args.depth_view), args.time,
                                    legend=not args.no_legend,
-                                   compare=args.hidden_surface == "compare", overlays=overlays)
+                                   compare=args.hidden_surface == "compare",
+                                   **({"overlays": overlays} if overlays else {}))
     except (ValueError, ContextError, OSError) as exc:
         print(f"frustum: {_one_line(exc)}", file=sys.stderr)
         return 2
