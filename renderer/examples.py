@@ -5,7 +5,8 @@ Each builder returns a ``Scene`` whose active camera reproduces the example's pr
 ``EXAMPLES`` maps a short key to an ``Example``: it unpacks as ``(title, builder)`` and has the
 course ``section`` and ``figure`` it comes from (``where``); ``build_example("6")`` makes one.  The
 texture-mapping examples of section 3.2 (Example 7, figures 3.2 to 3.5) are built in
-``renderer.examples_texture``.
+``renderer.examples_texture``; 1b, 1e/1f (animated by ``Scene.update``), 1g, figure 1.9b's open
+sphere, the appendix's colour cube and Example 4's graph in ``renderer.examples_course``.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import math
 
 from . import examples_blend as bl
+from . import examples_course as course
 from . import examples_hsr as hsr
 from . import examples_texture as tx
 from . import math as fm
@@ -123,9 +125,9 @@ def _three_spheres(lit: bool) -> Scene:
 
 
 def example_1e() -> Scene:
-    """Examples 1e/1f: one display-listed sphere drawn three times (green, blue, red), with the
-    matrix stack resetting the position (1f); perspective, so equal spheres look unequal."""
-    return _three_spheres(lit=False)
+    """Example 1e: one display-listed sphere drawn three times (green, blue, red) without
+    push/pop, theta advancing per redisplay (``renderer.examples_course``); 1f is beside it."""
+    return course.example_1e()
 
 
 def example_1j() -> Scene:
@@ -199,6 +201,13 @@ def example_3c() -> Scene:
     return s
 
 
+def course_primitive_sphere(size: float, divisions: int, name: str, **kw) -> Geometry:
+    """``Primitive(SPHERE, size, divisions)`` drawn by the course's ``Primitive::drawSphere``:
+    ``step = 360 / divisions`` degrees, ``radius = size / 2``, quad strips from -80 to +80
+    degrees closed by two fans (``drawGLSphere``'s loops), not GLUT's slices and stacks."""
+    return Geometry("course_sphere", name, params={"radius": size / 2, "step": 360.0 / divisions}, **kw)
+
+
 def _example_5_6(version: str) -> Scene:
     """``Primitive(SPHERE, size, divisions)``: size is the diameter (like glutSolidCube's edge), so
     the small sphere nested at (0, 1.25, 0) sits on top of the left sphere, as the course shows."""
@@ -210,25 +219,21 @@ def _example_5_6(version: str) -> Scene:
     root.add_child(Group("Dummy B"))
     if lit:
         root.add_child(Light("Light"), 1)
-    p = root.add_child(Geometry("sphere", "Primitive(SPHERE, 1.0, 36)",
-                                params={"radius": 0.5, "slices": 36, "stacks": 36}, color=GREEN))
+    p = root.add_child(course_primitive_sphere(1.0, 36, "Primitive(SPHERE, 1.0, 36)", color=GREEN))
     t1 = root.add_child(Transform(translation=(2, 0, 0), name="makeTranslate(2, 0, 0)"))
-    p1 = t1.add_child(Geometry("sphere", "Primitive(SPHERE, 2.5, 20)",
-                               params={"radius": 1.25, "slices": 20, "stacks": 20}, color=GREEN))
+    p1 = t1.add_child(course_primitive_sphere(2.5, 20, "Primitive(SPHERE, 2.5, 20)", color=GREEN))
     # Example 5 has no push/pop: the second transform is applied on top of the first, so the
     # third sphere lands back at the origin, as the course's figure 2.3 shows.
     t2 = (t1 if version == "5" else root).add_child(Transform(translation=(-2, 0, 0),
                                                               name="makeTranslate(-2, 0, 0)"))
-    p2 = t2.add_child(Geometry("sphere", "Primitive(SPHERE, 2.5, 10)",
-                               params={"radius": 1.25, "slices": 10, "stacks": 10}, color=GREEN))
+    p2 = t2.add_child(course_primitive_sphere(2.5, 10, "Primitive(SPHERE, 2.5, 10)", color=GREEN))
     if lit:
         p.get_material().diffuse = (0.18, 0.81, 0.31, 1.0)  # green
         p1.get_material()  # blue by default (the course's Material())
         p2.get_material().diffuse = (0.89, 0.25, 0.14, 1.0)  # red
     if version == "6b":
         t3 = p2.add_child(Transform(translation=(0, 1.25, 0), name="makeTranslate(0, 1.25, 0)"))
-        p3 = t3.add_child(Geometry("sphere", "Primitive(SPHERE, 0.5, 10)",
-                                   params={"radius": 0.25, "slices": 10, "stacks": 10}))
+        p3 = t3.add_child(course_primitive_sphere(0.5, 10, "Primitive(SPHERE, 0.5, 10)"))
         p3.get_material().diffuse = (0.89, 0.25, 0.14, 1.0)
     return s
 
@@ -286,8 +291,6 @@ EXAMPLES = {
                               _VIEWING, "figure 1.16", "Example1d"),
     "1d-narrow": Example("gluPerspective(50, 1, 3, 7)", example_1d_narrow,
                          _VIEWING, "figure 1.16c", "Example1d"),
-    "1e": Example("Three spheres from one display list (1e/1f)", example_1e,
-                  "1.3.6 OpenGL Display Lists", "figure 1.18", "Example 1e"),
     "1j": Example("Point light plus ambient light", example_1j,
                   "1.6.5 Lighting", "figure 1.37", "Example1j"),
     "1k": Example("The icosahedron with face normals", example_1k,
@@ -333,6 +336,27 @@ EXAMPLES = {
     "blend": Example("Translucent spheres, a glass pane and a cut-out: glBlendFunc, back to front",
                      bl.example_blend, "2.6.1 The Painter's Algorithm and BSP", "", "glColor4f"),
 }
+
+
+
+def _in_course_order(examples: dict, extra: dict) -> dict:
+    """``examples`` with each of ``extra`` (renderer.examples_course's) listed after the
+    example it follows in the course (``course.AFTER``)."""
+    out = {}
+
+    def put(key, ex):
+        out[key] = ex
+        for k in (k for k, after in course.AFTER.items() if after == key):
+            put(k, Example(*extra[k]))
+
+    for key, ex in examples.items():
+        put(key, ex)
+    for k, v in extra.items():
+        out.setdefault(k, Example(*v))
+    return out
+
+
+EXAMPLES = _in_course_order(EXAMPLES, course.COURSE_EXAMPLES)
 
 
 def build_example(key: str) -> Scene:

@@ -1,8 +1,16 @@
 """The course's primitives and the GLUT solids, as ``MeshData`` with normals and texture coords.
 
 ``course_sphere`` is the hand-built sphere of Example 1c: latitude quad strips from -80 to +80
-degrees with ``step`` degrees per polygon, closed by a triangle fan at each pole; its ``edges``
-are the quad and fan outlines, so wireframe shows what ``glPolygonMode(GL_LINE)`` showed.  The
+degrees with ``step`` degrees per polygon, closed by a triangle fan at each pole (``closed=0``
+leaves the ends open, figure 1.9b); its ``edges`` are the quad and fan outlines, so wireframe
+shows what ``glPolygonMode(GL_LINE)`` showed.  Examples 5 and 6's ``Primitive::drawSphere`` is
+the same sphere with ``step = 360 / divisions`` and ``radius = size / 2``.
+
+``color_cube`` and ``course_color_cube`` colour each corner as the course's appendix (4.2.1)
+does: red where z > 0, green where x > 0, blue where y > 0 (corner 0, (-dia, dia, dia), is
+magenta).  ``course_color_cube(dia)`` is the appendix's ``drawGLColorCube(dia)`` itself: ``dia``
+is the half edge, and its eight shared corners are drawn as the quad strip 0 1 2 3 4 5 6 7 0 1
+and the quads 0 2 4 6 (top) and 1 3 5 7 (bottom).  The
 GLUT shapes follow freeglut's geometry (z is the axis of spheres, cones, cylinders and tori).
 All triangles wind counter-clockwise seen from outside, OpenGL's front face.
 
@@ -23,7 +31,8 @@ from .limits import MAX_PRIMITIVE_VERTICES
 from .mesh import MeshData
 
 __all__ = ["PRIMITIVES", "build", "course_sphere", "sphere", "cube", "cone", "cylinder", "torus",
-           "icosahedron", "color_cube", "rgb_triangle", "plane"]
+           "icosahedron", "color_cube", "course_color_cube", "COURSE_CUBE_CORNERS", "rgb_triangle",
+           "plane"]
 
 
 def _quad_grid(pos, nrm, uv, rows: int, cols: int):
@@ -37,8 +46,20 @@ def _quad_grid(pos, nrm, uv, rows: int, cols: int):
     return pos, nrm, uv, tris, edges
 
 
-def course_sphere(radius: float = 0.75, step: float = 10.0) -> MeshData:
-    """The sphere of the course's ``drawGLSphere(radius, step)`` (Example 1c)."""
+def course_sphere(radius: float = 0.75, step: float = 10.0, closed: int = 1) -> MeshData:
+    """The sphere of the course's ``drawGLSphere(radius, step)`` (Example 1c).
+
+    Parameters
+    ----------
+    radius : float
+        The sphere's radius.
+    step : float
+        Degrees of latitude and longitude per polygon: the loops run ``phi`` from -80 while
+        ``phi < 80`` and ``theta`` from -180 while ``theta <= 180``, ``step`` at a time.
+    closed : int
+        1 closes the ends with the two triangle fans at +-80 degrees; 0 leaves them open, as
+        the course's first listing does (figure 1.9b).
+    """
     c = math.pi / 180.0
     phis = np.arange(-80.0, 80.0, step)
     phis = np.append(phis, phis[-1] + step)  # the end latitude of the last strip
@@ -52,6 +73,9 @@ def course_sphere(radius: float = 0.75, step: float = 10.0) -> MeshData:
     rows, cols = len(phis) - 1, len(thetas) - 1
     pos, nrm, uvs, tris, edges = _quad_grid(unit * radius, unit, uv, rows, cols)
     tris = tris[:, ::-1]  # theta runs clockwise seen from outside: flip to wind CCW
+    if not closed:
+        return MeshData(pos, tris, nrm, uvs, edges=edges,
+                        name=f"course_sphere(r={radius:g}, step={step:g}, open)")
     # Close the ends with fans at -80 and +80 degrees, as the course does.
     ring = math.cos(80.0 * c)
     fan_pos, fan_nrm, fan_uv, fan_tris, fan_edges = [], [], [], [], []
@@ -121,11 +145,45 @@ def cube(size: float = 1.0) -> MeshData:
     return MeshData(pos, tris, nrm, uv, edges=edges, name=f"cube({size:g})")
 
 
+def _course_colours(pos) -> np.ndarray:
+    """The appendix's corner colours: (R, G, B) = (z > 0, x > 0, y > 0)."""
+    return (np.asarray(pos)[:, [2, 0, 1]] > 0).astype(np.float64)
+
+
 def color_cube(size: float = 1.0) -> MeshData:
-    """The colour-cube exercise: each corner coloured by its position, (0,0,0) black to (1,1,1) white."""
+    """The colour-cube exercise with faces of their own (for lighting and texture coordinates):
+    an edge of ``size``, each corner coloured as the course's appendix colours it."""
     pos, nrm, uv, tris, edges = _box_faces((size, size, size))
-    colors = pos / size + 0.5
-    return MeshData(pos, tris, nrm, uv, colors=colors, edges=edges, name=f"color_cube({size:g})")
+    return MeshData(pos, tris, nrm, uv, colors=_course_colours(pos), edges=edges,
+                    name=f"color_cube({size:g})")
+
+
+# the appendix's vertices[8] (times dia) and colours[8], in its order
+COURSE_CUBE_CORNERS = (
+    ((-1, 1, 1), (1.0, 0.0, 1.0), "magenta"), ((-1, -1, 1), (1.0, 0.0, 0.0), "red"),
+    ((1, 1, 1), (1.0, 1.0, 1.0), "white"), ((1, -1, 1), (1.0, 1.0, 0.0), "yellow"),
+    ((1, 1, -1), (0.0, 1.0, 1.0), "cyan"), ((1, -1, -1), (0.0, 1.0, 0.0), "green"),
+    ((-1, 1, -1), (0.0, 0.0, 1.0), "blue"), ((-1, -1, -1), (0.0, 0.0, 0.0), "black"),
+)
+
+
+def course_color_cube(dia: float = 0.5) -> MeshData:
+    """The appendix's ``drawGLColorCube(dia)``: eight shared corners at +-``dia`` (the half
+    edge; the course calls it with 0.5), the sides as the quad strip 0 1 2 3 4 5 6 7 0 1, then
+    the quads 0 2 4 6 and 1 3 5 7.  The course's bottom quad 1 3 5 7 winds clockwise seen from
+    outside (a back face); it is reversed here so that every face is a front face.  The normal
+    at each corner is the average of its three faces' (equation 1.80)."""
+    corners = np.array([c for c, _, _ in COURSE_CUBE_CORNERS], dtype=np.float64)
+    pos = corners * dia
+    colours = np.array([c for _, c, _ in COURSE_CUBE_CORNERS])
+    strip = [0, 1, 2, 3, 4, 5, 6, 7, 0, 1]
+    quads = [(strip[i], strip[i + 1], strip[i + 3], strip[i + 2]) for i in range(0, 8, 2)]
+    quads += [(0, 2, 4, 6), (7, 5, 3, 1)]
+    tris = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    edges = sorted({tuple(sorted(e)) for q in quads for e in zip(q, q[1:] + q[:1], strict=True)})
+    nrm = corners / math.sqrt(3.0)
+    uv = (corners[:, :2] + 1) / 2
+    return MeshData(pos, tris, nrm, uv, colors=colours, edges=edges, name=f"course_color_cube({dia:g})")
 
 
 def rgb_triangle() -> MeshData:
@@ -298,7 +356,8 @@ _SIZE_PARAMS = ("step", "slices", "stacks", "sides", "rings", "divisions")
 
 # name -> (builder, {param: (default, validator)})
 PRIMITIVES = {
-    "course_sphere": (course_sphere, {"radius": (0.75, _pos("radius")), "step": (10.0, _step)}),
+    "course_sphere": (course_sphere, {"radius": (0.75, _pos("radius")), "step": (10.0, _step),
+                                      "closed": (1, _count("closed", 0, 1))}),
     "sphere": (sphere, {"radius": (1.0, _pos("radius")), "slices": (16, _count("slices", 3)),
                         "stacks": (16, _count("stacks", 2))}),
     "cube": (cube, {"size": (1.0, _pos("size"))}),
@@ -310,6 +369,7 @@ PRIMITIVES = {
                       "sides": (16, _count("sides", 3)), "rings": (32, _count("rings", 3))}),
     "icosahedron": (icosahedron, {"radius": (1.0, _pos("radius"))}),
     "color_cube": (color_cube, {"size": (1.0, _pos("size"))}),
+    "course_color_cube": (course_color_cube, {"dia": (0.5, _pos("dia"))}),
     "rgb_triangle": (rgb_triangle, {}),
     "plane": (plane, {"width": (10.0, _pos("width")), "depth": (10.0, _pos("depth")),
                       "divisions": (10, _count("divisions", 1))}),
@@ -320,7 +380,7 @@ def _vertex_count(name: str, p: dict) -> int:
     """Vertices the builder of ``name`` makes for the validated parameters ``p``."""
     if name == "course_sphere":
         thetas = len(np.arange(-180.0, 180.0 + 1e-9, p["step"]))
-        return (len(np.arange(-80.0, 80.0, p["step"])) + 1) * thetas + 2 * (thetas + 1)
+        return (len(np.arange(-80.0, 80.0, p["step"])) + 1) * thetas + 2 * (thetas + 1) * p["closed"]
     if name == "sphere":
         return (p["slices"] + 1) * (p["stacks"] + 1)
     if name == "cone":

@@ -5,6 +5,7 @@ from .fields import Field, fields_of
 from .fileio import FileWriteError
 from .geometry import Geometry
 from .node import Group, Node, Switch
+from .redisplay import Redisplay
 from .scene import Scene, SceneEvent, TransformBatch
 from .serialize import SceneFormatError, dumps, load_scene, loads, save_scene
 from .state import MATERIAL_PRESETS, STATE_DEFAULTS, STATE_FIELDS, Light, Material, RenderState
@@ -17,4 +18,5 @@ __all__ = [
     "TransformBatch", "SceneFormatError", "FileWriteError", "dumps", "load_scene", "loads", "save_scene",
     "MATERIAL_PRESETS", "STATE_DEFAULTS", "STATE_FIELDS", "Light", "Material", "RenderState",
     "Camera", "Transform", "Texture", "StackVisitor", "Visitor", "traverse",
+    "Redisplay",
 ]

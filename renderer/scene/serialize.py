@@ -57,6 +57,7 @@ from .linking import is_id as _is_id
 from .linking import link as _link
 from .node import Group, Node, Switch, new_id
 from .pool import POOL
+from .redisplay import Redisplay
 from .scene import Scene
 from .state import STATE_FIELDS, Light, Material, RenderState
 from .texfile import (
@@ -78,6 +79,7 @@ VERSION = 2
 KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light, Camera, RenderState,
                              Texture)}
 KINDS[CSG.file_kind] = CSG  # (a CSG node is drawn as a geometry; its file says "csg": see csg)
+KINDS[Redisplay.kind] = Redisplay  # the course's theta += 1 per redisplay (see redisplay)
 
 
 class SceneFormatError(ValueError):

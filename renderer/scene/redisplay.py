@@ -1,0 +1,105 @@
+"""``Redisplay``: the course's animated ``glRotatef(theta, ...)``, counted in redisplays.
+
+The course's programs animate by redrawing as fast as they can: ``drawGLScene(theta)`` then
+``theta += 1.0f`` in the message loop (section 1.3.2).  A ``Redisplay`` node is that loop as a
+transform: ``Scene.update(dt)`` advances its clock, which turns into a whole number of
+``redisplays`` at ``rate`` redisplays per second, and its matrix is a function of that count
+only, so the same count (or the same total time) always gives the same matrix.
+
+With ``reset`` on (the course's listings: ``glLoadIdentity()`` at the top of every redisplay)
+the matrix after ``k`` redisplays is ``R(theta0 + k * step, axis)``.  With ``reset`` off the
+modelview is never reset, so what a redisplay leaves on the matrix stack carries into the next
+one: Example 1e's calls ``glRotatef(theta); glTranslatef(1, 0, 0); glTranslatef(-2, 0, 0)`` leave
+``R(theta) T(-1, 0, 0)`` (``carry`` is that translation), and the picture of redisplay ``k`` is
+drawn at ``C_k R(theta_k)`` with ``C_0 = I`` and ``C_(j+1) = C_j R(theta_j) T(carry)``: the
+spheres drift away one carried translation per redisplay.  (With push/pop, Example 1f, nothing
+is left on the stack, and resetting or not makes no difference.)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import math as fm
+from .fields import Field, boolean, integer, number, vec
+from .transform import _Posed
+
+__all__ = ["Redisplay", "MAX_REDISPLAYS"]
+
+MAX_REDISPLAYS = 100_000  # about 28 minutes at 60 redisplays a second
+_OWN = ("rate", "redisplays", "theta0", "step", "axis", "reset", "carry")
+
+
+class Redisplay(_Posed):
+    """A transform whose matrix is the course's ``glRotatef(theta, axis)`` after ``redisplays``
+    redraws (and, with ``reset`` off, everything earlier redraws left on the modelview)."""
+
+    kind = "redisplay"
+    rate = Field(60.0, number(0.0, 1000.0, lo_open=True), "redisplays per second of the play clock")
+    redisplays = Field(0, integer(0, MAX_REDISPLAYS), "redisplays drawn so far (theta's frame count)")
+    theta0 = Field(30.0, number(-1e6, 1e6), "theta at the first redisplay, degrees")
+    step = Field(1.0, number(-360.0, 360.0), "theta += step at every redisplay (the course: 1.0f)")
+    axis = Field((1.0, 1.0, 0.0), vec(3), "glRotatef(theta, x, y, z): the axis")
+    reset = Field(True, boolean, "glLoadIdentity() at every redisplay; off: the modelview carries over")
+    carry = Field((-1.0, 0.0, 0.0), vec(3),
+                  "the translation one redisplay leaves on the stack (1e: +1 then -2)")
+
+    def __init__(self, name: str | None = None, **kw):
+        self._cached = None  # (key, k, C_k): the carried matrix, extended one redisplay at a time
+        super().__init__(name, **kw)
+        self._clock = self.redisplays / self.rate
+        self._place_from_fields()
+
+    # the clock ------------------------------------------------------------------------------
+    def update(self, dt: float) -> None:
+        """Advance the clock by ``dt`` seconds (negative or non-finite ``dt`` is ignored)."""
+        if not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
+            return
+        self._clock = getattr(self, "_clock", 0.0) + float(dt)
+        k = min(MAX_REDISPLAYS, int(math.floor(self._clock * self.rate + 1e-9)))
+        if k != self.redisplays:
+            clock = self._clock
+            self.redisplays = k
+            self._clock = clock  # (setting the field re-derives the clock: keep the fraction)
+
+    def theta(self, k: int | None = None) -> float:
+        """theta (degrees) at redisplay ``k`` (default: the current one)."""
+        return self.theta0 + (self.redisplays if k is None else k) * self.step
+
+    # the matrix -----------------------------------------------------------------------------
+    def matrix_at(self, k: int) -> np.ndarray:
+        """The matrix after ``k`` redisplays."""
+        rot = fm.rotate(self.theta(k), *self.axis)
+        if self.reset:
+            return rot
+        return self._carried(k) @ rot
+
+    def _carried(self, k: int) -> np.ndarray:
+        key = (self.theta0, self.step, self.axis, self.carry)
+        c = self._cached if getattr(self, "_cached", None) and self._cached[0] == key else None
+        if c is None or c[1] > k:
+            j, m = 0, np.eye(4)
+        else:
+            j, m = c[1], c[2]
+        t = fm.translate(*self.carry)
+        while j < k:
+            m = m @ (fm.rotate(self.theta(j), *self.axis) @ t)
+            j += 1
+        self._cached = (key, k, m)
+        return m
+
+    def _check_consistency(self) -> None:
+        if not any(self.__dict__.get("_f_axis", (1.0, 1.0, 0.0))):
+            raise ValueError(f"Redisplay '{self.name}': axis (0, 0, 0) has no direction")
+
+    def _place_from_fields(self) -> None:
+        self._check_consistency()
+        self._clock = self.redisplays / self.rate
+        self._write(self.matrix_at(self.redisplays))
+
+    def _changed(self, what: str) -> None:
+        if what in _OWN:
+            self._place_from_fields()
+        super()._changed(what)
