@@ -7,6 +7,9 @@
     frustum examples                           list the built-in course examples
     frustum export-mesh SCENE --node NAME -o OUT.stl|obj|ply [--world]
                                                write a geometry's mesh (a CSG node's result)
+    frustum course 2|3|3a|4                    what the course's console program prints (cli_course)
+    frustum traverse SCENE [--order dfs-pre|dfs-post|bfs|all]
+                                               a scene's nodes in traversal order (Example 4)
 
 ``SCENE`` is a scene file (``.json``), a mesh file trimesh reads (``.obj``, ``.stl``, ...), or a
 built-in example as ``example:KEY`` (or just ``KEY``).  Rendering needs no display: it uses a
@@ -373,13 +376,18 @@ def main(argv=None) -> int:
         return _cmd_render(argv[1:])
     if argv and argv[0] == "examples":
         return _cmd_examples(argv[1:])
+    if argv and argv[0] in ("course", "traverse"):  # the course's console programs (cli_course)
+        from app import cli_course
+
+        return (cli_course.cmd_course if argv[0] == "course" else cli_course.cmd_traverse)(argv[1:])
     if argv and argv[0] in ("-V", "--version"):
         from renderer import __version__
 
         print(f"frustum {__version__}")
         return 0
     p = _Parser(prog="frustum", description="Explore and edit 3-D scenes.",
-                                epilog="subcommands: render, examples, export-mesh (frustum render --help)")
+                                epilog="subcommands: render, examples, export-mesh, course, traverse "
+                                       "(frustum render --help)")
     p.add_argument("scene", nargs="?", help="scene file, mesh file or example:KEY to open")
     p.add_argument("--quit-after", type=float, metavar="SECONDS",
                    help="close the window this long after its first frame (smoke tests); prints timings")
@@ -403,8 +411,8 @@ def _gui_problem(spec) -> str | None:
 
         key = spec[len("example:"):] if spec.startswith("example:") else spec
         if not os.path.lexists(spec) and key not in EXAMPLES:
-            return (f"unknown command or file {spec!r} (commands: render, examples, export-mesh; or a scene "
-                    "file, mesh file or example:KEY)")
+            return (f"unknown command or file {spec!r} (commands: render, examples, export-mesh, "
+                    "course, traverse; or a scene file, mesh file or example:KEY)")
     if sys.platform.startswith("linux") and not os.environ.get("QT_QPA_PLATFORM") and not (
             os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         return ("no display (DISPLAY and WAYLAND_DISPLAY are not set); "
