@@ -289,6 +289,9 @@ def build_menus(win) -> dict:
     a["shortcuts"] = _act(win, m, "&Keyboard and mouse", win.show_shortcuts, "Ctrl+F1")
     a["about_examples"] = _act(win, m, "About the &examples", win.show_examples_help,
                                tip="each example and the course section (and figure) it comes from")
+    a["course_programs"] = _act(win, m, "Course &programs", win.show_course_programs,
+                                tip="what the course's Examples 2, 3, 3a and 4 print, and the "
+                                    "open scene's traversal (depth first, breadth first)")
     a["about"] = _act(win, m, "&About Frustum", win.show_about)
     ctx = [win.add_menu, None, a["rename"], a["duplicate"], a["instance"], a["unique"], None, a["delete"]]
     win.tree.context_actions = ctx

@@ -15,6 +15,7 @@ from renderer import math as fm
 from renderer.scene import Geometry, Transform
 from renderer.view import drawn_bounds
 from widgets.bsp_panel import BSPPanel
+from widgets.course_panel import CoursePanel
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
@@ -96,6 +97,16 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.docks[1].raise_()
         self.doc.scene_replaced.connect(self.spatial.clear)
         # -- end of the Spatial dock
+        # -- the Course programs dock (issue 11, item 5): Examples 2, 3, 3a, 4 and the scene's
+        # traversal; a tab beside the Inspector, hidden until Help > Course programs
+        self.course_panel = CoursePanel()
+        self.course_dock = self._dock("Course programs", self.course_panel, Qt.RightDockWidgetArea)
+        self.docks.append(self.course_dock)
+        self.tabifyDockWidget(self.docks[1], self.course_dock)
+        self.course_dock.hide()
+        self.docks[1].raise_()
+        self.course_panel.follow(self.doc)
+        # -- end of the Course programs dock
         self.ctm = CtmDialog(self.viewport, self.selection, self)
 
         self.setStatusBar(StatusBar(self))  # a long message elides, its tooltip has all of it
@@ -426,6 +437,14 @@ class MainWindow(FileOpsMixin, QMainWindow):
             BINDINGS, self.shortcut_list, self, tree_bindings=TREE_BINDINGS
         )
         self.shortcuts_dialog.exec()
+
+    def show_course_programs(self, key: str | None = None) -> None:
+        """Help > Course programs: the dock, raised (on program ``key`` if given)."""
+        self.course_panel.set_scene(self.doc.scene)
+        if key is not None:
+            self.course_panel.show_program(key)
+        self.course_dock.show()
+        self.course_dock.raise_()
 
     def show_examples_help(self) -> None:
         """Help > About the examples: non-modal, so the course text can be read beside it."""

@@ -26,6 +26,7 @@ from renderer.scene.texwatch import ImageWatch
 from renderer.spatial import pick, ray_from_pixel
 from renderer.view import drawn_bounds, mip_level_count
 
+from .course_events import CourseEventsOverlay
 from .debug_legend import TextureDebugLegend
 from .image_drop import accept_copy, dropped_file, extra_files_note, set_image_of
 from .pane_titles import PaneTitles
@@ -134,6 +135,7 @@ class Viewport(QOpenGLWidget):
         self.hint = self._first_run_hint()
         self.legend = TextureDebugLegend(self)  # View > Texture debug's colours explained
         self.pane_titles = PaneTitles(self)  # the compare view's method names
+        self.course_events = CourseEventsOverlay(self)  # Example 1g's event table (and keys)
         self._levels_at = (None, 0)  # (scene versions, mip_level_count then)
         self.editor = None  # the SceneEditor image drops go to (the app sets it)
         self.setAcceptDrops(True)
@@ -177,6 +179,7 @@ class Viewport(QOpenGLWidget):
             self.legend.place()
         if self.comparing:
             self.pane_titles.place()
+        self.course_events.place()
         if self.hint is not None:
             self.hint.setFixedWidth(self._hint_width())
             self.hint.adjustSize()
@@ -194,6 +197,7 @@ class Viewport(QOpenGLWidget):
             self._unsub()
         self.scene = scene
         self._unsub = scene.subscribe(lambda ev: self._scene_event(ev)) if scene else None
+        self.course_events.set_events(getattr(scene, "course_events", None))
         self.reset_view()
 
     def _drawn_levels(self) -> int:
@@ -560,7 +564,8 @@ class Viewport(QOpenGLWidget):
         shift = bool(e.modifiers() & Qt.ShiftModifier)
         if self.fly and self._press == Qt.LeftButton:
             self.camera.fly_look(d.x(), d.y())
-        elif self._press == Qt.MiddleButton or (self._press == Qt.LeftButton and shift):
+        elif self._press == Qt.MiddleButton or (self._press == Qt.LeftButton and (
+                shift or self.course_events.pan_on_left)):
             self._take_camera()
             self.camera.pan(d.x(), d.y(), self.height())
         elif self._press == Qt.LeftButton:
@@ -592,7 +597,7 @@ class Viewport(QOpenGLWidget):
 
     def keyPressEvent(self, e) -> None:
         self.dismiss_hint()
-        key, mods = e.key(), e.modifiers()
+        key, mods = self.course_events.key_for(e.key()), e.modifiers()
         if self.fly:
             if key == Qt.Key_Escape:
                 self.set_fly(False)
