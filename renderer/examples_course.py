@@ -81,8 +81,8 @@ def example_1c_open() -> Scene:
     root = Group("Root")
     s = _scene(root, lighting=False, polygon_mode="line")
     _identity_camera(root, s)
-    _spun(root).add_child(Geometry("course_sphere", "drawGLSphere(0.75, 10), ends open",
-                                   params={"radius": 0.75, "step": 10.0, "closed": 0}, color=RED))
+    _spun(root).add_child(Geometry("course_sphere_open", "drawGLSphere(0.75, 10), ends open",
+                                   params={"radius": 0.75, "step": 10.0}, color=RED))
     return s
 
 

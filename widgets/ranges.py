@@ -76,7 +76,7 @@ FIELD_RANGES: dict[str, UiRange] = {
 }
 
 PARAM_RANGES: dict[str, UiRange] = {
-    **{k: _SIZE for k in ("radius", "size", "base", "height", "inner", "outer")},
+    **{k: _SIZE for k in ("radius", "size", "base", "height", "inner", "outer", "dia")},
     "width": UiRange(1e-4, 1e4, 3, None, (0.5, 200.0), log=True),
     "depth": UiRange(1e-4, 1e4, 3, None, (0.5, 200.0), log=True),
     "step": UiRange(0.5, 80.0, 2, None, (0.5, 80.0), log=True),

@@ -1,10 +1,11 @@
 """The course's primitives and the GLUT solids, as ``MeshData`` with normals and texture coords.
 
 ``course_sphere`` is the hand-built sphere of Example 1c: latitude quad strips from -80 to +80
-degrees with ``step`` degrees per polygon, closed by a triangle fan at each pole (``closed=0``
-leaves the ends open, figure 1.9b); its ``edges`` are the quad and fan outlines, so wireframe
-shows what ``glPolygonMode(GL_LINE)`` showed.  Examples 5 and 6's ``Primitive::drawSphere`` is
-the same sphere with ``step = 360 / divisions`` and ``radius = size / 2``.
+degrees with ``step`` degrees per polygon, closed by a triangle fan at each pole
+(``course_sphere_open`` leaves the ends open, figure 1.9b); its ``edges`` are the quad and fan
+outlines, so wireframe shows what ``glPolygonMode(GL_LINE)`` showed.  Examples 5 and 6's
+``Primitive::drawSphere`` is the same sphere with ``step = 360 / divisions`` and
+``radius = size / 2``.
 
 ``color_cube`` and ``course_color_cube`` colour each corner as the course's appendix (4.2.1)
 does: red where z > 0, green where x > 0, blue where y > 0 (corner 0, (-dia, dia, dia), is
@@ -30,9 +31,9 @@ import numpy as np
 from .limits import MAX_PRIMITIVE_VERTICES
 from .mesh import MeshData
 
-__all__ = ["PRIMITIVES", "build", "course_sphere", "sphere", "cube", "cone", "cylinder", "torus",
-           "icosahedron", "color_cube", "course_color_cube", "COURSE_CUBE_CORNERS", "rgb_triangle",
-           "plane"]
+__all__ = ["PRIMITIVES", "build", "course_sphere", "course_sphere_open", "sphere", "cube", "cone",
+           "cylinder", "torus", "icosahedron", "color_cube", "course_color_cube", "COURSE_CUBE_CORNERS",
+           "rgb_triangle", "plane"]
 
 
 def _quad_grid(pos, nrm, uv, rows: int, cols: int):
@@ -58,7 +59,7 @@ def course_sphere(radius: float = 0.75, step: float = 10.0, closed: int = 1) -> 
         ``phi < 80`` and ``theta`` from -180 while ``theta <= 180``, ``step`` at a time.
     closed : int
         1 closes the ends with the two triangle fans at +-80 degrees; 0 leaves them open, as
-        the course's first listing does (figure 1.9b).
+        the course's first listing does (figure 1.9b, the ``course_sphere_open`` primitive).
     """
     c = math.pi / 180.0
     phis = np.arange(-80.0, 80.0, step)
@@ -102,6 +103,11 @@ def course_sphere(radius: float = 0.75, step: float = 10.0, closed: int = 1) -> 
     tris = np.vstack([tris, fan_tris])
     edges = np.vstack([edges, fan_edges])
     return MeshData(pos, tris, nrm, uvs, edges=edges, name=f"course_sphere(r={radius:g}, step={step:g})")
+
+
+def course_sphere_open(radius: float = 0.75, step: float = 10.0) -> MeshData:
+    """``drawGLSphere(radius, step)``'s quad strips alone, the ends not closed (figure 1.9b)."""
+    return course_sphere(radius, step, closed=0)
 
 
 def sphere(radius: float = 1.0, slices: int = 16, stacks: int = 16) -> MeshData:
@@ -356,8 +362,8 @@ _SIZE_PARAMS = ("step", "slices", "stacks", "sides", "rings", "divisions")
 
 # name -> (builder, {param: (default, validator)})
 PRIMITIVES = {
-    "course_sphere": (course_sphere, {"radius": (0.75, _pos("radius")), "step": (10.0, _step),
-                                      "closed": (1, _count("closed", 0, 1))}),
+    "course_sphere": (course_sphere, {"radius": (0.75, _pos("radius")), "step": (10.0, _step)}),
+    "course_sphere_open": (course_sphere_open, {"radius": (0.75, _pos("radius")), "step": (10.0, _step)}),
     "sphere": (sphere, {"radius": (1.0, _pos("radius")), "slices": (16, _count("slices", 3)),
                         "stacks": (16, _count("stacks", 2))}),
     "cube": (cube, {"size": (1.0, _pos("size"))}),
@@ -378,9 +384,10 @@ PRIMITIVES = {
 
 def _vertex_count(name: str, p: dict) -> int:
     """Vertices the builder of ``name`` makes for the validated parameters ``p``."""
-    if name == "course_sphere":
+    if name in ("course_sphere", "course_sphere_open"):
         thetas = len(np.arange(-180.0, 180.0 + 1e-9, p["step"]))
-        return (len(np.arange(-80.0, 80.0, p["step"])) + 1) * thetas + 2 * (thetas + 1) * p["closed"]
+        fans = 2 * (thetas + 1) if name == "course_sphere" else 0
+        return (len(np.arange(-80.0, 80.0, p["step"])) + 1) * thetas + fans
     if name == "sphere":
         return (p["slices"] + 1) * (p["stacks"] + 1)
     if name == "cone":

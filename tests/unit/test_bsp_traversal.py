@@ -289,10 +289,11 @@ def test_a_scene_of_interpenetrating_cubes(strategy):
         dirs = rays_at(tree.polygons, eye, 80, rng)
         assert order_violations(tree.polygons, order, eye, dirs) == []
     # fragments keep their mesh's attributes, interpolated: a colour cube's colour is its
-    # object position + 0.5 at every fragment corner, split or not
+    # object position (z, x, y: the course's R = z, G = x, B = y) + 0.5 at every fragment
+    # corner, split or not
     frag = tree.polygons
     corner_owner = np.repeat(frag.owner, np.diff(frag.offsets))
     cc = np.array([scene.cache.nodes[o].primitive == "color_cube" for o in corner_owner])
     colour, obj = frag.attributes[frag.indices, 5:8], frag.attributes[frag.indices, 9:12]
     assert cc.any()
-    np.testing.assert_allclose(colour[cc], obj[cc] + 0.5, atol=1e-9)
+    np.testing.assert_allclose(colour[cc], obj[cc][:, [2, 0, 1]] + 0.5, atol=1e-9)

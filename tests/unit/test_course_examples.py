@@ -216,7 +216,7 @@ def test_examples_5_and_6_use_the_courses_draw_sphere(divisions):
         g = next(n for n in build_example(key).nodes
                  if n.kind == "geometry" and n.name.endswith(f", {divisions})"))
         assert g.primitive == "course_sphere"
-        assert g.params["step"] == 360.0 / divisions and g.params["closed"] == 1
+        assert g.params["step"] == 360.0 / divisions
         phis, thetas = _course_loops(360.0 / divisions)
         strips = len(phis) * (len(thetas) - 1) * 2  # a quad strip of 2 (len(thetas)) vertices
         assert g.mesh.triangle_count == strips + 2 * (len(thetas) - 1)
@@ -224,12 +224,14 @@ def test_examples_5_and_6_use_the_courses_draw_sphere(divisions):
 
 def test_open_sphere_is_the_quad_strips_alone():
     phis, thetas = _course_loops(10.0)
-    m = build("course_sphere", radius=0.75, step=10, closed=0)
+    m = build("course_sphere_open", radius=0.75, step=10)
     assert m.vertex_count == (len(phis) + 1) * len(thetas)
     assert m.triangle_count == len(phis) * (len(thetas) - 1) * 2 == 1152
     assert np.isclose(np.abs(m.positions[:, 2]).max(), 0.75 * math.sin(math.radians(80)))
     g = build_example("1c-open").nodes
-    assert any(n.kind == "geometry" and n.params.get("closed") == 0 for n in g)
+    assert any(n.kind == "geometry" and n.primitive == "course_sphere_open" for n in g)
+    closed = build("course_sphere", radius=0.75, step=10)
+    assert closed.triangle_count == m.triangle_count + 2 * 36  # the two fans
 
 
 def test_1b_is_gluts_wire_sphere():

@@ -39,7 +39,7 @@ RENDERER_LAYERS = (
     # debug legend drawn into a CLI image), which need no GL
     (("gl", "offscreen"), ("view", "camera", "overlay", "examples", "examples_texture", "examples_csg",
                              "examples_hsr", "examples_blend", "bsp_overlay", "volume_overlay",
-                             "legend")),
+                             "legend", "examples_course", "course_programs", "traversal_print")),
 )
 
 # (importing module prefix, imported module prefix): why it is allowed

@@ -58,10 +58,11 @@ def test_uvs_and_colours_are_the_meshes_and_interpolate_affinely():
     mesh = g.mesh
     corner = np.repeat(np.arange(soup.polygon_count), np.diff(soup.offsets))
     col = soup.attributes[:, 5:9]
-    # the colour cube's colour is pos + 0.5: exactly affine in the world position here
+    # the colour cube's colour is (z, x, y) + 0.5 (the course's R = z, G = x, B = y): exactly
+    # affine in the world position here
     pts = soup.positions[soup.indices]
     sel = own[corner]
-    np.testing.assert_allclose(col[soup.indices][sel][:, :3], pts[sel] + 0.5, atol=1e-6)
+    np.testing.assert_allclose(col[soup.indices][sel][:, :3], pts[sel][:, [2, 0, 1]] + 0.5, atol=1e-6)
     np.testing.assert_allclose(col[soup.indices][~sel], np.tile([0.2, 0.4, 0.6, 1.0],
                                                                 ((~sel).sum(), 1)))
     uv = soup.attributes[:, 3:5]
