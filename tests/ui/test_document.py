@@ -24,7 +24,7 @@ def test_every_edit_is_one_undo_step_and_undo_restores_exactly(doc):
     green = _find(doc, "Primitive(SPHERE, 1.0")
     doc.set_components(t1, {"translation": (3, 1, 0)})
     doc.set_fields(green, {"name": "Green ball"})
-    doc.set_params(green, {"slices": 12})
+    doc.set_params(green, {"step": 12.0})
     doc.set_matrix(_find(doc, "makeTranslate(-2"), fm.rotate(30, 0, 1, 0))
     doc.add_node(doc.scene.root, Group("New group"))
     doc.set_settings({"clear_color": (0, 0, 0, 1)})

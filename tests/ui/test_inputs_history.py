@@ -218,14 +218,14 @@ def test_the_visible_check_box_records_hide_and_show(qtbot, win):
 
 def test_ctrl_z_after_clearing_a_field_puts_the_value_back(qtbot, win):
     sphere = _node(win, "Primitive(SPHERE, 1.0")
-    win.doc.set_params(sphere, {"slices": 20})  # an earlier, unrelated step
-    spin = _show(qtbot, win, sphere).params["slices"].spin
+    win.doc.set_params(sphere, {"step": 20.0})  # an earlier, unrelated step
+    spin = _show(qtbot, win, sphere).params["step"].spin
     _focus(qtbot, win, spin)
     _type(qtbot, spin, "")
     qtbot.keyClick(spin.lineEdit(), Qt.Key_Backspace)
     assert spin.lineEdit().text() == ""
     qtbot.keyClick(spin, Qt.Key_Z, Qt.ControlModifier)
     assert spin.lineEdit().text() == "20" and win.doc.undo_stack.index() == 1
-    qtbot.mouseClick(win.inspector.panel.params["stacks"].spin.lineEdit(), Qt.LeftButton)
+    qtbot.mouseClick(win.inspector.panel.params["radius"].spin.lineEdit(), Qt.LeftButton)
     qtbot.wait(20)
-    assert sphere.params["slices"] == 20 and win.doc.undo_stack.count() == 1
+    assert sphere.params["step"] == 20 and win.doc.undo_stack.count() == 1

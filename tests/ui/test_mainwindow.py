@@ -169,7 +169,7 @@ def test_undo_redo_restores_exactly(qtbot, win, tmp_path):
     blue = _node(win, "Primitive(SPHERE, 2.5, 20)")
     _select_in_tree(qtbot, win, blue)
     win.add_primitive("torus")
-    win.doc.set_params(blue, {"slices": 8})
+    win.doc.set_params(blue, {"step": 45.0})
     win.duplicate_selected()
     win.delete_selected()
     win.doc.save(tmp_path / "end.json")

@@ -149,7 +149,7 @@ def test_typing_a_number_then_return_then_a_click_is_one_step(qtbot, win):
     spin.lineEdit().selectAll()
     qtbot.keyClicks(spin.lineEdit(), "2")
     qtbot.keyClick(spin, Qt.Key_Return)
-    qtbot.mouseClick(win.inspector.panel.params["slices"].spin.lineEdit(), Qt.LeftButton)
+    qtbot.mouseClick(win.inspector.panel.params["step"].spin.lineEdit(), Qt.LeftButton)
     qtbot.wait(20)
     assert sphere.params["radius"] == pytest.approx(2.0)
     assert win.doc.undo_stack.count() == 1
