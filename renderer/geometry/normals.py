@@ -42,10 +42,11 @@ __all__ = ["METHODS", "face_normals", "weld", "corner_normals", "vertex_normals"
            "flip", "shown", "COURSE_PRIMITIVES"]
 
 METHODS = ("average", "area", "angle", "face")
-# the course's own curved shape, whose listings give no normals: its default is equation 1.80
+# the course's own curved shapes (its sphere, closed or with open ends), whose listings give no
+# normals: their default is equation 1.80
 # (the colour cube is drawn unlit, its corners coloured; the Red Book icosahedron keeps the
 # face normals its listing computes)
-COURSE_PRIMITIVES = ("course_sphere",)
+COURSE_PRIMITIVES = ("course_sphere", "course_sphere_open")
 _PAIR_CHUNK = 4_000_000  # corner pairs compared at once for a crease angle
 
 
