@@ -88,6 +88,8 @@ def projection_note(cam) -> str:
     """The GL calls that build ``cam``'s projection, one a line (the aspect named when it
     follows the viewport)."""
     calls = [c.text for c in cam.projection_calls(cam.aspect or 1.0)]
-    if cam.projection == "perspective" and cam.aspect is None:
-        calls[2] = calls[2].replace(", 1, ", ", w/h, ", 1) + "  (aspect follows the viewport)"
-    return "GL_PROJECTION_MATRIX is built by:\n" + ";\n".join(calls) + ";"
+    follows = cam.projection == "perspective" and cam.aspect is None
+    if follows:
+        calls[2] = calls[2].replace(", 1, ", ", w/h, ", 1)
+    text = "GL_PROJECTION_MATRIX is built by:\n" + ";\n".join(calls) + ";"
+    return text + ("\n(w/h: the aspect follows the viewport)" if follows else "")
