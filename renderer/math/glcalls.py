@@ -38,7 +38,7 @@ _VERBS = {
 _SUFFIXED = ("glTranslate", "glRotate", "glScale", "glMultMatrix", "glLoadMatrix")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # (arrays: compared by identity, never hashed by value)
 class Call:
     """One call: its canonical ``text``, ``op`` (``"mult"``, ``"load"`` or ``"mode"``) and the
     ``matrix`` it multiplies in or loads (read-only; the identity for a mode switch)."""
