@@ -3,7 +3,7 @@
     frustum [SCENE]                            open the app (optionally with a scene or mesh file)
     frustum render SCENE -o out.png [--size WxH] [--shading flat|gouraud|phong] [--wireframe]
                    [--samples 0..16] [--texture-debug off|levels|texel_ratio [--no-legend]]
-                   [--time SECONDS]
+                   [--time SECONDS] [--frames N --fps F -o out_%04d.png]
     frustum examples                           list the built-in course examples
     frustum export-mesh SCENE --node NAME -o OUT.stl|obj|ply [--world]
                                                write a geometry's mesh (a CSG node's result)
@@ -22,7 +22,11 @@ the mipmap level each pixel samples; ``texel_ratio``: texels per pixel), passed 
 display override ``texture_debug``; the image then carries a legend in its bottom-left corner
 (``renderer.legend``: the tint colour of each mip level 0 .. N, N the highest level of any
 texture drawn, or the texels-per-pixel ramp with its ratios) unless ``--no-legend``.
-``--time`` renders animated textures (scroll, spin) that many seconds in.
+``--time`` renders the scene that many seconds in: animated textures (scroll, spin) and
+animation nodes (``Spin``, ``Keyframes``: ``renderer.scene.animation``), posed by
+``Scene.seek``, so the same time always gives the same image.  ``--frames N --fps F`` writes
+N images from ``--time`` on, one every 1/F seconds, to ``-o``'s pattern (``out_%04d.png``,
+frames numbered from 0), with a progress bar on stderr (``app.sequence``).
 """
 
 from __future__ import annotations
@@ -190,6 +194,7 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
     from renderer.view import scene_camera_matrices
 
     w, h = size
+    scene.seek(time)  # animation nodes posed at ``time`` (a pure function of it)
     with off.OffscreenContext(w, h, samples=0) as ctx:
         if samples:
             from OpenGL import GL
@@ -244,7 +249,12 @@ def _cmd_render(argv) -> int:
     p.add_argument("--no-legend", action="store_true",
                    help="with --texture-debug: leave out the legend of the colours")
     p.add_argument("--time", type=_seconds, default=0.0,
-                   help="seconds into animated textures (scroll, spin); default 0")
+                   help="seconds into the animation (spins, keyframes, texture scroll and spin); "
+                        "default 0")
+    p.add_argument("--frames", type=_frames, default=None, metavar="N",
+                   help="write N frames from --time on; -o is then a pattern such as out_%%04d.png")
+    p.add_argument("--fps", type=_fps, default=None, metavar="F",
+                   help="with --frames: frames per second of animation time (default 30)")
     p.add_argument("--hidden-surface", choices=HIDDEN_SURFACE, default="zbuffer",
                    help="z-buffer (default), the painter's algorithm by depth sort or in BSP order "
                         "(depth test off), or the three side by side (course 2.6, figure 2.12)")
@@ -257,6 +267,12 @@ def _cmd_render(argv) -> int:
 
     try:  # numpy's overflow warnings (a scene out near 1e308) are not the user's: stderr stays one line
         with np.errstate(all="ignore"):
+            if args.frames is not None:  # (the pattern, before the slow scene load)
+                from .sequence import check_pattern
+
+                check_pattern(args.output)
+            elif args.fps is not None:
+                raise ValueError("--fps is the frame rate of --frames N; give --frames too")
             out = check_output(args.output)  # before the (slow) scene load and render
             warnings: list[str] = []
             scene = load_any(args.scene, warnings)
@@ -266,6 +282,8 @@ def _cmd_render(argv) -> int:
                 scene.settings.shading = args.shading
             if args.wireframe:
                 scene.settings.polygon_mode = "line"
+            if args.frames is not None:  # -- an image sequence (app.sequence)
+                return _render_frames(args, scene)
             stats = render_to_file(scene, out, args.size, args.samples,
                                    render_overrides(args.texture_debug, args.hidden_surface,
                                                     args.depth_view), args.time,
@@ -278,6 +296,45 @@ def _cmd_render(argv) -> int:
         print(f"frustum: warning: {_one_line(w)}", file=sys.stderr)
     print(f"wrote {out} ({args.size[0]}x{args.size[1]}, {stats.draw_calls} draw calls, "
           f"{stats.triangles:,} triangles)")
+    return 0
+
+
+def _frames(text: str) -> int:
+    from .sequence import MAX_FRAMES
+
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--frames {text!r:.40} must be a whole number") from None
+    if not 1 <= n <= MAX_FRAMES:
+        raise argparse.ArgumentTypeError(f"--frames {n} must be from 1 to {MAX_FRAMES:,}")
+    return n
+
+
+def _fps(text: str) -> float:
+    from .sequence import MAX_FPS
+
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--fps {text!r:.40} must be a number") from None
+    if not (math.isfinite(v) and 0 < v <= MAX_FPS):
+        raise argparse.ArgumentTypeError(f"--fps {text!r:.40} must be above 0 and at most {MAX_FPS:g}")
+    return v
+
+
+def _render_frames(args, scene) -> int:
+    """``--frames N --fps F``: the image sequence (errors raise, as for one image)."""
+    from .sequence import render_sequence
+
+    paths, stats = render_sequence(
+        scene, args.output, args.frames, args.fps or 30.0, args.size, args.samples,
+        render_overrides(args.texture_debug, args.hidden_surface, args.depth_view), args.time,
+        legend=not args.no_legend, compare=args.hidden_surface == "compare")
+    for w in stats.warnings:
+        print(f"frustum: warning: {_one_line(w)}", file=sys.stderr)
+    print(f"wrote {len(paths)} frames {paths[0]} .. {paths[-1]} ({args.size[0]}x{args.size[1]}, "
+          f"{args.fps or 30.0:g} frames a second from {args.time:g} s)")
     return 0
 
 

@@ -1,7 +1,8 @@
 """The course's example programs, rebuilt as Frustum scenes with the course's parameters.
 
 Each builder returns a ``Scene`` whose active camera reproduces the example's projection and
-``gluLookAt``; where the course animates an angle ``theta`` the example fixes it (``THETA``).
+``gluLookAt``; where the course animates an angle ``theta`` (1a, the colour cube, 1j) a ``Spin``
+node turns it from ``THETA`` at ``RATE`` degrees a second; other examples fix it at ``THETA``.
 ``EXAMPLES`` maps a short key to an ``Example``: it unpacks as ``(title, builder)`` and has the
 course ``section`` and ``figure`` it comes from (``where``); ``build_example("6")`` makes one.  The
 texture-mapping examples of section 3.2 (Example 7, figures 3.2 to 3.5) are built in
@@ -17,11 +18,12 @@ from . import examples_hsr as hsr
 from . import examples_texture as tx
 from . import math as fm
 from .examples_csg import example_csg
-from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Transform
+from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Spin, Transform
 
 __all__ = ["EXAMPLES", "Example", "build_example", "THETA"]
 
-THETA = 30.0  # the frozen value of the course's animated rotation angle
+THETA = 30.0  # the course's animated rotation angle at time 0 (and where static examples fix it)
+RATE = 60.0  # degrees per second: the course's theta += 1 a frame, at 60 frames a second
 GREEN, BLUE, RED = (0.0, 1.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0), (1.0, 0.0, 0.0, 1.0)
 
 
@@ -50,7 +52,7 @@ def example_1a() -> Scene:
     root = Group("Root")
     s = _scene(root, clear=(0.0, 0.0, 0.0, 0.5), lighting=False)
     _identity_camera(root, s)
-    t = root.add_child(Transform(fm.rotate(THETA, 1, 1, 0), name="glRotatef(theta, 1, 1, 0)"))
+    t = root.add_child(Spin("glRotatef(theta, 1, 1, 0)", axis=(1, 1, 0), rate=RATE, phase=THETA))
     t.add_child(Geometry("rgb_triangle", "RGB triangle"))
     return s
 
@@ -129,8 +131,24 @@ def example_1e() -> Scene:
 
 
 def example_1j() -> Scene:
-    """Example 1j: the three spheres lit by a point light at (-1, 1, 2) and ambient light 0.1."""
-    return _three_spheres(lit=True)
+    """Example 1j: the three spheres lit by a point light at (-1, 1, 2) and ambient light 0.1,
+    turning about (1, 1, 0) into the light's beam (figure 1.37)."""
+    s = _three_spheres(lit=True)
+    return _spinning(s, "glRotatef(theta, 1, 1, 0)", axis=(1, 1, 0))
+
+
+def _spinning(s: Scene, name: str, axis) -> Scene:
+    """``s`` with its Transform ``name`` (``glRotatef(THETA, ...)``) replaced by a Spin that
+    starts there and turns ``RATE`` degrees a second, over the same children."""
+    t = next(n for n in s.nodes if n.name == name)
+    parent = t.parents[0]
+    index = parent.remove_child(t)
+    spin = Spin(name, axis=axis, rate=RATE, phase=THETA)
+    for c in t.children:
+        t.remove_child(c)
+        spin.add_child(c)
+    parent.add_child(spin, index)
+    return s
 
 
 def example_1k() -> Scene:
@@ -151,7 +169,9 @@ def example_color_cube() -> Scene:
     root = Group("Root")
     s = _scene(root, lighting=False, cull="back")
     _camera(root, s, fovy=45, near=1, far=20, eye=(0, 0, 4))
-    t = root.add_child(Transform(rotation=(THETA, THETA * 1.5, 0), name="spin"))
+    # rotation (THETA, 1.5 THETA, 0) at time 0, both angles turning: R_y(1.5 theta) R_x(theta)
+    t = root.add_child(Spin("spin about y", axis=(0, 1, 0), rate=1.5 * RATE, phase=1.5 * THETA))
+    t = t.add_child(Spin("spin about x", axis=(1, 0, 0), rate=RATE, phase=THETA))
     t.add_child(Geometry("color_cube", "Colour cube", params={"size": 1.4}))
     return s
 

@@ -1,5 +1,6 @@
 """The scene graph of the course's chapter 2: nodes, state scoping, traversal, caches, files."""
 
+from .animation import Keyframes, Spin
 from .csg import CSG, CSGError
 from .fields import Field, fields_of
 from .fileio import FileWriteError
@@ -17,4 +18,5 @@ __all__ = [
     "TransformBatch", "SceneFormatError", "FileWriteError", "dumps", "load_scene", "loads", "save_scene",
     "MATERIAL_PRESETS", "STATE_DEFAULTS", "STATE_FIELDS", "Light", "Material", "RenderState",
     "Camera", "Transform", "Texture", "StackVisitor", "Visitor", "traverse",
+    "Spin", "Keyframes",
 ]

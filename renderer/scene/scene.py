@@ -64,6 +64,7 @@ class Scene:
         self._active_camera: Camera | None = None
         self._parked_camera: Camera | None = None  # the active camera a removal took away
         self.cache = WorldCache(self)
+        self.time = 0.0  # the animation clock, seconds (``update``, ``seek``; see ``animation``)
 
     # events ---------------------------------------------------------------------------------
     def subscribe(self, fn: Callable[[SceneEvent], None]) -> Callable[[], None]:
@@ -197,9 +198,19 @@ class Scene:
 
     # passes ---------------------------------------------------------------------------------
     def update(self, dt: float = 0.0) -> None:
-        """The course's ``updateScene``: ``node.update(dt)`` depth-first, once per node."""
-        for n in self.root.walk():
-            n.update(dt)
+        """The course's ``updateScene``: advance ``time`` by ``dt`` seconds and pose every
+        animated node there (``animation.advance``), then ``node.update(dt)`` depth-first,
+        once per node, for the nodes that override it."""
+        from .animation import advance
+
+        advance(self, dt)
+
+    def seek(self, t: float) -> None:
+        """Set the animation clock to ``t`` seconds: the scene is posed as at ``t``, whatever
+        time it was at before (``animation.seek``)."""
+        from .animation import seek
+
+        seek(self, t)
 
 
 class TransformBatch:

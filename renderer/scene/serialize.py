@@ -48,6 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .animation import Keyframes, Spin
 from .csg import CSG
 from .fields import fields_of, quote
 from .fileio import FileWriteError, atomic_write_text, read_bytes_bounded
@@ -78,6 +79,7 @@ VERSION = 2
 KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light, Camera, RenderState,
                              Texture)}
 KINDS[CSG.file_kind] = CSG  # (a CSG node is drawn as a geometry; its file says "csg": see csg)
+KINDS.update({c.kind: c for c in (Spin, Keyframes)})  # animation: fields only, posed at time 0
 
 
 class SceneFormatError(ValueError):

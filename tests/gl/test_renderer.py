@@ -12,7 +12,7 @@ from renderer.scene import Camera, Geometry, Group, Light, Material, RenderState
 
 def test_rgb_triangle_apex_is_red_and_colours_blend(draw):
     scene = build_example("1a")
-    scene.root.children[1].matrix = np.eye(4)  # no rotation: apex at (0, 1)
+    scene.root.children[1].phase = 0.0  # the Spin at time 0 with no rotation: apex at (0, 1)
     img = draw(scene)
     h = img.shape[0]
     apex = img[int(h * 0.06), h // 2]
@@ -36,7 +36,7 @@ def test_lit_sphere_is_brighter_towards_the_light(draw):
 
 def test_back_faces_vanish_with_culling(draw):
     scene = build_example("1a")  # the course's triangle winds clockwise: it shows its back
-    scene.root.children[1].matrix = np.eye(4)
+    scene.root.children[1].phase = 0.0  # (the Spin at time 0: no rotation)
     assert (draw(scene).sum(axis=2) > 0).mean() > 0.1
     scene.settings.cull = "back"
     assert (draw(scene).sum(axis=2) > 0).mean() == 0
