@@ -112,6 +112,11 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.viewport.frame_done.connect(self._stats)
 
         self.actions = build_menus(self)
+        # -- animation (issue 11): the clock, its toolbar, menu and Space (app.animation_ui)
+        from .animation_ui import install as install_animation
+
+        self.animation = install_animation(self)
+        # -- end of animation
         self.refresh_look_action()
         self._rebuild_recent_menu()
         self.doc.scene_replaced.connect(self._scene_replaced)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from PySide6.QtWidgets import QWidget
 
+from .animation import KeyframesPanel, SpinPanel
 from .base import Panel
 from .camera import CameraPanel
 from .geometry import GeometryPanel, MaterialPanel
@@ -33,5 +34,7 @@ def panel_for(node, editor, report, scene, view_state=None) -> QWidget:
         "camera": CameraPanel,
         "render_state": StatePanel,
         "texture": TexturePanel,
+        "spin": SpinPanel,  # (animation: renderer.scene.animation)
+        "keyframes": KeyframesPanel,
     }.get(node.kind, GenericPanel)
     return cls(node, editor, report, scene, view_state)

@@ -1,0 +1,123 @@
+"""The animation controls of the main window: a toolbar, an Animation menu and Space.
+
+``install(win)`` makes the window's ``AnimationClock`` (``app.clock``) and puts its controls in
+an "Animation" toolbar (rewind, step back, play/pause, step, speed, the time) and an Animation
+menu with the same actions and their shortcuts: Space plays and pauses, "." and "," step
+one frame forwards and backwards, Ctrl+Home rewinds to 0; Add > Animation > Spin / Keyframes
+add the animation nodes.  The clock follows the document's scene (paused, at the scene's time);
+the toolbar's time label follows the clock, and says how many animation nodes the scene has.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import QComboBox, QLabel, QStyle, QToolBar
+
+from renderer.scene import Keyframes, Spin
+from renderer.scene.animation import animated_nodes
+from renderer.scene.keys import Key
+
+from .clock import SPEEDS, AnimationClock
+
+__all__ = ["install", "AnimationControls"]
+
+
+class AnimationControls:
+    """The clock and its toolbar/menu actions (``win.animation``)."""
+
+    def __init__(self, win):
+        self.win = win
+        self.clock = AnimationClock(win)
+        self.toolbar = QToolBar("Animation", win)
+        self.toolbar.setObjectName("toolbar-animation")
+        win.addToolBar(Qt.TopToolBarArea, self.toolbar)
+        menu = self._menu(win)
+        self.actions = {}
+        self.toolbar.setToolButtonStyle(Qt.ToolButtonTextBesideIcon)
+        st = win.style()
+        self._icons = {True: st.standardIcon(QStyle.SP_MediaPause),
+                       False: st.standardIcon(QStyle.SP_MediaPlay)}
+        for key, text, slot, keys, tip, icon in (
+            ("rewind", "Rewind", self.clock.rewind, "Ctrl+Home", "back to time 0",
+             QStyle.SP_MediaSkipBackward),
+            ("back", "Step back", lambda: self.clock.step(-1), ",",
+             "pause and go back one frame (1/30 s times the speed)", QStyle.SP_MediaSeekBackward),
+            ("play", "Play", self.clock.toggle, "Space", "play or pause the animation",
+             QStyle.SP_MediaPlay),
+            ("step", "Step", lambda: self.clock.step(1), ".",
+             "pause and go forwards one frame (1/30 s times the speed)", QStyle.SP_MediaSeekForward),
+        ):
+            a = QAction(st.standardIcon(icon), text, win)
+            a.setShortcut(QKeySequence(keys))
+            a.setShortcutContext(Qt.WindowShortcut)
+            a.setToolTip(f"{text} ({QKeySequence(keys).toString()}): {tip}")
+            a.setStatusTip(tip)
+            a.triggered.connect(lambda _=False, f=slot: f())
+            self.toolbar.addAction(a)
+            menu.addAction(a)
+            win.shortcut_list.append((f"Animation: {text.lower()}", QKeySequence(keys).toString()))
+            self.actions[key] = a
+        self.speed = QComboBox()
+        self.speed.setToolTip("animation speed (1x: the scene's own rates, degrees per second)")
+        for s in SPEEDS:
+            self.speed.addItem(f"{s:g}x", s)
+        self.speed.setCurrentIndex(SPEEDS.index(1.0))
+        self.speed.currentIndexChanged.connect(lambda i: self.clock.set_speed(self.speed.itemData(i)))
+        self.toolbar.addWidget(self.speed)
+        self.time_label = QLabel()
+        widest = "t = 99999.99 s  (99 animated)"
+        self.time_label.setMinimumWidth(self.time_label.fontMetrics().horizontalAdvance(widest) + 8)
+        self.time_label.setToolTip("the animation clock (Scene.time); frustum render --time renders it")
+        self.toolbar.addWidget(self.time_label)
+        menu.addSeparator()
+        for s in SPEEDS:
+            menu.addAction(f"Speed {s:g}x", lambda s=s: self.speed.setCurrentIndex(SPEEDS.index(s)))
+        self.clock.time_changed.connect(self._show_time)
+        win.viewport.frame_done.connect(self._label)  # (a seek from elsewhere: a panel's "go to key")
+        self.clock.playing_changed.connect(self._show_playing)
+        add = getattr(win, "add_menu", None)
+        if add is not None:
+            sub = add.addMenu("A&nimation")
+            sub.addAction("Spin", lambda: win.add_node(Spin("Spin", axis=(0, 1, 0), rate=60.0)))
+            sub.addAction("Keyframes", lambda: win.add_node(Keyframes("Keyframes", keys=[Key(0.0)])))
+        win.doc.scene_replaced.connect(self._scene_replaced)
+        self._scene_replaced()
+
+    @staticmethod
+    def _menu(win):
+        mb = win.menuBar()
+        help_menu = next((a for a in mb.actions() if a.text().replace("&", "") == "Help"), None)
+        from PySide6.QtWidgets import QMenu
+
+        menu = QMenu("&Animation", win)
+        if help_menu is not None:
+            mb.insertMenu(help_menu, menu)
+        else:
+            mb.addMenu(menu)
+        return menu
+
+    def _scene_replaced(self) -> None:
+        scene = self.win.doc.scene
+        self.clock.set_scene(scene)
+        self._label()
+
+    def _show_time(self, _t: float) -> None:
+        self._label()
+        self.win.viewport.update()
+
+    def _label(self, *_a) -> None:
+        scene = self.clock.scene
+        n = len(animated_nodes(scene)) if scene is not None else 0
+        text = f"t = {self.clock.time:.2f} s" + (f"  ({n} animated)" if n else "  (nothing animated)")
+        if self.time_label.text() != text:
+            self.time_label.setText(text)
+
+    def _show_playing(self, playing: bool) -> None:
+        a = self.actions["play"]
+        a.setText("Pause" if playing else "Play")
+        a.setIcon(self._icons[playing])
+
+
+def install(win) -> AnimationControls:
+    return AnimationControls(win)
