@@ -1,6 +1,6 @@
 """``python -m bench``: every Frustum benchmark, printing numbers (no pass/fail)."""
 
-from . import blend, bsp, csg, edits, load, render, selection, spatial, transforms, volume_overlay
+from . import animation, blend, bsp, csg, edits, load, render, selection, spatial, transforms, volume_overlay
 
 transforms.main([])
 load.main([])
@@ -12,3 +12,4 @@ csg.main([])
 bsp.main([])
 blend.main([])
 volume_overlay.main([])
+animation.main([])
