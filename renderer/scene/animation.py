@@ -161,7 +161,8 @@ class Keyframes(_Animated):
         tr, q, sc = key_pose(self.keys, t, self.loop)
         rot = fm.euler_from_matrix(q.matrix(), "XYZ")
         clean = lambda a: tuple(float(round(x, 9)) + 0.0 for x in a)  # noqa: E731 (-0.0 -> 0.0)
-        interp = self.keys[0].interpolation if self.keys else "linear"
+        before = [k for k in self.keys if k.time <= t]  # (a new key keeps its segment's kind)
+        interp = (before[-1] if before else self.keys[0]).interpolation if self.keys else "linear"
         return Key(float(t), clean(tr), clean(rot), clean(sc), interp)
 
     def with_key(self, t: float, key: Key | None = None) -> tuple[Key, ...]:

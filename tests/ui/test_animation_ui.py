@@ -77,7 +77,7 @@ def test_keyframes_panel_adds_edits_and_removes_keys_as_undo_steps(win, qtbot):
     depth = win.doc.undo_stack.index()
     qtbot.mouseClick(panel.add_button, Qt.LeftButton)
     assert [x.time for x in k.keys] == [0.0, 1.0, 2.0] and panel.table.rowCount() == 3
-    assert np.allclose(k.keys[1].translation, (1, 0, 0))  # the pose there: halfway (smooth)
+    assert np.allclose(k.keys[1].translation, (1, 0, 0))  # the pose there: halfway (linear)
     assert panel.selected() == 1 and win.doc.undo_stack.index() == depth + 1
     qtbot.mouseClick(panel.add_button, Qt.LeftButton)  # a second key at the same time: refused
     assert "has a key at 1 s already" in win.statusBar().currentMessage()
