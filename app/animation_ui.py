@@ -4,7 +4,8 @@
 an "Animation" toolbar (rewind, step back, play/pause, step, speed, the time) and an Animation
 menu with the same actions and their shortcuts: Space plays and pauses, "." and "," step
 one frame forwards and backwards, Ctrl+Home rewinds to 0; Add > Animation > Spin / Keyframes
-add the animation nodes.  The clock follows the document's scene (paused, at the scene's time);
+add the animation nodes; Animation > Spin / Keyframe the selected node puts one above the
+selection.  The clock follows the document's scene (paused, at the scene's time);
 the toolbar's time label follows the clock, and says how many animation nodes the scene has.
 """
 
@@ -76,6 +77,14 @@ class AnimationControls:
         self.clock.time_changed.connect(self._show_time)
         win.viewport.frame_done.connect(self._label)  # (a seek from elsewhere: a panel's "go to key")
         self.clock.playing_changed.connect(self._show_playing)
+        menu.addSeparator()
+        self.actions["wrap_spin"] = menu.addAction(
+            "Spin the selected node", lambda: self.animate_selected("spin"))
+        self.actions["wrap_keys"] = menu.addAction(
+            "Keyframe the selected node", lambda: self.animate_selected("keyframes"))
+        for a in (self.actions["wrap_spin"], self.actions["wrap_keys"]):
+            a.setStatusTip("put a new animation node between the selected node and its parent "
+                           "(one undo step)")
         add = getattr(win, "add_menu", None)
         if add is not None:
             sub = add.addMenu("A&nimation")
@@ -101,6 +110,42 @@ class AnimationControls:
         scene = self.win.doc.scene
         self.clock.set_scene(scene)
         self._label()
+
+    def animate_selected(self, kind: str) -> None:
+        """Insert a Spin (about y, 60 degrees a second) or a Keyframes node (one key at the
+        clock's time: the pose stays until keys are added) above the selected node, as one
+        undo step, and select the new node."""
+        win = self.win
+        path = tuple(win.selection.current or ())
+        if len(path) < 2:
+            win.status("select a node below the root to animate it")
+            return
+        scene = win.doc.scene
+        parent, node = scene.find(path[-2]), scene.find(path[-1])
+        if kind == "spin":
+            anim = Spin(f"Spin {node.name}", axis=(0, 1, 0), rate=60.0)
+        else:
+            anim = Keyframes(f"Keyframes {node.name}", keys=[Key(scene.time)])
+        index = parent.children.index(node)
+        try:
+            parent.check_can_add(anim)
+        except ValueError as exc:
+            win.status(str(exc))
+            return
+        done = False
+        try:
+            with win.doc.macro(f"Animate {node.name} ({anim.kind})"):
+                win.doc.add_node(parent, anim, index)
+                win.doc.move_node(node, parent, anim, keep_world=False)
+                done = True
+        except ValueError as exc:
+            win.status(str(exc))
+        if not done:  # (nothing half-applied: the macro's first steps are undone)
+            if anim in scene:
+                win.doc.undo_stack.undo()
+            return
+        scene.seek(scene.time)  # (posed at the clock's time)
+        win.selection.set([path[:-1] + (anim.id,)])
 
     def _show_time(self, _t: float) -> None:
         self._label()

@@ -140,7 +140,9 @@ def example_1j() -> Scene:
 def _spinning(s: Scene, name: str, axis) -> Scene:
     """``s`` with its Transform ``name`` (``glRotatef(THETA, ...)``) replaced by a Spin that
     starts there and turns ``RATE`` degrees a second, over the same children."""
-    t = next(n for n in s.nodes if n.name == name)
+    t = next((n for n in s.nodes if n.name == name and isinstance(n, Transform)), None)
+    if t is None:  # (nothing of that name: the scene stays still; tests say so)
+        return s
     parent = t.parents[0]
     index = parent.remove_child(t)
     spin = Spin(name, axis=axis, rate=RATE, phase=THETA)

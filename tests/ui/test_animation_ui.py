@@ -120,3 +120,22 @@ def test_go_to_key_moves_the_clock_and_spin_edits_are_undoable(win, qtbot):
     from renderer import math as fm
 
     assert np.allclose(sp.matrix, fm.rotate(30 + 60 * 0.5, 1, 1, 0))
+
+
+def test_spin_the_selected_node_is_one_undo_step(win, qtbot):
+    win.open_example("1k")
+    scene = win.doc.scene
+    ico = next(n for n in scene.nodes if n.kind == "geometry")
+    path = tuple(n.id for n in scene.paths(ico)[0])
+    win.selection.set([path])
+    before = scene.world_matrix(ico).copy()
+    depth = win.doc.undo_stack.index()
+    win.animation.actions["wrap_spin"].trigger()
+    spin = ico.parents[0]
+    assert spin.kind == "spin" and win.doc.undo_stack.index() == depth + 1
+    assert win.selection.current == path[:-1] + (spin.id,)
+    assert np.allclose(scene.world_matrix(ico), before)  # at time 0 it has not turned yet
+    win.animation.clock.step(3)
+    assert not np.allclose(scene.world_matrix(ico), before)
+    win.doc.undo_stack.undo()
+    assert spin not in scene and ico.parents[0].kind == "transform"
