@@ -16,9 +16,9 @@ the matrix is never stored, it is recomputed from the fields and ``Scene.time``.
 
 ``seek(scene, t)`` sets ``scene.time`` and poses every animated node at ``t``: all Spins in one
 vectorised numpy pass written to the pool with one ``write_many`` (the same path as
-``TransformBatch``), then each Keyframes node; ``Scene.update(dt)`` (``advance``) seeks to
-``time + dt`` and then calls ``update(dt)`` on the nodes that override it (the course's
-``SceneObject::update``), depth-first.  The nodes to pose are found once per topology or
+``TransformBatch``), then all Keyframes nodes the same way (``keys.KeyPack``);
+``Scene.update(dt)`` (``advance``) seeks to ``time + dt`` and then calls ``update(dt)`` on the
+nodes that override it (the course's ``SceneObject::update``), depth-first.  The nodes to pose are found once per topology or
 animator edit, not per frame.  Since the state at time T depends only on T, rendering at T twice
 gives the same image, and the clock can jump anywhere (``frustum render --time T``).
 """
@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from .fields import Field, choice, number, quote, vec
-from .keys import LOOPS, MAX_TIME, Key, check_keys, key_pose, pose_at
+from .keys import LOOPS, MAX_TIME, Key, KeyPack, check_keys, key_pose, pose_at
 from .node import Node
 from .pool import POOL
 from .scene import SceneEvent
@@ -203,6 +203,9 @@ class _Index:
         self.rate = np.array([n.rate for n in spins], dtype=np.float64)
         self.phase = np.array([n.phase for n in spins], dtype=np.float64)
         self.out = None
+        self.pack = KeyPack([(n.keys, n.loop) for n in self.keyed])
+        self.kslots = np.array([n._slot for n in self.keyed], dtype=np.int64)
+        self.kout = None
         self.posed_at = None  # (time, pool counter after posing): a second seek there is free
 
     def pose(self, t: float) -> bool:
@@ -211,8 +214,9 @@ class _Index:
         if len(self.slots):
             self.out = spin_matrices(self.axes, np.mod(self.phase + self.rate * t, 360.0), self.out)
             POOL.write_many(self.slots, self.out)
-        for n in self.keyed:
-            n._write(n.matrix_at(t))
+        if len(self.kslots):
+            self.kout = self.pack.matrices(t, self.kout)
+            POOL.write_many(self.kslots, self.kout)
         self.posed_at = (t, POOL.counter)
         return bool(len(self.slots) or self.keyed)
 

@@ -33,8 +33,8 @@ import numpy as np
 from .. import math as fm
 from .fields import quote, vec
 
-__all__ = ["Key", "INTERPOLATIONS", "LOOPS", "MAX_KEYS", "MAX_TIME", "check_keys", "pose_at",
-           "ease", "key_pose", "key_to_list"]
+__all__ = ["Key", "KeyPack", "INTERPOLATIONS", "LOOPS", "MAX_KEYS", "MAX_TIME", "check_keys",
+           "pose_at", "ease", "key_pose", "key_to_list"]
 
 INTERPOLATIONS = ("linear", "step", "smooth")
 LOOPS = ("clamp", "loop", "pingpong")
@@ -140,13 +140,6 @@ def _loop_time(t: float, t0: float, t1: float, loop: str) -> float:
     return t0 + u
 
 
-def _matrix(translation, q: fm.Quat, scale) -> np.ndarray:
-    m = np.eye(4)
-    m[:3, :3] = q.matrix3() * np.asarray(scale)  # R @ S: columns scaled
-    m[:3, 3] = translation
-    return m
-
-
 def key_pose(keys: tuple[Key, ...], t: float, loop: str = "clamp"):
     """``(translation, rotation quaternion, scale)`` at time ``t`` (identity with no keys)."""
     if not keys:
@@ -168,6 +161,104 @@ def key_pose(keys: tuple[Key, ...], t: float, loop: str = "clamp"):
 
 
 def pose_at(keys: tuple[Key, ...], t: float, loop: str = "clamp") -> np.ndarray:
-    """The local matrix ``T R S`` the keys give at time ``t`` (a pure function of its arguments)."""
-    tr, q, sc = key_pose(keys, t, loop)
-    return _matrix(tr, q, sc)
+    """The local matrix ``T R S`` the keys give at time ``t`` (a pure function of its
+    arguments): ``KeyPack``'s, so one node alone and many at once give the same bits."""
+    return KeyPack([(keys, loop)]).matrices(t)[0]
+
+
+_LOOP_CODE = {name: i for i, name in enumerate(LOOPS)}
+_INTERP_CODE = {name: i for i, name in enumerate(INTERPOLATIONS)}  # linear 0, step 1, smooth 2
+
+
+class KeyPack:
+    """The keys of many Keyframes nodes as flat arrays, posed together in a few numpy passes
+    (``matrices``): what ``pose_at`` does for one node, for all of them at once.
+
+    ``tracks`` is a list of ``(keys, loop)``; a track with no keys gives the identity."""
+
+    def __init__(self, tracks):
+        self.n = len(tracks)
+        counts = np.array([len(k) for k, _ in tracks], dtype=np.int64)
+        self.counts = counts
+        self.starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+        flat = [k for keys, _ in tracks for k in keys]
+        self.times = np.array([k.time for k in flat], dtype=np.float64)
+        self.trans = np.array([k.translation for k in flat], dtype=np.float64).reshape(-1, 3)
+        self.scale = np.array([k.scale for k in flat], dtype=np.float64).reshape(-1, 3)
+        self.quat = np.array([_quat(k.rotation).xyzw for k in flat], dtype=np.float64).reshape(-1, 4)
+        self.interp = np.array([_INTERP_CODE[k.interpolation] for k in flat], dtype=np.int8)
+        self.owner = np.repeat(np.arange(self.n), counts)
+        self.loop = np.array([_LOOP_CODE[loop] for _, loop in tracks], dtype=np.int8)
+        has = counts > 0
+        self.has = has
+        last = self.starts + np.maximum(counts - 1, 0)
+        self.t0 = np.where(has, self.times[np.minimum(self.starts, len(flat) - 1)] if flat else 0.0, 0.0)
+        self.t1 = np.where(has, self.times[np.minimum(last, len(flat) - 1)] if flat else 0.0, 0.0)
+
+    def matrices(self, t: float, out: np.ndarray | None = None) -> np.ndarray:
+        """``(n, 4, 4)``: each track's ``T R S`` at time ``t``."""
+        n = self.n
+        if out is None or out.shape != (n, 4, 4):
+            out = np.zeros((n, 4, 4))
+            out[:, 3, 3] = 1.0
+        if not len(self.times):
+            out[:] = np.eye(4)
+            return out
+        span = self.t1 - self.t0
+        tl = np.full(n, float(t))
+        looping = (self.loop != 0) & (span > 0)
+        if looping.any():
+            period = np.where(self.loop == 2, 2.0 * span, span)
+            safe = np.where(looping, period, 1.0)
+            u = np.mod(tl - self.t0, safe)
+            u = np.where((self.loop == 2) & (u > span), 2.0 * span - u, u)
+            tl = np.where(looping, self.t0 + u, tl)
+        le = self.times <= tl[self.owner]
+        count = np.zeros(n, dtype=np.int64)
+        np.add.at(count, self.owner, le)
+        i = count - 1  # the key at or before tl (-1: before the first)
+        hi = np.maximum(self.counts - 1, 0)
+        a = self.starts + np.clip(i, 0, hi)
+        b = self.starts + np.clip(i + 1, 0, hi)
+        dt = self.times[b] - self.times[a]
+        u = np.where(dt > 0, (tl - self.times[a]) / np.where(dt > 0, dt, 1.0), 0.0)
+        u = np.clip(u, 0.0, 1.0)
+        code = self.interp[a]
+        w = np.where(code == 1, 0.0, np.where(code == 2, u * u * (3.0 - 2.0 * u), u))
+        w = np.where(i < 0, 0.0, w)
+        tr = self.trans[a] + w[:, None] * (self.trans[b] - self.trans[a])
+        sc = self.scale[a] + w[:, None] * (self.scale[b] - self.scale[a])
+        q = _slerp_many(self.quat[a], self.quat[b], w)
+        x, y, z, qw = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+        r = out[:, :3, :3]
+        r[:, 0, 0] = 1 - 2 * (y * y + z * z)
+        r[:, 0, 1] = 2 * (x * y - z * qw)
+        r[:, 0, 2] = 2 * (x * z + y * qw)
+        r[:, 1, 0] = 2 * (x * y + z * qw)
+        r[:, 1, 1] = 1 - 2 * (x * x + z * z)
+        r[:, 1, 2] = 2 * (y * z - x * qw)
+        r[:, 2, 0] = 2 * (x * z - y * qw)
+        r[:, 2, 1] = 2 * (y * z + x * qw)
+        r[:, 2, 2] = 1 - 2 * (x * x + y * y)
+        r *= sc[:, None, :]  # R @ S: the columns scaled
+        out[:, :3, 3] = tr
+        out[:, 3, :3] = 0.0
+        out[:, 3, 3] = 1.0
+        if not self.has.all():
+            out[~self.has] = np.eye(4)
+        return out
+
+
+def _slerp_many(qa: np.ndarray, qb: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Row-wise ``slerp(qa, qb, w)`` along the shorter arc (as ``math.slerp``), normalised."""
+    d = np.einsum("ij,ij->i", qa, qb)
+    qb = np.where(d[:, None] < 0, -qb, qb)
+    d = np.abs(d)
+    near = d > 0.9995
+    theta = np.arccos(np.clip(d, -1.0, 1.0))
+    s = np.sin(theta)
+    s = np.where(near, 1.0, s)
+    ka = np.where(near, 1.0 - w, np.sin((1.0 - w) * theta) / s)
+    kb = np.where(near, w, np.sin(w * theta) / s)
+    q = ka[:, None] * qa + kb[:, None] * qb
+    return q / np.linalg.norm(q, axis=1, keepdims=True)

@@ -169,3 +169,23 @@ def test_course_examples_animate():
         w0 = s.world_matrix(geo).copy()
         s.update(0.25)
         assert not np.allclose(s.world_matrix(geo), w0), key
+
+
+def test_many_keyframes_nodes_pose_together_as_each_alone():
+    from renderer.scene.keys import INTERPOLATIONS, LOOPS, KeyPack, key_pose
+
+    rng = np.random.default_rng(7)
+    tracks = []
+    for j in range(40):
+        times = np.sort(rng.choice(np.arange(-20, 40), size=int(rng.integers(0, 5)), replace=False)) / 4
+        keys = check_keys([Key(float(t), tuple(rng.normal(size=3)), tuple(rng.uniform(-180, 180, 3)),
+                               tuple(rng.uniform(0.2, 3, 3)), INTERPOLATIONS[j % 3]) for t in times], "k")
+        tracks.append((keys, LOOPS[j % 3]))
+    pack = KeyPack(tracks)
+    for t in (-7.0, -0.3, 0.0, 0.8, 2.6, 11.1):
+        many = pack.matrices(t)
+        for j, (keys, loop) in enumerate(tracks):
+            assert np.array_equal(many[j], pose_at(keys, t, loop)), (j, t)  # the same bits
+            tr, q, sc = key_pose(keys, t, loop)  # the one-key-at-a-time reference
+            ref = fm.translate(*tr) @ q.matrix() @ fm.scale(*sc)
+            assert np.allclose(many[j], ref, atol=1e-9), (j, t)
