@@ -19,8 +19,9 @@ vectorised numpy pass written to the pool with one ``write_many`` (the same path
 ``TransformBatch``), then all Keyframes nodes the same way (``keys.KeyPack``);
 ``Scene.update(dt)`` (``advance``) seeks to ``time + dt`` and then calls ``update(dt)`` on the
 nodes that override it (the course's ``SceneObject::update``), depth-first.  The nodes to pose
-are found once per topology or animator edit, not per frame.  Since the state at time T depends only on T, rendering at T twice
-gives the same image, and the clock can jump anywhere (``frustum render --time T``).
+are found once per topology or animator edit, not per frame.  Since the state at time T depends
+only on T, rendering at T twice gives the same image, and the clock can jump anywhere
+(``frustum render --time T``).
 """
 
 from __future__ import annotations
