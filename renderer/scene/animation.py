@@ -143,6 +143,14 @@ class Spin(_Animated):
         return m[0]
 
 
+    def gl_calls(self) -> list[tuple[str, np.ndarray]]:
+        """The OpenGL call this node is now, as ``(text, matrix)`` (for the CTM dialog)."""
+        t = self._now()
+        x, y, z = self.axis
+        return [(f"glRotatef({self.angle_at(t):.4g}, {x:g}, {y:g}, {z:g})  (theta = {self.phase:g} + "
+                 f"{self.rate:g} t, t = {t:.3g} s)", self.local_matrix)]
+
+
 class Keyframes(_Animated):
     """``T R S`` interpolated between keyframes (see ``keys``): moves its children."""
 
@@ -165,6 +173,24 @@ class Keyframes(_Animated):
         before = [k for k in self.keys if k.time <= t]  # (a new key keeps its segment's kind)
         interp = (before[-1] if before else self.keys[0]).interpolation if self.keys else "linear"
         return Key(float(t), clean(tr), clean(rot), clean(sc), interp)
+
+    def gl_calls(self) -> list[tuple[str, np.ndarray]]:
+        """The OpenGL calls this node is now (``glTranslatef``, ``glRotatef``, ``glScalef``, the
+        identity ones left out), as ``(text, matrix)`` (for the CTM dialog)."""
+        from .. import math as fm
+
+        t = self._now()
+        tr, q, sc = key_pose(self.keys, t, self.loop)
+        angle, axis = q.to_axis_angle()
+        calls = []
+        if np.any(tr != 0.0):
+            calls.append((f"glTranslatef({', '.join(f'{v:.4g}' for v in tr)})", fm.translate(*tr)))
+        if angle != 0.0:
+            calls.append((f"glRotatef({angle:.4g}, {', '.join(f'{v:.4g}' for v in axis)})  (slerp)",
+                          q.matrix()))
+        if np.any(sc != 1.0):
+            calls.append((f"glScalef({', '.join(f'{v:.4g}' for v in sc)})", fm.scale(*sc)))
+        return calls or [("(identity)", np.eye(4))]
 
     def with_key(self, t: float, key: Key | None = None) -> tuple[Key, ...]:
         """The keys with one added at ``t`` (default: the pose there now); a ValueError names

@@ -189,3 +189,17 @@ def test_many_keyframes_nodes_pose_together_as_each_alone():
             tr, q, sc = key_pose(keys, t, loop)  # the one-key-at-a-time reference
             ref = fm.translate(*tr) @ q.matrix() @ fm.scale(*sc)
             assert np.allclose(many[j], ref, atol=1e-9), (j, t)
+
+
+def test_gl_calls_say_what_the_nodes_are_now():
+    s = build_example("1a")
+    spin = next(n for n in s.nodes if n.kind == "spin")
+    s.seek(1.0)
+    (text, m), = spin.gl_calls()
+    assert text.startswith("glRotatef(90, 1, 1, 0)") and np.allclose(m, spin.matrix)
+    s2, k = _keyed(keys=[Key(0.0), Key(2.0, (2, 0, 0), (0, 90, 0), (3, 1, 1))])
+    s2.seek(1.0)
+    calls = k.gl_calls()
+    assert [c[0].split("(")[0] for c in calls] == ["glTranslatef", "glRotatef", "glScalef"]
+    prod = calls[0][1] @ calls[1][1] @ calls[2][1]
+    assert np.allclose(prod, k.matrix)
