@@ -191,10 +191,10 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
     each pane titled (``renderer.gl.compare``)."""
     import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
     from renderer.gl import Renderer
-    from renderer.view import scene_camera_matrices
+
+    from .sequence import camera_at
 
     w, h = size
-    scene.seek(time)  # animation nodes posed at ``time`` (a pure function of it)
     with off.OffscreenContext(w, h, samples=0) as ctx:
         if samples:
             from OpenGL import GL
@@ -208,7 +208,7 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
                 ctx.samples = samples
                 ctx.resize(w, h)
         r = Renderer()
-        view, proj = scene_camera_matrices(scene, w / h)
+        view, proj = camera_at(scene, w / h, time)  # (posed at ``time``: app.sequence)
         if compare:
             from renderer.gl.compare import COMPARE_MODES, combine_stats, render_panes
 

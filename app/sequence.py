@@ -14,7 +14,7 @@ import re
 import sys
 from pathlib import Path
 
-__all__ = ["frame_paths", "check_pattern", "render_sequence", "MAX_FRAMES", "MAX_FPS"]
+__all__ = ["frame_paths", "check_pattern", "render_sequence", "camera_at", "MAX_FRAMES", "MAX_FPS"]
 
 MAX_FRAMES = 100_000
 MAX_FPS = 1000.0
@@ -40,6 +40,19 @@ def frame_paths(pattern: str, frames: int) -> list[Path]:
     return [Path(pattern % i) for i in range(frames)]
 
 
+def camera_at(scene, aspect: float, t: float):
+    """``(view, projection)`` for rendering ``scene`` at time ``t``, leaving it posed at ``t``:
+    through its active camera at ``t`` (a camera under a Spin or Keyframes node moves), or,
+    with none, framing what it holds at time 0, so that the view stays put while things move
+    (framing each instant would follow them and hide the motion)."""
+    from renderer.view import scene_camera_matrices
+
+    scene.seek(t if scene.active_camera is not None else 0.0)
+    view, proj = scene_camera_matrices(scene, aspect)
+    scene.seek(t)
+    return view, proj
+
+
 def _progress(done: int, total: int, out=None) -> None:
     out = out or sys.stderr
     width = 30
@@ -60,7 +73,6 @@ def render_sequence(scene, pattern: str, frames: int, fps: float, size: tuple[in
     import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
     from renderer.gl import Renderer
     from renderer.scene.animation import check_time
-    from renderer.view import scene_camera_matrices
 
     from .cli import check_output, write_png
 
@@ -89,9 +101,7 @@ def render_sequence(scene, pattern: str, frames: int, fps: float, size: tuple[in
         r = Renderer()
         try:
             for i, (path, t) in enumerate(zip(paths, times, strict=True)):
-                scene.seek(t)
-                img, stats = _draw(r, ctx, scene, w, h, overrides, t, legend, compare,
-                                   scene_camera_matrices)
+                img, stats = _draw(r, ctx, scene, w, h, overrides, t, legend, compare)
                 write_png(img, path)
                 if progress is not None:
                     progress(i + 1, frames)
@@ -100,9 +110,9 @@ def render_sequence(scene, pattern: str, frames: int, fps: float, size: tuple[in
     return paths, stats
 
 
-def _draw(r, ctx, scene, w, h, overrides, t, legend, compare, camera_matrices):
-    """One frame as ``frustum render`` draws it (panes and legend included)."""
-    view, proj = camera_matrices(scene, w / h)
+def _draw(r, ctx, scene, w, h, overrides, t, legend, compare):
+    """One frame at time ``t`` as ``frustum render`` draws it (panes and legend included)."""
+    view, proj = camera_at(scene, w / h, t)
     if compare:
         from renderer.gl.compare import COMPARE_MODES, PANE_TITLES, combine_stats, pane_rects, render_panes
         from renderer.legend import draw_titles

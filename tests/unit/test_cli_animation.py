@@ -6,7 +6,7 @@ from PIL import Image
 
 from app.cli import main
 from app.sequence import check_pattern, frame_paths
-from renderer.scene import Camera, Geometry, Group, Keyframes, Scene, save_scene
+from renderer.scene import Geometry, Group, Keyframes, Scene, save_scene
 from renderer.scene.keys import Key
 
 
@@ -48,7 +48,7 @@ def test_a_saved_keyframed_scene_renders_at_its_time(tmp_path):
     k = root.add_child(Keyframes("Mover", keys=[Key(0.0, (-0.6, 0, 0)), Key(1.0, (0.6, 0, 0))]))
     k.add_child(Geometry("cube", "cube", params={"size": 0.5}))
     s = Scene(root)
-    s.active_camera = root.add_child(Camera("Camera", eye=(0, 0, 3)))  # (no framing of the bounds)
+    # no camera: the view frames the scene at time 0 and stays put, so the motion shows
     s.settings.lighting = False
     f = tmp_path / "s.json"
     save_scene(s, f)
@@ -58,7 +58,8 @@ def test_a_saved_keyframed_scene_renders_at_its_time(tmp_path):
         assert main(["render", str(f), "-o", str(out), "--size", "80x80", "--time", t]) == 0
         imgs[t] = _png(out).sum(axis=2) > 0
     cols0, cols1 = np.flatnonzero(imgs["0"].any(axis=0)), np.flatnonzero(imgs["1"].any(axis=0))
-    assert cols0.mean() < 35 < 45 < cols1.mean()  # left at 0 s, right at 1 s
+    assert abs(cols0.mean() - 39.5) < 3  # framed at 0 s: in the middle ...
+    assert cols1.mean() > cols0.mean() + 10  # ... and 1.2 to the right at 1 s
 
 
 @pytest.mark.parametrize("args,message", [
