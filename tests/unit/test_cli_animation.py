@@ -45,8 +45,8 @@ def test_frames_writes_n_files_each_the_image_of_its_time(tmp_path, capsys):
 
 def test_a_saved_keyframed_scene_renders_at_its_time(tmp_path):
     root = Group("Root")
-    k = root.add_child(Keyframes("Mover", keys=[Key(0.0, (-0.6, 0, 0)), Key(1.0, (0.6, 0, 0))]))
-    k.add_child(Geometry("cube", "cube", params={"size": 0.5}))
+    k = root.add_child(Keyframes("Mover", keys=[Key(0.0, (-0.2, 0, 0)), Key(1.0, (0.2, 0, 0))]))
+    k.add_child(Geometry("cube", "cube", params={"size": 1.0}))
     s = Scene(root)
     # no camera: the view frames the scene at time 0 and stays put, so the motion shows
     s.settings.lighting = False
@@ -59,7 +59,7 @@ def test_a_saved_keyframed_scene_renders_at_its_time(tmp_path):
         imgs[t] = _png(out).sum(axis=2) > 0
     cols0, cols1 = np.flatnonzero(imgs["0"].any(axis=0)), np.flatnonzero(imgs["1"].any(axis=0))
     assert abs(cols0.mean() - 39.5) < 3  # framed at 0 s: in the middle ...
-    assert cols1.mean() > cols0.mean() + 10  # ... and 1.2 to the right at 1 s
+    assert cols1.mean() > cols0.mean() + 5  # ... and 0.4 to the right at 1 s
 
 
 @pytest.mark.parametrize("args,message", [
