@@ -71,6 +71,8 @@ class AnimationControls:
         self.time_label.setMinimumWidth(self.time_label.fontMetrics().horizontalAdvance(widest) + 8)
         self.time_label.setToolTip("the animation clock (Scene.time); frustum render --time renders it")
         self.toolbar.addWidget(self.time_label)
+        self.actions["goto"] = menu.addAction("&Go to time...", self.go_to_time)
+        self.actions["goto"].setStatusTip("set the animation clock to a time (seconds)")
         menu.addSeparator()
         for s in SPEEDS:
             menu.addAction(f"Speed {s:g}x", lambda s=s: self.speed.setCurrentIndex(SPEEDS.index(s)))
@@ -110,6 +112,21 @@ class AnimationControls:
         scene = self.win.doc.scene
         self.clock.set_scene(scene)
         self._label()
+
+    def go_to_time(self, t: float | None = None) -> None:
+        """Animation > Go to time: seek the clock (asks for the time when ``t`` is None)."""
+        if t is None:
+            from PySide6.QtWidgets import QInputDialog
+
+            t, ok = QInputDialog.getDouble(self.win, "Go to time", "time (seconds):",
+                                           self.clock.time, -1e6, 1e6, 3)
+            if not ok:
+                return
+        self.clock.pause()
+        try:
+            self.clock.seek(t)
+        except ValueError as exc:
+            self.win.status(str(exc))
 
     def animate_selected(self, kind: str) -> None:
         """Insert a Spin (about y, 60 degrees a second) or a Keyframes node (one key at the

@@ -139,3 +139,21 @@ def test_spin_the_selected_node_is_one_undo_step(win, qtbot):
     assert not np.allclose(scene.world_matrix(ico), before)
     win.doc.undo_stack.undo()
     assert spin not in scene and ico.parents[0].kind == "transform"
+
+
+def test_go_to_time_and_double_clicking_a_key_seek_the_clock(win, qtbot):
+    scene = win.doc.scene
+    k = Keyframes("Mover", keys=[Key(0.0), Key(2.5, (1, 0, 0))])
+    win.doc.add_node(scene.root, k)
+    win.animation.go_to_time(1.25)
+    assert scene.time == 1.25 and win.animation.time_label.text().startswith("t = 1.25 s")
+    assert np.allclose(k.matrix[:3, 3], (0.5, 0, 0))
+    win.selection.set([(scene.root.id, k.id)])
+    panel = win.inspector.panel
+    qtbot.waitUntil(lambda: panel.table.isVisible() and panel.table.viewport().height() > 40)
+    rect = panel.table.visualItemRect(panel.table.item(1, 0))
+    assert rect.isValid(), rect
+    qtbot.mouseClick(panel.table.viewport(), Qt.LeftButton, pos=rect.center())  # (as a user: the
+    qtbot.mouseDClick(panel.table.viewport(), Qt.LeftButton, pos=rect.center())  # press comes first)
+    assert scene.time == 2.5 and np.allclose(k.matrix[:3, 3], (1, 0, 0))
+    qtbot.waitUntil(lambda: win.animation.time_label.text().startswith("t = 2.50 s"), timeout=3000)

@@ -73,6 +73,7 @@ class KeyframesPanel(Panel):
         hdr.setSectionResizeMode(2, QHeaderView.Stretch)
         self.table.setMinimumHeight(120)
         self.table.itemSelectionChanged.connect(self._show_key)
+        self.table.cellDoubleClicked.connect(lambda *_: self.go_to_key())  # (as the button)
         lay.addRow(self.table)
         row = QWidget()
         h = QHBoxLayout(row)
