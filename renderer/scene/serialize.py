@@ -20,6 +20,9 @@ Format (``"format": "frustum-scene"``, ``"version": 2``)::
          "material": {...} | null, "children": ["<first operand>", "<cut from it>", ...]},
         {"id": "...", "kind": "geometry", "mesh": {"positions": [[x, y, z], ...],
                                                     "indices": [[i, j, k], ...]}},
+        {"id": "...", "kind": "spin", "axis": [1, 1, 0], "rate": 60, "phase": 30},
+        {"id": "...", "kind": "keyframes", "loop": "clamp",
+         "keys": [[0, [tx, ty, tz], [rx, ry, rz], [sx, sy, sz], "linear"], ...]},
         ...
       ]
     }
@@ -36,6 +39,9 @@ node (``scene.csg``: union, intersection or difference of its children) keeps it
 look; its result is not saved but evaluated again on load.  A texture
 whose image is missing or corrupt does not refuse the file: it loads with the placeholder image
 and ``load_scene(..., warnings=[])`` collects one line per broken texture.
+
+Animation nodes (``spin``, ``keyframes``: see ``animation``) keep their fields; their matrix is
+a function of the clock's time, which is not saved (a file opens at time 0).
 """
 
 from __future__ import annotations
