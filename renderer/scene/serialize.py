@@ -20,6 +20,9 @@ Format (``"format": "frustum-scene"``, ``"version": 2``)::
          "material": {...} | null, "children": ["<first operand>", "<cut from it>", ...]},
         {"id": "...", "kind": "geometry", "mesh": {"positions": [[x, y, z], ...],
                                                     "indices": [[i, j, k], ...]}},
+        {"id": "...", "kind": "spin", "axis": [1, 1, 0], "rate": 60, "phase": 30},
+        {"id": "...", "kind": "keyframes", "loop": "clamp",
+         "keys": [[0, [tx, ty, tz], [rx, ry, rz], [sx, sy, sz], "linear"], ...]},
         ...
       ]
     }
@@ -36,6 +39,9 @@ node (``scene.csg``: union, intersection or difference of its children) keeps it
 look; its result is not saved but evaluated again on load.  A texture
 whose image is missing or corrupt does not refuse the file: it loads with the placeholder image
 and ``load_scene(..., warnings=[])`` collects one line per broken texture.
+
+Animation nodes (``spin``, ``keyframes``: see ``animation``) keep their fields; their matrix is
+a function of the clock's time, which is not saved (a file opens at time 0).
 """
 
 from __future__ import annotations
@@ -48,6 +54,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .animation import Keyframes, Spin
 from .csg import CSG
 from .fields import fields_of, quote
 from .fileio import FileWriteError, atomic_write_text, read_bytes_bounded
@@ -80,6 +87,7 @@ KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light
                              Texture)}
 KINDS[CSG.file_kind] = CSG  # (a CSG node is drawn as a geometry; its file says "csg": see csg)
 KINDS[Redisplay.kind] = Redisplay  # the course's theta += 1 per redisplay (see redisplay)
+KINDS.update({c.kind: c for c in (Spin, Keyframes)})  # animation: fields only, posed at time 0
 
 
 class SceneFormatError(ValueError):
