@@ -279,6 +279,13 @@ def build_menus(win) -> dict:
     )
     m.addSeparator()
     a["ctm"] = _act(win, m, "CTM &inspector", win.toggle_ctm, "F1")
+    # -- the vector and frame calculator (issue 11, item 8; course 1.4)
+    a["calculator"] = _act(win, m, "Vector and frame &calculator", win.show_calculator,
+                           tip="dot, cross, angle, matrix product, inverse, change of frame, from the "
+                           "selected node; the camera's UVN frame")
+    a["camera_frame"] = _act(win, m, "Camera &UVN frame", lambda: win.show_calculator("Camera frame"),
+                             tip="u, v, n and T_view = R T of the camera the view is drawn with")
+    # -- end of the calculator
     m.addSeparator()
     docks = m.addMenu("&Panels")
     for d in win.docks:

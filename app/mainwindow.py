@@ -15,6 +15,7 @@ from renderer import math as fm
 from renderer.scene import Geometry, Transform
 from renderer.view import drawn_bounds
 from widgets.bsp_panel import BSPPanel
+from widgets.calculator_panel import CalculatorPanel
 from widgets.ctm_dialog import CtmDialog
 from widgets.help_dialog import ExamplesDialog, ShortcutsDialog
 from widgets.inspector import Inspector
@@ -96,6 +97,16 @@ class MainWindow(FileOpsMixin, QMainWindow):
         self.docks[1].raise_()
         self.doc.scene_replaced.connect(self.spatial.clear)
         # -- end of the Spatial dock
+        # -- the Calculator dock (issue 11, item 8; course 1.4): vectors, matrices, change of
+        # frame, the camera's UVN frame; a tab beside the Inspector, hidden until View > Vector
+        # and frame calculator (or View > Panels)
+        self.calculator = CalculatorPanel(self.viewport, self.selection)
+        self.calculator_dock = self._dock("Calculator", self.calculator, Qt.RightDockWidgetArea)
+        self.docks.append(self.calculator_dock)
+        self.tabifyDockWidget(self.docks[1], self.calculator_dock)
+        self.calculator_dock.hide()
+        self.docks[1].raise_()
+        # -- end of the Calculator dock
         self.ctm = CtmDialog(self.viewport, self.selection, self)
 
         self.setStatusBar(StatusBar(self))  # a long message elides, its tooltip has all of it
@@ -420,6 +431,14 @@ class MainWindow(FileOpsMixin, QMainWindow):
         """View > Bounding volumes > Spatial panel: the Spatial dock, shown and raised."""
         self.spatial_dock.show()
         self.spatial_dock.raise_()
+
+    def show_calculator(self, tab: str | None = None) -> None:
+        """View > Vector and frame calculator: the Calculator dock, shown and raised (on ``tab``)."""
+        self.calculator_dock.show()
+        self.calculator_dock.raise_()
+        if tab is not None:
+            names = [self.calculator.tabText(i) for i in range(self.calculator.count())]
+            self.calculator.setCurrentIndex(names.index(tab))
 
     def show_shortcuts(self) -> None:
         self.shortcuts_dialog = ShortcutsDialog(

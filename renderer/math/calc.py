@@ -38,7 +38,6 @@ __all__ = [
     "transpose",
     "determinant",
     "transform",
-    "OPERATIONS",
 ]
 
 _EPS = 1e-12
@@ -88,19 +87,21 @@ class Result:
         A scalar, a (3,) or (4,) vector, or a (4, 4) matrix.
     note : str
         One more line (units, what a sign means), or ``""``.
+    operands : str
+        The vector operands it was computed from, e.g. ``"a = (1, 2, 3), b = (1, 2, 4)"``.
     """
 
     title: str
     equation: str
     value: object
     note: str = ""
+    operands: str = ""
 
     def text(self) -> str:
-        """The result as plain text, ready for the clipboard."""
-        out = [f"{self.title}  =  {self.equation}".rstrip(" =")]
-        out.append(format_value(self.value))
-        if self.note:
-            out.append(self.note)
+        """The result as plain text, ready for the clipboard: the value, then how (the
+        course's equation), what it says, and the operands it was computed from."""
+        out = [f"{self.title} =", format_value(self.value)]
+        out += [line for line in (self.equation and "by " + self.equation, self.note, self.operands) if line]
         return "\n".join(out)
 
 
@@ -120,6 +121,10 @@ def _short(a) -> str:
     return "(" + ", ".join(_num(float(x)) for x in np.asarray(a).reshape(-1)) + ")"
 
 
+def _given(**vectors) -> str:
+    return ", ".join(f"{k} = {_short(v)}" for k, v in vectors.items())
+
+
 def _m(m, name: str) -> np.ndarray:
     return as_matrix(m, f"matrix {name}")
 
@@ -131,26 +136,29 @@ def dot(a, b) -> Result:
     d = float(x @ y)
     note = ("> 0: acute, pointing the same way" if d > _EPS else
             "< 0: obtuse, pointing opposite ways" if d < -_EPS else "0: orthogonal (perpendicular)")
-    return Result("a . b", "ax bx + ay by + az bz  (1.22)", d, note)
+    return Result("a . b", "ax bx + ay by + az bz  (1.22)", d, note, _given(a=x, b=y))
 
 
 def cross(a, b) -> Result:
     """The cross product ``a x b`` (1.25): perpendicular to both, right-handed."""
     x, y = _v(a, "a"), _v(b, "b")
     c = np.array([x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]])
-    return Result("a x b", "(ay bz - az by, az bx - ax bz, ax by - ay bx)^T  (1.25)", c)
+    return Result("a x b", "(ay bz - az by, az bx - ax bz, ax by - ay bx)^T  (1.25)", c, "",
+                  _given(a=x, b=y))
 
 
 def length(v, name: str = "a") -> Result:
     """The magnitude ``|v| = sqrt(vx^2 + vy^2 + vz^2)`` (1.20)."""
     x = _v(v, name)
-    return Result(f"|{name}|", "sqrt(x^2 + y^2 + z^2)  (1.20)", float(np.sqrt(x @ x)))
+    return Result(f"|{name}|", "sqrt(x^2 + y^2 + z^2)  (1.20)", float(np.sqrt(x @ x)), "",
+                  _given(**{name: x}))
 
 
 def normalise(v, name: str = "a") -> Result:
     """The unit vector ``v / |v|`` (1.21); a zero vector is refused."""
     x, n = _nonzero(v, name)
-    return Result(f"{name} / |{name}|", f"{name} / |{name}|, |{name}| = {_num(n)}  (1.21)", x / n)
+    return Result(f"{name} / |{name}|", f"{name} / |{name}|, |{name}| = {_num(n)}  (1.21)", x / n, "",
+                  _given(**{name: x}))
 
 
 def angle(a, b) -> Result:
@@ -159,17 +167,19 @@ def angle(a, b) -> Result:
     y, _ = _nonzero(b, "b")
     c = np.cross(x, y)
     deg = math.degrees(math.atan2(float(np.sqrt(c @ c)), float(x @ y)))
-    return Result("angle(a, b)", "arccos(a . b / (|a| |b|))  (1.24)", deg, "degrees")
+    return Result("angle(a, b)", "arccos(a . b / (|a| |b|))  (1.24)", deg, "degrees", _given(a=x, b=y))
 
 
 def add(a, b) -> Result:
     """``a + b``, component by component."""
-    return Result("a + b", "", _v(a, "a") + _v(b, "b"))
+    x, y = _v(a, "a"), _v(b, "b")
+    return Result("a + b", "", x + y, "", _given(a=x, b=y))
 
 
 def subtract(a, b) -> Result:
     """``a - b``, component by component (two points give the vector from b to a)."""
-    return Result("a - b", "", _v(a, "a") - _v(b, "b"))
+    x, y = _v(a, "a"), _v(b, "b")
+    return Result("a - b", "", x - y, "", _given(a=x, b=y))
 
 
 # matrices -------------------------------------------------------------------------------------
@@ -186,7 +196,7 @@ def inverse(m, name: str = "A") -> Result:
     if not is_invertible(x):
         raise ValueError(f"matrix {name} is singular (determinant {_num(float(np.linalg.det(x)))}): "
                          "it has no inverse")
-    return Result(f"{name}^-1", f"{name} {name}^-1 = I", np.linalg.inv(x))
+    return Result(f"{name}^-1", f"{name}^-1 with {name} {name}^-1 = {name}^-1 {name} = I", np.linalg.inv(x))
 
 
 def transpose(m, name: str = "A") -> Result:
@@ -208,13 +218,5 @@ def transform(m, v, point: bool = True, names: str = "Aa") -> Result:
     p = np.append(_v(v, names[1]), 1.0 if point else 0.0)
     kind = "point" if point else "vector"
     return Result(f"{names[0]} {names[1]}", f"p' = {names[0]} p, p = [x y z {int(point)}]^T "
-                  f"({kind})  (1.46)", x @ p)
+                  f"({kind})  (1.46)", x @ p, "", f"{names[1]} = {_short(p)}")
 
-
-#: operation name: (function, the operands it takes): what the calculator's buttons call
-OPERATIONS = {
-    "dot": (dot, "ab"), "cross": (cross, "ab"), "length": (length, "a"),
-    "normalise": (normalise, "a"), "angle": (angle, "ab"), "add": (add, "ab"),
-    "subtract": (subtract, "ab"), "product": (product, "AB"), "inverse": (inverse, "A"),
-    "transpose": (transpose, "A"), "determinant": (determinant, "A"),
-}

@@ -152,9 +152,9 @@ class UVNFrame:
         out = [
             "gluLookAt(eye, center, up): eye " + _row(self.eye) + ", center " + _row(self.center)
             + ", up " + _row(self.up),
-            "u (right) = up x n / |up x n|", format_value(self.u),
-            "v (up) = n x u", format_value(self.v),
-            "n (back, centre to eye) = (C - centre) / |C - centre|", format_value(self.n),
+            "u = up x n / |up x n|  (right)", format_value(self.u),
+            "v = n x u  (up)", format_value(self.v),
+            "n = (C - centre) / |C - centre|  (back)", format_value(self.n),
             "T (translate by -C)", format_value(self.T),
             "R (rows u, v, n)", format_value(self.R),
             "T_view = R T  (1.67, 1.68)", format_value(self.T_view),

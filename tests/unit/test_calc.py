@@ -87,7 +87,8 @@ def test_singular_inverse_is_one_line_with_its_determinant():
 
 def test_text_prints_column_vectors_and_math_order_matrices():
     t = calc.cross((1, 2, 3), (1, 2, 4)).text().splitlines()
-    assert t[1:] == ["  [  2 ]", "  [ -1 ]", "  [  0 ]"]
+    assert t[:4] == ["a x b =", "  [  2 ]", "  [ -1 ]", "  [  0 ]"]
+    assert t[-1] == "a = (1, 2, 3), b = (1, 2, 4)"
     m = calc.transpose(fm.translate(3, 4, 5)).text().splitlines()
     assert m[1].split() == ["[", "1", "0", "0", "0", "]"]
     assert m[4].split() == ["[", "3", "4", "5", "1", "]"]  # translation in the last row of T^T
