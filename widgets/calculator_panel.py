@@ -145,6 +145,7 @@ class CalculatorPanel(QTabWidget):
         self.vec: dict[str, VecEdit] = {}
         self.mat: dict[str, MatrixEdit] = {}
         self.buttons: dict[str, QPushButton] = {}
+        self.pickers: dict[str, QPushButton] = {}  # operand name: its "from selection" button
         self.outputs: dict[str, ResultBox] = {}
         self.last = None  # the last Result (its value can become an operand)
         self.addTab(scrolling(self._vectors_tab()), "Vectors")
@@ -220,6 +221,7 @@ class CalculatorPanel(QTabWidget):
             [("position", "world position"), ("x", "world x axis"), ("y", "world y axis"),
              ("z", "world z axis")], lambda k, n=name: self.fill_vector(n, k))
         grid.addWidget(pick, row + 1, 1)
+        self.pickers[name] = pick
 
     # tabs -------------------------------------------------------------------------------------
     def _compute(self, out: str, fn) -> None:
@@ -285,9 +287,10 @@ class CalculatorPanel(QTabWidget):
             head = QHBoxLayout()
             head.addWidget(QLabel(f"<b>{name}</b>"))
             head.addStretch(1)
-            head.addWidget(self._from_selection(
+            self.pickers[name] = self._from_selection(
                 [("world", "world matrix"), ("local", "local matrix"), ("identity", "identity")],
-                lambda k, n=name: self.fill_matrix(n, k)))
+                lambda k, n=name: self.fill_matrix(n, k))
+            head.addWidget(self.pickers[name])
             head.addWidget(_button("result", f"use the last matrix result as {name}",
                                    lambda n=name: self.use_result(n)))
             lay.addLayout(head)
@@ -325,8 +328,9 @@ class CalculatorPanel(QTabWidget):
             head.addStretch(1)
             head.addWidget(_button("world", "the world frame: origin 0, axes x, y, z",
                                    lambda k=key: self.set_frame(k, np.eye(4))))
-            head.addWidget(_button("from selection", "the selected node's world frame (its world matrix)",
-                                   lambda k=key: self.fill_frame(k)))
+            self.pickers[key] = _button("from selection", "the selected node's world frame (world matrix)",
+                                        lambda k=key: self.fill_frame(k))
+            head.addWidget(self.pickers[key])
             lay.addLayout(head)
             grid = QGridLayout()
             edits = []
