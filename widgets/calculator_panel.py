@@ -49,6 +49,8 @@ __all__ = ["CalculatorPanel", "ResultBox", "monospace", "scrolling"]
 
 #: operand fields: any finite value can be typed; steps proportional to the value, at least 0.1
 OPERAND = UiRange(-1e6, 1e6, 4, None, base=0.1)
+#: significant digits shown (a 4x4 matrix of them fits a 340-pixel dock) and copied
+SHOWN, COPIED = 5, 10
 
 
 def monospace() -> QFont:
@@ -69,7 +71,8 @@ def scrolling(widget: QWidget) -> QScrollArea:
 
 class ResultBox(QWidget):
     """A result shown as selectable monospace text (wrapped, never scrolled sideways), a red
-    line for a refusal, and a Copy button."""
+    line for a refusal, and a Copy button.  ``show_result`` takes anything with ``text(digits=)``:
+    a ``calc.Result``, a ``FrameChange``, a ``UVNFrame``."""
 
     def __init__(self, lines: int = 10, parent=None):
         super().__init__(parent)
@@ -87,8 +90,9 @@ class ResultBox(QWidget):
         self.view.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
         self.view.setMinimumHeight(self.view.fontMetrics().lineSpacing() * lines + 12)
         lay.addWidget(self.view)
+        self.full = ""
         self.copy = QPushButton("Copy")
-        self.copy.setToolTip("copy the result as text")
+        self.copy.setToolTip(f"copy the result as text (to {COPIED} significant digits)")
         self.copy.clicked.connect(self.copy_text)
         row = QHBoxLayout()
         row.addStretch(1)
@@ -99,10 +103,12 @@ class ResultBox(QWidget):
     def text(self) -> str:
         return self.view.toPlainText()
 
-    def show_text(self, text: str) -> None:
+    def show_result(self, result, *args) -> None:
+        """Show ``result.text(*args, digits=SHOWN)``; Copy takes it with ``COPIED`` digits."""
         self.error.hide()
         self.error.setText("")
-        self.view.setPlainText(text)
+        self.view.setPlainText(result.text(*args, digits=SHOWN))
+        self.full = result.text(*args, digits=COPIED)
 
     def refuse(self, message: str) -> None:
         """Say in one line why nothing was computed (the last result stays)."""
@@ -110,7 +116,8 @@ class ResultBox(QWidget):
         self.error.show()
 
     def copy_text(self) -> None:
-        QGuiApplication.clipboard().setText(self.text)
+        """The last result on the clipboard, to ``COPIED`` significant digits."""
+        QGuiApplication.clipboard().setText(self.full)
 
 
 def _button(text: str, tip: str, slot) -> QPushButton:
@@ -232,7 +239,7 @@ class CalculatorPanel(QTabWidget):
             box.refuse(str(exc))
             return
         self.last = r
-        box.show_text(r.text())
+        box.show_result(r)
 
     def _vectors_tab(self) -> QWidget:
         w = QWidget()
@@ -387,4 +394,4 @@ class CalculatorPanel(QTabWidget):
         except ValueError as exc:
             box.refuse(str(exc))
             return
-        box.show_text(r.text())
+        box.show_result(r)

@@ -85,4 +85,4 @@ class CameraFrameView(QWidget):
             return
         self.frame, self._shown_view = frame, np.array(view)
         self.which.setText(f"Looking through {which}.")
-        self.out.show_text(frame.text(view))
+        self.out.show_result(frame, view)

@@ -43,34 +43,35 @@ __all__ = [
 _EPS = 1e-12
 
 
-def _num(x: float) -> str:
-    """A number for the result box: 6 significant digits, no ``-0``."""
+def _num(x: float, digits: int = 6) -> str:
+    """A number for the result box: ``digits`` significant digits, no ``-0``."""
     if abs(x) < 5e-13:
         x = 0.0
-    return f"{x:.6g}"
+    return f"{x:.{digits}g}"
 
 
-def _column(v, indent: str = "") -> list[str]:
-    cells = [_num(float(x)) for x in v]
+def _column(v, indent: str, digits: int) -> list[str]:
+    cells = [_num(float(x), digits) for x in v]
     w = max(len(c) for c in cells)
     return [f"{indent}[ {c:>{w}} ]" for c in cells]
 
 
-def _matrix(m, indent: str = "") -> list[str]:
-    cells = [[_num(float(x)) for x in row] for row in np.asarray(m)]
+def _matrix(m, indent: str, digits: int) -> list[str]:
+    cells = [[_num(float(x), digits) for x in row] for row in np.asarray(m)]
     w = max(len(c) for row in cells for c in row)
-    return [f"{indent}[ " + "  ".join(f"{c:>{w}}" for c in row) + " ]" for row in cells]
+    gap = " " if w > 6 else "  "  # (a 4x4 of 5-digit numbers fits 42 characters)
+    return [f"{indent}[ " + gap.join(f"{c:>{w}}" for c in row) + " ]" for row in cells]
 
 
-def format_value(value, indent: str = "  ") -> str:
+def format_value(value, indent: str = "  ", digits: int = 6) -> str:
     """``value`` as the result box prints it: a scalar on one line, a vector as a column, a
-    matrix row by row (math order)."""
+    matrix row by row (math order); ``digits`` significant digits."""
     a = np.asarray(value, dtype=np.float64)
     if a.ndim == 0:
-        return indent + _num(float(a))
+        return indent + _num(float(a), digits)
     if a.ndim == 1:
-        return "\n".join(_column(a, indent))
-    return "\n".join(_matrix(a, indent))
+        return "\n".join(_column(a, indent, digits))
+    return "\n".join(_matrix(a, indent, digits))
 
 
 @dataclass(frozen=True)
@@ -97,10 +98,10 @@ class Result:
     note: str = ""
     operands: str = ""
 
-    def text(self) -> str:
-        """The result as plain text, ready for the clipboard: the value, then how (the
+    def text(self, digits: int = 6) -> str:
+        """The result as plain text (``digits`` significant digits): the value, then how (the
         course's equation), what it says, and the operands it was computed from."""
-        out = [f"{self.title} =", format_value(self.value)]
+        out = [f"{self.title} =", format_value(self.value, digits=digits)]
         out += [line for line in (self.equation and "by " + self.equation, self.note, self.operands) if line]
         return "\n".join(out)
 

@@ -73,18 +73,18 @@ class FrameChange:
     result: np.ndarray
     forward: bool
 
-    def text(self) -> str:
+    def text(self, digits: int = 6) -> str:
         """The change of frame as plain text: ``M``, the equation, the two representations."""
         kind = "point" if self.given[3] == 1.0 else "vector"
         names = ("b", "second", "a = M^T b", "first") if self.forward else ("a", "first", "b = (M^T)^-1 a",
                                                                           "second")
         return "\n".join([
             "M: the second frame in terms of the first (1.40); rows g1 (u1), g2 (u2), g3 (u3), g4 (Q0)",
-            format_value(self.M),
+            format_value(self.M, digits=digits),
             f"{names[0]} ({kind}, in the {names[1]} frame)",
-            format_value(self.given),
+            format_value(self.given, digits=digits),
             f"{names[2]}  (in the {names[3]} frame)",
-            format_value(self.result),
+            format_value(self.result, digits=digits),
         ])
 
 
@@ -147,17 +147,19 @@ class UVNFrame:
         """``max |R T - gluLookAt|``."""
         return float(np.max(np.abs(self.T_view - self.look_at)))
 
-    def text(self, view=None) -> str:
-        """The frame as plain text; with ``view`` also how far the drawn view matrix is."""
+    def text(self, view=None, digits: int = 6) -> str:
+        """The frame as plain text (``digits`` significant digits); with ``view`` also how far
+        the drawn view matrix is from ``R T``."""
         out = [
             "gluLookAt(eye, center, up): eye " + _row(self.eye) + ", center " + _row(self.center)
             + ", up " + _row(self.up),
-            "u = up x n / |up x n|  (right)", format_value(self.u),
-            "v = n x u  (up)", format_value(self.v),
-            "n = (C - centre) / |C - centre|  (back)", format_value(self.n),
-            "T (translate by -C)", format_value(self.T),
-            "R (rows u, v, n)", format_value(self.R),
-            "T_view = R T  (1.67, 1.68)", format_value(self.T_view),
+            "n = (C - centre) / |C - centre|  (back)",
+            "u = up x n / |up x n|  (right)",
+            "v = n x u  (up)",
+            _columns(digits, ("u", self.u), ("v", self.v), ("n", self.n)),
+            "T (translate by -C)", format_value(self.T, digits=digits),
+            "R (rows u, v, n)", format_value(self.R, digits=digits),
+            "T_view = R T  (1.67, 1.68)", format_value(self.T_view, digits=digits),
             f"R T vs gluLookAt: {'equal' if self.difference < 1e-9 else 'DIFFER'} "
             f"(max difference {self.difference:.3g})",
         ]
@@ -165,6 +167,15 @@ class UVNFrame:
             d = float(np.max(np.abs(self.T_view - np.asarray(view))))
             out.append(f"R T vs the view drawn: {'equal' if d < 1e-9 else 'DIFFER'} (max difference {d:.3g})")
         return "\n".join(out)
+
+
+def _columns(digits, *named) -> str:
+    """Column vectors side by side under their names (``u``, ``v``, ``n``)."""
+    cells = [[format_value(x, "", digits) for x in v] for _name, v in named]
+    w = max(len(c) for col in cells for c in col)
+    head = "  " + " ".join(f"{name:^{w + 4}}" for name, _v in named)
+    rows = ["  " + " ".join(f"[ {col[i]:>{w}} ]" for col in cells) for i in range(3)]
+    return "\n".join([head.rstrip(), *rows])
 
 
 def _row(v) -> str:

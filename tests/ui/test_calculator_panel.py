@@ -90,9 +90,11 @@ def test_fill_from_selection_and_compute(qtbot, win, calc):
     qtbot.mouseClick(calc.buttons["angle"], Qt.LeftButton)
     a, b = np.array([1, 2, 3.0]), np.array([4, -5, 6.0])
     deg = np.degrees(np.arccos(a @ b / np.linalg.norm(a) / np.linalg.norm(b)))
-    assert float(out.text.splitlines()[1]) == pytest.approx(deg, abs=1e-4)
+    assert float(out.text.splitlines()[1]) == pytest.approx(deg, rel=1e-4)  # 5 digits shown
     qtbot.mouseClick(out.copy, Qt.LeftButton)
-    assert QGuiApplication.clipboard().text() == out.text
+    copied = QGuiApplication.clipboard().text().splitlines()
+    assert float(copied[1]) == pytest.approx(deg, rel=1e-9)  # 10 digits copied
+    assert copied[0] == "angle(a, b) =" and copied[2:] == out.text.splitlines()[2:]
 
 
 def test_matrices_inverse_and_singular_refusal(qtbot, win, calc):
