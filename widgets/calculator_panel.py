@@ -22,8 +22,8 @@ says why in one red line and leaves the last result as it was.  Nothing here edi
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import Qt
-from PySide6.QtGui import QFont, QGuiApplication
+from PySide6.QtCore import QEvent, Qt
+from PySide6.QtGui import QFont, QFontMetricsF, QGuiApplication
 from PySide6.QtWidgets import (
     QGridLayout,
     QHBoxLayout,
@@ -49,8 +49,8 @@ __all__ = ["CalculatorPanel", "ResultBox", "monospace", "scrolling"]
 
 #: operand fields: any finite value can be typed; steps proportional to the value, at least 0.1
 OPERAND = UiRange(-1e6, 1e6, 4, None, base=0.1)
-#: significant digits shown (a 4x4 matrix of them fits a 340-pixel dock) and copied
-SHOWN, COPIED = 5, 10
+#: significant digits a copied result has (the box shows as many as fit, see ResultBox)
+COPIED = 10
 
 
 def monospace() -> QFont:
@@ -91,6 +91,8 @@ class ResultBox(QWidget):
         self.view.setMinimumHeight(self.view.fontMetrics().lineSpacing() * lines + 12)
         lay.addWidget(self.view)
         self.full = ""
+        self._shown, self._fits, self.digits = None, 0, 6
+        self.view.installEventFilter(self)  # narrower or wider: as many digits as fit
         self.copy = QPushButton("Copy")
         self.copy.setToolTip(f"copy the result as text (to {COPIED} significant digits)")
         self.copy.clicked.connect(self.copy_text)
@@ -104,11 +106,40 @@ class ResultBox(QWidget):
         return self.view.toPlainText()
 
     def show_result(self, result, *args) -> None:
-        """Show ``result.text(*args, digits=SHOWN)``; Copy takes it with ``COPIED`` digits."""
+        """Show ``result.text(*args, digits=...)`` with as many significant digits (6 at most,
+        3 at least) as let its matrix and vector rows fit the box unwrapped; Copy takes it
+        with ``COPIED`` digits."""
         self.error.hide()
         self.error.setText("")
-        self.view.setPlainText(result.text(*args, digits=SHOWN))
+        self._shown = (result, args)
         self.full = result.text(*args, digits=COPIED)
+        self._render()
+
+    def columns(self) -> int:
+        """How many characters a line of the box holds (room left for a vertical scroll bar)."""
+        v = self.view
+        room = (v.width() - 2 * v.frameWidth() - v.verticalScrollBar().sizeHint().width()
+                - 2 * v.document().documentMargin())
+        char = QFontMetricsF(v.font()).horizontalAdvance("0" * 20) / 20  # (fractional widths)
+        return max(int(room / max(char, 1.0)) - 1, 1)
+
+    def _render(self) -> None:
+        if self._shown is None:
+            return
+        result, args = self._shown
+        fits = self.columns()
+        for digits in range(6, 2, -1):
+            text = result.text(*args, digits=digits)
+            if all(len(line) <= fits for line in text.splitlines() if line.lstrip().startswith("[")):
+                break
+        self.digits = digits
+        self.view.setPlainText(text)
+
+    def eventFilter(self, obj, ev) -> bool:
+        if obj is self.view and ev.type() == QEvent.Resize and self.columns() != self._fits:
+            self._fits = self.columns()
+            self._render()
+        return False
 
     def refuse(self, message: str) -> None:
         """Say in one line why nothing was computed (the last result stays)."""

@@ -90,7 +90,7 @@ def test_fill_from_selection_and_compute(qtbot, win, calc):
     qtbot.mouseClick(calc.buttons["angle"], Qt.LeftButton)
     a, b = np.array([1, 2, 3.0]), np.array([4, -5, 6.0])
     deg = np.degrees(np.arccos(a @ b / np.linalg.norm(a) / np.linalg.norm(b)))
-    assert float(out.text.splitlines()[1]) == pytest.approx(deg, rel=1e-4)  # 5 digits shown
+    assert float(out.text.splitlines()[1]) == pytest.approx(deg, rel=1e-3)  # 4 digits or more shown
     qtbot.mouseClick(out.copy, Qt.LeftButton)
     copied = QGuiApplication.clipboard().text().splitlines()
     assert float(copied[1]) == pytest.approx(deg, rel=1e-9)  # 10 digits copied
@@ -172,6 +172,8 @@ def test_camera_frame_follows_the_camera(qtbot, win, calc):
 def test_every_tab_fits_without_horizontal_scrolling(qtbot, win, calc, size):
     win.resize(*size)
     qtbot.wait(50)
+    calc.mat["A"].set_value((fm.rotate(33, 1, 2, 3) @ fm.translate(-12.5, 3, 7)).tolist())
+    qtbot.mouseClick(calc.buttons["inverse"], Qt.LeftButton)  # a matrix of long numbers
     for i in range(calc.count()):
         calc.setCurrentIndex(i)
         qtbot.wait(30)
@@ -187,3 +189,10 @@ def test_every_tab_fits_without_horizontal_scrolling(qtbot, win, calc, size):
             right = w.mapTo(sa.viewport(), w.rect().topRight()).x()
             assert 0 <= left and right < vw, f"{calc.tabText(i)}: {type(w).__name__} {left}..{right} of {vw}"
         assert calc.tabBar().tabRect(calc.count() - 1).right() <= calc.tabBar().width()
+    box = calc.outputs["matrices"]
+    rows = [line for line in box.text.splitlines() if line.lstrip().startswith("[")]
+    assert len(rows) == 4 and box.digits >= 3  # the matrix rows are not wrapped: they fit a line
+    assert max(len(r) for r in rows) <= box.columns()
+    wide = calc.outputs["matrices"].full.splitlines()[1:5]
+    assert np.allclose([[float(x) for x in r.strip(" []").split()] for r in wide],
+                       np.linalg.inv(fm.rotate(33, 1, 2, 3) @ fm.translate(-12.5, 3, 7)), rtol=1e-9)
