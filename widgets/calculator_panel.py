@@ -22,16 +22,12 @@ says why in one red line and leaves the last result as it was.  Nothing here edi
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QEvent, Qt
-from PySide6.QtGui import QFont, QFontMetricsF, QGuiApplication
 from PySide6.QtWidgets import (
     QGridLayout,
     QHBoxLayout,
     QLabel,
     QMenu,
-    QPlainTextEdit,
     QPushButton,
-    QScrollArea,
     QTabWidget,
     QVBoxLayout,
     QWidget,
@@ -44,111 +40,12 @@ from .camera_frame import CameraFrameView
 from .controls import MatrixEdit, VecEdit
 from .inputs import Combo
 from .ranges import UiRange
+from .result_box import ResultBox, scrolling
 
-__all__ = ["CalculatorPanel", "ResultBox", "monospace", "scrolling"]
+__all__ = ["CalculatorPanel"]
 
 #: operand fields: any finite value can be typed; steps proportional to the value, at least 0.1
 OPERAND = UiRange(-1e6, 1e6, 4, None, base=0.1)
-#: significant digits a copied result has (the box shows as many as fit, see ResultBox)
-COPIED = 10
-
-
-def monospace() -> QFont:
-    f = QFont("monospace")
-    f.setStyleHint(QFont.TypeWriter)
-    return f
-
-
-def scrolling(widget: QWidget) -> QScrollArea:
-    """``widget`` in a scroll area that scrolls up and down only (its width follows the dock)."""
-    sa = QScrollArea()
-    sa.setWidgetResizable(True)
-    sa.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
-    sa.setFrameShape(QScrollArea.NoFrame)
-    sa.setWidget(widget)
-    return sa
-
-
-class ResultBox(QWidget):
-    """A result shown as selectable monospace text (wrapped, never scrolled sideways), a red
-    line for a refusal, and a Copy button.  ``show_result`` takes anything with ``text(digits=)``:
-    a ``calc.Result``, a ``FrameChange``, a ``UVNFrame``."""
-
-    def __init__(self, lines: int = 10, parent=None):
-        super().__init__(parent)
-        lay = QVBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        self.error = QLabel()
-        self.error.setStyleSheet("color: #b00")
-        self.error.setWordWrap(True)
-        self.error.hide()
-        lay.addWidget(self.error)
-        self.view = QPlainTextEdit()
-        self.view.setReadOnly(True)
-        self.view.setFont(monospace())
-        self.view.setLineWrapMode(QPlainTextEdit.WidgetWidth)
-        self.view.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
-        self.view.setMinimumHeight(self.view.fontMetrics().lineSpacing() * lines + 12)
-        lay.addWidget(self.view)
-        self.full = ""
-        self._shown, self._fits, self.digits = None, 0, 6
-        self.view.installEventFilter(self)  # narrower or wider: as many digits as fit
-        self.copy = QPushButton("Copy")
-        self.copy.setToolTip(f"copy the result as text (to {COPIED} significant digits)")
-        self.copy.clicked.connect(self.copy_text)
-        row = QHBoxLayout()
-        row.addStretch(1)
-        row.addWidget(self.copy)
-        lay.addLayout(row)
-
-    @property
-    def text(self) -> str:
-        return self.view.toPlainText()
-
-    def show_result(self, result, *args) -> None:
-        """Show ``result.text(*args, digits=...)`` with as many significant digits (6 at most,
-        3 at least) as let its matrix and vector rows fit the box unwrapped; Copy takes it
-        with ``COPIED`` digits."""
-        self.error.hide()
-        self.error.setText("")
-        self._shown = (result, args)
-        self.full = result.text(*args, digits=COPIED)
-        self._render()
-
-    def columns(self) -> int:
-        """How many characters a line of the box holds (room left for a vertical scroll bar)."""
-        v = self.view
-        room = (v.width() - 2 * v.frameWidth() - v.verticalScrollBar().sizeHint().width()
-                - 2 * v.document().documentMargin())
-        char = QFontMetricsF(v.font()).horizontalAdvance("0" * 20) / 20  # (fractional widths)
-        return max(int(room / max(char, 1.0)) - 1, 1)
-
-    def _render(self) -> None:
-        if self._shown is None:
-            return
-        result, args = self._shown
-        fits = self.columns()
-        for digits in range(6, 2, -1):
-            text = result.text(*args, digits=digits)
-            if all(len(line) <= fits for line in text.splitlines() if line.lstrip().startswith("[")):
-                break
-        self.digits = digits
-        self.view.setPlainText(text)
-
-    def eventFilter(self, obj, ev) -> bool:
-        if obj is self.view and ev.type() == QEvent.Resize and self.columns() != self._fits:
-            self._fits = self.columns()
-            self._render()
-        return False
-
-    def refuse(self, message: str) -> None:
-        """Say in one line why nothing was computed (the last result stays)."""
-        self.error.setText(message.splitlines()[0] if message else "refused")
-        self.error.show()
-
-    def copy_text(self) -> None:
-        """The last result on the clipboard, to ``COPIED`` significant digits."""
-        QGuiApplication.clipboard().setText(self.full)
 
 
 def _button(text: str, tip: str, slot) -> QPushButton:
@@ -383,12 +280,16 @@ class CalculatorPanel(QTabWidget):
             self.set_frame(key, np.eye(4))
         grid = QGridLayout()
         self.coords = VecEdit(3, rng=OPERAND)
-        grid.addWidget(QLabel("coords"), 0, 0)
+        self.coords_label = QLabel("b")
+        self.coords_label.setToolTip("the representation to carry over: b in the second frame, "
+                                     "or a in the first")
+        grid.addWidget(self.coords_label, 0, 0)
         grid.addWidget(self.coords, 0, 1)
         self.coords_kind = Combo(8)
         self.coords_kind.addItems(["point (4th = 1)", "vector (4th = 0)"])
         self.direction = Combo(10)
         self.direction.addItems(["second → first: a = Mᵀ b", "first → second: b = (Mᵀ)⁻¹ a"])
+        self.direction.currentIndexChanged.connect(lambda i: self.coords_label.setText("ba"[i]))
         grid.addWidget(self.coords_kind, 1, 1)
         grid.addWidget(self.direction, 2, 1)
         grid.setColumnStretch(1, 1)

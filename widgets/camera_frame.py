@@ -17,6 +17,8 @@ from PySide6.QtWidgets import QLabel, QVBoxLayout, QWidget
 from renderer import math as fm
 from renderer.math.frames import uvn_frame, uvn_of_view
 
+from .result_box import ResultBox
+
 __all__ = ["CameraFrameView", "camera_uvn"]
 
 
@@ -41,8 +43,6 @@ class CameraFrameView(QWidget):
 
     def __init__(self, viewport, parent=None):
         super().__init__(parent)
-        from .calculator_panel import ResultBox  # (one module defines the result box)
-
         self.vp = viewport
         self.frame = None
         self._shown_view = None

@@ -74,18 +74,25 @@ class FrameChange:
     forward: bool
 
     def text(self, digits: int = 6) -> str:
-        """The change of frame as plain text: ``M``, the equation, the two representations."""
+        """The change of frame as plain text: the result and what it was computed from, the
+        representations written as transposed rows (``[x y z w]^T``, as the course writes
+        column vectors in text), then ``M``."""
         kind = "point" if self.given[3] == 1.0 else "vector"
-        names = ("b", "second", "a = M^T b", "first") if self.forward else ("a", "first", "b = (M^T)^-1 a",
-                                                                          "second")
+        if self.forward:
+            head = [f"a = M^T b = {_transposed(self.result, digits)}  (in the first frame)",
+                    f"b = {_transposed(self.given, digits)}  (a {kind} in the second frame)"]
+        else:
+            head = [f"b = (M^T)^-1 a = {_transposed(self.result, digits)}  (in the second frame)",
+                    f"a = {_transposed(self.given, digits)}  (a {kind} in the first frame)"]
         return "\n".join([
+            *head,
             "M: the second frame in terms of the first (1.40); rows g1 (u1), g2 (u2), g3 (u3), g4 (Q0)",
             format_value(self.M, digits=digits),
-            f"{names[0]} ({kind}, in the {names[1]} frame)",
-            format_value(self.given, digits=digits),
-            f"{names[2]}  (in the {names[3]} frame)",
-            format_value(self.result, digits=digits),
         ])
+
+
+def _transposed(v, digits: int) -> str:
+    return "[" + " ".join(format_value(x, "", digits) for x in v) + "]^T"
 
 
 def change_of_frame(first, second, coords, point: bool = True, forward: bool = True) -> FrameChange:

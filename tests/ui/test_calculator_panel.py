@@ -37,6 +37,12 @@ def _pick(button, label):
     act.trigger()
 
 
+def _row(text):
+    """The numbers of the first ``[x y z w]^T`` in ``text``."""
+    first = text.splitlines()[0]
+    return [float(x) for x in first[first.index("[") + 1:first.index("]^T")].split()]
+
+
 def _type(qtbot, spin, text):
     spin.setFocus()
     spin.lineEdit().selectAll()
@@ -67,6 +73,11 @@ def test_view_menu_opens_the_dock(qtbot, win):
 
 
 def test_fill_from_selection_and_compute(qtbot, win, calc):
+    win.selection.clear()
+    _pick(calc.pickers["a"], "world position")
+    assert calc.outputs["vectors"].error.isVisible()
+    assert "nothing is selected" in calc.outputs["vectors"].error.text()
+    assert calc.vec["a"].value() == (0.0, 0.0, 0.0)
     spun = Transform(name="Spun", translation=(1, 2, 3), rotation=(0, 0, 90))
     win.doc.add_node(win.doc.scene.root, spun)
     _select(qtbot, win, spun)
@@ -130,14 +141,15 @@ def test_change_of_frame_from_the_selected_node(qtbot, win, calc):
     first = calc.frame("first")
     assert np.allclose(first, win.doc.scene.world_matrix(spun))
     _type_vec(qtbot, calc.coords, (1, 0, 0))  # world (1, 0, 0) in the node's frame
+    assert calc.coords_label.text() == "b"
     calc.direction.setCurrentIndex(1)  # first -> second: b = (M^T)^-1 a, second = world
+    assert calc.coords_label.text() == "a"
     qtbot.mouseClick(calc.buttons["change_frame"], Qt.LeftButton)
-    out = calc.outputs["frames"].text.splitlines()
-    got = [float(line.strip(" []")) for line in out[-4:]]
+    got = _row(calc.outputs["frames"].text)
     assert got == pytest.approx([1 + 0, 2 + 1, 3, 1])  # node x axis is world +y
     calc.coords_kind.setCurrentIndex(1)  # as a vector the origin does not count
     qtbot.mouseClick(calc.buttons["change_frame"], Qt.LeftButton)
-    got = [float(line.strip(" []")) for line in calc.outputs["frames"].text.splitlines()[-4:]]
+    got = _row(calc.outputs["frames"].text)
     assert got == pytest.approx([0, 1, 0, 0], abs=1e-12)
     assert np.allclose(calc.frames["first"][2].value(), (-1, 0, 0))
     _type(qtbot, calc.frames["first"][2].spins[0], "0")  # v2 = 0: the axes are dependent
