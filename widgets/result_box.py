@@ -24,6 +24,8 @@ __all__ = ["ResultBox", "monospace", "scrolling", "COPIED"]
 
 #: significant digits a copied result has
 COPIED = 10
+#: the least line length, in characters, the box is given
+MIN_COLUMNS = 37
 
 
 def monospace() -> QFont:
@@ -33,12 +35,14 @@ def monospace() -> QFont:
 
 
 def scrolling(widget: QWidget) -> QScrollArea:
-    """``widget`` in a scroll area that scrolls up and down only (its width follows the dock)."""
+    """``widget`` in a scroll area that scrolls up and down only: its width follows the dock,
+    which cannot be made narrower than the widget's least width (nothing is ever cut off)."""
     sa = QScrollArea()
     sa.setWidgetResizable(True)
     sa.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
     sa.setFrameShape(QScrollArea.NoFrame)
     sa.setWidget(widget)
+    sa.setMinimumWidth(widget.minimumSizeHint().width() + sa.verticalScrollBar().sizeHint().width())
     return sa
 
 
@@ -62,6 +66,10 @@ class ResultBox(QWidget):
         self.view.setLineWrapMode(QPlainTextEdit.WidgetWidth)
         self.view.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
         self.view.setMinimumHeight(self.view.fontMetrics().lineSpacing() * lines + 12)
+        # room for a 4x4 matrix of 3-digit numbers ("[ -0.0479 ... ]", 37 characters) on a line
+        char = QFontMetricsF(self.view.font()).horizontalAdvance("0" * 20) / 20
+        self.view.setMinimumWidth(int(char * (MIN_COLUMNS + 1) + 2 * self.view.document().documentMargin()
+                                      + self.view.verticalScrollBar().sizeHint().width() + 4))
         lay.addWidget(self.view)
         self.full = ""
         self._shown, self._fits, self.digits = None, 0, 6

@@ -180,9 +180,13 @@ def test_camera_frame_follows_the_camera(qtbot, win, calc):
     assert "DIFFER" not in cam_view.out.text
 
 
-@pytest.mark.parametrize("size", [(1280, 800), (1024, 700)])
+@pytest.mark.parametrize("size", [(1280, 800), (1024, 700), "narrowest"])
 def test_every_tab_fits_without_horizontal_scrolling(qtbot, win, calc, size):
-    win.resize(*size)
+    if size == "narrowest":  # the dock dragged as narrow as it goes
+        win.resize(1024, 700)
+        win.resizeDocks([win.calculator_dock], [60], Qt.Horizontal)
+    else:
+        win.resize(*size)
     qtbot.wait(50)
     calc.mat["A"].set_value((fm.rotate(33, 1, 2, 3) @ fm.translate(-12.5, 3, 7)).tolist())
     qtbot.mouseClick(calc.buttons["inverse"], Qt.LeftButton)  # a matrix of long numbers
