@@ -212,3 +212,21 @@ def test_every_tab_fits_without_horizontal_scrolling(qtbot, win, calc, size):
     wide = calc.outputs["matrices"].full.splitlines()[1:5]
     assert np.allclose([[float(x) for x in r.strip(" []").split()] for r in wide],
                        np.linalg.inv(fm.rotate(33, 1, 2, 3) @ fm.translate(-12.5, 3, 7)), rtol=1e-9)
+
+
+def test_a_shared_node_gives_the_selected_paths_world_position(qtbot, win, calc):
+    doc = win.doc
+    left = Transform(name="Left", translation=(-4, 0, 0))
+    right = Transform(name="Right", translation=(5, 1, 0))
+    shared = Transform(name="Shared", translation=(0, 2, 0))
+    for t in (left, right):
+        doc.add_node(doc.scene.root, t)
+    doc.add_node(left, shared)
+    doc.instance_node(shared, right)
+    paths = [tuple(n.id for n in p) for p in doc.scene.paths(shared)]
+    assert len(paths) == 2
+    for path in paths:
+        win.selection.set([path])
+        _pick(calc.pickers["a"], "world position")
+        want = (5, 3, 0) if right.id in path else (-4, 2, 0)
+        assert np.allclose(calc.vec["a"].value(), want)
