@@ -230,3 +230,29 @@ def test_a_shared_node_gives_the_selected_paths_world_position(qtbot, win, calc)
         _pick(calc.pickers["a"], "world position")
         want = (5, 3, 0) if right.id in path else (-4, 2, 0)
         assert np.allclose(calc.vec["a"].value(), want)
+
+
+@pytest.mark.parametrize("pose", [False, True])
+def test_camera_frame_of_a_parented_scene_camera(qtbot, win, calc, pose):
+    from renderer.scene import Camera
+
+    doc = win.doc
+    rig = Transform(name="Rig", translation=(1, 2, 3), rotation=(0, 40, 0))
+    cam = Camera("Parented", eye=(0, 1, 6), center=(0.5, 0, 0), up=(0, 1, 0))
+    if pose:  # a pose matrix instead of gluLookAt's arguments
+        cam = Camera("Posed", pose=fm.translate(0, 1, 6) @ fm.rotate(-20, 1, 0, 0))
+    doc.add_node(doc.scene.root, rig)
+    doc.add_node(rig, cam)
+    doc.set_active_camera(cam)
+    win.actions["camera_frame"].trigger()
+    qtbot.waitUntil(lambda: win.viewport.look_through is cam)
+    qtbot.waitUntil(lambda: cam.name in calc.camera.which.text())
+    f = calc.camera.frame
+    view = fm.invert(doc.scene.world_matrix(cam))
+    assert np.allclose(f.T_view, view, atol=1e-9) and f.difference < 1e-9
+    assert ("pose matrix" in calc.camera.which.text()) is pose
+    if not pose:  # the eye and centre carried into the world by the rig
+        rig_m = doc.scene.world_matrix(rig)
+        assert np.allclose(f.eye, fm.transform_point(rig_m, (0, 1, 6)))
+        assert np.allclose(f.center, fm.transform_point(rig_m, (0.5, 0, 0)))
+    assert "R T vs the view drawn: equal" in calc.camera.out.text
