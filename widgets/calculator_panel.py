@@ -114,6 +114,8 @@ class CalculatorPanel(QTabWidget):
             fn()
         except ValueError as exc:
             out.refuse(str(exc))
+        else:
+            out.clear_refusal()
 
     def fill_vector(self, name: str, what: str) -> None:
         """Operand vector ``name`` from the selection: ``what`` is position, x, y or z (axis)."""

@@ -90,8 +90,7 @@ class ResultBox(QWidget):
         """Show ``result.text(*args, digits=...)`` with as many significant digits (6 at most,
         3 at least) as let its matrix and vector rows fit the box unwrapped; Copy takes it
         with ``COPIED`` digits."""
-        self.error.hide()
-        self.error.setText("")
+        self.clear_refusal()
         self._shown = (result, args)
         self.full = result.text(*args, digits=COPIED)
         self._render()
@@ -114,7 +113,11 @@ class ResultBox(QWidget):
             if all(len(line) <= fits for line in text.splitlines() if line.lstrip().startswith("[")):
                 break
         self.digits = digits
-        self.view.setPlainText(text)
+        if text != self.view.toPlainText():  # (kept where it was scrolled to: the camera's
+            bar = self.view.verticalScrollBar()  # frame is shown again as the camera moves)
+            at = bar.value()
+            self.view.setPlainText(text)
+            bar.setValue(at)
 
     def eventFilter(self, obj, ev) -> bool:
         if obj is self.view and ev.type() == QEvent.Resize and self.columns() != self._fits:
@@ -126,6 +129,10 @@ class ResultBox(QWidget):
         """Say in one line why nothing was computed (the last result stays)."""
         self.error.setText(message.splitlines()[0] if message else "refused")
         self.error.show()
+
+    def clear_refusal(self) -> None:
+        self.error.hide()
+        self.error.setText("")
 
     def copy_text(self) -> None:
         """The last result on the clipboard, to ``COPIED`` significant digits."""

@@ -84,6 +84,7 @@ def test_fill_from_selection_and_compute(qtbot, win, calc):
     world = win.doc.scene.world_matrix(spun)
     _pick(calc.pickers["a"], "world position")
     assert np.allclose(calc.vec["a"].value(), (1, 2, 3))
+    assert not calc.outputs["vectors"].error.isVisible()  # the refusal went with the next fill
     assert [s.text() for s in calc.vec["a"].spins] == ["1", "2", "3"]
     _pick(calc.pickers["b"], "world x axis")  # rotated 90 degrees about z: world +y
     assert np.allclose(calc.vec["b"].value(), world[:3, 0]) and np.allclose(world[:3, 0], (0, 1, 0))
