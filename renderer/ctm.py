@@ -184,6 +184,8 @@ def gl_calls(node) -> list[tuple[str, np.ndarray]]:
                             (f"glRotatef({ang[axis]:g}, {ax[0]}, {ax[1]}, {ax[2]})", fm.rotate(ang[axis], ax))
                         )
         return calls
+    if callable(getattr(node, "gl_calls", None)):  # animation nodes say what they are now
+        return node.gl_calls()
     if hasattr(node, "_slot"):
         return [("glMultMatrixf(M)", node.local_matrix)]
     return []

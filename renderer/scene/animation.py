@@ -211,16 +211,19 @@ class Keyframes(_Animated):
 
 # the scene's clock ----------------------------------------------------------------------------
 class _Index:
-    """What to pose in one scene: the Spins as arrays, the Keyframes, the custom updaters."""
+    """What to pose in one scene: the Spins as arrays, the Keyframes, other nodes with a
+    ``place_at(t)`` (Redisplay), the custom updaters."""
 
     def __init__(self, scene):
         self.key = (scene.topology_version, _EDIT[0])
-        spins, self.keyed, self.custom = [], [], []
+        spins, self.keyed, self.custom, self.timed = [], [], [], []
         for n in scene.root.walk():
             if isinstance(n, Spin):
                 spins.append(n)
             elif isinstance(n, Keyframes):
                 self.keyed.append(n)
+            elif callable(getattr(n, "place_at", None)):  # posed one by one (Redisplay)
+                self.timed.append(n)
             elif type(n).update is not Node.update:
                 self.custom.append(n)
         self.spins = spins
@@ -244,8 +247,10 @@ class _Index:
         if len(self.kslots):
             self.kout = self.pack.matrices(t, self.kout)
             POOL.write_many(self.kslots, self.kout)
+        for n in self.timed:
+            n.place_at(t)
         self.posed_at = (t, POOL.counter)
-        return bool(len(self.slots) or self.keyed)
+        return bool(len(self.slots) or self.keyed or self.timed)
 
 
 def _index(scene) -> _Index:
@@ -256,9 +261,10 @@ def _index(scene) -> _Index:
 
 
 def animated_nodes(scene) -> list[Node]:
-    """The Spin and Keyframes nodes of ``scene``, depth-first."""
+    """The nodes of ``scene`` the clock poses (Spin, Keyframes, Redisplay), by kind, each kind
+    depth-first."""
     idx = _index(scene)
-    return [*idx.spins, *idx.keyed]
+    return [*idx.spins, *idx.keyed, *idx.timed]
 
 
 def seek(scene, t) -> None:

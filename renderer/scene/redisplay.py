@@ -2,9 +2,10 @@
 
 The course's programs animate by redrawing as fast as they can: ``drawGLScene(theta)`` then
 ``theta += 1.0f`` in the message loop (section 1.3.2).  A ``Redisplay`` node is that loop as a
-transform: ``Scene.update(dt)`` advances its clock, which turns into a whole number of
-``redisplays`` at ``rate`` redisplays per second, and its matrix is a function of that count
-only, so the same count (or the same total time) always gives the same matrix.
+transform on the scene's animation clock (``Scene.time``: ``Scene.update(dt)`` advances it,
+``Scene.seek(t)`` and ``frustum render --time T`` jump): time ``t`` is ``redisplays + floor(t *
+rate)`` redisplays, and the matrix is a function of that count only, so the same time always
+gives the same matrix (``animation.seek`` poses it with the Spin and Keyframes nodes).
 
 With ``reset`` on (the course's listings: ``glLoadIdentity()`` at the top of every redisplay)
 the matrix after ``k`` redisplays is ``R(theta0 + k * step, axis)``.  With ``reset`` off the
@@ -38,7 +39,7 @@ class Redisplay(_Posed):
 
     kind = "redisplay"
     rate = Field(60.0, number(0.0, 1000.0, lo_open=True), "redisplays per second of the play clock")
-    redisplays = Field(0, integer(0, MAX_REDISPLAYS), "redisplays drawn so far (theta's frame count)")
+    redisplays = Field(0, integer(0, MAX_REDISPLAYS), "redisplays drawn before time 0 (theta's frame count)")
     theta0 = Field(30.0, number(-1e6, 1e6), "theta at the first redisplay, degrees")
     step = Field(1.0, number(-360.0, 360.0), "theta += step at every redisplay (the course: 1.0f)")
     axis = Field((1.0, 1.0, 0.0), vec(3), "glRotatef(theta, x, y, z): the axis")
@@ -49,24 +50,35 @@ class Redisplay(_Posed):
     def __init__(self, name: str | None = None, **kw):
         self._cached = None  # (key, k, C_k): the carried matrix, extended one redisplay at a time
         super().__init__(name, **kw)
-        self._clock = self.redisplays / self.rate
         self._place_from_fields()
 
     # the clock ------------------------------------------------------------------------------
-    def update(self, dt: float) -> None:
-        """Advance the clock by ``dt`` seconds (negative or non-finite ``dt`` is ignored)."""
-        if not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
-            return
-        self._clock = getattr(self, "_clock", 0.0) + float(dt)
-        k = min(MAX_REDISPLAYS, int(math.floor(self._clock * self.rate + 1e-9)))
-        if k != self.redisplays:
-            clock = self._clock
-            self.redisplays = k
-            self._clock = clock  # (setting the field re-derives the clock: keep the fraction)
+    def count(self, t: float | None = None) -> int:
+        """The redisplays drawn by time ``t`` (default: the scene's time; 0 outside a scene):
+        ``redisplays`` before time 0, then ``rate`` a second."""
+        if t is None:
+            t = self._scene.time if self._scene is not None else 0.0
+        more = math.floor(max(float(t), 0.0) * self.rate + 1e-9)
+        return int(min(MAX_REDISPLAYS, self.redisplays + more))
+
+    def place_at(self, t: float) -> None:
+        """Pose at time ``t`` (``animation.seek`` calls it for every Redisplay)."""
+        self._write(self.matrix_at(self.count(t)))
 
     def theta(self, k: int | None = None) -> float:
         """theta (degrees) at redisplay ``k`` (default: the current one)."""
-        return self.theta0 + (self.redisplays if k is None else k) * self.step
+        return self.theta0 + (self.count() if k is None else k) * self.step
+
+    def gl_calls(self) -> list[tuple[str, np.ndarray]]:
+        """The OpenGL calls this node is now, as ``(text, matrix)`` (for the CTM dialog): what
+        earlier redisplays left on the modelview (with ``reset`` off), then ``glRotatef``."""
+        k = self.count()
+        x, y, z = self.axis
+        rot = (f"glRotatef({self.theta(k):g}, {x:g}, {y:g}, {z:g})  (theta after {k} redisplays)",
+               fm.rotate(self.theta(k), *self.axis))
+        if self.reset or k == 0:
+            return [rot]
+        return [(f"glMultMatrixf(C)  (left on the stack by {k} redisplays)", self._carried(k)), rot]
 
     # the matrix -----------------------------------------------------------------------------
     def matrix_at(self, k: int) -> np.ndarray:
@@ -96,8 +108,7 @@ class Redisplay(_Posed):
 
     def _place_from_fields(self) -> None:
         self._check_consistency()
-        self._clock = self.redisplays / self.rate
-        self._write(self.matrix_at(self.redisplays))
+        self._write(self.matrix_at(self.count()))
 
     def _changed(self, what: str) -> None:
         if what in _OWN:

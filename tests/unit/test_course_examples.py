@@ -147,7 +147,7 @@ def test_1e_and_1f_draw_the_same_picture_at_every_redisplay():
         ce, cf = _sphere_centres(e), _sphere_centres(f)
         for colour in ("green", "blue", "red"):
             assert np.allclose(ce[colour], cf[colour], atol=1e-12)
-    assert _redisplay(e).redisplays == 25 and _redisplay(e).theta() == 30.0 + 25
+    assert _redisplay(e).count() == 25 and _redisplay(e).theta() == 30.0 + 25
     # theta turned the spheres: blue is at R(55, (1, 1, 0)) (1, 0, 0)
     expect = (fm.rotate(55.0, 1, 1, 0) @ [1, 0, 0, 1])[:3]
     assert np.allclose(_sphere_centres(e)["blue"], expect)
@@ -160,7 +160,7 @@ def test_1e_drift_carries_the_modelview_from_one_redisplay_to_the_next():
         drift.update(0.5)  # two redisplays a second: one each
         stable.update(0.5)
     r = _redisplay(drift)
-    assert r.redisplays == 6
+    assert r.count() == 6
     # by hand: C = prod_j R(theta_j) T(-1, 0, 0), then this redisplay's R(theta_6)
     c = np.eye(4)
     for j in range(6):
@@ -172,17 +172,25 @@ def test_1e_drift_carries_the_modelview_from_one_redisplay_to_the_next():
 
 
 def test_redisplays_are_deterministic_for_a_time_and_survive_save_and_load():
-    a, b = build_example("1e-drift"), build_example("1e-drift")
+    a, b, c = build_example("1e-drift"), build_example("1e-drift"), build_example("1e-drift")
     a.update(3.0)
     for _ in range(300):
         b.update(0.01)
-    ra, rb = _redisplay(a), _redisplay(b)
-    assert ra.redisplays == rb.redisplays == 6
+    c.seek(3.0)  # (frustum render --time 3: a jump, no updates)
+    ra, rb, rc = _redisplay(a), _redisplay(b), _redisplay(c)
+    assert ra.count() == rb.count() == rc.count() == 6
     assert np.array_equal(ra.local_matrix, rb.local_matrix)
-    back = _redisplay(loads(dumps(a)))
-    assert back.redisplays == 6 and not back.reset and np.array_equal(back.local_matrix, ra.local_matrix)
-    back.update(0.5)  # and goes on from there
-    assert back.redisplays == 7
+    assert np.array_equal(ra.local_matrix, rc.local_matrix)
+    c.seek(0.0)  # and back
+    fresh = _redisplay(build_example("1e-drift"))
+    assert rc.count() == 0 and np.array_equal(rc.local_matrix, fresh.local_matrix)
+    # a file opens at time 0; its redisplays before time 0 are kept
+    ra.redisplays = 4
+    back_scene = loads(dumps(a))
+    back = _redisplay(back_scene)
+    assert back.redisplays == 4 and back.count() == 4 and not back.reset
+    back_scene.update(3.0)  # and goes on from there
+    assert back.count() == 10 == ra.count() and np.array_equal(back.local_matrix, ra.local_matrix)
 
 
 def test_redisplay_refuses_bad_values_and_keeps_the_old_ones():
@@ -192,9 +200,25 @@ def test_redisplay_refuses_bad_values_and_keeps_the_old_ones():
     with pytest.raises(ValueError, match="rate"):
         r.rate = 0
     assert r.axis == (1.0, 1.0, 0.0) and r.rate == 60.0
-    r.update(float("nan"))
-    r.update(-1.0)
-    assert r.redisplays == 0
+    s = Scene(Group("root"))
+    s.root.add_child(r)
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(ValueError):
+            s.update(bad)
+    assert r.count() == 0 and s.time == 0.0
+
+
+def test_the_ctm_dialog_reads_a_redisplay_as_the_calls_it_makes():
+    from renderer.ctm import gl_calls
+
+    e, d = build_example("1e"), build_example("1e-drift")
+    e.update(0.5)
+    (text, m), = gl_calls(_redisplay(e))
+    assert text.startswith("glRotatef(60, 1, 1, 0)") and np.allclose(m, fm.rotate(60.0, 1, 1, 0))
+    d.update(1.5)  # three redisplays: what they left on the stack, then this one's rotation
+    calls = gl_calls(_redisplay(d))
+    assert [t.split("(")[0] for t, _ in calls] == ["glMultMatrixf", "glRotatef"]
+    assert np.allclose(calls[0][1] @ calls[1][1], _redisplay(d).local_matrix)
 
 
 # the course's tessellations -------------------------------------------------------------------
