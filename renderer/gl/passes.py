@@ -232,7 +232,7 @@ def _setup(frame: Frame, g, current, bind: bool = True):
     va = frame.gpu.vao(g.mesh, g.program.layout)
     mb = va.mesh
     GL.glBindVertexArray(va.vao)
-    if st["polygon_mode"] == "line" and mb.edge_ebo:
+    if st["polygon_mode"] == "line" and mb.edge_ebo and st.get("polygon_edges", True):
         GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.edge_ebo)
         prim, count = GL.GL_LINES, mb.edge_count
     else:

@@ -33,6 +33,7 @@ import numpy as np
 from .. import math as fm
 from ..scene.state import STATE_DEFAULTS, STATE_FIELDS, UNIFORM_STATE_FIELDS, Material
 from ..spatial.visibility import visibility
+from .draw_state import node_states
 from .features import BuildContext, ProgramKey, program_key
 from .features.lighting import MAX_LIGHTS
 from .features.texture import MAX_LAYERS, batchable, signature
@@ -75,6 +76,9 @@ class DrawGroup:
     # when the list is built, ``uniform_state`` re-reads the settings' uniform-only values
     settings_node: object = None
     display: dict = field(default_factory=dict)
+    # what the geometry sets itself (a shape's point size, its face's cull and polygon mode:
+    # ``renderer.gl.draw_state``), applied over the resolved state
+    node_state: dict = field(default_factory=dict)
 
     @property
     def transparent(self) -> bool:
@@ -100,6 +104,7 @@ class DrawGroup:
             for n in self.state_nodes:
                 st.update(n.overrides())
             st.update(self.state)
+            st.update(self.node_state)
             st.update(self.display)
             c = self._ust = (stamp, st)
         return c[1]
@@ -250,32 +255,39 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
         elif kind == "texture":
             stack.append((int(end[i]), state, fst, rs_nodes, material, (node, i)))
         elif kind == "geometry":
-            mesh = node.mesh
-            mat = node.material if node.material is not None else material
-            tnode, ti = (node.texture, i) if node.texture is not None else tex
-            lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)
-            if len(lights) > MAX_LIGHTS:
-                dropped += len(lights) - MAX_LIGHTS
-                lights = lights[:MAX_LIGHTS]
-            ctx = BuildContext(state, mesh, tuple(nodes[li] for li in lights), mat, tnode, overrides)
-            prog = program_key(ctx)
-            lit = prog.part("lighting") is not None
-            tkey = prog.part("texture")
-            if tkey is None:
-                tnode, ti = None, -1
-            elif not tkey.eye_linear:
-                ti = -1  # only eye planes depend on where the texture node sits
-            key = (scene.serial, mesh.id, mat.id if mat is not None else None, fst,
-                   tuple(r.id for r in rs_nodes), lights if lit else (), prog,
-                   tnode.id if tnode is not None else None, ti)
-            g = groups.get(key)
-            if g is None:
-                g = groups[key] = DrawGroup(mesh, mat, fst, rs_nodes, base_state,
-                                            lights if lit else (), prog, tnode, ti, key,
-                                            settings_node=scene.settings, display=state_overrides)
-            g.instances.append(i)
-            g.colors.append(node.color)
-            g.node_ids.append(node.id)
+            # a shape's own point size, line width and front/back polygon modes: one state, or
+            # two when its faces are drawn in different modes (renderer.gl.draw_state)
+            for pstate in node_states(node, state, state_overrides):
+                own = {k: v for k, v in pstate.items() if k not in state or state[k] != v}
+                pfst = _feature_tuple(pstate) if own else fst
+                own_key = tuple(sorted(own.items()))
+                mesh = node.mesh
+                mat = node.material if node.material is not None else material
+                tnode, ti = (node.texture, i) if node.texture is not None else tex
+                lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)
+                if len(lights) > MAX_LIGHTS:
+                    dropped += len(lights) - MAX_LIGHTS
+                    lights = lights[:MAX_LIGHTS]
+                ctx = BuildContext(pstate, mesh, tuple(nodes[li] for li in lights), mat, tnode, overrides)
+                prog = program_key(ctx)
+                lit = prog.part("lighting") is not None
+                tkey = prog.part("texture")
+                if tkey is None:
+                    tnode, ti = None, -1
+                elif not tkey.eye_linear:
+                    ti = -1  # only eye planes depend on where the texture node sits
+                key = (scene.serial, mesh.id, mat.id if mat is not None else None, pfst,
+                       tuple(r.id for r in rs_nodes), lights if lit else (), prog,
+                       tnode.id if tnode is not None else None, ti, own_key)
+                g = groups.get(key)
+                if g is None:
+                    g = groups[key] = DrawGroup(mesh, mat, pfst, rs_nodes, base_state,
+                                                lights if lit else (), prog, tnode, ti, key,
+                                                settings_node=scene.settings, display=state_overrides,
+                                                node_state=own)
+                g.instances.append(i)
+                g.colors.append(node.color)
+                g.node_ids.append(node.id)
     ordered = sorted(_batch_textures(groups), key=lambda g: (repr(g.program), repr(g.key[2:]), g.mesh.id))
     return RenderList(ordered, [li for li, _, _ in scopes], visited, dropped)
 

@@ -6,6 +6,7 @@ from .fileio import FileWriteError
 from .geometry import Geometry
 from .node import Group, Node, Switch
 from .scene import Scene, SceneEvent, TransformBatch
+from .shape import Shape
 from .serialize import SceneFormatError, dumps, load_scene, loads, save_scene
 from .state import MATERIAL_PRESETS, STATE_DEFAULTS, STATE_FIELDS, Light, Material, RenderState
 from .texture import Texture
@@ -17,4 +18,5 @@ __all__ = [
     "TransformBatch", "SceneFormatError", "FileWriteError", "dumps", "load_scene", "loads", "save_scene",
     "MATERIAL_PRESETS", "STATE_DEFAULTS", "STATE_FIELDS", "Light", "Material", "RenderState",
     "Camera", "Transform", "Texture", "StackVisitor", "Visitor", "traverse",
+    "Shape",
 ]

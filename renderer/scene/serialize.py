@@ -49,6 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from .csg import CSG
+from .shape import Shape
 from .fields import fields_of, quote
 from .fileio import FileWriteError, atomic_write_text, read_bytes_bounded
 from .geometry import Geometry
@@ -78,6 +79,7 @@ VERSION = 2
 KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light, Camera, RenderState,
                              Texture)}
 KINDS[CSG.file_kind] = CSG  # (a CSG node is drawn as a geometry; its file says "csg": see csg)
+KINDS[Shape.file_kind] = Shape  # (a glBegin(mode) vertex list, drawn as a geometry: see shape)
 
 
 class SceneFormatError(ValueError):
@@ -115,8 +117,8 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side
         d.update(_field_values(node))
         if node.placement == "matrix":
             d["pose"] = node.pose.reshape(-1).tolist()
-    elif isinstance(node, CSG):  # the operation and the look; the result is evaluated on load
-        d["kind"] = CSG.file_kind
+    elif isinstance(node, CSG | Shape):  # fields and the look; the mesh is made on load
+        d["kind"] = node.file_kind
         d.update(_field_values(node))
         d["material"] = _field_values(node.material) if node.material is not None else None
         if node.texture is not None:
@@ -371,10 +373,10 @@ def _make_node(d: dict, where: str, base_dir: Path | None, textures: list | None
         raise SceneFormatError(f"{where}: 'id' must be a non-empty string, got {quote(nid)}")
     cls = KINDS[kind]
     try:
-        if kind in ("geometry", CSG.file_kind):
+        if kind in ("geometry", CSG.file_kind, Shape.file_kind):
             mat = d.get("material")
-            if kind == CSG.file_kind:
-                node = CSG.from_values(nid, d, _SKIP_GEOMETRY)
+            if kind in (CSG.file_kind, Shape.file_kind):
+                node = KINDS[kind].from_values(nid, d, _SKIP_GEOMETRY)
             elif "primitive" in d:
                 prim, params = d["primitive"], d.get("params", {})
                 if not isinstance(prim, str):
