@@ -14,6 +14,7 @@ import math
 
 from . import examples_blend as bl
 from . import examples_hsr as hsr
+from . import examples_shapes as shp
 from . import examples_texture as tx
 from . import math as fm
 from .examples_csg import example_csg
@@ -332,6 +333,10 @@ EXAMPLES = {
                               tx.example_textured_model, _TEXTURE, "", "glTexCoord2d"),
     "blend": Example("Translucent spheres, a glass pane and a cut-out: glBlendFunc, back to front",
                      bl.example_blend, "2.6.1 The Painter's Algorithm and BSP", "", "glColor4f"),
+    "shapes": Example("The shapes tutor: every glBegin primitive type, figure 1.6's concave, "
+                      "non-simple and non-planar polygons, provoking vertices, front/back polygon modes",
+                      shp.example_shapes, "1.3.1 OpenGL Primitives and Attributes", "figure 1.6",
+                      "glBegin"),
 }
 
 

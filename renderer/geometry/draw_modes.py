@@ -11,10 +11,12 @@ fixed function, which is the reference) uses, so that what the shaders draw is w
   primitive takes; OpenGL's default ``GL_LAST_VERTEX_CONVENTION``), keeping the winding OpenGL
   gives the primitive (so front and back faces are the same);
 * a triangle strip's odd triangles are ``(i+1, i, i+2)``, a fan's are ``(0, i+1, i+2)``;
-* a quad ``(0, 1, 2, 3)`` is split as Mesa splits it with the last-vertex convention
-  (``u_indices``' ``do_quad`` and the draw module's decomposition): ``(0, 1, 3), (1, 2, 3)``, the
-  diagonal from 1 to 3, so a non-planar quad folds where Mesa folds it; a quad strip's quad
-  ``(2i, 2i+1, 2i+3, 2i+2)`` as ``(2i+2, 2i, 2i+3), (2i, 2i+1, 2i+3)``;
+* a quad ``(0, 1, 2, 3)`` is split as Mesa splits it, which depends on the shading model (seen
+  in Mesa's compatibility context on llvmpipe, and pixel-tested): smooth shaded along the
+  diagonal from 0 to 2, ``(0, 1, 2), (0, 2, 3)``; flat shaded along the diagonal from 1 to 3,
+  ``(0, 1, 3), (1, 2, 3)``, so that both triangles end with the quad's provoking vertex 3.  A
+  non-planar or concave quad therefore folds where Mesa folds it.  A quad strip's quad
+  ``(2i, 2i+1, 2i+3, 2i+2)`` is ``(2i+2, 2i, 2i+3), (2i, 2i+1, 2i+3)`` either way;
 * a polygon is a fan from vertex 0, each triangle ``(i+1, i+2, 0)``: vertex 0 is its provoking
   vertex (OpenGL flat-shades a polygon with its *first* vertex), and a concave polygon is
   filled wrongly the way OpenGL fills it (the fan covers the notch; figure 1.6);
@@ -61,9 +63,10 @@ def _empty(cols: int) -> np.ndarray:
     return np.zeros((0, cols), dtype=np.int64)
 
 
-def triangles(mode: str, n: int) -> np.ndarray:
+def triangles(mode: str, n: int, flat: bool = False) -> np.ndarray:
     """``(M, 3)`` vertex indices of the triangles ``mode`` makes of ``n`` vertices, in OpenGL's
-    order, each with its provoking vertex last (empty for point and line modes)."""
+    order, each with its provoking vertex last (empty for point and line modes); ``flat``: as
+    Mesa splits quads for flat shading (the only mode whose split depends on it)."""
     _check_mode(mode)
     i = np.arange(max(n - 2, 0))
     if mode == "triangles":
@@ -77,6 +80,9 @@ def triangles(mode: str, n: int) -> np.ndarray:
         return np.stack([i + 1, i + 2, np.zeros_like(i)], axis=1)
     if mode == "quads":
         q = np.arange(n // 4) * 4
+        if not flat:
+            return np.stack([np.stack([q, q + 1, q + 2], 1), np.stack([q, q + 2, q + 3], 1)],
+                            axis=1).reshape(-1, 3)
         return np.stack([np.stack([q, q + 1, q + 3], 1), np.stack([q + 1, q + 2, q + 3], 1)],
                         axis=1).reshape(-1, 3)
     if mode == "quad_strip":
@@ -170,16 +176,20 @@ def check_vertices(value, label="vertices") -> tuple:
 MAX_VERTICES = 100_000
 
 
-def shape_mesh(mode: str, vertices, name: str = "shape"):
-    """The ``MeshData`` that draws ``vertices`` (rows of ``VERTEX_COLUMNS``) as ``mode`` does:
-    triangles (a quad's or polygon's outline, ``polygon_edges``, as its wireframe), lines or points, with per-vertex
-    colours, normals and uvs."""
+def shape_mesh(mode: str, vertices, name: str = "shape", flat: bool = False):
+    """The ``MeshData`` that draws ``vertices`` (rows of ``VERTEX_COLUMNS``) as ``mode`` does
+    (``flat``: for flat shading, see ``triangles``): triangles (a quad's or polygon's outline,
+    ``polygon_edges``, as its wireframe), lines or points, with per-vertex colours, normals
+    and uvs."""
     from .mesh import MeshData
 
     kind = primitive_kind(mode)
-    v = np.asarray(vertices, dtype=np.float64).reshape(-1, 12)
+    v = np.asarray(check_vertices(vertices), dtype=np.float64).reshape(-1, 12)
     n = len(v)
-    idx = {"points": points, "lines": lines, "triangles": triangles}[kind](mode, n)
+    if kind == "triangles":
+        idx = triangles(mode, n, flat)
+    else:
+        idx = (points if kind == "points" else lines)(mode, n)
     # a triangle's wireframe is glPolygonMode(GL_LINE) on it (culled with it, flat-shaded with
     # its provoking vertex); quads and polygons need their outlines, without the diagonals
     edges = polygon_edges(mode, n) if mode in ("quads", "quad_strip", "polygon") else None

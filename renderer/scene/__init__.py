@@ -6,8 +6,8 @@ from .fileio import FileWriteError
 from .geometry import Geometry
 from .node import Group, Node, Switch
 from .scene import Scene, SceneEvent, TransformBatch
-from .shape import Shape
 from .serialize import SceneFormatError, dumps, load_scene, loads, save_scene
+from .shape import Shape
 from .state import MATERIAL_PRESETS, STATE_DEFAULTS, STATE_FIELDS, Light, Material, RenderState
 from .texture import Texture
 from .transform import Camera, Transform

@@ -49,7 +49,6 @@ from pathlib import Path
 import numpy as np
 
 from .csg import CSG
-from .shape import Shape
 from .fields import fields_of, quote
 from .fileio import FileWriteError, atomic_write_text, read_bytes_bounded
 from .geometry import Geometry
@@ -59,6 +58,7 @@ from .linking import link as _link
 from .node import Group, Node, Switch, new_id
 from .pool import POOL
 from .scene import Scene
+from .shape import Shape
 from .state import STATE_FIELDS, Light, Material, RenderState
 from .texfile import (
     attach_embedded,

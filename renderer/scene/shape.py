@@ -99,11 +99,21 @@ class Shape(Geometry):
 
     @property
     def mesh(self):
-        """The triangles, lines or points OpenGL draws for the vertices in this draw mode."""
-        key = (self.draw_mode, self.vertices)
-        if self._built is None or self._built[0] != key:
-            self._built = (key, shape_mesh(self.draw_mode, self.vertices, name=self.name))
-        return self._built[1]
+        """The triangles, lines or points OpenGL draws for the vertices in this draw mode
+        (smooth shaded: ``mesh_for`` gives the flat-shaded split of quads)."""
+        return self.mesh_for("gouraud")
+
+    def mesh_for(self, shading: str):
+        """The mesh drawn with ``shading``: Mesa splits a quad along another diagonal when it is
+        flat shaded (``draw_modes.triangles``); every other mode is the same mesh."""
+        flat = shading == "flat" and self.draw_mode == "quads"
+        key = (self.draw_mode, self.vertices, flat)
+        built = self._built or {}
+        if built.get(flat, (None,))[0] != key:
+            built = {k: v for k, v in built.items() if v[0][:2] == key[:2]}
+            built[flat] = (key, shape_mesh(self.draw_mode, self.vertices, name=self.name, flat=flat))
+            self._built = built
+        return built[flat][1]
 
     def draw_state(self) -> dict:
         """The drawing state this node sets itself (its ``None`` fields inherit): ``point_size``,

@@ -119,6 +119,28 @@ def _draw_mesh(mesh, color, line_mode: bool) -> None:
         GL.glDisableClientState(c)
 
 
+_POLYGON_MODE = {"fill": GL.GL_FILL, "line": GL.GL_LINE, "point": GL.GL_POINT}
+
+
+def _draw_shape(node, st) -> None:
+    """A ``Shape`` as OpenGL draws it: glPointSize, glLineWidth, glPolygonMode(GL_FRONT) and
+    (GL_BACK) separately, then glBegin(mode) with glColor, glNormal, glTexCoord, glVertex."""
+    own = node.draw_state()
+    GL.glPushAttrib(GL.GL_POLYGON_BIT | GL.GL_POINT_BIT | GL.GL_LINE_BIT | GL.GL_CURRENT_BIT)
+    GL.glPointSize(own.get("point_size", st["point_size"]))
+    GL.glLineWidth(own.get("line_width", st["line_width"]))
+    GL.glPolygonMode(GL.GL_FRONT, _POLYGON_MODE[own.get("polygon_front", st["polygon_mode"])])
+    GL.glPolygonMode(GL.GL_BACK, _POLYGON_MODE[own.get("polygon_back", st["polygon_mode"])])
+    GL.glBegin(getattr(GL, "GL_" + node.draw_mode.upper()))
+    for v in node.vertices:
+        GL.glColor4f(*v[3:7])
+        GL.glNormal3f(*v[7:10])
+        GL.glTexCoord2f(*v[10:12])
+        GL.glVertex3f(*v[0:3])
+    GL.glEnd()
+    GL.glPopAttrib()
+
+
 # --- textures -----------------------------------------------------------------------------------
 _WRAP = {"repeat": GL.GL_REPEAT, "clamp": GL.GL_CLAMP, "clamp_to_edge": GL.GL_CLAMP_TO_EDGE,
          "clamp_to_border": GL.GL_CLAMP_TO_BORDER, "mirrored_repeat": GL.GL_MIRRORED_REPEAT}
@@ -307,7 +329,10 @@ class _Draw(Visitor):
             _material(node.material.values() if own else self.materials[-1])
             if node.texture is not None:
                 self.textures.push(node.texture)
-            _draw_mesh(node.mesh, node.color, self.state[-1]["polygon_mode"] == "line")
+            if hasattr(node, "draw_mode"):  # a Shape: its glBegin(mode) block as written
+                _draw_shape(node, self.state[-1])
+            else:
+                _draw_mesh(node.mesh, node.color, self.state[-1]["polygon_mode"] == "line")
             if node.texture is not None:
                 self.textures.pop()
             GL.glPopAttrib()

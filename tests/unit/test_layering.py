@@ -38,7 +38,8 @@ RENDERER_LAYERS = (
     # the CLI (view fitting, orbit camera, overlay geometry, the example scenes, the texture
     # debug legend drawn into a CLI image), which need no GL
     (("gl", "offscreen"), ("view", "camera", "overlay", "examples", "examples_texture", "examples_csg",
-                             "examples_hsr", "examples_blend", "bsp_overlay", "volume_overlay",
+                             "examples_hsr", "examples_blend", "examples_shapes", "bsp_overlay",
+                             "volume_overlay",
                              "legend")),
 )
 
