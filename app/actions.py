@@ -6,6 +6,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from renderer.examples import EXAMPLES
+from renderer.examples_shapes import SHAPES, make_shape
 from renderer.geometry import PRIMITIVES
 from renderer.scene import (
     CSG,
@@ -165,6 +166,10 @@ def build_menus(win) -> dict:
     for op in CSG_OPERATIONS:
         csg.addAction(op.capitalize(), lambda op=op: _add(win, CSG(op, op.capitalize())))
     win.csg_jobs = csg_jobs.install(win)  # big CSG results are evaluated in the background
+    shapes = add.addMenu("&Shape (glBegin)")  # the course's 1.3.1: a vertex list and a draw mode
+    for label in [k for k in SHAPES if k.startswith("GL_")]:
+        shapes.addAction(label, lambda k=label: _add(win, make_shape(k)))
+    win.shape_menu = shapes
     win.add_menu = add
     a["delete"] = _act(win, m, "&Delete", win.delete_selected, QKeySequence.Delete)
     a["duplicate"] = _act(win, m, "D&uplicate", win.duplicate_selected, "Ctrl+D")

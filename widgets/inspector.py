@@ -181,6 +181,10 @@ class Inspector(QScrollArea):
             from .csg_panel import CSGPanel
 
             self.panel = CSGPanel(node, self.editor, self.report, self.scene, self._view_state())
+        elif getattr(node, "file_kind", None) == "shape":  # a glBegin(mode) block: its vertex table
+            from .shape_panel import ShapePanel
+
+            self.panel = ShapePanel(node, self.editor, self.report, self.scene, self._view_state())
         else:
             self.panel = panel_for(node, self.editor, self.report, self.scene, self._view_state())
         self.setWidget(self.panel)

@@ -49,10 +49,12 @@ def _material_in_scope(scene, geometry):
 
 
 class GeometryPanel(Panel):
+    skip_fields = ()  # fields a subclass edits with controls of its own (a Shape's vertices)
+
     def __init__(self, *a):
         super().__init__(*a)
         g = self.node
-        self.fields = self.add(FieldsPanel(g, self.editor, self.report))
+        self.fields = self.add(FieldsPanel(g, self.editor, self.report, skip=self.skip_fields))
         self.color_note = note_label()
         self.fields.form.addRow("", self.color_note)
         self.info = QLabel()
