@@ -78,7 +78,7 @@ SHAPES = {
         [(-0.9, 0.8), (-0.9, -0.8), (0.9, -0.8), (0.9, 0.8), (0.35, 0.8), (0.35, -0.3),
          (-0.35, -0.3), (-0.35, 0.8)]), {}, None, None),
     "non-simple GL_POLYGON (figure 1.6c)": ("polygon", _rows(
-        [_ring(5)[i] for i in (0, 2, 4, 1, 3)]), {"polygon_back": "line"}, None, None),
+        [_ring(5)[i] for i in (0, 2, 4, 1, 3)]), {}, None, None),
     "non-planar GL_QUADS": ("quads", _rows([(-0.8, -0.8, 0.5), (0.8, -0.8, -0.5), (0.8, 0.8, 0.5),
                                             (-0.8, 0.8, -0.5)]), {}, None, (-35.0, 25.0, 0.0)),
     "flat GL_POLYGON (first vertex)": ("polygon", _rows(_ring(6)), {}, "flat", None),

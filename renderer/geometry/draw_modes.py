@@ -35,7 +35,9 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["DRAW_MODES", "GL_NAMES", "VERTEX_COLUMNS", "primitive_kind", "triangles", "lines",
-           "points", "polygon_edges", "primitive_count", "shape_mesh", "check_vertices"]
+           "points", "polygon_edges", "edge_provoking", "edge_triangles", "primitive_count",
+           "shape_mesh",
+           "check_vertices"]
 
 DRAW_MODES = ("points", "lines", "line_strip", "line_loop", "triangles", "triangle_strip",
               "triangle_fan", "quads", "quad_strip", "polygon")
@@ -131,6 +133,35 @@ def polygon_edges(mode: str, n: int) -> np.ndarray:
     return np.stack([q, np.roll(q, -1, axis=1)], axis=2).reshape(-1, 2)
 
 
+def edge_provoking(mode: str, n: int) -> np.ndarray:
+    """For each edge of ``polygon_edges`` (quads, quad strips, polygons), the provoking vertex
+    of its polygon: the colour flat shading gives the whole outline (quad ``i``: ``4i+3``; a
+    quad strip's quad ``i``: ``2i+3``; a polygon: vertex 0)."""
+    _check_mode(mode)
+    if mode == "quads":
+        return np.repeat(np.arange(n // 4) * 4 + 3, 4)
+    if mode == "quad_strip":
+        return np.repeat(np.arange(max(n // 2 - 1, 0)) * 2 + 3, 4)
+    if mode == "polygon" and n >= 3:
+        return np.zeros(n, dtype=np.int64)
+    return np.zeros(0, dtype=np.int64)
+
+
+def edge_triangles(mode: str, n: int, flat: bool = False) -> np.ndarray:
+    """For each edge of ``polygon_edges`` (quads, quad strips, polygons), the index of the
+    triangle of ``triangles(mode, n, flat)`` that draws it (Mesa's edge flags): with one face
+    drawn in line mode, an edge is drawn when that triangle faces that way."""
+    _check_mode(mode)
+    if mode == "quads":
+        own = (0, 1, 1, 0) if flat else (0, 0, 1, 1)
+        return (np.arange(n // 4)[:, None] * 2 + np.array(own)).reshape(-1)
+    if mode == "quad_strip":  # edges (0, 1), (1, 3), (3, 2), (2, 0) of quad i
+        return (np.arange(max(n // 2 - 1, 0))[:, None] * 2 + np.array([1, 1, 0, 0])).reshape(-1)
+    if mode == "polygon" and n >= 3:  # triangle i is (i+1, i+2, 0)
+        return np.concatenate([[0], np.arange(n - 2), [n - 3]])
+    return np.zeros(0, dtype=np.int64)
+
+
 def primitive_count(mode: str, n: int) -> int:
     """How many primitives OpenGL draws: points, segments, triangles, quads or polygons."""
     kind = primitive_kind(mode)
@@ -176,11 +207,16 @@ def check_vertices(value, label="vertices") -> tuple:
 MAX_VERTICES = 100_000
 
 
-def shape_mesh(mode: str, vertices, name: str = "shape", flat: bool = False):
-    """The ``MeshData`` that draws ``vertices`` (rows of ``VERTEX_COLUMNS``) as ``mode`` does
-    (``flat``: for flat shading, see ``triangles``): triangles (a quad's or polygon's outline,
-    ``polygon_edges``, as its wireframe), lines or points, with per-vertex colours, normals
-    and uvs."""
+def shape_mesh(mode: str, vertices, name: str = "shape", flat: bool = False,
+               flat_outline: bool | None = None):
+    """The ``MeshData`` that draws ``vertices`` (rows of ``VERTEX_COLUMNS``) as ``mode`` does:
+    triangles (a quad's or polygon's outline, ``polygon_edges``, as its wireframe, with
+    ``edge_faces`` saying which triangle draws each edge), lines or points, with per-vertex
+    colours, normals and uvs.  ``flat``: quads split as for flat shading (``triangles``);
+    ``flat_outline`` (default ``flat``): each outline edge joins copies of its vertices with
+    its polygon's provoking colour and normal, as flat shading colours an outline."""
+    if flat_outline is None:
+        flat_outline = flat
     from .mesh import MeshData
 
     kind = primitive_kind(mode)
@@ -193,5 +229,18 @@ def shape_mesh(mode: str, vertices, name: str = "shape", flat: bool = False):
     # a triangle's wireframe is glPolygonMode(GL_LINE) on it (culled with it, flat-shaded with
     # its provoking vertex); quads and polygons need their outlines, without the diagonals
     edges = polygon_edges(mode, n) if mode in ("quads", "quad_strip", "polygon") else None
-    return MeshData(v[:, 0:3], idx, normals=v[:, 7:10], uvs=v[:, 10:12], colors=v[:, 3:7],
+    if flat_outline and edges is not None and len(edges):
+        # flat shading colours a polygon's whole outline with its provoking vertex: each edge
+        # joins copies of its ends with the provoking vertex's colour and normal (an edge drawn
+        # as a line would take its own last vertex's)
+        k = len(edges)
+        ends = v[edges.reshape(-1)].copy()  # both ends: a point drawn for an edge is its start
+        ends[:, 3:10] = np.repeat(v[edge_provoking(mode, n)][:, 3:10], 2, axis=0)
+        edges = n + np.arange(2 * k).reshape(k, 2)
+        v = np.vstack([v, ends])
+    mesh = MeshData(v[:, 0:3], idx, normals=v[:, 7:10], uvs=v[:, 10:12], colors=v[:, 3:7],
                     mode=kind, edges=edges, name=name)
+    if edges is not None:  # which triangle draws each edge (renderer.gl.face_edges)
+        mesh.edge_faces = edge_triangles(mode, n, flat)
+        mesh.edge_faces.flags.writeable = False
+    return mesh

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from OpenGL import GL
 
+from . import face_edges
 from .renderlist import back_to_front
 
 __all__ = ["Frame", "Pass", "MainPass", "TransparentPass", "bind_group", "group_inputs"]
@@ -87,6 +88,10 @@ class MainPass(Pass):
                 continue
             current, ib, va, prim, count = _setup(frame, g, current)
             k = marks.get(id(g), (None, 0))[1] if marking else 0
+            if face_edges.wanted(g, g.uniform_state()):  # one face of a shape in line mode
+                stats.draw_calls += face_edges.draw(frame, g, ib, va, k, marking)
+                stats.instances += ib.count
+                continue
             if k:  # the selected instances (uploaded first): stencil 1
                 va.point(ib, 0)
                 GL.glStencilFunc(GL.GL_ALWAYS, 1, 0xFF)
@@ -232,7 +237,7 @@ def _setup(frame: Frame, g, current, bind: bool = True):
     va = frame.gpu.vao(g.mesh, g.program.layout)
     mb = va.mesh
     GL.glBindVertexArray(va.vao)
-    if st["polygon_mode"] == "line" and mb.edge_ebo and st.get("polygon_edges", True):
+    if st["polygon_mode"] == "line" and mb.edge_ebo and "edge_faces" not in st:
         GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, mb.edge_ebo)
         prim, count = GL.GL_LINES, mb.edge_count
     else:

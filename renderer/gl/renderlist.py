@@ -261,7 +261,8 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
                 own = {k: v for k, v in pstate.items() if k not in state or state[k] != v}
                 pfst = _feature_tuple(pstate) if own else fst
                 own_key = tuple(sorted(own.items()))
-                mesh = node.mesh_for(pstate["shading"]) if hasattr(node, "mesh_for") else node.mesh
+                mesh = node.mesh_for(pstate["shading"], pstate.get("unfilled", False)) \
+                    if hasattr(node, "mesh_for") else node.mesh
                 mat = node.material if node.material is not None else material
                 tnode, ti = (node.texture, i) if node.texture is not None else tex
                 lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)

@@ -317,6 +317,15 @@ class GpuCache:
         GL.glBufferData(GL.GL_ELEMENT_ARRAY_BUFFER, indices.nbytes, indices, GL.GL_STREAM_DRAW)
         return self.painter_ebo
 
+    def edge_order(self, indices: np.ndarray) -> int:
+        """Upload (and bind, to the bound VAO) the outline edges one face of a shape draws this
+        frame (``renderer.gl.face_edges``: uint32 vertex pairs); returns the buffer."""
+        if not getattr(self, "edge_ebo", 0):
+            self.edge_ebo = int(GL.glGenBuffers(1))
+        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, self.edge_ebo)
+        GL.glBufferData(GL.GL_ELEMENT_ARRAY_BUFFER, indices.nbytes, indices, GL.GL_STREAM_DRAW)
+        return self.edge_ebo
+
     def drop_painters(self, painter=None, keep: int = 0) -> None:
         """Queue the deletion of painter ``painter``'s buffers from slot ``keep`` on (all of
         every painter's, and the order buffer, when ``painter`` is None)."""
@@ -381,4 +390,7 @@ class GpuCache:
         if self._empty_vao:
             self._doomed_vaos.append(self._empty_vao)
             self._empty_vao = 0
+        if getattr(self, "edge_ebo", 0):
+            self._doomed_buffers.append(self.edge_ebo)
+            self.edge_ebo = 0
         self.flush()

@@ -103,17 +103,23 @@ class Shape(Geometry):
         (smooth shaded: ``mesh_for`` gives the flat-shaded split of quads)."""
         return self.mesh_for("gouraud")
 
-    def mesh_for(self, shading: str):
-        """The mesh drawn with ``shading``: Mesa splits a quad along another diagonal when it is
-        flat shaded (``draw_modes.triangles``); every other mode is the same mesh."""
-        flat = shading == "flat" and self.draw_mode == "quads"
-        key = (self.draw_mode, self.vertices, flat)
-        built = self._built or {}
-        if built.get(flat, (None,))[0] != key:
-            built = {k: v for k, v in built.items() if v[0][:2] == key[:2]}
-            built[flat] = (key, shape_mesh(self.draw_mode, self.vertices, name=self.name, flat=flat))
-            self._built = built
-        return built[flat][1]
+    def mesh_for(self, shading: str, unfilled: bool = False):
+        """The mesh drawn with ``shading`` (and ``unfilled``: a face in line or point mode).
+        Mesa splits a quad along 1-3 when it is flat shaded or a face is not filled, else along
+        0-2 (``draw_modes.triangles``), and flat shaded, a quad's or polygon's outline takes its
+        provoking vertex's colour (``draw_modes.shape_mesh``); other modes have one mesh."""
+        mode = self.draw_mode
+        split = mode == "quads" and (shading == "flat" or unfilled)
+        outline = shading == "flat" and mode in ("quads", "quad_strip", "polygon")
+        variant = (split, outline)
+        key = (mode, self.vertices)
+        built = self._built if self._built is not None and self._built[0] == key else (key, {})
+        self._built = built
+        mesh = built[1].get(variant)
+        if mesh is None:
+            mesh = built[1][variant] = shape_mesh(mode, self.vertices, name=self.name, flat=split,
+                                                  flat_outline=outline)
+        return mesh
 
     def draw_state(self) -> dict:
         """The drawing state this node sets itself (its ``None`` fields inherit): ``point_size``,

@@ -42,9 +42,6 @@ def _same(ours, ref, tol=2, frac=0.995, least=40):
 @pytest.mark.parametrize("shading", ["gouraud", "flat"])
 def test_every_tutor_shape_matches_fixed_function(draw, draw_legacy, name, shading):
     """Each entry of the shapes tutor, smooth and flat shaded, as glBegin draws it."""
-    if name == "front fill, back line" or name.startswith("non-simple"):
-        pytest.skip("a quad strip's or polygon's back face in line mode alone shows the "
-                    "triangulation's diagonals (documented in renderer.gl.draw_state)")
     scene = _scene(make_shape(name), SHAPES[name][4], shading=SHAPES[name][3] or shading)
     _same(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ))
 
@@ -108,13 +105,32 @@ _FOLDED = [vertex(-0.9, 0.6, 0.0, 0), vertex(-0.9, -0.6, 0.0, 1), vertex(-0.2, 0
            vertex(0.9, 0.6, 0.0, 6), vertex(0.9, -0.6, 0.0, 7)]
 
 
+# a non-planar hexagon: seen from the side, some of its fan's triangles turn their backs
+_WAVY = [vertex(0.9 * np.cos(a), 0.9 * np.sin(a), 0.7 * (-1) ** k, k)
+         for k, a in enumerate(np.linspace(0, 2 * np.pi, 6, endpoint=False))]
+
+
 @pytest.mark.parametrize("front,back", [("fill", "line"), ("line", "fill"), ("fill", "point"),
                                         ("point", "line"), ("line", "line"), ("point", "point")])
-@pytest.mark.parametrize("mode", ["triangle_strip", "triangles"])
+@pytest.mark.parametrize("mode", ["triangle_strip", "triangles", "quad_strip", "quads", "polygon"])
 def test_front_and_back_polygon_modes(draw, draw_legacy, front, back, mode):
     """glPolygonMode(GL_FRONT) and (GL_BACK) apart: a strip folded so both faces show."""
-    shape = Shape(mode, _FOLDED, point_size=3.0, line_width=2.0, polygon_front=front, polygon_back=back)
-    scene = _scene(shape, (0.0, 70.0, 0.0))
+    rows = _FOLDED if mode != "polygon" else _WAVY
+    shape = Shape(mode, rows, point_size=4.0, line_width=2.0, polygon_front=front, polygon_back=back)
+    for shading in ("gouraud", "flat"):
+        scene = _scene(shape.copy_node(), (0.0, 70.0, 0.0), shading=shading)
+        # (where a point or line of one face lies on a pixel of the other face's, OpenGL's
+        # primitive order decides which shows, Frustum's two draws the front's: a few pixels)
+        _same(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ), frac=0.99, least=20)
+
+
+@pytest.mark.parametrize("mode", ["quads", "polygon", "quad_strip"])
+@pytest.mark.parametrize("shading", ["gouraud", "flat"])
+def test_outlines_with_flat_shading_take_the_provoking_vertex(draw, draw_legacy, mode, shading):
+    """A flat-shaded quad's or polygon's outline is all its provoking vertex's colour."""
+    rows = SHAPES[{"polygon": "GL_POLYGON", "quads": "GL_QUADS", "quad_strip": "GL_QUAD_STRIP"}[mode]][1]
+    scene = _scene(Shape(mode, rows, polygon_front="line", polygon_back="line", line_width=2.0),
+                   shading=shading)
     _same(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ), least=20)
 
 
@@ -172,3 +188,26 @@ def test_culling_in_scope_applies_to_split_faces(draw, draw_legacy):
             assert ours.max() == 0 and ref.max() == 0
         else:
             _same(ours, ref, least=20)
+
+
+@pytest.mark.parametrize("mode", ["line", "point"])
+@pytest.mark.parametrize("cull", ["back", "front"])
+def test_culled_quad_outlines(draw, draw_legacy, mode, cull):
+    """glCullFace with both faces of non-planar quads in line or point mode: only the outlines
+    (or vertices) of the triangles not culled, no diagonals."""
+    shape = Shape("quads", _FOLDED, point_size=4.0, line_width=2.0, polygon_front=mode,
+                  polygon_back=mode)
+    for shading in ("gouraud", "flat"):
+        scene = _scene(shape.copy_node(), (0.0, 70.0, 0.0), cull=cull, shading=shading)
+        _same(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ), least=10)
+
+
+def test_facing_edges_follow_the_view():
+    """The outline edges one face draws flip to the other face seen from behind."""
+    from renderer.gl.face_edges import facing_edges
+
+    mesh = Shape("quads", _QUAD).mesh_for("gouraud", unfilled=True)
+    front = fm.perspective(45.0, 1.0, 1.0, 10.0) @ VIEW
+    behind = fm.perspective(45.0, 1.0, 1.0, 10.0) @ fm.look_at((0, 0, -3.2), (0, 0, 0), (0, 1, 0))
+    assert len(facing_edges(mesh, front, "front")) == 4 and len(facing_edges(mesh, front, "back")) == 0
+    assert len(facing_edges(mesh, behind, "back")) == 4 and len(facing_edges(mesh, behind, "front")) == 0

@@ -133,7 +133,8 @@ def test_node_states_split_the_faces():
     st = dict(STATE_DEFAULTS)
     s = Shape("triangles", [(0, 0, 0), (1, 0, 0), (0, 1, 0)], point_size=5, polygon_back="line")
     faces = node_states(s, st, {})
-    assert [(f["cull"], f["polygon_mode"]) for f in faces] == [("front", "line"), ("back", "fill")]
+    assert [(f["cull"], f["polygon_mode"], f["edge_faces"]) for f in faces] == \
+        [("front", "line", "back"), ("back", "fill", "front")]
     assert all(f["point_size"] == 5 for f in faces)
     assert [(f["cull"], f["polygon_mode"]) for f in node_states(s, {**st, "cull": "back"}, {})] == \
         [("back", "fill")]
@@ -149,3 +150,29 @@ def test_the_shapes_tutor_is_listed_with_its_section():
     modes = {n.draw_mode for n in scene.nodes if isinstance(n, Shape)}
     assert modes == set(dm.DRAW_MODES)
     assert loads(dumps(scene)).nodes.__len__() == len(scene.nodes)
+
+
+@pytest.mark.parametrize("mode,n", [("quads", 8), ("quad_strip", 8), ("polygon", 6)])
+@pytest.mark.parametrize("flat", [False, True])
+def test_each_outline_edge_belongs_to_the_triangle_that_draws_it(mode, n, flat):
+    tris = dm.triangles(mode, n, flat).tolist()
+    edges = dm.polygon_edges(mode, n).tolist()
+    owners = dm.edge_triangles(mode, n, flat).tolist()
+    assert len(owners) == len(edges)
+    for (a, b), t in zip(edges, owners, strict=True):
+        assert {a, b} <= set(tris[t])
+    prov = dm.edge_provoking(mode, n).tolist()
+    assert all(p in tris[t] and tris[t][2] == p or mode == "quads" and not flat
+               for p, t in zip(prov, owners, strict=True))
+
+
+def test_flat_outlines_are_coloured_by_the_provoking_vertex():
+    rows = [(0, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0), (1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 0, 0),
+            (1, 1, 0, 0, 0, 1, 1, 0, 0, 1, 0, 0), (0, 1, 0, 1, 1, 0, 1, 0, 0, 1, 0, 0)]
+    s = Shape("quads", rows)
+    flat, smooth = s.mesh_for("flat"), s.mesh_for("gouraud")
+    assert smooth.edges.tolist() == [[0, 1], [1, 2], [2, 3], [3, 0]]
+    assert (flat.colors[flat.edges.reshape(-1)] == flat.colors[3]).all()
+    assert flat.positions[flat.edges[:, 1]].tolist() == flat.positions[[1, 2, 3, 0]].tolist()
+    assert s.mesh_for("gouraud", unfilled=True).indices.tolist() == [[0, 1, 3], [1, 2, 3]]
+    assert s.mesh_for("gouraud") is smooth  # cached while the vertices stay
