@@ -25,7 +25,7 @@ SHARED_MARK = "\u00d7"
 KIND_LABELS = {
     "group": "Group", "transform": "Transform", "geometry": "Geometry", "material": "Material",
     "light": "Light", "camera": "Camera", "switch": "Switch", "render_state": "Render state",
-    "texture": "Texture", "csg": "CSG",
+    "texture": "Texture", "csg": "CSG", "shape": "Shape",
 }
 
 

@@ -20,6 +20,8 @@ Format (``"format": "frustum-scene"``, ``"version": 2``)::
          "material": {...} | null, "children": ["<first operand>", "<cut from it>", ...]},
         {"id": "...", "kind": "geometry", "mesh": {"positions": [[x, y, z], ...],
                                                     "indices": [[i, j, k], ...]}},
+        {"id": "...", "kind": "shape", "draw_mode": "quad_strip", "vertices": [[x, y, z, r, g,
+         b, a, nx, ny, nz, u, v], ...], "point_size": null, "polygon_back": "line", ...},
         ...
       ]
     }
@@ -33,7 +35,8 @@ file, the node and the field.
 Version 2 added textures (``texture`` nodes and a geometry's own ``"texture"``; see
 ``texfile``); a version-1 file is a version-2 file without them and loads unchanged.  A ``csg``
 node (``scene.csg``: union, intersection or difference of its children) keeps its operation and
-look; its result is not saved but evaluated again on load.  A texture
+look; its result is not saved but evaluated again on load.  A ``shape`` node (``scene.shape``:
+a ``glBegin(mode)`` block) keeps its draw mode and vertices; its mesh is made on load.  A texture
 whose image is missing or corrupt does not refuse the file: it loads with the placeholder image
 and ``load_scene(..., warnings=[])`` collects one line per broken texture.
 """

@@ -150,9 +150,9 @@ def test_point_size(draw, draw_legacy, size):
     assert (ours.max(axis=2) > 0).sum() >= 8 * size * size * 0.8
 
 
-@pytest.mark.xfail(strict=True, reason="a core profile rasterises points as sprites (pixel centres "
-                   "inside the square about the point); legacy GL snaps an odd-sized point's centre "
-                   "to a pixel centre first, so odd sizes land up to a pixel apart (not emulated)")
+@pytest.mark.xfail(strict=True, reason="a core profile rasterises points as point sprites; Mesa's "
+                   "legacy (non-sprite) points follow another rule, so a point whose centre is near a "
+                   "pixel edge can land one pixel away (seen with sizes 1, 3 and 9; not emulated)")
 @pytest.mark.parametrize("size", [1.0, 9.0])
 def test_odd_point_sizes(draw, draw_legacy, size):
     scene = _scene(Shape("points", SHAPES["GL_POINTS"][1], point_size=size))
