@@ -117,7 +117,8 @@ class ShapePanel(GeometryPanel):
             else:
                 text += " Flat shading takes each primitive's last vertex."
             if mode == "quads":
-                text += " Mesa splits a quad along 0-2 when smooth shaded, 1-3 when flat."
+                text += (" Mesa splits a quad along 0-2 when smooth shaded and filled, along 1-3 "
+                         "when flat shaded or a face is not filled.")
         else:
             text += " Polygon modes apply to polygons only."
         return text

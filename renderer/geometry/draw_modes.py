@@ -12,8 +12,9 @@ fixed function, which is the reference) uses, so that what the shaders draw is w
   gives the primitive (so front and back faces are the same);
 * a triangle strip's odd triangles are ``(i+1, i, i+2)``, a fan's are ``(0, i+1, i+2)``;
 * a quad ``(0, 1, 2, 3)`` is split as Mesa splits it, which depends on the shading model (seen
-  in Mesa's compatibility context on llvmpipe, and pixel-tested): smooth shaded along the
-  diagonal from 0 to 2, ``(0, 1, 2), (0, 2, 3)``; flat shaded along the diagonal from 1 to 3,
+  in Mesa's compatibility context on llvmpipe, and pixel-tested): smooth shaded and filled
+  along the diagonal from 0 to 2, ``(0, 1, 2), (0, 2, 3)``; flat shaded, or with a face in line
+  or point mode (Mesa's draw module decomposes it then), along the diagonal from 1 to 3,
   ``(0, 1, 3), (1, 2, 3)``, so that both triangles end with the quad's provoking vertex 3.  A
   non-planar or concave quad therefore folds where Mesa folds it.  A quad strip's quad
   ``(2i, 2i+1, 2i+3, 2i+2)`` is ``(2i+2, 2i, 2i+3), (2i, 2i+1, 2i+3)`` either way;
@@ -68,7 +69,7 @@ def _empty(cols: int) -> np.ndarray:
 def triangles(mode: str, n: int, flat: bool = False) -> np.ndarray:
     """``(M, 3)`` vertex indices of the triangles ``mode`` makes of ``n`` vertices, in OpenGL's
     order, each with its provoking vertex last (empty for point and line modes); ``flat``: as
-    Mesa splits quads for flat shading (the only mode whose split depends on it)."""
+    Mesa splits quads for flat shading or an unfilled face (the only mode whose split varies)."""
     _check_mode(mode)
     i = np.arange(max(n - 2, 0))
     if mode == "triangles":
@@ -232,7 +233,9 @@ def shape_mesh(mode: str, vertices, name: str = "shape", flat: bool = False,
     if flat_outline and edges is not None and len(edges):
         # flat shading colours a polygon's whole outline with its provoking vertex: each edge
         # joins copies of its ends with the provoking vertex's colour and normal (an edge drawn
-        # as a line would take its own last vertex's)
+        # as a line would take its own last vertex's).  Lit, the copy is lit where it is, not
+        # at the provoking vertex: with a positional light or a local viewer a flat-shaded lit
+        # outline is not OpenGL's (unlit, or with directional light only, it is)
         k = len(edges)
         ends = v[edges.reshape(-1)].copy()  # both ends: a point drawn for an edge is its start
         ends[:, 3:10] = np.repeat(v[edge_provoking(mode, n)][:, 3:10], 2, axis=0)

@@ -15,7 +15,9 @@ triangles, and one ``GL_LINES`` draw per instance from a streamed index buffer
 (``GpuCache.edge_order``).  In point mode a vertex is drawn where an outline edge it starts
 is, as Mesa draws the points of a triangle whose edge flag is set.  Triangles crossing the eye
 plane (w <= 0 at a corner) are judged by their projected corners, which OpenGL's clipping may
-see differently.
+see differently.  Only the main (opaque) pass does this: a translucent shape (blending on) and
+the painter's algorithm draw such a face as ``glPolygonMode(GL_LINE)`` (or ``GL_POINT``) on
+its culled triangles, the diagonals (or all their corners) included.
 """
 
 from __future__ import annotations

@@ -211,3 +211,16 @@ def test_facing_edges_follow_the_view():
     behind = fm.perspective(45.0, 1.0, 1.0, 10.0) @ fm.look_at((0, 0, -3.2), (0, 0, 0), (0, 1, 0))
     assert len(facing_edges(mesh, front, "front")) == 4 and len(facing_edges(mesh, front, "back")) == 0
     assert len(facing_edges(mesh, behind, "back")) == 4 and len(facing_edges(mesh, behind, "front")) == 0
+
+
+def test_wide_lines_are_available_on_the_core_context(draw):
+    """Line widths above 1 are drawn natively: the core contexts Frustum makes (this one and the
+    viewport's, which asks for deprecated functions) are not forward-compatible, and llvmpipe's
+    GL_ALIASED_LINE_WIDTH_RANGE goes past 1 (a forward-compatible context would clamp to 1:
+    ``glstate.StateTracker``)."""
+    from OpenGL import GL
+
+    draw.ctx.make_current()
+    lo, hi = np.asarray(GL.glGetFloatv(GL.GL_ALIASED_LINE_WIDTH_RANGE)).ravel()[:2]
+    assert lo <= 1.0 and hi >= 6.0
+    assert draw.r._state.max_line_width >= 6.0
