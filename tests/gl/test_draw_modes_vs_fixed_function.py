@@ -150,13 +150,25 @@ def test_point_size(draw, draw_legacy, size):
     assert (ours.max(axis=2) > 0).sum() >= 8 * size * size * 0.8
 
 
-@pytest.mark.xfail(strict=True, reason="a core profile rasterises points as point sprites; Mesa's "
-                   "legacy (non-sprite) points follow another rule, so a point whose centre is near a "
-                   "pixel edge can land one pixel away (seen with sizes 1, 3 and 9; not emulated)")
-@pytest.mark.parametrize("size", [1.0, 9.0])
+@pytest.mark.parametrize("size", [1.0, 3.0, 9.0])
 def test_odd_point_sizes(draw, draw_legacy, size):
+    """Odd sizes on the tutor's ring (some centres on pixel edges): legacy GL's tie-breaking
+    (``renderer.gl.features.points``)."""
     scene = _scene(Shape("points", SHAPES["GL_POINTS"][1], point_size=size))
-    _same(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ), least=8)
+    _same(draw(scene, VIEW, PROJ), draw_legacy(scene, VIEW, PROJ), tol=0, frac=1.0, least=8)
+
+
+@pytest.mark.parametrize("size", [1.0, 2.0, 3.0, 4.0])
+def test_points_on_pixel_edges_and_centres(draw, draw_legacy, size):
+    """Points at every 1/16 pixel across a pixel, and just off its edges and centre, under a
+    pixel-aligned glOrtho: the same pixels as legacy points (whose ties a core profile's point
+    sprites break the other way without the nudge)."""
+    proj = fm.ortho(0, 200, 0, 200, -1, 1)
+    fs = list(np.arange(0, 1, 1 / 16)) + [1 / 256, 255 / 256, 0.5 - 1 / 256, 0.5 + 1 / 256]
+    rows = [vertex(10 + 10 * (k % 18) + f, 10 + 40 * (k // 18) + f, 0.0, k) for k, f in enumerate(fs)]
+    rows += [vertex(10 + 10 * k + 0.5, 150 + f, 0.0, k) for k, f in enumerate(fs[:18])]
+    scene = _scene(Shape("points", rows, point_size=size))
+    _same(draw(scene, np.eye(4), proj), draw_legacy(scene, np.eye(4), proj), tol=0, frac=1.0, least=8)
 
 
 @pytest.mark.parametrize("width", [1.0, 3.0, 6.0])

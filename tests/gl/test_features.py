@@ -130,7 +130,7 @@ def test_program_key_is_the_features_keys_and_the_skeleton_gets_their_chunks():
     g = Geometry("color_cube")
     ctx = BuildContext(state, g.mesh, (Light(),), None, tex, {})
     key = program_key(ctx)
-    assert [n for n, _ in key.parts] == [f.name for f in FEATURES]
+    assert [n for n, _ in key.parts] == [f.name for f in FEATURES if f.name != "points"]  # (filled)
     assert key.fog == "linear" and key.part("texture").texgen[:2] == ("sphere_map", "sphere_map")
     assert set(key.layout) == {"normal", "color"}  # sphere map and lighting read normals; no uv
     vert = compose("scene.vert", key.chunks())

@@ -30,6 +30,7 @@ from .alpha import ALPHA
 from .core import CORE
 from .fog import FOG
 from .lighting import LIGHTING
+from .points import POINTS
 from .texture import TEXTURE
 from .vertex_color import VERTEX_COLOR
 
@@ -37,7 +38,7 @@ __all__ = ["FEATURES", "ProgramKey", "BuildContext", "program_key"]
 
 # in the order their chunks are included at each point (lighting before texturing before fog,
 # then the alpha test, as in the fixed-function pipeline)
-FEATURES = (CORE, VERTEX_COLOR, LIGHTING, TEXTURE, FOG, ALPHA)
+FEATURES = (CORE, VERTEX_COLOR, LIGHTING, TEXTURE, FOG, ALPHA, POINTS)
 _BY_NAME = {f.name: f for f in FEATURES}
 _DEFAULTS = {k: v for f in FEATURES for k, v in f.DEFAULTS.items()}
 

@@ -31,6 +31,7 @@ out vec4 v_back;
 void main() {
     vec4 world = i_model * vec4(a_position, 1.0);
     gl_Position = u_viewproj * world;
+#pragma frustum vertex_position
 #if NEEDS_EYE && WORLD_SPACE
     v_eye = world.xyz / world.w;  // "eye" here means the lighting frame: world coordinates
 #elif NEEDS_EYE

@@ -1,0 +1,1 @@
+    gl_Position.xy += u_point_nudge * gl_Position.w;  // (points: features/points.py)
