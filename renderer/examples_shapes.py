@@ -29,6 +29,7 @@ _PALETTE = ((1.0, 0.2, 0.2), (1.0, 0.8, 0.1), (0.2, 0.9, 0.3), (0.1, 0.8, 1.0), 
 
 def vertex(x, y, z=0.0, k=0) -> tuple:
     """One vertex row: position, the ``k``-th palette colour, normal +z, uv from x and y."""
+    x, y, z = (round(float(c), 6) + 0.0 for c in (x, y, z))  # (no -0.0 or 1e-17 in the table)
     r, g, b = _PALETTE[k % len(_PALETTE)]
     return (float(x), float(y), float(z), r, g, b, 1.0, 0.0, 0.0, 1.0, (x + 1) / 2, (y + 1) / 2)
 
@@ -48,7 +49,7 @@ def _band(segments=12, radius=0.8, height=0.6):
     pts = []
     for i in range(segments + 1):
         a = 2 * math.pi * i / segments
-        x, z = radius * math.sin(a), radius * math.cos(a)
+        x, z = round(radius * math.sin(a), 6), round(radius * math.cos(a), 6)
         pts += [(x, height, z), (x, -height, z)]
     return tuple(vertex(x, y, z, k=(k // 2) % 2 * 3) for k, (x, y, z) in enumerate(pts))
 
@@ -97,12 +98,14 @@ def make_shape(name: str) -> Shape:
 
 
 def example_shapes() -> Scene:
-    """Every entry of ``SHAPES`` in a 4 x 4 grid, unlit, seen head on."""
+    """OpenGL's ten primitive types, figure 1.6's concave, non-simple and non-planar polygons,
+    flat shading's provoking vertices and a band with its back faces in line mode, unlit, in a
+    4 x 4 grid."""
     root = Group("Root")
     scene = Scene(root)
     scene.settings.clear_color = (0.1, 0.1, 0.13, 1.0)
     scene.settings.lighting = False
-    cam = root.add_child(Camera("Camera", fovy=40, near=1.0, far=40.0, eye=(0.0, 0.0, 14.0),
+    cam = root.add_child(Camera("Camera", fovy=40, near=1.0, far=40.0, eye=(0.0, 0.0, 17.0),
                                 center=(0.0, 0.0, 0.0)))
     scene.active_camera = cam
     step, cols = 2.3, 4

@@ -38,7 +38,8 @@ DEFAULT_ROW = (0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0)
 
 
 def _fmt(v: float) -> str:
-    return f"{v:.4g}"
+    """Up to 6 significant digits, without a "-0" or a 1e-17 that is zero in all but name."""
+    return f"{v:.6g}" if abs(v) >= 1e-9 else "0"
 
 
 class VertexTable(QWidget):
