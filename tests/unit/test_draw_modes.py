@@ -176,3 +176,16 @@ def test_flat_outlines_are_coloured_by_the_provoking_vertex():
     assert flat.positions[flat.edges[:, 1]].tolist() == flat.positions[[1, 2, 3, 0]].tolist()
     assert s.mesh_for("gouraud", unfilled=True).indices.tolist() == [[0, 1, 3], [1, 2, 3]]
     assert s.mesh_for("gouraud") is smooth  # cached while the vertices stay
+
+
+def test_a_cloned_shape_keeps_its_fields_and_own_material():
+    from renderer.scene import Material
+    from renderer.scene.copy import clone
+
+    s = Shape("polygon", [(0, 0, 0), (1, 0, 0), (0, 1, 0)], "P", polygon_back="point", line_width=3,
+              material=Material("m", diffuse=(1, 0, 0, 1)))
+    c = clone(s)
+    assert isinstance(c, Shape) and c.id != s.id
+    assert (c.draw_mode, c.vertices, c.polygon_back, c.line_width) == \
+        (s.draw_mode, s.vertices, "point", 3.0)
+    assert c.material is not s.material and c.material.diffuse == (1.0, 0.0, 0.0, 1.0)
