@@ -166,3 +166,27 @@ def test_shapes_tutor_opens(qtbot, win):
                     win.viewport.last_stats.draw_calls >= 16, timeout=5000)
     win.inspector.show_node(shapes[0])
     assert type(win.inspector.panel).__name__ == "ShapePanel"
+
+
+def test_the_viewport_draws_wide_lines(qtbot, win, grab):
+    """The viewport's context is not forward-compatible (it asks for deprecated functions), so
+    glLineWidth above 1 is drawn, as the fixed function draws it: a width-5 loop covers about
+    five times the pixels of a width-1 one."""
+    from renderer.examples_shapes import SHAPES
+
+    assert win.viewport.renderer._state.max_line_width >= 5.0
+    win.doc.scene.settings.lighting = False
+    counts = []
+    node = Shape("line_loop", SHAPES["GL_LINE_LOOP"][1], "loop", line_width=1.0)
+    win.doc.add_node(win.doc.scene.root, node)
+    for width in (1.0, 5.0):
+        win.doc.set_fields(node, {"line_width": width})
+        win.viewport.update()
+        qtbot.wait(50)
+        before = grab(win).astype(int)
+        win.doc.set_fields(node, {"visible": False})
+        qtbot.wait(50)
+        without = grab(win).astype(int)
+        win.doc.set_fields(node, {"visible": True})
+        counts.append(int((abs(before - without).max(axis=2) > 0).sum()))
+    assert counts[0] > 20 and counts[1] > 3.5 * counts[0]
