@@ -320,11 +320,11 @@ def _cmd_render(argv) -> int:
 
 def _normals_options(scene, args) -> list:
     """Apply ``--recompute-normals``; the overlay Scenes ``--normals`` asks for."""
-    from renderer.scene import CSG, Geometry
+    from renderer.scene import Geometry
 
     if args.recompute_normals:
         for n in scene.nodes:
-            if isinstance(n, Geometry) and not isinstance(n, CSG):
+            if isinstance(n, Geometry) and n.takes_normals:
                 n.normals = args.recompute_normals
     if not args.normals:
         return []

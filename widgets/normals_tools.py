@@ -70,7 +70,8 @@ class NormalsView:
 
 def target_geometries(scene, nodes) -> list:
     """The geometry the normals edits apply to: ``nodes`` that are geometry and the geometry
-    below the others (each once, in order); a CSG node's result is not edited."""
+    below the others (each once, in order); a CSG node's result and a Shape's vertices are not
+    edited (``Geometry.takes_normals``)."""
     out, seen = [], set()
     stack = list(reversed(list(nodes)))
     while stack:
@@ -78,7 +79,7 @@ def target_geometries(scene, nodes) -> list:
         if n.id in seen:
             continue
         seen.add(n.id)
-        if isinstance(n, Geometry) and not isinstance(n, CSG):
+        if isinstance(n, Geometry) and n.takes_normals:
             out.append(n)
         if not isinstance(n, CSG):
             stack.extend(reversed(n.children))

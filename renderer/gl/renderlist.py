@@ -33,6 +33,7 @@ import numpy as np
 from .. import math as fm
 from ..scene.state import STATE_DEFAULTS, STATE_FIELDS, UNIFORM_STATE_FIELDS, Material
 from ..spatial.visibility import visibility
+from .draw_state import node_states
 from .features import BuildContext, ProgramKey, program_key
 from .features.lighting import MAX_LIGHTS
 from .features.texture import MAX_LAYERS, batchable, signature
@@ -79,6 +80,9 @@ class DrawGroup:
     # the back material (glMaterial(GL_BACK)): a Material node, None for OpenGL's default, or
     # SAME when it is the front one (read for back faces with two-sided lighting only)
     back_material_node: object = "same"
+    # what the geometry sets itself (a shape's point size, its face's cull and polygon mode:
+    # ``renderer.gl.draw_state``), applied over the resolved state
+    node_state: dict = field(default_factory=dict)
 
     @property
     def transparent(self) -> bool:
@@ -112,6 +116,7 @@ class DrawGroup:
             for n in self.state_nodes:
                 st.update(n.overrides())
             st.update(self.state)
+            st.update(self.node_state)
             st.update(self.display)
             c = self._ust = (stamp, st)
         return c[1]
@@ -262,38 +267,45 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
         elif kind == "texture":
             stack.append((int(end[i]), state, fst, rs_nodes, material, (node, i)))
         elif kind == "geometry":
-            mesh = node.mesh
-            mat, back = node.material.applied(*material) if node.material is not None else material
-            tnode, ti = (node.texture, i) if node.texture is not None else tex
-            lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)
-            if len(lights) > MAX_LIGHTS:
-                dropped += len(lights) - MAX_LIGHTS
-                lights = lights[:MAX_LIGHTS]
-            ctx = BuildContext(state, mesh, tuple(nodes[li] for li in lights), mat, tnode, overrides)
-            prog = program_key(ctx)
-            lit = prog.part("lighting") is not None
-            tkey = prog.part("texture")
-            if tkey is None:
-                tnode, ti = None, -1
-            elif not tkey.eye_linear:
-                ti = -1  # only eye planes depend on where the texture node sits
-            mat_id = mat.id if mat is not None else None
-            if back is mat:
-                back = SAME
-            else:  # (a back material of its own: a group of its own)
-                mat_id = (mat_id, back.id if back is not None else None)
-            key = (scene.serial, mesh.id, mat_id, fst,
-                   tuple(r.id for r in rs_nodes), lights if lit else (), prog,
-                   tnode.id if tnode is not None else None, ti)
-            g = groups.get(key)
-            if g is None:
-                g = groups[key] = DrawGroup(mesh, mat, fst, rs_nodes, base_state,
-                                            lights if lit else (), prog, tnode, ti, key,
-                                            settings_node=scene.settings, display=state_overrides,
-                                            back_material_node=back)
-            g.instances.append(i)
-            g.colors.append(node.color)
-            g.node_ids.append(node.id)
+            # a shape's own point size, line width and front/back polygon modes: one state, or
+            # two when its faces are drawn in different modes (renderer.gl.draw_state)
+            for pstate in node_states(node, state, state_overrides):
+                own = {k: v for k, v in pstate.items() if k not in state or state[k] != v}
+                pfst = _feature_tuple(pstate) if own else fst
+                own_key = tuple(sorted(own.items()))
+                mesh = node.mesh_for(pstate["shading"], pstate.get("unfilled", False)) \
+                    if hasattr(node, "mesh_for") else node.mesh
+                mat, back = node.material.applied(*material) if node.material is not None else material
+                tnode, ti = (node.texture, i) if node.texture is not None else tex
+                lights = tuple(li for li, lo, hi in scopes if lo <= i < hi)
+                if len(lights) > MAX_LIGHTS:
+                    dropped += len(lights) - MAX_LIGHTS
+                    lights = lights[:MAX_LIGHTS]
+                ctx = BuildContext(pstate, mesh, tuple(nodes[li] for li in lights), mat, tnode, overrides)
+                prog = program_key(ctx)
+                lit = prog.part("lighting") is not None
+                tkey = prog.part("texture")
+                if tkey is None:
+                    tnode, ti = None, -1
+                elif not tkey.eye_linear:
+                    ti = -1  # only eye planes depend on where the texture node sits
+                mat_id = mat.id if mat is not None else None
+                if back is mat:
+                    back = SAME
+                else:  # (a back material of its own: a group of its own)
+                    mat_id = (mat_id, back.id if back is not None else None)
+                key = (scene.serial, mesh.id, mat_id, pfst,
+                       tuple(r.id for r in rs_nodes), lights if lit else (), prog,
+                       tnode.id if tnode is not None else None, ti, own_key)
+                g = groups.get(key)
+                if g is None:
+                    g = groups[key] = DrawGroup(mesh, mat, pfst, rs_nodes, base_state,
+                                                lights if lit else (), prog, tnode, ti, key,
+                                                settings_node=scene.settings, display=state_overrides,
+                                                back_material_node=back, node_state=own)
+                g.instances.append(i)
+                g.colors.append(node.color)
+                g.node_ids.append(node.id)
     ordered = sorted(_batch_textures(groups), key=lambda g: (repr(g.program), repr(g.key[2:]), g.mesh.id))
     return RenderList(ordered, [li for li, _, _ in scopes], visited, dropped)
 
@@ -316,7 +328,7 @@ def _batch_textures(groups: dict) -> list[DrawGroup]:
             out.append(g)
             continue
         sig = signature(g.texture)
-        buckets.setdefault(key[:7] + (sig,), []).append(g)
+        buckets.setdefault(key[:7] + (sig, key[9:]), []).append(g)  # (key[9:]: a shape's own state)
     for bkey, gs in buckets.items():
         if len(gs) == 1:
             out.append(gs[0])
@@ -333,9 +345,10 @@ def _batch_textures(groups: dict) -> list[DrawGroup]:
             textures = tuple(g.texture for g in part)
             m = DrawGroup(first.mesh, first.material_node, first.state, first.state_nodes,
                           first.base_state, first.lights, program, textures[0], -1,
-                          bkey[:6] + (program, tuple(t.id for t in textures), -1),
+                          bkey[:6] + (program, tuple(t.id for t in textures), -1) + bkey[8],
                           textures=textures, signature=bkey[7], settings_node=first.settings_node,
-                          display=first.display, back_material_node=first.back_material_node)
+                          display=first.display, back_material_node=first.back_material_node,
+                          node_state=first.node_state)
             for layer, g in enumerate(part):
                 m.instances += g.instances
                 m.colors += g.colors

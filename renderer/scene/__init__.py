@@ -9,6 +9,7 @@ from .node import Group, Node, Switch
 from .redisplay import Redisplay
 from .scene import Scene, SceneEvent, TransformBatch
 from .serialize import SceneFormatError, dumps, load_scene, loads, save_scene
+from .shape import Shape
 from .state import MATERIAL_PRESETS, STATE_DEFAULTS, STATE_FIELDS, Light, Material, RenderState
 from .texture import Texture
 from .transform import Camera, Transform
@@ -21,4 +22,5 @@ __all__ = [
     "Camera", "Transform", "Texture", "StackVisitor", "Visitor", "traverse",
     "Redisplay",
     "Spin", "Keyframes",
+    "Shape",
 ]

@@ -73,6 +73,7 @@ class CSG(Geometry):
     """Union, intersection or difference of the solids below it (the course's CSG tree node)."""
 
     file_kind = "csg"
+    takes_normals = False  # (its result is evaluated with normals of its own)
     operation = Field("union", choice(*OPERATIONS),
                       "union and intersection of all children; difference: the first minus the rest")
 

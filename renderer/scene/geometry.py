@@ -28,6 +28,9 @@ _NORMALS_FIELDS = ("normals", "crease_angle", "flip_normals")
 
 class Geometry(Node):
     kind = "geometry"
+    # the normals fields (normals, crease_angle, flip_normals) apply to its mesh; a CSG result
+    # and a Shape (whose vertices carry their own normals) say False
+    takes_normals = True
     color = Field((1.0, 1.0, 1.0, 1.0), rgba, "the current colour where there are no vertex colours")
     # the normals drawn (renderer.geometry.normals): "as built" keeps the mesh's own, the
     # methods recompute them; "auto" is the course's averaged normals (equation 1.80) for its

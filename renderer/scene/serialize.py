@@ -23,6 +23,8 @@ Format (``"format": "frustum-scene"``, ``"version": 2``)::
         {"id": "...", "kind": "spin", "axis": [1, 1, 0], "rate": 60, "phase": 30},
         {"id": "...", "kind": "keyframes", "loop": "clamp",
          "keys": [[0, [tx, ty, tz], [rx, ry, rz], [sx, sy, sz], "linear"], ...]},
+        {"id": "...", "kind": "shape", "draw_mode": "quad_strip", "vertices": [[x, y, z, r, g,
+         b, a, nx, ny, nz, u, v], ...], "point_size": null, "polygon_back": "line", ...},
         ...
       ]
     }
@@ -36,7 +38,8 @@ file, the node and the field.
 Version 2 added textures (``texture`` nodes and a geometry's own ``"texture"``; see
 ``texfile``); a version-1 file is a version-2 file without them and loads unchanged.  A ``csg``
 node (``scene.csg``: union, intersection or difference of its children) keeps its operation and
-look; its result is not saved but evaluated again on load.  A texture
+look; its result is not saved but evaluated again on load.  A ``shape`` node (``scene.shape``:
+a ``glBegin(mode)`` block) keeps its draw mode and vertices; its mesh is made on load.  A texture
 whose image is missing or corrupt does not refuse the file: it loads with the placeholder image
 and ``load_scene(..., warnings=[])`` collects one line per broken texture.
 
@@ -66,6 +69,7 @@ from .node import Group, Node, Switch, new_id
 from .pool import POOL
 from .redisplay import Redisplay
 from .scene import Scene
+from .shape import Shape
 from .state import STATE_FIELDS, Light, Material, RenderState
 from .texfile import (
     attach_embedded,
@@ -88,6 +92,7 @@ KINDS = {c.kind: c for c in (Group, Switch, Transform, Geometry, Material, Light
 KINDS[CSG.file_kind] = CSG  # (a CSG node is drawn as a geometry; its file says "csg": see csg)
 KINDS[Redisplay.kind] = Redisplay  # the course's theta += 1 per redisplay (see redisplay)
 KINDS.update({c.kind: c for c in (Spin, Keyframes)})  # animation: fields only, posed at time 0
+KINDS[Shape.file_kind] = Shape  # (a glBegin(mode) vertex list, drawn as a geometry: see shape)
 
 
 class SceneFormatError(ValueError):
@@ -131,8 +136,8 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side
         d.update(_field_values(node))
         if node.placement == "matrix":
             d["pose"] = node.pose.reshape(-1).tolist()
-    elif isinstance(node, CSG):  # the operation and the look; the result is evaluated on load
-        d["kind"] = CSG.file_kind
+    elif isinstance(node, CSG | Shape):  # fields and the look; the mesh is made on load
+        d["kind"] = node.file_kind
         d.update(_field_values(node))
         d["material"] = _field_values(node.material) if node.material is not None else None
         if node.texture is not None:
@@ -388,10 +393,10 @@ def _make_node(d: dict, where: str, base_dir: Path | None, textures: list | None
         raise SceneFormatError(f"{where}: 'id' must be a non-empty string, got {quote(nid)}")
     cls = KINDS[kind]
     try:
-        if kind in ("geometry", CSG.file_kind):
+        if kind in ("geometry", CSG.file_kind, Shape.file_kind):
             mat = d.get("material")
-            if kind == CSG.file_kind:
-                node = CSG.from_values(nid, d, _SKIP_GEOMETRY)
+            if kind in (CSG.file_kind, Shape.file_kind):
+                node = KINDS[kind].from_values(nid, d, _SKIP_GEOMETRY)
             elif "primitive" in d:
                 prim, params = d["primitive"], d.get("params", {})
                 if not isinstance(prim, str):

@@ -129,3 +129,20 @@ def test_normals_and_faces_are_saved_and_loaded(qtbot, win, tmp_path):
     assert (back.normals, back.crease_angle) == ("angle", 45.0)
     assert back.material.face == "back"
     assert np.allclose(back.mesh.normals, g.mesh.normals)
+
+
+def test_a_shape_has_no_normals_box_and_edit_normals_leaves_it_alone(qtbot, win):
+    """A Shape's vertices carry their own normals (glNormal3f): the recompute and flip fields do
+    not apply, so its panel has no Normals box and Edit > Normals says there is nothing to do."""
+    from renderer.scene import Shape
+
+    t = Transform(translation=(0.0, 0.0, 1.5))
+    win.add_node(t)
+    s = Shape("triangles", [(0, 0, 0), (1, 0, 0), (0, 1, 0)], "tri")
+    win.doc.add_node(t, s)
+    win.selection.set([tuple(n.id for n in win.doc.scene.paths(s)[0])])
+    qtbot.wait(20)
+    assert win.inspector.panel.node is s and win.inspector.panel.normals is None
+    n = win.doc.undo_stack.count()
+    win.actions["normals_face"].trigger()
+    assert win.doc.undo_stack.count() == n and s.normals == "auto"

@@ -51,10 +51,13 @@ def _material_in_scope(scene, geometry):
 
 
 class GeometryPanel(Panel):
+    skip_fields = ()  # fields a subclass edits with controls of its own (a Shape's vertices)
+
     def __init__(self, *a):
         super().__init__(*a)
         g = self.node
-        self.fields = self.add(FieldsPanel(g, self.editor, self.report, skip=NORMALS_FIELDS))
+        self.fields = self.add(FieldsPanel(g, self.editor, self.report,
+                                           skip=NORMALS_FIELDS + tuple(self.skip_fields)))
         self.color_note = note_label()
         self.fields.form.addRow("", self.color_note)
         self.info = QLabel()
@@ -62,10 +65,12 @@ class GeometryPanel(Panel):
         self.add(self.info)
         # the normals drawn (course 1.6: equation 1.80, weights, crease, flip); Edit > Normals
         # does the same for a whole selection
-        self.normals = self.add(FieldsPanel(g, self.editor, self.report, fields=NORMALS_FIELDS),
-                                "Normals")
-        self.normals_note = note_label()
-        self.normals.form.addRow("", self.normals_note)
+        self.normals = self.normals_note = None
+        if g.takes_normals:  # (a Shape's vertices give their own normals)
+            self.normals = self.add(FieldsPanel(g, self.editor, self.report, fields=NORMALS_FIELDS),
+                                    "Normals")
+            self.normals_note = note_label()
+            self.normals.form.addRow("", self.normals_note)
         self.source = None
         if g.source:
             self.source = QLineEdit(str(g.source))
@@ -159,7 +164,8 @@ class GeometryPanel(Panel):
         g = self.node
         m = g.mesh
         self.info.setText(f"{m.vertex_count:,} vertices, {m.triangle_count:,} triangles")
-        self.normals_note.setText(self._normals_note())
+        if self.normals_note is not None:
+            self.normals_note.setText(self._normals_note())
         self.color_note.setText(self._color_note())
         if self.source is not None and self.source.text() != str(g.source):
             self.source.setText(str(g.source))
