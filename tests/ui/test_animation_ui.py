@@ -2,6 +2,7 @@
 edits are undo steps, and the viewport shows the scene at the clock's time."""
 
 import numpy as np
+from clicks import double_click
 from PySide6.QtCore import Qt
 
 from app.clock import STEP
@@ -153,7 +154,6 @@ def test_go_to_time_and_double_clicking_a_key_seek_the_clock(win, qtbot):
     qtbot.waitUntil(lambda: panel.table.isVisible() and panel.table.viewport().height() > 40)
     rect = panel.table.visualItemRect(panel.table.item(1, 0))
     assert rect.isValid(), rect
-    qtbot.mouseClick(panel.table.viewport(), Qt.LeftButton, pos=rect.center())  # (as a user: the
-    qtbot.mouseDClick(panel.table.viewport(), Qt.LeftButton, pos=rect.center())  # press comes first)
+    double_click(qtbot, panel.table.viewport(), rect.center())
     assert scene.time == 2.5 and np.allclose(k.matrix[:3, 3], (1, 0, 0))
     qtbot.waitUntil(lambda: win.animation.time_label.text().startswith("t = 2.50 s"), timeout=3000)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 
 import pytest
+from clicks import double_click
 from PySide6.QtCore import Qt
 
 from renderer.scene import Shape
@@ -42,8 +43,7 @@ def _type_into(qtbot, table, row, col, text):
     table.scrollTo(idx)
     table.setCurrentCell(row, col)
     rect = table.visualRect(idx)
-    qtbot.mouseClick(table.viewport(), Qt.LeftButton, pos=rect.center())
-    qtbot.mouseDClick(table.viewport(), Qt.LeftButton, pos=rect.center())
+    double_click(qtbot, table.viewport(), rect.center())
 
     def editor():
         eds = [w for w in table.viewport().findChildren(QLineEdit) if w.isVisible()]
