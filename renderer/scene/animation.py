@@ -38,7 +38,7 @@ from .pool import POOL
 from .scene import SceneEvent
 from .transform import _Posed
 
-__all__ = ["Spin", "Keyframes", "seek", "advance", "animated_nodes", "check_time",
+__all__ = ["Spin", "Keyframes", "seek", "advance", "animated_nodes", "check_time", "axis_check",
            "spin_matrices"]
 
 _edits = itertools.count(1)  # bumped by any animator edit: the pose index is rebuilt
@@ -60,14 +60,20 @@ def check_time(value, what: str = "time") -> float:
     return t
 
 
-def _axis(value, label):
+def axis_check(value, label):
+    """A rotation axis: three finite numbers whose length is from 1e-9 to 1e9 (it is normalised
+    where it is used; shorter has no reliable direction, longer overflows), or a ValueError."""
     v = _VEC3(value, label)
-    if math.sqrt(sum(x * x for x in v)) < 1e-9:
-        raise ValueError(f"{label}: {quote(list(v))} is not an axis (a rotation needs a direction)")
+    big = max(abs(x) for x in v)
+    n = big * math.sqrt(sum((x / big) ** 2 for x in v)) if big > 0 else 0.0
+    if not 1e-9 <= n <= 1e9:
+        why = "a rotation needs a direction" if n < 1e-9 else "its length is over 1e9"
+        raise ValueError(f"{label}: {quote(list(v))} is not an axis ({why})")
     return v
 
 
-_axis.kind, _axis.info = "vec", {"n": 3}
+axis_check.kind, axis_check.info = "vec", {"n": 3}
+_axis = axis_check
 
 
 def spin_matrices(axes: np.ndarray, degrees: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:

@@ -218,8 +218,9 @@ class KeyPack:
         np.add.at(count, self.owner, le)
         i = count - 1  # the key at or before tl (-1: before the first)
         hi = np.maximum(self.counts - 1, 0)
-        a = self.starts + np.clip(i, 0, hi)
-        b = self.starts + np.clip(i + 1, 0, hi)
+        top = len(self.times) - 1  # (a track with no keys may start past the last key)
+        a = np.minimum(self.starts + np.clip(i, 0, hi), top)
+        b = np.minimum(self.starts + np.clip(i + 1, 0, hi), top)
         dt = self.times[b] - self.times[a]
         u = np.where(dt > 0, (tl - self.times[a]) / np.where(dt > 0, dt, 1.0), 0.0)
         u = np.clip(u, 0.0, 1.0)

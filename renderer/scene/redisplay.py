@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from .. import math as fm
+from .animation import axis_check
 from .fields import Field, boolean, integer, number, vec
 from .transform import _Posed
 
@@ -42,13 +43,13 @@ class Redisplay(_Posed):
     redisplays = Field(0, integer(0, MAX_REDISPLAYS), "redisplays drawn before time 0 (theta's frame count)")
     theta0 = Field(30.0, number(-1e6, 1e6), "theta at the first redisplay, degrees")
     step = Field(1.0, number(-360.0, 360.0), "theta += step at every redisplay (the course: 1.0f)")
-    axis = Field((1.0, 1.0, 0.0), vec(3), "glRotatef(theta, x, y, z): the axis")
+    axis = Field((1.0, 1.0, 0.0), axis_check, "glRotatef(theta, x, y, z): the axis")
     reset = Field(True, boolean, "glLoadIdentity() at every redisplay; off: the modelview carries over")
     carry = Field((-1.0, 0.0, 0.0), vec(3),
                   "the translation one redisplay leaves on the stack (1e: +1 then -2)")
 
     def __init__(self, name: str | None = None, **kw):
-        self._cached = None  # (key, k, C_k): the carried matrix, extended one redisplay at a time
+        self._cached = None  # (key, C_k): the carried matrix of the last count asked for
         super().__init__(name, **kw)
         self._place_from_fields()
 
@@ -89,25 +90,28 @@ class Redisplay(_Posed):
         return self._carried(k) @ rot
 
     def _carried(self, k: int) -> np.ndarray:
-        key = (self.theta0, self.step, self.axis, self.carry)
-        c = self._cached if getattr(self, "_cached", None) and self._cached[0] == key else None
-        if c is None or c[1] > k:
-            j, m = 0, np.eye(4)
-        else:
-            j, m = c[1], c[2]
-        t = fm.translate(*self.carry)
-        while j < k:
-            m = m @ (fm.rotate(self.theta(j), *self.axis) @ t)
-            j += 1
-        self._cached = (key, k, m)
-        return m
-
-    def _check_consistency(self) -> None:
-        if not any(self.__dict__.get("_f_axis", (1.0, 1.0, 0.0))):
-            raise ValueError(f"Redisplay '{self.name}': axis (0, 0, 0) has no direction")
+        """``C_k``, what ``k`` redisplays left on the stack, in closed form: every rotation is
+        about the one axis, so they commute and ``C_k = T(sum_m R(S_m) carry) R(S_k)`` with
+        ``S_m = theta_0 + ... + theta_(m-1)`` (each ``R(S) T(c)`` is ``T(R(S) c) R(S)``): one
+        vectorised sum of k cosines and sines, whatever the seek's direction."""
+        key = (self.theta0, self.step, self.axis, self.carry, k)
+        cached = self.__dict__.get("_cached")  # (loads set fields before __init__ runs)
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        m = np.arange(1, k + 1, dtype=np.float64)
+        s = np.mod(m * self.theta0 + self.step * m * (m - 1) / 2.0, 360.0)  # S_m, degrees
+        a = np.radians(s)
+        cs, sn = float(np.cos(a).sum()), float(np.sin(a).sum())
+        u = np.asarray(self.axis, dtype=np.float64)
+        u = u / np.max(np.abs(u))
+        u = u / np.linalg.norm(u)
+        c = np.asarray(self.carry, dtype=np.float64)
+        out = fm.rotate(float(s[-1]) if k else 0.0, *u)
+        out[:3, 3] = c * cs + np.cross(u, c) * sn + u * float(u @ c) * (k - cs)  # sum R(S_m) c
+        self._cached = (key, out)
+        return out
 
     def _place_from_fields(self) -> None:
-        self._check_consistency()
         self._write(self.matrix_at(self.count()))
 
     def _changed(self, what: str) -> None:

@@ -203,3 +203,58 @@ def test_gl_calls_say_what_the_nodes_are_now():
     assert [c[0].split("(")[0] for c in calls] == ["glTranslatef", "glRotatef", "glScalef"]
     prod = calls[0][1] @ calls[1][1] @ calls[2][1]
     assert np.allclose(prod, k.matrix)
+
+
+def test_a_keyframes_node_with_no_keys_poses_as_the_identity_wherever_it_comes():
+    """(Found in review: a keyless track after the others indexed one past the last key, so every
+    seek raised IndexError: Remove on a node's last key, or a file with "keys": [].)"""
+    s, k = _keyed(keys=[Key(0.0), Key(1.0, (1, 0, 0))])
+    empty = s.root.add_child(Keyframes("no keys yet"))
+    s.seek(0.5)
+    assert np.allclose(k.matrix[:3, 3], (0.5, 0, 0)) and np.array_equal(empty.matrix, np.eye(4))
+    k.keys = k.without_key(1)
+    k.keys = k.without_key(0)  # both empty now
+    s.seek(0.75)
+    assert np.array_equal(k.matrix, np.eye(4)) and np.array_equal(empty.matrix, np.eye(4))
+
+
+@pytest.mark.parametrize("axis", [(1e-200, 0.0, 0.0), (1e300, 0.0, 0.0), (0.0, 0.0, 0.0)])
+def test_an_axis_too_short_or_too_long_is_refused_and_nothing_changes(axis):
+    """(Found in review: 1e-200 was stored before the rotation refused it, leaving a node whose
+    file would not load; 1e300 overflowed to an all-zero matrix.)"""
+    from renderer.scene import Redisplay
+
+    s = Scene(Group("root"))
+    spin, red = s.root.add_child(Spin("spin")), s.root.add_child(Redisplay("red"))
+    for node in (spin, red):
+        before = (node.axis, None, node.local_matrix.copy())
+        with pytest.raises(ValueError, match="axis"):
+            node.axis = axis
+        assert node.axis == before[0] and np.array_equal(node.local_matrix, before[2])
+    s.seek(1.0)
+    assert loads(dumps(s)) is not None
+
+
+def test_redisplay_without_reset_carries_as_the_course_loop_does_forwards_and_back():
+    """The closed form of C_k (rotations about one axis commute) against the course's loop,
+    redisplay by redisplay, and a seek back gives what the way forward gave."""
+    from renderer.scene import Redisplay
+
+    rng = np.random.default_rng(7)
+    for _ in range(4):
+        theta0, step = rng.uniform(-90, 90), rng.uniform(-5, 5)
+        axis, carry = tuple(rng.uniform(-1, 1, 3)), tuple(rng.uniform(-1, 1, 3))
+        s = Scene(Group("root"))
+        r = s.root.add_child(Redisplay("r", reset=False, rate=10.0, theta0=theta0, step=step,
+                                       axis=axis, carry=carry))
+        c, seen = np.eye(4), {}
+        for k in range(0, 120):
+            s.seek(k / 10.0)
+            assert r.count() == k
+            want = c @ fm.rotate(theta0 + k * step, *axis)
+            np.testing.assert_allclose(r.local_matrix, want, atol=1e-9)
+            seen[k] = r.local_matrix.copy()
+            c = c @ fm.rotate(theta0 + k * step, *axis) @ fm.translate(*carry)
+        for k in (97, 3, 0, 119):
+            s.seek(k / 10.0)
+            np.testing.assert_allclose(r.local_matrix, seen[k], atol=1e-12)
