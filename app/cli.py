@@ -337,6 +337,7 @@ def _normals_options(scene, args) -> list:
     radius = float(sphere[1]) if sphere is not None and sphere[1] > 0 else 1.0
     ov = NormalsOverlay()
     ov.set_view(args.normals, f * radius)
+    scene.seek(args.time)  # (the lines of the pose drawn: --time's)
     ov.update(scene)
     return [] if ov.empty else [ov.scene]
 

@@ -197,8 +197,8 @@ def check_vertices(value, label="vertices") -> tuple:
             raise ValueError(f"{label}: vertex {k} has a value that is not a number: {row!r:.60}") from None
         if not all(np.isfinite(r)):
             raise ValueError(f"{label}: vertex {k} contains NaN or infinity")
-        if len(r) == 3:
-            r = r + (1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        if len(r) == 3:  # OpenGL's initial current colour, normal (0, 0, 1) and uv
+            r = r + (1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0)
         out.append(r)
     if len(out) > MAX_VERTICES:
         raise ValueError(f"{label}: {len(out):,} vertices, more than the limit of {MAX_VERTICES:,}")

@@ -48,3 +48,25 @@ def test_a_bad_normals_length_is_one_line_and_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--normals-length" in err[0]
     assert not (tmp_path / "x.png").exists()
+
+
+def test_the_lines_follow_the_pose_at_time(tmp_path):
+    """``--time 1 --normals`` draws the normals of the geometry where it is at 1 s (they were
+    drawn at its time-0 pose; found in review): the torus moves right out of the left half."""
+    from renderer.scene import Camera, Keyframes
+    from renderer.scene.keys import Key
+
+    root = Group("root")
+    root.add_child(Light("sun", position=(1, 1, 1, 0)))
+    cam = root.add_child(Camera("cam", eye=(0, 0, 12), far=50.0))
+    k = root.add_child(Keyframes("mover", keys=[Key(0.0, (-3, 0, 0)), Key(1.0, (3, 0, 0))]))
+    k.add_child(Geometry("torus"))
+    scene = Scene(root)
+    scene.active_camera = cam
+    f = tmp_path / "moving.json"
+    save_scene(scene, f)
+    out = tmp_path / "t1.png"
+    assert main(["render", str(f), "-o", str(out), "--size", "160x120", "--time", "1",
+                 "--normals", "face"]) == 0
+    img = _png(out)
+    assert _magenta(img[:, 80:]) > 5 and _magenta(img[:, :70]) == 0

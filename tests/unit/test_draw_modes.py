@@ -83,6 +83,9 @@ def test_shape_mesh_carries_the_vertex_attributes():
     m = dm.shape_mesh("quads", rows)
     assert m.mode == "triangles" and m.colors[2].tolist() == [0, 0, 1, 0.5]
     assert m.colors[3].tolist() == [1, 1, 1, 1] and m.uvs[1].tolist() == [1, 0]
+    # a vertex given as x y z takes OpenGL's initial normal (0, 0, 1), as the vertex table's new
+    # rows do (it was (0, 0, 0): NaN or black when lit; found in review)
+    assert m.normals[3].tolist() == [0, 0, 1] and m.uvs[3].tolist() == [0, 0]
     assert dm.shape_mesh("line_loop", rows).mode == "lines"
     assert dm.shape_mesh("points", rows).mode == "points"
 
