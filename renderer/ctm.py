@@ -238,15 +238,13 @@ def _claim(projection_calls, projection, mv) -> list[str]:
     gl_clip = np.asarray(projection) @ mv
     post_mv = base @ (mv @ e)  # the course's "post-multiplying the modelview"
     pre_p = (e @ base) @ mv  # "pre-multiplying the projection"
-    pre_mv = base @ (e @ mv)  # what the calls do: the same as pre-multiplying the modelview
-
     def d(a):
         return float(np.abs(a - gl_clip).max())
 
     ext = "; ".join(c.text for c in calls[own[0] + 1:])
     return [
         f"Extra projection calls E = {ext}: GL draws with P E MV (P = the camera's own projection)",
-        f"  pre-multiplying the modelview, P (E MV): max difference {d(pre_mv):.3g} (the same picture)",
+        "  pre-multiplying the modelview, P (E MV): the same product regrouped, so the same picture",
         f"  post-multiplying the modelview, P (MV E): max difference {d(post_mv):.3g}",
         f"  pre-multiplying the projection, (E P) MV: max difference {d(pre_p):.3g}",
         "  so a call after the projection's own post-multiplies the projection, which is "

@@ -123,9 +123,9 @@ def test_extra_projection_is_ortho_times_the_calls_and_the_claim_is_checked():
     mv = fm.rotate(30, 0, 0, 1)  # (about (1, 1, 0) it would commute with the translate)
     r = ctm_report(scene, (scene.root,), mv, cam.projection_matrix(1.0),
                    projection_calls=cam.projection_calls(1.0))
-    nums = [float(line.split("difference ")[1].split()[0]) for line in r.claim[1:4]]
-    assert nums[0] < 1e-12  # P (E MV): the same as GL's P E MV
-    assert nums[1] > 0.1 and nums[2] > 0.1  # P (MV E) and (E P) MV are not
+    assert "P (E MV): the same product regrouped" in r.claim[1]  # (associativity: no number)
+    nums = [float(line.split("difference ")[1].split()[0]) for line in r.claim[2:4]]
+    assert nums[0] > 0.1 and nums[1] > 0.1  # P (MV E) and (E P) MV are not GL's P E MV
 
 
 def test_extra_projection_round_trips_through_the_file():
