@@ -51,7 +51,7 @@ def node_states(node, state: dict, display: dict) -> list[dict]:
         front = back = display["polygon_mode"]
     if front != "fill" or back != "fill":
         base["unfilled"] = True  # (Mesa splits quads along 1-3 then: Shape.mesh_for)
-    cull = state["cull"]
+    cull = display.get("cull", state["cull"])  # (View > Culling beats the scene's, not the faces')
     if front == back and (cull == "none" or front == "fill"):
         return [{**base, "polygon_mode": front}]
     faces = []

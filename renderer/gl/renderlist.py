@@ -118,6 +118,8 @@ class DrawGroup:
             st.update(self.state)
             st.update(self.node_state)
             st.update(self.display)
+            if "edge_faces" in self.node_state:  # one face of a split shape: its own cull
+                st["cull"] = self.node_state["cull"]  # (draw_state made it from the display's)
             c = self._ust = (stamp, st)
         return c[1]
 
@@ -270,7 +272,8 @@ def build_render_list(scene, overrides: dict | None = None) -> RenderList:
             # a shape's own point size, line width and front/back polygon modes: one state, or
             # two when its faces are drawn in different modes (renderer.gl.draw_state)
             for pstate in node_states(node, state, state_overrides):
-                own = {k: v for k, v in pstate.items() if k not in state or state[k] != v}
+                own = {k: v for k, v in pstate.items() if k not in state or state[k] != v
+                       or k == "cull" and "edge_faces" in pstate}  # (a face keeps its cull)
                 pfst = _feature_tuple(pstate) if own else fst
                 own_key = tuple(sorted(own.items()))
                 mesh = node.mesh_for(pstate["shading"], pstate.get("unfilled", False)) \

@@ -192,3 +192,19 @@ def test_a_cloned_shape_keeps_its_fields_and_own_material():
     assert (c.draw_mode, c.vertices, c.polygon_back, c.line_width) == \
         (s.draw_mode, s.vertices, "point", 3.0)
     assert c.material is not s.material and c.material.diffuse == (1.0, 0.0, 0.0, 1.0)
+
+
+def test_view_culling_none_keeps_each_face_of_a_split_shape_to_its_own_mode():
+    """With View > Culling none a shape's back faces stay in line mode and its front faces
+    filled, as glPolygonMode(GL_FRONT/GL_BACK) does with culling off (the display's cull beat the
+    faces' own, so both groups drew both faces; found in review)."""
+    from renderer.gl.renderlist import build_render_list
+
+    root = Group("root")
+    root.add_child(Shape("triangles", [(0, 0, 0), (1, 0, 0), (0, 1, 0)], polygon_back="line"))
+    scene = Scene(root)
+    for display in ({}, {"cull": "none"}, {"cull": "back"}):
+        groups = build_render_list(scene, display).groups
+        got = sorted((g.uniform_state()["cull"], g.uniform_state()["polygon_mode"]) for g in groups)
+        want = [("back", "fill")] if display.get("cull") == "back" else [("back", "fill"), ("front", "line")]
+        assert got == want, display
