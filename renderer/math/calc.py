@@ -98,6 +98,10 @@ class Result:
     note: str = ""
     operands: str = ""
 
+    def __post_init__(self):
+        if not np.all(np.isfinite(np.asarray(self.value, dtype=np.float64))):
+            raise ValueError(f"{self.title} overflows a double (its operands are too large)")
+
     def text(self, digits: int = 6) -> str:
         """The result as plain text (``digits`` significant digits): the value, then how (the
         course's equation), what it says, and the operands it was computed from."""
@@ -110,10 +114,16 @@ def _v(v, name: str) -> np.ndarray:
     return vec3(v, f"vector {name}")
 
 
+def _norm(a: np.ndarray) -> float:
+    """``|a|`` without overflow or underflow on the way (scaled by the largest component)."""
+    big = float(np.max(np.abs(a)))
+    return big * float(np.linalg.norm(a / big)) if big > 0 else 0.0
+
+
 def _nonzero(v, name: str) -> tuple[np.ndarray, float]:
     a = _v(v, name)
-    n = float(np.linalg.norm(a))
-    if n < _EPS:
+    n = _norm(a)
+    if n == 0.0:
         raise ValueError(f"vector {name} = {_short(a)} has zero length")
     return a, n
 
@@ -134,7 +144,8 @@ def _m(m, name: str) -> np.ndarray:
 def dot(a, b) -> Result:
     """The dot product ``a . b = ax bx + ay by + az bz`` (1.22), with what its sign says."""
     x, y = _v(a, "a"), _v(b, "b")
-    d = float(x @ y)
+    with np.errstate(over="ignore", invalid="ignore"):  # (an overflow is refused by Result)
+        d = float(x @ y)
     note = ("> 0: acute, pointing the same way" if d > _EPS else
             "< 0: obtuse, pointing opposite ways" if d < -_EPS else "0: orthogonal (perpendicular)")
     return Result("a . b", "ax bx + ay by + az bz  (1.22)", d, note, _given(a=x, b=y))
@@ -143,7 +154,8 @@ def dot(a, b) -> Result:
 def cross(a, b) -> Result:
     """The cross product ``a x b`` (1.25): perpendicular to both, right-handed."""
     x, y = _v(a, "a"), _v(b, "b")
-    c = np.array([x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]])
+    with np.errstate(over="ignore", invalid="ignore"):  # (an overflow is refused by Result)
+        c = np.array([x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]])
     return Result("a x b", "(ay bz - az by, az bx - ax bz, ax by - ay bx)^T  (1.25)", c, "",
                   _given(a=x, b=y))
 
@@ -151,14 +163,16 @@ def cross(a, b) -> Result:
 def length(v, name: str = "a") -> Result:
     """The magnitude ``|v| = sqrt(vx^2 + vy^2 + vz^2)`` (1.20)."""
     x = _v(v, name)
-    return Result(f"|{name}|", "sqrt(x^2 + y^2 + z^2)  (1.20)", float(np.sqrt(x @ x)), "",
+    return Result(f"|{name}|", "sqrt(x^2 + y^2 + z^2)  (1.20)", _norm(x), "",
                   _given(**{name: x}))
 
 
 def normalise(v, name: str = "a") -> Result:
     """The unit vector ``v / |v|`` (1.21); a zero vector is refused."""
     x, n = _nonzero(v, name)
-    return Result(f"{name} / |{name}|", f"{name} / |{name}|, |{name}| = {_num(n)}  (1.21)", x / n, "",
+    unit = x / np.max(np.abs(x))  # (scaled first: a / |a| for 1e200 would be 0 / inf)
+    unit = unit / np.linalg.norm(unit)
+    return Result(f"{name} / |{name}|", f"{name} / |{name}|, |{name}| = {_num(n)}  (1.21)", unit, "",
                   _given(**{name: x}))
 
 
@@ -166,8 +180,9 @@ def angle(a, b) -> Result:
     """The angle between ``a`` and ``b`` in degrees, ``arccos(a.b / |a||b|)`` (1.24)."""
     x, _ = _nonzero(a, "a")
     y, _ = _nonzero(b, "b")
-    c = np.cross(x, y)
-    deg = math.degrees(math.atan2(float(np.sqrt(c @ c)), float(x @ y)))
+    xs, ys = x / np.max(np.abs(x)), y / np.max(np.abs(y))  # (the angle is the same; no overflow)
+    c = np.cross(xs, ys)
+    deg = math.degrees(math.atan2(float(np.sqrt(c @ c)), float(xs @ ys)))
     return Result("angle(a, b)", "arccos(a . b / (|a| |b|))  (1.24)", deg, "degrees", _given(a=x, b=y))
 
 

@@ -157,3 +157,18 @@ def test_uvn_refuses_degenerate_cameras():
         uvn_frame((1, 1, 1), (1, 1, 1), (0, 1, 0))
     with pytest.raises(ValueError, match="parallel"):
         uvn_frame((0, 5, 0), (0, 0, 0), (0, 1, 0))
+
+
+def test_huge_and_tiny_vectors_give_right_answers_or_a_one_line_refusal():
+    """(Found in review: normalise((1e200, 0, 0)) gave (0, 0, 0) as the unit vector, |a| and a . b
+    gave inf, and (1e-13, 0, 0) was refused as having zero length.)"""
+    big = (1e200, 0.0, 0.0)
+    np.testing.assert_allclose(calc.normalise(big).value, (1, 0, 0))
+    assert calc.length((3e200, 4e200, 0.0)).value == pytest.approx(5e200)
+    assert calc.angle(big, (0.0, 1e200, 0.0)).value == pytest.approx(90.0)
+    np.testing.assert_allclose(calc.normalise((1e-13, 0.0, 0.0)).value, (1, 0, 0))
+    assert calc.length((1e-200, 0.0, 0.0)).value == pytest.approx(1e-200)
+    for op in (calc.dot, calc.cross):
+        with pytest.raises(ValueError, match="overflows") as e:
+            op(big, (1e200, 1e200, 0.0))
+        assert "\n" not in str(e.value)
