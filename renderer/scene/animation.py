@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from .fields import Field, choice, number, quote, vec
-from .keys import LOOPS, MAX_TIME, Key, KeyPack, check_keys, key_pose, pose_at
+from .keys import LOOPS, MAX_TIME, Key, KeyPack, _loop_time, check_keys, key_pose, pose_at
 from .node import Node
 from .pool import POOL
 from .scene import SceneEvent
@@ -176,7 +176,8 @@ class Keyframes(_Animated):
         tr, q, sc = key_pose(self.keys, t, self.loop)
         rot = fm.euler_from_matrix(q.matrix(), "XYZ")
         clean = lambda a: tuple(float(round(x, 9)) + 0.0 for x in a)  # noqa: E731 (-0.0 -> 0.0)
-        before = [k for k in self.keys if k.time <= t]  # (a new key keeps its segment's kind)
+        tl = _loop_time(float(t), self.keys[0].time, self.keys[-1].time, self.loop) if self.keys else t
+        before = [k for k in self.keys if k.time <= tl]  # (a new key keeps its segment's kind)
         interp = (before[-1] if before else self.keys[0]).interpolation if self.keys else "linear"
         return Key(float(t), clean(tr), clean(rot), clean(sc), interp)
 

@@ -57,7 +57,7 @@ class Shape(Geometry):
         self._primitive, self._params, self._mesh, self._source = None, {}, None, None
         self._material = self._texture = None
         self._built = None
-        Node.__init__(self, name or draw_mode.replace("_", " ").capitalize(), draw_mode=draw_mode,
+        Node.__init__(self, name or str(draw_mode).replace("_", " ").capitalize(), draw_mode=draw_mode,
                       vertices=vertices, **kw)
         if material is not None:
             self.material = material

@@ -258,3 +258,11 @@ def test_redisplay_without_reset_carries_as_the_course_loop_does_forwards_and_ba
         for k in (97, 3, 0, 119):
             s.seek(k / 10.0)
             np.testing.assert_allclose(r.local_matrix, seen[k], atol=1e-12)
+
+
+def test_a_key_added_while_looping_takes_the_kind_of_the_segment_it_falls_in():
+    """(Found in review: the segment was looked up with the unlooped time.)"""
+    s, k = _keyed(keys=[Key(0.0, interpolation="step"), Key(1.0, (1, 0, 0), interpolation="smooth"),
+                        Key(2.0, (2, 0, 0))], loop="loop")
+    assert k.pose_at(2.5).interpolation == "step"  # 2.5 s loops back to 0.5 s: the first segment
+    assert k.pose_at(1.5).interpolation == "smooth"

@@ -208,3 +208,8 @@ def test_view_culling_none_keeps_each_face_of_a_split_shape_to_its_own_mode():
         got = sorted((g.uniform_state()["cull"], g.uniform_state()["polygon_mode"]) for g in groups)
         want = [("back", "fill")] if display.get("cull") == "back" else [("back", "fill"), ("front", "line")]
         assert got == want, display
+
+
+def test_a_draw_mode_that_is_not_a_name_is_a_one_line_error():
+    with pytest.raises(ValueError, match="draw_mode"):
+        Shape(5, [(0, 0, 0)])  # (it was AttributeError from naming the node; found in review)
