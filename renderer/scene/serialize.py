@@ -38,7 +38,9 @@ file, the node and the field.
 Version 2 added textures (``texture`` nodes and a geometry's own ``"texture"``; see
 ``texfile``); a version-1 file is a version-2 file without them and loads unchanged.  A ``csg``
 node (``scene.csg``: union, intersection or difference of its children) keeps its operation and
-look; its result is not saved but evaluated again on load.  A ``shape`` node (``scene.shape``:
+look; its result is not saved but evaluated again on load.  An optional top-level
+``"course_events"`` (``[[event, what it does], ...]``) is Example 1g's event table, which the
+viewport shows and whose keys it follows.  A ``shape`` node (``scene.shape``:
 a ``glBegin(mode)`` block) keeps its draw mode and vertices; its mesh is made on load.  A texture
 whose image is missing or corrupt does not refuse the file: it loads with the placeholder image
 and ``load_scene(..., warnings=[])`` collects one line per broken texture.
@@ -188,7 +190,22 @@ def scene_to_dict(scene: Scene, base_dir: Path | None = None, *, kept: list | No
         "root": scene.root.id,
         "active_camera": scene.active_camera.id if scene.active_camera else None,
         "nodes": [_node_dict(n, base_dir, kept, side) for n in scene.root.walk()],
-    }
+    } | _events_dict(scene)
+
+
+def _events_dict(scene) -> dict:
+    """Example 1g's event table (``course_events``: (event, what it does) pairs), if any."""
+    ev = getattr(scene, "course_events", None)
+    return {"course_events": [list(p) for p in ev]} if ev else {}
+
+
+def _events(value, err) -> tuple:
+    if (not isinstance(value, list) or len(value) > 64
+            or not all(isinstance(p, list) and len(p) == 2 and all(isinstance(x, str) and len(x) <= 200
+                                                                    for x in p) for p in value)):
+        raise err("'course_events' must be a list of at most 64 [event, what it does] pairs of "
+                  "strings of at most 200 characters")
+    return tuple(tuple(p) for p in value)
 
 
 def dumps(scene: Scene, base_dir: Path | None = None, *, kept: list | None = None) -> str:
@@ -556,6 +573,8 @@ def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene", *
         if not isinstance(node, Camera) or node not in scene:
             raise err(f"'active_camera' {quote(cam)} is not a camera in the scene")
         scene.active_camera = node
+    if "course_events" in data:
+        scene.course_events = _events(data["course_events"], err)
     if textures:  # the file is accepted: read the images of the textures that are in the scene
         used = [(w, t) for w, t in textures if (t._owner if t._owner is not None else t) in scene]
         found = check_images(used, origin, base_dir)

@@ -15,7 +15,7 @@ from renderer import math as fm
 from renderer.course_programs import fmt, run
 from renderer.examples import EXAMPLES, build_example
 from renderer.geometry import build
-from renderer.scene import Geometry, Group, Redisplay, Scene, dumps, loads
+from renderer.scene import Geometry, Group, Redisplay, Scene, SceneFormatError, dumps, loads
 from renderer.traversal_print import traversal_lines, visit_order
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -295,3 +295,18 @@ def test_every_new_example_builds_and_round_trips():
         back = loads(dumps(s))
         assert [n.kind for n in back.nodes] == [n.kind for n in s.nodes]
         assert all(isinstance(n, Geometry) == (n.kind == "geometry") for n in back.nodes)
+
+
+def test_1g_keeps_its_event_table_through_save_and_load():
+    """(Found in review: the table was not saved, so a reopened 1g lost its overlay and keys.)"""
+    import json
+
+    s = build_example("1g")
+    back = loads(dumps(s))
+    assert back.course_events == s.course_events
+    assert "course_events" not in json.loads(dumps(build_example("1f")))
+    d = json.loads(dumps(s))
+    for bad in ("keys", [["a"]], [["a", 5]], [["x" * 201, "y"]], [["a", "b"]] * 65):
+        d["course_events"] = bad
+        with pytest.raises(SceneFormatError, match="course_events"):
+            loads(json.dumps(d))
