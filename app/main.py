@@ -64,6 +64,7 @@ def open_window(scene_arg=None):
                 else:
                     win.show_texture_warnings(Path(scene_arg).name, warnings)
     win.show()
+    win.requested_scene = scene_arg  # (the recovery prompt says a restore replaces it)
     offer_recovery(win)
     return win
 
@@ -80,7 +81,9 @@ def offer_recovery(win) -> None:
         ask = getattr(win, "ask_restore", None)
         title = autosave_title(f)
         yes = ask(f) if ask else QMessageBox.question(
-            win, "Recover unsaved work", recovery_question(f, autosave_origin(f), title)) == QMessageBox.Yes
+            win, "Recover unsaved work", recovery_question(f, autosave_origin(f), title,
+                                                           getattr(win, "requested_scene", None))
+        ) == QMessageBox.Yes
         if not yes:
             remove_autosave(f)  # (and its side image files)
             continue
@@ -101,14 +104,18 @@ def offer_recovery(win) -> None:
         break
 
 
-def recovery_question(autosave, original, title: str | None = None) -> str:
-    """What the recovery prompt asks: it names the document, and the autosave's time."""
+def recovery_question(autosave, original, title: str | None = None, requested=None) -> str:
+    """What the recovery prompt asks: it names the document and the autosave's time, and what
+    a restore replaces when the window was opened on ``requested`` (a file or example)."""
     import datetime
 
     when = datetime.datetime.fromtimestamp(autosave.stat().st_mtime).strftime("%Y-%m-%d %H:%M")
     what = (f"unsaved changes to {original.name} ({original.parent})" if original else
             f"unsaved changes to {title}" if title else "an untitled scene with unsaved changes")
-    return f"Frustum was closed with {what}, autosaved at {when}. Restore them?"
+    from pathlib import Path
+
+    instead = f" (in place of {Path(str(requested)).name}, which you asked to open)" if requested else ""
+    return f"Frustum was closed with {what}, autosaved at {when}. Restore them{instead}?"
 
 
 def run_gui(scene_arg=None, quit_after: float | None = None) -> int:

@@ -268,6 +268,11 @@ def test_the_recovery_prompt_names_the_document(qapp, tmp_path):
     assert "scene.json" in q and "autosave-7" not in q
     p.write_text(autosave_text(scene, None))
     assert autosave_origin(p) is None and "untitled" in recovery_question(p, None)
+    # opened on another file or example, the prompt says a restore replaces it (a Yes replaced
+    # example:1e-drift with the recovered shapes without a word; found in the new-user trial)
+    q = recovery_question(p, None, "Example shapes", "example:1e-drift")
+    assert "in place of example:1e-drift" in q and "Example shapes" in q
+    assert "in place of" not in recovery_question(p, None, "Example shapes")
 
 
 def test_an_unsaved_example_recovers_under_its_name(qtbot, win):
