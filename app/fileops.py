@@ -37,6 +37,7 @@ def example_tip(key: str) -> str:
 
     ex = EXAMPLES[key]
     what = " ".join((ex.builder.__doc__ or f"Example {key}: {ex.title}").split())
+    what = what.replace("``", "")  # (docstrings mark code as ``code``: a tip shows it plain)
     return f"{what} (course section {ex.where})"
 
 

@@ -115,6 +115,11 @@ def test_go_to_key_moves_the_clock_and_spin_edits_are_undoable(win, qtbot):
     win.animation.clock.seek(0.5)
     assert np.isclose(sp.angle_at(0.5), 90.0)
     assert "= 90.0\u00b0" in panel.now.text()  # (the inspector refreshed on the seek)
+    win.animation.clock.seek(2.2483)  # the sum shown adds up (it read 30 + 60 x 2.25 = 164.9)
+    text = panel.now.text()
+    t, angle = float(text.split("\u00d7 ")[2].split(" =")[0]), float(text.split("= ")[-1].split("\u00b0")[0])
+    assert angle == round((sp.phase + sp.rate * t) % 360, 1), text
+    win.animation.clock.seek(0.5)
     win.doc.undo_stack.undo()
     assert sp.rate == 60.0
     # the world matrix follows the undo at the clock's time

@@ -15,6 +15,7 @@ def test_example_menu_tips_and_status_name_the_course_section(qtbot, win):
     for key, ex in EXAMPLES.items():
         assert ex.section in acts[key].toolTip() and ex.figure in acts[key].toolTip()
         assert acts[key].statusTip() == acts[key].toolTip()
+        assert "``" not in acts[key].toolTip(), key  # (docstring markup; found in the new-user trial)
     acts["3c"].trigger()
     assert EXAMPLES["3c"].section in win.statusBar().currentMessage()
 

@@ -45,6 +45,8 @@ class SpinPanel(Panel):
     def _now(self) -> None:
         t = self.scene.time if self.scene is not None else 0.0
         sp = self.node
+        # (the time as shown is the time computed with: 2.25 s, not 2.2483 s shown as 2.25)
+        t = round(t, 2)
         self.now.setText(f"theta = phase + rate \u00d7 t = {sp.phase:g} + {sp.rate:g} \u00d7 {t:.2f} "
                          f"= {sp.angle_at(t):.1f}\u00b0 about ({', '.join(f'{x:g}' for x in sp.axis)})")
 
