@@ -129,7 +129,8 @@ class AnimationControls:
             self.win.status(str(exc))
 
     def animate_selected(self, kind: str) -> None:
-        """Insert a Spin (about y, 60 degrees a second) or a Keyframes node (one key at the
+        """Insert a Spin (60 degrees a second about the axis the node's own matrix rotates about,
+        else y: ``spin_axis``) or a Keyframes node (one key at the
         clock's time: the pose stays until keys are added) above the selected node, as one
         undo step, and select the new node."""
         win = self.win
@@ -140,7 +141,7 @@ class AnimationControls:
         scene = win.doc.scene
         parent, node = scene.find(path[-2]), scene.find(path[-1])
         if kind == "spin":
-            anim = Spin(f"Spin {node.name}", axis=(0, 1, 0), rate=60.0)
+            anim = Spin(f"Spin {node.name}", axis=spin_axis(node), rate=60.0)
         else:
             anim = Keyframes(f"Keyframes {node.name}", keys=[Key(scene.time)])
         index = parent.children.index(node)
@@ -183,3 +184,25 @@ class AnimationControls:
 
 def install(win) -> AnimationControls:
     return AnimationControls(win)
+
+
+def spin_axis(node) -> tuple[float, float, float]:
+    """The axis a Spin put above ``node`` turns about: the axis of the rotation ``node``'s own
+    matrix makes, when it is a rotation (the course's ``glRotatef(theta, 1, 1, 0)`` node spins
+    about (1, 1, 0), theta carrying on from its frozen angle), else y."""
+    import numpy as np
+
+    from renderer import math as fm
+
+    m = getattr(node, "local_matrix", None)
+    if m is None:
+        return (0.0, 1.0, 0.0)
+    r = np.asarray(m, dtype=np.float64)[:3, :3]
+    if not (np.allclose(r.T @ r, np.eye(3), atol=1e-6) and np.linalg.det(r) > 0):
+        return (0.0, 1.0, 0.0)
+    angle, axis = fm.Quat.from_matrix(m).to_axis_angle()
+    if abs(angle) < 1e-6:
+        return (0.0, 1.0, 0.0)
+    a = np.asarray(axis, dtype=np.float64) / np.max(np.abs(axis))  # (1, 1, 0), not (0.707, 0.707, 0)
+    return tuple(float(round(x, 6)) + 0.0 for x in a)
+

@@ -6,6 +6,7 @@ from clicks import double_click
 from PySide6.QtCore import Qt
 
 from app.clock import STEP
+from renderer import math as fm
 from renderer.scene import Keyframes
 from renderer.scene.keys import Key
 
@@ -162,3 +163,18 @@ def test_go_to_time_and_double_clicking_a_key_seek_the_clock(win, qtbot):
     double_click(qtbot, panel.table.viewport(), rect.center())
     assert scene.time == 2.5 and np.allclose(k.matrix[:3, 3], (1, 0, 0))
     qtbot.waitUntil(lambda: win.animation.time_label.text().startswith("t = 2.50 s"), timeout=3000)
+
+
+def test_spinning_a_rotate_node_turns_about_its_axis(win, qtbot):
+    """Spin the selected node on the course's glRotatef(theta, 1, 1, 0) spins about (1, 1, 0),
+    so theta carries on from its frozen angle (it spun about y; found in the new-user trial)."""
+    win.open_example("1c-open")
+    scene = win.doc.scene
+    rot = next(n for n in scene.nodes if n.kind == "transform" and "glRotatef" in n.name)
+    win.selection.set([tuple(n.id for n in scene.paths(rot)[0])])
+    win.animation.actions["wrap_spin"].trigger()
+    spin = rot.parents[0]
+    assert spin.kind == "spin" and spin.axis == (1.0, 1.0, 0.0)
+    win.animation.clock.seek(0.5)  # 30 degrees more, about the same axis
+    angle, axis = fm.Quat.from_matrix(scene.world_matrix(rot)).to_axis_angle()
+    assert np.isclose(angle, 60.0, atol=1e-6) and np.allclose(axis, np.array([1, 1, 0]) / np.sqrt(2))
