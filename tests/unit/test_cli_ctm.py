@@ -32,7 +32,7 @@ def test_ctm_shows_1d_projection_calls_from_a_saved_scene(tmp_path):
     assert out.returncode == 0, out.stderr
     assert "glOrtho(-1, 2, -1.5, 1.5, -1, 1);\n  glTranslatef(0.5, 0.5, 0);" in out.stdout
     assert "[12..15]     0.0000     0.3333     0.0000     1.0000" in out.stdout
-    assert "pre-multiplying the modelview, P (E MV): max difference 0" in out.stdout
+    assert "pre-multiplying the modelview, P (E MV): the same product regrouped" in out.stdout
 
 
 def test_ctm_bad_input_is_one_line_and_status_2():
