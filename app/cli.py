@@ -195,50 +195,18 @@ def render_to_file(scene, out: Path, size: tuple[int, int], samples: int = 0,
     false.  ``compare`` draws the z-buffer, the depth sort and the BSP order side by side,
     each pane titled (``renderer.gl.compare``).  ``overlays`` are Scenes drawn over the
     image (not over the compare panes) with the scene's camera: the normals' lines."""
-    import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
+    import renderer.offscreen  # noqa: F401  (first: it picks PyOpenGL's EGL platform)
     from renderer.gl import Renderer
 
-    from .sequence import camera_at
+    from .sequence import draw_frame, render_context
 
     w, h = size
-    with off.OffscreenContext(w, h, samples=0) as ctx:
-        if samples:
-            from OpenGL import GL
-
-            mx = int(GL.glGetIntegerv(GL.GL_MAX_SAMPLES))
-            if samples > mx:
-                print(f"frustum: note: --samples {samples} lowered to {mx}, this OpenGL's maximum",
-                      file=sys.stderr)
-                samples = mx
-            if samples:
-                ctx.samples = samples
-                ctx.resize(w, h)
+    with render_context(w, h, samples) as ctx:
         r = Renderer()
-        view, proj = camera_at(scene, w / h, time)  # (posed at ``time``: app.sequence)
-        if compare:
-            from renderer.gl.compare import COMPARE_MODES, combine_stats, render_panes
-
-            panes = [{**(overrides or {}), "hidden_surface": m} for m in COMPARE_MODES]
-            stats = combine_stats(render_panes(r, scene, view, proj, w, h, panes, time=time))
-        else:
-            stats = r.render(scene, view, proj, overrides=overrides or None, time=time)
-            for extra in overlays:
-                r.render(extra, view, proj, clear=False)
-        img = ctx.read()
-        if compare:
-            from renderer.gl.compare import COMPARE_MODES, PANE_TITLES, pane_rects
-            from renderer.legend import draw_titles
-
-            img = draw_titles(img, [(x, PANE_TITLES[m]) for (x, _, _, _), m in
-                                    zip(pane_rects(w, h, 3), COMPARE_MODES, strict=True)])
-        mode = (overrides or {}).get("texture_debug")
-        if legend and mode in ("levels", "texel_ratio"):
-            from renderer.legend import draw_legend
-
-            levels = max((t.levels for t in (*r.gpu.textures.values(), *r.gpu.arrays.values())),
-                         default=0)
-            img = draw_legend(img, mode, levels)
-        r.release()
+        try:
+            img, stats = draw_frame(r, ctx, scene, w, h, overrides, time, legend, compare, overlays)
+        finally:
+            r.release()
     write_png(img, out)
     return stats
 

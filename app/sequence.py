@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import re
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 __all__ = ["frame_paths", "check_pattern", "render_sequence", "camera_at", "MAX_FRAMES", "MAX_FPS"]
@@ -70,7 +71,7 @@ def render_sequence(scene, pattern: str, frames: int, fps: float, size: tuple[in
     """Write ``frames`` PNGs of ``scene`` from time ``start`` at ``fps`` frames a second;
     returns ``(paths, stats of the last frame)``.  Bad arguments are a ValueError, checked
     before anything is drawn."""
-    import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
+    import renderer.offscreen  # noqa: F401  (first: it picks PyOpenGL's EGL platform)
     from renderer.gl import Renderer
     from renderer.scene.animation import check_time
 
@@ -86,6 +87,25 @@ def render_sequence(scene, pattern: str, frames: int, fps: float, size: tuple[in
     times = [check_time(start + i / fps, f"frame {i}'s time") for i in range(frames)]
     w, h = size
     stats = None
+    with render_context(w, h, samples) as ctx:
+        r = Renderer()
+        try:
+            for i, (path, t) in enumerate(zip(paths, times, strict=True)):
+                img, stats = draw_frame(r, ctx, scene, w, h, overrides, t, legend, compare)
+                write_png(img, path)
+                if progress is not None:
+                    progress(i + 1, frames)
+        finally:
+            r.release()
+    return paths, stats
+
+
+@contextmanager
+def render_context(w: int, h: int, samples: int = 0):
+    """A headless ``w`` x ``h`` context with ``samples`` multisampling, lowered (with a note on
+    stderr) to the context's ``GL_MAX_SAMPLES``."""
+    import renderer.offscreen as off  # first: it picks PyOpenGL's EGL platform
+
     with off.OffscreenContext(w, h, samples=0) as ctx:
         if samples:
             from OpenGL import GL
@@ -98,20 +118,13 @@ def render_sequence(scene, pattern: str, frames: int, fps: float, size: tuple[in
             if samples:
                 ctx.samples = samples
                 ctx.resize(w, h)
-        r = Renderer()
-        try:
-            for i, (path, t) in enumerate(zip(paths, times, strict=True)):
-                img, stats = _draw(r, ctx, scene, w, h, overrides, t, legend, compare)
-                write_png(img, path)
-                if progress is not None:
-                    progress(i + 1, frames)
-        finally:
-            r.release()
-    return paths, stats
+        yield ctx
 
 
-def _draw(r, ctx, scene, w, h, overrides, t, legend, compare):
-    """One frame at time ``t`` as ``frustum render`` draws it (panes and legend included)."""
+def draw_frame(r, ctx, scene, w, h, overrides, t, legend, compare, overlays=()):
+    """One frame at time ``t`` as ``frustum render`` draws it (panes, titles and legend
+    included; ``overlays``, Scenes drawn over the image with the scene's camera, not over
+    compare panes): ``(image, stats)``."""
     view, proj = camera_at(scene, w / h, t)
     if compare:
         from renderer.gl.compare import COMPARE_MODES, PANE_TITLES, combine_stats, pane_rects, render_panes
@@ -123,6 +136,8 @@ def _draw(r, ctx, scene, w, h, overrides, t, legend, compare):
                                        zip(pane_rects(w, h, 3), COMPARE_MODES, strict=True)])
     else:
         stats = r.render(scene, view, proj, overrides=overrides or None, time=t)
+        for extra in overlays:
+            r.render(extra, view, proj, clear=False)
         img = ctx.read()
     mode = (overrides or {}).get("texture_debug")
     if legend and mode in ("levels", "texel_ratio"):
