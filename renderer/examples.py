@@ -20,34 +20,15 @@ from . import examples_hsr as hsr
 from . import examples_shapes as shp
 from . import examples_texture as tx
 from . import math as fm
+from .example_parts import _camera, _identity_camera, _scene
 from .examples_csg import example_csg
-from .scene import Camera, Geometry, Group, Light, RenderState, Scene, Spin, Transform
+from .scene import Geometry, Group, Light, RenderState, Scene, Spin, Transform
 
 __all__ = ["EXAMPLES", "Example", "build_example", "THETA"]
 
 THETA = 30.0  # the course's animated rotation angle at time 0 (and where static examples fix it)
 RATE = 60.0  # degrees per second: the course's theta += 1 a frame, at 60 frames a second
 GREEN, BLUE, RED = (0.0, 1.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0), (1.0, 0.0, 0.0, 1.0)
-
-
-def _scene(root, clear=(0.0, 0.0, 0.0, 1.0), **settings) -> Scene:
-    s = Scene(root)
-    s.settings.clear_color = clear
-    for k, v in settings.items():
-        setattr(s.settings, k, v)
-    return s
-
-
-def _camera(root, scene, **kw) -> Camera:
-    cam = root.add_child(Camera("Camera", **kw), 0)
-    scene.active_camera = cam
-    return cam
-
-
-def _identity_camera(root, scene) -> Camera:
-    """OpenGL's default view: no projection set, looking down -z from the origin (ortho 2x2x2)."""
-    return _camera(root, scene, projection="orthographic", near=-1.0, far=1.0, eye=(0, 0, 0),
-                   center=(0, 0, -1))
 
 
 def example_1a() -> Scene:

@@ -19,7 +19,8 @@ field of view, s / right arrow widen it, the right button resets the view).
 from __future__ import annotations
 
 from . import math as fm
-from .scene import Camera, Geometry, Group, Redisplay, Scene, Transform
+from .example_parts import _camera, _identity_camera, _scene
+from .scene import Geometry, Group, Redisplay, Scene, Transform
 
 __all__ = ["example_1b", "example_1c_open", "example_1e", "example_1e_drift", "example_1f",
            "example_1g", "example_course_color_cube", "example_4", "EVENTS_1G", "COURSE_EXAMPLES"]
@@ -39,26 +40,6 @@ EVENTS_1G = (
     ("Left drag (WM_MOUSEMOVE, MK_LBUTTON)", "xOffset, yOffset += (x - downX, y - downY) / 10: "
      "move the view"),
 )
-
-
-def _scene(root, clear=(0.0, 0.0, 0.0, 1.0), **settings) -> Scene:
-    s = Scene(root)
-    s.settings.clear_color = clear
-    for k, v in settings.items():
-        setattr(s.settings, k, v)
-    return s
-
-
-def _camera(root, scene, **kw) -> Camera:
-    cam = root.add_child(Camera("Camera", **kw), 0)
-    scene.active_camera = cam
-    return cam
-
-
-def _identity_camera(root, scene) -> Camera:
-    """OpenGL's default view: no projection, looking down -z from the origin (ortho 2x2x2)."""
-    return _camera(root, scene, projection="orthographic", near=-1.0, far=1.0, eye=(0, 0, 0),
-                   center=(0, 0, -1))
 
 
 def _spun(root, name="glRotatef(theta, 1, 1, 0)") -> Transform:

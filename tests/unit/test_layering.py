@@ -38,8 +38,8 @@ RENDERER_LAYERS = (
     # the CLI (view fitting, orbit camera, overlay geometry, the example scenes, the texture
     # debug legend drawn into a CLI image), which need no GL
     (("gl", "offscreen"), ("view", "camera", "overlay", "examples", "examples_texture", "examples_csg",
-                             "examples_hsr", "examples_blend", "examples_shapes", "bsp_overlay",
-                             "volume_overlay", "normals_overlay", "legend", "examples_course",
+                             "examples_hsr", "examples_blend", "examples_shapes", "example_parts",
+                             "bsp_overlay", "volume_overlay", "normals_overlay", "legend", "examples_course",
                              "course_programs", "traversal_print")),
 )
 
