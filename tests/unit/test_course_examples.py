@@ -19,7 +19,21 @@ from renderer.scene import Geometry, Group, Redisplay, Scene, SceneFormatError, 
 from renderer.traversal_print import traversal_lines, visit_order
 
 ROOT = Path(__file__).resolve().parents[2]
-COURSE = Path("/work/shared/seeds/000_e77c1d945ed2620e.txt")
+COURSE = Path("/work/shared/seeds/000_e77c1d945ed2620e.txt")  # (not on every machine: CI's)
+
+
+def course_text() -> str | None:
+    """The course notes, where this machine has them (the checks against the printed text run
+    there; the numbers the course prints are also written into the tests below)."""
+    return COURSE.read_text(encoding="utf-8") if COURSE.exists() else None
+
+
+# Example 4's output as the course prints it
+EXAMPLE_4_OUTPUT = ["Creating Scene Objects", "Updating Dummy Root scene object",
+                    "Updating Dummy A scene object", "Updating Dummy AA scene object",
+                    "Updating Dummy AB scene object", "Updating Dummy ABA scene object",
+                    "Updating Dummy AC scene object", "Updating Dummy B scene object",
+                    "Scene Updated", "Press any key to continue . . ."]
 NEW = {"1b": "1.3.1", "1c-open": "1.3.1", "1e": "1.3.6", "1f": "1.3.7", "1e-drift": "1.3.7",
        "1g": "1.3.8", "colorcube-course": "4.2.1", "4": "2.2.1"}
 
@@ -66,16 +80,19 @@ def test_example_3a_gives_the_courses_p_prime():
     out = run("3a").output
     assert "Point P: (1,2,3,1)" in out
     assert out[-1] == "Point P' = MP: (4,6,8,1)"
-    assert "[4 \\ 6 \\ 8 \\ 1]^T" in COURSE.read_text()  # what the course prints: the same point
+    text = course_text()
+    if text is not None:
+        assert "[4 \\ 6 \\ 8 \\ 1]^T" in text  # what the course prints: the same point
 
 
 def test_example_4_prints_exactly_the_courses_output():
-    text = COURSE.read_text()
-    i = text.index("The output of this application is:")
-    printed = [ln.strip() for ln in text[i:i + 800].splitlines()
-               if ln.startswith(("Creating", "Updating", "Scene Updated", "Press any"))]
-    assert [ln.strip() for ln in run("4").output] == printed
-    assert len(printed) == 10
+    assert [ln.strip() for ln in run("4").output] == EXAMPLE_4_OUTPUT
+    text = course_text()
+    if text is not None:  # (and the lines above are the course's)
+        i = text.index("The output of this application is:")
+        printed = [ln.strip() for ln in text[i:i + 800].splitlines()
+                   if ln.startswith(("Creating", "Updating", "Scene Updated", "Press any"))]
+        assert printed == EXAMPLE_4_OUTPUT
 
 
 def test_cout_formatting():
@@ -283,10 +300,12 @@ def test_1g_carries_the_listings_events():
     keys = [k for k, _ in s.course_events]
     assert any("Left arrow" in k for k in keys) and any(k.startswith("a ") for k in keys)
     assert s.active_camera.fovy == 60
-    text = COURSE.read_text()
     for name in ("VK_LEFT", "VK_RIGHT", "WM_RBUTTONDOWN", "MK_LBUTTON"):
-        assert name in text and any(name in k for k in keys)
-    assert re.search(r"setFOV\(60\)", text)
+        assert any(name in k for k in keys)
+    text = course_text()
+    if text is not None:  # (the listing's names)
+        assert all(name in text for name in ("VK_LEFT", "VK_RIGHT", "WM_RBUTTONDOWN", "MK_LBUTTON"))
+        assert re.search(r"setFOV\(60\)", text)
 
 
 def test_every_new_example_builds_and_round_trips():
