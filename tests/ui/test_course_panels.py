@@ -2,6 +2,8 @@
 scene's traversal) and Example 1g's event table over the viewport, whose keys do what the
 listing's do."""
 
+import os
+
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
@@ -9,7 +11,7 @@ from PySide6.QtCore import QPoint, Qt
 from renderer.scene import Group
 from renderer.traversal_print import traversal_lines
 
-SCRATCH = "/work/helpers/examples"
+SCRATCH = os.environ.get("FRUSTUM_SHOTS")  # a folder for screenshots to look at, if set
 
 
 def _trigger(win, name):
@@ -60,7 +62,8 @@ def test_course_dock_fits_without_sideways_scrolling(qtbot, win, size):
     out = win.course_panel.output
     assert not out.horizontalScrollBar().isVisible()
     assert win.course_panel.program.width() <= win.course_dock.width()
-    win.grab().save(f"{SCRATCH}/course-dock-{size[0]}x{size[1]}.png")
+    if SCRATCH:
+        win.grab().save(f"{SCRATCH}/course-dock-{size[0]}x{size[1]}.png")
 
 
 def test_1g_shows_its_events_and_its_keys_change_the_field_of_view(qtbot, win):
@@ -88,7 +91,8 @@ def test_1g_shows_its_events_and_its_keys_change_the_field_of_view(qtbot, win):
     # the right button: setFOV(60) and the offsets back to 0, the scene's camera again
     qtbot.mouseClick(vp, Qt.RightButton, pos=QPoint(120, 120))
     assert vp.look_through is win.doc.scene.active_camera and vp.look_through.fovy == 60
-    win.grab().save(f"{SCRATCH}/1g.png")
+    if SCRATCH:
+        win.grab().save(f"{SCRATCH}/1g.png")
     win.open_example("1f")  # any other scene: the table goes, the arrows nudge again
     qtbot.waitUntil(lambda: not vp.course_events.isVisible())
     assert vp.course_events.key_for(Qt.Key_Left) == Qt.Key_Left
