@@ -12,7 +12,7 @@ the toolbar's time label follows the clock, and says how many animation nodes th
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import QComboBox, QLabel, QStyle, QToolBar
 
 from renderer.scene import Keyframes, Spin
@@ -66,7 +66,15 @@ class AnimationControls:
         self.speed.setCurrentIndex(SPEEDS.index(1.0))
         self.speed.currentIndexChanged.connect(lambda i: self.clock.set_speed(self.speed.itemData(i)))
         self.toolbar.addWidget(self.speed)
+        play = self.toolbar.widgetForAction(self.actions["play"])
+        if play is not None:  # (Play and Pause the same width: the toolbar does not shift)
+            widths = []
+            for text in ("Pause", "Play"):
+                self.actions["play"].setText(text)
+                widths.append(play.sizeHint().width())
+            play.setMinimumWidth(max(widths))
         self.time_label = QLabel()
+        self.time_label.setContentsMargins(8, 0, 0, 0)  # (clear of the speed box)
         widest = "t = 99999.99 s  (99 animated)"
         self.time_label.setMinimumWidth(self.time_label.fontMetrics().horizontalAdvance(widest) + 8)
         self.time_label.setToolTip("the animation clock (Scene.time); frustum render --time renders it")
@@ -74,8 +82,16 @@ class AnimationControls:
         self.actions["goto"] = menu.addAction("&Go to time...", self.go_to_time)
         self.actions["goto"].setStatusTip("set the animation clock to a time (seconds)")
         menu.addSeparator()
+        speeds = QActionGroup(win)  # (the menu shows the speed chosen, as the box does)
+        self.speed_actions = {}
         for s in SPEEDS:
-            menu.addAction(f"Speed {s:g}x", lambda s=s: self.speed.setCurrentIndex(SPEEDS.index(s)))
+            a = menu.addAction(f"Speed {s:g}x", lambda s=s: self.speed.setCurrentIndex(SPEEDS.index(s)))
+            a.setCheckable(True)
+            a.setChecked(s == 1.0)
+            speeds.addAction(a)
+            self.speed_actions[s] = a
+        self.speed.currentIndexChanged.connect(
+            lambda i: self.speed_actions[self.speed.itemData(i)].setChecked(True))
         self.clock.time_changed.connect(self._show_time)
         win.viewport.frame_done.connect(self._label)  # (a seek from elsewhere: a panel's "go to key")
         self.clock.playing_changed.connect(self._show_playing)

@@ -178,3 +178,20 @@ def test_spinning_a_rotate_node_turns_about_its_axis(win, qtbot):
     win.animation.clock.seek(0.5)  # 30 degrees more, about the same axis
     angle, axis = fm.Quat.from_matrix(scene.world_matrix(rot)).to_axis_angle()
     assert np.isclose(angle, 60.0, atol=1e-6) and np.allclose(axis, np.array([1, 1, 0]) / np.sqrt(2))
+
+
+def test_the_toolbar_keeps_its_layout_while_playing_and_the_menu_shows_the_speed(win, qtbot):
+    """(Found in the new-user trial: Play turning into Pause moved the speed box and the time;
+    the Speed menu had no check mark.)"""
+    ui = win.animation
+    play = ui.toolbar.widgetForAction(ui.actions["play"])
+    x = ui.speed.geometry().x()
+    ui.actions["play"].trigger()
+    qtbot.wait(50)
+    assert ui.actions["play"].text() == "Pause" and ui.speed.geometry().x() == x and play.width() > 0
+    ui.actions["play"].trigger()
+    assert ui.speed_actions[1.0].isChecked()
+    ui.speed_actions[2.0].trigger()
+    assert ui.speed.currentData() == 2.0
+    ui.speed.setCurrentIndex(ui.speed.findData(0.5))
+    assert ui.speed_actions[0.5].isChecked() and not ui.speed_actions[2.0].isChecked()
