@@ -60,18 +60,6 @@ HINT_TEXT = (
 )
 
 
-def opaque_image(img):
-    """The colour buffer as the window shows it: RGB, its alpha ignored.  Qt takes a
-    framebuffer's pixels as premultiplied; where blending left a pixel's alpha below its
-    colour, converting or saving the image would divide by that alpha (washed out, see-through
-    screenshots)."""
-    from PySide6.QtGui import QImage
-
-    img = img.convertToFormat(QImage.Format_ARGB32_Premultiplied)
-    raw = QImage(img.constBits(), img.width(), img.height(), img.bytesPerLine(), QImage.Format_RGB32)
-    return raw.convertToFormat(QImage.Format_RGB888)  # (a copy: raw borrows img's memory)
-
-
 def surface_format() -> QSurfaceFormat:
     fmt = QSurfaceFormat()
     fmt.setVersion(3, 3)
@@ -306,15 +294,8 @@ class Viewport(QOpenGLWidget):
                 QTimer.singleShot(0, self.legend, lambda n=n: self.legend.set_levels(n))
         from OpenGL import GL
 
-        if self.comparing:  # z-buffer | depth sort | BSP order, side by side (figure 2.12)
-            w, h = int(self.width() * self.devicePixelRatioF()), int(self.height() * self.devicePixelRatioF())
-            stats = combine_stats(render_panes(
-                self.renderer, self.scene, view, proj, w, h,
-                self.pane_overrides(), time=self.clock(), cull_viewproj=self.frozen_viewproj))
-        else:
-            stats = self.renderer.render(self.scene, view, proj, overrides=self.render_overrides(),
-                                         selected=selected, time=self.clock(),
-                                         cull_viewproj=self.frozen_viewproj)
+        dpr = self.devicePixelRatioF()
+        stats = self.draw_scene(view, proj, int(self.width() * dpr), int(self.height() * dpr), selected)
         if not self.comparing and self.overrides.get("depth_view", "off") == "off":
             self.overlay.set_visible(self.show_grid, self.show_axes)
             self.renderer.render(self.overlay.scene, view, proj, clear=False)
@@ -337,49 +318,23 @@ class Viewport(QOpenGLWidget):
         self.frame_done.emit(stats)
 
     def screenshot(self, width: int, height: int):
-        """Render the current view offscreen at ``width`` x ``height``; returns a QImage."""
-        from OpenGL import GL
-        from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectFormat
+        """Render the current view offscreen at ``width`` x ``height``; returns a QImage
+        (``widgets.capture``)."""
+        from .capture import screenshot
 
-        if not (1 <= width <= 16384 and 1 <= height <= 16384):
-            raise ValueError(f"screenshot size {width}x{height} must be between 1x1 and 16384x16384")
-        if self.renderer is None:
-            raise ValueError(self.error or "the viewport has no OpenGL context yet")
-        self.makeCurrent()
-        fbo = None
-        try:
-            fmt = QOpenGLFramebufferObjectFormat()
-            fmt.setAttachment(QOpenGLFramebufferObject.CombinedDepthStencil)
-            fbo = QOpenGLFramebufferObject(width, height, fmt)
-            if not fbo.isValid():
-                raise ValueError(f"cannot make a {width}x{height} framebuffer")
-            fbo.bind()
-            GL.glViewport(0, 0, width, height)
-            cam = self.look_through
-            if cam is not None and cam in self.scene:
-                view = fm.invert(self.scene.world_matrix(cam))
+        return screenshot(self, width, height)
 
-                def proj_for(aspect):
-                    return cam.projection_matrix(cam.aspect or aspect)
-            else:
-                view = self.camera.view_matrix()
-
-                def proj_for(aspect):
-                    return self.camera.projection_matrix(aspect, self.scene.bounds())
-            if self.comparing:  # the three panes, as the window shows them
-                render_panes(self.renderer, self.scene, view, proj_for(width / height), width, height,
-                             self.pane_overrides(), time=self.clock(), cull_viewproj=self.frozen_viewproj)
-            else:
-                self.renderer.render(self.scene, view, proj_for(width / height),
-                                     overrides=self.render_overrides(), time=self.clock(),
-                                     cull_viewproj=self.frozen_viewproj)
-            img = opaque_image(fbo.toImage())
-        finally:
-            if fbo is not None:
-                fbo.release()
-            self.doneCurrent()
-        self.update()
-        return img
+    def draw_scene(self, view, proj, width: int, height: int, selected=()):
+        """The scene as the window shows it into the bound framebuffer (``width`` x ``height``
+        device pixels): the three compare panes, or one view with ``selected`` marked for the
+        outline.  Returns the frame's stats."""
+        if self.comparing:  # z-buffer | depth sort | BSP order, side by side (figure 2.12)
+            return combine_stats(render_panes(
+                self.renderer, self.scene, view, proj, width, height,
+                self.pane_overrides(), time=self.clock(), cull_viewproj=self.frozen_viewproj))
+        return self.renderer.render(self.scene, view, proj, overrides=self.render_overrides(),
+                                    selected=selected, time=self.clock(),
+                                    cull_viewproj=self.frozen_viewproj)
 
     # picking --------------------------------------------------------------------------------
     def pane_overrides(self) -> list[dict]:

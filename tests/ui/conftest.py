@@ -60,7 +60,7 @@ def win(qtbot, monkeypatch):
 
 def frame(win):
     """The viewport's current image as an (h, w, 3) uint8 array."""
-    from widgets.viewport import opaque_image
+    from widgets.capture import opaque_image
 
     win.viewport.repaint()
     img = opaque_image(win.viewport.grabFramebuffer())  # (alpha ignored, as on screen)
