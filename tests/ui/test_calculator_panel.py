@@ -6,6 +6,7 @@ import os
 
 import numpy as np
 import pytest
+from clicks import drag, select_in_tree
 from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QGuiApplication
 from PySide6.QtWidgets import QAbstractSpinBox, QComboBox, QPushButton, QWidget
@@ -16,19 +17,8 @@ from renderer.scene import Transform
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
 
 
-def _drag(qtbot, widget, start, end, steps=6):
-    qtbot.mousePress(widget, Qt.LeftButton, Qt.NoModifier, start)
-    for i in range(1, steps + 1):
-        qtbot.mouseMove(widget, start + (end - start) * (i / steps))
-    qtbot.mouseRelease(widget, Qt.LeftButton, Qt.NoModifier, end)
 
 
-def _select(qtbot, win, node):
-    idx = win.tree.index_of_path(tuple(n.id for n in win.doc.scene.paths(node)[0]))
-    view = win.tree.view
-    view.scrollTo(idx)
-    qtbot.mouseClick(view.viewport(), Qt.LeftButton, pos=view.visualRect(idx).center())
-    assert win.selection.current_node(win.doc.scene) is node
 
 
 def _pick(button, label):
@@ -80,7 +70,7 @@ def test_fill_from_selection_and_compute(qtbot, win, calc):
     assert calc.vec["a"].value() == (0.0, 0.0, 0.0)
     spun = Transform(name="Spun", translation=(1, 2, 3), rotation=(0, 0, 90))
     win.doc.add_node(win.doc.scene.root, spun)
-    _select(qtbot, win, spun)
+    select_in_tree(qtbot, win, spun)
     world = win.doc.scene.world_matrix(spun)
     _pick(calc.pickers["a"], "world position")
     assert np.allclose(calc.vec["a"].value(), (1, 2, 3))
@@ -112,7 +102,7 @@ def test_fill_from_selection_and_compute(qtbot, win, calc):
 def test_matrices_inverse_and_singular_refusal(qtbot, win, calc):
     calc.setCurrentIndex(1)
     node = next(n for n in win.doc.scene.nodes if type(n) is Transform)
-    _select(qtbot, win, node)
+    select_in_tree(qtbot, win, node)
     _pick(calc.pickers["A"], "world matrix")
     world = np.array(win.doc.scene.world_matrix(node))
     assert np.allclose(calc.mat["A"].value(), world)
@@ -137,7 +127,7 @@ def test_change_of_frame_from_the_selected_node(qtbot, win, calc):
     calc.setCurrentIndex(2)
     spun = Transform(name="Spun", translation=(1, 2, 3), rotation=(0, 0, 90))
     win.doc.add_node(win.doc.scene.root, spun)
-    _select(qtbot, win, spun)
+    select_in_tree(qtbot, win, spun)
     qtbot.mouseClick(calc.pickers["first"], Qt.LeftButton)  # the first frame's: the node's world frame
     first = calc.frame("first")
     assert np.allclose(first, win.doc.scene.world_matrix(spun))
@@ -170,7 +160,7 @@ def test_camera_frame_follows_the_camera(qtbot, win, calc):
     assert "R T vs the view drawn: equal" in cam_view.out.text
     first = cam_view.frame
     c = vp.rect().center()
-    _drag(qtbot, vp, c, c + QPoint(80, 30))  # orbit: the free camera, moved
+    drag(qtbot, vp, c, c + QPoint(80, 30))  # orbit: the free camera, moved
     qtbot.waitUntil(lambda: cam_view.frame is not first and not np.allclose(cam_view.frame.T_view, view0))
     qtbot.waitUntil(lambda: np.allclose(cam_view.frame.T_view, vp.view_projection()[0]))
     f = cam_view.frame

@@ -4,6 +4,7 @@ import os
 
 import numpy as np
 import pytest
+from clicks import drag, select_in_tree
 from PySide6.QtCore import QPoint, Qt
 
 from renderer import math as fm
@@ -11,18 +12,8 @@ from renderer import math as fm
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (xvfb-run)")
 
 
-def _drag(qtbot, widget, start, end, steps=6):
-    qtbot.mousePress(widget, Qt.LeftButton, Qt.NoModifier, start)
-    for i in range(1, steps + 1):
-        qtbot.mouseMove(widget, start + (end - start) * (i / steps))
-    qtbot.mouseRelease(widget, Qt.LeftButton, Qt.NoModifier, end)
 
 
-def _select(qtbot, win, node):
-    idx = win.tree.index_of_path(tuple(n.id for n in win.doc.scene.paths(node)[0]))
-    view = win.tree.view
-    view.scrollTo(idx)
-    qtbot.mouseClick(view.viewport(), Qt.LeftButton, pos=view.visualRect(idx).center())
 
 
 def _through(vp, cam):
@@ -40,15 +31,15 @@ def _button(win):
 def test_one_click_looks_through_and_the_button_follows_the_view(qtbot, win):
     vp, cam = win.viewport, win.doc.scene.active_camera
     c = vp.rect().center()
-    _drag(qtbot, vp, c, c + QPoint(60, 0))  # the free camera; the scene camera is still active
-    _select(qtbot, win, cam)
+    drag(qtbot, vp, c, c + QPoint(60, 0))  # the free camera; the scene camera is still active
+    select_in_tree(qtbot, win, cam)
     look = _button(win)
     assert not look.isChecked() and look.text() == "Look through this camera"
     qtbot.mouseClick(look, Qt.LeftButton)  # one click
     assert vp.look_through is cam and _through(vp, cam)
     assert look.isChecked() and look.text() == "Stop looking through this camera"
     assert win.doc.scene.active_camera is cam
-    _drag(qtbot, vp, c, c + QPoint(0, 50))  # orbit away
+    drag(qtbot, vp, c, c + QPoint(0, 50))  # orbit away
     assert not _through(vp, cam)
     assert not look.isChecked() and look.text() == "Look through this camera"
     qtbot.mouseClick(look, Qt.LeftButton)  # one click looks through again
@@ -63,7 +54,7 @@ def test_one_click_on_an_inactive_camera_makes_it_active_and_looks_through(qtbot
 
     win.add_node(Camera(name="Second camera"))
     cam = next(n for n in win.doc.scene.nodes if n.name == "Second camera")
-    _select(qtbot, win, cam)
+    select_in_tree(qtbot, win, cam)
     look = _button(win)
     assert not look.isChecked()
     qtbot.mouseClick(look, Qt.LeftButton)
@@ -73,11 +64,11 @@ def test_one_click_on_an_inactive_camera_makes_it_active_and_looks_through(qtbot
 
 def test_an_old_camera_panel_does_not_follow_the_view_after_it_is_replaced(qtbot, win):
     vp, cam = win.viewport, win.doc.scene.active_camera
-    _select(qtbot, win, cam)
+    select_in_tree(qtbot, win, cam)
     assert _button(win).isChecked()
-    _select(qtbot, win, win.doc.scene.find(win.doc.scene.root.children[-1].id))  # another panel
+    select_in_tree(qtbot, win, win.doc.scene.find(win.doc.scene.root.children[-1].id))  # another panel
     c = vp.rect().center()
-    _drag(qtbot, vp, c, c + QPoint(40, 10))  # view_changed: the deleted panel is not called
+    drag(qtbot, vp, c, c + QPoint(40, 10))  # view_changed: the deleted panel is not called
     vp.reset_view()
     assert vp.look_through is cam
 
@@ -87,7 +78,7 @@ def test_f_leaves_the_camera_and_one_click_looks_through_again(qtbot, win):
     button unchecks with the View menu, and one click looks through it again (no "Free camera"
     step in the history)."""
     vp, cam = win.viewport, win.doc.scene.active_camera
-    _select(qtbot, win, cam)
+    select_in_tree(qtbot, win, cam)
     look = _button(win)
     if not look.isChecked():
         qtbot.mouseClick(look, Qt.LeftButton)
