@@ -18,7 +18,7 @@ by the order nodes happen to be drawn in.
 
 from __future__ import annotations
 
-from .fields import Field, boolean, choice, number, optional, rgba, vec
+from .fields import Field, boolean, choice, number, optional, rgba, text, vec
 from .node import Node
 
 __all__ = ["Material", "FACES", "Light", "RenderState", "STATE_DEFAULTS", "MATERIAL_PRESETS",
@@ -49,6 +49,10 @@ class Material(Node):
     face = Field("front_and_back", choice(*FACES),
                  "glMaterial's face: front, back or front_and_back (the back material lights "
                  "back faces when two-sided lighting is on)")
+    # an imported glTF material's metallic-roughness factors (canonical JSON, see
+    # renderer.interchange.pbr): export writes them back unchanged while the colours above are
+    # still the ones they were mapped to
+    pbr = Field(None, optional(text), "the glTF PBR factors this material was imported from (JSON)")
 
     @classmethod
     def opengl_default(cls, name: str = "OpenGL default") -> Material:

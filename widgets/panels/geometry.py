@@ -262,7 +262,7 @@ class MaterialPanel(Panel):
         self.presets.activated.connect(self._preset)
         h.addWidget(self.presets, 1)
         self.add(row)
-        self.fields = self.add(FieldsPanel(m, self.editor, self.report))
+        self.fields = self.add(FieldsPanel(m, self.editor, self.report, skip=("pbr",)))
         self.face_note = note_label()
         self.fields.form.addRow("", self.face_note)
         self.finish()
