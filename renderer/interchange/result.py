@@ -54,10 +54,13 @@ class ImportSummary:
 class ImportedScene(NamedTuple):
     """``root``: a ``Group`` named after the file, holding the imported subtree; ``cameras``
     (the first is the one to make active) and ``lights`` inside it; ``summary``; ``warnings``:
-    one-line notes about what was left out (a missing texture image ...)."""
+    one-line notes about what was left out (a missing texture image ...); ``settings``: the
+    scene-wide ``RenderState`` values a Frustum-written file carries (``{}`` for others), for a
+    document opened from the file (an import into a scene keeps that scene's settings)."""
 
     root: Group
     cameras: tuple[Camera, ...] = ()
     lights: tuple[Light, ...] = ()
     summary: ImportSummary = ImportSummary()
     warnings: tuple[str, ...] = ()
+    settings: dict = {}
