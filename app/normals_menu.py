@@ -37,25 +37,50 @@ def _edit(win, values: dict, text: str) -> None:
     win.status(f"{text}: {what}")
 
 
+def _common(geoms, field):
+    """The value of ``field`` shared by every geometry in ``geoms``, or None."""
+    values = {getattr(g, field) for g in geoms}
+    return values.pop() if len(values) == 1 else None
+
+
+def _show_current(win, methods: dict, creases: dict, flip) -> None:
+    """Check the method, crease angle and flip state the selected geometry has (nothing is
+    checked where the selection's geometries differ or nothing is selected)."""
+    geoms = target_geometries(win.doc.scene, win.selection.nodes(win.doc.scene))
+    method, crease = _common(geoms, "normals"), _common(geoms, "crease_angle")
+    for value, a in methods.items():
+        a.setChecked(value == method)
+    for c, a in creases.items():
+        a.setChecked(crease is not None and abs(c - crease) < 1e-9)
+    flip.setChecked(_common(geoms, "flip_normals") is True)
+
+
 def add_edit_menu(win, menu, actions: dict, act) -> None:
-    """Edit > Normals: recompute by a method, the crease angle, flip."""
+    """Edit > Normals: recompute by a method, the crease angle, flip; the selected geometry's
+    own settings are checked each time the menu opens."""
     sub = menu.addMenu("&Normals")
     sub.setToolTipsVisible(True)
+    methods, creases = {}, {}
     for value, label in RECOMPUTE:
         text = "Normals: " + label.replace("&", "").split(" (")[0].lower()
         a = sub.addAction(label, lambda v=value, t=text: _edit(win, {"normals": v}, t))
-        actions[f"normals_{value.replace(' ', '_')}"] = a
+        a.setCheckable(True)
+        methods[value] = actions[f"normals_{value.replace(' ', '_')}"] = a
     crease = sub.addMenu("&Crease angle")
     for c in CREASES:
         a = crease.addAction(f"{c:g} degrees" + (" (all smooth)" if c == 180 else ""),
                              lambda c=c: _edit(win, {"crease_angle": c}, f"Normals: crease angle {c:g}"))
-        actions[f"normals_crease_{int(c)}"] = a
+        a.setCheckable(True)
+        creases[c] = actions[f"normals_crease_{int(c)}"] = a
     sub.addSeparator()
-    actions["flip_normals"] = act(win, sub, "F&lip normals",
-                                  lambda: _edit(win, {"flip_normals": "toggle"}, "Flip normals"),
-                                  "Ctrl+Shift+N",
-                                  tip="turn the selected geometry inside out: normals negated, "
-                                      "winding reversed")
+    flip = actions["flip_normals"] = act(win, sub, "F&lip normals",
+                                         lambda: _edit(win, {"flip_normals": "toggle"}, "Flip normals"),
+                                         "Ctrl+Shift+N",
+                                         tip="turn the selected geometry inside out: normals negated, "
+                                             "winding reversed")
+    flip.setCheckable(True)
+    sub.aboutToShow.connect(lambda: _show_current(win, methods, creases, flip))
+    crease.aboutToShow.connect(lambda: _show_current(win, methods, creases, flip))
 
 
 def add_view_menu(win, menu, actions: dict) -> None:

@@ -146,3 +146,28 @@ def test_a_shape_has_no_normals_box_and_edit_normals_leaves_it_alone(qtbot, win)
     n = win.doc.undo_stack.count()
     win.actions["normals_face"].trigger()
     assert win.doc.undo_stack.count() == n and s.normals == "auto"
+
+
+def test_edit_normals_menu_checks_the_selected_geometrys_settings(qtbot, win):
+    g = _ball(win)
+    a = win.actions
+    menu = a["normals_face"].parent()  # Edit > Normals
+    assert menu.title() == "&Normals"
+    menu.aboutToShow.emit()
+    assert a["normals_auto"].isChecked() and not a["normals_face"].isChecked()
+    assert a["normals_crease_180"].isChecked() and not a["flip_normals"].isChecked()
+    a["normals_angle"].trigger()
+    a["normals_crease_45"].trigger()
+    assert g.normals == "angle" and g.crease_angle == 45.0
+    menu.aboutToShow.emit()
+    checked = [k for k in ("normals_average", "normals_area", "normals_angle", "normals_face",
+                           "normals_as_built", "normals_auto") if a[k].isChecked()]
+    assert checked == ["normals_angle"]
+    assert a["normals_crease_45"].isChecked() and not a["normals_crease_180"].isChecked()
+    a["flip_normals"].trigger()
+    assert g.flip_normals is True
+    menu.aboutToShow.emit()
+    assert a["flip_normals"].isChecked()
+    win.selection.set([])
+    menu.aboutToShow.emit()
+    assert not any(a[k].isChecked() for k in checked + ["flip_normals", "normals_crease_45"])
