@@ -18,12 +18,16 @@ field of view, s / right arrow widen it, the right button resets the view).
 
 from __future__ import annotations
 
+import numpy as np
+
 from . import math as fm
 from .example_parts import _camera, _identity_camera, _scene
-from .scene import Geometry, Group, Redisplay, Scene, Transform
+from .geometry.mesh import MeshData
+from .scene import Geometry, Group, Light, Material, Redisplay, Scene, Transform
 
 __all__ = ["example_1b", "example_1c_open", "example_1e", "example_1e_drift", "example_1f",
-           "example_1g", "example_course_color_cube", "example_4", "EVENTS_1G", "COURSE_EXAMPLES"]
+           "example_1g", "example_course_color_cube", "example_4", "example_two_sided", "EVENTS_1G",
+           "COURSE_EXAMPLES"]
 
 THETA = 30.0  # the value the examples' theta starts at (renderer.examples.THETA)
 RED, GREEN, BLUE = (1.0, 0.0, 0.0, 1.0), (0.0, 1.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0)
@@ -65,6 +69,39 @@ def example_1c_open() -> Scene:
     _spun(root).add_child(Geometry("course_sphere_open", "drawGLSphere(0.75, 10), ends open",
                                    params={"radius": 0.75, "step": 10.0}, color=RED))
     return s
+
+
+def example_two_sided() -> Scene:
+    """Section 1.6.4's two-sided shading: an open tube (``gluCylinder``, no caps) seen at an
+    angle, with a gold front material (``glMaterialfv(GL_FRONT, ...)``), a blue back one
+    (``glMaterialfv(GL_BACK, ...)``) and ``glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE)``:
+    the inside shows blue.  With two-sided lighting off (the render state's two sided) the
+    inside takes the front material, lit as if it faced the other way, as in OpenGL."""
+    root = Group("Root")
+    s = _scene(root, two_sided=True)
+    _camera(root, s, fovy=45, near=0.5, far=10, eye=(0.0, 2.2, 2.2), center=(0, 0, 0))
+    root.add_child(Light("GL_LIGHT0", position=(1.0, 2.0, 3.0, 1.0)))
+    front = root.add_child(Material.preset("gold", "glMaterialfv(GL_FRONT, ...): gold"))
+    front.face = "front"
+    back = front.add_child(Material("glMaterialfv(GL_BACK, ...): blue", face="back",
+                                    ambient=(0.0, 0.05, 0.2, 1.0), diffuse=(0.1, 0.3, 0.9, 1.0),
+                                    specular=(0.6, 0.6, 0.6, 1.0), shininess=40.0))
+    tilt = back.add_child(Transform(fm.rotate(-90.0, 1, 0, 0) @ fm.translate(0.0, 0.0, -0.6),
+                                    name="glRotatef(-90, 1, 0, 0); glTranslatef(0, 0, -0.6)"))
+    tilt.add_child(Geometry(mesh=_tube(0.6, 1.2, 32), name="gluCylinder(0.6, 0.6, 1.2, 32, 1): no caps"))
+    return s
+
+
+def _tube(radius: float, height: float, slices: int) -> MeshData:
+    """``gluCylinder(radius, radius, height, slices, 1)``: the side alone along +z, normals out,
+    counter-clockwise seen from outside."""
+    a = np.linspace(0.0, 2.0 * np.pi, slices, endpoint=False)
+    ring = np.stack([np.cos(a), np.sin(a), np.zeros(slices)], -1)
+    pos = np.vstack([ring * radius, ring * radius + (0.0, 0.0, height)])
+    i = np.arange(slices)
+    j = (i + 1) % slices
+    tris = np.concatenate([np.stack([i, j, j + slices], -1), np.stack([i, j + slices, i + slices], -1)])
+    return MeshData(pos, tris, normals=np.vstack([ring, ring]), name="tube")
 
 
 def _sphere(name, colour) -> Geometry:
@@ -167,8 +204,11 @@ COURSE_EXAMPLES = {
                          "figure 4.1", "drawGLColorCube"),
     "4": ("Example 4's scene graph of dummy objects (its traversal printout)", example_4,
           "2.2.1 Traversing the Scene Graph", "figure 2.2", "Example Project 4"),
+    "two-sided": ("Two-sided shading: a gold outside, a blue inside (GL_FRONT / GL_BACK)",
+                  example_two_sided, "1.6.4 Shading", "", "two sided shading"),
 }
 
 # where each is listed: after this key of renderer.examples (in the course's order)
 AFTER = {"1b": "1a", "1c-open": "1c", "1e": "1d-narrow", "1f": "1e", "1e-drift": "1f", "1g": "1e-drift",
-         "colorcube-course": "colorcube", "4": "3c"}
+         "colorcube-course": "colorcube", "4": "3c",
+         "two-sided": "1k"}

@@ -118,3 +118,20 @@ def test_phong_lights_back_faces_with_the_back_material(draw, draw_legacy):
     ours = draw(scene, VIEW, PROJ)
     scene.settings.shading = "gouraud"
     _compare(ours, draw_legacy(scene, VIEW, PROJ))
+
+
+def test_the_two_sided_example_is_gold_outside_and_blue_inside_as_fixed_function_draws_it(draw, draw_legacy):
+    from renderer.examples import build_example
+    from renderer.view import scene_camera_matrices
+
+    scene = build_example("two-sided")
+    view, proj = scene_camera_matrices(scene, 1.0)
+    img = draw(scene, view, proj)
+    inside, outside = img[200 * 70 // 400, 100], img[200 * 250 // 400, 100]  # rows of the 200 px image
+    assert inside[2] > 150 and inside[0] < 60, inside  # blue: the back material
+    assert outside[0] > 120 and outside[1] > 80 and outside[2] < 60, outside  # gold: the front
+    ref = draw_legacy(scene, view, proj)
+    assert (np.abs(img - ref).max(axis=2) <= 2).mean() > 0.995
+    scene.settings.two_sided = False  # one-sided: the inside takes the front (gold) material
+    off = draw(scene, view, proj)[200 * 70 // 400, 100]
+    assert off[2] < 60 and off[0] > off[2], off
