@@ -125,6 +125,8 @@ class Renderer:
         self._painters: dict[tuple, PainterPass] = {}
         self._depth_views = {m: DepthViewPass(m) for m in DEPTH_VIEWS[1:]}
         self._culled: dict[int, tuple] = {}  # scene serial -> (key, CullResult)
+        self._views = None  # (camera key, what the frame derives from the camera)
+        self._lit = None  # (camera, lights' matrices and versions, the lights in the frame)
 
     # the frame -------------------------------------------------------------------------------
     def render(
@@ -307,7 +309,25 @@ class Renderer:
 
     def _frame_context(self, scene, rl, view, projection, stats) -> Frame:
         cache = scene.cache
+        vw = self._view_parts(view, projection)
+        return Frame(
+            number=self._frame, scene=scene, cache=cache, render_list=rl, gpu=self.gpu,
+            programs=self.programs, state=self._state, stats=stats, view=vw["view"],
+            projection=vw["projection"], world_space=vw["world_space"],
+            eye_lights=self._lights_in_frame(scene, vw, rl.lights),
+            view32=vw["view32"], view_n=vw["view_n"], viewproj32=vw["viewproj32"],
+            eye_pos=vw["eye_pos"], eye_dir=vw["eye_dir"], view_z=vw["view_z"])
+
+    def _view_parts(self, view, projection) -> dict:
+        """What the frame derives from the camera alone (the lighting frame, the float32
+        uniforms), kept while ``view`` and ``projection`` stay the same (read-only arrays)."""
         view = np.asarray(view, dtype=np.float64)
+        projection = np.asarray(projection, dtype=np.float64)
+        key = view.tobytes() + projection.tobytes()
+        got = self._views
+        if got is not None and got[0] == key:
+            return got[1]
+        view, projection = view.copy(), projection.copy()
         world_space = _is_rigid(view)
         if world_space:  # light in world coordinates: the eye and its (0, 0, 1) axis in world
             lframe = np.eye(4)
@@ -315,15 +335,30 @@ class Renderer:
             eye_dir = view[2, :3].copy()
         else:  # OpenGL's eye coordinates
             lframe, eye_pos, eye_dir = view, np.zeros(3), np.array([0.0, 0.0, 1.0])
-        return Frame(
-            number=self._frame, scene=scene, cache=cache, render_list=rl, gpu=self.gpu,
-            programs=self.programs, state=self._state, stats=stats, view=view,
-            projection=np.asarray(projection, dtype=np.float64), world_space=world_space,
-            eye_lights=self._eye_lights(cache, lframe, rl.lights, eye_dir),
-            view32=view.astype(np.float32),
-            view_n=fm.cofactor_normal_matrix(view).astype(np.float32),
-            viewproj32=(np.asarray(projection, dtype=np.float64) @ view).astype(np.float32),
-            eye_pos=eye_pos, eye_dir=eye_dir, view_z=view[2].astype(np.float32))
+        parts = {"view": view, "projection": projection, "world_space": world_space,
+                 "lframe": lframe, "eye_pos": eye_pos, "eye_dir": eye_dir,
+                 "view32": view.astype(np.float32),
+                 "view_n": fm.cofactor_normal_matrix(view).astype(np.float32),
+                 "viewproj32": (projection @ view).astype(np.float32),
+                 "view_z": view[2].astype(np.float32), "key": key}
+        for a in parts.values():
+            if isinstance(a, np.ndarray):
+                a.flags.writeable = False
+        self._views = (key, parts)
+        return parts
+
+    def _lights_in_frame(self, scene, vw, lights) -> dict:
+        """``_eye_lights`` for this frame, kept while the camera, the lights' world matrices
+        and their nodes (``version``) stay the same."""
+        cache = scene.cache
+        world = cache.world
+        nodes = cache.nodes
+        key = (vw["key"], scene.serial,
+               tuple((li, nodes[li].id, nodes[li].version, world[li].tobytes()) for li in lights))
+        got = self._lit
+        if got is None or got[0] != key:
+            got = self._lit = (key, self._eye_lights(cache, vw["lframe"], lights, vw["eye_dir"]))
+        return got[1]
 
     def outline(self, color, bounds=None, viewproj=None) -> list[int]:
         """Draw the selection outline (``renderer.gl.outline``) of what the last

@@ -46,6 +46,34 @@ SAME = "same"  # DrawGroup.back_material_node: the back material is the front on
 _FEATURE_STATE = tuple(k for k in STATE_FIELDS if k not in UNIFORM_STATE_FIELDS)
 
 
+def rigid_3x3(m: np.ndarray) -> bool:
+    """Is the upper 3x3 ``A`` of every matrix of the stack ``m`` (k, 4, 4) a rotation times a
+    uniform scale: ``A A^T = s I`` (to within ``1e-9`` times the largest ``s``) and ``det A > 0``?
+
+    The six entries of ``A A^T`` and the determinant written out over the stack's columns
+    (a few dozen products of k numbers: no per-matrix BLAS calls, no temporaries of k x 9)."""
+    if not len(m):
+        return True
+    t = np.ascontiguousarray(m[:, :3, :3].reshape(-1, 9).T)  # (9, k): each entry's k values
+    r = [[t[3 * i + j] for j in range(3)] for i in range(3)]  # r[i][j]: entry (i, j) of each A
+
+    def dot(i, j):
+        a, b = r[i], r[j]
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+    g00, g11, g22 = dot(0, 0), dot(1, 1), dot(2, 2)
+    s = (g00 + g11 + g22) / 3.0
+    atol = 1e-9 * max(1.0, float(s.max()))
+    dev = np.abs(g00 - s)
+    for e in (np.abs(g11 - s), np.abs(g22 - s), np.abs(dot(0, 1)), np.abs(dot(0, 2)), np.abs(dot(1, 2))):
+        np.maximum(dev, e, out=dev)
+    if not dev.max() <= atol:  # (NaN fails too)
+        return False
+    (a, b, c), (d, e, f), (g, h, i) = r
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    return bool((det > 0).all())
+
+
 @dataclass(eq=False)
 class DrawGroup:
     """Instances drawn with one program, mesh, material, state, lights and texture.
@@ -139,13 +167,7 @@ class DrawGroup:
     def rigid_normals(self, world: np.ndarray) -> bool:
         """True when every instance's 3x3 is a rotation times a uniform scale (no shear), so the
         model matrix itself transforms normals correctly up to length."""
-        a = world[self._index()][:, :3, :3]
-        g = a @ a.transpose(0, 2, 1)
-        s = np.trace(g, axis1=1, axis2=2) / 3.0
-        return bool(
-            np.allclose(g, s[:, None, None] * np.eye(3), rtol=0, atol=1e-9 * max(1.0, float(s.max())))
-            and (np.linalg.det(a) > 0).all()
-        )
+        return rigid_3x3(world.take(self._index(), 0))
 
     def _index(self) -> np.ndarray:
         if getattr(self, "_idx", None) is None or len(self._idx) != len(self.instances):

@@ -173,6 +173,21 @@ def _classify(plane_rows, rows, empty) -> np.ndarray:
 
 
 _FEW = 4
+_camera = {}  # kind -> (viewproj bytes, plane rows): a still camera's rows are made once
+
+
+def _camera_rows(viewproj, kind: str):
+    """``_plane_rows(frustum_planes(viewproj), kind)``, kept while the camera stays."""
+    m = np.asarray(viewproj, dtype=np.float64) if isinstance(viewproj, np.ndarray) else None
+    key = m.tobytes() if m is not None and m.shape == (4, 4) else None
+    got = _camera.get(kind)
+    if key is not None and got is not None and got[0] == key:
+        return got[1]
+    rows = _plane_rows(frustum_planes(viewproj), kind)
+    rows[0].flags.writeable = rows[1].flags.writeable = False
+    if key is not None:
+        _camera[kind] = (key, rows)
+    return rows
 
 
 def _verdict(terms, row) -> int:
@@ -202,13 +217,18 @@ class _Levels:
             self.rows = {}
 
     def whole(self, bvh, kind, d):
-        """``(rows, empty, same)`` of the whole level ``d`` (``same`` None when none is)."""
+        """``(rows, empty, same)`` of the whole level ``d`` (``same`` None when none is; rows
+        and empty None when every volume of the level is its parent's: nothing to test)."""
         stamp = (bvh._lvver[d], bvh._lvver[d - 1] if d else -1)
         got = self.rows.get((kind, d))
         if got is None or got[0] != stamp:
             same = self.same(bvh, kind, d)
-            got = self.rows[(kind, d)] = (stamp, *_rows(bvh, kind, bvh.cache.levels[d]),
-                                          same if same is not None and same.any() else None)
+            if same is not None and same.all():
+                got = (stamp, None, None, same)
+            else:
+                got = (stamp, *_rows(bvh, kind, bvh.cache.levels[d]),
+                       same if same is not None and same.any() else None)
+            self.rows[(kind, d)] = got
         return got[1:]
 
     def fresh(self, bvh, kind, d) -> bool:
@@ -262,7 +282,7 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
         raise ValueError(f"cull: kind must be 'box' or 'sphere', not {kind!r}")
     if not isinstance(bvh, SceneBVH):
         bvh = scene_bvh(bvh)
-    planes = frustum_planes(viewproj)
+    mat = _camera_rows(viewproj, kind)
     bvh.refit()
     cache = bvh.cache
     n = len(cache.nodes)
@@ -279,7 +299,6 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
     if lv is None:
         lv = _levels[bvh] = _Levels()
     lv.refresh(cache)
-    mat = _plane_rows(planes, kind)
     state = np.zeros(n, np.int8)
     tested = outside = inside = 0
     for d, idx in enumerate(cache.levels):
@@ -299,6 +318,8 @@ def cull(bvh, viewproj, kind: str = "box", visible=None) -> CullResult:
         if 2 * count >= len(idx) or lv.fresh(bvh, kind, d):  # most of the level: its rows, kept
             vol, empty, same = lv.whole(bvh, kind, d)
             if same is not None:
+                if vol is None:  # (every volume of the level is its parent's)
+                    continue
                 test &= ~same
                 count = int(np.count_nonzero(test))
             if count == len(idx):

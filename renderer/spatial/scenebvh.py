@@ -112,6 +112,7 @@ _ALL_TRUE = np.ones(8, bool).view(np.uint64)[0]
 _SIGN = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0])
 _ROW = np.dtype((np.void, 48))  # one [lo, hi] row as one item: row scatters run as 1-D ones
 _BLOCK = 2048
+_ZERO = np.zeros(1, np.int64)
 
 
 def matmul_blocked(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -124,6 +125,14 @@ def matmul_blocked(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     for s in range(0, len(a), _BLOCK):
         np.matmul(a[s:s + _BLOCK], b, out=out[s:s + _BLOCK])
     return out
+
+
+def _union(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
+    """The sorted union of two sorted index arrays below ``n`` (a mask: no sort)."""
+    m = np.zeros(n, bool)
+    m[a] = True
+    m[b] = True
+    return np.flatnonzero(m)
 
 
 def _ro(a):
@@ -288,7 +297,7 @@ class SceneBVH:
                 recomputed += len(sel)
                 self._lvver[d] = self.version
             below = sel
-            chk = sel if grown is None else np.union1d(sel, grown)
+            chk = sel if grown is None else grown if not sel.size else _union(sel, grown, len(redo))
             grown = None
             if d == 0 or not chk.size:
                 continue
@@ -304,9 +313,8 @@ class SceneBVH:
             if held < len(chk):  # the parent grows to take the child back in, then is checked
                 out_s, out_p = chk[~inside], par[~inside]
                 escaped += len(out_s)
-                self._grow(kind, out_s, out_p)
+                grown = self._grow(kind, out_s, out_p)
                 self._lvver[d - 1] = self.version
-                grown = np.unique(out_p)
         return recomputed, stopped, escaped
 
     def _inside(self, kind: str, child: np.ndarray, par: np.ndarray) -> np.ndarray:
@@ -325,16 +333,37 @@ class SceneBVH:
             reach = _dist(c.take(child, 0), c.take(par, 0)) + rc
             return (rc == -np.inf) | (reach <= rp + 1e-12 * (1 + np.abs(rp)))
 
-    def _grow(self, kind: str, child: np.ndarray, par: np.ndarray) -> None:
+    def _grow(self, kind: str, child: np.ndarray, par: np.ndarray) -> np.ndarray:
         """Grow each parent just enough to hold the child (box union; the sphere keeps its
-        centre and grows its radius)."""
+        centre and grows its radius); returns the parents grown (sorted, once each).
+
+        ``child`` is sorted and of one depth, so (preorder) ``par`` is sorted too: each
+        parent's children are one run, reduced with ``reduceat`` (no ``ufunc.at``)."""
+        if par[0] == par[-1]:  # (one parent: sorted, so all are it)
+            run, many, up = _ZERO, len(par) > 1, par[:1]
+        else:
+            starts = np.empty(len(par), bool)
+            starts[0] = True
+            np.not_equal(par[1:], par[:-1], out=starts[1:])
+            run = np.flatnonzero(starts)
+            many = len(run) < len(par)  # some parent has more than one escaping child
+            up = par.take(run) if many else par
         if kind == "box":
-            np.minimum.at(self._lo, par, self._lo[child])
-            np.maximum.at(self._hi, par, self._hi[child])
-            return
+            cb = self._box.take(child, 0)
+            if many:
+                cb = np.concatenate([np.minimum.reduceat(cb[:, :3], run, axis=0),
+                                     np.maximum.reduceat(cb[:, 3:], run, axis=0)], axis=1)
+            pb = self._box.take(up, 0)
+            np.minimum(pb[:, :3], cb[:, :3], out=pb[:, :3])
+            np.maximum(pb[:, 3:], cb[:, 3:], out=pb[:, 3:])
+            self._box.view(_ROW).reshape(-1)[up] = pb.view(_ROW).reshape(-1)
+            return up
         with np.errstate(invalid="ignore"):
             reach = _dist(self._c[child], self._c[par]) + self._r[child]
-        np.maximum.at(self._r, par, reach)
+        if many:
+            reach = np.maximum.reduceat(reach, run)
+        self._r[up] = np.maximum(self._r[up], reach)
+        return up
 
     def _world_boxes(self, g: np.ndarray) -> np.ndarray:
         """``(k, 6)`` world AABBs ``[lo, hi]`` of geometry instances ``g``: ``|M3| @ half
@@ -344,7 +373,11 @@ class SceneBVH:
         mid = None if self._one_mesh else self._mesh_ids.take(g)
         if mid is None or (mid[0] == mid[-1] and (mid == mid[0]).all()):
             rows = w.reshape(-1, 4)  # (4k, 4): every row of every world matrix
-            wc = matmul_blocked(rows, self._mc1[g[0]]).reshape(-1, 4)  # (fourth entries: 1, 0)
+            mc1 = self._mc1[g[0]]
+            if mc1[0] == mc1[1] == mc1[2] == 0.0:  # a mesh centred on its origin: M's column 3
+                wc = w[:, :, 3].copy()
+            else:
+                wc = matmul_blocked(rows, mc1).reshape(-1, 4)  # (fourth entries: 1, 0)
             we = matmul_blocked(np.abs(rows, out=rows), self._me0[g[0]]).reshape(-1, 4)
         else:
             wc = np.einsum("kij,kj->ki", w, self._mc1.take(g, 0))
