@@ -29,6 +29,7 @@ from .cullset import cull_orders
 from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
 from .features.texture import stale as texture_stale
+from .frontorder import front_to_back
 from .glstate import StateTracker
 from .outline import OutlinePass, partition
 from .painter import HIDDEN_SURFACE, PainterPass
@@ -113,12 +114,16 @@ class Renderer:
         self.gpu = GpuCache()
         # per scene: [weak ref, list key, RenderList, world_version uploaded, selection key,
         #             {id(group): (order, k)} of the selected instances (outline.partition),
-        #             the culling result the instance buffers were last filled for]
+        #             the culling result the instance buffers were last filled for,
+        #             (what the nearest-first orders were made for, the orders)]
         self._lists: dict[int, list] = {}
         self._outline = None
         self._frame = 0
         self._state = StateTracker()
         self.stats = FrameStats()
+        # draw the instances of big opaque groups nearest first (``renderer.gl.frontorder``:
+        # the same picture, less shading); False keeps every group in its tree order
+        self.front_to_back = True
         self.passes = [MainPass(), TransparentPass()]  # run in order every frame (renderer.gl.passes)
         # (scene serial, hidden_surface) -> the pass replacing main; one not used for
         # PAINTER_IDLE seconds is freed (its copies of the scene can be large)
@@ -176,7 +181,7 @@ class Renderer:
         entry = self._lists.get(scene.serial)
         if entry is None or entry[1] != key or _textures_stale(entry[2]):
             rl = build_render_list(scene, dict(ov))
-            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}, None]
+            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}, None, None]
             self._collect()
             stats.rebuilt = True
             stats.nodes_visited = rl.nodes_visited
@@ -198,8 +203,16 @@ class Renderer:
                 marks = {**marks, **cull_orders(rl.opaque, res.drawn, marks)}
                 drawn_key = np.packbits(res.drawn).tobytes()
         painting = hsr != "zbuffer"
-        if reorder or entry[3] != cache.world_version or entry[6] != (drawn_key, painting):
-            entry[3], entry[6] = cache.world_version, (drawn_key, painting)
+        near_key = None
+        if self.front_to_back and not painting:  # opaque instances nearest first (frontorder)
+            near_key = np.asarray(view, dtype=np.float64)[2].tobytes()
+            okey = (cache.world_version, drawn_key, sel_key, near_key)
+            if entry[7] is None or entry[7][0] != okey:
+                entry[7] = (okey, front_to_back(rl.opaque, cache.world, cache.world_version, view, marks))
+            if entry[7][1]:
+                marks = {**marks, **entry[7][1]}
+        if reorder or entry[3] != cache.world_version or entry[6] != (drawn_key, painting, near_key):
+            entry[3], entry[6] = cache.world_version, (drawn_key, painting, near_key)
             stats.uploaded_instances = self._upload(rl, cache, marks, painting)
         settings = {**dict(scene.settings.overrides())}
         if clear:
