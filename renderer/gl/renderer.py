@@ -2,9 +2,11 @@
 
 One frame: refresh world matrices (dirty subtrees only) -> rebuild the render list if the
 scene's topology or a feature field changed (a uniform-only field changes nothing here) ->
-upload the instance data that changed -> put the lights into the lighting frame -> run the
-passes (``renderer.gl.passes``: the main pass draws each group instanced, each shader feature
-binding its own uniforms, with fixed-function state changes only where they differ).
+cull -> order big opaque groups nearest first (``frontorder``) -> upload the instance data
+that changed -> put the lights into the lighting frame (``camera_parts``, kept while the camera
+and the lights stay) -> run the passes (``renderer.gl.passes``: the main pass draws each group
+instanced, each shader feature binding its own uniforms, with fixed-function state changes
+only where they differ).
 
 The viewport (Qt binds its FBO) and the offscreen tests/CLI (``renderer.offscreen`` binds its
 own) call the same ``render``.  Errors: no current context or one older than 3.3 is a
@@ -13,7 +15,6 @@ own) call the same ``render``.  Errors: no current context or one older than 3.3
 
 from __future__ import annotations
 
-import math
 import weakref
 from dataclasses import dataclass, field
 from time import perf_counter as _clock
@@ -21,10 +22,10 @@ from time import perf_counter as _clock
 import numpy as np
 from OpenGL import GL
 
-from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
 from ..spatial.culling import cull
 from ..spatial.scenebvh import scene_bvh
+from .camera_parts import CameraParts, _is_rigid  # noqa: F401  (tests import it here)
 from .cullset import cull_orders
 from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
@@ -88,16 +89,6 @@ def check_context() -> str:
     return version
 
 
-def _is_rigid(m: np.ndarray) -> bool:
-    """A rotation plus a translation: lighting in world space then equals OpenGL's eye space."""
-    r = m[:3, :3]
-    return bool(
-        np.allclose(r @ r.T, np.eye(3), atol=1e-9)
-        and np.linalg.det(r) > 0
-        and np.allclose(m[3], (0.0, 0.0, 0.0, 1.0))
-    )
-
-
 def _textures_stale(rl) -> bool:
     """True when a texture no longer fits the program made for it (``features.texture.stale``:
     a new image of another base format, a raw matrix that became projective): those are
@@ -130,8 +121,7 @@ class Renderer:
         self._painters: dict[tuple, PainterPass] = {}
         self._depth_views = {m: DepthViewPass(m) for m in DEPTH_VIEWS[1:]}
         self._culled: dict[int, tuple] = {}  # scene serial -> (key, CullResult)
-        self._views = None  # (camera key, what the frame derives from the camera)
-        self._lit = None  # (camera, lights' matrices and versions, the lights in the frame)
+        self._camera = CameraParts()  # what a frame derives from the camera and the lights
 
     # the frame -------------------------------------------------------------------------------
     def render(
@@ -322,56 +312,14 @@ class Renderer:
 
     def _frame_context(self, scene, rl, view, projection, stats) -> Frame:
         cache = scene.cache
-        vw = self._view_parts(view, projection)
+        vw = self._camera.view_parts(view, projection)
         return Frame(
             number=self._frame, scene=scene, cache=cache, render_list=rl, gpu=self.gpu,
             programs=self.programs, state=self._state, stats=stats, view=vw["view"],
             projection=vw["projection"], world_space=vw["world_space"],
-            eye_lights=self._lights_in_frame(scene, vw, rl.lights),
+            eye_lights=self._camera.lights(scene, vw, rl.lights),
             view32=vw["view32"], view_n=vw["view_n"], viewproj32=vw["viewproj32"],
             eye_pos=vw["eye_pos"], eye_dir=vw["eye_dir"], view_z=vw["view_z"])
-
-    def _view_parts(self, view, projection) -> dict:
-        """What the frame derives from the camera alone (the lighting frame, the float32
-        uniforms), kept while ``view`` and ``projection`` stay the same (read-only arrays)."""
-        view = np.asarray(view, dtype=np.float64)
-        projection = np.asarray(projection, dtype=np.float64)
-        key = view.tobytes() + projection.tobytes()
-        got = self._views
-        if got is not None and got[0] == key:
-            return got[1]
-        view, projection = view.copy(), projection.copy()
-        world_space = _is_rigid(view)
-        if world_space:  # light in world coordinates: the eye and its (0, 0, 1) axis in world
-            lframe = np.eye(4)
-            eye_pos = -view[:3, :3].T @ view[:3, 3]
-            eye_dir = view[2, :3].copy()
-        else:  # OpenGL's eye coordinates
-            lframe, eye_pos, eye_dir = view, np.zeros(3), np.array([0.0, 0.0, 1.0])
-        parts = {"view": view, "projection": projection, "world_space": world_space,
-                 "lframe": lframe, "eye_pos": eye_pos, "eye_dir": eye_dir,
-                 "view32": view.astype(np.float32),
-                 "view_n": fm.cofactor_normal_matrix(view).astype(np.float32),
-                 "viewproj32": (projection @ view).astype(np.float32),
-                 "view_z": view[2].astype(np.float32), "key": key}
-        for a in parts.values():
-            if isinstance(a, np.ndarray):
-                a.flags.writeable = False
-        self._views = (key, parts)
-        return parts
-
-    def _lights_in_frame(self, scene, vw, lights) -> dict:
-        """``_eye_lights`` for this frame, kept while the camera, the lights' world matrices
-        and their nodes (``version``) stay the same."""
-        cache = scene.cache
-        world = cache.world
-        nodes = cache.nodes
-        key = (vw["key"], scene.serial,
-               tuple((li, nodes[li].id, nodes[li].version, world[li].tobytes()) for li in lights))
-        got = self._lit
-        if got is None or got[0] != key:
-            got = self._lit = (key, self._eye_lights(cache, vw["lframe"], lights, vw["eye_dir"]))
-        return got[1]
 
     def outline(self, color, bounds=None, viewproj=None) -> list[int]:
         """Draw the selection outline (``renderer.gl.outline``) of what the last
@@ -394,46 +342,6 @@ class Renderer:
             del self._lists[serial]
             self._culled.pop(serial, None)
         self.gpu.collect([g for e in self._lists.values() for g in e[2].groups])
-
-    # uniforms ----------------------------------------------------------------------------------
-    @staticmethod
-    def _eye_lights(cache, frame, light_instances, eye_dir) -> dict[int, np.ndarray]:
-        """Each light's parameters in the lighting frame (``frame`` @ world: eye space when
-        ``frame`` is the view, world space when it is the identity)."""
-        out = {}
-        for li in light_instances:
-            node = cache.nodes[li]
-            mv = frame @ cache.world[li]
-            pos = mv @ np.asarray(node.position)
-            half = np.zeros(4)
-            if pos[3] == 0.0:  # a direction: unit length, and its infinite-viewer half vector
-                n = np.linalg.norm(pos[:3])
-                pos[:3] = pos[:3] / n if n > 0 else (0.0, 0.0, 1.0)
-                h = pos[:3] + eye_dir
-                hn = np.linalg.norm(h)
-                half[:3] = h / hn if hn > 0 else (0.0, 0.0, 1.0)
-            d = mv[:3, :3] @ np.asarray(node.spot_direction)
-            n = np.linalg.norm(d)
-            d = d / n if n > 0 else np.array([0.0, 0.0, -1.0])
-            cut = -2.0 if node.spot_cutoff == 180.0 else math.cos(math.radians(node.spot_cutoff))
-            out[li] = np.array(
-                [
-                    pos,
-                    node.ambient,
-                    node.diffuse,
-                    node.specular,
-                    (*d, cut),
-                    (
-                        node.constant_attenuation,
-                        node.linear_attenuation,
-                        node.quadratic_attenuation,
-                        node.spot_exponent,
-                    ),
-                    half,
-                ],
-                dtype=np.float32,
-            )
-        return out
 
     # lifetime ----------------------------------------------------------------------------------
     def release(self) -> None:
