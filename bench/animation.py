@@ -11,9 +11,15 @@ hits all three):
   start angle) per cube, posed by ``Scene.seek`` from the frame's time: the animation system's
   own cost (finding the animators, evaluating them, writing the pool) is inside the frame.
 
+- tree order: the animators again with ``Renderer.front_to_back`` False (the cubes drawn in
+  the scene's order, not nearest first: ``renderer.gl.frontorder``), to show what that
+  ordering saves (the depth test rejecting hidden fragments before they are shaded) apart
+  from the CPU work of the frame.
+
 The target is animators <= 1.2x bare (the ratio printed is the median of per-frame ratios);
 animators / batch says what the animation system adds over hand-written batch updates.  The
-animators' image is checked against the batch's (the same poses: the same pixels).
+animators' image is checked against the batch's (the same poses: the same pixels), and the
+tree order's against the animators' (the same pixels exactly).
 """
 
 from __future__ import annotations
@@ -90,7 +96,8 @@ def run(frames=60, warmup=5) -> dict:
     t0 = time.perf_counter()
     anim_scene = build_spinning(bs)
     build_s = time.perf_counter() - t0
-    r_batch, r_anim = Renderer(), Renderer()
+    r_batch, r_anim, r_tree = Renderer(), Renderer(), Renderer()
+    r_tree.front_to_back = False
     seek_ms = []
 
     def bare_frame(i):
@@ -107,11 +114,18 @@ def run(frames=60, warmup=5) -> dict:
         seek_ms.append(1e3 * (time.perf_counter() - t))
         r_anim.render(anim_scene, view, proj)
 
-    tb, tbatch, tanim = _interleaved([bare_frame, batch_frame, anim_frame], frames, warmup)
+    def tree_frame(i):
+        anim_scene.seek(i * DT)
+        r_tree.render(anim_scene, view, proj)
+
+    tb, tbatch, tanim, ttree = _interleaved([bare_frame, batch_frame, anim_frame, tree_frame], frames,
+                                            warmup)
     batch_frame(7)
     img_batch = ctx.read()
     anim_frame(7)
     img_anim = ctx.read()
+    tree_frame(7)
+    img_tree = ctx.read()
     diff = np.abs(img_batch.astype(int) - img_anim.astype(int)).max(axis=2)
     assert not r_anim.stats.gl_errors, r_anim.stats.gl_errors
     res = {
@@ -120,12 +134,16 @@ def run(frames=60, warmup=5) -> dict:
         "anim_vs_bare": statistics.median(a / b for a, b in zip(tanim, tb, strict=True)),
         "batch_vs_bare": statistics.median(a / b for a, b in zip(tbatch, tb, strict=True)),
         "anim_vs_batch": statistics.median(a / b for a, b in zip(tanim, tbatch, strict=True)),
+        "tree_ms": statistics.median(ttree),
+        "tree_vs_bare": statistics.median(a / b for a, b in zip(ttree, tb, strict=True)),
         "seek_ms": statistics.median(seek_ms), "build_s": build_s,
         "same_image": float((diff > 2).mean()) < 1e-3, "draw_calls": r_anim.stats.draw_calls,
+        "tree_same_image": bool(np.array_equal(img_tree, img_anim)),
         "renderer": ctx.renderer,
     }
     r_batch.release()
     r_anim.release()
+    r_tree.release()
     GL.glFinish()
     ctx.release()
     return res
@@ -145,6 +163,8 @@ def main(argv=None) -> dict:
           f"{res['anim_vs_batch']:.2f}x; {res['draw_calls']} draw call(s); "
           f"same image as the batch: {'yes' if res['same_image'] else 'NO'}; "
           f"scene built in {res['build_s']:.2f} s")
+    print(f"the animators in tree order (Renderer.front_to_back False): {res['tree_ms']:.1f} ms/frame "
+          f"= {res['tree_vs_bare']:.2f}x bare; the same pixels: {'yes' if res['tree_same_image'] else 'NO'}")
     return res
 
 
