@@ -8,8 +8,8 @@ near instances first shades each pixel about once instead of once per layer.  A 
 cubes seen from one side is shaded several times over in the wrong order.
 
 ``front_to_back`` gives, per eligible opaque group, the order of the rows of its instance data
-to upload: the instances by the eye-space depth of their bounding-box centres
-(``DrawGroup.centres``), nearest first, inside the rows view-frustum culling kept and inside
+to upload: the instances by the eye-space depth of their bounding-box centres (as
+``DrawGroup.centres`` places them), nearest first, inside the rows view-frustum culling kept and inside
 each part of a selection (the selected rows stay first, for their stencil draw).  Equal depths
 keep the group's order (a stable sort), so coincident instances z-fight as they did.
 Eligible: at least ``MIN_INSTANCES`` instances (the few-instance scenes of the course keep
@@ -36,17 +36,41 @@ def eligible(g) -> bool:
                 and st["polygon_mode"] == "fill" and "edge_faces" not in st)
 
 
+def _depths(g, world: np.ndarray, vz: np.ndarray) -> np.ndarray:
+    """``DrawGroup.centres(world) @ vz[:3]`` per instance of ``g``, as one (k, 16) by (16, 2)
+    product: each model matrix ``M`` (row-major) against ``vz`` (x) ``c`` and ``e3`` (x) ``c``,
+    which give ``vz[:3] . (M c)`` and ``(M c)_w`` for the mesh's box centre ``c`` (w = 1)."""
+    key = (g.mesh.id, vz.tobytes())
+    got = g.__dict__.get("_depth_coef")  # (kept while the camera and the mesh stay)
+    if got is None or got[0] != key:
+        local = np.append(np.asarray(g.mesh.aabb, dtype=np.float64).mean(axis=0), 1.0)
+        coef = np.empty((16, 2))
+        coef[:, 0] = np.outer(np.append(vz[:3], 0.0), local).ravel()
+        coef[:, 1] = np.outer(_E3, local).ravel()
+        got = g._depth_coef = (key, coef)
+    coef = got[1]
+    h = world.reshape(-1, 16).take(g._index(), 0) @ coef  # (k, 2); k rows: BLAS on this thread
+    w = h[:, 1]
+    if not (w == 1.0).all():  # (a projective model matrix: its centre divided through)
+        return h[:, 0] / w
+    return h[:, 0]
+
+
+_E3 = np.array([0.0, 0.0, 0.0, 1.0])
+
+
 def front_to_back(groups, world: np.ndarray, stamp, view: np.ndarray, marks: dict) -> dict:
     """``{id(group): (rows, k)}`` (``marks``'s form: ``outline.partition``,
     ``cullset.cull_orders``) for each eligible group of ``groups``: its rows of ``marks`` (all,
     when it has none) nearest first, the first ``k`` (selected) and the rest each sorted.
-    ``stamp`` (the world version) keeps each group's centres while nothing moved."""
+    ``stamp`` is the world version (the renderer keeps the result while it, the camera, the
+    culling and the selection stay the same)."""
     out = {}
     vz = np.asarray(view, dtype=np.float64)[2]
     for g in groups:
         if not eligible(g):
             continue
-        depth = g.centres(world, stamp) @ vz[:3]  # eye z (+ a constant): larger is nearer
+        depth = _depths(g, world, vz)  # eye z (less a constant): larger is nearer
         rows, k = marks.get(id(g), (None, 0))
         if rows is None:  # every row (all selected, or none): one part
             out[id(g)] = (np.argsort(-depth, kind="stable"), k)
