@@ -30,7 +30,7 @@ from .cullset import cull_orders
 from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
 from .features.texture import stale as texture_stale
-from .frontorder import front_to_back
+from .frontorder import eligible, front_to_back
 from .glstate import StateTracker
 from .outline import OutlinePass, partition
 from .painter import HIDDEN_SURFACE, PainterPass
@@ -193,16 +193,19 @@ class Renderer:
                 marks = {**marks, **cull_orders(rl.opaque, res.drawn, marks)}
                 drawn_key = np.packbits(res.drawn).tobytes()
         painting = hsr != "zbuffer"
-        near_key = None
+        order_key = None
         if self.front_to_back and not painting:  # opaque instances nearest first (frontorder)
-            near_key = np.asarray(view, dtype=np.float64)[2].tobytes()
-            okey = (cache.world_version, drawn_key, sel_key, near_key)
-            if entry[7] is None or entry[7][0] != okey:
-                entry[7] = (okey, front_to_back(rl.opaque, cache.world, cache.world_version, view, marks))
+            # (which groups may be sorted follows uniform-only state too: depth_write)
+            vz = np.asarray(view, dtype=np.float64)[2]
+            order_key = (cache.world_version, drawn_key, sel_key, vz.tobytes(),
+                         tuple(map(eligible, rl.opaque)))
+            if entry[7] is None or entry[7][0] != order_key:
+                orders = front_to_back(rl.opaque, cache.world, cache.world_version, view, marks)
+                entry[7] = (order_key, orders)
             if entry[7][1]:
                 marks = {**marks, **entry[7][1]}
-        if reorder or entry[3] != cache.world_version or entry[6] != (drawn_key, painting, near_key):
-            entry[3], entry[6] = cache.world_version, (drawn_key, painting, near_key)
+        if reorder or entry[3] != cache.world_version or entry[6] != (drawn_key, painting, order_key):
+            entry[3], entry[6] = cache.world_version, (drawn_key, painting, order_key)
             stats.uploaded_instances = self._upload(rl, cache, marks, painting)
         settings = {**dict(scene.settings.overrides())}
         if clear:

@@ -8,7 +8,7 @@ from OpenGL import GL
 
 from renderer import math as fm
 from renderer.gl import Renderer
-from renderer.scene import Geometry, Group, Light, Scene, Transform
+from renderer.scene import Geometry, Group, Light, RenderState, Scene, Transform
 
 SIZE = 200
 
@@ -79,6 +79,34 @@ def test_nearest_first_draws_the_same_picture_and_marks(core_gl):
             frame(core_gl, tree_r, scene, view, None)
             z, _ = buffer_depths(tree_r, scene, view)
             assert not (np.diff(z) <= 1e-4).all()  # (the tree order is not)
+    finally:
+        sorted_r.release()
+        tree_r.release()
+
+
+def test_depth_writes_turned_off_put_the_tree_order_back(core_gl):
+    """``depth_write`` is a uniform-only field (no render-list rebuild): once it is off the
+    picture depends on the order again, and the group goes back to its tree order at once."""
+    scene = cubes()
+    state = RenderState("s", depth_write=True)
+    root = scene.root
+    for child in list(root.children)[1:]:  # the cubes under one RenderState
+        root.remove_child(child)
+        state.add_child(child)
+    root.add_child(state)
+    sorted_r, tree_r = Renderer(), Renderer()
+    tree_r.front_to_back = False
+    view = fm.look_at((2.5, 1.5, 4.0), (0, 0, -3), (0, 1, 0))
+    try:
+        on = frame(core_gl, sorted_r, scene, view, None)[0]
+        assert np.array_equal(on, frame(core_gl, tree_r, scene, view, None)[0])
+        state.depth_write = False
+        off = frame(core_gl, sorted_r, scene, view, None)
+        assert not off[2].rebuilt
+        assert np.array_equal(off[0], frame(core_gl, tree_r, scene, view, None)[0])
+        assert not np.array_equal(off[0], on)
+        state.depth_write = True
+        assert np.array_equal(frame(core_gl, sorted_r, scene, view, None)[0], on)
     finally:
         sorted_r.release()
         tree_r.release()
