@@ -306,9 +306,8 @@ class Renderer:
                 g.rigid = not ib.normals
                 continue
             g.rigid = not needs_normals or g.rigid_normals(cache.world)
-            data = g.instance_data(cache.world, with_normals=not g.rigid)
-            ib.upload(data if order is None else data[order], normals=not g.rigid,
-                      layered=bool(g.textures))
+            data = g.instance_data(cache.world, with_normals=not g.rigid, rows=order)
+            ib.upload(data, normals=not g.rigid, layered=bool(g.textures))
             ib.stamp = stamp
             n += len(g.instances)
         return n

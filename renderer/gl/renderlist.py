@@ -203,20 +203,27 @@ class DrawGroup:
         (and its upload) survives the rebuild."""
         return (self.key[0], self.content_key())
 
-    def instance_data(self, world: np.ndarray, with_normals: bool = True) -> np.ndarray:
+    def instance_data(self, world: np.ndarray, with_normals: bool = True, rows=None) -> np.ndarray:
         """``(k, 29)`` float32: model matrix (column-major), normal matrix (column-major),
         colour; ``(k, 20)`` without the normal matrix (rigid instances do not read it); one
-        more column, the texture-array layer, for a batch of textures."""
-        w = world[self._index()]
+        more column, the texture-array layer, for a batch of textures.  ``rows`` (positions
+        in ``instances``) gives only those, in that order (``instance_data(world)[rows]``)."""
+        idx = self._index()
+        colors, layers = self._colors, self._layers
+        if rows is not None:
+            rows = np.asarray(rows, dtype=np.int64)
+            idx, colors = idx.take(rows), colors.take(rows, 0)
+            layers = layers.take(rows) if self.textures else layers
+        w = world.take(idx, 0)
         k = len(w)
         c = 16 if not with_normals else 25
         out = np.empty((k, c + 4 + bool(self.textures)), dtype=np.float32)
         out[:, :16] = w.transpose(0, 2, 1).reshape(k, 16)
         if with_normals:
             out[:, 16:25] = fm.cofactor_normal_matrix(w).transpose(0, 2, 1).reshape(k, 9)
-        out[:, c:c + 4] = self._colors
+        out[:, c:c + 4] = colors
         if self.textures:
-            out[:, c + 4] = self._layers
+            out[:, c + 4] = layers
         return out
 
 

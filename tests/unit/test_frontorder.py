@@ -75,3 +75,14 @@ def test_small_groups_keep_their_order():
     assert front_to_back(rl.opaque, scene.cache.world, 1, VIEW, {}) == {}
     scene, rl = grid(MIN_INSTANCES)
     assert len(front_to_back(rl.opaque, scene.cache.world, 1, VIEW, {})) == 1
+
+
+def test_instance_data_of_some_rows_is_those_rows_of_all():
+    scene, rl = grid(80)
+    (g,) = rl.opaque
+    world = scene.cache.world
+    rows = np.array([5, 3, 79, 0, 41], np.int64)
+    for normals in (True, False):
+        some = g.instance_data(world, normals, rows=rows)
+        assert np.array_equal(some, g.instance_data(world, normals)[rows])
+    assert g.instance_data(world, False, rows=rows[:0]).shape == (0, 20)
