@@ -48,6 +48,7 @@ class WorldCache:
         self.depth = np.array(depth, dtype=np.int64)
         self.slot = np.array([getattr(n, "_slot", 0) for n in nodes], dtype=np.int64)
         self.levels = [np.flatnonzero(self.depth == d) for d in range(int(self.depth.max()) + 1)]
+        self._parents = [self.parent.take(idx) for idx in self.levels]  # each level's parents
         size = np.ones(len(nodes), dtype=np.int64)
         for idx in reversed(self.levels[1:]):
             np.add.at(size, self.parent[idx], size[idx])
@@ -81,22 +82,23 @@ class WorldCache:
         pool_stamps = POOL.stamps[self.slot]
         dirty = pool_stamps != self.stamps
         data, world, parent, slot = POOL.data, self.world, self.parent, self.slot
-        for d, idx in enumerate(self.levels):
+        for d, idx in enumerate(self.levels):  # (take, not fancy indexing: the same, faster)
             if d:
-                dirty[idx] |= dirty[parent[idx]]
-            sel = idx[dirty[idx]]
+                dirty[idx] = dirty.take(idx) | dirty.take(self._parents[d])
+            sel = idx.compress(dirty.take(idx))
             if not sel.size:
                 continue
             if d == 0:
-                world[sel] = data[slot[sel]]
+                world[sel] = data.take(slot.take(sel), 0)
                 continue
-            own = slot[sel] != 0
-            plain = sel[~own]
-            if plain.size:
-                world[plain] = world[parent[plain]]
-            posed = sel[own]
-            if posed.size:
-                world[posed] = np.matmul(world[parent[posed]], data[slot[posed]])
+            ss = slot.take(sel)
+            own = ss != 0
+            if not own.all():
+                plain = sel.compress(~own)
+                world[plain] = world.take(parent.take(plain), 0)
+                sel, ss = sel.compress(own), ss.compress(own)
+            if sel.size:
+                world[sel] = np.matmul(world.take(parent.take(sel), 0), data.take(ss, 0))
         self.stamps = pool_stamps
         self._seen_counter = POOL.counter
         self.recomputed = int(dirty.sum())
