@@ -2,9 +2,11 @@
 
 One frame: refresh world matrices (dirty subtrees only) -> rebuild the render list if the
 scene's topology or a feature field changed (a uniform-only field changes nothing here) ->
-upload the instance data that changed -> put the lights into the lighting frame -> run the
-passes (``renderer.gl.passes``: the main pass draws each group instanced, each shader feature
-binding its own uniforms, with fixed-function state changes only where they differ).
+cull -> order big opaque groups nearest first (``frontorder``) -> upload the instance data
+that changed -> put the lights into the lighting frame (``camera_parts``, kept while the camera
+and the lights stay) -> run the passes (``renderer.gl.passes``: the main pass draws each group
+instanced, each shader feature binding its own uniforms, with fixed-function state changes
+only where they differ).
 
 The viewport (Qt binds its FBO) and the offscreen tests/CLI (``renderer.offscreen`` binds its
 own) call the same ``render``.  Errors: no current context or one older than 3.3 is a
@@ -13,7 +15,6 @@ own) call the same ``render``.  Errors: no current context or one older than 3.3
 
 from __future__ import annotations
 
-import math
 import weakref
 from dataclasses import dataclass, field
 from time import perf_counter as _clock
@@ -21,14 +22,15 @@ from time import perf_counter as _clock
 import numpy as np
 from OpenGL import GL
 
-from .. import math as fm
 from ..errors import CONTEXT_HELP, ContextError
 from ..spatial.culling import cull
 from ..spatial.scenebvh import scene_bvh
+from .camera_parts import CameraParts, _is_rigid  # noqa: F401  (tests import it here)
 from .cullset import cull_orders
 from .depthview import DEPTH_VIEWS, DepthViewPass
 from .features.texture import DEBUG_VIEWS
 from .features.texture import stale as texture_stale
+from .frontorder import eligible, front_to_back
 from .glstate import StateTracker
 from .outline import OutlinePass, partition
 from .painter import HIDDEN_SURFACE, PainterPass
@@ -87,16 +89,6 @@ def check_context() -> str:
     return version
 
 
-def _is_rigid(m: np.ndarray) -> bool:
-    """A rotation plus a translation: lighting in world space then equals OpenGL's eye space."""
-    r = m[:3, :3]
-    return bool(
-        np.allclose(r @ r.T, np.eye(3), atol=1e-9)
-        and np.linalg.det(r) > 0
-        and np.allclose(m[3], (0.0, 0.0, 0.0, 1.0))
-    )
-
-
 def _textures_stale(rl) -> bool:
     """True when a texture no longer fits the program made for it (``features.texture.stale``:
     a new image of another base format, a raw matrix that became projective): those are
@@ -113,18 +105,23 @@ class Renderer:
         self.gpu = GpuCache()
         # per scene: [weak ref, list key, RenderList, world_version uploaded, selection key,
         #             {id(group): (order, k)} of the selected instances (outline.partition),
-        #             the culling result the instance buffers were last filled for]
+        #             the culling result the instance buffers were last filled for,
+        #             (what the nearest-first orders were made for, the orders)]
         self._lists: dict[int, list] = {}
         self._outline = None
         self._frame = 0
         self._state = StateTracker()
         self.stats = FrameStats()
+        # draw the instances of big opaque groups nearest first (``renderer.gl.frontorder``:
+        # the same picture, less shading); False keeps every group in its tree order
+        self.front_to_back = True
         self.passes = [MainPass(), TransparentPass()]  # run in order every frame (renderer.gl.passes)
         # (scene serial, hidden_surface) -> the pass replacing main; one not used for
         # PAINTER_IDLE seconds is freed (its copies of the scene can be large)
         self._painters: dict[tuple, PainterPass] = {}
         self._depth_views = {m: DepthViewPass(m) for m in DEPTH_VIEWS[1:]}
         self._culled: dict[int, tuple] = {}  # scene serial -> (key, CullResult)
+        self._camera = CameraParts()  # what a frame derives from the camera and the lights
 
     # the frame -------------------------------------------------------------------------------
     def render(
@@ -174,7 +171,7 @@ class Renderer:
         entry = self._lists.get(scene.serial)
         if entry is None or entry[1] != key or _textures_stale(entry[2]):
             rl = build_render_list(scene, dict(ov))
-            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}, None]
+            entry = self._lists[scene.serial] = [weakref.ref(scene), key, rl, -1, None, {}, None, None]
             self._collect()
             stats.rebuilt = True
             stats.nodes_visited = rl.nodes_visited
@@ -196,8 +193,19 @@ class Renderer:
                 marks = {**marks, **cull_orders(rl.opaque, res.drawn, marks)}
                 drawn_key = np.packbits(res.drawn).tobytes()
         painting = hsr != "zbuffer"
-        if reorder or entry[3] != cache.world_version or entry[6] != (drawn_key, painting):
-            entry[3], entry[6] = cache.world_version, (drawn_key, painting)
+        order_key = None
+        if self.front_to_back and not painting:  # opaque instances nearest first (frontorder)
+            # (which groups may be sorted follows uniform-only state too: depth_write)
+            vz = np.asarray(view, dtype=np.float64)[2]
+            order_key = (cache.world_version, drawn_key, sel_key, vz.tobytes(),
+                         tuple(map(eligible, rl.opaque)))
+            if entry[7] is None or entry[7][0] != order_key:
+                orders = front_to_back(rl.opaque, cache.world, cache.world_version, view, marks)
+                entry[7] = (order_key, orders)
+            if entry[7][1]:
+                marks = {**marks, **entry[7][1]}
+        if reorder or entry[3] != cache.world_version or entry[6] != (drawn_key, painting, order_key):
+            entry[3], entry[6] = cache.world_version, (drawn_key, painting, order_key)
             stats.uploaded_instances = self._upload(rl, cache, marks, painting)
         settings = {**dict(scene.settings.overrides())}
         if clear:
@@ -298,32 +306,22 @@ class Renderer:
                 g.rigid = not ib.normals
                 continue
             g.rigid = not needs_normals or g.rigid_normals(cache.world)
-            data = g.instance_data(cache.world, with_normals=not g.rigid)
-            ib.upload(data if order is None else data[order], normals=not g.rigid,
-                      layered=bool(g.textures))
+            data = g.instance_data(cache.world, with_normals=not g.rigid, rows=order)
+            ib.upload(data, normals=not g.rigid, layered=bool(g.textures))
             ib.stamp = stamp
             n += len(g.instances)
         return n
 
     def _frame_context(self, scene, rl, view, projection, stats) -> Frame:
         cache = scene.cache
-        view = np.asarray(view, dtype=np.float64)
-        world_space = _is_rigid(view)
-        if world_space:  # light in world coordinates: the eye and its (0, 0, 1) axis in world
-            lframe = np.eye(4)
-            eye_pos = -view[:3, :3].T @ view[:3, 3]
-            eye_dir = view[2, :3].copy()
-        else:  # OpenGL's eye coordinates
-            lframe, eye_pos, eye_dir = view, np.zeros(3), np.array([0.0, 0.0, 1.0])
+        vw = self._camera.view_parts(view, projection)
         return Frame(
             number=self._frame, scene=scene, cache=cache, render_list=rl, gpu=self.gpu,
-            programs=self.programs, state=self._state, stats=stats, view=view,
-            projection=np.asarray(projection, dtype=np.float64), world_space=world_space,
-            eye_lights=self._eye_lights(cache, lframe, rl.lights, eye_dir),
-            view32=view.astype(np.float32),
-            view_n=fm.cofactor_normal_matrix(view).astype(np.float32),
-            viewproj32=(np.asarray(projection, dtype=np.float64) @ view).astype(np.float32),
-            eye_pos=eye_pos, eye_dir=eye_dir, view_z=view[2].astype(np.float32))
+            programs=self.programs, state=self._state, stats=stats, view=vw["view"],
+            projection=vw["projection"], world_space=vw["world_space"],
+            eye_lights=self._camera.lights(scene, vw, rl.lights),
+            view32=vw["view32"], view_n=vw["view_n"], viewproj32=vw["viewproj32"],
+            eye_pos=vw["eye_pos"], eye_dir=vw["eye_dir"], view_z=vw["view_z"])
 
     def outline(self, color, bounds=None, viewproj=None) -> list[int]:
         """Draw the selection outline (``renderer.gl.outline``) of what the last
@@ -346,46 +344,6 @@ class Renderer:
             del self._lists[serial]
             self._culled.pop(serial, None)
         self.gpu.collect([g for e in self._lists.values() for g in e[2].groups])
-
-    # uniforms ----------------------------------------------------------------------------------
-    @staticmethod
-    def _eye_lights(cache, frame, light_instances, eye_dir) -> dict[int, np.ndarray]:
-        """Each light's parameters in the lighting frame (``frame`` @ world: eye space when
-        ``frame`` is the view, world space when it is the identity)."""
-        out = {}
-        for li in light_instances:
-            node = cache.nodes[li]
-            mv = frame @ cache.world[li]
-            pos = mv @ np.asarray(node.position)
-            half = np.zeros(4)
-            if pos[3] == 0.0:  # a direction: unit length, and its infinite-viewer half vector
-                n = np.linalg.norm(pos[:3])
-                pos[:3] = pos[:3] / n if n > 0 else (0.0, 0.0, 1.0)
-                h = pos[:3] + eye_dir
-                hn = np.linalg.norm(h)
-                half[:3] = h / hn if hn > 0 else (0.0, 0.0, 1.0)
-            d = mv[:3, :3] @ np.asarray(node.spot_direction)
-            n = np.linalg.norm(d)
-            d = d / n if n > 0 else np.array([0.0, 0.0, -1.0])
-            cut = -2.0 if node.spot_cutoff == 180.0 else math.cos(math.radians(node.spot_cutoff))
-            out[li] = np.array(
-                [
-                    pos,
-                    node.ambient,
-                    node.diffuse,
-                    node.specular,
-                    (*d, cut),
-                    (
-                        node.constant_attenuation,
-                        node.linear_attenuation,
-                        node.quadratic_attenuation,
-                        node.spot_exponent,
-                    ),
-                    half,
-                ],
-                dtype=np.float32,
-            )
-        return out
 
     # lifetime ----------------------------------------------------------------------------------
     def release(self) -> None:
