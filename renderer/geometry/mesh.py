@@ -4,7 +4,10 @@ Arrays are float32 (positions, normals, uvs, colours) and uint32 (indices), read
 mesh is built, so a cached GL buffer can never go stale behind the cache's back: a changed mesh
 is a new ``MeshData`` (with a new ``version``).  ``edges`` optionally lists the polygon outlines
 (quads of a quad strip, for example) so that wireframe looks like ``glPolygonMode(GL_LINE)`` on
-the original polygons rather than on their triangulation.
+the original polygons rather than on their triangulation.  ``tangents`` optionally gives each
+vertex a tangent ``(x, y, z, w)`` as glTF stores it (``w`` = +-1 is the bitangent's sign,
+``B = w * cross(N, T)``); nothing draws them yet, but an imported mesh keeps them, the scene
+file saves them inline and export writes them back.
 """
 
 from __future__ import annotations
@@ -91,7 +94,7 @@ class MeshData:
     """Triangles (``mode="triangles"``, indices ``(M, 3)``) or lines (``mode="lines"``, ``(M, 2)``)."""
 
     def __init__(self, positions, indices, normals=None, uvs=None, colors=None, mode="triangles",
-                 edges=None, name="mesh"):
+                 edges=None, name="mesh", tangents=None):
         if mode not in ("triangles", "lines", "points"):
             raise ValueError(f"mesh mode must be triangles, lines or points, not {mode!r}")
         self.mode = mode
@@ -108,7 +111,8 @@ class MeshData:
                 c = np.hstack([c, np.ones((len(c), 1), np.float32)])
             colors = c
         self.colors = _ro(colors, np.float32, 4, "colors")
-        for nm in ("normals", "uvs", "colors"):
+        self.tangents = _ro(tangents, np.float32, 4, "tangents")
+        for nm in ("normals", "uvs", "colors", "tangents"):
             arr = getattr(self, nm)
             if arr is not None and len(arr) != n:
                 raise ValueError(f"mesh {nm}: {len(arr)} rows for {n} vertices")

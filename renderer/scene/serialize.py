@@ -160,8 +160,8 @@ def _node_dict(node: Node, base_dir: Path | None, kept: list | None = None, side
         else:
             m = node.base_mesh  # (the normals settings are fields, applied on load)
             mesh = {"mode": m.mode, "positions": m.positions.tolist(), "indices": m.indices.tolist()}
-            for k in ("normals", "uvs", "colors", "edges"):
-                if getattr(m, k) is not None:
+            for k in ("normals", "uvs", "colors", "edges", "tangents"):
+                if getattr(m, k, None) is not None:
                     mesh[k] = getattr(m, k).tolist()
             d["mesh"] = mesh
         d["material"] = _field_values(node.material) if node.material is not None else None
@@ -385,12 +385,12 @@ def _mesh_from(d, where: str, base_dir: Path | None):
         args = {k: d[k] for k in ("positions", "indices")}
     except KeyError as exc:
         raise SceneFormatError(f"{where}: inline mesh needs {exc.args[0]!r}") from None
-    extra = set(d) - {"positions", "indices", "normals", "uvs", "colors", "edges", "mode"}
+    extra = set(d) - {"positions", "indices", "normals", "uvs", "colors", "edges", "mode", "tangents"}
     if extra:
         raise SceneFormatError(f"{where}: unknown mesh key(s) {quote(', '.join(sorted(extra)))}")
     try:
-        return MeshData(**args, **{k: d[k] for k in ("normals", "uvs", "colors", "edges", "mode")
-                                   if k in d}), None
+        return MeshData(**args, **{k: d[k] for k in ("normals", "uvs", "colors", "edges", "mode",
+                                                     "tangents") if k in d}), None
     except (ValueError, TypeError, OverflowError) as exc:
         raise SceneFormatError(f"{where}: mesh: {str(exc)[:200]}") from None
 

@@ -1,0 +1,228 @@
+"""glTF materials, textures and samplers to ``Material``, ``Texture`` and ``RenderState``.
+
+* A glTF material becomes a ``Material`` through ``pbr.material_from_gltf`` (the documented
+  metallic-roughness to Blinn-Phong approximation, with the original factors kept on the
+  node); in a file Frustum wrote, the material's ``extras.frustum.material`` (the Material's
+  exact fields) is used instead.  Each Geometry gets its own copy (a Geometry's own material
+  belongs to it alone).
+* Its ``baseColorTexture`` becomes a ``Texture``: the image a file beside the glTF (its absolute
+  path) or bytes inside it (``<file>#image<N>``, ``embed`` on, as the single-mesh import names
+  them); the sampler's wrap and filters (glTF's defaults when there is none: repeat, linear /
+  linear_mipmap_linear); ``KHR_texture_transform`` to the texture matrix
+  (``texmatrix.texture_transform_from_gltf``, matrix mode); ``extras.frustum.fields`` of a
+  Frustum file's texture on top.  The image is decoded once, here; each Geometry gets a copy
+  sharing its bytes.  An image that is missing or cannot be decoded is a warning: the
+  primitive imports untextured.
+* ``alphaMode``, ``alphaCutoff`` and ``doubleSided`` are drawing state: ``state_key`` gives
+  the combination and ``render_state`` the ``RenderState`` that wraps the primitive's Geometry
+  (BLEND: blend on, src_alpha / one_minus_src_alpha, depth writes off; MASK: alpha test
+  ``gequal`` the cutoff; single-sided: cull back faces; double-sided: two-sided lighting, no
+  culling).
+
+Reported as approximations (``approximated``): the PBR shading itself, the normal, occlusion,
+metallic-roughness and emissive textures (kept on ``Material.pbr`` by index only), base colour
+textures on a second texture coordinate set, and material extensions.
+"""
+
+from __future__ import annotations
+
+import urllib.parse
+
+import numpy as np
+
+from ..scene.copy import copy_texture
+from ..scene.fields import fields_of
+from ..scene.node import new_id
+from ..scene.state import Material, RenderState
+from ..scene.texture import Texture
+from .gltf_lead import material_from_gltf, texture_transform_from_gltf
+from .gltf_source import GltfSource
+
+__all__ = ["Materials", "plain", "state_key", "render_state"]
+
+WRAPS = {10497: "repeat", 33071: "clamp_to_edge", 33648: "mirrored_repeat"}
+MAG = {9728: "nearest", 9729: "linear"}
+MIN = {9728: "nearest", 9729: "linear", 9984: "nearest_mipmap_nearest",
+       9985: "linear_mipmap_nearest", 9986: "nearest_mipmap_linear", 9987: "linear_mipmap_linear"}
+_OTHER_TEXTURES = ("normalTexture", "occlusionTexture", "emissiveTexture")
+
+
+def plain(obj):
+    """pygltflib's ``to_dict()`` without its unset (None) and empty (``{}``) members."""
+    if hasattr(obj, "to_dict"):
+        obj = obj.to_dict()
+    if isinstance(obj, dict):
+        return {k: plain(v) for k, v in obj.items() if v is not None and v != {}}
+    if isinstance(obj, list):
+        return [plain(v) for v in obj]
+    return obj
+
+
+def frustum_extras(extras) -> dict:
+    """``extras.frustum`` as a dict (empty when absent or not an object)."""
+    if isinstance(extras, dict) and isinstance(extras.get("frustum"), dict):
+        return extras["frustum"]
+    return {}
+
+
+def state_key(mat: dict | None) -> tuple:
+    """``(alphaMode, cutoff, doubleSided)`` of a material dict (glTF's defaults for None)."""
+    mat = mat or {}
+    mode = mat.get("alphaMode", "OPAQUE")
+    cutoff = float(mat.get("alphaCutoff", 0.5) if mat.get("alphaCutoff") is not None else 0.5)
+    return (mode, cutoff if mode == "MASK" else None, bool(mat.get("doubleSided", False)))
+
+
+def render_state(key: tuple) -> RenderState:
+    """The ``RenderState`` for a ``state_key`` combination."""
+    mode, cutoff, double = key
+    kw, words = {}, []
+    if mode == "BLEND":
+        kw.update(blend=True, blend_src="src_alpha", blend_dst="one_minus_src_alpha",
+                  depth_write=False)
+        words.append("alpha blend")
+    elif mode == "MASK":
+        kw.update(alpha_test="gequal", alpha_ref=min(max(cutoff, 0.0), 1.0))
+        words.append(f"alpha mask {cutoff:g}")
+    if double:
+        kw.update(two_sided=True, cull="none")
+        words.append("double-sided")
+    else:
+        kw.update(cull="back")
+        words.append("cull back")
+    return RenderState(", ".join(words), **kw)
+
+
+class Materials:
+    """Materials and textures of one glTF, each made once and copied per Geometry."""
+
+    def __init__(self, src: GltfSource, frustum: bool):
+        self.src = src
+        self.frustum = frustum
+        self._made: dict[int, tuple] = {}
+        self._textures: dict[tuple, Texture | None] = {}
+        self.warnings: list[str] = []
+        self.approximated: list[str] = []
+        self.count = 0  # glTF materials used
+
+    def _note(self, text: str) -> None:
+        if text not in self.approximated:
+            self.approximated.append(text)
+
+    def material_dict(self, i: int | None) -> dict | None:
+        return None if i is None else plain(self.src.gltf.materials[i])
+
+    def for_primitive(self, i: int | None, where: str) -> tuple[Material | None, Texture | None]:
+        """Copies of the Material and Texture of ``materials[i]`` for one Geometry (None for a
+        primitive without a material: glTF's default material is Frustum's default look)."""
+        if i is None:
+            return None, None
+        self.src.index(i, "materials", f"{where}.material")
+        got = self._made.get(i)
+        if got is None:
+            got = self._make(i)
+            self._made[i] = got
+            self.count += 1
+        mat, tex = got
+        m = Material.from_values(new_id(), {k: getattr(mat, k) for k in fields_of(Material)})
+        return m, (copy_texture(tex) if tex is not None else None)
+
+    # ---------------------------------------------------------------------------------------
+    def _make(self, i: int):
+        gm = self.src.gltf.materials[i]
+        d = plain(gm)
+        name = gm.name or f"material {i}"
+        exact = frustum_extras(gm.extras).get("material") if self.frustum else None
+        if isinstance(exact, dict):
+            try:
+                mat = Material.from_values(new_id(), {"name": name, **exact}, skip=("id", "kind"))
+            except ValueError as exc:
+                self.src.fail(f"materials[{i}].extras.frustum.material", str(exc))
+        else:
+            try:
+                mat = material_from_gltf(d, name)
+            except ValueError as exc:
+                self.src.fail(f"materials[{i}]", str(exc))
+            self._note("metallic-roughness materials shown as Blinn-Phong (the PBR factors kept "
+                       "on Material.pbr)")
+        pbr = d.get("pbrMetallicRoughness") or {}
+        for key in _OTHER_TEXTURES:
+            if key in d:
+                self._note(f"{key} not drawn (kept by index)")
+        if "metallicRoughnessTexture" in pbr:
+            self._note("metallicRoughnessTexture not drawn (kept by index)")
+        for ext in d.get("extensions") or {}:
+            self._note(f"material extension {ext} not drawn")
+        info = pbr.get("baseColorTexture")
+        tex = self._texture(info, f"materials[{i}].pbrMetallicRoughness.baseColorTexture",
+                            name) if isinstance(info, dict) else None
+        return mat, tex
+
+    def _texture(self, info: dict, where: str, material_name: str) -> Texture | None:
+        src = self.src
+        t = src.index(info.get("index"), "textures", f"{where}.index")
+        if info.get("texCoord", 0) not in (0, None):
+            self._note("base colour textures on TEXCOORD_1 or later drawn with TEXCOORD_0")
+        ext = (info.get("extensions") or {}).get("KHR_texture_transform")
+        key = (t, repr(ext))
+        if key in self._textures:
+            return self._textures[key]
+        gt = src.gltf.textures[t]
+        image = src.index(gt.source, "images", f"textures[{t}].source", optional=True)
+        if image is None:
+            self.warnings.append(f"{src.name}: textures[{t}]: has no image (extensions such as "
+                                 f"KHR_texture_basisu are not read); drawn untextured")
+            self._textures[key] = None
+            return None
+        data, reason, embedded = src.image_bytes(image)
+        tex = None
+        if data is not None:
+            ref = f"{src.here}#image{image}" if embedded else \
+                str(src.folder / urllib.parse.unquote(src.gltf.images[image].uri))
+            tex = Texture(src.gltf.images[image].name or gt.name or f"{material_name} texture")
+            try:
+                tex.set_image(ref, data)
+            except ValueError as exc:
+                reason, tex = f"{src.name}: images[{image}]: {' '.join(str(exc).split())}", None
+            else:
+                tex.embed = embedded
+                self._sampler(tex, gt.sampler, t)
+                if isinstance(ext, dict):
+                    self._transform(tex, ext, where)
+                fields = frustum_extras(gt.extras).get("fields") if self.frustum else None
+                if isinstance(fields, dict):
+                    try:
+                        tex.set_fields(**{k: v for k, v in fields.items() if k != "image"})
+                    except ValueError as exc:
+                        src.fail(f"textures[{t}].extras.frustum.fields", str(exc))
+        if tex is None:
+            self.warnings.append(f"{reason}; drawn untextured")
+        self._textures[key] = tex
+        return tex
+
+    def _sampler(self, tex: Texture, s, t: int) -> None:
+        src = self.src
+        s = src.index(s, "samplers", f"textures[{t}].sampler", optional=True)
+        kw = {"mag_filter": "linear", "min_filter": "linear_mipmap_linear"}
+        if s is not None:
+            gs = src.gltf.samplers[s]
+            where = f"samplers[{s}]"
+            for attr, table, field in (("wrapS", WRAPS, "wrap_s"), ("wrapT", WRAPS, "wrap_t"),
+                                       ("magFilter", MAG, "mag_filter"),
+                                       ("minFilter", MIN, "min_filter")):
+                v = getattr(gs, attr)
+                if v is None:
+                    continue
+                if v not in table:
+                    src.fail(f"{where}.{attr}", f"{v!r} is not a glTF {attr} value")
+                kw[field] = table[v]
+        tex.set_fields(**kw)
+
+    def _transform(self, tex: Texture, ext: dict, where: str) -> None:
+        if ext.get("texCoord") not in (None, 0):
+            self._note("KHR_texture_transform texCoord override ignored")
+        try:
+            m = np.asarray(texture_transform_from_gltf(ext), dtype=np.float64)
+            tex.set_fields(matrix_mode="matrix", matrix=tuple(m.reshape(-1).tolist()))
+        except (ValueError, TypeError) as exc:
+            self.src.fail(f"{where}.extensions.KHR_texture_transform", " ".join(str(exc).split()))

@@ -1,0 +1,295 @@
+"""``read_gltf``: a glTF 2.0 or GLB file as an editable Frustum subtree.
+
+The file is parsed by pygltflib and checked whole (``gltf_source``: the file, its buffers and
+required extensions; ``gltf_checks``: every node reference and cycles) before any node is
+made; then the meshes are decoded (``gltf_accessors``, ``gltf_meshes``; the long part, with
+``progress`` and ``cancelled`` between meshes) and the hierarchy is built.  Any error is a
+one-line ``ValueError`` ``"<file>: <glTF object>: <what>"`` and nothing is returned: the caller
+adds the finished subtree in one undo command or not at all.
+
+The mapping (the package docstring has the rules import and export share):
+
+* the import root is a ``Group`` named after the file; the scene's root nodes are its children;
+* a glTF node is a ``Transform`` named after it (``name``, else ``node N``;
+  ``gltf_nodes``) whose children are its child nodes' Transforms, then its mesh, then its
+  camera;
+* a mesh is a ``Geometry`` (one primitive) or a ``Group`` named after the mesh with one
+  Geometry per primitive, built once: a mesh used by several nodes is one node with several
+  parents.  A primitive whose material is blended, masked or single-sided sits inside a
+  ``RenderState`` for that combination (``gltf_materials``), one per combination per mesh;
+* ``KHR_lights_punctual`` lights are ``Light`` nodes directly under the import root with their
+  world placement baked in (glTF lights light the whole scene), except a light on a camera's
+  node or below it, which goes under that ``Camera`` as a head-light;
+* a camera is a ``Camera`` child of its node's Transform; the first in scene order is
+  ``ImportedScene.cameras[0]``;
+* in a file whose ``asset.generator`` starts with "Frustum", ``extras.frustum`` rebuilds
+  Frustum's own nodes (``gltf_frustum``).
+
+``ImportedScene.summary.approximated`` lists what could not be carried over exactly.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..geometry.limits import MAX_MESH_TRIANGLES
+from ..scene.geometry import Geometry
+from ..scene.node import Group
+from .gltf_accessors import Accessors
+from .gltf_checks import lights_of, node_light, scene_roots
+from .gltf_frustum import FrustumNodes, is_frustum_file
+from .gltf_lead import (
+    ImportCancelled,
+    ImportedScene,
+    ImportSummary,
+    camera_from_gltf,
+    light_from_gltf,
+)
+from .gltf_materials import Materials, render_state, state_key
+from .gltf_meshes import primitive_mesh
+from .gltf_nodes import local_matrix, make_transform
+from .gltf_source import open_gltf
+
+__all__ = ["read_gltf"]
+
+
+def read_gltf(path, *, within=None, progress=None, cancelled=None) -> ImportedScene:
+    """The glTF (``.gltf``) or GLB (``.glb``) file ``path`` as a subtree.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.  Relative buffer and image URIs resolve from its folder.
+    within : str or os.PathLike, optional
+        A folder the file must lie inside (``renderer.geometry.files.check_readable``).
+    progress : callable, optional
+        Called with the fraction done (0 to 1) as the meshes are decoded.
+    cancelled : callable, optional
+        Polled between meshes; when it returns True the import stops with ``ImportCancelled``.
+
+    Returns
+    -------
+    ImportedScene
+        ``root`` (a Group named after the file), ``cameras`` (the first is the one to make
+        active), ``lights``, ``summary`` and one-line ``warnings``.
+
+    Raises
+    ------
+    ValueError
+        One line naming the file and the glTF object, for a file that cannot be imported.
+    ImportCancelled
+        When ``cancelled()`` said so.
+    """
+    src = open_gltf(path, within=within)
+    roots, notes = scene_roots(src)
+    return _Reader(src, progress, cancelled, notes).run(roots, Path(os.fspath(path)).stem)
+
+
+class _Reader:
+    def __init__(self, src, progress, cancelled, notes):
+        self.src = src
+        self.progress = progress
+        self.cancelled = cancelled
+        self.warnings = list(notes)
+        self.frustum = is_frustum_file(src)
+        self.acc = Accessors(src)
+        self.mats = Materials(src, self.frustum)
+        self.prims: dict[tuple[int, int], object] = {}
+        self.mesh_nodes: dict[int, object] = {}
+        self.cameras: list = []
+        self.lights: list = []
+        self.approx: list[str] = []
+
+    # meshes ----------------------------------------------------------------------------------
+    def _used_meshes(self, roots) -> list[int]:
+        nodes = self.src.gltf.nodes
+        seen, order, stack = set(), [], list(reversed(roots))
+        while stack:
+            i = stack.pop()
+            if i in seen:
+                continue
+            seen.add(i)
+            if nodes[i].mesh is not None and nodes[i].mesh not in order:
+                order.append(nodes[i].mesh)
+            stack.extend(reversed(nodes[i].children or []))
+        self.reachable = seen
+        return order
+
+    def _decode_meshes(self, used: list[int]) -> None:
+        gltf = self.src.gltf
+        total = sum(len(gltf.meshes[m].primitives or []) for m in used) or 1
+        done, triangles = 0, 0
+        if self.progress is not None:
+            self.progress(0.0)
+        for m in used:
+            if self.cancelled is not None and self.cancelled():
+                raise ImportCancelled(f"{self.src.name}: import cancelled")
+            prims = gltf.meshes[m].primitives or []
+            if not prims:
+                self.src.fail(f"meshes[{m}].primitives", "is empty")
+            name = gltf.meshes[m].name or f"mesh {m}"
+            for p in range(len(prims)):
+                pm = primitive_mesh(self.acc, m, p, name if len(prims) == 1 else f"{name} {p}")
+                triangles += pm.mesh.triangle_count
+                if triangles > MAX_MESH_TRIANGLES:
+                    self.src.fail(f"meshes[{m}]", f"the meshes make more than the limit of "
+                                                  f"{MAX_MESH_TRIANGLES:,} triangles")
+                for what in pm.left_out:
+                    self._note(f"{what} not imported")
+                self.prims[(m, p)] = pm
+                done += 1
+            if self.progress is not None:
+                self.progress(done / total)
+        self.triangles = triangles
+
+    def mesh_node(self, m: int):
+        """The node for ``meshes[m]`` (one, however many glTF nodes use the mesh)."""
+        got = self.mesh_nodes.get(m)
+        if got is not None:
+            return got
+        gltf = self.src.gltf
+        mesh = gltf.meshes[m]
+        prims = mesh.primitives
+        name = mesh.name or f"mesh {m}"
+        parts, states = [], {}
+        for p, prim in enumerate(prims):
+            pm = self.prims[(m, p)]
+            where = f"meshes[{m}].primitives[{p}]"
+            mat, tex = self.mats.for_primitive(prim.material, where)
+            geo = Geometry(mesh=pm.mesh, name=pm.mesh.name, material=mat, texture=tex)
+            if pm.mesh.mode == "triangles" and not pm.has_normals:
+                geo.normals = "face"
+            key = state_key(self.mats.material_dict(prim.material))
+            if pm.mesh.mode != "triangles":  # culling and two-sided lighting: faces only
+                key = None if key[0] == "OPAQUE" else (key[0], key[1], True)
+            if key is None:
+                parts.append(geo)
+                continue
+            rs = states.get(key)
+            if rs is None:
+                rs = states[key] = render_state(key)
+                parts.append(rs)
+            rs.add_child(geo)
+        node = parts[0] if len(parts) == 1 else Group(name, children=parts)
+        self.mesh_nodes[m] = node
+        return node
+
+    # hierarchy -------------------------------------------------------------------------------
+    def _note(self, text: str) -> None:
+        if text not in self.approx:
+            self.approx.append(text)
+
+    def run(self, roots, stem: str) -> ImportedScene:
+        used = self._used_meshes(roots)
+        self.triangles = 0
+        self._decode_meshes(used)
+        root = Group(stem or "glTF")
+        built = {}
+        fx = FrustumNodes(self) if self.frustum else None
+        lights_at_root = []
+        # pre-order, explicitly stacked: (node, parent's world matrix, camera context)
+        stack = [(r, np.eye(4), None) for r in reversed(roots)]
+        order = []
+        while stack:
+            i, parent_world, cam = stack.pop()
+            if i in built:
+                continue
+            world = parent_world @ local_matrix(self.src, i)
+            node, cam = self._node(i, fx, world, cam, lights_at_root)
+            built[i] = node
+            order.append(i)
+            kids = self.src.gltf.nodes[i].children or []
+            stack.extend((c, world, cam) for c in reversed(kids))
+        for i in order:
+            node = built[i]
+            if fx is not None and fx.reused(i):
+                continue
+            for c in self.src.gltf.nodes[i].children or []:
+                if built[c] not in node.children:
+                    node.add_child(built[c])
+            for extra in self._extras.get(i, ()):
+                node.add_child(extra)
+        for light in lights_at_root:
+            root.add_child(light)
+        for r in roots:
+            if built[r] not in root.children:
+                root.add_child(built[r])
+        return self._result(root)
+
+    _extras: dict
+
+    def _node(self, i, fx, world, cam, lights_at_root):
+        """The node for ``nodes[i]``; its mesh, camera and head-lights go in ``_extras``."""
+        if not hasattr(self, "_extras"):
+            self._extras = {}
+        gnode = self.src.gltf.nodes[i]
+        name = gnode.name or f"node {i}"
+        extras = []
+        if fx is not None:
+            made = fx.node(i, name, world)
+            if made is not None:
+                node, takes_mesh = made
+                if gnode.mesh is not None and not takes_mesh:
+                    extras.append(self.mesh_node(gnode.mesh))
+                self._extras[i] = extras
+                return node, cam
+        node = make_transform(self.src, i, name)
+        if gnode.mesh is not None:
+            extras.append(self.mesh_node(gnode.mesh))
+        if gnode.camera is not None:
+            c = self.src.gltf.cameras[gnode.camera]
+            camera = self._camera(gnode.camera, c.name or name)
+            extras.append(camera)
+            cam = (camera, world)
+        light = node_light(self.src, i)
+        if light is not None:
+            self._light(light, name, world, cam, lights_at_root)
+        self._extras[i] = extras
+        return node, cam
+
+    def _camera(self, n: int, name: str):
+        from .gltf_materials import plain
+
+        try:
+            camera = camera_from_gltf(plain(self.src.gltf.cameras[n]), name)
+        except (ValueError, TypeError) as exc:
+            self.src.fail(f"cameras[{n}]", " ".join(str(exc).split()))
+        self.cameras.append(camera)
+        return camera
+
+    def _light(self, n: int, name: str, world, cam, lights_at_root) -> None:
+        data = lights_of(self.src)[n]
+        name = data.get("name") or name
+        try:
+            if cam is None:
+                light = light_from_gltf(data, world, name)
+                lights_at_root.append(light)
+            else:  # a head-light: placed relative to the camera it moves with
+                camera, cam_world = cam
+                light = light_from_gltf(data, np.linalg.solve(cam_world, world), name)
+                camera.add_child(light)
+        except (ValueError, TypeError) as exc:
+            self.src.fail(f"extensions.KHR_lights_punctual.lights[{n}]", " ".join(str(exc).split()))
+        self.lights.append(light)
+        self._note("punctual lights: range and the inverse-square law as OpenGL attenuation")
+
+    def _result(self, root) -> ImportedScene:
+        textures = set()
+        nodes = 0
+        for n in root.walk():
+            nodes += 1
+            t = getattr(n, "texture", None)
+            if t is not None and t.data is not None:
+                textures.add(id(t.data))
+            elif type(n).__name__ == "Texture" and n.data is not None:
+                textures.add(id(n.data))
+        approx = tuple(self.mats.approximated + self.approx)
+        summary = ImportSummary(nodes=nodes, meshes=len(self.mesh_nodes) or len(
+            {m for m, _ in self.prims}), triangles=self.triangles, materials=self.mats.count,
+            textures=len(textures), lights=len(self.lights), cameras=len(self.cameras),
+            approximated=approx)
+        warnings = tuple(self.warnings + self.mats.warnings)
+        return ImportedScene(root, self.cameras, self.lights, summary, warnings)
