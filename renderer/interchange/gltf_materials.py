@@ -48,7 +48,11 @@ _OTHER_TEXTURES = ("normalTexture", "occlusionTexture", "emissiveTexture")
 
 
 def plain(obj):
-    """pygltflib's ``to_dict()`` without its unset (None) and empty (``{}``) members."""
+    """The JSON object a pygltflib object was read from (``gltf_model.json_of``), or, for one
+    made otherwise, its ``to_dict()`` without the unset (None) and empty (``{}``) members."""
+    raw = getattr(obj, "__dict__", {}).get("_json")
+    if raw is not None:
+        return raw
     if hasattr(obj, "to_dict"):
         obj = obj.to_dict()
     if isinstance(obj, dict):
@@ -69,8 +73,16 @@ def state_key(mat: dict | None) -> tuple:
     """``(alphaMode, cutoff, doubleSided)`` of a material dict (glTF's defaults for None)."""
     mat = mat or {}
     mode = mat.get("alphaMode", "OPAQUE")
-    cutoff = float(mat.get("alphaCutoff", 0.5) if mat.get("alphaCutoff") is not None else 0.5)
-    return (mode, cutoff if mode == "MASK" else None, bool(mat.get("doubleSided", False)))
+    if mode not in ("OPAQUE", "MASK", "BLEND"):
+        raise ValueError(f"alphaMode {mode!r} is not OPAQUE, MASK or BLEND")
+    cutoff = mat.get("alphaCutoff")
+    cutoff = 0.5 if cutoff is None else cutoff
+    if not isinstance(cutoff, int | float) or isinstance(cutoff, bool) or not 0 <= cutoff:
+        raise ValueError(f"alphaCutoff {cutoff!r} is not a number >= 0")
+    double = mat.get("doubleSided", False)
+    if not isinstance(double, bool):
+        raise ValueError(f"doubleSided {double!r} is not true or false")
+    return (mode, float(cutoff) if mode == "MASK" else None, double)
 
 
 def render_state(key: tuple) -> RenderState:

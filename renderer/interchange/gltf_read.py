@@ -162,7 +162,10 @@ class _Reader:
             geo = Geometry(mesh=pm.mesh, name=pm.mesh.name, material=mat, texture=tex)
             if pm.mesh.mode == "triangles" and not pm.has_normals:
                 geo.normals = "face"
-            key = state_key(self.mats.material_dict(prim.material))
+            try:
+                key = state_key(self.mats.material_dict(prim.material))
+            except ValueError as exc:
+                self.src.fail(f"materials[{prim.material}]", str(exc))
             if pm.mesh.mode != "triangles":  # culling and two-sided lighting: faces only
                 key = None if key[0] == "OPAQUE" else (key[0], key[1], True)
             if key is None:

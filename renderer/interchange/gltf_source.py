@@ -2,8 +2,9 @@
 
 ``open_gltf(path, within)`` checks the file as every mesh file is checked
 (``renderer.geometry.files.check_readable``: a regular file of a known type, at most 512 MB,
-read without blocking), parses it with pygltflib and loads every buffer it names, so that the
-reader never meets a missing byte half-way through building the subtree:
+read without blocking), parses it into pygltflib's object model (``gltf_model``) and loads
+every buffer it names, so that the reader never meets a missing byte half-way through building
+the subtree:
 
 * a GLB's first buffer without ``uri`` is its BIN chunk;
 * a ``data:`` URI is base64 only, and its decoded size is computed from its length *before*
@@ -28,7 +29,6 @@ import binascii
 import json
 import os
 import urllib.parse
-import warnings
 from pathlib import Path
 
 from ..geometry.files import check_readable, read_bytes
@@ -151,24 +151,28 @@ def _one_line(exc: BaseException) -> str:
 
 
 def _parse(data: bytes, name: str, glb: bool):
-    import pygltflib
+    """pygltflib's ``GLTF2`` of the file's bytes (``gltf_model``: its classes, built directly)."""
+    from .gltf_model import decode, split_glb
+
+    def fail(where, what):
+        raise ValueError(f"{name}: {where}: {what}")
 
     if glb and data[:4] != b"glTF":
         raise ValueError(f"{name}: not a GLB file (no 'glTF' header)")
+    binary = None
+    if glb:
+        tree, binary = split_glb(data, fail)
+    else:
+        try:
+            tree = json.loads(data.decode("utf-8-sig"))
+        except (ValueError, UnicodeDecodeError, RecursionError) as exc:
+            raise ValueError(f"{name}: not a valid glTF file ({_one_line(exc)})") from None
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            if glb:
-                gltf = pygltflib.GLTF2.load_from_bytes(data)
-            else:
-                gltf = pygltflib.GLTF2.gltf_from_json(data.decode("utf-8-sig"))
-    except (ValueError, TypeError, KeyError, AttributeError, IndexError, OSError,
-            UnicodeDecodeError, RecursionError, json.JSONDecodeError) as exc:
+        gltf = decode(tree, fail)
+    except (TypeError, RecursionError) as exc:
         raise ValueError(f"{name}: not a valid glTF file ({_one_line(exc)})") from None
-    except Exception as exc:  # pygltflib's dataclass decoding raises what a field's type gives
-        raise ValueError(f"{name}: not a valid glTF file ({_one_line(exc)})") from None
-    if gltf is None:
-        raise ValueError(f"{name}: the GLB file has no JSON chunk")
+    if binary is not None:
+        gltf.set_binary_blob(binary)
     return gltf
 
 

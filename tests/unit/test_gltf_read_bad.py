@@ -128,6 +128,11 @@ def test_files_that_are_not_gltf(tmp_path):
     (tmp_path / "y.glb").write_bytes(b"PK\3\4 not a glb at all")
     _fails(tmp_path / "y.glb", "y.glb: not a GLB file (no 'glTF' header)")
     (tmp_path / "z.gltf").write_text(json.dumps({"asset": {"version": "2.0"}, "nodes": "many"}))
-    with pytest.raises(ValueError, match=r"^z\.gltf: "):
-        read_gltf(tmp_path / "z.gltf")
+    _fails(tmp_path / "z.gltf", "z.gltf: nodes: is not a list")
+    (tmp_path / "w.gltf").write_text(json.dumps({"asset": {"version": "2.0"}, "nodes": [{}, 3]}))
+    _fails(tmp_path / "w.gltf", "w.gltf: nodes[1]: is not an object")
+    (tmp_path / "v.gltf").write_text(json.dumps({"nodes": []}))
+    _fails(tmp_path / "v.gltf", "v.gltf: asset: is missing")
+    (tmp_path / "u.gltf").write_text(json.dumps({"asset": {"version": "2.0"}, "nodes": [{"mesh": "0"}]}))
+    _fails(tmp_path / "u.gltf", "u.gltf: nodes[0].mesh: '0' is not an index into meshes")
     _fails(tmp_path / "none.glb", f"mesh file {str(tmp_path / 'none.glb')!r} does not exist")
