@@ -91,7 +91,7 @@ class FrustumNodes:
         d = {k: v for k, v in fields.items() if k not in ("id", "kind", "children")}
         d.update(id=nid, kind=kind, name=name)
         if kind == "transform":
-            values, raw = transform_values(self.src, i)
+            values, raw = transform_values(self.src, i, fields.get("rotation_order"))
             if raw is not None and fields.get("mode", "matrix") == "matrix":
                 d.update(mode="matrix", matrix=raw.reshape(-1).tolist())
             else:

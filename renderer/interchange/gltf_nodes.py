@@ -59,8 +59,10 @@ def local_matrix(src: GltfSource, i: int) -> np.ndarray:
     return m
 
 
-def transform_values(src: GltfSource, i: int) -> tuple[dict, np.ndarray | None]:
-    """``(field values, raw matrix or None)`` of the Transform for ``nodes[i]``."""
+def transform_values(src: GltfSource, i: int, rotation_order: str | None = None
+                     ) -> tuple[dict, np.ndarray | None]:
+    """``(field values, raw matrix or None)`` of the Transform for ``nodes[i]``; the Euler
+    angles in ``rotation_order`` when given (else the order that reproduces it best)."""
     node = src.gltf.nodes[i]
     if node.matrix is not None:
         return {"mode": "matrix"}, local_matrix(src, i)
@@ -69,7 +71,7 @@ def transform_values(src: GltfSource, i: int) -> tuple[dict, np.ndarray | None]:
     if not np.allclose(q, (0.0, 0.0, 0.0, 1.0), rtol=0, atol=0):
         r = Quat(*q).matrix()
         best = None
-        for order in fm.ORDERS:
+        for order in (rotation_order,) if rotation_order in fm.ORDERS else fm.ORDERS:
             angles = fm.euler_from_matrix(r, order)
             err = float(np.abs(fm.euler_matrix(angles, order) - r).max())
             if best is None or err < best[0] - 1e-15:
