@@ -152,9 +152,9 @@ class Materials:
                 self.src.fail(f"materials[{i}].extras.frustum.material", str(exc))
         else:
             try:
-                mat = material_from_gltf(d, name)
+                mat = material_from_gltf(d, name, where=f"materials[{i}]")
             except ValueError as exc:
-                self.src.fail(f"materials[{i}]", str(exc))
+                raise ValueError(f"{self.src.name}: {exc}") from None
             self._note("metallic-roughness materials shown as Blinn-Phong (the PBR factors kept "
                        "on Material.pbr)")
         pbr = d.get("pbrMetallicRoughness") or {}
@@ -180,37 +180,42 @@ class Materials:
         if key in self._textures:
             return self._textures[key]
         gt = src.gltf.textures[t]
+        tex = Texture(f"{material_name} texture")
+        if self.set_image(tex, t):
+            self._sampler(tex, gt.sampler, t)
+            if isinstance(ext, dict):
+                self._transform(tex, ext, where)
+        else:
+            tex = None
+        self._textures[key] = tex
+        return tex
+
+    def set_image(self, tex: Texture, t: int) -> bool:
+        """Give ``tex`` the image of ``textures[t]`` (and that image's name, if it has one):
+        True, or False with a warning when the image is missing or cannot be decoded."""
+        src = self.src
+        gt = src.gltf.textures[t]
         image = src.index(gt.source, "images", f"textures[{t}].source", optional=True)
         if image is None:
             self.warnings.append(f"{src.name}: textures[{t}]: has no image (extensions such as "
                                  f"KHR_texture_basisu are not read); drawn untextured")
-            self._textures[key] = None
-            return None
+            return False
         data, reason, embedded = src.image_bytes(image)
-        tex = None
         if data is not None:
             ref = f"{src.here}#image{image}" if embedded else \
                 str(src.folder / urllib.parse.unquote(src.gltf.images[image].uri))
-            tex = Texture(src.gltf.images[image].name or gt.name or f"{material_name} texture")
             try:
                 tex.set_image(ref, data)
             except ValueError as exc:
-                reason, tex = f"{src.name}: images[{image}]: {' '.join(str(exc).split())}", None
+                reason = f"{src.name}: images[{image}]: {' '.join(str(exc).split())}"
             else:
                 tex.embed = embedded
-                self._sampler(tex, gt.sampler, t)
-                if isinstance(ext, dict):
-                    self._transform(tex, ext, where)
-                fields = frustum_extras(gt.extras).get("fields") if self.frustum else None
-                if isinstance(fields, dict):
-                    try:
-                        tex.set_fields(**{k: v for k, v in fields.items() if k != "image"})
-                    except ValueError as exc:
-                        src.fail(f"textures[{t}].extras.frustum.fields", str(exc))
-        if tex is None:
-            self.warnings.append(f"{reason}; drawn untextured")
-        self._textures[key] = tex
-        return tex
+                named = src.gltf.images[image].name or gt.name
+                if named:
+                    tex.name = named
+                return True
+        self.warnings.append(f"{reason}; drawn untextured")
+        return False
 
     def _sampler(self, tex: Texture, s, t: int) -> None:
         src = self.src
@@ -233,8 +238,9 @@ class Materials:
     def _transform(self, tex: Texture, ext: dict, where: str) -> None:
         if ext.get("texCoord") not in (None, 0):
             self._note("KHR_texture_transform texCoord override ignored")
+        w = f"{where}.extensions.KHR_texture_transform"
         try:
-            m = np.asarray(texture_transform_from_gltf(ext), dtype=np.float64)
+            m = np.asarray(texture_transform_from_gltf(ext, where=w), dtype=np.float64)
             tex.set_fields(matrix_mode="matrix", matrix=tuple(m.reshape(-1).tolist()))
         except (ValueError, TypeError) as exc:
-            self.src.fail(f"{where}.extensions.KHR_texture_transform", " ".join(str(exc).split()))
+            raise ValueError(f"{self.src.name}: {' '.join(str(exc).split())}") from None

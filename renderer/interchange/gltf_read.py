@@ -38,6 +38,7 @@ import numpy as np
 from ..geometry.limits import MAX_MESH_TRIANGLES
 from ..scene.geometry import Geometry
 from ..scene.node import Group
+from ..scene.texture import Texture
 from .gltf_accessors import Accessors
 from .gltf_checks import lights_of, node_light, scene_roots
 from .gltf_frustum import FrustumNodes, is_frustum_file
@@ -185,114 +186,139 @@ class _Reader:
         if text not in self.approx:
             self.approx.append(text)
 
-    def run(self, roots, stem: str) -> ImportedScene:
-        used = self._used_meshes(roots)
-        self.triangles = 0
-        self._decode_meshes(used)
-        root = Group(stem or "glTF")
-        built = {}
-        fx = FrustumNodes(self) if self.frustum else None
-        lights_at_root = []
-        # pre-order, explicitly stacked: (node, parent's world matrix, camera context)
-        stack = [(r, np.eye(4), None) for r in reversed(roots)]
-        order = []
+    def _worlds(self, roots) -> tuple[list[int], dict, float | None, np.ndarray]:
+        """Pre-order of the nodes, their world matrices (on their first path), and the
+        bounding sphere of everything drawn (radius None when nothing is)."""
+        gltf = self.src.gltf
+        order, worlds, corners = [], {}, []
+        stack = [(r, np.eye(4)) for r in reversed(roots)]
         while stack:
-            i, parent_world, cam = stack.pop()
+            i, parent = stack.pop()
+            if i in worlds:
+                continue
+            w = worlds[i] = parent @ local_matrix(self.src, i)
+            order.append(i)
+            m = gltf.nodes[i].mesh
+            if m is not None:
+                for p in range(len(gltf.meshes[m].primitives)):
+                    lo, hi = self.prims[(m, p)].mesh.aabb
+                    box = np.array([[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                                    for z in (lo[2], hi[2])])
+                    corners.append((box @ w.T)[:, :3])
+            stack.extend((c, w) for c in reversed(gltf.nodes[i].children or []))
+        if not corners:
+            return order, worlds, None, np.zeros(3)
+        pts = np.vstack(corners)
+        centre = 0.5 * (pts.min(0) + pts.max(0))
+        return order, worlds, float(np.linalg.norm(pts - centre, axis=1).max()), centre
+
+    def run(self, roots, stem: str) -> ImportedScene:
+        self.triangles = 0
+        self._decode_meshes(self._used_meshes(roots))
+        order, self.worlds, self.radius, self.centre = self._worlds(roots)
+        fx = FrustumNodes(self) if self.frustum else None
+        built, extras, at_root = {}, {}, []
+        # pre-order, explicitly stacked: (node, the camera it is on or below)
+        stack = [(r, None) for r in reversed(roots)]
+        while stack:
+            i, cam = stack.pop()
             if i in built:
                 continue
-            world = parent_world @ local_matrix(self.src, i)
-            node, cam = self._node(i, fx, world, cam, lights_at_root)
-            built[i] = node
-            order.append(i)
-            kids = self.src.gltf.nodes[i].children or []
-            stack.extend((c, world, cam) for c in reversed(kids))
+            made = fx.node(i) if fx is not None else None
+            if made is None:
+                made = self._node(i, cam, at_root)
+            built[i], extras[i], cam = made
+            stack.extend((c, cam) for c in reversed(self.src.gltf.nodes[i].children or []))
         for i in order:
             node = built[i]
             if fx is not None and fx.reused(i):
                 continue
-            for c in self.src.gltf.nodes[i].children or []:
-                if built[c] not in node.children:
-                    node.add_child(built[c])
-            for extra in self._extras.get(i, ()):
-                node.add_child(extra)
-        for light in lights_at_root:
-            root.add_child(light)
-        for r in roots:
-            if built[r] not in root.children:
-                root.add_child(built[r])
-        return self._result(root)
+            have = {id(c) for c in node.children}
+            for c in [built[c] for c in self.src.gltf.nodes[i].children or []] + extras[i]:
+                if id(c) not in have:
+                    have.add(id(c))
+                    node.add_child(c)
+        root = Group(stem or "glTF")
+        tops = [built[r] for r in roots]
+        if fx is not None:
+            tops = fx.unwrap(roots, tops)
+        have = set()
+        for n in at_root + tops:
+            if id(n) not in have:
+                have.add(id(n))
+                root.add_child(n)
+        return self._result(root, fx)
 
-    _extras: dict
-
-    def _node(self, i, fx, world, cam, lights_at_root):
-        """The node for ``nodes[i]``; its mesh, camera and head-lights go in ``_extras``."""
-        if not hasattr(self, "_extras"):
-            self._extras = {}
+    def _node(self, i, cam, at_root):
+        """``(node, extra children, camera context)`` for ``nodes[i]`` by the general rules:
+        a Transform, with its mesh and camera as extra children; its light to ``at_root`` or,
+        on or below a camera's node, under that camera."""
         gnode = self.src.gltf.nodes[i]
         name = gnode.name or f"node {i}"
+        world = self.worlds[i]
         extras = []
-        if fx is not None:
-            made = fx.node(i, name, world)
-            if made is not None:
-                node, takes_mesh = made
-                if gnode.mesh is not None and not takes_mesh:
-                    extras.append(self.mesh_node(gnode.mesh))
-                self._extras[i] = extras
-                return node, cam
         node = make_transform(self.src, i, name)
         if gnode.mesh is not None:
             extras.append(self.mesh_node(gnode.mesh))
         if gnode.camera is not None:
             c = self.src.gltf.cameras[gnode.camera]
-            camera = self._camera(gnode.camera, c.name or name)
+            hint = None
+            if self.radius is not None:
+                hint = 1.01 * (float(np.linalg.norm(world[:3, 3] - self.centre)) + self.radius)
+            camera = self._camera(gnode.camera, c.name or name, hint)
             extras.append(camera)
             cam = (camera, world)
         light = node_light(self.src, i)
         if light is not None:
-            self._light(light, name, world, cam, lights_at_root)
-        self._extras[i] = extras
-        return node, cam
+            self._light(light, name, world, cam, at_root)
+        return node, extras, cam
 
-    def _camera(self, n: int, name: str):
+    def _camera(self, n: int, name: str, far_hint: float | None = None):
         from .gltf_materials import plain
 
         try:
-            camera = camera_from_gltf(plain(self.src.gltf.cameras[n]), name)
+            camera, notes = camera_from_gltf(plain(self.src.gltf.cameras[n]), name,
+                                             where=f"cameras[{n}]", far_hint=far_hint)
         except (ValueError, TypeError) as exc:
-            self.src.fail(f"cameras[{n}]", " ".join(str(exc).split()))
+            raise ValueError(f"{self.src.name}: {' '.join(str(exc).split())}") from None
+        for note in notes:
+            self._note(note)
         self.cameras.append(camera)
         return camera
 
     def _light(self, n: int, name: str, world, cam, lights_at_root) -> None:
         data = lights_of(self.src)[n]
         name = data.get("name") or name
+        where = f"extensions.KHR_lights_punctual.lights[{n}]"
         try:
             if cam is None:
-                light = light_from_gltf(data, world, name)
+                light, notes = light_from_gltf(data, world, name, where=where)
                 lights_at_root.append(light)
             else:  # a head-light: placed relative to the camera it moves with
                 camera, cam_world = cam
-                light = light_from_gltf(data, np.linalg.solve(cam_world, world), name)
+                light, notes = light_from_gltf(data, np.linalg.solve(cam_world, world), name,
+                                               where=where)
                 camera.add_child(light)
         except (ValueError, TypeError) as exc:
-            self.src.fail(f"extensions.KHR_lights_punctual.lights[{n}]", " ".join(str(exc).split()))
+            raise ValueError(f"{self.src.name}: {' '.join(str(exc).split())}") from None
+        for note in notes:
+            self._note(note)
         self.lights.append(light)
-        self._note("punctual lights: range and the inverse-square law as OpenGL attenuation")
 
-    def _result(self, root) -> ImportedScene:
-        textures = set()
-        nodes = 0
+    def _result(self, root, fx) -> ImportedScene:
+        textures, nodes = set(), 0
         for n in root.walk():
             nodes += 1
-            t = getattr(n, "texture", None)
-            if t is not None and t.data is not None:
-                textures.add(id(t.data))
-            elif type(n).__name__ == "Texture" and n.data is not None:
-                textures.add(id(n.data))
+            for t in (n, getattr(n, "texture", None)):
+                if isinstance(t, Texture) and t.data is not None:
+                    textures.add(id(t.data))
         approx = tuple(self.mats.approximated + self.approx)
-        summary = ImportSummary(nodes=nodes, meshes=len(self.mesh_nodes) or len(
-            {m for m, _ in self.prims}), triangles=self.triangles, materials=self.mats.count,
-            textures=len(textures), lights=len(self.lights), cameras=len(self.cameras),
-            approximated=approx)
+        summary = ImportSummary(nodes=nodes, meshes=len({m for m, _ in self.prims}),
+                                triangles=self.triangles, materials=self.mats.count,
+                                textures=len(textures), lights=len(self.lights),
+                                cameras=len(self.cameras), approximated=approx)
+        cameras, settings = list(self.cameras), {}
+        if fx is not None:
+            cameras, settings = fx.scene_extras(cameras)
         warnings = tuple(self.warnings + self.mats.warnings)
-        return ImportedScene(root, self.cameras, self.lights, summary, warnings)
+        return ImportedScene(root, tuple(cameras), tuple(self.lights), summary, warnings, settings)

@@ -192,6 +192,6 @@ def test_a_node_scaled_to_zero_is_hidden_and_a_camera_node_holds_a_camera(tmp_pa
     gone, cam = r.root.children
     assert not gone.visible and np.array_equal(gone.matrix, np.eye(4))
     (camera,) = cam.children
-    assert isinstance(camera, Camera) and r.cameras == [camera] and camera.name == "eye"
+    assert isinstance(camera, Camera) and list(r.cameras) == [camera] and camera.name == "eye"
     assert camera.fovy == pytest.approx(math.degrees(0.5)) and (camera.near, camera.far) == (0.1, 50.0)
     np.testing.assert_array_equal(camera.pose, np.eye(4))

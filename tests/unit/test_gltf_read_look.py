@@ -115,7 +115,7 @@ def test_lights_go_to_the_import_root_with_their_world_placement(tmp_path):
     lamps = r.root.children[-1]
     assert lamps.name == "lamps" and all(not isinstance(c, Light) for c in lamps.walk())
     bulb, cone, dirl = r.root.children[:3]
-    assert r.lights == [bulb, cone, dirl] and bulb.name == "bulb"
+    assert list(r.lights) == [bulb, cone, dirl] and bulb.name == "bulb"
     assert bulb.position == pytest.approx((10, 1, 0, 1)) and bulb.light_kind == "point"
     assert cone.light_kind == "spot" and cone.position == pytest.approx((10, 0, 0, 1))
     assert cone.spot_direction == pytest.approx((0, -1, 0), abs=1e-9)

@@ -34,7 +34,7 @@ RENDERER_LAYERS = (
     (("scene",),),
     # picking, visibility, culling (BVH/BSP later): scene data and numpy, never GL
     (("spatial",),),
-    # glTF / OBJ import and export: scene and geometry data to and from files, never GL
+    # scenes in and out (glTF, OBJ, trimesh's formats): builds scene nodes, never draws
     (("interchange",),),
     # the GL backend and the headless context it runs in | the Qt-free parts of the viewport and
     # the CLI (view fitting, orbit camera, overlay geometry, the example scenes, the texture
