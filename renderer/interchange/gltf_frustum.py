@@ -39,7 +39,7 @@ from ..scene.serialize import KINDS, _make_node
 from ..scene.state import STATE_FIELDS, Material
 from ..scene.texture import Texture
 from .gltf_materials import frustum_extras
-from .gltf_nodes import local_matrix, transform_values
+from .gltf_transforms import local_matrix, transform_values
 
 __all__ = ["is_frustum_file", "FrustumNodes"]
 

@@ -2,7 +2,7 @@
 
 The file is parsed by pygltflib and checked whole (``gltf_source``: the file, its buffers and
 required extensions; ``gltf_checks``: every node reference and cycles) before any node is
-made; then the meshes are decoded (``gltf_accessors``, ``gltf_meshes``; the long part, with
+made; then the meshes are decoded (``gltf_accessors``, ``gltf_primitives``; the long part, with
 ``progress`` and ``cancelled`` between meshes) and the hierarchy is built.  Any error is a
 one-line ``ValueError`` ``"<file>: <glTF object>: <what>"`` and nothing is returned: the caller
 adds the finished subtree in one undo command or not at all.
@@ -11,7 +11,7 @@ The mapping (the package docstring has the rules import and export share):
 
 * the import root is a ``Group`` named after the file; the scene's root nodes are its children;
 * a glTF node is a ``Transform`` named after it (``name``, else ``node N``;
-  ``gltf_nodes``) whose children are its child nodes' Transforms, then its mesh, then its
+  ``gltf_transforms``) whose children are its child nodes' Transforms, then its mesh, then its
   camera;
 * a mesh is a ``Geometry`` (one primitive) or a ``Group`` named after the mesh with one
   Geometry per primitive, built once: a mesh used by several nodes is one node with several
@@ -50,9 +50,9 @@ from .gltf_lead import (
     light_from_gltf,
 )
 from .gltf_materials import Materials, render_state, state_key
-from .gltf_meshes import primitive_mesh
-from .gltf_nodes import local_matrix, make_transform
+from .gltf_primitives import primitive_mesh
 from .gltf_source import open_gltf
+from .gltf_transforms import local_matrix, make_transform
 
 __all__ = ["read_gltf"]
 
