@@ -130,7 +130,7 @@ class FrustumNodes:
             t = fx.get("texture")
             if t is not None:
                 self.src.index(t, "textures", f"nodes[{i}].extras.frustum.texture")
-                self.reader.mats.set_image(tex, t)
+                self.reader.mats.set_image(tex, t, rename=False)  # (the node's own name)
             return tex
         d = {**fields, "id": nid, "kind": kind, "name": name}
         if kind == "transform":

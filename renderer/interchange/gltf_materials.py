@@ -190,9 +190,10 @@ class Materials:
         self._textures[key] = tex
         return tex
 
-    def set_image(self, tex: Texture, t: int) -> bool:
-        """Give ``tex`` the image of ``textures[t]`` (and that image's name, if it has one):
-        True, or False with a warning when the image is missing or cannot be decoded."""
+    def set_image(self, tex: Texture, t: int, *, rename: bool = True) -> bool:
+        """Give ``tex`` the image of ``textures[t]`` (and, with ``rename``, that image's name if
+        it has one): True, or False with a warning when the image is missing or cannot be
+        decoded."""
         src = self.src
         gt = src.gltf.textures[t]
         image = src.index(gt.source, "images", f"textures[{t}].source", optional=True)
@@ -211,7 +212,7 @@ class Materials:
             else:
                 tex.embed = embedded
                 named = src.gltf.images[image].name or gt.name
-                if named:
+                if named and rename:
                     tex.name = named
                 return True
         self.warnings.append(f"{reason}; drawn untextured")
