@@ -45,6 +45,9 @@ MAG = {9728: "nearest", 9729: "linear"}
 MIN = {9728: "nearest", 9729: "linear", 9984: "nearest_mipmap_nearest",
        9985: "linear_mipmap_nearest", 9986: "nearest_mipmap_linear", 9987: "linear_mipmap_linear"}
 _OTHER_TEXTURES = ("normalTexture", "occlusionTexture", "emissiveTexture")
+UNLIT = "KHR_materials_unlit"
+_DRAWN_EXTENSIONS = {UNLIT, "KHR_texture_transform", "KHR_materials_specular",
+                     "KHR_materials_emissive_strength"}
 
 
 def plain(obj):
@@ -69,8 +72,11 @@ def frustum_extras(extras) -> dict:
     return {}
 
 
-def state_key(mat: dict | None) -> tuple:
-    """``(alphaMode, cutoff, doubleSided)`` of a material dict (glTF's defaults for None)."""
+def state_key(mat: dict | None, *, faces: bool = True, colors: bool = False) -> tuple | None:
+    """``(alphaMode, cutoff, doubleSided, unlit, vertex colours)`` of a material dict (glTF's
+    defaults for None); None when the default state draws it as glTF does.  ``faces`` False (a
+    point or line primitive): no culling or two-sided lighting.  ``colors``: the primitive has
+    ``COLOR_0``."""
     mat = mat or {}
     mode = mat.get("alphaMode", "OPAQUE")
     if mode not in ("OPAQUE", "MASK", "BLEND"):
@@ -82,12 +88,15 @@ def state_key(mat: dict | None) -> tuple:
     double = mat.get("doubleSided", False)
     if not isinstance(double, bool):
         raise ValueError(f"doubleSided {double!r} is not true or false")
-    return (mode, float(cutoff) if mode == "MASK" else None, double)
+    unlit = UNLIT in (mat.get("extensions") or {})
+    key = (mode, float(cutoff) if mode == "MASK" else None, double if faces else None, unlit,
+           colors and not unlit)
+    return None if key == ("OPAQUE", None, None, False, False) else key
 
 
 def render_state(key: tuple) -> RenderState:
     """The ``RenderState`` for a ``state_key`` combination."""
-    mode, cutoff, double = key
+    mode, cutoff, double, unlit, colors = key
     kw, words = {}, []
     if mode == "BLEND":
         kw.update(blend=True, blend_src="src_alpha", blend_dst="one_minus_src_alpha",
@@ -96,12 +105,18 @@ def render_state(key: tuple) -> RenderState:
     elif mode == "MASK":
         kw.update(alpha_test="gequal", alpha_ref=min(max(cutoff, 0.0), 1.0))
         words.append(f"alpha mask {cutoff:g}")
-    if double:
+    if double is True:
         kw.update(two_sided=True, cull="none")
         words.append("double-sided")
-    else:
+    elif double is False:
         kw.update(cull="back")
         words.append("cull back")
+    if unlit:
+        kw.update(lighting=False)
+        words.append("unlit")
+    if colors:
+        kw.update(color_material=True)
+        words.append("vertex colours")
     return RenderState(", ".join(words), **kw)
 
 
@@ -164,7 +179,8 @@ class Materials:
         if "metallicRoughnessTexture" in pbr:
             self._note("metallicRoughnessTexture not drawn (kept by index)")
         for ext in d.get("extensions") or {}:
-            self._note(f"material extension {ext} not drawn")
+            if ext not in _DRAWN_EXTENSIONS:
+                self._note(f"material extension {ext} not drawn")
         info = pbr.get("baseColorTexture")
         tex = self._texture(info, f"materials[{i}].pbrMetallicRoughness.baseColorTexture",
                             name) if isinstance(info, dict) else None

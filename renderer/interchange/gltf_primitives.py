@@ -88,10 +88,8 @@ def primitive_mesh(acc: Accessors, m: int, p: int, name: str) -> PrimitiveMesh:
     colors = attr("COLOR_0", (3, 4))
     if colors is not None and colors.dtype.kind != "f":
         src.fail(f"{where}.attributes.COLOR_0", "integer colours must be normalized")
-    if uvs is not None:
-        if uvs.dtype.kind != "f":
-            src.fail(f"{where}.attributes.TEXCOORD_0", "integer coordinates must be normalized")
-        uvs = np.column_stack([uvs[:, 0], 1.0 - uvs[:, 1]])
+    if uvs is not None:  # (integers that are not normalized: KHR_mesh_quantization)
+        uvs = np.column_stack([uvs[:, 0], 1.0 - uvs[:, 1].astype(np.float64)])
     if prim.indices is not None:
         w = f"{where}.indices"
         raw = acc.read(prim.indices, w, normalize=False)

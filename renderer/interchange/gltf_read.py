@@ -163,12 +163,19 @@ class _Reader:
             geo = Geometry(mesh=pm.mesh, name=pm.mesh.name, material=mat, texture=tex)
             if pm.mesh.mode == "triangles" and not pm.has_normals:
                 geo.normals = "face"
+            d = self.mats.material_dict(prim.material)
             try:
-                key = state_key(self.mats.material_dict(prim.material))
+                key = state_key(d, faces=pm.mesh.mode == "triangles",
+                                colors=pm.mesh.colors is not None)
             except ValueError as exc:
                 self.src.fail(f"materials[{prim.material}]", str(exc))
-            if pm.mesh.mode != "triangles":  # culling and two-sided lighting: faces only
-                key = None if key[0] == "OPAQUE" else (key[0], key[1], True)
+            if key is not None and key[3]:  # unlit: OpenGL shows the current colour
+                base = ((d or {}).get("pbrMetallicRoughness") or {}).get("baseColorFactor")
+                if base is not None:
+                    geo.color = tuple(min(max(float(c), 0.0), 1.0) for c in base)
+            if key is not None and key[4]:
+                self._note("vertex colours replace the base colour (glColorMaterial) instead "
+                           "of multiplying it")
             if key is None:
                 parts.append(geo)
                 continue

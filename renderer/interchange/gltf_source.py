@@ -38,7 +38,8 @@ __all__ = ["GltfSource", "open_gltf", "SUPPORTED_EXTENSIONS", "MAX_DATA_URI_BYTE
 
 #: extensions the reader understands (an asset that requires any other is refused)
 SUPPORTED_EXTENSIONS = frozenset(("KHR_lights_punctual", "KHR_texture_transform",
-                                  "KHR_materials_emissive_strength"))
+                                  "KHR_materials_emissive_strength", "KHR_materials_specular",
+                                  "KHR_materials_unlit", "KHR_mesh_quantization"))
 #: the largest buffer or image a ``data:`` URI may hold once decoded
 MAX_DATA_URI_BYTES = MAX_MESH_FILE_BYTES
 

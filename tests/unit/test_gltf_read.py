@@ -128,7 +128,9 @@ def test_attributes_colours_uvs_normals_tangents_strides_normalized_and_sparse(t
         attributes=pygltflib.Attributes(POSITION=base, COLOR_0=rgb), mode=0)]))
     b.scene(b.node(mesh=0), b.node(mesh=1))
     r = read_gltf(b.save(tmp_path / "a.gltf"))
-    g = r.root.children[0].children[0].children[0]
+    rs = r.root.children[0].children[0]
+    assert isinstance(rs, RenderState) and rs.color_material is True  # glTF draws COLOR_0
+    (g,) = rs.children
     m = g.base_mesh
     np.testing.assert_array_equal(m.positions, QUAD)
     np.testing.assert_array_equal(m.normals, np.tile([0, 0, 1], (4, 1)))
@@ -137,7 +139,9 @@ def test_attributes_colours_uvs_normals_tangents_strides_normalized_and_sparse(t
     np.testing.assert_allclose(m.colors[0], [1, 0, 0, 1])
     assert m.tangents.tolist()[1] == [1, 0, 0, -1] and not m.tangents.flags.writeable
     assert g.normals == "auto"  # the file's own normals
-    s = r.root.children[1].children[0].base_mesh
+    pts = r.root.children[1].children[0]
+    assert isinstance(pts, RenderState) and pts.cull is None and pts.color_material is True
+    s = pts.children[0].base_mesh
     np.testing.assert_array_equal(s.positions, [[0, 0, 0], [5, 5, 5], [0, 0, 0], [7, 7, 7]])
     np.testing.assert_array_equal(s.colors[:, 3], 1)  # VEC3 colours: alpha 1
 

@@ -98,7 +98,7 @@ def test_a_frustum_file_comes_back_with_its_kinds_ids_fields_and_sharing(tmp_pat
     (ball,) = right.children
     assert ball.id == "g2" and ball.primitive == "sphere" and ball.params["slices"] == 8
     assert not ball.visible and ball.material is None and ball.texture is None
-    assert isinstance(wood, Texture) and wood.env_mode == "decal" and wood.name == "bricks"
+    assert isinstance(wood, Texture) and wood.env_mode == "decal" and wood.name == "wood"
     assert wood.data == g.texture.data
     assert not any(isinstance(n, RenderState) and n is not state for n in r.root.walk())
     assert [c.id for c in r.cameras] == ["c2", "c1"]  # the active camera first

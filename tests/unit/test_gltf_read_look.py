@@ -85,7 +85,10 @@ def test_a_missing_image_is_a_warning_and_the_mesh_imports_untextured(tmp_path):
     (dict(alphaMode="MASK", alphaCutoff=0.25, doubleSided=True),
      dict(alpha_test="gequal", alpha_ref=0.25, two_sided=True, cull="none", blend=None)),
     (dict(alphaMode="MASK"), dict(alpha_test="gequal", alpha_ref=0.5, cull="back")),
-    (dict(), dict(cull="back", blend=None, alpha_test=None, two_sided=None)),
+    (dict(), dict(cull="back", blend=None, alpha_test=None, two_sided=None, lighting=None)),
+    (dict(extensions={"KHR_materials_unlit": {}}, doubleSided=True,
+          pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(baseColorFactor=[0.2, 0.4, 0.6, 1])),
+     dict(lighting=False, cull="none", two_sided=True)),
 ])
 def test_alpha_mode_cutoff_and_double_sided_are_a_render_state(tmp_path, material, expected):
     b = GltfBuilder()
@@ -94,6 +97,8 @@ def test_alpha_mode_cutoff_and_double_sided_are_a_render_state(tmp_path, materia
     rs = read_gltf(b.save(tmp_path / "a.glb")).root.children[0].children[0]
     assert isinstance(rs, RenderState) and isinstance(rs.children[0], Geometry)
     assert {k: getattr(rs, k) for k in expected} == expected
+    if "extensions" in material:  # unlit: OpenGL shows the current colour, the base colour
+        assert rs.children[0].color == pytest.approx((0.2, 0.4, 0.6, 1.0))
 
 
 def _lit(b, light: dict, **node):
