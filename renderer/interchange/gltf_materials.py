@@ -9,19 +9,20 @@
   path) or bytes inside it (``<file>#image<N>``, ``embed`` on, as the single-mesh import names
   them); the sampler's wrap and filters (glTF's defaults when there is none: repeat, linear /
   linear_mipmap_linear); ``KHR_texture_transform`` to the texture matrix
-  (``texmatrix.texture_transform_from_gltf``, matrix mode); ``extras.frustum.fields`` of a
-  Frustum file's texture on top.  The image is decoded once, here; each Geometry gets a copy
-  sharing its bytes.  An image that is missing or cannot be decoded is a warning: the
-  primitive imports untextured.
+  (``texmatrix.texture_transform_from_gltf``, matrix mode).  The image is decoded once, here;
+  each Geometry gets a copy sharing its bytes.  An image that is missing or cannot be decoded
+  is a warning: the primitive imports untextured.
 * ``alphaMode``, ``alphaCutoff`` and ``doubleSided`` are drawing state: ``state_key`` gives
   the combination and ``render_state`` the ``RenderState`` that wraps the primitive's Geometry
   (BLEND: blend on, src_alpha / one_minus_src_alpha, depth writes off; MASK: alpha test
   ``gequal`` the cutoff; single-sided: cull back faces; double-sided: two-sided lighting, no
-  culling).
+  culling; ``KHR_materials_unlit``: lighting off, the base colour as the Geometry's current
+  colour; ``COLOR_0``: ``color_material`` on, so the vertex colours are drawn).
 
 Reported as approximations (``approximated``): the PBR shading itself, the normal, occlusion,
-metallic-roughness and emissive textures (kept on ``Material.pbr`` by index only), base colour
-textures on a second texture coordinate set, and material extensions.
+metallic-roughness and emissive textures (not drawn, left out), base colour textures on a
+second texture coordinate set, vertex colours replacing the base colour rather than
+multiplying it, and material extensions Frustum does not draw.
 """
 
 from __future__ import annotations
@@ -175,9 +176,9 @@ class Materials:
         pbr = d.get("pbrMetallicRoughness") or {}
         for key in _OTHER_TEXTURES:
             if key in d:
-                self._note(f"{key} not drawn (kept by index)")
+                self._note(f"{key} not drawn (left out)")
         if "metallicRoughnessTexture" in pbr:
-            self._note("metallicRoughnessTexture not drawn (kept by index)")
+            self._note("metallicRoughnessTexture not drawn (left out)")
         for ext in d.get("extensions") or {}:
             if ext not in _DRAWN_EXTENSIONS:
                 self._note(f"material extension {ext} not drawn")
