@@ -2,7 +2,8 @@
 
 ``python -m bench.gltf_import [--runs N] [--format glb|gltf]`` builds the file with pygltflib
 and numpy in a temporary folder and times ``renderer.interchange.gltf_read.read_gltf`` on it
-(best and median of N runs, wall clock):
+(best and median of N runs, wall clock; and its two halves, ``decode_gltf``, which the app
+runs on a worker thread, and ``build_gltf``):
 
 * 100 nodes in a two-level hierarchy (10 groups of 10), each with its own mesh of 10,000
   triangles (a 50 x 100 grid with normals and texture coordinates, uint32 indices), so
@@ -120,7 +121,7 @@ def main(argv=None) -> float:
     ap.add_argument("--format", choices=("glb", "gltf"), default="glb")
     args = ap.parse_args(argv)
 
-    from renderer.interchange.gltf_read import read_gltf
+    from renderer.interchange.gltf_read import build_gltf, decode_gltf, read_gltf
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / f"bench.{args.format}"
@@ -130,18 +131,24 @@ def main(argv=None) -> float:
         print(f"glTF import: {info['nodes']} nodes ({NODES} with meshes), {info['materials']} "
               f"materials, {TEXTURES} textures, {info['triangles']:,} triangles; "
               f"{path.stat().st_size / 2**20:.1f} MB {args.format} (built in {built:.1f} s)")
-        times = []
+        times, halves = [], []
         for _ in range(args.runs):
             t0 = time.perf_counter()
-            result = read_gltf(path)
-            times.append(time.perf_counter() - t0)
-            del result
+            decoded = decode_gltf(path)
+            t1 = time.perf_counter()
+            result = build_gltf(decoded)
+            t2 = time.perf_counter()
+            times.append(t2 - t0)
+            halves.append((t1 - t0, t2 - t1))
+            del result, decoded
         s = read_gltf(path).summary
     assert s.triangles == info["triangles"] and s.materials == MATERIALS, s
     best, median = min(times), statistics.median(times)
     print(f"  read_gltf: best {best:.2f} s, median {median:.2f} s of {args.runs} "
           f"(target < {TARGET:g} s: {'met' if median < TARGET else 'NOT met'})")
-    print(f"  summary: {s.line() if hasattr(s, 'line') else s}")
+    dec, bld = (statistics.median(h[k] for h in halves) for k in (0, 1))
+    print(f"  of which decode_gltf (worker thread) {dec:.2f} s, build_gltf (nodes) {bld:.2f} s")
+    print(f"  summary: {s.line()}")
     return median
 
 

@@ -137,6 +137,18 @@ class Materials:
         if text not in self.approximated:
             self.approximated.append(text)
 
+    def prefetch(self) -> None:
+        """Read the bytes of every image a base colour texture names (file reads: before any
+        node is made, on the decoding thread)."""
+        gltf = self.src.gltf
+        for mat in gltf.materials or []:
+            info = (plain(mat).get("pbrMetallicRoughness") or {}).get("baseColorTexture")
+            t = info.get("index") if isinstance(info, dict) else None
+            if isinstance(t, int) and not isinstance(t, bool) and 0 <= t < len(gltf.textures):
+                image = gltf.textures[t].source
+                if isinstance(image, int) and 0 <= image < len(gltf.images or []):
+                    self.src.image_bytes(image)
+
     def material_dict(self, i: int | None) -> dict | None:
         return None if i is None else plain(self.src.gltf.materials[i])
 

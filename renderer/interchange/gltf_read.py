@@ -26,6 +26,12 @@ The mapping (the package docstring has the rules import and export share):
   Frustum's own nodes (``gltf_frustum``).
 
 ``ImportedScene.summary.approximated`` lists what could not be carried over exactly.
+
+``read_gltf`` is ``build_gltf(decode_gltf(...))``.  ``decode_gltf`` does the slow part (reading,
+checking, decoding meshes, reading images) and makes no scene node, so the app runs it on its
+worker thread; ``build_gltf`` makes the nodes, on the GUI thread, because ``Transform`` and
+``Camera`` nodes take slots of the one matrix pool (``renderer.scene.pool``) that the scenes
+being drawn share, and that pool is not guarded against two threads.
 """
 
 from __future__ import annotations
@@ -54,7 +60,7 @@ from .gltf_primitives import primitive_mesh
 from .gltf_source import open_gltf
 from .gltf_transforms import local_matrix, make_transform
 
-__all__ = ["read_gltf"]
+__all__ = ["read_gltf", "decode_gltf", "build_gltf", "DecodedGltf"]
 
 
 def read_gltf(path, *, within=None, progress=None, cancelled=None) -> ImportedScene:
@@ -84,14 +90,46 @@ def read_gltf(path, *, within=None, progress=None, cancelled=None) -> ImportedSc
     ImportCancelled
         When ``cancelled()`` said so.
     """
+    return build_gltf(decode_gltf(path, within=within, progress=progress, cancelled=cancelled))
+
+
+def decode_gltf(path, *, within=None, progress=None, cancelled=None) -> DecodedGltf:
+    """The first half of ``read_gltf``: the file checked and parsed, its buffers, meshes and
+    images read and decoded, and no scene node made yet, so this may run on a worker thread
+    (it is the slow half); ``build_gltf`` makes the nodes.  Arguments and errors as
+    ``read_gltf``."""
     src = open_gltf(path, within=within)
     roots, notes = scene_roots(src)
-    return _Reader(src, progress, cancelled, notes).run(roots, Path(os.fspath(path)).stem)
+    reader = _Reader(src, progress, cancelled, notes, Path(os.fspath(path)).stem)
+    reader.decode(roots)
+    return DecodedGltf(reader)
+
+
+def build_gltf(decoded: DecodedGltf) -> ImportedScene:
+    """The second half of ``read_gltf``: the subtree of a ``decode_gltf`` result.  Transforms
+    and Cameras take slots of the one matrix pool that every scene shares, so call this on the
+    thread that owns the scenes (the GUI thread).  Raises ``ValueError`` as ``read_gltf`` does
+    for a material, camera or light it cannot map; each result is built once."""
+    reader = decoded._reader
+    if reader is None:
+        raise ValueError("this decoded glTF was already built")
+    decoded._reader = None
+    return reader.run()
+
+
+class DecodedGltf:
+    """What ``decode_gltf`` read, for ``build_gltf``: ``name`` (the file's) and ``triangles``."""
+
+    def __init__(self, reader):
+        self._reader = reader
+        self.name = reader.src.name
+        self.triangles = reader.triangles
 
 
 class _Reader:
-    def __init__(self, src, progress, cancelled, notes):
+    def __init__(self, src, progress, cancelled, notes, stem: str):
         self.src = src
+        self.stem = stem
         self.progress = progress
         self.cancelled = cancelled
         self.warnings = list(notes)
@@ -116,7 +154,6 @@ class _Reader:
             if nodes[i].mesh is not None and nodes[i].mesh not in order:
                 order.append(nodes[i].mesh)
             stack.extend(reversed(nodes[i].children or []))
-        self.reachable = seen
         return order
 
     def _decode_meshes(self, used: list[int]) -> None:
@@ -219,10 +256,16 @@ class _Reader:
         centre = 0.5 * (pts.min(0) + pts.max(0))
         return order, worlds, float(np.linalg.norm(pts - centre, axis=1).max()), centre
 
-    def run(self, roots, stem: str) -> ImportedScene:
+    def decode(self, roots) -> None:
+        """Everything that makes no node: meshes, world matrices, the bounds, image bytes."""
         self.triangles = 0
+        self.roots = roots
         self._decode_meshes(self._used_meshes(roots))
-        order, self.worlds, self.radius, self.centre = self._worlds(roots)
+        self.order, self.worlds, self.radius, self.centre = self._worlds(roots)
+        self.mats.prefetch()
+
+    def run(self) -> ImportedScene:
+        roots, order, stem = self.roots, self.order, self.stem
         fx = FrustumNodes(self) if self.frustum else None
         built, extras, at_root = {}, {}, []
         # pre-order, explicitly stacked: (node, the camera it is on or below)

@@ -68,6 +68,7 @@ class GltfSource:
         self.here = here  # the file's absolute path (embedded images are named after it)
         self.gltf = gltf
         self.buffers = buffers
+        self._images: dict[int, tuple] = {}
 
     def fail(self, where: str, what: str):
         """Raise the one-line ``ValueError`` ``"<file>: <where>: <what>"``."""
@@ -87,7 +88,14 @@ class GltfSource:
 
     def image_bytes(self, n: int) -> tuple[bytes | None, str | None, bool]:
         """``(bytes, reason, embedded)`` of ``images[n]``: the file's bytes, or None and why
-        it cannot be used; ``embedded`` is True for a ``bufferView`` or ``data:`` image."""
+        it cannot be used; ``embedded`` is True for a ``bufferView`` or ``data:`` image.
+        Each image is read once."""
+        got = self._images.get(n)
+        if got is None:
+            got = self._images[n] = self._image_bytes(n)
+        return got
+
+    def _image_bytes(self, n: int) -> tuple[bytes | None, str | None, bool]:
         image = self.gltf.images[n]
         where = f"images[{n}]"
         uri = image.uri

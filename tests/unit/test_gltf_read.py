@@ -199,3 +199,26 @@ def test_a_node_scaled_to_zero_is_hidden_and_a_camera_node_holds_a_camera(tmp_pa
     assert isinstance(camera, Camera) and list(r.cameras) == [camera] and camera.name == "eye"
     assert camera.fovy == pytest.approx(math.degrees(0.5)) and (camera.near, camera.far) == (0.1, 50.0)
     np.testing.assert_array_equal(camera.pose, np.eye(4))
+
+
+def test_decoding_on_a_worker_thread_and_building_on_this_one(tmp_path):
+    import threading
+
+    from renderer.interchange.gltf_read import build_gltf, decode_gltf
+    from renderer.scene.pool import POOL
+
+    b = GltfBuilder()
+    child = b.node(name="b", translation=[1, 0, 0])
+    b.scene(b.node(name="a", mesh=b.mesh(QUAD, QUAD_TRIS), children=[child]))
+    path = b.save(tmp_path / "w.glb")
+    got, slots, free = [], POOL._next, len(POOL._free)
+    worker = threading.Thread(target=lambda: got.append(decode_gltf(path)))
+    worker.start()
+    worker.join()
+    # the worker made no Transform: it took no slot of the shared matrix pool
+    assert POOL._next == slots and len(POOL._free) >= free
+    r = build_gltf(got[0])
+    assert [n.name for n in r.root.walk() if isinstance(n, Transform)] == ["a", "b"]
+    assert got[0].triangles == 2 and got[0].name == "w.glb"
+    with pytest.raises(ValueError, match="already built"):
+        build_gltf(got[0])
