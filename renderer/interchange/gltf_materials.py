@@ -20,9 +20,8 @@
   colour; ``COLOR_0``: ``color_material`` on, so the vertex colours are drawn).
 
 Reported as approximations (``approximated``): the PBR shading itself, the normal, occlusion,
-metallic-roughness and emissive textures (not drawn, left out), base colour textures on a
-second texture coordinate set, vertex colours replacing the base colour rather than
-multiplying it, and material extensions Frustum does not draw.
+metallic-roughness and emissive textures (not drawn, left out), vertex colours replacing the
+base colour rather than multiplying it, and material extensions Frustum does not draw.
 """
 
 from __future__ import annotations
@@ -149,6 +148,15 @@ class Materials:
                 if isinstance(image, int) and 0 <= image < len(gltf.images or []):
                     self.src.image_bytes(image)
 
+    def uv_set(self, i) -> int:
+        """The texture coordinate set the base colour texture of ``materials[i]`` uses."""
+        mats = self.src.gltf.materials or []
+        if not isinstance(i, int) or isinstance(i, bool) or not 0 <= i < len(mats):
+            return 0  # (an index out of range is refused when the material is made)
+        info = (plain(mats[i]).get("pbrMetallicRoughness") or {}).get("baseColorTexture")
+        n = info.get("texCoord", 0) if isinstance(info, dict) else 0
+        return n if isinstance(n, int) and not isinstance(n, bool) and 0 <= n < 8 else 0
+
     def material_dict(self, i: int | None) -> dict | None:
         return None if i is None else plain(self.src.gltf.materials[i])
 
@@ -202,8 +210,6 @@ class Materials:
     def _texture(self, info: dict, where: str, material_name: str) -> Texture | None:
         src = self.src
         t = src.index(info.get("index"), "textures", f"{where}.index")
-        if info.get("texCoord", 0) not in (0, None):
-            self._note("base colour textures on TEXCOORD_1 or later drawn with TEXCOORD_0")
         ext = (info.get("extensions") or {}).get("KHR_texture_transform")
         key = (t, repr(ext))
         if key in self._textures:

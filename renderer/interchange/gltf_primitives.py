@@ -7,7 +7,8 @@ One primitive is one ``MeshData``:
   order OpenGL draws them (``renderer.geometry.draw_modes``), through ``indices`` when the
   primitive has them (every index checked against the vertex count);
 * ``POSITION`` (required), ``NORMAL``, ``TANGENT`` (VEC4, ``w`` the bitangent's sign),
-  ``TEXCOORD_0`` and ``COLOR_0`` (VEC3 or VEC4, float or normalized unsigned integers: alpha 1
+  ``TEXCOORD_0`` (or the set the base colour texture names in ``texCoord``: a Frustum mesh has
+  one set) and ``COLOR_0`` (VEC3 or VEC4, float or normalized unsigned integers: alpha 1
   when VEC3); all attributes must have ``POSITION``'s count;
 * texture coordinates are flipped to OpenGL's origin, ``t = 1 - v``, as trimesh's glTF reader
   does for the old single-mesh import (``renderer.geometry.mesh_images``): Frustum's images are
@@ -60,8 +61,9 @@ def _columns(arr: np.ndarray, n: int, where: str, src, kinds: tuple[int, ...]) -
     return arr
 
 
-def primitive_mesh(acc: Accessors, m: int, p: int, name: str) -> PrimitiveMesh:
-    """``meshes[m].primitives[p]`` as a ``MeshData`` named ``name`` (see the module doc)."""
+def primitive_mesh(acc: Accessors, m: int, p: int, name: str, uv_set: int = 0) -> PrimitiveMesh:
+    """``meshes[m].primitives[p]`` as a ``MeshData`` named ``name`` (see the module doc), its
+    texture coordinates from ``TEXCOORD_<uv_set>`` (the set its base colour texture uses)."""
     src = acc.src
     prim = src.gltf.meshes[m].primitives[p]
     where = f"meshes[{m}].primitives[{p}]"
@@ -84,7 +86,8 @@ def primitive_mesh(acc: Accessors, m: int, p: int, name: str) -> PrimitiveMesh:
 
     normals = attr("NORMAL", (3,))
     tangents = attr("TANGENT", (4,))
-    uvs = attr("TEXCOORD_0", (2,))
+    uv_key = f"TEXCOORD_{uv_set}" if f"TEXCOORD_{uv_set}" in attrs else "TEXCOORD_0"
+    uvs = attr(uv_key, (2,))
     colors = attr("COLOR_0", (3, 4))
     if colors is not None and colors.dtype.kind != "f":
         src.fail(f"{where}.attributes.COLOR_0", "integer colours must be normalized")
@@ -113,7 +116,7 @@ def primitive_mesh(acc: Accessors, m: int, p: int, name: str) -> PrimitiveMesh:
                         name=name, tangents=tangents)
     except ValueError as exc:
         src.fail(where, str(exc))
-    left = [k for k in _IGNORED if k in attrs]
+    left = [k for k in (*_IGNORED, "TEXCOORD_0") if k in attrs and k != uv_key]
     if prim.targets:
         left.append("morph targets")
     return PrimitiveMesh(mesh, normals is not None, tuple(left))

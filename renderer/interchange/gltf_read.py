@@ -169,8 +169,9 @@ class _Reader:
             if not prims:
                 self.src.fail(f"meshes[{m}].primitives", "is empty")
             name = gltf.meshes[m].name or f"mesh {m}"
-            for p in range(len(prims)):
-                pm = primitive_mesh(self.acc, m, p, name if len(prims) == 1 else f"{name} {p}")
+            for p, prim in enumerate(prims):
+                pm = primitive_mesh(self.acc, m, p, name if len(prims) == 1 else f"{name} {p}",
+                                    self.mats.uv_set(prim.material))
                 triangles += pm.mesh.triangle_count
                 if triangles > MAX_MESH_TRIANGLES:
                     self.src.fail(f"meshes[{m}]", f"the meshes make more than the limit of "
@@ -264,7 +265,17 @@ class _Reader:
         self.order, self.worlds, self.radius, self.centre = self._worlds(roots)
         self.mats.prefetch()
 
+    def _unsupported(self) -> None:
+        gltf = self.src.gltf
+        if len(gltf.scenes or []) > 1:
+            self._note(f"only the default scene imported ({len(gltf.scenes)} scenes in the file)")
+        if gltf.animations:
+            self._note(f"{len(gltf.animations)} animation(s) not imported (the rest pose is)")
+        if any(n.skin is not None for n in gltf.nodes or []):
+            self._note("skins not imported (skinned meshes in their bind pose)")
+
     def run(self) -> ImportedScene:
+        self._unsupported()
         roots, order, stem = self.roots, self.order, self.stem
         fx = FrustumNodes(self) if self.frustum else None
         built, extras, at_root = {}, {}, []

@@ -152,3 +152,25 @@ def test_a_light_on_a_camera_node_is_a_head_light_and_the_first_camera_comes_fir
     assert on.position == pytest.approx((0, 0, 0, 1)) and under.position == pytest.approx((1, 0, 0, 1))
     assert under.name == "below" and not any(isinstance(c, Light) for c in r.root.children)
     assert isinstance(r.root.children[0].children[-1], Camera)
+
+
+def test_the_texture_coordinate_set_the_base_colour_texture_names_and_what_is_left_out(tmp_path):
+    b = GltfBuilder()
+    uv0 = b.accessor(np.zeros((4, 2), np.float32))
+    uv1 = b.accessor(QUAD_UV)
+    b.image(png_bytes(PICTURE))
+    b.gltf.textures.append(pygltflib.Texture(source=0))
+    pbr = pygltflib.PbrMetallicRoughness(baseColorTexture=pygltflib.TextureInfo(index=0, texCoord=1))
+    b.gltf.materials.append(pygltflib.Material(pbrMetallicRoughness=pbr,
+                                               normalTexture=pygltflib.NormalMaterialTexture(index=0)))
+    b.scene(b.node(mesh=b.mesh(QUAD, QUAD_TRIS, material=0, TEXCOORD_0=uv0, TEXCOORD_1=uv1)))
+    b.gltf.animations = [pygltflib.Animation(channels=[], samplers=[])]
+    b.gltf.scenes.append(pygltflib.Scene(nodes=[]))
+    r = read_gltf(b.save(tmp_path / "uv1.glb"))
+    (g,) = _geometries(r.root)
+    assert g.base_mesh.uvs.tolist() == [[0, 0], [1, 0], [1, 1], [0, 1]]  # TEXCOORD_1, t = 1 - v
+    assert g.texture is not None
+    for note in ("TEXCOORD_0 not imported", "normalTexture not drawn (left out)",
+                 "only the default scene imported (2 scenes in the file)",
+                 "1 animation(s) not imported (the rest pose is)"):
+        assert note in r.summary.approximated
