@@ -231,38 +231,53 @@ class _Reader:
         if text not in self.approx:
             self.approx.append(text)
 
-    def _worlds(self, roots) -> tuple[list[int], dict, float | None, np.ndarray]:
-        """Pre-order of the nodes, their world matrices (on their first path), and the
-        bounding sphere of everything drawn (radius None when nothing is)."""
+    def _worlds(self, roots) -> tuple[list[int], dict]:
+        """Pre-order of the nodes and their world matrices (on their first path)."""
         gltf = self.src.gltf
-        order, worlds, corners = [], {}, []
-        stack = [(r, np.eye(4)) for r in reversed(roots)]
+        order, worlds = [], {}
+        stack = [(r, None) for r in reversed(roots)]
         while stack:
             i, parent = stack.pop()
             if i in worlds:
                 continue
-            w = worlds[i] = parent @ local_matrix(self.src, i)
+            local = local_matrix(self.src, i)
+            worlds[i] = local if parent is None else parent @ local
             order.append(i)
+            stack.extend((c, worlds[i]) for c in reversed(gltf.nodes[i].children or []))
+        return order, worlds
+
+    def _bounds(self) -> tuple[float | None, np.ndarray]:
+        """The bounding sphere (radius, centre) of everything drawn, in world coordinates."""
+        got = self.__dict__.get("_sphere")
+        if got is not None:
+            return got
+        gltf = self.src.gltf
+        mats, boxes = [], []
+        for i, w in self.worlds.items():
             m = gltf.nodes[i].mesh
             if m is not None:
                 for p in range(len(gltf.meshes[m].primitives)):
-                    lo, hi = self.prims[(m, p)].mesh.aabb
-                    box = np.array([[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                                    for z in (lo[2], hi[2])])
-                    corners.append((box @ w.T)[:, :3])
-            stack.extend((c, w) for c in reversed(gltf.nodes[i].children or []))
-        if not corners:
-            return order, worlds, None, np.zeros(3)
-        pts = np.vstack(corners)
-        centre = 0.5 * (pts.min(0) + pts.max(0))
-        return order, worlds, float(np.linalg.norm(pts - centre, axis=1).max()), centre
+                    mats.append(w)
+                    boxes.append(self.prims[(m, p)].mesh.aabb)
+        if not mats:
+            got = (None, np.zeros(3))
+        else:
+            b = np.array(boxes)  # (k, 2, 3): each mesh's [min, max]
+            pick = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], bool)
+            corners = np.where(pick[None], b[:, None, 1], b[:, None, 0])  # (k, 8, 3)
+            w = np.array(mats)  # (k, 4, 4)
+            pts = (np.einsum("kij,kcj->kci", w[:, :3, :3], corners) + w[:, None, :3, 3]).reshape(-1, 3)
+            centre = 0.5 * (pts.min(0) + pts.max(0))
+            got = (float(np.linalg.norm(pts - centre, axis=1).max()), centre)
+        self.__dict__["_sphere"] = got
+        return got
 
     def decode(self, roots) -> None:
         """Everything that makes no node: meshes, world matrices, the bounds, image bytes."""
         self.triangles = 0
         self.roots = roots
         self._decode_meshes(self._used_meshes(roots))
-        self.order, self.worlds, self.radius, self.centre = self._worlds(roots)
+        self.order, self.worlds = self._worlds(roots)
         self.mats.prefetch()
 
     def _unsupported(self) -> None:
@@ -294,21 +309,34 @@ class _Reader:
             node = built[i]
             if fx is not None and fx.reused(i):
                 continue
-            have = {id(c) for c in node.children}
-            for c in [built[c] for c in self.src.gltf.nodes[i].children or []] + extras[i]:
-                if id(c) not in have:
-                    have.add(id(c))
-                    node.add_child(c)
+            self._attach(node, [built[c] for c in self.src.gltf.nodes[i].children or []] + extras[i],
+                         fx)
         root = Group(stem or "glTF")
         tops = [built[r] for r in roots]
         if fx is not None:
             tops = fx.unwrap(roots, tops)
-        have = set()
-        for n in at_root + tops:
-            if id(n) not in have:
-                have.add(id(n))
-                root.add_child(n)
+        self._attach(root, at_root + tops, fx)
         return self._result(root, fx)
+
+    def _attach(self, parent, children, fx) -> None:
+        """Add ``children`` (each once) under ``parent``.  By the general rules the nodes are
+        new and the glTF graph was checked to be acyclic, so they are linked directly, as
+        ``renderer.scene.copy.clone`` links its copies (``add_child`` checks each insertion
+        against the whole subtree: quadratic for a root with 10,000 children); in a Frustum
+        file, where ids make nodes shared, through ``add_child``, which refuses a cycle."""
+        have = {id(c) for c in parent._children}
+        for c in children:
+            if id(c) in have:
+                continue
+            have.add(id(c))
+            if fx is None:
+                parent._children.append(c)
+                c._parents.append(parent)
+                continue
+            try:
+                parent.add_child(c)
+            except ValueError as exc:
+                raise ValueError(f"{self.src.name}: extras.frustum: {exc}") from None
 
     def _node(self, i, cam, at_root):
         """``(node, extra children, camera context)`` for ``nodes[i]`` by the general rules:
@@ -324,8 +352,10 @@ class _Reader:
         if gnode.camera is not None:
             c = self.src.gltf.cameras[gnode.camera]
             hint = None
-            if self.radius is not None:
-                hint = 1.01 * (float(np.linalg.norm(world[:3, 3] - self.centre)) + self.radius)
+            if (c.perspective is not None and c.perspective.zfar is None):  # (infinite)
+                radius, centre = self._bounds()
+                if radius is not None:
+                    hint = 1.01 * (float(np.linalg.norm(world[:3, 3] - centre)) + radius)
             camera = self._camera(gnode.camera, c.name or name, hint)
             extras.append(camera)
             cam = (camera, world)

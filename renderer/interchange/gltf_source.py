@@ -69,6 +69,8 @@ class GltfSource:
         self.gltf = gltf
         self.buffers = buffers
         self._images: dict[int, tuple] = {}
+        self.placements: dict[int, tuple] = {}  # node -> (t, q, s), checked (gltf_transforms)
+        self.matrices: dict[int, object] = {}  # node -> its local 4x4
 
     def fail(self, where: str, what: str):
         """Raise the one-line ``ValueError`` ``"<file>: <where>: <what>"``."""

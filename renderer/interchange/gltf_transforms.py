@@ -13,50 +13,81 @@ Transform that is not ``visible``, which draws the same.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import math as fm
 from ..math.quat import Quat
+from ..scene.node import new_id
 from ..scene.transform import Transform
 from .gltf_source import GltfSource
 
 __all__ = ["local_matrix", "transform_values", "make_transform"]
 
 
-def _vec(src: GltfSource, v, n: int, where: str, default):
+def _vec(src: GltfSource, v, n: int, where: str, default) -> tuple:
+    """``v`` as ``n`` finite floats (a tuple), or ``default`` when absent."""
     if v is None:
         return default
+    if type(v) is list and len(v) == n and all(type(x) in (float, int) for x in v):
+        out = tuple(float(x) for x in v)  # (the common case, without numpy)
+        if all(math.isfinite(x) for x in out):
+            return out
     try:
         a = np.asarray(v, dtype=np.float64).reshape(-1)
     except (ValueError, TypeError):
         src.fail(where, f"{v!r:.60} is not {n} numbers")
-    if a.size != n or not np.isfinite(a).all():
+    if a.size != n or not np.isfinite(a).all() or isinstance(v, (str, bytes)):
         src.fail(where, f"{v!r:.60} is not {n} finite numbers")
-    return a
+    return tuple(a.tolist())
+
+
+_T0, _Q0, _S1 = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), (1.0, 1.0, 1.0)
 
 
 def _trs(src: GltfSource, i: int):
+    got = src.placements.get(i)
+    if got is not None:
+        return got
     node = src.gltf.nodes[i]
     where = f"nodes[{i}]"
-    t = _vec(src, node.translation, 3, f"{where}.translation", np.zeros(3))
-    q = _vec(src, node.rotation, 4, f"{where}.rotation", np.array([0.0, 0.0, 0.0, 1.0]))
-    s = _vec(src, node.scale, 3, f"{where}.scale", np.ones(3))
-    if np.linalg.norm(q) < 1e-12:
-        src.fail(f"{where}.rotation", "is a zero quaternion")
-    return t, q / np.linalg.norm(q), s
+    t = _vec(src, node.translation, 3, f"{where}.translation", _T0)
+    q = _vec(src, node.rotation, 4, f"{where}.rotation", _Q0)
+    s = _vec(src, node.scale, 3, f"{where}.scale", _S1)
+    if q != _Q0:
+        norm = math.sqrt(sum(x * x for x in q))
+        if norm < 1e-12:
+            src.fail(f"{where}.rotation", "is a zero quaternion")
+        q = tuple(x / norm for x in q)
+    got = src.placements[i] = (t, q, s)
+    return got
 
 
 def local_matrix(src: GltfSource, i: int) -> np.ndarray:
-    """The local 4x4 (row-major, column vectors) of ``nodes[i]``."""
+    """The local 4x4 (row-major, column vectors) of ``nodes[i]`` (do not modify: cached)."""
+    got = src.matrices.get(i)
+    if got is not None:
+        return got
     node = src.gltf.nodes[i]
     if node.matrix is not None:
-        m = _vec(src, node.matrix, 16, f"nodes[{i}].matrix", None)
-        return m.reshape(4, 4).T.copy()
-    t, q, s = _trs(src, i)
-    m = Quat(*q).matrix()
-    m[:3, :3] = m[:3, :3] * s
-    m[:3, 3] = t
+        m = np.array(_vec(src, node.matrix, 16, f"nodes[{i}].matrix", None)).reshape(4, 4).T.copy()
+    else:
+        t, q, s = _trs(src, i)
+        m = np.eye(4) if q == _Q0 else Quat(*q).matrix()
+        if s != _S1:
+            m[:3, :3] = m[:3, :3] * s
+        m[:3, 3] = t
+    src.matrices[i] = m
     return m
+
+
+def _invertible(src: GltfSource, i: int) -> bool:
+    if src.gltf.nodes[i].matrix is not None:
+        return fm.is_invertible(local_matrix(src, i))
+    s = _trs(src, i)[2]
+    return all(abs(x) > 1e-12 for x in s) and \
+        (s == _S1 or fm.is_invertible(local_matrix(src, i)))
 
 
 def transform_values(src: GltfSource, i: int, rotation_order: str | None = None
@@ -67,8 +98,12 @@ def transform_values(src: GltfSource, i: int, rotation_order: str | None = None
     if node.matrix is not None:
         return {"mode": "matrix"}, local_matrix(src, i)
     t, q, s = _trs(src, i)
-    values = {"translation": tuple(t.tolist()), "scale": tuple(s.tolist())}
-    if not np.allclose(q, (0.0, 0.0, 0.0, 1.0), rtol=0, atol=0):
+    values = {}
+    if t != _T0:
+        values["translation"] = t
+    if s != _S1:
+        values["scale"] = s
+    if q != _Q0:
         r = Quat(*q).matrix()
         best = None
         for order in (rotation_order,) if rotation_order in fm.ORDERS else fm.ORDERS:
@@ -84,25 +119,22 @@ def transform_values(src: GltfSource, i: int, rotation_order: str | None = None
 
 def make_transform(src: GltfSource, i: int, name: str, node_id: str | None = None,
                    extra: dict | None = None) -> Transform:
-    """The Transform of ``nodes[i]`` named ``name`` (``extra``: field values on top, a Frustum
-    file's own fields)."""
+    """The Transform of ``nodes[i]`` named ``name`` (``extra``: field values on top)."""
     values, raw = transform_values(src, i)
-    if not fm.is_invertible(local_matrix(src, i)):
+    if not _invertible(src, i):
         # glTF hides a node by scaling it to zero; a Frustum Transform must be invertible
-        values = {"visible": False}
-        raw = None
+        values, raw = {"visible": False}, None
     if extra:
         values.update(extra)
-        if "mode" in extra and extra["mode"] == "components":
+        if extra.get("mode") == "components":
             raw = None
+    values["name"] = name
     try:
         if raw is not None:
-            t = Transform(raw, name, **({"id": node_id} if node_id else {}))
-            rest = {k: v for k, v in values.items() if k != "mode"}
-            if rest:
-                t.set_fields(**rest)
-                t.matrix = raw
+            values["mode"] = "matrix"
+            t = Transform.from_values(node_id or new_id(), values)
+            t.matrix = raw
             return t
-        return Transform(None, name, **({"id": node_id} if node_id else {}), **values)
+        return Transform.from_values(node_id or new_id(), values)
     except ValueError as exc:
         src.fail(f"nodes[{i}]", " ".join(str(exc).split()))

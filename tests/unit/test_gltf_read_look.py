@@ -174,3 +174,14 @@ def test_the_texture_coordinate_set_the_base_colour_texture_names_and_what_is_le
                  "only the default scene imported (2 scenes in the file)",
                  "1 animation(s) not imported (the rest pose is)"):
         assert note in r.summary.approximated
+
+
+def test_a_camera_with_an_infinite_far_plane_sees_the_whole_scene(tmp_path):
+    b = GltfBuilder()
+    big = b.node(mesh=b.mesh(QUAD, QUAD_TRIS), scale=[1000, 1000, 1], translation=[0, 0, -3000])
+    b.gltf.cameras.append(pygltflib.Camera(type="perspective", perspective=pygltflib.Perspective(
+        yfov=0.8, znear=0.1)))
+    b.scene(big, b.node(camera=0, translation=[0, 0, 10]))
+    (camera,) = read_gltf(b.save(tmp_path / "far.glb")).cameras
+    # the quad's far corner is sqrt(1000^2 + 1000^2 + 3010^2) = 3325 from the camera
+    assert camera.near == 0.1 and 3325 <= camera.far < 5000
