@@ -145,14 +145,16 @@ class _Reader:
     # meshes ----------------------------------------------------------------------------------
     def _used_meshes(self, roots) -> list[int]:
         nodes = self.src.gltf.nodes
-        seen, order, stack = set(), [], list(reversed(roots))
+        seen, order, meshes, stack = set(), [], set(), list(reversed(roots))
         while stack:
             i = stack.pop()
             if i in seen:
                 continue
             seen.add(i)
-            if nodes[i].mesh is not None and nodes[i].mesh not in order:
-                order.append(nodes[i].mesh)
+            m = nodes[i].mesh
+            if m is not None and m not in meshes:
+                meshes.add(m)
+                order.append(m)
             stack.extend(reversed(nodes[i].children or []))
         return order
 
