@@ -188,10 +188,10 @@ def _parse(data: bytes, name: str, glb: bool):
 
 
 def _load_buffers(src: GltfSource, glb: bool) -> None:
-    total = 0
+    total, files = 0, {}
     for i, buf in enumerate(src.gltf.buffers or []):
         where = f"buffers[{i}]"
-        uri = buf.uri
+        uri, counted = buf.uri, False
         if uri is None:
             blob = src.gltf.binary_blob() if glb and i == 0 else None
             if blob is None:
@@ -206,15 +206,25 @@ def _load_buffers(src: GltfSource, glb: bool) -> None:
             ref = urllib.parse.unquote(uri)
             try:
                 real = check_readable(ref, "buffer", within=src.folder)
-                data = read_bytes(real, label="buffer file")
-            except ValueError as exc:
+                size = os.stat(real).st_size
+            except (ValueError, OSError) as exc:
                 src.fail(f"{where}.uri", str(exc))
+            if real in files:  # (one file named by several buffers is read once)
+                data, counted = files[real], True
+            else:
+                if total + size > MAX_DECOMPRESSED_BYTES:  # (before reading it)
+                    src.fail(where, f"the buffers come to more than the "
+                                    f"{size_text(MAX_DECOMPRESSED_BYTES)} limit")
+                try:
+                    data = files[real] = read_bytes(real, label="buffer file")
+                except ValueError as exc:
+                    src.fail(f"{where}.uri", str(exc))
         length = buf.byteLength
         if not _is_index(length) or length < 1:
             src.fail(f"{where}.byteLength", f"{length!r} is not a byte length")
         if len(data) < length:
             src.fail(where, f"byteLength {length} but the data has {len(data)} bytes")
-        total += len(data)
+        total += 0 if counted else len(data)
         if total > MAX_DECOMPRESSED_BYTES:
             src.fail(where, f"the buffers come to more than the "
                             f"{size_text(MAX_DECOMPRESSED_BYTES)} limit")

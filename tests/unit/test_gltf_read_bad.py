@@ -136,3 +136,22 @@ def test_files_that_are_not_gltf(tmp_path):
     (tmp_path / "u.gltf").write_text(json.dumps({"asset": {"version": "2.0"}, "nodes": [{"mesh": "0"}]}))
     _fails(tmp_path / "u.gltf", "u.gltf: nodes[0].mesh: '0' is not an index into meshes")
     _fails(tmp_path / "none.glb", f"mesh file {str(tmp_path / 'none.glb')!r} does not exist")
+
+
+def test_buffers_that_together_pass_the_limit_are_refused_before_they_are_read(tmp_path, monkeypatch):
+    monkeypatch.setattr(gltf_source, "MAX_DECOMPRESSED_BYTES", 100)
+    (tmp_path / "one.bin").write_bytes(b"\0" * 60)
+    (tmp_path / "two.bin").write_bytes(b"\0" * 60)
+
+    def two_files(t):
+        t["buffers"] = [{"uri": "one.bin", "byteLength": 60}, {"uri": "two.bin", "byteLength": 60}]
+
+    _fails(_broken(tmp_path, two_files),
+           "bad.gltf: buffers[1]: the buffers come to more than the 100 bytes limit")
+
+    def one_file_twice(t):  # one file named twice is read (and counted) once
+        t["buffers"] = [{"uri": "one.bin", "byteLength": 60}, {"uri": "one.bin", "byteLength": 60}]
+        t["bufferViews"] = [{"buffer": 1, "byteOffset": 0, "byteLength": 48},
+                            {"buffer": 0, "byteOffset": 48, "byteLength": 12}]
+
+    assert read_gltf(_broken(tmp_path, one_file_twice)).summary.triangles == 2
