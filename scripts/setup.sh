@@ -13,6 +13,11 @@ APT_PACKAGES=(
   libxcb-sync1 libxcb-glx0 libx11-xcb1 libfontconfig1 libfreetype6 libdbus-1-3 libglib2.0-0
   fonts-dejavu-core
 )
+# node and npm run the Khronos glTF validator the glTF export tests use (tests/tools); a
+# machine that already has a node on its PATH (nvm, a tarball) keeps it
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  APT_PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
@@ -41,4 +46,15 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   .venv/bin/python -m pip install -q --upgrade pip
   .venv/bin/python -m pip install -q -e ".[test]"
   echo "$want" > "$stamp"
+fi
+
+# the glTF validator (npm gltf-validator, the version tests/tools/package-lock.json pins), in
+# tests/tools/node_modules; again only when the lock file changed
+tools=tests/tools
+want_tools=$(sha256sum "$tools/package-lock.json" | cut -d' ' -f1)
+if [ ! -f "$tools/node_modules/.frustum-installed" ] || \
+   [ "$(cat "$tools/node_modules/.frustum-installed")" != "$want_tools" ]; then
+  echo "setup: installing the glTF validator into $tools/node_modules"
+  (cd "$tools" && npm ci --no-audit --no-fund --loglevel=error)
+  echo "$want_tools" > "$tools/node_modules/.frustum-installed"
 fi

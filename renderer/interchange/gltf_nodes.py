@@ -1,0 +1,275 @@
+"""The Frustum scene graph as glTF nodes, with ``extras.frustum`` saying what glTF cannot.
+
+Every Frustum node on every path below the exported node becomes one glTF node (glTF nodes have
+one parent, so a node with several parents is written once per path, with the same id); its
+children are the glTF nodes of its children, in order.  What each kind puts on its glTF node:
+
+* ``Transform``, ``Spin``, ``Keyframes``, ``Redisplay``: their local matrix (an animator's at the
+  scene's current time), as ``translation``/``rotation``/``scale`` when the matrix is exactly a
+  TRS (no shear, no projective row: up to rounding, ``T R S`` gives the matrix back), else as
+  ``matrix``;
+* ``Camera``: its pose and a glTF camera (``cameras.camera_to_gltf``); a node below it (a
+  head-light) is below it in glTF too, so it moves with it;
+* ``Light``: the ``KHR_lights_punctual`` light and the matrix that places it
+  (``punctual.light_to_gltf``); a disabled light is written without the extension (glTF lights
+  are always on);
+* ``Geometry`` (also ``Shape`` and ``CSG``, whose mesh is what is drawn): the glTF mesh of its
+  mesh with the material in scope on that path (``gltf_meshes``); a CSG's operands are not
+  written (they are not drawn), so it comes back as a plain geometry;
+* everything else (``Group``, ``Switch``, ``Material``, ``RenderState``, ``Texture``) has no glTF
+  meaning: a glTF node without mesh whose children are its children.
+
+``extras.frustum`` on each of them is ``{"id", "kind", "fields"}``: the node's field values as the
+scene file writes them, only those that differ from the field's default and only where the glTF
+part does not say them exactly (a Transform with only a translation carries no fields).  A
+geometry adds ``primitive`` and ``params`` (a named primitive), and its own material's and own
+texture's fields (``material``, ``texture``, with the glTF texture index ``texture_index``); a
+``Texture`` node adds its glTF texture index (``texture``) and leaves out the image file name
+when the image is in the glTF (the importer takes it from there).  Hidden nodes are written (as
+Blender writes hidden objects) with ``"visible": false`` in their fields.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..math.quat import Quat
+from ..scene.fields import fields_of
+from ..scene.serialize import _field_values
+from ..scene.state import STATE_DEFAULTS
+from ..scene.texture import BUILTIN_PREFIX
+from ..scene.transform import Transform, _Posed
+
+__all__ = ["NodeWriter", "trs"]
+
+_EYE = np.eye(4)
+_IMAGE_FIELDS = ("image", "embed")
+
+
+def _num(v: float) -> float:
+    """``v`` with -0.0 written as 0.0."""
+    return float(v) + 0.0
+
+
+def trs(m: np.ndarray):
+    """``(translation, rotation xyzw, scale)`` when the 4x4 ``m`` is exactly ``T R S`` (each None
+    where it is the identity), else None."""
+    if m[3, 0] != 0.0 or m[3, 1] != 0.0 or m[3, 2] != 0.0 or m[3, 3] != 1.0:
+        return None
+    a = m[:3, :3]
+    t = m[:3, 3]
+    if (a == _EYE[:3, :3]).all():
+        return ([_num(v) for v in t] if t.any() else None), None, None
+    s = np.linalg.norm(a, axis=0)
+    if not (s > 1e-12).all():
+        return None
+    if np.linalg.det(a) < 0:
+        s[0] = -s[0]
+    r = a / s
+    if not np.allclose(r.T @ r, _EYE[:3, :3], atol=1e-9, rtol=0):
+        return None
+    q = Quat.from_matrix(r).xyzw
+    if q[3] < 0:
+        q = -q
+    scale = None if np.allclose(s, 1.0, atol=0, rtol=1e-15) else [_num(v) for v in s]
+    rot = None if np.allclose(q, (0, 0, 0, 1), atol=1e-15, rtol=0) else [_num(v) for v in q]
+    return ([_num(v) for v in t] if t.any() else None), rot, scale
+
+
+def _non_default(node, values: dict) -> dict:
+    table = fields_of(type(node))
+    out = {}
+    for k, v in values.items():
+        f = table.get(k)
+        d = f.default if f is not None else None
+        if f is not None and (list(d) if type(d) is tuple else d) == v:
+            continue
+        out[k] = v
+    if not node.visible:
+        out["visible"] = False
+    return out
+
+
+class NodeWriter:
+    """Writes the glTF nodes for a subtree; ``meshes``/``textures`` write the shared parts."""
+
+    def __init__(self, doc, meshes, textures, notes: list, used: set, scene):
+        self.doc, self.meshes, self.textures, self.notes, self.used = doc, meshes, textures, notes, used
+        self.scene = scene
+        self.nodes: list = doc.nodes
+        self._extras: dict[str, dict] = {}
+        self._lights: dict[str, int | None] = {}
+        self._cameras: dict[str, int] = {}
+        self.light_list: list[dict] = []
+
+    # state in scope ----------------------------------------------------------------------------
+    def initial_state(self, node) -> tuple:
+        """(material, texture, state) in scope above ``node`` on its first path in the scene."""
+        state = dict(STATE_DEFAULTS)
+        state.update(self.scene.settings.overrides())
+        scope = (None, None, state)
+        if node is not self.scene.root:
+            paths = self.scene.paths(node)
+            for above in (paths[0][:-1] if paths else ()):
+                scope = self._enter(above, scope)
+        return scope
+
+    @staticmethod
+    def _enter(node, scope: tuple) -> tuple:
+        mat, tex, state = scope
+        kind = node.kind
+        if kind == "render_state":
+            ov = node.overrides()
+            return (mat, tex, {**state, **ov}) if ov else scope
+        if kind == "material":
+            return (node.applied(mat, None)[0], tex, state)
+        if kind == "texture":
+            return (mat, node, state)
+        return scope
+
+    # nodes --------------------------------------------------------------------------------------
+    def write(self, top) -> int:
+        """Write ``top`` and everything below it; returns the glTF index of ``top``."""
+        first = len(self.nodes)
+        stack = [(top, None, self.initial_state(top))]
+        while stack:
+            node, parent, scope = stack.pop()
+            index = len(self.nodes)
+            self.nodes.append(self._node(node, scope))
+            if parent is not None:
+                self.nodes[parent].setdefault("children", []).append(index)
+            if getattr(node, "file_kind", None) == "csg":
+                continue  # (its operands are not drawn: its mesh is)
+            inner = self._enter(node, scope)
+            for child in reversed(node.children):
+                stack.append((child, index, inner))
+        return first
+
+    def _node(self, node, scope) -> dict:
+        d = {"name": node.name}
+        frustum = self._frustum(node)
+        kind = node.kind
+        if kind == "geometry":
+            mat = node.material if node.material is not None else scope[0]
+            tex = node.texture if node.texture is not None else scope[1]
+            mesh = self.meshes.mesh(node, mat, tex, scope[2])
+            if mesh is not None:
+                d["mesh"] = mesh
+        elif kind == "camera":
+            self._place(d, node.pose)
+            d["camera"] = self._camera(node)
+        elif kind == "light":
+            light, m = self._light(node)
+            self._place(d, m)
+            if light is not None:
+                d["extensions"] = {"KHR_lights_punctual": {"light": light}}
+            if node.children:
+                self.notes.append(f"light {node.name!r}: its children are placed by the light's "
+                                  "node in glTF (Frustum does not move them)")
+        elif isinstance(node, _Posed):
+            m = node.local_matrix
+            t, r, s = self._place(d, m)
+            if isinstance(node, Transform):
+                frustum = self._transform_fields(node, frustum, t, r, s)
+        d["extras"] = {"frustum": frustum}
+        return d
+
+    def _place(self, d: dict, m) -> tuple:
+        m = np.asarray(m, dtype=np.float64)
+        parts = trs(m)
+        if parts is None:
+            d["matrix"] = [_num(v) for v in m.T.reshape(-1)]  # glTF: column-major
+            return None, None, None
+        t, r, s = parts
+        if t is not None:
+            d["translation"] = t
+        if r is not None:
+            d["rotation"] = r
+        if s is not None:
+            d["scale"] = s
+        return parts
+
+    # extras --------------------------------------------------------------------------------------
+    def _frustum(self, node) -> dict:
+        cached = self._extras.get(node.id)
+        if cached is not None:
+            return cached
+        kind = getattr(node, "file_kind", node.kind)
+        out = {"id": node.id, "kind": kind}
+        if node.kind == "render_state":
+            fields = {k: (list(v) if type(v) is tuple else v) for k, v in node.overrides().items()}
+            if not node.visible:
+                fields["visible"] = False
+        elif isinstance(node, Transform):
+            fields = {}  # (see _transform_fields: it depends on how the matrix was written)
+        else:
+            fields = _non_default(node, _field_values(node))
+        if node.kind == "texture":
+            out["texture"] = self.textures.texture(node)
+            if out["texture"] is not None and not node.image.startswith(BUILTIN_PREFIX):
+                fields = {k: v for k, v in fields.items() if k not in _IMAGE_FIELDS}
+        if node.kind == "geometry":
+            if getattr(node, "primitive", None) is not None and kind == "geometry":
+                out["primitive"] = node.primitive
+                if node.params:
+                    out["params"] = node.params
+            if node.material is not None:
+                out["material"] = _non_default(node.material, _field_values(node.material))
+            if node.texture is not None:
+                tex = node.texture
+                index = self.textures.texture(tex)
+                tf = _non_default(tex, _field_values(tex))
+                if index is not None and not tex.image.startswith(BUILTIN_PREFIX):
+                    tf = {k: v for k, v in tf.items() if k not in _IMAGE_FIELDS}
+                out["texture"] = tf
+                out["texture_index"] = index
+        if fields:
+            out["fields"] = fields
+        self._extras[node.id] = out
+        return out
+
+    @staticmethod
+    def _transform_fields(node, frustum: dict, t, r, s) -> dict:
+        own = node.__dict__
+        if own.get("_f_mode", "components") == "matrix":
+            fields = {"mode": "matrix"}  # (the glTF TRS or matrix says the matrix)
+        else:
+            fields = _non_default(node, _field_values(node, skip=("mode",)))
+            if t is not None and fields.get("translation") == t:
+                del fields["translation"]
+            if s is not None and fields.get("scale") == s:
+                del fields["scale"]
+        if not node.visible:
+            fields["visible"] = False
+        out = dict(frustum)
+        if fields:
+            out["fields"] = fields
+        return out
+
+    # cameras and lights ------------------------------------------------------------------------
+    def _camera(self, cam) -> int:
+        index = self._cameras.get(cam.id)
+        if index is None:
+            from .cameras import camera_to_gltf
+
+            d, _pose, notes = camera_to_gltf(cam, cam.aspect)
+            self.notes.extend(notes)
+            self.doc.cameras.append(d)
+            index = self._cameras[cam.id] = len(self.doc.cameras) - 1
+        return index
+
+    def _light(self, light):
+        from .punctual import light_to_gltf
+
+        d, m, notes = light_to_gltf(light)
+        if light.id not in self._lights:
+            self.notes.extend(notes)
+            if light.enabled and light.light_kind != "ambient":
+                self.light_list.append(d)
+                self._lights[light.id] = len(self.light_list) - 1
+                self.used.add("KHR_lights_punctual")
+            else:
+                why = "disabled" if not light.enabled else "an ambient light"
+                self.notes.append(f"light {light.name!r}: {why}, written without a glTF light")
+                self._lights[light.id] = None
+        return self._lights[light.id], m
