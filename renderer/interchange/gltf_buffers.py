@@ -13,7 +13,8 @@ goes through ``dataclasses.asdict`` with a deep copy of every value, which takes
 20,000 nodes of benchmark S1, more than the whole export may take; this walk gives the same
 JSON (None and empty values left out, as pygltflib's ``delete_empty_keys`` does, except inside
 ``extensions`` and ``extras``, whose empty objects mean something: ``KHR_materials_unlit: {}``)
-in a few hundredths of a second.  ``glb_bytes`` is the GLB container (header, JSON chunk padded
+in a fraction of the time; the nodes, which ``gltf_nodes`` writes as JSON-ready dicts, are
+passed through as they are.  ``glb_bytes`` is the GLB container (header, JSON chunk padded
 with spaces, BIN chunk padded with zeros), as pygltflib's ``save_to_bytes`` writes it.
 """
 
@@ -92,6 +93,9 @@ def _plain(obj, keep_empty: bool = False):
         out = {}
         for k, v in obj.items():
             if v is None:
+                continue
+            if k == "nodes" and t is dict and type(v) is list and v and type(v[0]) is dict:
+                out[k] = v  # (gltf_nodes writes them JSON-ready: the bulk of a big file)
                 continue
             inner = keep_empty or k in ("extensions", "extras")
             pv = _plain(v, inner)

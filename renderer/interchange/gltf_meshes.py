@@ -1,9 +1,11 @@
 """Geometry and the state in scope as glTF meshes and materials, each written once.
 
-A ``MeshData`` becomes one set of accessors, however many nodes draw it.  A glTF mesh is that
-data plus a material, so a Geometry drawn on several paths is one glTF mesh as long as the same
-material is in scope on each (S1: 10,000 transforms over one cube are one mesh); where a path has
-another material in scope it gets a second glTF mesh over the *same* accessors.
+A ``MeshData`` becomes one set of accessors, however many nodes draw it.  A glTF mesh is one
+Geometry's data plus a material, so a Geometry drawn on several paths is one glTF mesh as long
+as the same material is in scope on each (S1: 10,000 transforms over one cube are one mesh);
+where a path has another material in scope it gets a second glTF mesh over the *same*
+accessors, and so does another Geometry drawing the same ``MeshData``.  The mesh's
+``extras.frustum`` is its Geometry's (id, kind, fields: see ``gltf_nodes``).
 
 The material of a primitive is resolved as the renderer resolves it (``renderer.gl.renderlist``):
 the geometry's own material, else the nearest ``Material`` in scope, else OpenGL's default; the
@@ -195,8 +197,10 @@ class MeshWriter:
         return out
 
     # meshes -------------------------------------------------------------------------------------
-    def mesh(self, geometry, mat, tex, state: dict) -> int | None:
-        """The glTF mesh index for ``geometry`` with this state in scope (None: nothing to draw)."""
+    def mesh(self, geometry, mat, tex, state: dict, frustum: dict | None = None) -> int | None:
+        """The glTF mesh index for ``geometry`` with this state in scope (None: nothing to draw);
+        ``frustum`` (the geometry's ``extras.frustum``) goes on the mesh, so a geometry merged
+        into its Transform's glTF node keeps its id and fields."""
         try:
             mesh = geometry.mesh
         except ValueError as exc:
@@ -207,7 +211,7 @@ class MeshWriter:
             return None
         colors = mesh.colors is not None and (not state["lighting"] or state["color_material"])
         material = self.material(geometry, mat, tex, state, colors)
-        key = (mesh.id, material, colors)
+        key = (geometry.id, mesh.id, material, colors)
         index = self._meshes.get(key)
         if index is None:
             attrs = dict(data["attributes"])
@@ -215,6 +219,7 @@ class MeshWriter:
                 attrs["COLOR_0"] = self._color_accessor(mesh)
             prim = g.Primitive(attributes=g.Attributes(**attrs), indices=data["indices"],
                                mode=data["mode"], material=material)
-            self.doc.meshes.append(g.Mesh(primitives=[prim], name=geometry.name))
+            self.doc.meshes.append(g.Mesh(primitives=[prim], name=geometry.name,
+                                          extras={"frustum": frustum} if frustum else {}))
             index = self._meshes[key] = len(self.doc.meshes) - 1
         return index

@@ -6,8 +6,11 @@ children are the glTF nodes of its children, in order.  What each kind puts on i
 
 * ``Transform``, ``Spin``, ``Keyframes``, ``Redisplay``: their local matrix (an animator's at the
   scene's current time), as ``translation``/``rotation``/``scale`` when the matrix is exactly a
-  TRS (no shear, no projective row: up to rounding, ``T R S`` gives the matrix back), else as
-  ``matrix``;
+  TRS, else as ``matrix`` (``gltf_placement``).  One whose only child is a geometry carries that
+  geometry's mesh itself, as Blender writes an object (the general import rule makes such a
+  node a Transform with the mesh's Geometry below it, so the structure comes back); the
+  geometry's ``extras.frustum`` is then on the glTF mesh.  This halves the nodes of a scene of
+  placed objects (S1: 10,000 instead of 20,000, which keeps its file under 2 MB);
 * ``Camera``: its pose and a glTF camera (``cameras.camera_to_gltf``); a node below it (a
   head-light) is below it in glTF too, so it moves with it;
 * ``Light``: the ``KHR_lights_punctual`` light and the matrix that places it
@@ -21,7 +24,10 @@ children are the glTF nodes of its children, in order.  What each kind puts on i
 
 ``extras.frustum`` on each of them is ``{"id", "kind", "fields"}``: the node's field values as the
 scene file writes them, only those that differ from the field's default and only where the glTF
-part does not say them exactly (a Transform with only a translation carries no fields).  A
+part does not say them exactly (a Transform with only a translation carries no fields; a
+Transform's ``mode`` follows the glTF form, a ``matrix`` for mode "matrix" that is not a TRS, and
+TRS for the rest, whose components are then written where the TRS does not say them: Euler
+angles, rotation order, shear, composition order).  A
 geometry adds ``primitive`` and ``params`` (a named primitive), and its own material's and own
 texture's fields (``material``, ``texture``, with the glTF texture index ``texture_index``); a
 ``Texture`` node adds its glTF texture index (``texture``) and leaves out the image file name
@@ -31,49 +37,16 @@ Blender writes hidden objects) with ``"visible": false`` in their fields.
 
 from __future__ import annotations
 
-import numpy as np
-
-from ..math.quat import Quat
 from ..scene.fields import fields_of
 from ..scene.serialize import _field_values
 from ..scene.state import STATE_DEFAULTS
 from ..scene.texture import BUILTIN_PREFIX
 from ..scene.transform import Transform, _Posed
+from .gltf_placement import place_all
 
-__all__ = ["NodeWriter", "trs"]
+__all__ = ["NodeWriter"]
 
-_EYE = np.eye(4)
 _IMAGE_FIELDS = ("image", "embed")
-
-
-def _num(v: float) -> float:
-    """``v`` with -0.0 written as 0.0."""
-    return float(v) + 0.0
-
-
-def trs(m: np.ndarray):
-    """``(translation, rotation xyzw, scale)`` when the 4x4 ``m`` is exactly ``T R S`` (each None
-    where it is the identity), else None."""
-    if m[3, 0] != 0.0 or m[3, 1] != 0.0 or m[3, 2] != 0.0 or m[3, 3] != 1.0:
-        return None
-    a = m[:3, :3]
-    t = m[:3, 3]
-    if (a == _EYE[:3, :3]).all():
-        return ([_num(v) for v in t] if t.any() else None), None, None
-    s = np.linalg.norm(a, axis=0)
-    if not (s > 1e-12).all():
-        return None
-    if np.linalg.det(a) < 0:
-        s[0] = -s[0]
-    r = a / s
-    if not np.allclose(r.T @ r, _EYE[:3, :3], atol=1e-9, rtol=0):
-        return None
-    q = Quat.from_matrix(r).xyzw
-    if q[3] < 0:
-        q = -q
-    scale = None if np.allclose(s, 1.0, atol=0, rtol=1e-15) else [_num(v) for v in s]
-    rot = None if np.allclose(q, (0, 0, 0, 1), atol=1e-15, rtol=0) else [_num(v) for v in q]
-    return ([_num(v) for v in t] if t.any() else None), rot, scale
 
 
 def _non_default(node, values: dict) -> dict:
@@ -131,63 +104,66 @@ class NodeWriter:
     def write(self, top) -> int:
         """Write ``top`` and everything below it; returns the glTF index of ``top``."""
         first = len(self.nodes)
+        self._placed: list = []  # (node dict, matrix, Transform or None), placed in one pass
         stack = [(top, None, self.initial_state(top))]
         while stack:
             node, parent, scope = stack.pop()
             index = len(self.nodes)
-            self.nodes.append(self._node(node, scope))
+            d, merged = self._node(node, scope)
+            self.nodes.append(d)
             if parent is not None:
                 self.nodes[parent].setdefault("children", []).append(index)
-            if getattr(node, "file_kind", None) == "csg":
-                continue  # (its operands are not drawn: its mesh is)
+            if merged or getattr(node, "file_kind", None) == "csg":
+                continue  # (a CSG's operands are not drawn: its mesh is)
             inner = self._enter(node, scope)
             for child in reversed(node.children):
                 stack.append((child, index, inner))
+        placed = self._placed
+        for (d, _m, tr), parts in zip(placed, place_all([(d, m) for d, m, _ in placed]), strict=True):
+            if tr is not None:
+                self._transform_fields(tr, d["extras"]["frustum"], parts)
         return first
 
-    def _node(self, node, scope) -> dict:
+    def _geometry_mesh(self, node, scope):
+        mat = node.material if node.material is not None else scope[0]
+        tex = node.texture if node.texture is not None else scope[1]
+        return self.meshes.mesh(node, mat, tex, scope[2], self._frustum(node))
+
+    def _node(self, node, scope) -> tuple[dict, bool]:
+        """The glTF node dict for ``node``, and whether its only child (a geometry) was merged
+        into it as its mesh."""
         d = {"name": node.name}
         frustum = self._frustum(node)
         kind = node.kind
+        merged = False
         if kind == "geometry":
-            mat = node.material if node.material is not None else scope[0]
-            tex = node.texture if node.texture is not None else scope[1]
-            mesh = self.meshes.mesh(node, mat, tex, scope[2])
+            mesh = self._geometry_mesh(node, scope)
             if mesh is not None:
                 d["mesh"] = mesh
         elif kind == "camera":
-            self._place(d, node.pose)
+            self._placed.append((d, node.pose, None))
             d["camera"] = self._camera(node)
         elif kind == "light":
             light, m = self._light(node)
-            self._place(d, m)
+            self._placed.append((d, m, None))
             if light is not None:
                 d["extensions"] = {"KHR_lights_punctual": {"light": light}}
             if node.children:
                 self.notes.append(f"light {node.name!r}: its children are placed by the light's "
                                   "node in glTF (Frustum does not move them)")
         elif isinstance(node, _Posed):
-            m = node.local_matrix
-            t, r, s = self._place(d, m)
-            if isinstance(node, Transform):
-                frustum = self._transform_fields(node, frustum, t, r, s)
+            is_transform = isinstance(node, Transform)
+            if is_transform:
+                frustum = dict(frustum)  # (its fields depend on how its matrix is written)
+            self._placed.append((d, node.local_matrix, node if is_transform else None))
+            kids = node.children
+            if len(kids) == 1 and kids[0].kind == "geometry":
+                mesh = self._geometry_mesh(kids[0], self._enter(node, scope))
+                if mesh is not None:
+                    d["mesh"] = mesh
+                    merged = True
         d["extras"] = {"frustum": frustum}
-        return d
-
-    def _place(self, d: dict, m) -> tuple:
-        m = np.asarray(m, dtype=np.float64)
-        parts = trs(m)
-        if parts is None:
-            d["matrix"] = [_num(v) for v in m.T.reshape(-1)]  # glTF: column-major
-            return None, None, None
-        t, r, s = parts
-        if t is not None:
-            d["translation"] = t
-        if r is not None:
-            d["rotation"] = r
-        if s is not None:
-            d["scale"] = s
-        return parts
+        return d, merged
 
     # extras --------------------------------------------------------------------------------------
     def _frustum(self, node) -> dict:
@@ -229,22 +205,23 @@ class NodeWriter:
         return out
 
     @staticmethod
-    def _transform_fields(node, frustum: dict, t, r, s) -> dict:
+    def _transform_fields(node, frustum: dict, parts) -> None:
+        """Put into ``frustum`` the fields of Transform ``node`` its glTF placement does not say:
+        none in matrix mode (a glTF ``matrix`` imports as a matrix, a TRS as components that
+        give the same matrix); the components other than an exact translation and scale."""
         own = node.__dict__
-        if own.get("_f_mode", "components") == "matrix":
-            fields = {"mode": "matrix"}  # (the glTF TRS or matrix says the matrix)
-        else:
+        fields = {}
+        if own.get("_f_mode", "components") != "matrix":
             fields = _non_default(node, _field_values(node, skip=("mode",)))
-            if t is not None and fields.get("translation") == t:
+            t, _r, s = parts if parts is not None else (None, None, None)
+            if "translation" in fields and fields["translation"] == t:
                 del fields["translation"]
-            if s is not None and fields.get("scale") == s:
+            if "scale" in fields and fields["scale"] == s:
                 del fields["scale"]
         if not node.visible:
             fields["visible"] = False
-        out = dict(frustum)
         if fields:
-            out["fields"] = fields
-        return out
+            frustum["fields"] = fields
 
     # cameras and lights ------------------------------------------------------------------------
     def _camera(self, cam) -> int:
