@@ -7,6 +7,8 @@
     frustum examples                           list the built-in course examples
     frustum export-mesh SCENE --node NAME -o OUT.stl|obj|ply [--world]
                                                write a geometry's mesh (a CSG node's result)
+    frustum export SCENE -o OUT.glb|gltf|obj|stl|ply [--node NAME]
+                                               the scene (or a subtree) for other tools (cli_export)
     frustum ctm SCENE [--node NAME] [--aspect W/H] [--vertex N]
                                                print the F1 inspector's report (app/cli_ctm.py)
     frustum course 2|3|3a|4                    what the course's console program prints (cli_course)
@@ -437,6 +439,10 @@ def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "export-mesh":
         return _cmd_export_mesh(argv[1:])
+    if argv and argv[0] == "export":  # glTF / OBJ / STL / PLY for other tools (issue 12)
+        from app.cli_export import cmd_export
+
+        return cmd_export(argv[1:])
     if argv and argv[0] == "render":
         return _cmd_render(argv[1:])
     if argv and argv[0] == "examples":
@@ -455,7 +461,7 @@ def main(argv=None) -> int:
         print(f"frustum {__version__}")
         return 0
     p = _Parser(prog="frustum", description="Explore and edit 3-D scenes.",
-                epilog="subcommands: render, examples, export-mesh, ctm, course, traverse "
+                epilog="subcommands: render, examples, export, export-mesh, ctm, course, traverse "
                        "(frustum render --help)")
     p.add_argument("scene", nargs="?", help="scene file, mesh file or example:KEY to open")
     p.add_argument("--quit-after", type=float, metavar="SECONDS",
@@ -480,7 +486,7 @@ def _gui_problem(spec) -> str | None:
 
         key = spec[len("example:"):] if spec.startswith("example:") else spec
         if not os.path.lexists(spec) and key not in EXAMPLES:
-            return (f"unknown command or file {spec!r} (commands: render, examples, export-mesh, "
+            return (f"unknown command or file {spec!r} (commands: render, examples, export, export-mesh, "
                     "course, traverse; or a scene file, mesh file or example:KEY)")
     if sys.platform.startswith("linux") and not os.environ.get("QT_QPA_PLATFORM") and not (
             os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):

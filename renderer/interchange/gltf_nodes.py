@@ -39,10 +39,10 @@ from __future__ import annotations
 
 from ..scene.fields import fields_of
 from ..scene.serialize import _field_values
-from ..scene.state import STATE_DEFAULTS
 from ..scene.texture import BUILTIN_PREFIX
 from ..scene.transform import Transform, _Posed
 from .gltf_placement import place_all
+from .scope import enter, initial_scope
 
 __all__ = ["NodeWriter"]
 
@@ -75,37 +75,12 @@ class NodeWriter:
         self._cameras: dict[str, int] = {}
         self.light_list: list[dict] = []
 
-    # state in scope ----------------------------------------------------------------------------
-    def initial_state(self, node) -> tuple:
-        """(material, texture, state) in scope above ``node`` on its first path in the scene."""
-        state = dict(STATE_DEFAULTS)
-        state.update(self.scene.settings.overrides())
-        scope = (None, None, state)
-        if node is not self.scene.root:
-            paths = self.scene.paths(node)
-            for above in (paths[0][:-1] if paths else ()):
-                scope = self._enter(above, scope)
-        return scope
-
-    @staticmethod
-    def _enter(node, scope: tuple) -> tuple:
-        mat, tex, state = scope
-        kind = node.kind
-        if kind == "render_state":
-            ov = node.overrides()
-            return (mat, tex, {**state, **ov}) if ov else scope
-        if kind == "material":
-            return (node.applied(mat, None)[0], tex, state)
-        if kind == "texture":
-            return (mat, node, state)
-        return scope
-
     # nodes --------------------------------------------------------------------------------------
     def write(self, top) -> int:
         """Write ``top`` and everything below it; returns the glTF index of ``top``."""
         first = len(self.nodes)
         self._placed: list = []  # (node dict, matrix, Transform or None), placed in one pass
-        stack = [(top, None, self.initial_state(top))]
+        stack = [(top, None, initial_scope(self.scene, top)[0])]
         while stack:
             node, parent, scope = stack.pop()
             index = len(self.nodes)
@@ -115,7 +90,7 @@ class NodeWriter:
                 self.nodes[parent].setdefault("children", []).append(index)
             if merged or getattr(node, "file_kind", None) == "csg":
                 continue  # (a CSG's operands are not drawn: its mesh is)
-            inner = self._enter(node, scope)
+            inner = enter(node, scope)
             for child in reversed(node.children):
                 stack.append((child, index, inner))
         placed = self._placed
@@ -158,7 +133,7 @@ class NodeWriter:
             self._placed.append((d, node.local_matrix, node if is_transform else None))
             kids = node.children
             if len(kids) == 1 and kids[0].kind == "geometry":
-                mesh = self._geometry_mesh(kids[0], self._enter(node, scope))
+                mesh = self._geometry_mesh(kids[0], enter(node, scope))
                 if mesh is not None:
                     d["mesh"] = mesh
                     merged = True

@@ -20,6 +20,7 @@ from __future__ import annotations
 import io
 import os
 import re
+from urllib.parse import quote
 
 import numpy as np
 import pygltflib as g
@@ -27,7 +28,7 @@ import pygltflib as g
 from ..scene.texture import BUILTIN_PREFIX
 from .gltf_buffers import BufferBuilder
 
-__all__ = ["TextureWriter", "WRAP", "MAG", "MIN"]
+__all__ = ["TextureWriter", "image_bytes", "file_name", "WRAP", "MAG", "MIN"]
 
 WRAP = {"repeat": 10497, "clamp_to_edge": 33071, "mirrored_repeat": 33648, "clamp": 33071,
         "clamp_to_border": 33071}
@@ -52,6 +53,44 @@ def _png(image) -> bytes:
     out = io.BytesIO()
     im.save(out, format="PNG")
     return out.getvalue()
+
+
+def image_bytes(tex):
+    """``(name, bytes, mime type)`` of the picture ``tex`` shows, as PNG or JPEG (see the
+    module docstring), or a one-line reason why it cannot be written."""
+    ref = tex.image
+    if ref.startswith(BUILTIN_PREFIX):
+        return ref[len(BUILTIN_PREFIX):], _png(tex.resolve()), "image/png"
+    err = tex.error
+    if err:
+        return err
+    name = os.path.splitext(os.path.basename(ref.split("#")[0]))[0] or "image"
+    data = tex.data
+    if data is None:
+        from ..imaging import read_image_file
+
+        try:
+            data = read_image_file(ref)
+        except (ValueError, OSError) as exc:
+            return " ".join(str(exc).split())
+    mime = _mime(data)
+    if mime is None:  # BMP, TGA, ...: glTF takes PNG and JPEG only
+        data, mime = _png(tex.resolve()), "image/png"
+    return name, data, mime
+
+
+def file_name(stem: str, name: str, mime: str, taken: set) -> str:
+    """A file name ``STEM_NAME.png`` (or .jpg) for an image beside an exported file, safe in a
+    URI and not in ``taken`` (which gets it)."""
+    safe = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "image"
+    ext = ".png" if mime == "image/png" else ".jpg"
+    base = f"{stem}_{safe}"
+    candidate, n = base + ext, 1
+    while candidate in taken:
+        n += 1
+        candidate = f"{base}_{n}{ext}"
+    taken.add(candidate)
+    return candidate
 
 
 class TextureWriter:
@@ -90,48 +129,21 @@ class TextureWriter:
         return index
 
     def _image(self, tex) -> int | None:
-        ref = tex.image
-        key = (ref, id(tex.data))
+        key = (tex.image, id(tex.data))
         if key in self._images:
             return self._images[key]
-        if ref.startswith(BUILTIN_PREFIX):
-            name, data, mime = ref[len(BUILTIN_PREFIX):], _png(tex.resolve()), "image/png"
-        else:
-            err = tex.error
-            if err:
-                self.notes.append(f"texture {tex.name!r}: its image is not written ({err})")
-                self._images[key] = None
-                return None
-            name = os.path.splitext(os.path.basename(ref.split("#")[0]))[0] or "image"
-            data = tex.data
-            if data is None:
-                from ..imaging import read_image_file
-
-                try:
-                    data = read_image_file(ref)
-                except (ValueError, OSError) as exc:
-                    self.notes.append(f"texture {tex.name!r}: its image is not written ({exc})")
-                    self._images[key] = None
-                    return None
-            mime = _mime(data)
-            if mime is None:  # BMP, TGA, ...: glTF takes PNG and JPEG only
-                data, mime = _png(tex.resolve()), "image/png"
+        found = image_bytes(tex)
+        if isinstance(found, str):
+            self.notes.append(f"texture {tex.name!r}: its image is not written ({found})")
+            self._images[key] = None
+            return None
+        name, data, mime = found
         if self.stem is None:
             view = self.buffers.view(data)
             self.doc.images.append(g.Image(bufferView=view, mimeType=mime, name=name))
         else:
-            self.doc.images.append(g.Image(uri=self._file_name(name, mime), name=name))
-            self.files.append((self.doc.images[-1].uri, data))
+            fname = file_name(self.stem, name, mime, self._names)
+            self.doc.images.append(g.Image(uri=quote(fname), name=name))
+            self.files.append((fname, data))
         index = self._images[key] = len(self.doc.images) - 1
         return index
-
-    def _file_name(self, name: str, mime: str) -> str:
-        safe = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "image"
-        ext = ".png" if mime == "image/png" else ".jpg"
-        base = f"{self.stem}_{safe}"
-        candidate, n = base + ext, 1
-        while candidate in self._names:
-            n += 1
-            candidate = f"{base}_{n}{ext}"
-        self._names.add(candidate)
-        return candidate

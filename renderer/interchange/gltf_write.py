@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from urllib.parse import quote
 
 import pygltflib as g
 
@@ -73,7 +74,7 @@ def build_document(scene, *, node=None, stem: str | None = None):
     doc.extensionsUsed = sorted(used)
     blob = buffers.blob()
     if blob:
-        doc.buffers = [g.Buffer(byteLength=len(blob), uri=None if stem is None else f"{stem}.bin")]
+        doc.buffers = [g.Buffer(byteLength=len(blob), uri=None if stem is None else quote(f"{stem}.bin"))]
     return doc, blob, textures.files, notes
 
 
