@@ -50,25 +50,33 @@ def measure(scene, path: str, runs: int = 3) -> tuple[float, int]:
     return best, os.path.getsize(path)
 
 
-def main() -> int:
-    import pygltflib
+def _glb_json(path: str) -> dict:
+    import json
+    import struct
 
+    with open(path, "rb") as f:
+        data = f.read()
+    (n,) = struct.unpack_from("<I", data, 12)
+    return json.loads(data[20:20 + n])
+
+
+def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "s1.glb")
         seconds, size = measure(shared_s1(), path)
-        doc = pygltflib.GLTF2.load(path)
-        ok = seconds < TIME_LIMIT_S and size < SIZE_LIMIT and len(doc.meshes) == 1
+        doc = _glb_json(path)
+        ok = seconds < TIME_LIMIT_S and size < SIZE_LIMIT and len(doc["meshes"]) == 1
         print(f"S1 shared cube -> .glb: {seconds:.2f} s (target < {TIME_LIMIT_S:g} s), "
               f"{size / 1e6:.2f} MB = {size:,} bytes (target < 2 MB = {SIZE_LIMIT:,}), "
-              f"{len(doc.nodes):,} glTF nodes, {len(doc.meshes)} mesh: {'ok' if ok else 'MISSED'}")
+              f"{len(doc['nodes']):,} glTF nodes, {len(doc['meshes'])} mesh: {'ok' if ok else 'MISSED'}")
         from bench.frustum_scene import build
 
         scene, _ = build(BenchScene("S1"), LIGHT_DIR)
         s2, z2 = measure(scene, path, runs=1)
-        doc = pygltflib.GLTF2.load(path)
+        doc = _glb_json(path)
         print(f"S1 as bench.frustum_scene builds it (a geometry and colour per cube) -> .glb: "
-              f"{s2:.2f} s, {z2 / 1e6:.2f} MB, {len(doc.meshes):,} meshes, "
-              f"{len(doc.materials):,} materials (for comparison; no target)")
+              f"{s2:.2f} s, {z2 / 1e6:.2f} MB, {len(doc['meshes']):,} meshes, "
+              f"{len(doc['materials']):,} materials (for comparison; no target)")
     return 0 if ok else 1
 
 
