@@ -19,6 +19,8 @@ temporary file and renamed (``renderer.scene.fileio.atomic_write_bytes``), the .
 failure leaves no .gltf pointing at files that are not there.  ``asset.generator`` is
 "Frustum VERSION", which tells Frustum's importer to trust ``extras.frustum``; the glTF scene's
 ``extras.frustum`` carries the scene settings, the active camera's id and the exported node's id.
+A subtree (``node=``) is written with the state in scope above it resolved onto its materials,
+and under one more glTF node with its parent's world matrix when that is not the identity.
 """
 
 from __future__ import annotations
@@ -62,6 +64,8 @@ def build_document(scene, *, node=None, stem: str | None = None):
     meshes = MeshWriter(doc, buffers, textures, notes, used)
     writer = NodeWriter(doc, meshes, textures, notes, used, scene)
     root = writer.write(top)
+    if node is not None:
+        root = _placed_in_world(doc, scene, top, root)
     cam = scene.active_camera
     extras = {"root": top.id, "settings": {k: (list(v) if type(v) is tuple else v)
                                            for k, v in scene.settings.overrides().items()}}
@@ -78,6 +82,25 @@ def build_document(scene, *, node=None, stem: str | None = None):
     return doc, blob, textures.files, notes
 
 
+def _placed_in_world(doc, scene, top, root: int) -> int:
+    """A subtree whose parent is not at the origin goes under one more glTF node holding the
+    parent's world matrix, so other tools (and a Frustum import: a Transform) show it where it
+    is in the scene, as Blender's "selected objects" export keeps their world placement."""
+    import numpy as np
+
+    from .gltf_placement import place_all
+    from .scope import initial_scope
+
+    world = initial_scope(scene, top)[1]
+    if np.array_equal(world, np.eye(4)):
+        return root
+    parent = scene.paths(top)[0][-2]
+    d = {"name": f"{parent.name} (world placement)", "children": [root]}
+    place_all([(d, world)])
+    doc.nodes.append(d)
+    return len(doc.nodes) - 1
+
+
 def write_gltf(scene, path, *, node=None) -> list[str]:
     """Write ``scene`` (or the subtree at ``node``) to ``path``: a .glb, or a .gltf with its
     .bin and images beside it.
@@ -89,8 +112,9 @@ def write_gltf(scene, path, *, node=None) -> list[str]:
     path : str or os.PathLike
         The file to write; its suffix (.glb or .gltf) chooses the form.
     node : renderer.scene.Node, optional
-        Export only this node and what is below it (in its own coordinates, with the state in
-        scope above it resolved onto its materials).
+        Export only this node and what is below it, with the state in scope above it resolved
+        onto its materials, under a node holding its parent's world matrix when that is not
+        the identity (so it stays where it is in the scene).
 
     Returns
     -------

@@ -397,3 +397,16 @@ def test_hidden_nodes_and_animators_keep_their_fields(tmp_path):
     assert _frustum(turn)["kind"] == "spin"
     assert _frustum(turn)["fields"]["rate"] == 90.0 and _frustum(turn)["fields"]["phase"] == 90.0
     assert np.allclose(turn.rotation, [0, 0, math.sin(math.pi / 4), math.cos(math.pi / 4)], atol=1e-8)
+
+
+def test_subtree_keeps_its_world_placement(tmp_path):
+    root = Group("Root")
+    up = root.add_child(Transform(name="up", translation=(0.0, 2.0, 0.0)))
+    part = up.add_child(Transform(name="part", translation=(3.0, 0.0, 0.0)))
+    part.add_child(Geometry("cube", "cube"))
+    path = tmp_path / "placed.glb"
+    write_gltf(Scene(root), path, node=part)
+    doc = _load(path)
+    top = doc.nodes[doc.scenes[0].nodes[0]]
+    assert top.name == "up (world placement)" and top.translation == [0.0, 2.0, 0.0]
+    assert [doc.nodes[c].name for c in top.children] == ["part"]
