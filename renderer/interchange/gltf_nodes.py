@@ -74,6 +74,7 @@ class NodeWriter:
         self._lights: dict[str, int | None] = {}
         self._cameras: dict[str, int] = {}
         self.light_list: list[dict] = []
+        self.animated: list = []  # (glTF node index, Spin or Keyframes): see gltf_animation
 
     # nodes --------------------------------------------------------------------------------------
     def write(self, top) -> int:
@@ -86,6 +87,8 @@ class NodeWriter:
             index = len(self.nodes)
             d, merged = self._node(node, scope)
             self.nodes.append(d)
+            if node.kind in ("spin", "keyframes"):
+                self.animated.append((index, node))
             if parent is not None:
                 self.nodes[parent].setdefault("children", []).append(index)
             if merged or getattr(node, "file_kind", None) == "csg":

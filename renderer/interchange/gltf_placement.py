@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["place_all"]
+__all__ = ["place_all", "quaternions"]
 
 _I3 = np.eye(3)
 
@@ -26,7 +26,7 @@ def _num(v) -> float:
     return float(v) + 0.0  # (-0.0 as 0.0)
 
 
-def _quaternions(r: np.ndarray) -> np.ndarray:
+def quaternions(r: np.ndarray) -> np.ndarray:
     """Unit quaternions (x, y, z, w), w >= 0, of rotation matrices ``r`` (N, 3, 3): Shepperd's
     method, each matrix by its largest pivot."""
     m00, m11, m22 = r[:, 0, 0], r[:, 1, 1], r[:, 2, 2]
@@ -78,7 +78,7 @@ def place_all(entries: list) -> list:
     r = a / safe[:, None, :]
     err = np.abs(np.einsum("nji,njk->nik", r, r) - _I3).max(axis=(1, 2))
     ok &= err < 1e-9
-    q = _quaternions(np.where(ok[:, None, None], r, _I3))
+    q = quaternions(np.where(ok[:, None, None], r, _I3))
     q8 = (np.round(q, 8) + 0.0).tolist()
     unit_q = np.abs(q - (0.0, 0.0, 0.0, 1.0)).max(axis=1) < 1e-15
     unit_s = np.abs(s - 1.0).max(axis=1) < 1e-15

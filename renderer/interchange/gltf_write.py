@@ -10,6 +10,7 @@ The document is built with pygltflib's classes (``gltf_buffers`` serialises it: 
   ``alphaMode`` and ``doubleSided``; ``KHR_materials_unlit`` where lighting is off;
   ``KHR_texture_transform`` from the texture matrix);
 * ``gltf_textures``: textures, samplers (wrap and filter modes) and images;
+* ``gltf_animation``: ``Spin`` and ``Keyframes`` nodes as glTF animations;
 * ``gltf_buffers``: the binary buffer (4-byte aligned views, ``min``/``max`` on positions), the
   JSON and the GLB container.
 
@@ -31,6 +32,7 @@ from urllib.parse import quote
 
 import pygltflib as g
 
+from .gltf_animation import add_animations
 from .gltf_buffers import BufferBuilder, document_json, glb_bytes
 from .gltf_meshes import MeshWriter
 from .gltf_nodes import NodeWriter
@@ -66,6 +68,7 @@ def build_document(scene, *, node=None, stem: str | None = None):
     root = writer.write(top)
     if node is not None:
         root = _placed_in_world(doc, scene, top, root)
+    add_animations(doc, buffers, writer.animated, notes)
     cam = scene.active_camera
     extras = {"root": top.id, "settings": {k: (list(v) if type(v) is tuple else v)
                                            for k, v in scene.settings.overrides().items()}}
