@@ -6,10 +6,11 @@ children are the glTF nodes of its children, in order.  What each kind puts on i
 
 * ``Transform``, ``Spin``, ``Keyframes``, ``Redisplay``: their local matrix (an animator's at the
   scene's current time), as ``translation``/``rotation``/``scale`` when the matrix is exactly a
-  TRS, else as ``matrix`` (``gltf_placement``).  One whose only child is a geometry carries that
-  geometry's mesh itself, as Blender writes an object (the general import rule makes such a
-  node a Transform with the mesh's Geometry below it, so the structure comes back); the
-  geometry's ``extras.frustum`` is then on the glTF mesh.  This halves the nodes of a scene of
+  TRS, else as ``matrix`` (``gltf_placement``).  One whose only child is a geometry (with no
+  children of its own: any node may have them) carries that geometry's mesh itself, as Blender
+  writes an object (the general import rule makes such a node a Transform with the mesh's
+  Geometry below it, so the structure comes back); the geometry's ``extras.frustum`` is then on
+  the glTF mesh.  This halves the nodes of a scene of
   placed objects (S1: 10,000 instead of 20,000, which keeps its file under 2 MB);
 * ``Camera``: its pose and a glTF camera (``cameras.camera_to_gltf``); a node below it (a
   head-light) is below it in glTF too, so it moves with it;
@@ -135,7 +136,7 @@ class NodeWriter:
                 frustum = dict(frustum)  # (its fields depend on how its matrix is written)
             self._placed.append((d, node.local_matrix, node if is_transform else None))
             kids = node.children
-            if len(kids) == 1 and kids[0].kind == "geometry":
+            if len(kids) == 1 and kids[0].kind == "geometry" and not kids[0].children:
                 mesh = self._geometry_mesh(kids[0], enter(node, scope))
                 if mesh is not None:
                     d["mesh"] = mesh

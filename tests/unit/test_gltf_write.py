@@ -332,7 +332,8 @@ def _csg_operands(scene) -> set:
     return out
 
 
-@pytest.mark.parametrize("key", ["1a", "1j", "3b", "6", "7", "blend", "csg", "shapes", "textured-model"])
+@pytest.mark.parametrize("key", ["1a", "1j", "3b", "6", "6b", "7", "blend", "csg", "shapes",
+                                 "textured-model"])
 def test_every_node_is_in_the_file_with_its_id_and_kind(tmp_path, key):
     """extras.frustum names every node of the scene (on a glTF node, or on the glTF mesh of a
     geometry its Transform carries), with its kind: what Frustum's importer rebuilds from."""
