@@ -16,9 +16,9 @@ settings applied (a CSG node's evaluated result, a shape's triangles).
   geometry's colour), 1 without a highlight, else 2; ``map_Kd`` names the texture in scope,
   whose picture is written beside the OBJ (as PNG or JPEG: ``gltf_textures.image_bytes``).
   Texture coordinates are OpenGL's (s, t), which is OBJ's convention too.
-* STL (binary) and PLY (binary): the triangles only, through trimesh; points and lines are left
-  out with a note.  Vertices at the same place are written once per geometry instance (STL has
-  no shared vertices anyway).
+* STL (binary) and PLY (binary): the triangles only, as one mesh through the writer of
+  ``frustum export-mesh`` (``csg_ops.export_mesh``: trimesh, vertices at the same place written
+  once); points and lines are left out with a note.
 
 Each file is written to a temporary file and renamed (``atomic_write_bytes``), the OBJ last.
 """
@@ -177,9 +177,10 @@ def _write_obj(instances, path: Path, notes: list) -> None:
 
 
 def _write_triangles(instances, path: Path, notes: list) -> None:
-    import trimesh
-
-    from ..scene.fileio import atomic_write_bytes
+    """All drawn triangles, baked, as one mesh through ``frustum export-mesh``'s writer
+    (``renderer.scene.csg_ops.export_mesh``: shared vertices once, trimesh, atomic)."""
+    from ..geometry import MeshData
+    from ..scene.csg_ops import export_mesh
 
     verts, faces, offset, skipped = [], [], 0, 0
     for geometry, w, *_ in instances:
@@ -188,18 +189,16 @@ def _write_triangles(instances, path: Path, notes: list) -> None:
             skipped += 1
             continue
         p, _n, idx = _baked(mesh, w)
-        u, inv = np.unique(p, axis=0, return_inverse=True)
-        verts.append(u)
-        faces.append(inv.reshape(-1)[idx] + offset)
-        offset += len(u)
+        verts.append(p)
+        faces.append(idx + offset)
+        offset += len(p)
     if skipped:
         notes.append(f"{skipped} point or line geometr{'y' if skipped == 1 else 'ies'} left out "
                      f"({path.suffix[1:].upper()} holds triangles only)")
     if not faces or not sum(len(f) for f in faces):
         raise ValueError(f"cannot export to {str(path)!r}: nothing drawn there has triangles")
-    tm = trimesh.Trimesh(np.concatenate(verts), np.concatenate(faces), process=False)
-    data = tm.export(file_type=path.suffix[1:].lower())
-    atomic_write_bytes(path, data.encode("utf-8") if isinstance(data, str) else data)
+    export_mesh(MeshData(np.concatenate(verts), np.concatenate(faces), name=path.stem), path,
+                what="the scene")
 
 
 def write_mesh(scene, path, *, node=None) -> list[str]:
