@@ -34,6 +34,7 @@ RENDERER_LAYERS = (
     (("scene",),),
     # picking, visibility, culling (BVH/BSP later): scene data and numpy, never GL
     (("spatial",),),
+    (("interchange",),),
     # the GL backend and the headless context it runs in | the Qt-free parts of the viewport and
     # the CLI (view fitting, orbit camera, overlay geometry, the example scenes, the texture
     # debug legend drawn into a CLI image), which need no GL
