@@ -154,7 +154,8 @@ def test_bad_input_is_one_line(tmp_path):
 def test_material_library_outside_the_folder_is_refused(tmp_path):
     (tmp_path / "sub").mkdir()
     (tmp_path / "evil.mtl").write_text("newmtl x\nKd 1 0 0\n")
-    (tmp_path / "sub" / "m.obj").write_text("mtllib ../evil.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl x\nf 1 2 3\n")
+    (tmp_path / "sub" / "m.obj").write_text("mtllib ../evil.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                            "usemtl x\nf 1 2 3\n")
     with pytest.raises(ValueError, match="outside the folder"):
         read_obj(tmp_path / "sub" / "m.obj")
 
