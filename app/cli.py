@@ -75,20 +75,11 @@ def load_any(spec: str, warnings: list | None = None):
 
 
 def mesh_scene(path: Path, warnings: list | None = None):
-    """A scene showing one imported mesh under a head-light, with the mesh's base-colour texture
-    as its own texture if it has one (``warnings`` gets why a texture was left out)."""
-    from renderer.scene import Geometry, Group, Light, Material, Scene
-    from renderer.scene.model import load_model
+    """The model file ``path`` as a scene (``app.model_scene``: the import under a new root, its
+    first camera active, else a framing camera; a head-light when it has no lights)."""
+    from .model_scene import model_scene
 
-    model = load_model(path)
-    if warnings is not None:
-        warnings.extend(model.warnings)
-    root = Group("Root")
-    root.add_child(Light("Light", position=(0.3, 0.5, 1.0, 0.0)))
-    mat = root.add_child(Material.preset("silver", "Material"))
-    mat.add_child(Geometry(mesh=model.mesh, name=path.stem, source=str(path.resolve()),
-                           texture=model.texture))
-    return Scene(root)
+    return model_scene(path, warnings)
 
 
 def _size(text: str) -> tuple[int, int]:

@@ -1,4 +1,5 @@
-"""File operations of the main window: new, open, save, recent files, import, screenshot, drop.
+"""File operations of the main window: new, open, save, recent files, screenshot, drop
+(import and export: ``app.import_export``).
 
 Every failure is shown as a one-line message (a dialog plus the status bar) and leaves the open
 document as it was.  Warnings about a file that opened all the same (a texture image that is
@@ -11,22 +12,18 @@ from __future__ import annotations
 from pathlib import Path
 
 from PySide6.QtCore import QSettings, Qt
-from PySide6.QtWidgets import QFileDialog, QInputDialog, QMessageBox, QProgressDialog
+from PySide6.QtWidgets import QFileDialog, QInputDialog, QMessageBox
 
-from renderer.geometry.load import MESH_SUFFIXES
-from renderer.scene import Geometry
+from renderer.interchange.importers import IMPORT_SUFFIXES
 from widgets.image_drop import accept_copy
 
-from .importer import MeshImport
+from .import_export import ImportExportMixin
 from .new_scene import new_scene
 
 __all__ = ["FileOpsMixin", "MAX_RECENT", "example_tip"]
 
 MAX_RECENT = 8
 SCENE_FILTER = "Frustum scenes (*.json)"
-# (all files too: a mesh saved under another suffix is refused with the reason, as Blender
-# and the three.js editor let one try)
-MESH_FILTER = "Meshes (" + " ".join(f"*{s}" for s in MESH_SUFFIXES) + ");;All files (*)"
 
 
 def example_tip(key: str) -> str:
@@ -41,7 +38,7 @@ def example_tip(key: str) -> str:
     return f"{what} (course section {ex.where})"
 
 
-class FileOpsMixin:
+class FileOpsMixin(ImportExportMixin):
     _next_title: str | None = None
     last_warnings: tuple[str, ...] = ()
     warning_box = None  # the warnings window (a QMessageBox), once there were warnings
@@ -65,10 +62,6 @@ class FileOpsMixin:
         box.setWindowTitle(title)
         box.setText(what + "\n\n" + "\n".join(lines))
         box.show()
-
-    def show_import_warnings(self, name: str, warnings) -> None:
-        """The notes of a mesh import (``load_model``): what was left out of the mesh ``name``."""
-        self.show_warnings("Import mesh", f"{name} is imported, but not all of it:", warnings)
 
     def document_label(self) -> str:
         """The document's name as the window title shows it: the file's name, else the label of
@@ -193,47 +186,6 @@ class FileOpsMixin:
             menu.addAction(Path(f).name, lambda f=f: self.open_file(f)).setToolTip(f)
         menu.setEnabled(bool(files))
 
-    # import ----------------------------------------------------------------------------------
-    def import_dialog(self) -> None:
-        path, _ = QFileDialog.getOpenFileName(self, "Import mesh", self._last_dir(), MESH_FILTER)
-        if path:
-            self.import_mesh(path)
-
-    def import_mesh(self, path) -> MeshImport:
-        """Load ``path`` on a worker thread; a busy indicator can cancel it."""
-        job = MeshImport(str(path), self)
-        progress = QProgressDialog(f"Importing {Path(path).name}...", "Cancel", 0, 0, self)
-        progress.setWindowTitle("Import mesh")
-        progress.setMinimumDuration(300)
-        progress.canceled.connect(job.cancel)
-        job.done.connect(lambda model, p: self._imported(model, p))
-        job.failed.connect(lambda msg: self.show_error("Cannot import mesh", msg))
-        job.finished.connect(progress.reset)
-        self._jobs.append(job)
-        job.finished.connect(lambda: self._jobs.remove(job) if job in self._jobs else None)
-        job.start()
-        return job
-
-    def _imported(self, model, path) -> None:
-        """One undo step adds the mesh with its texture as its own texture (undo removes both);
-        the notes about what was left out are shown as warnings."""
-        target = self.current_group()
-        parent_path = self.current_group_path()
-        mesh = model.mesh
-        node = Geometry(mesh=mesh, name=Path(path).stem, source=str(Path(path).resolve()),
-                        texture=model.texture)
-        try:
-            self.doc.add_node(target, node)
-        except ValueError as exc:
-            self.show_error("Cannot import mesh", str(exc))
-            return
-        self.selection.set([tuple(parent_path) + (node.id,)])  # select it and show it whole
-        self.viewport.frame_selection()
-        textured = f", textured by {Path(model.texture.image).name}" if model.texture is not None else ""
-        self.status(f"Imported {Path(path).name}: {mesh.vertex_count:,} vertices, "
-                    f"{mesh.triangle_count:,} triangles{textured}")
-        self.show_import_warnings(Path(path).name, model.warnings)
-
     # screenshot ------------------------------------------------------------------------------
     def screenshot_dialog(self) -> None:
         size, ok = QInputDialog.getText(
@@ -281,10 +233,10 @@ class FileOpsMixin:
 
     @staticmethod
     def _droppable(path: str) -> bool:
-        return Path(path).suffix.lower() in MESH_SUFFIXES + (".json",)
+        return Path(path).suffix.lower() in IMPORT_SUFFIXES + (".json",)
 
     def open_dropped(self, path: str) -> None:
         if Path(path).suffix.lower() == ".json":
             self.open_file(path)
         elif self._droppable(path):
-            self.import_mesh(path)
+            self.import_model(path)

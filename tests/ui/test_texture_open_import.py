@@ -95,37 +95,42 @@ def _textured_obj(folder, image="tex.png"):
 
 
 def _import(qtbot, win, path):
-    before = {n.id for n in win.doc.scene.nodes}
+    """The subtree an import adds (issue 12: the OBJ as a Group of its materials and parts)."""
+    n = win.doc.undo_stack.count()
     win.import_mesh(path)
-    qtbot.waitUntil(lambda: len(win.doc.scene.nodes) == len(before) + 1, timeout=10000)
-    return next(n for n in win.doc.scene.nodes if n.id not in before)
+    qtbot.waitUntil(lambda: win.doc.undo_stack.count() == n + 1, timeout=10000)
+    return win.doc.scene.find(win.selection.current[-1])
 
 
-def test_importing_an_obj_with_a_map_kd_gives_the_geometry_its_own_texture(qtbot, win, tmp_path):
+def test_importing_an_obj_with_a_map_kd_gives_its_material_a_texture(qtbot, win, tmp_path):
     obj = _textured_obj(tmp_path)
     start = dumps(win.doc.scene)
-    node = _import(qtbot, win, obj)
-    tex = node.texture
-    assert isinstance(tex, Texture) and tex._owner is node
+    root = _import(qtbot, win, obj)
+    (mat,) = root.children
+    (tex,) = mat.children
+    assert mat.name == "skin" and isinstance(tex, Texture)
     assert tex.image == str(tmp_path / "tex.png") and tex.data == (tmp_path / "tex.png").read_bytes()
     assert tex.error is None and tex.resolve().width == 4
-    assert win.last_warnings == () and "tex.png" in win.statusBar().currentMessage()
+    (node,) = tex.children
+    assert node.mesh.uvs is not None
+    assert win.last_warnings == () and "1 texture" in win.statusBar().currentMessage()
     assert win.doc.undo_stack.count() == 1
-    win.doc.undo_stack.undo()  # one step removes the mesh and its texture
-    assert node not in win.doc.scene and dumps(win.doc.scene) == start
+    win.doc.undo_stack.undo()  # one step removes the mesh, its material and its texture
+    assert root not in win.doc.scene and dumps(win.doc.scene) == start
     win.doc.undo_stack.redo()
-    assert node in win.doc.scene and node.texture is tex and tex.resolve().width == 4
+    assert node in win.doc.scene and tex.resolve().width == 4
 
 
 def test_an_import_whose_texture_image_is_missing_shows_the_note(qtbot, win, tmp_path):
     obj = _textured_obj(tmp_path, image="gone.png")
-    node = _import(qtbot, win, obj)
-    assert node.texture is None and node.mesh.uvs is not None
+    root = _import(qtbot, win, obj)
+    (node,) = root.children[0].children  # (no Texture node: the image is missing)
+    assert node.kind == "geometry" and node.texture is None and node.mesh.uvs is not None
     assert len(win.last_warnings) == 1 and "gone.png" in win.last_warnings[0]
-    assert "gone.png" in win.statusBar().currentMessage()
-    assert win.warning_box.isVisible() and not win.warning_box.isModal()
+    assert "1 note" in win.statusBar().currentMessage() and "gone.png" in win.import_box.text()
+    assert win.import_box.isVisible() and not win.import_box.isModal()
     assert win.last_error is None
-    win.warning_box.close()
+    win.import_box.close()
 
 
 def test_opening_a_mesh_from_the_command_line_shows_its_notes(qtbot, win, tmp_path):

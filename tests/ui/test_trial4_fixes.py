@@ -261,11 +261,11 @@ def test_the_colour_dialog_from_the_popup_joins_the_popup_edit(qtbot, win, monke
 def test_the_import_dialog_filter_lists_only_real_suffixes():
     import re
 
-    from app.fileops import MESH_FILTER
+    from app.import_export import IMPORT_FILTER
 
-    meshes, everything = MESH_FILTER.split(";;")
+    meshes, everything = IMPORT_FILTER.split(";;")
     assert everything == "All files (*)"
-    patterns = re.fullmatch(r"Meshes \((.*)\)", meshes).group(1).split()
+    patterns = re.fullmatch(r"Models \((.*)\)", meshes).group(1).split()
     assert "*.stl" in patterns and "*.obj" in patterns
     assert "*.stl_ascii" not in patterns
     assert all(re.fullmatch(r"\*\.[a-z0-9]+", p) for p in patterns), patterns

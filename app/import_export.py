@@ -1,0 +1,180 @@
+"""File > Import... and File > Export... of the main window (and dropped model files).
+
+Import reads any model file ``renderer.interchange.import_scene`` knows on a worker thread
+(``app.importer``) behind a progress dialog with Cancel, then adds the subtree under the
+selected group (else the root) as ONE undo command: Ctrl+Z removes all of it.  A file that is
+one mesh (an STL, or an OBJ with one part and no material) adds just that Geometry, as Blender
+adds one object.  A failure is one line (a dialog and the status bar) and the document is
+unchanged; the summary (nodes, meshes, triangles, materials, textures, lights, cameras,
+approximated) is one status-bar line and, with the notes about what was left out, the text of
+the Import window (non-modal, one window reused).  Importing never changes the active camera.
+
+Export asks for a file (filters: the export suffixes; "Selected subtree only" when a node is
+selected) and calls ``renderer.interchange.export.export_file``; its warnings are shown as
+import notes are, a ``ValueError`` is one line.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QCheckBox, QFileDialog, QMessageBox, QProgressDialog
+
+from renderer.interchange.importers import IMPORT_SUFFIXES
+from renderer.scene import Geometry
+
+from .commands import AddChild
+from .importer import SceneImport
+
+__all__ = ["ImportExportMixin", "IMPORT_FILTER", "EXPORT_FILTERS"]
+
+# (all files too: a model saved under another suffix is refused with the reason)
+IMPORT_FILTER = "Models (" + " ".join(f"*{s}" for s in IMPORT_SUFFIXES) + ");;All files (*)"
+EXPORT_FILTERS = {  # filter -> the suffix it writes
+    "glTF binary (*.glb)": ".glb",
+    "glTF with separate .bin and images (*.gltf)": ".gltf",
+    "Wavefront OBJ + MTL (*.obj)": ".obj",
+    "STL (*.stl)": ".stl",
+    "PLY (*.ply)": ".ply",
+}
+
+
+class ImportExportMixin:
+    import_box = None  # the Import window (a QMessageBox), once something was imported
+    last_import = None  # the ImportedScene last added (for tests and the summary)
+
+    # import ------------------------------------------------------------------------------------
+    def import_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Import", self._last_dir(), IMPORT_FILTER)
+        if path:
+            self.import_model(path)
+
+    def import_model(self, path) -> SceneImport:
+        """Import ``path`` on a worker thread behind a progress dialog that can cancel it."""
+        job = SceneImport(str(path), self)
+        progress = QProgressDialog(f"Importing {Path(path).name}...", "Cancel", 0, 100, self)
+        progress.setWindowTitle("Import")
+        progress.setMinimumDuration(300)
+        progress.setAutoReset(False)
+        progress.setValue(0)
+        progress.canceled.connect(job.cancel)
+        job.progress.connect(progress.setValue)
+        job.done.connect(lambda imported, p: self._imported(imported, p))
+        job.failed.connect(lambda msg: self.show_error("Cannot import", msg))
+        job.cancelled_.connect(lambda: self.status(f"Import of {Path(path).name} cancelled; "
+                                                   "nothing was added"))
+        job.finished.connect(progress.reset)
+        job.finished.connect(progress.deleteLater)
+        self.import_progress = progress
+        self._jobs.append(job)
+        job.finished.connect(lambda: self._jobs.remove(job) if job in self._jobs else None)
+        job.start()
+        return job
+
+    import_mesh = import_model  # (the flattening import's name)
+
+    def _imported(self, imported, path) -> None:
+        """Add the subtree in one undo step, select it, frame it, and say what came in."""
+        name = Path(path).name
+        target = self.current_group()
+        parent_path = self.current_group_path()
+        node = imported.root
+        if len(node.children) == 1 and isinstance(node.children[0], Geometry) \
+                and len(node.children[0].parents) == 1:
+            node = node.children[0]  # one mesh: that Geometry, as Blender adds one object
+            imported.root.remove_child(node)
+        try:
+            target.check_can_add(node)
+        except ValueError as exc:
+            self.show_error("Cannot import", f"{name}: {exc}")
+            return
+        self.doc.undo_stack.push(AddChild(self.doc, target.id, node, None, f"Import {name}"))
+        self.last_import = imported
+        self.selection.set([tuple(parent_path) + (node.id,)])  # select it and show it whole
+        self.viewport.frame_selection()
+        line = f"Imported {name}: {imported.summary.line()}"
+        warnings = tuple(" ".join(str(w).split()) for w in imported.warnings)
+        self.last_warnings = warnings
+        self.status(line + (f" ({len(warnings)} note{'s' * (len(warnings) != 1)}: see the Import "
+                            "window)" if warnings else ""))
+        self.show_import_summary(name, imported.summary, warnings)
+
+    def show_import_summary(self, name: str, summary, warnings=()) -> None:
+        """The Import window: the summary's lines and the notes, one per line; it does not block."""
+        text = [f"{name} is imported:"] + list(summary.lines())
+        if warnings:
+            text += ["", "Notes:"] + [f"  {w}" for w in warnings]
+        box = self.import_box
+        if box is None:
+            box = self.import_box = QMessageBox(QMessageBox.Information, "Import", "",
+                                                QMessageBox.Ok, self)
+            box.setTextFormat(Qt.PlainText)  # (a file name may hold "<")
+            box.setTextInteractionFlags(Qt.TextSelectableByMouse)
+            box.setWindowModality(Qt.NonModal)
+        box.setIcon(QMessageBox.Warning if warnings else QMessageBox.Information)
+        box.setText("\n".join(text))
+        box.show()
+
+    def show_import_warnings(self, name: str, warnings) -> None:
+        """The notes of a model opened as a document (``frustum FILE``)."""
+        self.show_warnings("Import", f"{name} is imported, but not all of it:", warnings)
+
+    # export ------------------------------------------------------------------------------------
+    def selected_node(self):
+        """The node selected (the last one), or None."""
+        current = getattr(self.selection, "current", None)
+        if not current:
+            return None
+        try:
+            return self.doc.scene.find(current[-1])
+        except (KeyError, ValueError):
+            return None
+
+    def ask_export(self, node) -> tuple[str | None, bool]:
+        """The file to export to and whether only ``node``'s subtree goes (tests replace this)."""
+        dlg = QFileDialog(self, "Export", self._last_dir())
+        dlg.setAcceptMode(QFileDialog.AcceptSave)
+        dlg.setOption(QFileDialog.DontUseNativeDialog)  # (for the check box)
+        dlg.setNameFilters(list(EXPORT_FILTERS))
+        check = None
+        if node is not None:
+            check = QCheckBox(f"Selected subtree only ({node.name})")
+            check.setChecked(True)
+            layout = dlg.layout()
+            layout.addWidget(check, layout.rowCount(), 0, 1, -1)
+        self.export_dialog_box = dlg
+        if not dlg.exec() or not dlg.selectedFiles():
+            return None, False
+        path = dlg.selectedFiles()[0]
+        if Path(path).suffix.lower() not in EXPORT_FILTERS.values():
+            path += EXPORT_FILTERS.get(dlg.selectedNameFilter(), ".glb")
+        return path, bool(check is not None and check.isChecked())
+
+    def export_dialog(self) -> None:
+        node = self.selected_node()
+        if node is self.doc.scene.root:
+            node = None
+        path, only = self.ask_export(node)
+        if path:
+            self.export_to(path, node if only else None)
+
+    def export_to(self, path, node=None) -> bool:
+        """Write the scene (or ``node``'s subtree) to ``path``; False with a one-line error."""
+        try:
+            from renderer.interchange.export import export_file
+        except ImportError:
+            self.show_error("Cannot export", "export is not available in this build "
+                                             "(renderer.interchange.export is missing)")
+            return False
+        try:
+            warnings = export_file(self.doc.scene, os.fspath(path), node=node)
+        except (ValueError, OSError) as exc:
+            self.show_error("Cannot export", " ".join(str(exc).split()))
+            return False
+        what = f"{node.name} " if node is not None else ""
+        self.status(f"Exported {what}to {path}")
+        if warnings:
+            self.show_warnings("Export", f"{Path(path).name} is written; note:", warnings)
+        return True
