@@ -94,7 +94,11 @@ class SceneImport(QObject):
     def cancel(self):
         self.cancelled = True
 
-    def wait(self):
+    def stop(self):
+        """Cancel and wait for the worker to return (the window is closing): its result, if
+        any, is dropped."""
+        self.cancelled = True
+        self.thread.quit()  # (the thread's event loop ends once the reader returns)
         self.thread.wait()
 
     def _finish(self):

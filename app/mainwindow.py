@@ -212,6 +212,9 @@ class MainWindow(FileOpsMixin, QMainWindow):
         s.setValue("window/state", self.saveState())
         self.recovery.discard()
         self.ctm.close()
+        for job in list(self._jobs):  # an import still reading: its result is dropped
+            if hasattr(job, "stop"):
+                job.stop()
         self._detach_document()
         e.accept()
 
