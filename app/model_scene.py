@@ -20,7 +20,8 @@ FRAMING_DIRECTION = (4.0, 3.0, 6.0)  # File > New's camera looks from here
 
 
 def framing_camera(scene: Scene, name: str = "Camera") -> Camera:
-    """A 45-degree camera that shows all of ``scene`` from ``FRAMING_DIRECTION``."""
+    """A 45-degree camera that shows all of ``scene`` from ``FRAMING_DIRECTION`` (its bounding
+    sphere fits the vertical field of view: a square or landscape view shows all of it)."""
     from renderer.view import framing_view
 
     bounds = scene.bounds()
