@@ -94,18 +94,35 @@ class ImportExportMixin:
         self.last_import = imported
         self.selection.set([tuple(parent_path) + (node.id,)])  # select it and show it whole
         self.viewport.frame_selection()
+        self._show_in_tree(tuple(parent_path) + (node.id,), node)
         line = f"Imported {name}: {imported.summary.line()}"
         warnings = tuple(" ".join(str(w).split()) for w in imported.warnings)
         self.last_warnings = warnings
-        self.status(line + (f" ({len(warnings)} note{'s' * (len(warnings) != 1)}: see the Import "
-                            "window)" if warnings else ""))
+        self.status(line + (f", {len(warnings)} note{'s' * (len(warnings) != 1)}" if warnings else ""))
         self.show_import_summary(name, imported.summary, warnings)
+
+    def _show_in_tree(self, path, node) -> None:
+        """Unfold the imported subtree in the Scene tree (a small one whole, else one level),
+        so the parts it brought in show, as Blender's outliner shows new objects."""
+        tree = getattr(self, "tree", None)
+        if tree is None:
+            return
+        try:
+            idx = tree.index_of_path(path)
+        except (KeyError, ValueError, AttributeError):
+            return
+        if idx.isValid():
+            small = sum(1 for _ in node.walk()) <= 200
+            tree.view.expandRecursively(idx, 4) if small else tree.view.expand(idx)
 
     def show_import_summary(self, name: str, summary, warnings=()) -> None:
         """The Import window: the summary's lines and the notes, one per line; it does not block."""
-        text = [f"{name} is imported:"] + list(summary.lines())
+        lines = list(summary.lines())
+        text = [f"{name} is imported: {lines[0]}"]
+        if len(lines) > 1:  # "Approximated:" and one indented line each
+            text += ["", lines[1]] + [f"\u2022 {a.strip()}" for a in lines[2:]]
         if warnings:
-            text += ["", "Notes:"] + [f"  {w}" for w in warnings]
+            text += ["", "Notes:"] + [f"\u2022 {w}" for w in warnings]
         box = self.import_box
         if box is None:
             box = self.import_box = QMessageBox(QMessageBox.Information, "Import", "",

@@ -133,7 +133,7 @@ def _texture(mat: MtlMaterial, here: Path, warnings: list) -> Texture | None:
                                 f"{_one_line(exc)}")
                 return None
             return tex
-    warnings.append(f"material {mat.name!r}: its map_Kd image {names[0]!r} does not exist; "
+    warnings.append(f"material {mat.name!r}: its map_Kd image {names[-1]!r} does not exist; "
                     "the parts using it are untextured")
     return None
 
