@@ -19,23 +19,34 @@ __all__ = ["model_scene", "framing_camera"]
 FRAMING_DIRECTION = (4.0, 3.0, 6.0)  # File > New's camera looks from here
 
 
-def framing_camera(scene: Scene, name: str = "Camera") -> Camera:
-    """A 45-degree camera that shows all of ``scene`` from ``FRAMING_DIRECTION`` (its bounding
-    sphere fits the vertical field of view: a square or landscape view shows all of it)."""
-    from renderer.view import framing_view
-
+def framing_camera(scene: Scene, name: str = "Camera", fovy: float = 45.0,
+                   min_aspect: float = 0.6) -> Camera:
+    """A ``fovy`` camera looking from ``FRAMING_DIRECTION`` at the centre of ``scene``'s bounds,
+    as close as it can be with every corner of the bounds in view, for any viewport aspect
+    (width / height) from ``min_aspect`` up: the Scene dock beside a 1024-pixel window leaves a
+    tall, narrow viewport, the 800x600 render a wide one."""
     bounds = scene.bounds()
     if bounds is None or not np.all(np.isfinite(bounds)):
-        center, radius = np.zeros(3), 1.0
-    else:
-        center, radius = scene.bounding_sphere()
-    radius = max(float(radius), 1e-6)
-    direction = np.asarray(FRAMING_DIRECTION) / np.linalg.norm(FRAMING_DIRECTION)
-    _view, dist = framing_view(center, radius, 45.0, direction)
-    eye = np.asarray(center, dtype=np.float64) + direction * dist
+        bounds = np.array([[-1.0, -1.0, -1.0], [1.0, 1.0, 1.0]])
+    lo, hi = np.asarray(bounds, dtype=np.float64)
+    center = (lo + hi) / 2.0
+    back = np.asarray(FRAMING_DIRECTION, dtype=np.float64)
+    back /= np.linalg.norm(back)  # from the centre towards the eye
+    right = np.cross((0.0, 1.0, 0.0), back)
+    right /= np.linalg.norm(right)
+    up = np.cross(back, right)
+    tan_v = np.tan(np.radians(fovy) / 2.0)
+    tan_h = tan_v * min_aspect
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                        for z in (lo[2], hi[2])]) - center
+    x, y, z = np.abs(corners @ right), np.abs(corners @ up), corners @ back
+    radius = max(float(np.linalg.norm(hi - lo)) / 2.0, 1e-6)
+    dist = float(np.max(z + np.maximum(x / tan_h, y / tan_v))) * 1.05
+    dist = max(dist, radius * 1.05)
+    eye = center + back * dist
     return Camera(name, eye=tuple(map(float, eye)), center=tuple(map(float, center)),
                   near=float(max(dist - 2.0 * radius, dist * 0.01)), far=float(dist + 3.0 * radius),
-                  fovy=45.0)  # (room to orbit: the model stays between near and far)
+                  fovy=fovy)  # (room to orbit: the model stays between near and far)
 
 
 def model_scene(path, warnings: list | None = None, *, within=None) -> Scene:

@@ -40,7 +40,7 @@ def test_an_obj_gets_a_framing_camera_and_a_head_light(tmp_path):
     assert isinstance(light, Light) and light.position == (0.0, 0.0, 1.0, 0.0)
     assert [n.name for n in scene.root.children] == ["pair", "Camera"]
     view = np.linalg.inv(scene.world_matrix(cam))
-    for aspect in (1.0, 4 / 3, 16 / 9):  # (landscape: a viewport, the 800x600 render)
+    for aspect in (0.6, 1.0, 4 / 3, 16 / 9):  # (a narrow viewport beside the docks, a render)
         m = cam.projection_matrix(aspect) @ view
         for c in _corners(scene.bounds()):
             clip = m @ np.array(c)
@@ -56,7 +56,7 @@ def test_frustum_render_an_obj_with_two_objects(tmp_path):
     img = np.asarray(Image.open(png).convert("RGB")).astype(int)
     red = (img[..., 0] > 120) & (img[..., 1] < 60) & (img[..., 2] < 60)
     green = (img[..., 1] > 120) & (img[..., 0] < 90) & (img[..., 2] < 90)
-    assert red.mean() > 0.02 and green.mean() > 0.02  # the Red brick and the textured leaf
+    assert red.mean() > 0.005 and green.mean() > 0.005  # the Red brick and the textured leaf
     # the brick is left of the leaf, as in the file (x 0..1 and 2..3, seen from the +z side)
     assert np.nonzero(red)[1].mean() < np.nonzero(green)[1].mean()
 
