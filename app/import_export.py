@@ -86,9 +86,9 @@ class ImportExportMixin:
             node = node.children[0]  # one mesh: that Geometry, as Blender adds one object
             imported.root.remove_child(node)
         try:
-            target.check_can_add(node)
+            self._check_addable(target, node)
         except ValueError as exc:
-            self.show_error("Cannot import", f"{name}: {exc}")
+            self.show_error("Cannot import", f"{name}: {' '.join(str(exc).split())}")
             return
         self.doc.undo_stack.push(AddChild(self.doc, target.id, node, None, f"Import {name}"))
         self.last_import = imported
@@ -100,6 +100,26 @@ class ImportExportMixin:
         self.last_warnings = warnings
         self.status(line + (f", {len(warnings)} note{'s' * (len(warnings) != 1)}" if warnings else ""))
         self.show_import_summary(name, imported.summary, warnings)
+
+    def _check_addable(self, target, node) -> None:
+        """Everything adding ``node`` under ``target`` could refuse, checked before the undo
+        command is pushed (a refusal inside it would half-apply).  A node id the scene already
+        has (a Frustum-written glTF keeps its nodes' ids: importing it into the scene it came
+        from) is replaced by a fresh one: the imported nodes are new nodes."""
+        from renderer.scene.limits import MAX_PATHS
+        from renderer.scene.node import new_id
+        from renderer.scene.scene import paths_to, subtree_instances
+
+        scene = self.doc.scene
+        target.check_can_add(node)
+        for n in node.walk():
+            if scene._nodes.get(n.id) is not None:
+                n._id = new_id()
+        added = paths_to(target, scene) * subtree_instances(node)
+        if scene._instances + added > MAX_PATHS:
+            raise ValueError(f"adding it under {target.name!r} would make "
+                             f"{scene._instances + added:,} instances (paths from the root); "
+                             f"the limit is {MAX_PATHS:,}")
 
     def _show_in_tree(self, path, node) -> None:
         """Unfold the imported subtree in the Scene tree (a small one whole, else one level),
@@ -191,7 +211,9 @@ class ImportExportMixin:
             self.show_error("Cannot export", " ".join(str(exc).split()))
             return False
         what = f"{node.name} " if node is not None else ""
-        self.status(f"Exported {what}to {path}")
-        if warnings:
+        if warnings:  # (the window lists them; the status bar says the file is written)
             self.show_warnings("Export", f"{Path(path).name} is written; note:", warnings)
+        n = len(warnings)
+        self.status(f"Exported {what}to {path}" + (f", {n} note{'s' * (n != 1)}: see the Export "
+                                                    "window" if n else ""))
         return True

@@ -234,3 +234,23 @@ def test_export_the_selected_subtree(qtbot, win, tmp_path):
     assert not win.export_to(tmp_path / "nowhere" / "x.glb")
     assert "\n" not in win.last_error
     win.error_box.close()
+
+
+def test_an_import_whose_ids_the_scene_has_gets_fresh_ones(qtbot, win):
+    # a Frustum-written glTF keeps its nodes' ids: imported back into the scene it came from,
+    # the copies are new nodes (the reader's subtree, added as the worker hands it over)
+    from renderer.interchange.result import ImportedScene, ImportSummary
+    from renderer.scene import Group
+
+    taken = next(n for n in win.doc.scene.nodes if n.kind == "transform")
+    root = Group("again", id=taken.id)
+    root.add_child(Geometry("cube", "Cube", id=win.doc.scene.root.id))
+    root.add_child(Geometry("sphere", "Ball"))
+    n = win.doc.undo_stack.count()
+    win._imported(ImportedScene(root, summary=ImportSummary(nodes=3, meshes=2)), "again.glb")
+    assert win.doc.undo_stack.count() == n + 1 and win.last_error is None
+    assert root in win.doc.scene and root.id != taken.id and win.doc.scene.find(taken.id) is taken
+    assert len({x.id for x in win.doc.scene.nodes}) == len(win.doc.scene.nodes)
+    win.import_box.close()
+    win.actions["undo"].trigger()
+    assert root not in win.doc.scene and taken in win.doc.scene
