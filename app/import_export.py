@@ -175,10 +175,14 @@ class ImportExportMixin:
         dlg.setAcceptMode(QFileDialog.AcceptSave)
         dlg.setOption(QFileDialog.DontUseNativeDialog)  # (for the check box)
         dlg.setNameFilters(list(EXPORT_FILTERS))
+        stem = Path(self.document_label()).stem or "scene"
+        dlg.selectFile(f"{stem}.glb")
+        dlg.filterSelected.connect(  # the file name follows the type chosen
+            lambda f: dlg.selectFile(f"{Path(dlg.selectedFiles()[0] if dlg.selectedFiles() else stem).stem}"
+                                     f"{EXPORT_FILTERS.get(f, '.glb')}"))
         check = None
-        if node is not None:
+        if node is not None:  # (off at first, as Blender's "Selected Objects")
             check = QCheckBox(f"Selected subtree only ({node.name})")
-            check.setChecked(True)
             layout = dlg.layout()
             layout.addWidget(check, layout.rowCount(), 0, 1, -1)
         self.export_dialog_box = dlg

@@ -254,3 +254,46 @@ def test_an_import_whose_ids_the_scene_has_gets_fresh_ones(qtbot, win):
     win.import_box.close()
     win.actions["undo"].trigger()
     assert root not in win.doc.scene and taken in win.doc.scene
+
+
+def test_the_export_dialog_offers_the_selected_subtree_and_the_suffixes(qtbot, win, tmp_path):
+    from PySide6.QtWidgets import QCheckBox
+
+    node = next(n for n in win.doc.scene.nodes if n.kind == "transform")
+    seen = {}
+
+    def fill():
+        dlg = QApplication.activeModalWidget()
+        if not isinstance(dlg, QFileDialog):
+            QTimer.singleShot(50, fill)
+            return
+        seen["filters"] = dlg.nameFilters()
+        seen["name"] = dlg.selectedFiles()[0]
+        check = dlg.findChild(QCheckBox)
+        seen["check"] = (check.text(), check.isChecked())
+        qtbot.mouseClick(check, Qt.LeftButton, pos=QPoint(8, check.height() // 2))  # (its box)
+        dlg.selectNameFilter("STL (*.stl)")
+        dlg.selectFile(str(tmp_path / "part"))
+        dlg.accept()
+
+    QTimer.singleShot(50, fill)
+    path, only = win.ask_export(node)
+    assert [f.split("(")[-1] for f in seen["filters"]] == ["*.glb)", "*.gltf)", "*.obj)", "*.stl)",
+                                                           "*.ply)"]
+    assert seen["name"].endswith("Example 6.glb")
+    assert seen["check"] == (f"Selected subtree only ({node.name})", False)
+    assert path == str(tmp_path / "part.stl") and only is True
+    # with nothing selected there is no check box, and the whole scene goes
+    QTimer.singleShot(50, lambda: _cancel_dialog(seen))
+    assert win.ask_export(None) == (None, False) and seen["boxes"] == 0
+
+
+def _cancel_dialog(seen):
+    from PySide6.QtWidgets import QCheckBox
+
+    dlg = QApplication.activeModalWidget()
+    if not isinstance(dlg, QFileDialog):
+        QTimer.singleShot(50, lambda: _cancel_dialog(seen))
+        return
+    seen["boxes"] = len(dlg.findChildren(QCheckBox))
+    dlg.reject()
