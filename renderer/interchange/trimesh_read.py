@@ -8,9 +8,9 @@
   matrix is the identity, a ``Group``; the node's geometry is a ``Geometry`` below it.  A
   trimesh geometry placed by several nodes is ONE Geometry with several parents (a DAG
   instance), so a 3MF build item repeated ten times is one mesh drawn ten times.  A geometry's
-  trimesh material (DAE: Phong or PBR colours) becomes its own ``Material`` (diffuse from the
-  base or diffuse colour, ambient, specular and glossiness when trimesh has them); vertex
-  colours are kept.  Meshes are inline: saving writes them into the scene file.
+  trimesh material becomes its own ``Material`` (``_material``: a DAE's effect by the glTF
+  metallic-roughness rule of ``pbr``, which is how trimesh hands it over); vertex colours are
+  kept.  Meshes are inline: saving writes them into the scene file.
 
 The same file checks as ``renderer.geometry.load`` apply (regular files only, size limits, zip
 bombs and XML entities refused, references resolved under the guarded resolver), and the
@@ -84,27 +84,58 @@ def _load_scene(path, within):
     return here, scene
 
 
+def _colour(value) -> tuple | None:
+    if value is None:
+        return None
+    c = np.asarray(value, dtype=np.float64).reshape(-1)
+    if c.size < 3 or not np.all(np.isfinite(c)):
+        return None
+    c = c / 255.0 if c.max() > 1.0 or np.asarray(value).dtype.kind in "iu" else c
+    return (*map(float, c[:3]), float(c[3]) if c.size > 3 else 1.0)
+
+
 def _material(geom, name: str) -> Material | None:
-    """The trimesh material of ``geom`` as a Material (None when it has none)."""
+    """The trimesh material of ``geom`` as a Material (None when it has none).  trimesh reads
+    a DAE's Phong effect as a metallic-roughness material (its shininess as the roughness
+    ``sqrt(2 / (2 + shininess))``), which maps back by the glTF rule (``pbr``), so a DAE and a
+    glTF with the same material look the same; a plain trimesh material (ambient, diffuse,
+    specular, glossiness) maps directly, with OpenGL's default for what it does not give."""
     mat = getattr(getattr(geom, "visual", None), "material", None)
     if mat is None:
         return None
+    label = getattr(mat, "name", None) or f"{name} material"
+    if hasattr(mat, "baseColorFactor"):
+        from .pbr import material_from_gltf
+
+        pbr = {}
+        base = _colour(mat.baseColorFactor)
+        if base is not None:
+            pbr["baseColorFactor"] = list(base)
+        for key in ("metallicFactor", "roughnessFactor"):
+            v = getattr(mat, key, None)
+            if isinstance(v, int | float) and np.isfinite(v):
+                pbr[key] = float(min(max(v, 0.0), 1.0))
+        d = {"pbrMetallicRoughness": pbr}
+        emissive = getattr(mat, "emissiveFactor", None)
+        if emissive is not None and np.asarray(emissive).size == 3:
+            d["emissiveFactor"] = [float(min(max(x, 0.0), 1.0)) for x in np.asarray(emissive, float)]
+        try:
+            return material_from_gltf(d, label, where=f"mesh {name!r} material")
+        except ValueError:
+            return None
     values = {}
-    base = getattr(mat, "baseColorFactor", None)
-    diffuse = base if base is not None else getattr(mat, "diffuse", None)
-    for key, colour in (("diffuse", diffuse), ("ambient", getattr(mat, "ambient", None)),
-                        ("specular", getattr(mat, "specular", None))):
-        if colour is not None:
-            c = np.asarray(colour, dtype=np.float64).reshape(-1)
-            if c.size >= 3:
-                c = c / 255.0 if c.max() > 1.0 else c
-                values[key] = (*map(float, c[:3]), float(c[3]) if c.size > 3 else 1.0)
+    for key, attr in (("diffuse", "diffuse"), ("ambient", "ambient"), ("specular", "specular")):
+        c = _colour(getattr(mat, attr, None))
+        if c is not None:
+            values[key] = c
     gloss = getattr(mat, "glossiness", None)
     if isinstance(gloss, int | float) and np.isfinite(gloss):
         values["shininess"] = float(min(max(gloss, 0.0), 128.0))
     if not values:
         return None
-    return Material(getattr(mat, "name", None) or f"{name} material", **values)
+    base = Material.opengl_default(label)
+    base.set_fields(**values)
+    return base
 
 
 def read_trimesh_scene(path, *, within=None, progress=None, cancelled=None) -> ImportedScene:

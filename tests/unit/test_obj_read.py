@@ -173,3 +173,22 @@ def test_dispatch_obj(tmp_path):
     got = import_scene(_write(tmp_path, TWO, TWO_MTL))
     assert got.root.name == "m" and got.summary.meshes == 2
     assert isinstance(got.root.children[0].children[0], Texture)
+
+
+def test_an_imported_obj_saves_and_loads(tmp_path):
+    from renderer.scene import Group, Scene, load_scene, save_scene
+
+    got = read_obj(_write(tmp_path, TWO, TWO_MTL))
+    scene = Scene(Group("Root", children=[got.root]))
+    save_scene(scene, tmp_path / "saved.json")
+    again = load_scene(tmp_path / "saved.json")
+    assert _kinds(again.root) == _kinds(scene.root)
+    for a, b in zip(scene.root.walk(), again.root.walk(), strict=True):
+        if isinstance(a, Material):
+            assert a.values() == b.values()
+        if isinstance(a, Geometry):
+            assert np.array_equal(a.mesh.positions, b.mesh.positions) and a.source is None
+        if isinstance(a, RenderState):
+            assert a.overrides() == b.overrides()
+        if isinstance(a, Texture):
+            assert b.image == a.image and b.resolve().width == 4

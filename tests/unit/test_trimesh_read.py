@@ -76,3 +76,22 @@ def test_transform_is_exact(tmp_path):
     path.write_bytes(trimesh.exchange.threemf.export_3MF(s))
     (node,) = import_scene(path).root.children
     assert isinstance(node, Transform) and np.allclose(node.matrix, m)
+
+
+def test_dae_material_by_the_gltf_rule(tmp_path):
+    from renderer.interchange.pbr import material_from_gltf
+
+    box = trimesh.creation.box()
+    box.visual = trimesh.visual.TextureVisuals(material=trimesh.visual.material.PBRMaterial(
+        baseColorFactor=[200, 30, 30, 255], roughnessFactor=0.5))
+    path = tmp_path / "red.dae"
+    path.write_bytes(box.export(file_type="dae"))
+    (geo,) = [n for n in import_scene(path).root.walk() if isinstance(n, Geometry)]
+    mat = geo.material
+    assert mat.diffuse[:3] == pytest.approx((200 / 255, 30 / 255, 30 / 255))
+    # the same material as a glTF with these factors (trimesh hands a DAE effect over as one)
+    want = material_from_gltf({"pbrMetallicRoughness": {
+        "baseColorFactor": [200 / 255, 30 / 255, 30 / 255, 1.0], "metallicFactor": 0.0,
+        "roughnessFactor": 0.5}}, "x")
+    for got, expected in zip(mat.values(), want.values(), strict=True):
+        assert np.allclose(got, expected, atol=1e-6)
