@@ -61,7 +61,9 @@ class ImportExportMixin:
         progress.setValue(0)
         progress.canceled.connect(job.cancel)
         job.progress.connect(progress.setValue)
-        job.done.connect(lambda imported, p: self._imported(imported, p))
+        where = tuple(self.current_group_path())  # (where the user asked: several dropped
+        # files all go there, not each under the one imported before it)
+        job.done.connect(lambda imported, p: self._imported(imported, p, where))
         job.failed.connect(lambda msg: self.show_error("Cannot import", msg))
         job.cancelled_.connect(lambda: self.status(f"Import of {Path(path).name} cancelled; "
                                                    "nothing was added"))
@@ -75,11 +77,21 @@ class ImportExportMixin:
 
     import_mesh = import_model  # (the flattening import's name)
 
-    def _imported(self, imported, path) -> None:
-        """Add the subtree in one undo step, select it, frame it, and say what came in."""
+    def _imported(self, imported, path, where=None) -> None:
+        """Add the subtree in one undo step under the group at the path ``where`` (the one
+        selected when the import was asked for; the current one if it is gone), select it,
+        frame it, and say what came in."""
         name = Path(path).name
-        target = self.current_group()
-        parent_path = self.current_group_path()
+        target, parent_path = None, None
+        if where:
+            try:
+                nodes = [self.doc.scene.find(i) for i in where]
+                if all(b in a.children for a, b in zip(nodes, nodes[1:], strict=False)):
+                    target, parent_path = nodes[-1], tuple(where)
+            except (KeyError, ValueError):
+                pass
+        if target is None:
+            target, parent_path = self.current_group(), self.current_group_path()
         node = imported.root
         if len(node.children) == 1 and isinstance(node.children[0], Geometry) \
                 and len(node.children[0].parents) == 1:

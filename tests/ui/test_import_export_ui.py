@@ -6,7 +6,7 @@ was, and ``frustum FILE`` opening a model as a document."""
 import numpy as np
 import pytest
 from PIL import Image
-from PySide6.QtCore import QMimeData, QPoint, Qt, QTimer, QUrl
+from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QTimer, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication, QFileDialog, QPushButton
 
@@ -145,14 +145,20 @@ def test_a_corrupt_file_is_one_line_and_the_document_is_unchanged(qtbot, win, tm
 
 
 def _drop(win, paths):
+    """Files dragged from a file manager and dropped on the middle of the viewport (which takes
+    only images: a model file goes on to the window)."""
     mime = QMimeData()
     mime.setUrls([QUrl.fromLocalFile(str(p)) for p in paths])
-    at = QPoint(win.width() // 2, win.height() // 2)
+    vp = win.viewport
+    at = QPoint(vp.width() // 2, vp.height() // 2)
     enter = QDragEnterEvent(at, Qt.CopyAction, mime, Qt.LeftButton, Qt.NoModifier)
-    QApplication.sendEvent(win, enter)
-    drop = QDropEvent(at, Qt.CopyAction, mime, Qt.LeftButton, Qt.NoModifier)
-    QApplication.sendEvent(win, drop)
-    return enter, drop
+    QApplication.sendEvent(vp, enter)
+    accepted = enter.isAccepted()
+    if not accepted:  # (no one takes it: there is no drop)
+        return False, None
+    drop = QDropEvent(QPointF(at), Qt.CopyAction, mime, Qt.LeftButton, Qt.NoModifier)
+    QApplication.sendEvent(vp, drop)
+    return accepted, drop.dropAction()
 
 
 def test_drop_a_model_file_imports_it(qtbot, win, tmp_path):
@@ -167,19 +173,22 @@ def test_drop_a_model_file_imports_it(qtbot, win, tmp_path):
     three = tmp_path / "crates.3mf"
     three.write_bytes(trimesh.exchange.threemf.export_3MF(s))
     n = win.doc.undo_stack.count()
-    enter, drop = _drop(win, [path, three])
-    assert enter.isAccepted() and drop.dropAction() == Qt.CopyAction
+    accepted, action = _drop(win, [path, three])
+    assert accepted and action == Qt.CopyAction
     qtbot.waitUntil(lambda: win.doc.undo_stack.count() == n + 2, timeout=20000)
     names = _tree_names(win)
     assert {"Brick", "Leafy", "Crate", "Crate 2"} <= set(names)
     crates = next(x for x in win.doc.scene.nodes if x.name == "crates")
     a, b = crates.children
     assert a.children[0] is b.children[0]  # the 3MF's mesh placed twice: one shared Geometry
-    # a file of an unknown type is not taken
+    # a file of another type is not imported (the viewport offers it to the shape under the
+    # cursor as an image, and says why not)
     other = tmp_path / "notes.txt"
     other.write_text("x")
-    enter, _ = _drop(win, [other])
-    assert not enter.isAccepted()
+    count = win.doc.undo_stack.count()
+    _drop(win, [other])
+    qtbot.wait(300)
+    assert win.doc.undo_stack.count() == count and not win._jobs
 
 
 def test_frustum_file_opens_a_model_as_a_document(qtbot, tmp_path):
