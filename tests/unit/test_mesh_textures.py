@@ -146,12 +146,16 @@ def test_meshes_without_uvs_have_no_texture(tmp_path):
 
 
 @pytest.mark.timeout(120)
-def test_frustum_render_of_a_textured_obj_gives_the_geometry_its_texture(tmp_path, monkeypatch):
+def test_frustum_render_of_a_textured_obj_textures_the_geometry(tmp_path, monkeypatch):
     import app.cli as cli
 
     seen = []
     monkeypatch.setattr(cli, "render_to_file", lambda scene, *a, **k: seen.append(scene) or
                         type("S", (), {"draw_calls": 1, "triangles": 2, "warnings": ()})())
     assert cli.main(["render", str(_textured_obj(tmp_path)), "-o", str(tmp_path / "o.png")]) == 0
-    geo = next(n for n in seen[0].root.walk() if isinstance(n, Geometry))
-    assert geo.texture is not None and geo.texture.image == str(tmp_path / "tex.png")
+    # (issue 12: the OBJ's material is a Material node with its map_Kd as a Texture node)
+    from renderer.scene import Texture
+
+    tex = next(n for n in seen[0].root.walk() if isinstance(n, Texture))
+    assert tex.image == str(tmp_path / "tex.png")
+    assert any(isinstance(n, Geometry) for n in tex.children)
