@@ -16,6 +16,7 @@ import notes are, a ``ValueError`` is one line.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from pathlib import Path
 
@@ -97,6 +98,8 @@ class ImportExportMixin:
                 and len(node.children[0].parents) == 1:
             node = node.children[0]  # one mesh: that Geometry, as Blender adds one object
             imported.root.remove_child(node)
+            imported = imported._replace(summary=dataclasses.replace(
+                imported.summary, nodes=imported.summary.nodes - 1))  # (no root group)
         try:
             self._check_addable(target, node)
         except ValueError as exc:

@@ -306,3 +306,18 @@ def _cancel_dialog(seen):
         return
     seen["boxes"] = len(dlg.findChildren(QCheckBox))
     dlg.reject()
+
+
+def test_a_one_mesh_file_adds_just_its_geometry(qtbot, win, tmp_path):
+    import trimesh
+
+    path = tmp_path / "knot.stl"
+    trimesh.creation.torus(1.0, 0.3).export(path)
+    n = win.doc.undo_stack.count()
+    win.import_model(path)
+    qtbot.waitUntil(lambda: win.doc.undo_stack.count() == n + 1, timeout=20000)
+    node = win.doc.scene.find(win.selection.current[-1])
+    assert isinstance(node, Geometry) and node.name == "knot" and node.parents == (win.doc.scene.root,)
+    assert node.source == str(path.resolve())  # (saved as a reference to the file, as before)
+    assert win.statusBar().currentMessage().startswith("Imported knot.stl: 1 node, 1 mesh, ")
+    win.import_box.close()
