@@ -52,7 +52,9 @@ from .result import ImportCancelled, ImportedScene
 
 __all__ = ["read_obj", "obj_parts"]
 
-_DIRECTIVE = re.compile(rb"^[ \t]*(o|g|usemtl)(?=[ \t\r\n]|$)([^\r\n]*)", re.MULTILINE)
+# a statement line, found by the newline before it (a literal the regex engine scans for fast:
+# five times quicker than a multi-line "^" on an 11 MB file)
+_DIRECTIVE = re.compile(rb"\n[ \t]*(o|g|usemtl)(?=[ \t\r\n])([^\r\n]*)")
 
 
 def _one_line(exc: BaseException) -> str:
@@ -79,10 +81,10 @@ def obj_parts(data: bytes) -> tuple[bytes, list[tuple[str | None, str | None]]]:
             state["part"] = value if value is not None else state["object"]
         else:
             state["material"] = value
-        return key()
+        return b"\n" + key()
 
     first = key()  # (the faces before any statement: no part, no material)
-    text = first + b"\n" + _DIRECTIVE.sub(sub, data)
+    text = first + _DIRECTIVE.sub(sub, b"\n" + data + b"\n")
     parts = [None] * len(keys)
     for pair, k in keys.items():
         parts[k] = pair
