@@ -19,7 +19,9 @@ children are the glTF nodes of its children, in order.  What each kind puts on i
   are always on);
 * ``Geometry`` (also ``Shape`` and ``CSG``, whose mesh is what is drawn): the glTF mesh of its
   mesh with the material in scope on that path (``gltf_meshes``); a CSG's operands are not
-  written (they are not drawn), so it comes back as a plain geometry;
+  glTF nodes (they are not drawn): its ``extras.frustum.operands`` is the CSG and its operand
+  subtree as a scene file's ``nodes`` and ``root`` (``renderer.scene.serialize``), from which
+  Frustum's reader makes the CSG node again;
 * everything else (``Group``, ``Switch``, ``Material``, ``RenderState``, ``Texture``) has no glTF
   meaning: a glTF node without mesh whose children are its children.
 
@@ -39,7 +41,7 @@ Blender writes hidden objects) with ``"visible": false`` in their fields.
 from __future__ import annotations
 
 from ..scene.fields import fields_of
-from ..scene.serialize import _field_values
+from ..scene.serialize import FORMAT, VERSION, _field_values, _node_dict
 from ..scene.texture import BUILTIN_PREFIX
 from ..scene.transform import Transform, _Posed
 from .gltf_placement import place_all
@@ -178,6 +180,9 @@ class NodeWriter:
                     tf = {k: v for k, v in tf.items() if k not in _IMAGE_FIELDS}
                 out["texture"] = tf
                 out["texture_index"] = index
+        if kind == "csg":  # the operands, which glTF does not draw, in the scene file's form
+            out["operands"] = {"format": FORMAT, "version": VERSION, "root": node.id,
+                               "nodes": [_node_dict(n, None) for n in node.walk()]}
         if fields:
             out["fields"] = fields
         self._extras[node.id] = out
