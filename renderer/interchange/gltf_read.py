@@ -42,7 +42,6 @@ from pathlib import Path
 import numpy as np
 
 from ..geometry.limits import MAX_MESH_TRIANGLES
-from ..scene.geometry import Geometry
 from ..scene.node import Group
 from ..scene.texture import Texture
 from .gltf_accessors import Accessors
@@ -55,7 +54,8 @@ from .gltf_lead import (
     camera_from_gltf,
     light_from_gltf,
 )
-from .gltf_materials import Materials, render_state, state_key
+from .gltf_materials import Materials
+from .gltf_mesh_nodes import bounding_sphere, mesh_node
 from .gltf_primitives import primitive_mesh
 from .gltf_source import open_gltf
 from .gltf_transforms import local_matrix, make_transform
@@ -179,7 +179,7 @@ class _Reader:
                     self.src.fail(f"meshes[{m}]", f"the meshes make more than the limit of "
                                                   f"{MAX_MESH_TRIANGLES:,} triangles")
                 for what in pm.left_out:
-                    self._note(f"{what} not imported")
+                    self.note(f"{what} not imported")
                 self.prims[(m, p)] = pm
                 done += 1
             if self.progress is not None:
@@ -189,47 +189,12 @@ class _Reader:
     def mesh_node(self, m: int):
         """The node for ``meshes[m]`` (one, however many glTF nodes use the mesh)."""
         got = self.mesh_nodes.get(m)
-        if got is not None:
-            return got
-        gltf = self.src.gltf
-        mesh = gltf.meshes[m]
-        prims = mesh.primitives
-        name = mesh.name or f"mesh {m}"
-        parts, states = [], {}
-        for p, prim in enumerate(prims):
-            pm = self.prims[(m, p)]
-            where = f"meshes[{m}].primitives[{p}]"
-            mat, tex = self.mats.for_primitive(prim.material, where)
-            geo = Geometry(mesh=pm.mesh, name=pm.mesh.name, material=mat, texture=tex)
-            if pm.mesh.mode == "triangles" and not pm.has_normals:
-                geo.normals = "face"
-            d = self.mats.material_dict(prim.material)
-            try:
-                key = state_key(d, faces=pm.mesh.mode == "triangles",
-                                colors=pm.mesh.colors is not None)
-            except ValueError as exc:
-                self.src.fail(f"materials[{prim.material}]", str(exc))
-            if key is not None and key[3]:  # unlit: OpenGL shows the current colour
-                base = ((d or {}).get("pbrMetallicRoughness") or {}).get("baseColorFactor")
-                if base is not None:
-                    geo.color = tuple(min(max(float(c), 0.0), 1.0) for c in base)
-            if key is not None and key[4]:
-                self._note("vertex colours replace the base colour (glColorMaterial) instead "
-                           "of multiplying it")
-            if key is None:
-                parts.append(geo)
-                continue
-            rs = states.get(key)
-            if rs is None:
-                rs = states[key] = render_state(key)
-                parts.append(rs)
-            rs.add_child(geo)
-        node = parts[0] if len(parts) == 1 else Group(name, children=parts)
-        self.mesh_nodes[m] = node
-        return node
+        if got is None:
+            got = self.mesh_nodes[m] = mesh_node(self, m)
+        return got
 
     # hierarchy -------------------------------------------------------------------------------
-    def _note(self, text: str) -> None:
+    def note(self, text: str) -> None:
         if text not in self.approx:
             self.approx.append(text)
 
@@ -251,27 +216,8 @@ class _Reader:
     def _bounds(self) -> tuple[float | None, np.ndarray]:
         """The bounding sphere (radius, centre) of everything drawn, in world coordinates."""
         got = self.__dict__.get("_sphere")
-        if got is not None:
-            return got
-        gltf = self.src.gltf
-        mats, boxes = [], []
-        for i, w in self.worlds.items():
-            m = gltf.nodes[i].mesh
-            if m is not None:
-                for p in range(len(gltf.meshes[m].primitives)):
-                    mats.append(w)
-                    boxes.append(self.prims[(m, p)].mesh.aabb)
-        if not mats:
-            got = (None, np.zeros(3))
-        else:
-            b = np.array(boxes)  # (k, 2, 3): each mesh's [min, max]
-            pick = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], bool)
-            corners = np.where(pick[None], b[:, None, 1], b[:, None, 0])  # (k, 8, 3)
-            w = np.array(mats)  # (k, 4, 4)
-            pts = (np.einsum("kij,kcj->kci", w[:, :3, :3], corners) + w[:, None, :3, 3]).reshape(-1, 3)
-            centre = 0.5 * (pts.min(0) + pts.max(0))
-            got = (float(np.linalg.norm(pts - centre, axis=1).max()), centre)
-        self.__dict__["_sphere"] = got
+        if got is None:
+            got = self.__dict__["_sphere"] = bounding_sphere(self.src, self.worlds, self.prims)
         return got
 
     def decode(self, roots) -> None:
@@ -285,11 +231,11 @@ class _Reader:
     def _unsupported(self) -> None:
         gltf = self.src.gltf
         if len(gltf.scenes or []) > 1:
-            self._note(f"only the default scene imported ({len(gltf.scenes)} scenes in the file)")
+            self.note(f"only the default scene imported ({len(gltf.scenes)} scenes in the file)")
         if gltf.animations:
-            self._note(f"{len(gltf.animations)} animation(s) not imported (the rest pose is)")
+            self.note(f"{len(gltf.animations)} animation(s) not imported (the rest pose is)")
         if any(n.skin is not None for n in gltf.nodes or []):
-            self._note("skins not imported (skinned meshes in their bind pose)")
+            self.note("skins not imported (skinned meshes in their bind pose)")
 
     def run(self) -> ImportedScene:
         self._unsupported()
@@ -375,7 +321,7 @@ class _Reader:
         except (ValueError, TypeError) as exc:
             raise ValueError(f"{self.src.name}: {' '.join(str(exc).split())}") from None
         for note in notes:
-            self._note(note)
+            self.note(note)
         self.cameras.append(camera)
         return camera
 
@@ -395,7 +341,7 @@ class _Reader:
         except (ValueError, TypeError) as exc:
             raise ValueError(f"{self.src.name}: {' '.join(str(exc).split())}") from None
         for note in notes:
-            self._note(note)
+            self.note(note)
         self.lights.append(light)
 
     def _result(self, root, fx) -> ImportedScene:
