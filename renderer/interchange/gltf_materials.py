@@ -94,8 +94,9 @@ def state_key(mat: dict | None, *, faces: bool = True, colors: bool = False) -> 
     return None if key == ("OPAQUE", None, None, False, False) else key
 
 
-def render_state(key: tuple) -> RenderState:
-    """The ``RenderState`` for a ``state_key`` combination."""
+def render_state(key: tuple, mirrored: bool = False) -> RenderState:
+    """The ``RenderState`` for a ``state_key`` combination (``mirrored``: under a transform
+    with a negative determinant, where glTF's front faces are the clockwise ones)."""
     mode, cutoff, double, unlit, colors = key
     kw, words = {}, []
     if mode == "BLEND":
@@ -109,8 +110,8 @@ def render_state(key: tuple) -> RenderState:
         kw.update(two_sided=True, cull="none")
         words.append("double-sided")
     elif double is False:
-        kw.update(cull="back")
-        words.append("cull back")
+        kw.update(cull="front" if mirrored else "back")
+        words.append("cull front (mirrored)" if mirrored else "cull back")
     if unlit:
         kw.update(lighting=False)
         words.append("unlit")

@@ -7,7 +7,9 @@ unlit, vertex colours: ``gltf_materials.state_key``) sits inside the ``RenderSta
 combination, one per combination per mesh, at the place of the first primitive that uses it.
 A triangle primitive without normals is drawn with flat normals (``normals = "face"``), as
 glTF asks; an unlit one takes its base colour as the Geometry's current colour, which OpenGL
-shows with lighting off.
+shows with lighting off.  Under a mirroring transform (negative determinant) glTF's front faces
+are the clockwise ones: such nodes get their own copy of the mesh's node whose single-sided
+RenderStates cull front faces instead (over the same Geometry nodes).
 
 ``bounding_sphere`` is the world-space sphere around every drawn mesh (on each node's first
 path), for a camera whose far plane glTF leaves infinite.
@@ -26,19 +28,25 @@ __all__ = ["mesh_node", "bounding_sphere"]
 _UNLIT, _COLOURS = 3, 4  # (places in a state key)
 
 
-def mesh_node(reader, m: int):
+def mesh_node(reader, m: int, mirrored: bool = False):
     """The node for ``meshes[m]`` of ``reader`` (a ``gltf_read`` reader whose meshes are
-    decoded); the reader keeps it, so that every glTF node using the mesh shares it."""
+    decoded); the reader keeps it, so that every glTF node using the mesh shares it.
+    ``mirrored``: for nodes whose world matrix has a negative determinant, where glTF's front
+    faces are the clockwise ones (OpenGL does not turn ``glFrontFace`` by itself), so a
+    single-sided material culls front faces."""
     src, mats = reader.src, reader.mats
     mesh = src.gltf.meshes[m]
     name = mesh.name or f"mesh {m}"
     parts, states = [], {}
     for p, prim in enumerate(mesh.primitives):
         pm = reader.prims[(m, p)]
-        mat, tex = mats.for_primitive(prim.material, f"meshes[{m}].primitives[{p}]")
-        geo = Geometry(mesh=pm.mesh, name=pm.mesh.name, material=mat, texture=tex)
-        if pm.mesh.mode == "triangles" and not pm.has_normals:
-            geo.normals = "face"
+        geo = reader.geometries.get((m, p))  # (one Geometry, mirrored or not)
+        if geo is None:
+            mat, tex = mats.for_primitive(prim.material, f"meshes[{m}].primitives[{p}]")
+            geo = reader.geometries[(m, p)] = Geometry(mesh=pm.mesh, name=pm.mesh.name,
+                                                       material=mat, texture=tex)
+            if pm.mesh.mode == "triangles" and not pm.has_normals:
+                geo.normals = "face"
         d = mats.material_dict(prim.material)
         try:
             key = state_key(d, faces=pm.mesh.mode == "triangles", colors=pm.mesh.colors is not None)
@@ -56,7 +64,7 @@ def mesh_node(reader, m: int):
             continue
         rs = states.get(key)
         if rs is None:
-            rs = states[key] = render_state(key)
+            rs = states[key] = render_state(key, mirrored)
             parts.append(rs)
         rs.add_child(geo)
     return parts[0] if len(parts) == 1 else Group(name, children=parts)

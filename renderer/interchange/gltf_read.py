@@ -137,7 +137,8 @@ class _Reader:
         self.acc = Accessors(src)
         self.mats = Materials(src, self.frustum)
         self.prims: dict[tuple[int, int], object] = {}
-        self.mesh_nodes: dict[int, object] = {}
+        self.mesh_nodes: dict[tuple[int, bool], object] = {}
+        self.geometries: dict[tuple[int, int], object] = {}
         self.cameras: list = []
         self.lights: list = []
         self.approx: list[str] = []
@@ -186,12 +187,23 @@ class _Reader:
                 self.progress(done / total)
         self.triangles = triangles
 
-    def mesh_node(self, m: int):
-        """The node for ``meshes[m]`` (one, however many glTF nodes use the mesh)."""
-        got = self.mesh_nodes.get(m)
+    def mesh_node(self, m: int, mirrored: bool = False):
+        """The node for ``meshes[m]`` (one, however many glTF nodes use the mesh; one more for
+        those under a mirroring transform)."""
+        if mirrored and not self._culls(m):
+            mirrored = False  # (nothing in it is culled: the one node serves both)
+        got = self.mesh_nodes.get((m, mirrored))
         if got is None:
-            got = self.mesh_nodes[m] = mesh_node(self, m)
+            got = self.mesh_nodes[(m, mirrored)] = mesh_node(self, m, mirrored)
         return got
+
+    def _culls(self, m: int) -> bool:
+        """True when a primitive of ``meshes[m]`` is a single-sided face primitive."""
+        for p, prim in enumerate(self.src.gltf.meshes[m].primitives):
+            d = self.mats.material_dict(prim.material) or {}
+            if self.prims[(m, p)].mesh.mode == "triangles" and d.get("doubleSided") is not True:
+                return True
+        return False
 
     # hierarchy -------------------------------------------------------------------------------
     def note(self, text: str) -> None:
@@ -296,7 +308,8 @@ class _Reader:
         extras = []
         node = make_transform(self.src, i, name)
         if gnode.mesh is not None:
-            extras.append(self.mesh_node(gnode.mesh))
+            mirrored = bool(np.linalg.det(world[:3, :3]) < 0)
+            extras.append(self.mesh_node(gnode.mesh, mirrored))
         if gnode.camera is not None:
             c = self.src.gltf.cameras[gnode.camera]
             hint = None

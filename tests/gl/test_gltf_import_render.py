@@ -1,7 +1,7 @@
 """An imported glTF drawn by the renderer (offscreen, pixels read back), through its own camera
 and its own light: a red base-colour quad draws red, a textured quad shows its texels the right
-way up, a blended pane lets what is behind it through, and a single-sided quad seen from behind
-is culled."""
+way up, a blended pane lets what is behind it through, a single-sided quad seen from behind is
+culled and a mirrored one facing the camera is not."""
 
 import math
 import os
@@ -51,6 +51,8 @@ def imported(tmp_path):
         b.node(name="behind", mesh=_quad(b, -2.2, -2.2, 2.0, material=red)),
         b.node(name="glass", mesh=_quad(b, -2.2, -2.2, 2.0, z=0.5, material=glass)),
         b.node(name="backwards", mesh=_quad(b, 0.2, -2.2, 2.0, material=red, back=True)),
+        # mirrored in x: glTF's front face is then the clockwise one, and it faces the camera
+        b.node(name="mirror", mesh=_quad(b, -1.2, 2.35, 0.5, material=red), scale=[-1, 1, 1]),
     ]
     b.gltf.cameras.append(pygltflib.Camera(type="perspective", perspective=pygltflib.Perspective(
         yfov=math.radians(60), aspectRatio=1.0, znear=0.5, zfar=50)))
@@ -96,5 +98,7 @@ def test_the_imported_scene_draws_through_its_own_camera_and_light(imported, dra
     assert abs(r - 128) <= 2 and g == 0 and abs(bl - 128) <= 2, (r, g, bl)
     # the single-sided quad faces away from the camera: culled, the black background shows
     assert at(1.2, -1.2) == (0, 0, 0)
+    # the mirrored quad (x from 0.7 to 1.2) is drawn, its front face towards the camera
+    assert at(0.95, 2.6) == RED and at(-0.95, 2.6) == (0, 0, 0)
     # and the background between the quads is the clear colour
     assert at(0.0, 0.0) == (0, 0, 0)

@@ -222,3 +222,19 @@ def test_decoding_on_a_worker_thread_and_building_on_this_one(tmp_path):
     assert got[0].triangles == 2 and got[0].name == "w.glb"
     with pytest.raises(ValueError, match="already built"):
         build_gltf(got[0])
+
+
+def test_a_mirroring_node_culls_front_faces_with_its_own_copy_of_a_single_sided_mesh(tmp_path):
+    b = GltfBuilder()
+    one = b.mesh(QUAD, QUAD_TRIS)
+    b.gltf.materials.append(pygltflib.Material(doubleSided=True))
+    two = b.mesh(QUAD, QUAD_TRIS, material=0)
+    b.scene(b.node(name="plain", mesh=one), b.node(name="mirror", mesh=one, scale=[-1, 1, 1]),
+            b.node(name="flipped parent", scale=[1, 1, -1], children=[b.node(name="child", mesh=one)]),
+            b.node(name="double", mesh=two), b.node(name="double mirror", mesh=two, scale=[-1, 1, 1]))
+    r = read_gltf(b.save(tmp_path / "mirror.glb"))
+    by = {n.name: n.children[-1] for n in r.root.walk() if isinstance(n, Transform)}
+    assert by["plain"].cull == "back" and by["mirror"].cull == "front"
+    assert by["child"] is by["mirror"]  # mirrored by its parent: the same mirrored copy
+    assert by["mirror"] is not by["plain"] and by["mirror"].children[0] is by["plain"].children[0]
+    assert by["double"] is by["double mirror"]  # double-sided: nothing to turn, one node
