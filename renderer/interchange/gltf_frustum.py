@@ -11,10 +11,11 @@ node's name:
   angles computed in the ``rotation_order`` the fields name;
 * ``geometry`` (and ``csg``, ``shape``, whose drawn mesh is written): on the glTF node itself,
   or on the *mesh* of a Transform's node when the Transform's only child was a geometry (the
-  writer merges the two): the named primitive with its ``params``, else the mesh (a CSG comes
-  back as a plain geometry), its fields, its own material (``material``: the Material's fields;
-  absent, no own material: the one in scope comes from the Material node) and own texture
-  (``texture``: its fields, the image from glTF texture ``texture_index``);
+  writer merges the two): the named primitive with its ``params``, else the mesh, its fields,
+  its own material (``material``: the Material's fields; absent, no own material: the one in
+  scope comes from the Material node) and own texture
+  (``texture``: its fields, the image from glTF texture ``texture_index``); a ``csg`` is made
+  again, with its operands, from ``operands`` (the scene file's nodes of its subtree);
 * ``texture``: its fields, the image from glTF texture ``texture``;
 * ``camera``: its fields; one placed by a matrix takes the glTF node's matrix as its pose;
 * ``light``: its fields exactly, where it is in the hierarchy (Frustum's scoping), not moved to
@@ -35,7 +36,7 @@ from __future__ import annotations
 from ..scene.fields import fields_of
 from ..scene.geometry import Geometry
 from ..scene.node import new_id
-from ..scene.serialize import KINDS, _make_node
+from ..scene.serialize import KINDS, SceneFormatError, _make_node, subtree_from_dict
 from ..scene.state import STATE_FIELDS, Material
 from ..scene.texture import Texture
 from .gltf_materials import frustum_extras
@@ -152,6 +153,15 @@ class FrustumNodes:
         fields = _clean(fx.get("fields") or {})
         nid, kind = fx["id"], fx["kind"]
         prim = fx.get("primitive")
+        if kind == "csg" and isinstance(fx.get("operands"), dict):
+            try:  # the CSG node and its operands, as the writer put them (a scene file's nodes)
+                csg = subtree_from_dict(fx["operands"], self.src.folder, "extras.frustum.operands")
+            except SceneFormatError as exc:
+                raise ValueError(str(exc)) from None
+            if csg.id != nid or getattr(csg, "file_kind", None) != "csg":
+                raise ValueError("'operands' does not hold this CSG node")
+            csg.name = name
+            return csg
         if kind == "shape":
             try:
                 return self._dressed(_make_node({**fields, "id": nid, "kind": "shape", "name": name},
