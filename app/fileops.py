@@ -24,6 +24,9 @@ __all__ = ["FileOpsMixin", "MAX_RECENT", "example_tip"]
 
 MAX_RECENT = 8
 SCENE_FILTER = "Frustum scenes (*.json)"
+# File > Open: scenes, and model files opened as a new scene (as `frustum FILE` does)
+OPEN_FILTER = ("Scenes and models (*.json " + " ".join(f"*{s}" for s in IMPORT_SUFFIXES) + ");;"
+               + SCENE_FILTER + ";;Models (" + " ".join(f"*{s}" for s in IMPORT_SUFFIXES) + ")")
 
 
 def example_tip(key: str) -> str:
@@ -101,13 +104,18 @@ class FileOpsMixin(ImportExportMixin):
     def open_dialog(self) -> None:
         if not self.maybe_save():
             return
-        path, _ = QFileDialog.getOpenFileName(self, "Open scene", self._last_dir(), SCENE_FILTER)
+        path, _ = QFileDialog.getOpenFileName(self, "Open scene", self._last_dir(), OPEN_FILTER)
         if path:
             self.open_file(path, ask=False)
 
     def open_file(self, path, ask: bool = True) -> bool:
+        """Open a scene file, or a model file (glTF, OBJ, ...) as a new unsaved document, as
+        ``frustum FILE`` does: the import under a new root, through its own camera and lights
+        (else a framing camera and a head-light)."""
         if ask and not self.maybe_save():
             return False
+        if Path(path).suffix.lower() in IMPORT_SUFFIXES:
+            return self._open_model(path)
         try:
             warnings = self.doc.open(path)
         except ValueError as exc:
@@ -116,6 +124,28 @@ class FileOpsMixin(ImportExportMixin):
         self.add_recent(path)
         self.status(f"Opened {path}")
         self.show_texture_warnings(Path(path).name, warnings)
+        return True
+
+    def _open_model(self, path) -> bool:
+        from PySide6.QtWidgets import QApplication
+
+        from .model_scene import model_scene
+
+        warnings: list[str] = []
+        QApplication.setOverrideCursor(Qt.WaitCursor)
+        try:
+            scene = model_scene(Path(path), warnings)
+        except ValueError as exc:
+            self.show_error("Cannot open", " ".join(str(exc).split()))
+            return False
+        finally:
+            QApplication.restoreOverrideCursor()
+        self._next_title = Path(path).name  # unsaved: Save asks where (a .json scene)
+        self.doc.set_scene(scene)
+        self.add_recent(path)
+        self.status(f"Opened {path} as a new scene (Save writes a Frustum scene; File > Export "
+                    "writes glTF, OBJ ...)")
+        self.show_import_warnings(Path(path).name, warnings)
         return True
 
     def show_texture_warnings(self, name: str, warnings) -> None:
@@ -164,8 +194,19 @@ class FileOpsMixin(ImportExportMixin):
         self.show_warnings("Save scene", f"{name} is saved; note:", warnings)
 
     def _last_dir(self) -> str:
+        """Where file dialogs start: the open scene's folder, else the folder last used for a
+        file (open, save, import, export), else the newest recent file's, else home."""
+        if self.doc.path is not None and Path(self.doc.path).parent.is_dir():
+            return str(Path(self.doc.path).parent)
+        last = QSettings().value("last_dir", "")
+        if last and Path(str(last)).is_dir():
+            return str(last)
         recent = self.recent_files()
         return str(Path(recent[0]).parent) if recent else str(Path.home())
+
+    def remember_dir(self, path) -> None:
+        """The folder of ``path`` is where the next file dialog starts (``_last_dir``)."""
+        QSettings().setValue("last_dir", str(Path(path).resolve().parent))
 
     # recent files ----------------------------------------------------------------------------
     def recent_files(self) -> list[str]:
@@ -173,6 +214,7 @@ class FileOpsMixin(ImportExportMixin):
         return [str(p) for p in (v if isinstance(v, list) else [v]) if p]
 
     def add_recent(self, path) -> None:
+        self.remember_dir(path)
         p = str(Path(path).resolve())
         files = [p] + [f for f in self.recent_files() if f != p]
         QSettings().setValue("recent", files[:MAX_RECENT])

@@ -1,13 +1,14 @@
 """File > Import... and File > Export... of the main window (and dropped model files).
 
 Import reads any model file ``renderer.interchange.import_scene`` knows on a worker thread
-(``app.importer``) behind a progress dialog with Cancel, then adds the subtree under the
-selected group (else the root) as ONE undo command: Ctrl+Z removes all of it.  A file that is
-one mesh (an STL, or an OBJ with one part and no material) adds just that Geometry, as Blender
-adds one object.  A failure is one line (a dialog and the status bar) and the document is
-unchanged; the summary (nodes, meshes, triangles, materials, textures, lights, cameras,
-approximated) is one status-bar line and, with the notes about what was left out, the text of
-the Import window (non-modal, one window reused).  Importing never changes the active camera.
+(``app.importer``) behind a progress dialog with Cancel, then adds the subtree into the
+selected Group (else at the root, never inside a selected object) as ONE undo command: Ctrl+Z
+removes all of it.  A file that is one mesh (an STL, or an OBJ with one part and no material)
+adds just that Geometry, as Blender adds one object.  A failure is one line (a dialog and the
+status bar) and the document is unchanged; the summary (nodes, meshes, triangles, materials,
+textures, lights, cameras, approximated) is one status-bar line and, with the notes about what
+was left out, the text of the Import window (non-modal, one window reused).  Importing never
+changes the active camera, and moves the view only into a scene that had nothing to see.
 
 Export asks for a file (filters: the export suffixes; "Selected subtree only" when a node is
 selected) and calls ``renderer.interchange.export.export_file``; its warnings are shown as
@@ -50,6 +51,7 @@ class ImportExportMixin:
     def import_dialog(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Import", self._last_dir(), IMPORT_FILTER)
         if path:
+            self.remember_dir(path)
             self.import_model(path)
 
     def import_model(self, path) -> SceneImport:
@@ -62,7 +64,7 @@ class ImportExportMixin:
         progress.setValue(0)
         progress.canceled.connect(job.cancel)
         job.progress.connect(progress.setValue)
-        where = tuple(self.current_group_path())  # (where the user asked: several dropped
+        where = tuple(self.import_group_path())  # (where the user asked: several dropped
         # files all go there, not each under the one imported before it)
         job.done.connect(lambda imported, p: self._imported(imported, p, where))
         job.failed.connect(lambda msg: self.show_error("Cannot import", msg))
@@ -80,8 +82,8 @@ class ImportExportMixin:
 
     def _imported(self, imported, path, where=None) -> None:
         """Add the subtree in one undo step under the group at the path ``where`` (the one
-        selected when the import was asked for; the current one if it is gone), select it,
-        frame it, and say what came in."""
+        selected when the import was asked for; the root if it is gone), select it, frame it
+        when the scene had nothing to see before, and say what came in."""
         name = Path(path).name
         target, parent_path = None, None
         if where:
@@ -92,7 +94,8 @@ class ImportExportMixin:
             except (KeyError, ValueError):
                 pass
         if target is None:
-            target, parent_path = self.current_group(), self.current_group_path()
+            parent_path = self.import_group_path()
+            target = self.doc.scene.find(parent_path[-1])
         node = imported.root
         if len(node.children) == 1 and isinstance(node.children[0], Geometry) \
                 and len(node.children[0].parents) == 1:
@@ -105,16 +108,48 @@ class ImportExportMixin:
         except ValueError as exc:
             self.show_error("Cannot import", f"{name}: {' '.join(str(exc).split())}")
             return
+        had_geometry = any(isinstance(n, Geometry) for n in self.doc.scene.nodes)
         self.doc.undo_stack.push(AddChild(self.doc, target.id, node, None, f"Import {name}"))
         self.last_import = imported
-        self.selection.set([tuple(parent_path) + (node.id,)])  # select it and show it whole
-        self.viewport.frame_selection()
+        self.selection.set([tuple(parent_path) + (node.id,)])
+        if not had_geometry or not self._in_view(node):
+            # an empty scene, or a model that landed out of sight: show it; else the view stays
+            # where the user put it (Blender)
+            self.viewport.frame_selection()
         self._show_in_tree(tuple(parent_path) + (node.id,), node)
-        line = f"Imported {name}: {imported.summary.line()}"
+        place = "" if target is self.doc.scene.root else f" into {target.name!r}"
+        line = f"Imported {name}{place}: {imported.summary.line()}"
         warnings = tuple(" ".join(str(w).split()) for w in imported.warnings)
         self.last_warnings = warnings
         self.status(line + (f", {len(warnings)} note{'s' * (len(warnings) != 1)}" if warnings else ""))
         self.show_import_summary(name, imported.summary, warnings)
+
+    def _in_view(self, node) -> bool:
+        """True when some of ``node``'s bounding box is inside the current view."""
+        import numpy as np
+
+        box = self.doc.scene.bounds(node)
+        if box is None:
+            return True
+        view, proj = self.viewport.view_projection()
+        lo, hi = np.asarray(box[0], float), np.asarray(box[1], float)
+        corners = np.array([[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                            for z in (lo[2], hi[2])])
+        clip = corners @ (proj @ view).T
+        w = clip[:, 3:4]
+        ndc = clip[:, :3] / np.where(np.abs(w) < 1e-12, 1e-12, w)
+        inside = (w[:, 0] > 0) & np.all(np.abs(ndc) <= 1.0, axis=1)
+        return bool(inside.any())
+
+    def import_group_path(self) -> tuple:
+        """Where an import goes: into the selected group (a Group or Switch the user chose as
+        the container), else at the root, as Blender and the three.js editor import: never
+        inside a selected object, whose transform and state it would take on."""
+        path = tuple(self.selection.current or ())
+        node = self.selection.current_node(self.doc.scene)
+        if node is not None and node.kind in ("group", "switch") and path:
+            return path
+        return (self.doc.scene.root.id,)
 
     def _check_addable(self, target, node) -> None:
         """Everything adding ``node`` under ``target`` could refuse, checked before the undo
@@ -229,6 +264,7 @@ class ImportExportMixin:
         except (ValueError, OSError) as exc:
             self.show_error("Cannot export", " ".join(str(exc).split()))
             return False
+        self.remember_dir(path)
         what = f"{node.name} " if node is not None else ""
         if warnings:  # (the window lists them; the status bar says the file is written)
             self.show_warnings("Export", f"{Path(path).name} is written; note:", warnings)

@@ -43,6 +43,7 @@ import numpy as np
 
 from ..geometry.limits import MAX_MESH_TRIANGLES
 from ..scene.node import Group
+from ..scene.state import Material
 from ..scene.texture import Texture
 from .gltf_accessors import Accessors
 from .gltf_checks import lights_of, node_light, scene_roots
@@ -358,15 +359,21 @@ class _Reader:
         self.lights.append(light)
 
     def _result(self, root, fx) -> ImportedScene:
-        textures, nodes = set(), 0
+        textures, nodes, materials = set(), 0, set()
         for n in root.walk():
             nodes += 1
             for t in (n, getattr(n, "texture", None)):
                 if isinstance(t, Texture) and t.data is not None:
                     textures.add(id(t.data))
+            for m in (n, getattr(n, "material", None)):
+                if isinstance(m, Material):
+                    materials.add(id(m))
         approx = tuple(self.mats.approximated + self.approx)
+        # (a Frustum-written file's materials are Material nodes and geometries' own, made from
+        # its extras rather than from glTF materials: count what is in the subtree)
         summary = ImportSummary(nodes=nodes, meshes=len({m for m, _ in self.prims}),
-                                triangles=self.triangles, materials=self.mats.count,
+                                triangles=self.triangles,
+                                materials=len(materials) if fx is not None else self.mats.count,
                                 textures=len(textures), lights=len(self.lights),
                                 cameras=len(self.cameras), approximated=approx)
         cameras, settings = list(self.cameras), {}

@@ -45,7 +45,8 @@ import numpy as np
 from ..scene import Material
 
 __all__ = ["material_from_gltf", "material_to_gltf", "blinn_phong", "shininess_from_roughness",
-           "roughness_from_shininess", "SPECULAR_EXT", "EMISSIVE_STRENGTH_EXT"]
+           "roughness_from_shininess", "imported_factors", "written_back", "SPECULAR_EXT",
+           "EMISSIVE_STRENGTH_EXT"]
 
 SPECULAR_EXT = "KHR_materials_specular"
 EMISSIVE_STRENGTH_EXT = "KHR_materials_emissive_strength"
@@ -157,6 +158,18 @@ def _stored(material: Material) -> dict | None:
     except (ValueError, TypeError, KeyError):
         return None
     return f
+
+
+def imported_factors(material: Material) -> dict | None:
+    """The glTF factors ``material`` was imported from (``Material.pbr``), or None."""
+    return _stored(material)
+
+
+def written_back(material: Material) -> bool:
+    """True when export writes the imported factors back unchanged (the colours are still the
+    ones they map to)."""
+    f = _stored(material)
+    return f is not None and _unchanged(material, f)
 
 
 def _gltf_dict(f: dict) -> dict:

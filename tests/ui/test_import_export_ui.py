@@ -94,14 +94,24 @@ def test_import_an_obj_with_two_objects_then_undo_removes_both(qtbot, win, tmp_p
     assert {"Brick", "Leafy"} <= set(_tree_names(win))
 
 
-def test_import_goes_under_the_selected_group(qtbot, win, tmp_path):
+def test_import_goes_into_a_selected_group_but_never_inside_an_object(qtbot, win, tmp_path):
+    from renderer.scene import Group
     from tests.support.clicks import select_in_tree
 
-    group = next(n for n in win.doc.scene.nodes if n.kind == "transform")
-    select_in_tree(qtbot, win, group)
+    obj = next(n for n in win.doc.scene.nodes if n.kind == "transform")
+    select_in_tree(qtbot, win, obj)
     _import_through_the_menu(qtbot, win, two_objects(tmp_path))
-    root = next(n for n in win.doc.scene.nodes if n.name == "pair")
-    assert root.parents == (group,)
+    first = next(n for n in win.doc.scene.nodes if n.name == "pair")
+    assert first.parents == (win.doc.scene.root,)  # at the root, as Blender imports
+    assert "into" not in win.statusBar().currentMessage()
+    folder = Group("Imports")
+    win.doc.add_node(win.doc.scene.root, folder)
+    select_in_tree(qtbot, win, folder)
+    (tmp_path / "b").mkdir()
+    _import_through_the_menu(qtbot, win, two_objects(tmp_path / "b"))
+    second = next(n for n in win.doc.scene.nodes if n.name == "pair" and n is not first)
+    assert second.parents == (folder,)  # a group chosen as the container
+    assert "into 'Imports'" in win.statusBar().currentMessage()
 
 
 def test_cancel_adds_nothing(qtbot, win, tmp_path):

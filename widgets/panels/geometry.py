@@ -265,7 +265,23 @@ class MaterialPanel(Panel):
         self.fields = self.add(FieldsPanel(m, self.editor, self.report, skip=("pbr",)))
         self.face_note = note_label()
         self.fields.form.addRow("", self.face_note)
+        self.pbr_note = note_label()  # an imported glTF material's own values (Material.pbr)
+        self.fields.form.addRow("", self.pbr_note)
         self.finish()
+
+    def _pbr_note(self) -> str:
+        """What an imported glTF material was, and what export does with it."""
+        from renderer.interchange.pbr import imported_factors, written_back
+
+        f = imported_factors(self.node)
+        if f is None:
+            return ""
+        base = ", ".join(f"{v:.3g}" for v in f["baseColorFactor"])
+        kept = ("export writes these back unchanged" if written_back(self.node) else
+                "edited since: export maps the colours above instead")
+        return (f"glTF metallic-roughness: base colour ({base}), metallic {f['metallicFactor']:.3g}, "
+                f"roughness {f['roughnessFactor']:.3g}; shown as the Blinn-Phong colours above; "
+                f"{kept}")
 
     def _face_note(self) -> str:
         """What ``face`` does here: a back material is drawn only with two-sided lighting."""
@@ -301,3 +317,6 @@ class MaterialPanel(Panel):
         with QSignalBlocker(self.presets):
             self.presets.setCurrentText(matching_preset(self.node))
         self.face_note.setText(self._face_note())
+        text = self._pbr_note()
+        self.pbr_note.setText(text)
+        self.pbr_note.setVisible(bool(text))
