@@ -268,12 +268,12 @@ class _Reader:
             stack.extend((c, cam) for c in reversed(self.src.gltf.nodes[i].children or []))
         for i in order:
             node = built[i]
-            if fx is not None and fx.reused(i):
-                continue
-            self._attach(node, [built[c] for c in self.src.gltf.nodes[i].children or []] + extras[i],
-                         fx)
+            if node is None or (fx is not None and fx.reused(i)):
+                continue  # (None: a node that only placed a light, now under the import root)
+            kids = [built[c] for c in self.src.gltf.nodes[i].children or []]
+            self._attach(node, [k for k in kids if k is not None] + extras[i], fx)
         root = Group(stem or "glTF")
-        tops = [built[r] for r in roots]
+        tops = [built[r] for r in roots if built[r] is not None]
         if fx is not None:
             tops = fx.unwrap(roots, tops)
         self._attach(root, at_root + tops, fx)
@@ -323,6 +323,11 @@ class _Reader:
             cam = (camera, world)
         light = node_light(self.src, i)
         if light is not None:
+            alone = gnode.mesh is None and gnode.camera is None and not gnode.children
+            if alone and cam is None:  # a node that only places a light (as Blender writes a
+                # light object): the light, named after it, is all there is (no empty Transform)
+                self._light(light, name, world, cam, at_root, own_name=False)
+                return None, [], cam
             self._light(light, name, world, cam, at_root)
         return node, extras, cam
 
@@ -339,9 +344,9 @@ class _Reader:
         self.cameras.append(camera)
         return camera
 
-    def _light(self, n: int, name: str, world, cam, lights_at_root) -> None:
+    def _light(self, n: int, name: str, world, cam, lights_at_root, own_name: bool = True) -> None:
         data = lights_of(self.src)[n]
-        name = data.get("name") or name
+        name = (data.get("name") if own_name else None) or name
         where = f"extensions.KHR_lights_punctual.lights[{n}]"
         try:
             if cam is None:

@@ -93,7 +93,8 @@ def test_a_multi_node_shared_textured_lit_camerad_asset(tmp_path):
     r = read_gltf(_asset(tmp_path))
     s = r.summary
     assert (s.meshes, s.triangles, s.materials, s.textures, s.lights, s.cameras) == (2, 4, 2, 1, 2, 1)
-    assert [n.name for n in r.root.children] == ["sun", "room", "sun", "camera"]  # the light first
+    # the light first; the node "sun" only placed it: no empty Transform is left behind
+    assert [n.name for n in r.root.children] == ["sun", "room", "camera"]
     (sun,) = [n for n in r.root.children if isinstance(n, Light)]
     assert sun.light_kind == "directional"
     (camera,) = r.cameras
