@@ -325,8 +325,8 @@ class _Reader:
         if light is not None:
             alone = gnode.mesh is None and gnode.camera is None and not gnode.children
             if alone and cam is None:  # a node that only places a light (as Blender writes a
-                # light object): the light, named after it, is all there is (no empty Transform)
-                self._light(light, name, world, cam, at_root, own_name=False)
+                # light object): the light, named after it (else after itself), is all there is
+                self._light(light, name, world, cam, at_root, own_name=not gnode.name)
                 return None, [], cam
             self._light(light, name, world, cam, at_root)
         return node, extras, cam
