@@ -14,6 +14,20 @@ import sys
 __all__ = ["cmd_export"]
 
 
+def _source(spec: str, warnings: list, load_any):
+    """The scene to export: a model file converted as it is (no framing camera or head-light
+    added, as ``frustum FILE`` adds to look at it), anything else as ``frustum render`` loads it."""
+    from pathlib import Path
+
+    from renderer.interchange.importers import IMPORT_SUFFIXES
+
+    from .model_scene import model_scene
+
+    if Path(spec).suffix.lower() in IMPORT_SUFFIXES and Path(spec).exists():
+        return model_scene(Path(spec), warnings, viewing=False)
+    return load_any(spec, warnings)
+
+
 def cmd_export(argv) -> int:
     from app.cli import _one_line, _Parser, find_node, load_any
 
@@ -29,7 +43,7 @@ def cmd_export(argv) -> int:
     try:
         out = check_target(args.output)
         warnings: list = []
-        scene = load_any(args.scene, warnings)
+        scene = _source(args.scene, warnings, load_any)
         node = find_node(scene, args.node) if args.node is not None else None
         notes = export_file(scene, out, node=node)
     except (ValueError, OSError) as exc:

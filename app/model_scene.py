@@ -49,9 +49,11 @@ def framing_camera(scene: Scene, name: str = "Camera", fovy: float = 45.0,
                   fovy=fovy)  # (room to orbit: the model stays between near and far)
 
 
-def model_scene(path, warnings: list | None = None, *, within=None) -> Scene:
+def model_scene(path, warnings: list | None = None, *, within=None, viewing: bool = True) -> Scene:
     """The model file ``path`` as a new scene (see the module docstring); ``warnings`` gets
-    the import's one-line notes.  Raises ``ValueError`` as ``import_scene`` does."""
+    the import's one-line notes.  ``viewing=False`` adds no framing camera or head-light (a
+    file converted by ``frustum export`` keeps only what it had).  Raises ``ValueError`` as
+    ``import_scene`` does."""
     from renderer.interchange.importers import import_scene
 
     imported = import_scene(path, within=within)
@@ -63,9 +65,9 @@ def model_scene(path, warnings: list | None = None, *, within=None) -> Scene:
     if imported.settings:
         scene.settings.set_fields(**imported.settings)
     cam = imported.cameras[0] if imported.cameras else None
-    if cam is None:
+    if cam is None and viewing:
         cam = root.add_child(framing_camera(scene))
     scene.active_camera = cam
-    if not imported.lights:
+    if not imported.lights and viewing:
         cam.add_child(Light("Head-light", position=(0.0, 0.0, 1.0, 0.0)))
     return scene

@@ -144,3 +144,23 @@ def test_cli_export(tmp_path, capsys):
         assert msg in err and len(err.splitlines()) == 1
     assert main(["export", "no-such-scene.json", "-o", str(tmp_path / "y.glb")]) == 2
     assert not (tmp_path / "x.glb").exists() and not (tmp_path / "y.glb").exists()
+
+
+def test_cli_export_converts_a_model_as_it_is(tmp_path, capsys):
+    """``frustum export in.glb -o out.glb`` adds no framing camera or head-light (as opening the
+    file to look at it does): the output has the input's nodes, and no camera or light."""
+    import json
+    import struct
+
+    box = trimesh.creation.box((1.0, 1.0, 1.0))
+    s = trimesh.Scene()
+    s.add_geometry(box, node_name="Crate", geom_name="crate")
+    src = tmp_path / "theirs.glb"
+    s.export(src)
+    out = tmp_path / "ours.glb"
+    assert main(["export", str(src), "-o", str(out)]) == 0
+    data = out.read_bytes()
+    (n,) = struct.unpack_from("<I", data, 12)
+    doc = json.loads(data[20:20 + n])
+    assert not doc.get("cameras") and "KHR_lights_punctual" not in doc.get("extensions", {})
+    assert "Crate" in [nd.get("name") for nd in doc["nodes"]]
