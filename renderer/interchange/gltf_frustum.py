@@ -36,8 +36,9 @@ from __future__ import annotations
 from ..scene.fields import fields_of
 from ..scene.geometry import Geometry
 from ..scene.node import new_id
-from ..scene.serialize import KINDS, SceneFormatError, _make_node, subtree_from_dict
+from ..scene.serialize import KINDS, SceneFormatError, _make_node
 from ..scene.state import STATE_FIELDS, Material
+from ..scene.subtree import subtree_from_dict
 from ..scene.texture import Texture
 from .gltf_materials import frustum_extras
 from .gltf_transforms import local_matrix, transform_values

@@ -522,28 +522,6 @@ def _make_nodes(nodes: list, base_dir, err, textures: list) -> tuple[dict, list]
     return by_id, specs
 
 
-def subtree_from_dict(data, base_dir: Path | None = None, origin: str = "subtree") -> Node:
-    """The node ``data["root"]`` with its subtree, from a scene file's ``nodes`` (no scene, no
-    settings): how a glTF Frustum wrote carries a CSG's operands.  Raises ``SceneFormatError``
-    as ``scene_from_dict`` does."""
-    def err(msg):
-        return SceneFormatError(f"{origin}: {msg}")
-
-    if not isinstance(data, dict) or not isinstance(data.get("nodes"), list) or not data["nodes"]:
-        raise err("'nodes' must be a non-empty list")
-    if len(data["nodes"]) > MAX_NODES:
-        raise err(f"{len(data['nodes']):,} nodes: the limit is {MAX_NODES:,}")
-    textures: list = []
-    with POOL.deferred():
-        by_id, specs = _make_nodes(data["nodes"], base_dir, err, textures)
-    rid = data.get("root")
-    root = by_id.get(rid) if _is_id(rid) else None
-    if root is None:
-        raise err(f"'root' {quote(rid)} is not a node in this file")
-    _link(by_id, specs, root, err)
-    return root
-
-
 def scene_from_dict(data, base_dir: Path | None = None, origin: str = "scene", *,
                     warnings: list | None = None) -> Scene:
     """A ``Scene`` from the parsed file; every problem is one ``SceneFormatError``.  Broken
