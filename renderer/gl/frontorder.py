@@ -1,7 +1,11 @@
 """Opaque instances drawn nearest first, so the depth test rejects what they hide before it is shaded.
 
 With the depth test on and depth writes on, an opaque group's picture does not depend on the
-order of its instances (each pixel keeps the nearest fragment), but its cost does: a fragment
+order of its instances (each pixel keeps the nearest fragment) except where faces of two
+instances lie in one plane at the same depth: there ``GL_LESS`` keeps the first drawn, so
+instances of different sizes whose faces coincide (boxes of different lengths against one
+wall) can swap which one shows; ``Renderer.front_to_back = False`` draws in tree order.  Its
+cost does depend on the order: a fragment
 behind one already drawn fails the depth test before the fragment shader runs (llvmpipe, like
 any GPU, tests depth early when the shader neither discards nor writes depth), so drawing the
 near instances first shades each pixel about once instead of once per layer.  A grid of 1,000
@@ -10,8 +14,9 @@ cubes seen from one side is shaded several times over in the wrong order.
 ``front_to_back`` gives, per eligible opaque group, the order of the rows of its instance data
 to upload: the instances by the eye-space depth of their bounding-box centres (as
 ``DrawGroup.centres`` places them), nearest first, inside the rows view-frustum culling kept and inside
-each part of a selection (the selected rows stay first, for their stencil draw).  Equal depths
-keep the group's order (a stable sort), so coincident instances z-fight as they did.
+each part of a selection (the selected rows stay first, for their stencil draw).  Equal centre
+depths keep the group's order (a stable sort), so instances that coincide whole z-fight as
+they did.
 Eligible: at least ``MIN_INSTANCES`` instances (the few-instance scenes of the course keep
 their order exactly: coplanar instances of one group, a decal on a wall, would otherwise
 z-fight differently from OpenGL's fixed function drawing them in tree order), triangles,
