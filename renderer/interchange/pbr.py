@@ -13,7 +13,8 @@ Import (``material_from_gltf``), with ``base`` = ``baseColorFactor``, ``m`` = ``
 * ``diffuse`` = ``base.rgb * ((1 - m) + m * a)``, alpha ``base.a``: a dielectric scatters its
   base colour; a metal scatters nothing, but a rough metal's lobe is so wide that it looks
   diffuse, so the metal's share goes to diffuse in proportion to ``a``;
-* ``specular`` = ``f0 * (1 - a) * (n + 8) / 8`` per channel, clamped to 1, with ``f0`` =
+* ``specular`` = ``f0 * (1 - a) * (n + 8) / 8`` per channel (scaled down to a largest channel
+  of 1 where it is over, keeping a metal highlight's hue), with ``f0`` =
   ``0.04 * specularColorFactor * specularFactor`` (``KHR_materials_specular``; 0.04 without it)
   for the dielectric part mixed with ``base.rgb`` by ``m``: ``(n + 8) / 8`` is the normalisation
   of a Blinn-Phong lobe of exponent ``n`` relative to Lambert's, and ``1 - a`` fades the
@@ -115,7 +116,10 @@ def blinn_phong(factors: dict) -> dict:
     else:
         f0_d = np.full(3, DIELECTRIC_F0)
     f0 = f0_d * (1.0 - m) + base[:3] * m
-    specular = np.clip(f0 * (1.0 - a) * (n + 8.0) / 8.0, 0.0, 1.0)
+    specular = np.clip(f0 * (1.0 - a) * (n + 8.0) / 8.0, 0.0, None)
+    peak = float(specular.max())
+    if peak > 1.0:  # (scaled, not clipped: a red metal's highlight stays red)
+        specular = specular / peak
     diffuse = base[:3] * ((1.0 - m) + m * a)
     strength = (factors.get(EMISSIVE_STRENGTH_EXT) or {}).get("emissiveStrength", 1.0)
     emission = np.array(factors["emissiveFactor"], dtype=np.float64) * strength

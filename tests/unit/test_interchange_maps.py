@@ -207,3 +207,11 @@ def test_texture_matrices_glTF_cannot_say_are_refused_with_a_reason():
     proj = np.eye(4)
     proj[3, 0] = 0.5
     assert "projective" in texture_transform_to_gltf(proj)[1]
+
+
+def test_a_coloured_metals_highlight_keeps_its_hue():
+    m = material_from_gltf({"pbrMetallicRoughness": {"baseColorFactor": [0.78, 0.12, 0.12, 1.0],
+                                                     "metallicFactor": 0.8, "roughnessFactor": 0.3}},
+                           "red metal")
+    r, g, b, _ = m.specular
+    assert r == pytest.approx(1.0) and g == pytest.approx(b) and g < 0.3  # red, not white
