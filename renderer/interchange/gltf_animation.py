@@ -74,9 +74,6 @@ def add_animations(doc: g.GLTF2, buffers: BufferBuilder, animated: list, notes: 
     """Animations for ``animated``: ``(glTF node index, Spin or Keyframes node)`` pairs."""
     by_node: dict[str, tuple] = {}
     for index, node in animated:
-        if "matrix" in doc.nodes[index]:
-            notes.append(f"{node.kind} {node.name!r}: its matrix is not a TRS, so it is not animated")
-            continue
         entry = by_node.get(node.id)
         if entry is None:
             tracks = _spin_tracks(node) if node.kind == "spin" else _keyframes_tracks(node)

@@ -7,8 +7,11 @@ not say exactly.  Each such node is rebuilt as that Frustum node, with that id a
 node's name:
 
 * ``transform``: the glTF node's TRS (components) or ``matrix`` (matrix mode, unless the fields
-  hold components: a sheared Transform is written as a matrix), the fields on top, the Euler
-  angles computed in the ``rotation_order`` the fields name;
+  hold components), the fields on top, the Euler angles computed in the ``rotation_order`` the
+  fields name; a Transform the writer split into two nodes (its only child marked
+  ``{"kind": "split", "of": its id}``: a shear, a projective matrix ...) or wrote without its
+  projective row (``matrix`` in its fields) is made from its fields alone, as one Transform, and
+  the inner node's children and mesh are its own (``children``);
 * ``geometry`` (and ``csg``, ``shape``, whose drawn mesh is written): on the glTF node itself,
   or on the *mesh* of a Transform's node when the Transform's only child was a geometry (the
   writer merges the two): the named primitive with its ``params``, else the mesh, its fields,
@@ -65,6 +68,46 @@ class FrustumNodes:
         self.src = reader.src
         self.by_id: dict[str, object] = {}
         self._reused: set[int] = set()
+        self._splits = self._find_splits()
+        self._inner = set(self._splits.values())
+
+    def _find_splits(self) -> dict[int, int]:
+        """``{outer: inner}`` for the nodes the writer split in two (``gltf_placement``): the
+        inner one marked ``{"kind": "split", "of": ID}``, the only child of the node with ID."""
+        nodes = self.src.gltf.nodes or []
+        out = {}
+        for p, gnode in enumerate(nodes):
+            kids = gnode.children or []
+            if len(kids) != 1 or not isinstance(kids[0], int) or not 0 <= kids[0] < len(nodes):
+                continue
+            fx = frustum_extras(nodes[kids[0]].extras)
+            if fx.get("kind") == "split" and isinstance(fx.get("of"), str) and \
+                    frustum_extras(gnode.extras).get("id") == fx["of"]:
+                out[p] = kids[0]
+        return out
+
+    def is_split(self, i: int) -> bool:
+        """True when ``nodes[i]`` is the inner half of a split node: its children and mesh are
+        the outer node's (``children``), it makes no node of its own."""
+        return i in self._inner
+
+    def children(self, i: int, built: dict, extras: dict) -> list:
+        """The built children of ``nodes[i]``, a split node's inner half replaced by what is
+        below it (its children, then its mesh)."""
+        out = []
+        for c in self.src.gltf.nodes[i].children or []:
+            if c in self._inner:
+                out.extend(built[k] for k in self.src.gltf.nodes[c].children or [])
+                out.extend(extras[c])
+            else:
+                out.append(built[c])
+        return out + extras[i]
+
+    def _placement(self, i: int):
+        """The local matrix of ``nodes[i]``, times its inner half's when it was split."""
+        m = local_matrix(self.src, i)
+        inner = self._splits.get(i)
+        return m if inner is None else m @ local_matrix(self.src, inner)
 
     def reused(self, i: int) -> bool:
         """True when ``nodes[i]`` is a further copy of a node already built."""
@@ -75,10 +118,22 @@ class FrustumNodes:
                                     f"{' '.join(str(exc).split())}; imported as glTF")
 
     def node(self, i: int):
-        """``(node, extra children, None)`` for ``nodes[i]``, or None for the general rules."""
+        """``(node, extra children, None)`` for ``nodes[i]``, or None for the general rules
+        (then also for the inner half of a split ``nodes[i]``: the general rules nest two
+        Transforms)."""
+        made = self._node(i)
+        if made is None and i in self._splits:
+            self._inner.discard(self._splits.pop(i))
+        return made
+
+    def _node(self, i: int):
         gnode = self.src.gltf.nodes[i]
         fx = frustum_extras(gnode.extras)
+        if i in self._inner:  # (its mesh goes to the outer node, see children)
+            return None, [self._merged(gnode.mesh)] if gnode.mesh is not None else [], None
         nid, kind = fx.get("id"), fx.get("kind")
+        if kind == "split":  # (not below the node it is half of)
+            return None
         if not isinstance(nid, str) or not nid or not isinstance(kind, str):
             return None
         if nid in self.by_id:
@@ -134,14 +189,18 @@ class FrustumNodes:
                 self.reader.mats.set_image(tex, t, rename=False)  # (the node's own name)
             return tex
         d = {**fields, "id": nid, "kind": kind, "name": name}
-        if kind == "transform":
+        if kind == "transform" and (i in self._splits or "matrix" in fields):
+            # (split, or projective: the fields say it all, the glTF nodes only nearly)
+            if not any(k in fields for k in (*_COMPONENTS, "matrix")):
+                d.update(mode="matrix", matrix=self._placement(i).reshape(-1).tolist())
+        elif kind == "transform":
             values, raw = transform_values(self.src, i, fields.get("rotation_order"))
             if raw is not None and not any(k in fields for k in _COMPONENTS):
                 d.update(mode="matrix", matrix=raw.reshape(-1).tolist())
             elif raw is None:
                 d = {**{k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}, **d}
         elif kind == "camera" and fields.get("placement") == "matrix":
-            d["pose"] = local_matrix(self.src, i).reshape(-1).tolist()
+            d["pose"] = self._placement(i).reshape(-1).tolist()
         node = _make_node(d, f"nodes[{i}]", self.src.folder)
         if kind == "camera":
             self.reader.cameras.append(node)

@@ -6,7 +6,11 @@ children are the glTF nodes of its children, in order.  What each kind puts on i
 
 * ``Transform``, ``Spin``, ``Keyframes``, ``Redisplay``: their local matrix (an animator's at the
   scene's current time), as ``translation``/``rotation``/``scale`` when the matrix is exactly a
-  TRS, else as ``matrix`` (``gltf_placement``).  One whose only child is a geometry (with no
+  TRS, else (a shear, a scale under a rotation in another order, a projective matrix: glTF has
+  no node for them) *split* into that node, with ``T U S`` of the SVD, and one node below it with
+  the rotation ``V^T``, marked ``extras.frustum = {"kind": "split", "of": ID}``, which takes the
+  node's children, mesh, camera and light (``gltf_placement``; a projective row is left out, with
+  a note).  One whose only child is a geometry (with no
   children of its own: any node may have them) carries that geometry's mesh itself, as Blender
   writes an object (the general import rule makes such a node a Transform with the mesh's
   Geometry below it, so the structure comes back); the geometry's ``extras.frustum`` is then on
@@ -27,10 +31,10 @@ children are the glTF nodes of its children, in order.  What each kind puts on i
 
 ``extras.frustum`` on each of them is ``{"id", "kind", "fields"}``: the node's field values as the
 scene file writes them, only those that differ from the field's default and only where the glTF
-part does not say them exactly (a Transform with only a translation carries no fields; a
-Transform's ``mode`` follows the glTF form, a ``matrix`` for mode "matrix" that is not a TRS, and
-TRS for the rest, whose components are then written where the TRS does not say them: Euler
-angles, rotation order, shear, composition order).  A
+part does not say them exactly (a Transform with only a translation carries no fields; one
+that is a TRS carries its components where the TRS does not say them: Euler angles, rotation
+order; a split one carries all its fields, with ``mode`` and ``matrix`` in mode "matrix", from
+which Frustum's reader rebuilds it exactly as one Transform).  A
 geometry adds ``primitive`` and ``params`` (a named primitive), and its own material's and own
 texture's fields (``material``, ``texture``, with the glTF texture index ``texture_index``); a
 ``Texture`` node adds its glTF texture index (``texture``) and leaves out the image file name
@@ -44,7 +48,7 @@ from ..scene.fields import fields_of
 from ..scene.serialize import FORMAT, VERSION, _field_values, _node_dict
 from ..scene.texture import BUILTIN_PREFIX
 from ..scene.transform import Transform, _Posed
-from .gltf_placement import place_all
+from .gltf_placement import Split, place_all
 from .scope import enter, initial_scope
 
 __all__ = ["NodeWriter"]
@@ -83,7 +87,7 @@ class NodeWriter:
     def write(self, top) -> int:
         """Write ``top`` and everything below it; returns the glTF index of ``top``."""
         first = len(self.nodes)
-        self._placed: list = []  # (node dict, matrix, Transform or None), placed in one pass
+        self._placed: list = []  # (node dict, matrix, Frustum node), placed in one pass
         stack = [(top, None, initial_scope(self.scene, top)[0])]
         while stack:
             node, parent, scope = stack.pop()
@@ -100,10 +104,38 @@ class NodeWriter:
             for child in reversed(node.children):
                 stack.append((child, index, inner))
         placed = self._placed
-        for (d, _m, tr), parts in zip(placed, place_all([(d, m) for d, m, _ in placed]), strict=True):
-            if tr is not None:
+        split = set()
+        for (d, _m, node), parts in zip(placed, place_all([(d, m) for d, m, _ in placed]), strict=True):
+            tr = node if isinstance(node, Transform) else None
+            if isinstance(parts, Split):
+                split.add(id(d))
+                self._split(d, node, parts)
+                if tr is not None:
+                    self._whole_fields(tr, d["extras"]["frustum"])
+            elif tr is not None:
                 self._transform_fields(tr, d["extras"]["frustum"], parts)
+        for index, node in [a for a in self.animated if id(self.nodes[a[0]]) in split]:
+            self.animated.remove((index, node))  # (a glTF animation would replace its T U S)
+            self.notes.append(f"{node.kind} {node.name!r}: its matrix is not a TRS, so it is not "
+                              "animated")
         return first
+
+    def _split(self, d: dict, node, split: Split) -> None:
+        """The node below ``d`` with the rotation ``split.inner`` (see ``gltf_placement``): it
+        takes ``d``'s children, mesh, camera and light, so they are placed by the whole matrix;
+        a projective matrix is said in a note."""
+        if split.projective:
+            self.notes.append(f"{type(node).__name__} {node.name!r}: its projective matrix has no "
+                              "glTF form; written without its projective row")
+        if split.inner is None:
+            return
+        inner = {"name": f"{d['name']} (rotation)", "rotation": split.inner}
+        for k in ("camera", "mesh", "extensions", "children"):
+            if k in d:
+                inner[k] = d.pop(k)
+        inner["extras"] = {"frustum": {"kind": "split", "of": node.id}}
+        d["children"] = [len(self.nodes)]
+        self.nodes.append(inner)
 
     def _geometry_mesh(self, node, scope):
         mat = node.material if node.material is not None else scope[0]
@@ -122,11 +154,11 @@ class NodeWriter:
             if mesh is not None:
                 d["mesh"] = mesh
         elif kind == "camera":
-            self._placed.append((d, node.pose, None))
+            self._placed.append((d, node.pose, node))
             d["camera"] = self._camera(node)
         elif kind == "light":
             light, m = self._light(node)
-            self._placed.append((d, m, None))
+            self._placed.append((d, m, node))
             if light is not None:
                 d["extensions"] = {"KHR_lights_punctual": {"light": light}}
             if node.children:
@@ -136,7 +168,7 @@ class NodeWriter:
             is_transform = isinstance(node, Transform)
             if is_transform:
                 frustum = dict(frustum)  # (its fields depend on how its matrix is written)
-            self._placed.append((d, node.local_matrix, node if is_transform else None))
+            self._placed.append((d, node.local_matrix, node))
             kids = node.children
             if len(kids) == 1 and kids[0].kind == "geometry" and not kids[0].children:
                 mesh = self._geometry_mesh(kids[0], enter(node, scope))
@@ -206,6 +238,16 @@ class NodeWriter:
             fields["visible"] = False
         if fields:
             frustum["fields"] = fields
+
+    @staticmethod
+    def _whole_fields(node, frustum: dict) -> None:
+        """Put into ``frustum`` all the fields of Transform ``node`` that differ from the
+        defaults, and its matrix in matrix mode: its glTF nodes (split, or without a projective
+        row) do not say them exactly, and Frustum's reader rebuilds it from these alone."""
+        fields = _non_default(node, _field_values(node))
+        if fields.get("mode") == "matrix":
+            fields["matrix"] = node.matrix.reshape(-1).tolist()
+        frustum["fields"] = fields
 
     # cameras and lights ------------------------------------------------------------------------
     def _camera(self, cam) -> int:

@@ -268,10 +268,11 @@ class _Reader:
             stack.extend((c, cam) for c in reversed(self.src.gltf.nodes[i].children or []))
         for i in order:
             node = built[i]
-            if fx is not None and fx.reused(i):
-                continue
-            self._attach(node, [built[c] for c in self.src.gltf.nodes[i].children or []] + extras[i],
-                         fx)
+            if fx is None:
+                self._attach(node, [built[c] for c in self.src.gltf.nodes[i].children or []]
+                             + extras[i], fx)
+            elif not (fx.reused(i) or fx.is_split(i)):
+                self._attach(node, fx.children(i, built, extras), fx)
         root = Group(stem or "glTF")
         tops = [built[r] for r in roots]
         if fx is not None:

@@ -21,7 +21,8 @@ failure leaves no .gltf pointing at files that are not there.  ``asset.generator
 "Frustum VERSION", which tells Frustum's importer to trust ``extras.frustum``; the glTF scene's
 ``extras.frustum`` carries the scene settings, the active camera's id and the exported node's id.
 A subtree (``node=``) is written with the state in scope above it resolved onto its materials,
-and under one more glTF node with its parent's world matrix when that is not the identity.
+and under one more glTF node with its parent's world matrix when that is not the identity (two,
+when that matrix is not a TRS: ``gltf_placement``).
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ def build_document(scene, *, node=None, stem: str | None = None):
     writer = NodeWriter(doc, meshes, textures, notes, used, scene)
     root = writer.write(top)
     if node is not None:
-        root = _placed_in_world(doc, scene, top, root)
+        root = _placed_in_world(doc, scene, top, root, notes)
     add_animations(doc, buffers, writer.animated, notes)
     cam = scene.active_camera
     extras = {"root": top.id, "settings": {k: (list(v) if type(v) is tuple else v)
@@ -85,13 +86,13 @@ def build_document(scene, *, node=None, stem: str | None = None):
     return doc, blob, textures.files, notes
 
 
-def _placed_in_world(doc, scene, top, root: int) -> int:
+def _placed_in_world(doc, scene, top, root: int, notes: list) -> int:
     """A subtree whose parent is not at the origin goes under one more glTF node holding the
     parent's world matrix, so other tools (and a Frustum import: a Transform) show it where it
     is in the scene, as Blender's "selected objects" export keeps their world placement."""
     import numpy as np
 
-    from .gltf_placement import place_all
+    from .gltf_placement import Split, place_all
     from .scope import initial_scope
 
     world = initial_scope(scene, top)[1]
@@ -99,7 +100,15 @@ def _placed_in_world(doc, scene, top, root: int) -> int:
         return root
     parent = scene.paths(top)[0][-2]
     d = {"name": f"{parent.name} (world placement)", "children": [root]}
-    place_all([(d, world)])
+    (split,) = place_all([(d, world)])
+    if isinstance(split, Split):  # (not a TRS: a second node below, as gltf_nodes splits one)
+        if split.projective:
+            notes.append(f"the world placement of {top.name!r} is projective, which glTF cannot "
+                         "say; written without its projective row")
+        if split.inner is not None:
+            doc.nodes.append({"name": f"{parent.name} (world placement rotation)",
+                              "rotation": split.inner, "children": [root]})
+            d["children"] = [len(doc.nodes) - 1]
     doc.nodes.append(d)
     return len(doc.nodes) - 1
 

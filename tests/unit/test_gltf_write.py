@@ -1,6 +1,6 @@
-"""glTF export read back with pygltflib: shared meshes written once, names, hierarchy, TRS or
-matrix, materials in scope per primitive, samplers, images, alpha and cull state, lights,
-cameras, draw modes, extras.frustum, and bad targets refused in one line."""
+"""glTF export read back with pygltflib: shared meshes written once, names, hierarchy, TRS (two
+nodes where a matrix is not one), materials in scope per primitive, samplers, images, alpha and
+cull state, lights, cameras, draw modes, extras.frustum, and bad targets refused in one line."""
 
 from __future__ import annotations
 
@@ -108,7 +108,7 @@ def test_hierarchy_names_and_kinds(tmp_path):
     assert _frustum(doc.scenes[0])["root"] == scene.root.id
 
 
-def test_trs_where_exact_else_matrix(tmp_path):
+def test_trs_where_exact_else_split(tmp_path):
     root = Group("Root")
     trs = root.add_child(Transform(name="trs", translation=(1, 2, 3), rotation=(0, 90, 0),
                                    scale=(2, 2, 2)))
@@ -123,10 +123,10 @@ def test_trs_where_exact_else_matrix(tmp_path):
     assert n.translation == [1.0, 2.0, 3.0] and n.scale == [2.0, 2.0, 2.0] and n.matrix is None
     assert np.allclose(n.rotation, [0.0, math.sin(math.pi / 4), 0.0, math.cos(math.pi / 4)], atol=1e-8)
     assert _frustum(n)["fields"] == {"rotation": [0.0, 90.0, 0.0]}  # the Euler angles, exactly
-    s = _by_name(doc, "sheared")
-    assert s.translation is None and s.rotation is None
-    m = np.array(s.matrix).reshape(4, 4).T  # glTF matrices are column-major
-    assert np.allclose(m, sheared.matrix)
+    s = _by_name(doc, "sheared")  # (no TRS: two nodes, see test_gltf_write_shear)
+    assert s.translation is None and s.matrix is None and s.mesh is None
+    inner = doc.nodes[s.children[0]]
+    assert _frustum(inner) == {"kind": "split", "of": sheared.id} and inner.mesh is not None
     mv = _by_name(doc, "moved")
     assert mv.translation == [0.1, 0.2, 0.3] and "fields" not in _frustum(mv)
 
