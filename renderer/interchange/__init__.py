@@ -31,8 +31,11 @@ node has ``extras.frustum = {"id", "kind", "fields"}`` (only the fields its glTF
 already say); kinds without a glTF meaning (groups, state nodes, animators) are glTF nodes with
 no mesh; a node with several parents is written once per path with the same ``id`` and made one
 shared node again on import; materials carry the exact Blinn-Phong values in
-``extras.frustum.material``.  These are read only from files whose ``asset.generator`` starts
-with "Frustum"; other tools ignore them.
+``extras.frustum.material``.  A Transform whose matrix is no glTF TRS (a shear, a projective
+matrix) is two glTF nodes, the inner one marked ``{"kind": "split", "of": ID}`` (``gltf_nodes``),
+which Frustum's reader makes one Transform again and other tools read as two nested nodes.
+These are read only from files whose ``asset.generator`` starts with "Frustum"; other tools
+ignore them.
 """
 
 from .result import ImportCancelled, ImportedScene, ImportSummary
