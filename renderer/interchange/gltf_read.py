@@ -268,10 +268,15 @@ class _Reader:
             stack.extend((c, cam) for c in reversed(self.src.gltf.nodes[i].children or []))
         for i in order:
             node = built[i]
-            if node is None or (fx is not None and fx.reused(i)):
-                continue  # (None: a node that only placed a light, now under the import root)
-            kids = [built[c] for c in self.src.gltf.nodes[i].children or []]
-            self._attach(node, [k for k in kids if k is not None] + extras[i], fx)
+            if node is None:
+                continue  # (a node that only placed a light, now under the import root)
+            if fx is None:
+                kids = [built[c] for c in self.src.gltf.nodes[i].children or []] + extras[i]
+            elif not (fx.reused(i) or fx.is_split(i)):
+                kids = fx.children(i, built, extras)
+            else:
+                continue
+            self._attach(node, [k for k in kids if k is not None], fx)
         root = Group(stem or "glTF")
         tops = [built[r] for r in roots if built[r] is not None]
         if fx is not None:
