@@ -24,6 +24,14 @@ is opened), and a request over a limit is a ``ValueError`` naming the thing, its
     Triangles one mesh file may make once its scene graph is flattened (16 M; a 512 MB binary
     STL has 10.7 M).  A small glTF or DAE whose nodes instance one mesh a million times is
     refused before the copies are made.
+``MAX_MESH_ELEMENTS``
+    Vertices plus index elements that the primitives of one mesh file may declare together,
+    whatever they draw (points, lines or triangles): 64 M (a 16 M triangle mesh has 48 M
+    indices and some 8 M vertices).  Counted from the declared counts before anything is
+    decoded, so a 2 kB glTF of 200 point primitives of 5 M vertices each is refused.
+``MAX_UNBACKED_BYTES``
+    Bytes that a glTF's accessors without a ``bufferView`` (all zeros, so free in the file) may
+    add up to: 256 MB, checked before they are made.
 ``MAX_REFERENCES``
     Files one mesh may reference (256).
 """
@@ -37,6 +45,8 @@ __all__ = [
     "MAX_DECOMPRESSED_BYTES",
     "MAX_ARCHIVE_MEMBERS",
     "MAX_MESH_TRIANGLES",
+    "MAX_MESH_ELEMENTS",
+    "MAX_UNBACKED_BYTES",
     "MAX_REFERENCES",
 ]
 
@@ -47,4 +57,6 @@ MAX_MESH_FILE_BYTES = 512 * MB
 MAX_DECOMPRESSED_BYTES = 2048 * MB
 MAX_ARCHIVE_MEMBERS = 10_000
 MAX_MESH_TRIANGLES = 16_000_000
+MAX_MESH_ELEMENTS = 64_000_000
+MAX_UNBACKED_BYTES = 256 * MB
 MAX_REFERENCES = 256

@@ -8,7 +8,9 @@ is one line naming the accessor, never a numpy error or a silent read past a buf
 * the accessor's bytes lie inside its bufferView: ``byteOffset + stride * (count - 1) + element
   size <= byteLength`` ("accessors[2]: count 1000 at byteOffset 0 needs 12000 bytes,
   bufferView 1 has 400"); ``byteStride`` is at least one element;
-* an accessor without a bufferView is zeros (then sparse values), at most ``MAX_ELEMENTS``;
+* an accessor without a bufferView is zeros (then sparse values), at most ``MAX_ELEMENTS``, and
+  all of them together at most ``MAX_UNBACKED_BYTES`` (zeros are free in the file, so their
+  size is bounded by itself; ``declared`` counts it before anything is decoded);
 * sparse ``indices`` are unsigned, inside ``count``; their and the values' bytes are checked
   as above.
 
@@ -21,8 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.limits import MAX_MESH_TRIANGLES
-from .gltf_source import GltfSource
+from ..geometry.limits import MAX_MESH_TRIANGLES, MAX_UNBACKED_BYTES
+from .gltf_source import GltfSource, size_text
 
 __all__ = ["Accessors", "COMPONENT_TYPES", "TYPE_SIZES", "MAX_ELEMENTS"]
 
@@ -45,6 +47,8 @@ class Accessors:
     def __init__(self, src: GltfSource):
         self.src = src
         self._cache: dict[tuple[int, bool], np.ndarray] = {}
+        self._declared: set[int] = set()
+        self._unbacked = 0  # bytes of the declared accessors without a bufferView
 
     def read(self, i, where: str, *, normalize: bool = True) -> np.ndarray:
         """Accessor ``i`` (checked as an index at ``where``) as ``(count, components)``; its
@@ -60,6 +64,32 @@ class Accessors:
 
     def count(self, i) -> int:
         return self.src.gltf.accessors[i].count
+
+    def declared(self, i, where: str) -> int:
+        """The ``count`` of accessor ``i`` (checked as an index at ``where``), with its type
+        and count checked, without decoding it.  An accessor without a bufferView adds its
+        bytes (once) to the file's total of such accessors, refused over
+        ``MAX_UNBACKED_BYTES``."""
+        src = self.src
+        self.src.index(i, "accessors", where)
+        acc = src.gltf.accessors[i]
+        dtype, comps = self._layout(f"accessors[{i}]", acc.componentType, acc.type)
+        count = self._checked_count(i, acc.count)
+        if acc.bufferView is None and i not in self._declared:
+            self._unbacked += count * comps * dtype.itemsize
+            if self._unbacked > MAX_UNBACKED_BYTES:
+                src.fail(f"accessors[{i}]", f"the accessors without a bufferView come to more "
+                                            f"than the {size_text(MAX_UNBACKED_BYTES)} limit")
+        self._declared.add(i)
+        return count
+
+    def _checked_count(self, i: int, count) -> int:
+        where = f"accessors[{i}].count"
+        if not _int(count) or count < 0:
+            self.src.fail(where, f"{count!r} is not a count")
+        if count > MAX_ELEMENTS:
+            self.src.fail(where, f"{count:,} is more than the limit of {MAX_ELEMENTS:,}")
+        return count
 
     # ---------------------------------------------------------------------------------------
     def _layout(self, where: str, ctype, atype):
@@ -104,11 +134,7 @@ class Accessors:
         acc = src.gltf.accessors[i]
         where = f"accessors[{i}]"
         dtype, comps = self._layout(where, acc.componentType, acc.type)
-        count = acc.count
-        if not _int(count) or count < 0:
-            src.fail(f"{where}.count", f"{count!r} is not a count")
-        if count > MAX_ELEMENTS:
-            src.fail(f"{where}.count", f"{count:,} is more than the limit of {MAX_ELEMENTS:,}")
+        count = self._checked_count(i, acc.count)
         if acc.bufferView is None:
             if acc.byteOffset:
                 src.fail(f"{where}.byteOffset", "is set without a bufferView")

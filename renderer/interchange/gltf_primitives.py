@@ -31,7 +31,7 @@ from ..geometry import draw_modes
 from ..geometry.mesh import MeshData
 from .gltf_accessors import Accessors
 
-__all__ = ["GLTF_MODES", "PrimitiveMesh", "primitive_mesh"]
+__all__ = ["GLTF_MODES", "PrimitiveMesh", "primitive_mesh", "declared_elements"]
 
 GLTF_MODES = {0: "points", 1: "lines", 2: "line_loop", 3: "line_strip", 4: "triangles",
               5: "triangle_strip", 6: "triangle_fan"}
@@ -59,6 +59,25 @@ def _columns(arr: np.ndarray, n: int, where: str, src, kinds: tuple[int, ...]) -
     if len(arr) != n:
         src.fail(where, f"count {len(arr)} differs from POSITION's {n}")
     return arr
+
+
+def declared_elements(acc: Accessors, m: int, p: int) -> int:
+    """Vertices plus index elements that ``meshes[m].primitives[p]`` declares, whatever its
+    mode, from the accessors' counts (nothing decoded): what the reader counts against the
+    file's ``MAX_MESH_ELEMENTS`` before decoding.  Every attribute accessor is declared
+    (``Accessors.declared``), so those without a bufferView are bounded too."""
+    prim = acc.src.gltf.meshes[m].primitives[p]
+    where = f"meshes[{m}].primitives[{p}]"
+    attrs = _attrs(prim)
+    if "POSITION" not in attrs:
+        acc.src.fail(f"{where}.attributes", "has no POSITION")
+    n = acc.declared(attrs["POSITION"], f"{where}.attributes.POSITION")
+    for key, i in attrs.items():
+        if key != "POSITION":
+            acc.declared(i, f"{where}.attributes.{key}")
+    if prim.indices is not None:
+        n += acc.declared(prim.indices, f"{where}.indices")
+    return n
 
 
 def primitive_mesh(acc: Accessors, m: int, p: int, name: str, uv_set: int = 0) -> PrimitiveMesh:

@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..geometry.limits import MAX_MESH_TRIANGLES
+from ..geometry.limits import MAX_MESH_ELEMENTS, MAX_MESH_TRIANGLES
 from ..scene.node import Group
 from ..scene.state import Material
 from ..scene.texture import Texture
@@ -57,7 +57,7 @@ from .gltf_lead import (
 )
 from .gltf_materials import Materials
 from .gltf_mesh_nodes import bounding_sphere, mesh_node
-from .gltf_primitives import primitive_mesh
+from .gltf_primitives import declared_elements, primitive_mesh
 from .gltf_source import open_gltf
 from .gltf_transforms import local_matrix, make_transform
 
@@ -160,8 +160,22 @@ class _Reader:
             stack.extend(reversed(nodes[i].children or []))
         return order
 
+    def _budget(self, used: list[int]) -> None:
+        """Refuse, before decoding, a file whose primitives declare more than
+        ``MAX_MESH_ELEMENTS`` vertices and indices together (any mode), or whose accessors
+        without a bufferView pass ``MAX_UNBACKED_BYTES``."""
+        total = 0
+        for m in used:
+            for p in range(len(self.src.gltf.meshes[m].primitives or [])):
+                total += declared_elements(self.acc, m, p)
+                if total > MAX_MESH_ELEMENTS:
+                    self.src.fail(f"meshes[{m}].primitives[{p}]",
+                                  f"the primitives declare more than the limit of "
+                                  f"{MAX_MESH_ELEMENTS:,} vertices and indices")
+
     def _decode_meshes(self, used: list[int]) -> None:
         gltf = self.src.gltf
+        self._budget(used)
         total = sum(len(gltf.meshes[m].primitives or []) for m in used) or 1
         done, triangles = 0, 0
         if self.progress is not None:
