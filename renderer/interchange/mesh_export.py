@@ -7,7 +7,9 @@ a mirroring matrix (negative determinant) reverses the triangles' winding so the
 face out.  What is written is what the renderer draws: ``Geometry.mesh``, with the normals
 settings applied (a CSG node's evaluated result, a shape's triangles).
 
-* OBJ: one ``o`` object per drawn geometry (named after it, ``#2`` ... for its further paths),
+* OBJ: one ``o`` object per drawn geometry (named after it, or after its Transform when it is
+  that named Transform's only child, as Blender names OBJ objects after objects, not meshes;
+  ``#2`` ... for its further paths),
   ``v``/``vt``/``vn`` and ``f``, ``l`` for lines and ``p`` for points; ``usemtl`` with the
   material in scope (the geometry's own, else the nearest ``Material``, else OpenGL's default,
   as ``renderer.gl.renderlist`` resolves it).  The MTL beside it says, as the OBJ importer
@@ -20,12 +22,18 @@ settings applied (a CSG node's evaluated result, a shape's triangles).
   ``frustum export-mesh`` (``csg_ops.export_mesh``: trimesh, vertices at the same place written
   once); points and lines are left out with a note.
 
+OBJ and MTL split their lines on whitespace: the ``mtllib`` and image file names come from the
+OBJ's stem with whitespace and control characters made ``_`` (``my model.obj`` names
+``my_model.mtl``), and material and object names are their words joined by ``_`` with control
+characters removed (``_token``), so no name can break or add a line.
+
 Each file is written to a temporary file and renamed (``atomic_write_bytes``), the OBJ last.
 """
 
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -40,17 +48,31 @@ MESH_SUFFIXES = (".obj", ".stl", ".ply")
 _GL_DEFAULT = Material.opengl_default()
 
 
-def drawn_instances(scene, node=None) -> list:
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+
+
+def _token(name: str) -> str:
+    """``name`` as one OBJ/MTL word: its words joined by ``_``, control characters removed."""
+    return _CONTROL.sub("", "_".join(str(name).split()))
+
+
+def _safe_stem(stem: str) -> str:
+    """A file stem with whitespace and control characters made ``_`` (for ``mtllib``)."""
+    return re.sub(r"[\s\x00-\x1f\x7f-\x9f]", "_", stem) or "_"
+
+
+def drawn_instances(scene, node=None, parents: list | None = None) -> list:
     """``(geometry, world matrix, material, texture, state)`` for each path to a drawn geometry
-    below ``node`` (default: the root), in drawing order."""
+    below ``node`` (default: the root), in drawing order.  ``parents``, when given, gets the
+    node above each geometry on its path (None for ``node`` itself)."""
     top = scene.root if node is None else node
     if node is not None and node not in scene:
         raise ValueError(f"cannot export {getattr(node, 'name', node)!r}: it is not in the scene")
     scope, world = initial_scope(scene, top)
     out = []
-    stack = [(top, world, scope)]
+    stack = [(top, world, scope, None)]
     while stack:
-        n, parent_world, sc = stack.pop()
+        n, parent_world, sc, up = stack.pop()
         if not n.visible:
             continue
         w = parent_world @ n.local_matrix if hasattr(n, "_slot") else parent_world
@@ -58,11 +80,13 @@ def drawn_instances(scene, node=None) -> list:
             mat = n.material if n.material is not None else sc[0]
             tex = n.texture if n.texture is not None else sc[1]
             out.append((n, w, mat, tex, sc[2]))
+            if parents is not None:
+                parents.append(up)
             if getattr(n, "file_kind", None) == "csg":
                 continue
         inner = enter(n, sc)
         for c in reversed(n.children_to_draw()):
-            stack.append((c, w, inner))
+            stack.append((c, w, inner, n))
     return out
 
 
@@ -104,16 +128,25 @@ def _mtl_entry(name: str, mat, geometry, state) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _write_obj(instances, path: Path, notes: list) -> None:
+def _object_of(geometry, parent):
+    """The node an OBJ object is named after: a named Transform whose only child is the
+    geometry, else the geometry."""
+    if parent is not None and parent.kind == "transform" and parent.name != "Transform" \
+            and len(parent.children) == 1:
+        return parent
+    return geometry
+
+
+def _write_obj(instances, parents, path: Path, notes: list) -> None:
     from ..scene.fileio import atomic_write_bytes
 
-    stem = path.stem
+    stem = _safe_stem(path.stem)
     materials: dict[tuple, str] = {}
     mtl_parts, images, taken, image_of = [], [], set(), {}
     obj = [f"# written by Frustum\nmtllib {stem}.mtl\n"]
     base = {"v": 1, "vt": 1, "vn": 1}
     seen: dict[str, int] = {}
-    for geometry, w, mat, tex, state in instances:
+    for (geometry, w, mat, tex, state), parent in zip(instances, parents, strict=True):
         mesh = geometry.mesh
         if mesh.vertex_count == 0 or len(mesh.indices) == 0:
             continue
@@ -122,8 +155,8 @@ def _write_obj(instances, path: Path, notes: list) -> None:
                state["lighting"])
         mname = materials.get(key)
         if mname is None:
-            mname = materials[key] = f"{(mat.name if mat is not None else 'OpenGL default')}" \
-                f"_{len(materials)}".replace(" ", "_")
+            mname = materials[key] = _token(f"{mat.name if mat is not None else 'OpenGL default'}"
+                                            f"_{len(materials)}")
             entry = _mtl_entry(mname, mat, geometry, state)
             if key[2] is not None and mesh.uvs is not None:
                 if tex.id not in image_of:
@@ -139,9 +172,10 @@ def _write_obj(instances, path: Path, notes: list) -> None:
                     entry += f"map_Kd {image_of[tex.id]}\n"
             mtl_parts.append(entry)
         p, nrm, idx = _baked(mesh, w)
-        count = seen[geometry.id] = seen.get(geometry.id, 0) + 1
-        label = geometry.name if count == 1 else f"{geometry.name}#{count}"
-        obj.append(f"o {' '.join(label.split()) or 'geometry'}\nusemtl {mname}\n")
+        named = _object_of(geometry, parent)
+        count = seen[named.id] = seen.get(named.id, 0) + 1
+        label = named.name if count == 1 else f"{named.name}#{count}"
+        obj.append(f"o {_token(label) or 'geometry'}\nusemtl {mname}\n")
         obj.append(_fmt(p, "v"))
         uv = mesh.uvs is not None
         if uv:
@@ -221,12 +255,13 @@ def write_mesh(scene, path, *, node=None) -> list[str]:
     if suffix not in MESH_SUFFIXES:
         raise ValueError(f"cannot export to {str(path)!r}: a mesh file name ends in "
                          f"{', '.join(MESH_SUFFIXES)}")
-    instances = drawn_instances(scene, node)
+    parents: list = []
+    instances = drawn_instances(scene, node, parents)
     notes: list[str] = []
     if suffix == ".obj":
         if not instances:
             raise ValueError(f"cannot export to {str(path)!r}: nothing is drawn there")
-        _write_obj(instances, path, notes)
+        _write_obj(instances, parents, path, notes)
     else:
         _write_triangles(instances, path, notes)
     return notes
