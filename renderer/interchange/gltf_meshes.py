@@ -20,6 +20,10 @@ scene settings down.  Then:
 * ``blend`` on is ``alphaMode`` BLEND, an alpha test ``gequal``/``greater`` is MASK with
   ``alphaCutoff`` = ``alpha_ref``; culling ``none`` is ``doubleSided`` true (glTF culls back
   faces of every single-sided material, as ``cull back`` does);
+* what glTF cannot say is written as the nearest it can, with one note per case naming the
+  first geometry it applies to: a blend function other than ``src_alpha``/``one_minus_src_alpha``
+  (glTF's BLEND) as BLEND, ``polygon_mode`` line or point as filled triangles, ``cull`` front
+  or front_and_back as single-sided (glTF culls back faces only);
 * the texture, when enabled and the mesh has texture coordinates, is ``baseColorTexture``, its
   texture matrix ``KHR_texture_transform``.  glTF's v runs down the image, OpenGL's t up it,
   so ``TEXCOORD_0`` is ``(s, 1 - t)``.
@@ -138,6 +142,7 @@ class MeshWriter:
                 if tex.texgen_s != "off" or tex.texgen_t != "off":
                     self._note_once("gen" + tex.id, f"texture {tex.name!r}: glTF has no texture-"
                                     "coordinate generation (the mesh's own coordinates are written)")
+        self._state_notes(geometry, state)
         mode, cutoff = "OPAQUE", None
         if state["blend"]:
             mode = "BLEND"
@@ -184,6 +189,22 @@ class MeshWriter:
         self.doc.materials.append(out)
         index = self._materials[key] = len(self.doc.materials) - 1
         return index
+
+    def _state_notes(self, geometry, state: dict) -> None:
+        """Notes on the render state glTF's material cannot carry (one per distinct case)."""
+        name = geometry.name
+        func = (state["blend_src"], state["blend_dst"])
+        if state["blend"] and func != ("src_alpha", "one_minus_src_alpha"):
+            self._note_once(f"blend{func}", f"geometry {name!r}: blend function {func[0]}/"
+                            f"{func[1]} is written as glTF's alpha BLEND (src_alpha/"
+                            "one_minus_src_alpha)")
+        if geometry.mesh.mode == "triangles" and state["polygon_mode"] != "fill":
+            self._note_once("poly" + state["polygon_mode"], f"geometry {name!r}: polygon mode "
+                            f"{state['polygon_mode']} is written as filled triangles (glTF has "
+                            "no polygon mode)")
+        if state["cull"] in ("front", "front_and_back"):
+            self._note_once("cull" + state["cull"], f"geometry {name!r}: cull {state['cull']} is "
+                            "written single-sided (glTF can only cull back faces)")
 
     def _texture_transform(self, tex):
         from .texmatrix import texture_transform_to_gltf

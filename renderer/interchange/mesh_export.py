@@ -235,6 +235,30 @@ def _write_triangles(instances, path: Path, notes: list) -> None:
                 what="the scene")
 
 
+def _dropped(top, instances, fmt: str) -> list[str]:
+    """Notes on what below ``top`` the mesh format ``fmt`` leaves out: lights and cameras
+    (none of the three has them), materials and textures (STL and PLY)."""
+    kinds: dict[str, int] = {}
+    seen, stack = set(), [top]
+    while stack:
+        n = stack.pop()
+        if n.id in seen:
+            continue
+        seen.add(n.id)
+        kinds[n.kind] = kinds.get(n.kind, 0) + 1
+        stack.extend(n.children)
+    parts = [f"{k} {what}{'' if k == 1 else 's'}" for what, k in
+             (("light", kinds.get("light", 0)), ("camera", kinds.get("camera", 0))) if k]
+    notes = []
+    if parts:
+        verb = "is" if len(parts) == 1 and parts[0].startswith("1 ") else "are"
+        notes.append(f"{' and '.join(parts)} {verb} not written ({fmt} has none)")
+    if fmt != "OBJ" and any(mat is not None or (tex is not None and tex.enabled)
+                            for _g, _w, mat, tex, _s in instances):
+        notes.append(f"materials and textures are not written ({fmt} holds triangles only)")
+    return notes
+
+
 def write_mesh(scene, path, *, node=None) -> list[str]:
     """Write what is drawn of ``scene`` (or below ``node``) to ``path`` (.obj, .stl or .ply),
     world transforms baked.
@@ -242,7 +266,8 @@ def write_mesh(scene, path, *, node=None) -> list[str]:
     Returns
     -------
     list of str
-        One-line notes (left-out geometry, images that could not be written).
+        One-line notes (lights, cameras, and for STL/PLY materials and textures, that the
+        format has no place for; left-out geometry; images that could not be written).
 
     Raises
     ------
@@ -257,7 +282,7 @@ def write_mesh(scene, path, *, node=None) -> list[str]:
                          f"{', '.join(MESH_SUFFIXES)}")
     parents: list = []
     instances = drawn_instances(scene, node, parents)
-    notes: list[str] = []
+    notes = _dropped(scene.root if node is None else node, instances, suffix[1:].upper())
     if suffix == ".obj":
         if not instances:
             raise ValueError(f"cannot export to {str(path)!r}: nothing is drawn there")
