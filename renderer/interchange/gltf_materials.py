@@ -192,8 +192,8 @@ class Materials:
                 mat = material_from_gltf(d, name, where=f"materials[{i}]")
             except ValueError as exc:
                 raise ValueError(f"{self.src.name}: {exc}") from None
-            self._note("metallic-roughness materials shown as Blinn-Phong (the PBR factors kept "
-                       "on Material.pbr)")
+            self._note("metallic-roughness materials shown as Blinn-Phong (the Material panel "
+                       "shows their glTF values; export writes them back while unedited)")
         pbr = d.get("pbrMetallicRoughness") or {}
         for key in _OTHER_TEXTURES:
             if key in d:

@@ -28,6 +28,7 @@ import base64
 import binascii
 import json
 import os
+import struct
 import urllib.parse
 from pathlib import Path
 
@@ -170,6 +171,9 @@ def _parse(data: bytes, name: str, glb: bool):
 
     if glb and data[:4] != b"glTF":
         raise ValueError(f"{name}: not a GLB file (no 'glTF' header)")
+    if glb and len(data) >= 12 and struct.unpack_from("<I", data, 8)[0] > len(data):
+        raise ValueError(f"{name} is truncated: its header says "
+                         f"{struct.unpack_from('<I', data, 8)[0]} bytes, the file has {len(data)}")
     binary = None
     if glb:
         tree, binary = split_glb(data, fail)

@@ -66,8 +66,9 @@ def _unit(v, fallback):
 
 def light_from_gltf(light: dict, world, name: str, *, where: str = "light") -> tuple[Light, list[str]]:
     """A ``Light`` for the glTF light dict ``light`` at the world matrix ``world`` (4x4, or None
-    for the node's own frame), and one-line notes on what was approximated.  Raises
-    ``ValueError`` naming ``where`` for an unknown type or a bad value."""
+    for the node's own frame), and one-line notes on what was approximated, naming the light by
+    ``name`` ("light 'RedPt': range 10 is not kept ...").  Raises ``ValueError`` naming
+    ``where`` (its place in the file) for an unknown type or a bad value."""
     kind = light.get("type")
     if kind not in ("directional", "point", "spot"):
         raise ValueError(f"{where}.type: {kind!r} is not directional, point or spot")
@@ -92,7 +93,7 @@ def light_from_gltf(light: dict, world, name: str, *, where: str = "light") -> t
     if intensity == 0:
         kw["diffuse"] = kw["specular"] = (0.0, 0.0, 0.0, 1.0)
     if light.get("range") is not None:
-        notes.append(f"{where}: range {light['range']} is not kept (OpenGL's attenuation never "
+        notes.append(f"light {name!r}: range {light['range']} is not kept (OpenGL's attenuation never "
                      "reaches 0)")
     if kind == "spot":
         spot = light.get("spot") or {}
@@ -108,7 +109,7 @@ def light_from_gltf(light: dict, world, name: str, *, where: str = "light") -> t
         kw["spot_cutoff"] = min(math.degrees(outer), 90.0)
         kw["spot_exponent"] = spot_exponent_for(inner, outer)
         e = kw["spot_exponent"]
-        notes.append(f"{where}: the spot's smooth cone edge is OpenGL's cos^{e:.1f} falloff")
+        notes.append(f"light {name!r}: the spot's smooth cone edge is OpenGL's cos^{e:.1f} falloff")
     return Light(name, **kw), notes
 
 

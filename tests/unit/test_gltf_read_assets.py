@@ -103,7 +103,8 @@ def test_a_multi_node_shared_textured_lit_camerad_asset(tmp_path):
     (pane,) = [n for n in r.root.walk() if isinstance(n, Geometry) and n.name == "pane"]
     assert len(pane.parents[0].parents) == 3 and pane.parents[0].blend is True
     assert pane.material.diffuse[3] == pytest.approx(0.5)
-    assert "metallic-roughness materials shown as Blinn-Phong (the PBR factors kept on Material.pbr)" \
+    assert "metallic-roughness materials shown as Blinn-Phong (the Material panel shows their " \
+        "glTF values; export writes them back while unedited)" \
         in s.approximated
 
 

@@ -155,3 +155,10 @@ def test_buffers_that_together_pass_the_limit_are_refused_before_they_are_read(t
                             {"buffer": 0, "byteOffset": 48, "byteLength": 12}]
 
     assert read_gltf(_broken(tmp_path, one_file_twice)).summary.triangles == 2
+
+
+def test_a_truncated_glb_says_so_in_plain_words(tmp_path):
+    whole = _valid().save(tmp_path / "whole.glb").read_bytes()
+    (tmp_path / "truncated.glb").write_bytes(whole[: len(whole) // 2])
+    _fails(tmp_path / "truncated.glb", f"truncated.glb is truncated: its header says "
+                                       f"{len(whole)} bytes, the file has {len(whole) // 2}")

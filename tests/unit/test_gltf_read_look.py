@@ -185,3 +185,16 @@ def test_a_camera_with_an_infinite_far_plane_sees_the_whole_scene(tmp_path):
     (camera,) = read_gltf(b.save(tmp_path / "far.glb")).cameras
     # the quad's far corner is sqrt(1000^2 + 1000^2 + 3010^2) = 3325 from the camera
     assert camera.near == 0.1 and 3325 <= camera.far < 5000
+
+
+def test_the_light_notes_name_the_light_not_its_json_path(tmp_path):
+    b = GltfBuilder()
+    red = _lit(b, {"type": "point", "color": [1, 0, 0], "range": 10, "name": "RedPt"})
+    cone = _lit(b, {"type": "spot", "range": 5, "name": "Cone",
+                    "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.6}})
+    b.scene(b.node(name="lamps", children=[red, cone]))
+    notes = read_gltf(b.save(tmp_path / "l.glb")).summary.approximated
+    assert "light 'RedPt': range 10 is not kept (OpenGL's attenuation never reaches 0)" in notes
+    assert "light 'Cone': range 5 is not kept (OpenGL's attenuation never reaches 0)" in notes
+    assert [n for n in notes if n.startswith("light 'Cone': the spot's smooth cone edge")]
+    assert not [n for n in notes if "KHR_lights_punctual" in n]
