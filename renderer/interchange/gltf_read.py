@@ -28,10 +28,12 @@ The mapping (the package docstring has the rules import and export share):
 ``ImportedScene.summary.approximated`` lists what could not be carried over exactly.
 
 ``read_gltf`` is ``build_gltf(decode_gltf(...))``.  ``decode_gltf`` does the slow part (reading,
-checking, decoding meshes, reading images) and makes no scene node, so the app runs it on its
-worker thread; ``build_gltf`` makes the nodes, on the GUI thread, because ``Transform`` and
-``Camera`` nodes take slots of the one matrix pool (``renderer.scene.pool``) that the scenes
-being drawn share, and that pool is not guarded against two threads.
+checking, decoding meshes, reading images) and makes no scene node; ``build_gltf`` makes the
+nodes.  Both may run on any thread: the app runs the whole ``read_gltf`` on its import worker
+(``app.importer``).  The new ``Transform`` and ``Camera`` nodes take slots of the one matrix pool
+that the scenes being drawn share, and ``renderer.scene.pool`` locks every change to it, so a
+worker making nodes while the GUI thread edits its own loses nothing.  The new subtree belongs to
+no scene until the caller adds it (in one undo command, on the GUI thread).
 """
 
 from __future__ import annotations
@@ -96,9 +98,8 @@ def read_gltf(path, *, within=None, progress=None, cancelled=None) -> ImportedSc
 
 def decode_gltf(path, *, within=None, progress=None, cancelled=None) -> DecodedGltf:
     """The first half of ``read_gltf``: the file checked and parsed, its buffers, meshes and
-    images read and decoded, and no scene node made yet, so this may run on a worker thread
-    (it is the slow half); ``build_gltf`` makes the nodes.  Arguments and errors as
-    ``read_gltf``."""
+    images read and decoded (the slow half), and no scene node made yet; ``build_gltf`` makes
+    the nodes.  Arguments and errors as ``read_gltf``."""
     src = open_gltf(path, within=within)
     roots, notes = scene_roots(src)
     reader = _Reader(src, progress, cancelled, notes, Path(os.fspath(path)).stem)
@@ -107,10 +108,12 @@ def decode_gltf(path, *, within=None, progress=None, cancelled=None) -> DecodedG
 
 
 def build_gltf(decoded: DecodedGltf) -> ImportedScene:
-    """The second half of ``read_gltf``: the subtree of a ``decode_gltf`` result.  Transforms
-    and Cameras take slots of the one matrix pool that every scene shares, so call this on the
-    thread that owns the scenes (the GUI thread).  Raises ``ValueError`` as ``read_gltf`` does
-    for a material, camera or light it cannot map; each result is built once."""
+    """The second half of ``read_gltf``: the subtree of a ``decode_gltf`` result.  Its
+    Transforms and Cameras take slots of the matrix pool every scene shares, which is locked
+    (``renderer.scene.pool``), so this may run on a worker thread as the app's importer does;
+    only adding the subtree to a scene is for the GUI thread.  Raises ``ValueError`` as
+    ``read_gltf`` does for a material, camera or light it cannot map; each result is built
+    once."""
     reader = decoded._reader
     if reader is None:
         raise ValueError("this decoded glTF was already built")
