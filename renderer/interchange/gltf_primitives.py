@@ -1,5 +1,8 @@
 """glTF mesh primitives to ``MeshData``.
 
+Before any is decoded, ``check_budget`` counts the vertices and indices every used primitive
+declares (``declared_elements``) against the file's ``MAX_MESH_ELEMENTS``.
+
 One primitive is one ``MeshData``:
 
 * ``mode`` 0 points, 1 lines, 2 line loop, 3 line strip, 4 triangles, 5 triangle strip,
@@ -28,10 +31,12 @@ from typing import NamedTuple
 import numpy as np
 
 from ..geometry import draw_modes
+from ..geometry.limits import MAX_MESH_ELEMENTS
 from ..geometry.mesh import MeshData
 from .gltf_accessors import Accessors
 
-__all__ = ["GLTF_MODES", "PrimitiveMesh", "primitive_mesh", "declared_elements"]
+__all__ = ["GLTF_MODES", "PrimitiveMesh", "primitive_mesh", "declared_elements",
+           "check_budget"]
 
 GLTF_MODES = {0: "points", 1: "lines", 2: "line_loop", 3: "line_strip", 4: "triangles",
               5: "triangle_strip", 6: "triangle_fan"}
@@ -78,6 +83,19 @@ def declared_elements(acc: Accessors, m: int, p: int) -> int:
     if prim.indices is not None:
         n += acc.declared(prim.indices, f"{where}.indices")
     return n
+
+
+def check_budget(acc: Accessors, used) -> None:
+    """Refuse, before decoding, a file whose primitives of the meshes ``used`` declare more
+    than ``MAX_MESH_ELEMENTS`` vertices and indices together (any mode), or whose accessors
+    without a bufferView pass ``MAX_UNBACKED_BYTES``."""
+    total = 0
+    for m in used:
+        for p in range(len(acc.src.gltf.meshes[m].primitives or [])):
+            total += declared_elements(acc, m, p)
+            if total > MAX_MESH_ELEMENTS:
+                acc.src.fail(f"meshes[{m}].primitives[{p}]", f"the primitives declare more than "
+                             f"the limit of {MAX_MESH_ELEMENTS:,} vertices and indices")
 
 
 def primitive_mesh(acc: Accessors, m: int, p: int, name: str, uv_set: int = 0) -> PrimitiveMesh:

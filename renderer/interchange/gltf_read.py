@@ -43,7 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..geometry.limits import MAX_MESH_ELEMENTS, MAX_MESH_TRIANGLES
+from ..geometry.limits import MAX_MESH_TRIANGLES
 from ..scene.node import Group
 from ..scene.state import Material
 from ..scene.texture import Texture
@@ -59,7 +59,7 @@ from .gltf_lead import (
 )
 from .gltf_materials import Materials
 from .gltf_mesh_nodes import bounding_sphere, mesh_node
-from .gltf_primitives import declared_elements, primitive_mesh
+from .gltf_primitives import check_budget, primitive_mesh
 from .gltf_source import open_gltf
 from .gltf_transforms import local_matrix, make_transform
 
@@ -163,22 +163,9 @@ class _Reader:
             stack.extend(reversed(nodes[i].children or []))
         return order
 
-    def _budget(self, used: list[int]) -> None:
-        """Refuse, before decoding, a file whose primitives declare more than
-        ``MAX_MESH_ELEMENTS`` vertices and indices together (any mode), or whose accessors
-        without a bufferView pass ``MAX_UNBACKED_BYTES``."""
-        total = 0
-        for m in used:
-            for p in range(len(self.src.gltf.meshes[m].primitives or [])):
-                total += declared_elements(self.acc, m, p)
-                if total > MAX_MESH_ELEMENTS:
-                    self.src.fail(f"meshes[{m}].primitives[{p}]",
-                                  f"the primitives declare more than the limit of "
-                                  f"{MAX_MESH_ELEMENTS:,} vertices and indices")
-
     def _decode_meshes(self, used: list[int]) -> None:
         gltf = self.src.gltf
-        self._budget(used)
+        check_budget(self.acc, used)  # (before anything is decoded)
         total = sum(len(gltf.meshes[m].primitives or []) for m in used) or 1
         done, triangles = 0, 0
         if self.progress is not None:
@@ -254,7 +241,13 @@ class _Reader:
         """Everything that makes no node: meshes, world matrices, the bounds, image bytes."""
         self.triangles = 0
         self.roots = roots
-        self._decode_meshes(self._used_meshes(roots))
+        used = self._used_meshes(roots)
+        meshes = len(self.src.gltf.meshes or [])
+        if meshes and not used:  # (a file with meshes that imports as nothing is said)
+            self.warnings.append(f"{self.src.name}: no scene node uses its {meshes} "
+                                 f"mesh{'' if meshes == 1 else 'es'}"
+                                 f"{'' if roots else ': nothing to show'}")
+        self._decode_meshes(used)
         self.order, self.worlds = self._worlds(roots)
         self.mats.prefetch()
 

@@ -162,3 +162,21 @@ def test_a_truncated_glb_says_so_in_plain_words(tmp_path):
     (tmp_path / "truncated.glb").write_bytes(whole[: len(whole) // 2])
     _fails(tmp_path / "truncated.glb", f"truncated.glb is truncated: its header says "
                                        f"{len(whole)} bytes, the file has {len(whole) // 2}")
+
+
+def test_a_scene_without_nodes_over_meshes_warns_that_nothing_shows(tmp_path):
+    def no_nodes(t):
+        t["scenes"] = [{"nodes": []}]
+        t["meshes"].append(dict(t["meshes"][0]))
+
+    r = read_gltf(_broken(tmp_path, no_nodes))
+    assert list(r.root.children) == []
+    assert "bad.gltf: no scene node uses its 2 meshes: nothing to show" in r.warnings
+
+    def mesh_less_nodes(t):
+        for n in t["nodes"]:
+            n.pop("mesh", None)
+
+    r = read_gltf(_broken(tmp_path, mesh_less_nodes))
+    assert "bad.gltf: no scene node uses its 1 mesh" in r.warnings
+    assert not [w for w in read_gltf(_broken(tmp_path, lambda t: None)).warnings if "uses its" in w]

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from renderer.geometry import limits
-from renderer.interchange import gltf_accessors, gltf_read
+from renderer.interchange import gltf_accessors, gltf_primitives
 from renderer.interchange.gltf_read import read_gltf
 
 _TRI = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32).tobytes()
@@ -58,7 +58,7 @@ def test_the_reviews_points_bomb_is_refused_before_it_is_decoded(tmp_path, monke
 @pytest.mark.parametrize("mode", [0, 1, 3, 4])
 def test_vertices_and_indices_of_every_mode_count_against_one_budget(tmp_path, monkeypatch, mode):
     # four primitives over one 3-vertex accessor, each with 3 indices: 6 elements each
-    monkeypatch.setattr(gltf_read, "MAX_MESH_ELEMENTS", 20)
+    monkeypatch.setattr(gltf_primitives, "MAX_MESH_ELEMENTS", 20)
     acc = [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
             "min": [0, 0, 0], "max": [1, 1, 0]},
            {"componentType": 5121, "count": 3, "type": "SCALAR"}]
